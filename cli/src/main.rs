@@ -1,0 +1,48 @@
+//! `fsmc`: check, format, generate and fly `.fsmc` controller specs.
+//!
+//! Exit codes: 0 success, 1 invalid spec (diagnostics on stderr) or failed
+//! flight, 2 usage or I/O error.
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+mod check;
+mod gen;
+mod plant;
+mod sim;
+
+#[derive(Parser)]
+#[command(name = "fsmc", version, about = "Fuzzy sliding-mode controller compiler for fixed-wing UAVs")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Check specs and print a one-screen summary of each.
+    Check(check::CheckArgs),
+    /// Print a spec in canonical form.
+    Fmt(check::FmtArgs),
+    /// Generate the Rust controller of a spec.
+    Gen(gen::GenArgs),
+    /// The reference plant on its own: trim, open-loop replay.
+    #[command(subcommand)]
+    Plant(plant::PlantCommand),
+    /// Fly one spec on a scenario and print its metrics.
+    Sim(sim::SimArgs),
+    /// Fly several specs on the same scenario and print them side by side.
+    Compare(sim::CompareArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Check(a) => check::run_check(a),
+        Command::Fmt(a) => check::run_fmt(a),
+        Command::Gen(a) => gen::run(a),
+        Command::Plant(c) => plant::run(c),
+        Command::Sim(a) => sim::run_sim(a),
+        Command::Compare(a) => sim::run_compare(a),
+    }
+}

@@ -1,0 +1,1 @@
+//! `fsmc-codegen`: lowering, control-law IR, interpreter, Rust emitter, build-script `Builder`.

@@ -1,0 +1,3 @@
+//! `fsmc-dsl`: the `.fsmc` language — grammar, parser, checker, diagnostics,
+//! and the checked [`Model`](model::Model).
+pub mod model;

@@ -1,0 +1,255 @@
+//! The checked model: what a valid `.fsmc` spec means, every number in SI
+//! (angles in radians). This is the contract between the language front end
+//! (`fsmc-dsl`) and its consumers (`fsmc-codegen`, the CLI).
+//!
+//! A `Model` is only ever built by the checker, so its invariants hold:
+//! positive mass/inertia/geometry, `Jx Jz > Jxz²`, an airspeed envelope that
+//! excludes 0, `slope > 0`, `g·k > 0` over the envelope, rule bases that are
+//! complete, ordered, gap-free and sector-bounded, limits with `min < max`.
+
+use fsmc_runtime::Channel;
+
+/// A closed interval `[min, max]` in SI units.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Interval {
+    pub min: f64,
+    pub max: f64,
+}
+
+impl Interval {
+    pub const fn new(min: f64, max: f64) -> Self {
+        Interval { min, max }
+    }
+    pub fn contains(&self, x: f64) -> bool {
+        self.min <= x && x <= self.max
+    }
+}
+
+/// Where the model came from, for the `@generated` header.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct SourceInfo {
+    /// Path of the spec as given by the user (not canonicalised).
+    pub path: String,
+    /// Every file read to build the model (the spec and its plant files).
+    pub files: Vec<String>,
+    /// Hex SHA-256 of the concatenated contents of `files`, in order.
+    pub hash: String,
+}
+
+/// A checked controller spec.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Model {
+    /// The controller's name (`controller AerosondeFsmc { … }`), a Rust type name.
+    pub name: String,
+    pub source: SourceInfo,
+    pub plant: Plant,
+    pub limits: Limits,
+    /// Every rule base declared in the spec, in declaration order.
+    pub rule_bases: Vec<RuleBase>,
+    /// The six surfaces, indexed by `Channel as usize` (x, y, z, roll, pitch, yaw).
+    pub surfaces: [Surface; 6],
+    pub options: Options,
+}
+
+impl Model {
+    pub fn surface(&self, channel: Channel) -> &Surface {
+        &self.surfaces[channel as usize]
+    }
+}
+
+/// Fixed-wing plant coefficients (thesis Table 3.2), SI.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plant {
+    /// Name of the plant block (`plant fixed_wing { … }`).
+    pub name: String,
+    /// Mass m [kg].
+    pub mass: f64,
+    /// Gravity g [m/s²].
+    pub gravity: f64,
+    /// Inertia [kg m²].
+    pub jx: f64,
+    pub jy: f64,
+    pub jz: f64,
+    pub jxz: f64,
+    /// Wing area S [m²], span b [m], mean chord c [m].
+    pub wing_area: f64,
+    pub span: f64,
+    pub chord: f64,
+    /// Air density ρ [kg/m³].
+    pub rho: f64,
+    /// Propeller disc area S_prop [m²], C_prop, k_motor [m/s], k_Tp, k_Ω.
+    pub s_prop: f64,
+    pub c_prop: f64,
+    pub k_motor: f64,
+    pub k_tp: f64,
+    pub k_omega: f64,
+    pub aero: Aero,
+    pub envelope: Envelope,
+}
+
+/// Linear aerodynamic coefficients (model.md §1). Dimensionless, per rad.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Aero {
+    pub c_l_0: f64,
+    pub c_l_alpha: f64,
+    pub c_l_q: f64,
+    pub c_l_delta_e: f64,
+    pub c_d_0: f64,
+    pub c_d_alpha: f64,
+    pub c_d_q: f64,
+    pub c_d_delta_e: f64,
+    pub c_m_0: f64,
+    pub c_m_alpha: f64,
+    pub c_m_q: f64,
+    pub c_m_delta_e: f64,
+    pub c_y_0: f64,
+    pub c_y_beta: f64,
+    pub c_y_p: f64,
+    pub c_y_r: f64,
+    pub c_y_delta_a: f64,
+    pub c_y_delta_r: f64,
+    /// Rolling moment C_ℓ (the thesis's lateral "C_l…" entries).
+    pub c_ell_0: f64,
+    pub c_ell_beta: f64,
+    pub c_ell_p: f64,
+    pub c_ell_r: f64,
+    pub c_ell_delta_a: f64,
+    pub c_ell_delta_r: f64,
+    pub c_n_0: f64,
+    pub c_n_beta: f64,
+    pub c_n_p: f64,
+    pub c_n_r: f64,
+    pub c_n_delta_a: f64,
+    pub c_n_delta_r: f64,
+}
+
+/// The flight envelope the controller is designed for.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Envelope {
+    /// Airspeed range [m/s]; measured `Va` is clamped into it (model.md §3.0).
+    pub airspeed: Interval,
+    /// Angle-of-attack range [rad] (allocation `lift` clamps α_d into it).
+    pub alpha: Interval,
+}
+
+/// Actuator limits (thesis Table 4.2).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Limits {
+    /// Thrust U1 [N].
+    pub thrust: Interval,
+    /// Aileron δa [rad].
+    pub aileron: Interval,
+    /// Elevator δe [rad].
+    pub elevator: Interval,
+    /// Rudder δr [rad].
+    pub rudder: Interval,
+}
+
+/// One sliding surface `s = ė + c·e` and its reaching law `u = u_eq − k·σ(s)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Surface {
+    pub channel: Channel,
+    /// Surface slope c > 0 [1/s].
+    pub slope: f64,
+    /// Switching gain k (N for positions, rad for angles); sign fixed by `g·k > 0`.
+    pub gain: f64,
+    pub law: SwitchingLaw,
+}
+
+/// The switching function σ of model.md §3.1.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SwitchingLaw {
+    /// σ = sign(s).
+    Sign,
+    /// σ = sat(s / width), boundary layer `width` > 0.
+    Sat { width: f64 },
+    /// σ = tanh(s / eps), eps > 0.
+    Tanh { eps: f64 },
+    /// σ = F(s / scale), F the fuzzy system of `rule_base` (§3.7).
+    Fuzzy { rule_base: RuleBase, scale: f64 },
+}
+
+/// A single-input single-output fuzzy rule base (thesis Table 4.1).
+#[derive(Clone, Debug, PartialEq)]
+pub struct RuleBase {
+    pub name: String,
+    pub input: Universe,
+    pub output: Universe,
+    /// `rules[i]` = index into `output.terms` of the consequent of input term i.
+    /// Complete: exactly one rule per input term.
+    pub rules: Vec<usize>,
+    pub defuzzifier: Defuzzifier,
+}
+
+/// A linguistic variable: its universe and its triangular terms, in order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Universe {
+    /// Variable name (`input s in -1 .. 1 { … }`).
+    pub name: String,
+    pub range: Interval,
+    /// Terms with non-decreasing peaks; together they cover `range` without gaps.
+    pub terms: Vec<Term>,
+}
+
+/// A triangular membership function `tri(a, b, c)`, `a ≤ b ≤ c`, peak at b.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Term {
+    pub name: String,
+    pub a: f64,
+    pub b: f64,
+    pub c: f64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Defuzzifier {
+    /// Wang's centre-average: `Σ c_i μ_i / Σ μ_i` over rule output peaks.
+    CenterOfAverage,
+    /// Exact centroid of the max of the clipped output triangles (eq. 4.51).
+    Centroid,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Options {
+    pub allocation: Allocation,
+    pub compensate: Compensation,
+    pub reference_derivatives: ReferenceDerivatives,
+    pub roll_reference: RollReference,
+}
+
+/// How the outer loop's force demand becomes thrust and attitude references.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Allocation {
+    /// model.md §3.3: thrust vectoring, lift treated as a disturbance.
+    Thesis,
+    /// model.md §3.4: lift-based coordinated turns (sets φ_d too).
+    Lift,
+}
+
+/// Model-based disturbance compensation d̂ (model.md §3.2, §3.5).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Compensation {
+    /// d̂x, d̂y, d̂z from the aerodynamic force in NED (ignored by `allocation lift`).
+    pub position: bool,
+    /// d̂φ, d̂θ, d̂ψ from eqs. 4.2, 4.3, 4.6 (corrected).
+    pub attitude: bool,
+}
+
+/// How the inner loop gets the rates and accelerations of φ_d, θ_d, ψ_d.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ReferenceDerivatives {
+    /// Raw references, zero derivatives.
+    Zero,
+    /// Critically damped second-order filter with natural frequency `omega` [rad/s].
+    Filter { omega: f64 },
+}
+
+/// Where φ_d comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RollReference {
+    /// φ_d = 0 (the thesis).
+    Zero,
+    /// φ_d = `Reference::roll` supplied with the trajectory.
+    Trajectory,
+    /// φ_d from the lift direction (only with `allocation lift`, model.md §3.4).
+    CoordinatedTurn,
+}

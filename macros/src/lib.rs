@@ -1,0 +1,1 @@
+//! `fsmc-macros`: thin proc-macro front of `fsmc-codegen`.

@@ -1,0 +1,205 @@
+//! `fsmc-runtime`: the small, `no_std`, allocation-free vocabulary shared by
+//! controllers that fsmc generates, the fsmc interpreter and the simulators.
+//!
+//! * [`State`] — what the controller measures: the 12 plant states of
+//!   `model.md` §0 plus the air data (`Va`, `α`, `β`) of §3.0.
+//! * [`Reference`] — what it must track: position, velocity and acceleration
+//!   in NED, and the roll reference.
+//! * [`Command`] — what it outputs: thrust and throttle, the three surface
+//!   deflections, and the six sliding-surface values for logging.
+//! * [`Controller`] — the one trait every controller implements, so a
+//!   simulator can fly generated and interpreted controllers alike.
+//! * [`math`] — the scalar kernels (over `libm`, never the platform libm) that
+//!   generated code and the interpreter both call, so they agree bit for bit.
+#![no_std]
+#![forbid(unsafe_code)]
+
+pub mod math;
+
+/// Index of each sliding-surface channel, in the order used by [`Command::surfaces`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Channel {
+    /// North position.
+    X = 0,
+    /// East position.
+    Y = 1,
+    /// Down position (`pd`, NED).
+    Z = 2,
+    /// Roll angle φ.
+    Roll = 3,
+    /// Pitch angle θ.
+    Pitch = 4,
+    /// Yaw angle ψ.
+    Yaw = 5,
+}
+
+impl Channel {
+    /// All six channels in [`Command::surfaces`] order.
+    pub const ALL: [Channel; 6] = [
+        Channel::X,
+        Channel::Y,
+        Channel::Z,
+        Channel::Roll,
+        Channel::Pitch,
+        Channel::Yaw,
+    ];
+
+    /// The name used in `.fsmc` specs (`surface x { … }`).
+    pub const fn name(self) -> &'static str {
+        match self {
+            Channel::X => "x",
+            Channel::Y => "y",
+            Channel::Z => "z",
+            Channel::Roll => "roll",
+            Channel::Pitch => "pitch",
+            Channel::Yaw => "yaw",
+        }
+    }
+
+    /// Inverse of [`Channel::name`].
+    pub fn from_name(name: &str) -> Option<Channel> {
+        Channel::ALL.into_iter().find(|c| c.name() == name)
+    }
+}
+
+/// Measured aircraft state: the 12 states of `model.md` §0 and the air data
+/// of §3.0. SI units, angles in radians.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct State {
+    /// North position [m].
+    pub pn: f64,
+    /// East position [m].
+    pub pe: f64,
+    /// Down position [m] (altitude is `-pd`).
+    pub pd: f64,
+    /// Body-x ground velocity [m/s].
+    pub u: f64,
+    /// Body-y ground velocity [m/s].
+    pub v: f64,
+    /// Body-z ground velocity [m/s].
+    pub w: f64,
+    /// Roll φ [rad].
+    pub phi: f64,
+    /// Pitch θ [rad].
+    pub theta: f64,
+    /// Yaw ψ [rad].
+    pub psi: f64,
+    /// Body roll rate [rad/s].
+    pub p: f64,
+    /// Body pitch rate [rad/s].
+    pub q: f64,
+    /// Body yaw rate [rad/s].
+    pub r: f64,
+    /// Airspeed `Va` [m/s] (pitot-static). Wind included on the full plant.
+    pub va: f64,
+    /// Angle of attack α [rad] (vane).
+    pub alpha: f64,
+    /// Sideslip β [rad] (vane).
+    pub beta: f64,
+}
+
+impl State {
+    /// The 12 plant states in `model.md` order `pn pe pd u v w φ θ ψ p q r`.
+    pub const fn to_array(&self) -> [f64; 12] {
+        [
+            self.pn, self.pe, self.pd, self.u, self.v, self.w, self.phi, self.theta, self.psi,
+            self.p, self.q, self.r,
+        ]
+    }
+
+    /// Builds a state from the 12 plant states and the air data.
+    pub const fn from_array(x: [f64; 12], va: f64, alpha: f64, beta: f64) -> State {
+        State {
+            pn: x[0],
+            pe: x[1],
+            pd: x[2],
+            u: x[3],
+            v: x[4],
+            w: x[5],
+            phi: x[6],
+            theta: x[7],
+            psi: x[8],
+            p: x[9],
+            q: x[10],
+            r: x[11],
+            va,
+            alpha,
+            beta,
+        }
+    }
+
+    /// True when every field is finite.
+    pub fn is_finite(&self) -> bool {
+        self.to_array().iter().all(|v| v.is_finite())
+            && self.va.is_finite()
+            && self.alpha.is_finite()
+            && self.beta.is_finite()
+    }
+}
+
+/// What the controller tracks at one instant: NED position, velocity and
+/// acceleration (the trajectory's analytic derivatives) and the roll reference
+/// used by `roll_reference zero`-style allocations.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Reference {
+    /// Desired position `[north, east, down]` [m].
+    pub position: [f64; 3],
+    /// Desired velocity `[north, east, down]` [m/s].
+    pub velocity: [f64; 3],
+    /// Desired acceleration `[north, east, down]` [m/s²].
+    pub acceleration: [f64; 3],
+    /// Desired roll φ_d [rad] (thesis: 0).
+    pub roll: f64,
+}
+
+impl Reference {
+    /// True when every field is finite.
+    pub fn is_finite(&self) -> bool {
+        self.position
+            .iter()
+            .chain(&self.velocity)
+            .chain(&self.acceleration)
+            .all(|v| v.is_finite())
+            && self.roll.is_finite()
+    }
+}
+
+/// One actuator command, already saturated to the spec's limits.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Command {
+    /// Thrust `U1` [N] (consumed by the design plant).
+    pub thrust: f64,
+    /// Aileron δa [rad].
+    pub delta_a: f64,
+    /// Elevator δe [rad].
+    pub delta_e: f64,
+    /// Rudder δr [rad].
+    pub delta_r: f64,
+    /// Throttle δt ∈ [0, 1] (consumed by the full plant), from thrust by the
+    /// inverse propeller law (`model.md` §3.6).
+    pub delta_t: f64,
+    /// Sliding-surface values `s` in [`Channel`] order, for logging.
+    pub surfaces: [f64; 6],
+    /// True when this step's input was not usable (non-finite or absurd) and
+    /// the controller held its last good command instead.
+    pub held: bool,
+}
+
+/// A trajectory-tracking controller: measured state and reference in,
+/// saturated actuator command out. Implementations must not allocate, and
+/// must return finite commands within their limits for every input.
+pub trait Controller {
+    /// One control step of length `dt` [s].
+    fn step(&mut self, state: &State, reference: &Reference, dt: f64) -> Command;
+    /// Forget all memory (filters, previous command), as after `new()`.
+    fn reset(&mut self);
+}
+
+impl<C: Controller + ?Sized> Controller for &mut C {
+    fn step(&mut self, state: &State, reference: &Reference, dt: f64) -> Command {
+        (**self).step(state, reference, dt)
+    }
+    fn reset(&mut self) {
+        (**self).reset()
+    }
+}

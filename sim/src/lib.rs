@@ -1,0 +1,1 @@
+//! `fsmc-sim`: reference plants, RK4, trajectories, disturbances, metrics.
