@@ -180,6 +180,9 @@ pub struct Command {
     pub delta_t: f64,
     /// Sliding-surface values `s` in [`Channel`] order, for logging.
     pub surfaces: [f64; 6],
+    /// Attitude reference `[φ_d, θ_d, ψ_d]` [rad] the inner loop tracked this
+    /// step (after the reference filter), for logging and plots.
+    pub attitude_reference: [f64; 3],
     /// True when this step's input was not usable (non-finite or absurd) and
     /// the controller held its last good command instead.
     pub held: bool,
