@@ -14,6 +14,7 @@
 #![no_std]
 #![forbid(unsafe_code)]
 
+pub mod fuzzy;
 pub mod math;
 
 /// Index of each sliding-surface channel, in the order used by [`Command::surfaces`].

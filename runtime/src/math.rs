@@ -94,6 +94,18 @@ pub fn wrap_pi(x: f64) -> f64 {
     y
 }
 
+/// max(x, y); if one is NaN, the other (IEEE maxNum).
+#[inline]
+pub fn max(x: f64, y: f64) -> f64 {
+    libm::fmax(x, y)
+}
+
+/// min(x, y); if one is NaN, the other (IEEE minNum).
+#[inline]
+pub fn min(x: f64, y: f64) -> f64 {
+    libm::fmin(x, y)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

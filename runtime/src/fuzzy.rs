@@ -1,0 +1,247 @@
+//! Fuzzy-system kernels for the switching term of `model.md` §3.7.
+//!
+//! One input, triangular terms `[a, b, c]` (`a ≤ b ≤ c`, peak at `b`; `a = b`
+//! or `b = c` give shoulders), one rule per input term (AND = min is trivial
+//! with one input), implication min, aggregation max. Term data are passed as
+//! slices so generated code can hand over `const` tables; the interpreter
+//! calls the very same functions, so both agree bit for bit.
+//!
+//! Callers clamp the input to the input universe first (`model.md` §3.7: end
+//! triangles stop firing beyond it). No kernel allocates or panics; a point
+//! where no rule fires evaluates to 0.
+
+/// Membership of `x` in the triangle `t = [a, b, c]`.
+#[inline]
+pub fn membership(x: f64, t: &[f64; 3]) -> f64 {
+    let [a, b, c] = *t;
+    if x == b {
+        1.0
+    } else if x > a && x < b {
+        (x - a) / (b - a)
+    } else if x > b && x < c {
+        (c - x) / (c - b)
+    } else {
+        0.0
+    }
+}
+
+/// Wang's centre-average defuzzifier `Σ c_i μ_i / Σ μ_i`: `input[i]` is the
+/// antecedent of rule i, `peaks[i]` the peak of its consequent. Zero when no
+/// rule fires.
+pub fn center_of_average(x: f64, input: &[[f64; 3]], peaks: &[f64]) -> f64 {
+    let mut num = 0.0;
+    let mut den = 0.0;
+    for (t, c) in input.iter().zip(peaks) {
+        let mu = membership(x, t);
+        if mu > 0.0 {
+            num += c * mu;
+            den += mu;
+        }
+    }
+    if den > 0.0 {
+        num / den
+    } else {
+        0.0
+    }
+}
+
+/// Centre of average of a *complementary* partition (term i spans
+/// `[b_(i-1), b_(i+1)]`, so at most two neighbours fire and `μ_i + μ_(i+1) = 1`):
+/// it is the piecewise-linear function through `(knots[i], values[i])`,
+/// constant beyond the end knots. `slopes[i]` is
+/// `(values[i+1] − values[i]) / (knots[i+1] − knots[i])`, folded by the caller.
+///
+/// Each segment is evaluated from its nearer knot, so with `values == knots`
+/// (identity rules) the result is exactly `x` for evenly spaced knots with one
+/// at 0 (`x − knot` is then exact by Sterbenz's lemma and the slope is exactly 1).
+pub fn piecewise_linear(x: f64, knots: &[f64], values: &[f64], slopes: &[f64]) -> f64 {
+    let n = knots.len().min(values.len());
+    if n == 0 {
+        return 0.0;
+    }
+    if x <= knots[0] {
+        return values[0];
+    }
+    if x >= knots[n - 1] {
+        return values[n - 1];
+    }
+    let mut i = 0;
+    while i + 2 < n && x > knots[i + 1] {
+        i += 1;
+    }
+    let slope = match slopes.get(i) {
+        Some(s) => *s,
+        None => return values[i],
+    };
+    let (lo, hi) = (knots[i], knots[i + 1]);
+    if x - lo <= hi - x {
+        values[i] + (x - lo) * slope
+    } else {
+        values[i + 1] - (hi - x) * slope
+    }
+}
+
+/// Which linear piece of a clipped triangle `min(h, tri(a, b, c))` holds on an
+/// open interval free of its knots.
+#[derive(Clone, Copy)]
+enum Piece {
+    Zero,
+    Rise,
+    Flat,
+    Fall,
+}
+
+/// The knots of `min(h, tri(t))`: where it leaves 0, reaches `h`, leaves `h`
+/// and returns to 0.
+#[inline]
+fn clip_knots(t: &[f64; 3], h: f64) -> [f64; 4] {
+    let [a, b, c] = *t;
+    [a, a + h * (b - a), c - h * (c - b), c]
+}
+
+#[inline]
+fn piece_at(t: &[f64; 3], h: f64, mid: f64) -> Piece {
+    let k = clip_knots(t, h);
+    if mid <= k[0] || mid >= k[3] {
+        Piece::Zero
+    } else if mid < k[1] {
+        Piece::Rise
+    } else if mid > k[2] {
+        Piece::Fall
+    } else {
+        Piece::Flat
+    }
+}
+
+/// Value and slope at `y` of one piece.
+#[inline]
+fn piece_eval(p: Piece, t: &[f64; 3], h: f64, y: f64) -> (f64, f64) {
+    let [a, b, c] = *t;
+    match p {
+        Piece::Zero => (0.0, 0.0),
+        Piece::Flat => (h, 0.0),
+        Piece::Rise => ((y - a) / (b - a), 1.0 / (b - a)),
+        Piece::Fall => ((c - y) / (c - b), -1.0 / (c - b)),
+    }
+}
+
+/// Exact centroid, over the output universe `[lo, hi]`, of the max of the
+/// clipped consequents `min(μ_i(x), consequents[i])` (eq. 4.51): the
+/// aggregate is piecewise linear, so it is integrated in closed form between
+/// its breakpoints (the knots of every clipped triangle and the crossings of
+/// their pieces), with no sampling. Zero when the aggregate has no area.
+pub fn centroid(x: f64, input: &[[f64; 3]], consequents: &[[f64; 3]], lo: f64, hi: f64) -> f64 {
+    // The rules and their firing strengths, visited lazily (no buffer).
+    let fired = || {
+        input
+            .iter()
+            .zip(consequents)
+            .map(move |(ti, to)| (membership(x, ti), to))
+            .filter(|(h, _)| *h > 0.0)
+    };
+    let mut area = 0.0; // ∫ μ dy
+    let mut moment = 0.0; // ∫ y μ dy
+    let mut pos = lo;
+    // Every knot ends one outer interval, so this loop runs at most 4n + 1 times.
+    let max_outer = 4 * input.len() + 2;
+    let mut outer = 0;
+    while pos < hi && outer < max_outer {
+        outer += 1;
+        // Next knot of any clipped triangle after `pos`.
+        let mut next = hi;
+        for (h, t) in fired() {
+            for k in clip_knots(t, h) {
+                if k > pos && k < next {
+                    next = k;
+                }
+            }
+        }
+        let mid = 0.5 * (pos + next);
+        // On (pos, next) every clipped triangle is one line; the max of lines is
+        // convex, so sweep its upper envelope: the active line is the highest at
+        // y (ties: the steepest), until a steeper line overtakes it.
+        let mut y = pos;
+        let mut inner = 0;
+        while y < next {
+            inner += 1;
+            let mut best = (f64::NEG_INFINITY, f64::NEG_INFINITY);
+            for (h, t) in fired() {
+                let (v, m) = piece_eval(piece_at(t, h, mid), t, h, y);
+                if v > best.0 || (v == best.0 && m > best.1) {
+                    best = (v, m);
+                }
+            }
+            if best.0 == f64::NEG_INFINITY {
+                best = (0.0, 0.0);
+            }
+            let (v0, m0) = best;
+            let mut z = next;
+            if inner <= max_outer {
+                for (h, t) in fired() {
+                    let (v, m) = piece_eval(piece_at(t, h, mid), t, h, y);
+                    if m > m0 {
+                        let cross = y + (v0 - v) / (m - m0);
+                        if cross > y && cross < z {
+                            z = cross;
+                        }
+                    }
+                }
+            }
+            let v1 = v0 + m0 * (z - y);
+            let w = z - y;
+            // Exact for a linear μ: trapezoid for the area, Simpson for y·μ.
+            area += 0.5 * w * (v0 + v1);
+            moment += w / 6.0 * (y * (2.0 * v0 + v1) + z * (v0 + 2.0 * v1));
+            y = z;
+        }
+        pos = next;
+    }
+    if area > 0.0 {
+        moment / area
+    } else {
+        0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn seven() -> ([[f64; 3]; 7], [f64; 7]) {
+        let mut t = [[0.0; 3]; 7];
+        let mut p = [0.0; 7];
+        for i in 0..7 {
+            let b = -1.0 + i as f64 / 3.0;
+            t[i] = [b - 1.0 / 3.0, b, b + 1.0 / 3.0];
+            p[i] = b;
+        }
+        (t, p)
+    }
+
+    #[test]
+    fn centroid_end_term_is_eight_ninths() {
+        let (t, _) = seven();
+        let f = centroid(1.0, &t, &t, -1.0, 1.0);
+        assert!((f - 8.0 / 9.0).abs() < 1e-15, "{f}");
+        let f = centroid(-1.0, &t, &t, -1.0, 1.0);
+        assert!((f + 8.0 / 9.0).abs() < 1e-15, "{f}");
+        assert!(centroid(0.0, &t, &t, -1.0, 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn center_of_average_is_identity() {
+        let (t, p) = seven();
+        for k in -100..=100 {
+            let x = k as f64 / 100.0;
+            assert!((center_of_average(x, &t, &p) - x).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn no_rule_fires_gives_zero() {
+        let t = [[0.0, 0.5, 1.0]];
+        assert_eq!(center_of_average(-1.0, &t, &[1.0]), 0.0);
+        assert_eq!(centroid(-1.0, &t, &t, -1.0, 1.0), 0.0);
+        assert_eq!(piecewise_linear(0.3, &[], &[], &[]), 0.0);
+    }
+}
