@@ -1,1 +1,22 @@
-//! `fsmc-sim`: reference plants, RK4, trajectories, disturbances, metrics.
+//! `fsmc-sim`: reference plants, RK4, trajectories, disturbances, metrics and
+//! the closed-loop runner.
+//!
+//! The plants here are the project's yardstick: they depend only on
+//! `fsmc-runtime` (for the controller's `State`/`Reference`/`Command`) and
+//! share no code with the controller or the language.
+pub mod csv;
+pub mod design;
+pub mod disturbance;
+pub mod metrics;
+pub mod plant;
+pub mod replay;
+pub mod rk4;
+pub mod scenario;
+pub mod trajectory;
+
+pub use design::{DesignGains, DesignPlant};
+pub use disturbance::Disturbance;
+// pub use metrics::Metrics;
+pub use plant::{Aircraft, FullPlant, Gammas, Inputs, Trim};
+// pub use scenario::{fly, ActuatorLimits, Flight, PlantKind, Scenario};
+pub use trajectory::Trajectory;

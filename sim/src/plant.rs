@@ -1,0 +1,680 @@
+//! The full 12-state 6-DoF Aerosonde plant of model.md §1 (the reference for
+//! closed-loop verification), its air data, and the wings-level trim.
+//!
+//! Independent of the controller and of `fsmc-dsl` by design: the plant is
+//! the yardstick, so it shares no equations or code with what it measures.
+use nalgebra::{Matrix3, Vector3};
+
+use crate::rk4::rk4_step;
+
+/// Airframe, propulsion and environment parameters (model.md §1, thesis
+/// Table 3.2). Public fields so a spec's plant block can override any of them.
+/// `c_ell_*` are the rolling-moment coefficients (the table's lateral "C_l…").
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Aircraft {
+    pub mass: f64,
+    pub jx: f64,
+    pub jy: f64,
+    pub jz: f64,
+    pub jxz: f64,
+    /// Wing area S [m²].
+    pub s: f64,
+    /// Span b [m].
+    pub b: f64,
+    /// Mean chord c [m].
+    pub c: f64,
+    pub s_prop: f64,
+    pub rho: f64,
+    pub k_motor: f64,
+    pub k_tp: f64,
+    pub k_omega: f64,
+    pub c_prop: f64,
+    /// Gravity [m/s²] (model.md §0: 9.81).
+    pub g: f64,
+    pub c_l0: f64,
+    pub c_l_alpha: f64,
+    pub c_l_q: f64,
+    pub c_l_delta_e: f64,
+    pub c_d0: f64,
+    pub c_d_alpha: f64,
+    pub c_d_q: f64,
+    pub c_d_delta_e: f64,
+    pub c_m0: f64,
+    pub c_m_alpha: f64,
+    pub c_m_q: f64,
+    pub c_m_delta_e: f64,
+    pub c_y0: f64,
+    pub c_y_beta: f64,
+    pub c_y_p: f64,
+    pub c_y_r: f64,
+    pub c_y_delta_a: f64,
+    pub c_y_delta_r: f64,
+    pub c_ell0: f64,
+    pub c_ell_beta: f64,
+    pub c_ell_p: f64,
+    pub c_ell_r: f64,
+    pub c_ell_delta_a: f64,
+    pub c_ell_delta_r: f64,
+    pub c_n0: f64,
+    pub c_n_beta: f64,
+    pub c_n_p: f64,
+    pub c_n_r: f64,
+    pub c_n_delta_a: f64,
+    pub c_n_delta_r: f64,
+}
+
+impl Aircraft {
+    /// The Aerosonde of thesis Table 3.2, g = 9.81 m/s².
+    pub const fn aerosonde() -> Aircraft {
+        Aircraft {
+            mass: 13.5,
+            jx: 0.8244,
+            jy: 1.135,
+            jz: 1.759,
+            jxz: 0.1204,
+            s: 0.55,
+            b: 2.8956,
+            c: 0.18994,
+            s_prop: 0.2027,
+            rho: 1.2682,
+            k_motor: 80.0,
+            k_tp: 0.0,
+            k_omega: 0.0,
+            c_prop: 1.0,
+            g: 9.81,
+            c_l0: 0.28,
+            c_l_alpha: 3.45,
+            c_l_q: 0.0,
+            c_l_delta_e: -0.36,
+            c_d0: 0.03,
+            c_d_alpha: 0.3,
+            c_d_q: 0.0,
+            c_d_delta_e: 0.0,
+            c_m0: -0.02338,
+            c_m_alpha: -0.38,
+            c_m_q: -3.6,
+            c_m_delta_e: -0.5,
+            c_y0: 0.0,
+            c_y_beta: -0.98,
+            c_y_p: 0.0,
+            c_y_r: 0.0,
+            c_y_delta_a: 0.0,
+            c_y_delta_r: -0.17,
+            c_ell0: 0.0,
+            c_ell_beta: -0.12,
+            c_ell_p: -0.26,
+            c_ell_r: 0.14,
+            c_ell_delta_a: 0.08,
+            c_ell_delta_r: 0.105,
+            c_n0: 0.0,
+            c_n_beta: 0.25,
+            c_n_p: 0.022,
+            c_n_r: -0.35,
+            c_n_delta_a: 0.06,
+            c_n_delta_r: -0.032,
+        }
+    }
+
+    /// The inertia constants Γ, Γ1…Γ8 of model.md §1.
+    pub fn gammas(&self) -> Gammas {
+        let (jx, jy, jz, jxz) = (self.jx, self.jy, self.jz, self.jxz);
+        let gamma = jx * jz - jxz * jxz;
+        Gammas {
+            gamma,
+            g1: jxz * (jx - jy + jz) / gamma,
+            g2: (jz * (jz - jy) + jxz * jxz) / gamma,
+            g3: jz / gamma,
+            g4: jxz / gamma,
+            g5: (jz - jx) / jy,
+            g6: jxz / jy,
+            g7: ((jx - jy) * jx + jxz * jxz) / gamma,
+            g8: jx / gamma,
+        }
+    }
+
+    /// Thrust of the first-edition propeller law at throttle `delta_t` and
+    /// airspeed `va` (model.md §1).
+    pub fn thrust(&self, delta_t: f64, va: f64) -> f64 {
+        let k = self.k_motor * delta_t;
+        0.5 * self.rho * self.s_prop * self.c_prop * (k * k - va * va)
+    }
+
+    /// Inverse of [`Aircraft::thrust`]; `None` when no throttle ≥ 0 gives it.
+    pub fn throttle_for(&self, thrust: f64, va: f64) -> Option<f64> {
+        let sq = 2.0 * thrust / (self.rho * self.s_prop * self.c_prop) + va * va;
+        (sq >= 0.0 && self.k_motor > 0.0).then(|| sq.sqrt() / self.k_motor)
+    }
+}
+
+/// Inertia constants (model.md §1), `gamma = Jx Jz − Jxz²`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Gammas {
+    pub gamma: f64,
+    pub g1: f64,
+    pub g2: f64,
+    pub g3: f64,
+    pub g4: f64,
+    pub g5: f64,
+    pub g6: f64,
+    pub g7: f64,
+    pub g8: f64,
+}
+
+/// The four plant inputs of model.md §0.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Inputs {
+    pub delta_e: f64,
+    pub delta_a: f64,
+    pub delta_r: f64,
+    /// Throttle δt ∈ [0, 1].
+    pub delta_t: f64,
+}
+
+/// Rotation body→NED of model.md §1 (3-2-1 Euler angles).
+pub fn rotation(phi: f64, theta: f64, psi: f64) -> Matrix3<f64> {
+    let (sf, cf) = phi.sin_cos();
+    let (st, ct) = theta.sin_cos();
+    let (sp, cp) = psi.sin_cos();
+    rotation_sc(sf, cf, st, ct, sp, cp)
+}
+
+#[inline(always)]
+fn rotation_sc(sf: f64, cf: f64, st: f64, ct: f64, sp: f64, cp: f64) -> Matrix3<f64> {
+    Matrix3::new(
+        ct * cp,
+        sf * st * cp - cf * sp,
+        cf * st * cp + sf * sp,
+        ct * sp,
+        sf * st * sp + cf * cp,
+        cf * st * sp - sf * cp,
+        -st,
+        sf * ct,
+        cf * ct,
+    )
+}
+
+/// Parameter products that do not depend on the state, computed once.
+#[derive(Clone, Copy, Debug)]
+struct Precomputed {
+    inv_m: f64,
+    g: f64,
+    half_rho_s: f64,
+    half_c: f64,
+    half_b: f64,
+    inv_jy: f64,
+    gm: Gammas,
+    /// ½ ρ S_prop C_prop.
+    k_prop: f64,
+    k_motor2: f64,
+    /// k_Tp k_Ω².
+    k_torque: f64,
+}
+
+impl Precomputed {
+    fn new(a: &Aircraft) -> Precomputed {
+        Precomputed {
+            inv_m: 1.0 / a.mass,
+            g: a.g,
+            half_rho_s: 0.5 * a.rho * a.s,
+            half_c: 0.5 * a.c,
+            half_b: 0.5 * a.b,
+            inv_jy: 1.0 / a.jy,
+            gm: a.gammas(),
+            k_prop: 0.5 * a.rho * a.s_prop * a.c_prop,
+            k_motor2: a.k_motor * a.k_motor,
+            k_torque: a.k_tp * a.k_omega * a.k_omega,
+        }
+    }
+}
+
+/// The full 6-DoF plant (model.md §1): parameters plus the environment
+/// (steady NED wind, body gust). Stateless: the state `x = [pn pe pd u v w φ θ
+/// ψ p q r]` is passed in, so one plant can step many states.
+#[derive(Clone, Copy, Debug)]
+pub struct FullPlant {
+    aircraft: Aircraft,
+    pre: Precomputed,
+    /// Steady wind in NED [m/s].
+    pub wind_ned: [f64; 3],
+    /// Gust in body axes [m/s].
+    pub gust_body: [f64; 3],
+}
+
+impl FullPlant {
+    pub fn new(aircraft: Aircraft) -> FullPlant {
+        FullPlant {
+            aircraft,
+            pre: Precomputed::new(&aircraft),
+            wind_ned: [0.0; 3],
+            gust_body: [0.0; 3],
+        }
+    }
+
+    pub fn with_wind(mut self, wind_ned: [f64; 3]) -> FullPlant {
+        self.wind_ned = wind_ned;
+        self
+    }
+
+    pub fn with_gust(mut self, gust_body: [f64; 3]) -> FullPlant {
+        self.gust_body = gust_body;
+        self
+    }
+
+    pub fn aircraft(&self) -> &Aircraft {
+        &self.aircraft
+    }
+
+    /// Body-axis air-relative velocity `[ur vr wr]` (model.md §1 air data).
+    #[inline(always)]
+    fn relative_velocity(&self, x: &[f64; 12], r: &Matrix3<f64>) -> Vector3<f64> {
+        let vb = Vector3::new(x[3], x[4], x[5]);
+        let w = &self.wind_ned;
+        let gust = Vector3::from(self.gust_body);
+        if w[0] == 0.0 && w[1] == 0.0 && w[2] == 0.0 {
+            vb - gust
+        } else {
+            vb - (r.tr_mul(&Vector3::from(*w)) + gust)
+        }
+    }
+
+    /// True air data `(Va, α, β)` of state `x`.
+    pub fn air_data(&self, x: &[f64; 12]) -> (f64, f64, f64) {
+        let r = rotation(x[6], x[7], x[8]);
+        let vr = self.relative_velocity(x, &r);
+        air_data_of(vr.x, vr.y, vr.z)
+    }
+
+    /// The measurement the controller sees: the true state and true air data.
+    pub fn measure(&self, x: &[f64; 12]) -> fsmc_runtime::State {
+        let (va, alpha, beta) = self.air_data(x);
+        fsmc_runtime::State::from_array(*x, va, alpha, beta)
+    }
+
+    /// State derivative (model.md §1) with `force_ned` [N] an extra force in
+    /// NED (the scenario disturbance).
+    #[inline]
+    pub fn derivatives(&self, x: &[f64; 12], u: &Inputs, force_ned: &[f64; 3]) -> [f64; 12] {
+        let k = &self.pre;
+        let a = &self.aircraft;
+        let gm = &k.gm;
+        let (p, q, rr) = (x[9], x[10], x[11]);
+        let (sf, cf) = x[6].sin_cos();
+        let (st, ct) = x[7].sin_cos();
+        let (sp, cp) = x[8].sin_cos();
+        let rot = rotation_sc(sf, cf, st, ct, sp, cp);
+        let vb = Vector3::new(x[3], x[4], x[5]);
+
+        // Air data.
+        let vrel = self.relative_velocity(x, &rot);
+        let (ur, vr, wr) = (vrel.x, vrel.y, vrel.z);
+        let va2 = ur * ur + vr * vr + wr * wr;
+        let va = va2.sqrt();
+        let nxz = (ur * ur + wr * wr).sqrt();
+        let (alpha, ca, sa) = if nxz > 0.0 {
+            (wr.atan2(ur), ur / nxz, wr / nxz)
+        } else {
+            (0.0, 1.0, 0.0)
+        };
+        let (beta, inv_va) = if va > 0.0 {
+            ((vr / va).clamp(-1.0, 1.0).asin(), 1.0 / va)
+        } else {
+            (0.0, 0.0)
+        };
+        let qc = k.half_c * inv_va * q;
+        let pb = k.half_b * inv_va * p;
+        let rb = k.half_b * inv_va * rr;
+        let de = u.delta_e;
+        let (da, dr) = (u.delta_a, u.delta_r);
+
+        // Linear aerodynamic coefficients [3.35–3.56].
+        let cl = a.c_l0 + a.c_l_alpha * alpha + a.c_l_q * qc + a.c_l_delta_e * de;
+        let cd = a.c_d0 + a.c_d_alpha * alpha + a.c_d_q * qc + a.c_d_delta_e * de;
+        let cm = a.c_m0 + a.c_m_alpha * alpha + a.c_m_q * qc + a.c_m_delta_e * de;
+        let cy = a.c_y0
+            + a.c_y_beta * beta
+            + a.c_y_p * pb
+            + a.c_y_r * rb
+            + a.c_y_delta_a * da
+            + a.c_y_delta_r * dr;
+        let cell = a.c_ell0
+            + a.c_ell_beta * beta
+            + a.c_ell_p * pb
+            + a.c_ell_r * rb
+            + a.c_ell_delta_a * da
+            + a.c_ell_delta_r * dr;
+        let cn = a.c_n0
+            + a.c_n_beta * beta
+            + a.c_n_p * pb
+            + a.c_n_r * rb
+            + a.c_n_delta_a * da
+            + a.c_n_delta_r * dr;
+
+        let qs = k.half_rho_s * va2;
+        let dt2 = u.delta_t * u.delta_t;
+        let thrust = k.k_prop * (k.k_motor2 * dt2 - va2);
+        let fe = rot.tr_mul(&Vector3::from(*force_ned));
+        let mg = a.mass * k.g;
+        let fx = -mg * st + qs * (-ca * cd + sa * cl) + thrust + fe.x;
+        let fy = mg * ct * sf + qs * cy + fe.y;
+        let fz = mg * ct * cf + qs * (-sa * cd - ca * cl) + fe.z;
+        let l = qs * a.b * cell - k.k_torque * dt2;
+        let ma = qs * a.c * cm;
+        let n = qs * a.b * cn;
+
+        let pos = rot * vb;
+        let tt = st / ct;
+        [
+            pos.x,
+            pos.y,
+            pos.z,
+            rr * x[4] - q * x[5] + fx * k.inv_m,
+            p * x[5] - rr * x[3] + fy * k.inv_m,
+            q * x[3] - p * x[4] + fz * k.inv_m,
+            p + q * sf * tt + rr * cf * tt,
+            q * cf - rr * sf,
+            (q * sf + rr * cf) / ct,
+            gm.g1 * p * q - gm.g2 * q * rr + gm.g3 * l + gm.g4 * n,
+            gm.g5 * p * rr - gm.g6 * (p * p - rr * rr) + ma * k.inv_jy,
+            gm.g7 * p * q - gm.g1 * q * rr + gm.g4 * l + gm.g8 * n,
+        ]
+    }
+
+    /// One RK4 step of length `dt`, inputs and force held over the step.
+    #[inline]
+    pub fn step(&self, x: &[f64; 12], u: &Inputs, force_ned: &[f64; 3], dt: f64) -> [f64; 12] {
+        rk4_step(x, dt, |y| self.derivatives(y, u, force_ned))
+    }
+
+    /// Wings-level, constant-altitude trim at airspeed `va` (no wind), heading
+    /// north at the origin. Lateral trim is the zero-deflection one, exact
+    /// when `C_Y0 = C_ℓ0 = C_n0 = 0` and `k_Tp = 0` (Table 3.2).
+    pub fn trim(&self, va: f64) -> Result<Trim, TrimError> {
+        let a = &self.aircraft;
+        if !(va.is_finite() && va > 0.0) {
+            return Err(TrimError::BadAirspeed(va));
+        }
+        let qs = 0.5 * a.rho * a.s * va * va;
+        // δe from pitch balance C_m = 0 (q = 0).
+        let de = |al: f64| -(a.c_m0 + a.c_m_alpha * al) / a.c_m_delta_e;
+        // Fz = 0 with θ = α (γ = 0), as a function of α alone.
+        let fz = |al: f64| {
+            let cl = a.c_l0 + a.c_l_alpha * al + a.c_l_delta_e * de(al);
+            let cd = a.c_d0 + a.c_d_alpha * al + a.c_d_delta_e * de(al);
+            a.mass * a.g * al.cos() + qs * (-al.sin() * cd - al.cos() * cl)
+        };
+        let mut al = 0.1;
+        let mut converged = false;
+        for _ in 0..100 {
+            let h = 1e-7;
+            let d = (fz(al + h) - fz(al - h)) / (2.0 * h);
+            if d == 0.0 || !d.is_finite() {
+                break;
+            }
+            let step = fz(al) / d;
+            al -= step.clamp(-0.2, 0.2);
+            if step.abs() < 1e-15 {
+                converged = true;
+                break;
+            }
+        }
+        // Newton may stop one ulp short of 1e-15 steps; accept a tiny residual.
+        if !converged && !(al.is_finite() && fz(al).abs() < 1e-9) {
+            return Err(TrimError::NoConvergence(va));
+        }
+        let delta_e = de(al);
+        let cl = a.c_l0 + a.c_l_alpha * al + a.c_l_delta_e * delta_e;
+        let cd = a.c_d0 + a.c_d_alpha * al + a.c_d_delta_e * delta_e;
+        let thrust = a.mass * a.g * al.sin() - qs * (-al.cos() * cd + al.sin() * cl);
+        let delta_t = a
+            .throttle_for(thrust, va)
+            .ok_or(TrimError::NoThrottle(va))?;
+        let inputs = Inputs {
+            delta_e,
+            delta_a: 0.0,
+            delta_r: 0.0,
+            delta_t,
+        };
+        let state = [
+            0.0,
+            0.0,
+            0.0,
+            va * al.cos(),
+            0.0,
+            va * al.sin(),
+            0.0,
+            al,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+        ];
+        let still = FullPlant::new(*a);
+        let d = still.derivatives(&state, &inputs, &[0.0; 3]);
+        let residual = d[3..].iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        Ok(Trim {
+            va,
+            alpha: al,
+            theta: al,
+            delta_e,
+            delta_t,
+            thrust,
+            inputs,
+            state,
+            residual,
+        })
+    }
+}
+
+/// `(Va, α, β)` from the body air-relative velocity.
+pub fn air_data_of(ur: f64, vr: f64, wr: f64) -> (f64, f64, f64) {
+    let va = (ur * ur + vr * vr + wr * wr).sqrt();
+    let alpha = if ur == 0.0 && wr == 0.0 {
+        0.0
+    } else {
+        wr.atan2(ur)
+    };
+    let beta = if va > 0.0 {
+        (vr / va).clamp(-1.0, 1.0).asin()
+    } else {
+        0.0
+    };
+    (va, alpha, beta)
+}
+
+/// A wings-level trim (model.md §1 check values).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Trim {
+    pub va: f64,
+    pub alpha: f64,
+    pub theta: f64,
+    pub delta_e: f64,
+    pub delta_t: f64,
+    /// Thrust [N].
+    pub thrust: f64,
+    pub inputs: Inputs,
+    /// Trim state at the origin heading north.
+    pub state: [f64; 12],
+    /// Largest |derivative| over u…r (all but position).
+    pub residual: f64,
+}
+
+impl Trim {
+    /// The trim state placed at `position` (NED) with heading `psi`.
+    pub fn state_at(&self, position: [f64; 3], psi: f64) -> [f64; 12] {
+        let mut x = self.state;
+        x[0..3].copy_from_slice(&position);
+        x[8] = psi;
+        x
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum TrimError {
+    BadAirspeed(f64),
+    NoConvergence(f64),
+    /// The drag needs negative thrust below what δt = 0 gives.
+    NoThrottle(f64),
+}
+
+impl std::fmt::Display for TrimError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            TrimError::BadAirspeed(v) => write!(f, "airspeed {v} m/s is not positive and finite"),
+            TrimError::NoConvergence(v) => write!(f, "trim at {v} m/s did not converge"),
+            TrimError::NoThrottle(v) => write!(f, "no throttle in [0, ∞) trims at {v} m/s"),
+        }
+    }
+}
+
+impl std::error::Error for TrimError {}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn close(a: f64, b: f64, tol: f64) -> bool {
+        (a - b).abs() <= tol
+    }
+
+    #[test]
+    fn gammas_match_constants() {
+        let g = Aircraft::aerosonde().gammas();
+        assert!(close(g.gamma, 1.43562344, 1e-12));
+        assert!(close(g.g1, 0.12147151902172897, 1e-14));
+        assert!(close(g.g2, 0.7746545013224356, 1e-14));
+        assert!(close(g.g3, 1.2252516579138606, 1e-14));
+        assert!(close(g.g4, 0.0838660031909203, 1e-14));
+        assert!(close(g.g5, 0.8234361233480175, 1e-14));
+        assert!(close(g.g6, 0.10607929515418502, 1e-14));
+        assert!(close(g.g7, -0.16826312058543708, 1e-14));
+        assert!(close(g.g8, 0.5742452909517832, 1e-14));
+    }
+
+    #[test]
+    fn trim_at_20_and_15() {
+        let plant = FullPlant::new(Aircraft::aerosonde());
+        let t = plant.trim(20.0).unwrap();
+        assert!(t.residual < 1e-10, "residual {}", t.residual);
+        assert!(close(t.alpha, 0.17144894914161504, 1e-12));
+        assert!(close(t.delta_e, -0.17706120134762746, 1e-12));
+        assert!(close(t.delta_t, 0.2766146025833022, 1e-12));
+        assert!(close(t.thrust, 11.529337670913106, 1e-9));
+        assert!(close(t.state[3], 19.706771915626184, 1e-11));
+        assert!(close(t.state[5], 3.4122046634818144, 1e-11));
+        let t = plant.trim(15.0).unwrap();
+        assert!(t.residual < 1e-10, "residual {}", t.residual);
+        assert!(close(t.alpha, 0.35961054397057496, 1e-12));
+        assert!(close(t.delta_e, -0.32006401341763696, 1e-12));
+        assert!(close(t.delta_t, 0.22182881445717154, 1e-12));
+        assert!(plant.trim(0.0).is_err());
+        assert!(plant.trim(f64::NAN).is_err());
+    }
+
+    /// Holding the trim keeps every state but pn constant.
+    #[test]
+    fn trim_is_an_equilibrium() {
+        let plant = FullPlant::new(Aircraft::aerosonde());
+        let t = plant.trim(20.0).unwrap();
+        let mut x = t.state;
+        for _ in 0..1000 {
+            x = plant.step(&x, &t.inputs, &[0.0; 3], 0.01);
+        }
+        assert!(close(x[0], t.state[3] * t.alpha.cos() * 10.0 + t.state[5] * t.alpha.sin() * 10.0, 1e-8));
+        for i in 1..12 {
+            assert!(close(x[i], t.state[i], 1e-9), "state {i}: {} vs {}", x[i], t.state[i]);
+        }
+    }
+
+    #[test]
+    fn rotation_is_orthogonal() {
+        for &(f, t, p) in &[(0.3, -0.7, 2.1), (-1.2, 1.4, -3.0), (0.0, 0.0, 0.0)] {
+            let r = rotation(f, t, p);
+            let e = r.transpose() * r - Matrix3::identity();
+            assert!(e.abs().max() < 1e-15);
+            assert!((r.determinant() - 1.0).abs() < 1e-14);
+        }
+        // Pure yaw rotates body x (nose) towards east.
+        let r = rotation(0.0, 0.0, std::f64::consts::FRAC_PI_2);
+        let v = r * Vector3::new(1.0, 0.0, 0.0);
+        assert!(close(v.y, 1.0, 1e-15));
+    }
+
+    /// The Γ form equals J⁻¹(M − ω × Jω) (errata 22's check).
+    #[test]
+    fn gamma_form_equals_inertia_inverse() {
+        let a = Aircraft::aerosonde();
+        let g = a.gammas();
+        let j = Matrix3::new(a.jx, 0.0, -a.jxz, 0.0, a.jy, 0.0, -a.jxz, 0.0, a.jz);
+        let jinv = j.try_inverse().unwrap();
+        for &(p, q, r, l, m, n) in &[
+            (0.3, -0.2, 0.5, 0.0, 0.0, 0.0),
+            (1.1, 0.7, -0.9, 0.4, -0.3, 0.2),
+            (-2.0, 0.1, 0.3, -1.0, 2.0, 0.5),
+        ] {
+            let w = Vector3::new(p, q, r);
+            let exact = jinv * (Vector3::new(l, m, n) - w.cross(&(j * w)));
+            let pd = g.g1 * p * q - g.g2 * q * r + g.g3 * l + g.g4 * n;
+            let qd = g.g5 * p * r - g.g6 * (p * p - r * r) + m / a.jy;
+            let rd = g.g7 * p * q - g.g1 * q * r + g.g4 * l + g.g8 * n;
+            assert!((exact - Vector3::new(pd, qd, rd)).abs().max() < 1e-13);
+        }
+    }
+
+    /// With ρ = 0 (aero and propeller off) the plant falls freely.
+    #[test]
+    fn free_fall_without_air() {
+        let mut a = Aircraft::aerosonde();
+        a.rho = 0.0;
+        let plant = FullPlant::new(a);
+        let (u0, w0) = (12.0, -3.0);
+        let theta: f64 = 0.2;
+        let mut x = [0.0, 0.0, -100.0, u0, 0.0, w0, 0.0, theta, 0.4, 0.0, 0.0, 0.0];
+        let inputs = Inputs::default();
+        let dt = 0.01;
+        for _ in 0..500 {
+            x = plant.step(&x, &inputs, &[0.0; 3], dt);
+        }
+        let t = 5.0;
+        let r = rotation(0.0, theta, 0.4);
+        let v0 = r * Vector3::new(u0, 0.0, w0);
+        let pos = Vector3::new(0.0, 0.0, -100.0) + v0 * t + Vector3::new(0.0, 0.0, 0.5 * a.g * t * t);
+        let vel = v0 + Vector3::new(0.0, 0.0, a.g * t);
+        let vb = r.transpose() * vel;
+        for i in 0..3 {
+            assert!(close(x[i], pos[i], 1e-9), "pos {i}");
+            assert!(close(x[3 + i], vb[i], 1e-10), "vel {i}");
+        }
+        assert!(close(x[7], theta, 1e-15) && x[9..].iter().all(|v| *v == 0.0));
+    }
+
+    /// A NED force accelerates the point mass by F/m, in any attitude.
+    #[test]
+    fn extra_force_is_ned() {
+        let mut a = Aircraft::aerosonde();
+        a.rho = 0.0;
+        a.g = 0.0;
+        let plant = FullPlant::new(a);
+        let x = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.5, -0.3, 1.0, 0.0, 0.0, 0.0];
+        let f = [13.5, -27.0, 6.75];
+        let d = plant.derivatives(&x, &Inputs::default(), &f);
+        let acc = rotation(0.5, -0.3, 1.0) * Vector3::new(d[3], d[4], d[5]);
+        assert!((acc - Vector3::new(1.0, -2.0, 0.5)).abs().max() < 1e-14);
+    }
+
+    #[test]
+    fn air_data_with_wind() {
+        let plant = FullPlant::new(Aircraft::aerosonde()).with_wind([5.0, 0.0, 0.0]);
+        // Heading north at 20 m/s ground speed into a 5 m/s tail wind: Va = 15.
+        let x = [0.0, 0.0, 0.0, 20.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let (va, al, be) = plant.air_data(&x);
+        assert!(close(va, 15.0, 1e-14) && al == 0.0 && be == 0.0);
+        // Cross wind from the west (blowing east) gives negative sideslip.
+        let plant = FullPlant::new(Aircraft::aerosonde()).with_wind([0.0, 3.0, 0.0]);
+        let (va, _, be) = plant.air_data(&x);
+        assert!(close(va, (400.0f64 + 9.0).sqrt(), 1e-13));
+        assert!(close(be, (-3.0 / va).asin(), 1e-15));
+        let gusty = FullPlant::new(Aircraft::aerosonde()).with_gust([0.0, 0.0, 2.0]);
+        let (_, al, _) = gusty.air_data(&x);
+        assert!(close(al, (-2.0f64).atan2(20.0), 1e-15));
+    }
+}
