@@ -1,4 +1,176 @@
 //! `fsmc-dsl`: the `.fsmc` language — grammar, parser, checker, diagnostics,
 //! and the checked [`Model`](model::Model).
+//!
+//! ```no_run
+//! let loaded = fsmc_dsl::load_file("specs/aerosonde_fsmc.fsmc".as_ref())
+//!     .map_err(|report| eprintln!("{}", report.render(false)))
+//!     .unwrap();
+//! println!("{} surfaces", loaded.model.surfaces.len());
+//! ```
+pub mod ast;
+pub mod check;
 pub mod derived;
+pub mod diagnostics;
+pub mod format;
+pub mod fuzzy;
 pub mod model;
+pub mod parser;
+pub mod units;
+
+use std::path::Path;
+
+use sha2::{Digest, Sha256};
+
+pub use diagnostics::{Diag, Level, Report};
+
+/// Where included plant files come from: the file system ([`FsLoader`]) or
+/// memory (tests, fuzzing).
+pub trait SourceLoader {
+    /// Text of the file at `path` (already resolved against the including
+    /// spec's directory), or `None` if it cannot be read.
+    fn load(&self, path: &str) -> Option<String>;
+}
+
+/// Reads included files from disk (paths relative to the working directory).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct FsLoader;
+
+impl SourceLoader for FsLoader {
+    fn load(&self, path: &str) -> Option<String> {
+        std::fs::read_to_string(path).ok()
+    }
+}
+
+/// A checked spec and the warnings it produced.
+#[derive(Clone, Debug)]
+pub struct Loaded {
+    pub model: model::Model,
+    pub warnings: Report,
+}
+
+/// Loads and checks a spec file; includes resolve relative to its directory.
+/// An unreadable spec is `E000` with [`Report::is_io`] set.
+pub fn load_file(path: &Path) -> Result<Loaded, Report> {
+    let name = path.to_string_lossy().into_owned();
+    let text = read_spec(path, &name)?;
+    load_str(&name, &text, &FsLoader)
+}
+
+/// Loads and checks spec text named `name` (used in diagnostics and to
+/// resolve `plant "…"` includes through `loader`).
+pub fn load_str(name: &str, text: &str, loader: &dyn SourceLoader) -> Result<Loaded, Report> {
+    let mut report = Report::new();
+    let fid = report.add_file(name, text);
+    let file = match parser::parse(fid, text) {
+        Ok(f) => f,
+        Err(d) => {
+            report.push(d);
+            return Err(report);
+        }
+    };
+    let mut files = vec![name.to_string()];
+    let mut contents = vec![text.to_string()];
+    let mut checker = check::Checker::new(&mut report);
+    let controller = checker.check_single_controller(&file, fid);
+    let Some(controller) = controller else {
+        return Err(report);
+    };
+    let mut included: Option<ast::File> = None;
+    let mut include_info = None;
+    let mut plant_def = None;
+    match checker.check_plant_source(controller) {
+        Some(ast::Section::Plant(p)) => plant_def = Some(p.clone()),
+        Some(ast::Section::PlantInclude(inc)) => {
+            let path = resolve(name, &inc.path);
+            match loader.load(&path) {
+                None => checker.report().push(
+                    Diag::error("E002", format!("cannot read plant file `{path}`"))
+                        .at(inc.span, "included here")
+                        .help(format!(
+                            "the path is relative to the directory of `{name}`; check that the file exists and is UTF-8"
+                        )),
+                ),
+                Some(ptext) => {
+                    let r = checker.report();
+                    let pid = r.add_file(path.clone(), ptext.clone());
+                    match parser::parse(pid, &ptext) {
+                        Ok(f) => {
+                            included = Some(f);
+                            include_info = Some((inc.clone(), pid));
+                        }
+                        Err(d) => r.push(d),
+                    }
+                    files.push(path);
+                    contents.push(ptext);
+                }
+            }
+        }
+        _ => {}
+    }
+    if let (Some(f), Some((inc, pid))) = (&included, &include_info) {
+        plant_def = checker.check_plant_file(f, inc, *pid).cloned();
+    }
+    let source = model::SourceInfo { path: name.to_string(), files, hash: sha256_hex(&contents) };
+    let model = checker.controller(check::Input { controller, plant: plant_def.as_ref(), source });
+    match model {
+        Some(model) if !report.has_errors() => {
+            let warnings = report.warnings_only();
+            Ok(Loaded { model, warnings })
+        }
+        _ => Err(report),
+    }
+}
+
+/// Canonical text of a spec file (its plant include stays an include).
+pub fn format_file(path: &Path) -> Result<String, Report> {
+    let name = path.to_string_lossy().into_owned();
+    let text = read_spec(path, &name)?;
+    format_str(&name, &text)
+}
+
+/// Canonical text of spec (or plant-file) text; only syntax errors fail.
+pub fn format_str(name: &str, text: &str) -> Result<String, Report> {
+    let mut report = Report::new();
+    let fid = report.add_file(name, text);
+    match parser::parse(fid, text) {
+        Ok(f) => Ok(format::format(&f, text)),
+        Err(d) => {
+            report.push(d);
+            Err(report)
+        }
+    }
+}
+
+/// Reads a spec: `E000` (I/O) when unreadable, `E006` when not UTF-8.
+fn read_spec(path: &Path, name: &str) -> Result<String, Report> {
+    let bytes = std::fs::read(path).map_err(|e| {
+        let mut r = Report::new();
+        r.push_io(
+            Diag::error("E000", format!("cannot read `{name}`: {e}"))
+                .help("check the path and the file's permissions"),
+        );
+        r
+    })?;
+    String::from_utf8(bytes).map_err(|e| {
+        let mut r = Report::new();
+        r.push(
+            Diag::error("E006", format!("`{name}` is not valid UTF-8 (invalid byte at offset {})", e.utf8_error().valid_up_to()))
+                .help("save the spec as UTF-8 text"),
+        );
+        r
+    })
+}
+
+/// Include path relative to the including file's directory.
+fn resolve(including: &str, include: &str) -> String {
+    let dir = Path::new(including).parent().unwrap_or(Path::new(""));
+    dir.join(include).to_string_lossy().into_owned()
+}
+
+fn sha256_hex(contents: &[String]) -> String {
+    let mut h = Sha256::new();
+    for c in contents {
+        h.update(c.as_bytes());
+    }
+    h.finalize().iter().map(|b| format!("{b:02x}")).collect()
+}

@@ -1,0 +1,1653 @@
+//! Semantic checks: AST → [`Model`]. One `check_*` function per rule, each
+//! with its own stable code (table in `dsl/README.md`). Every check writes
+//! into the [`Report`] and returns what it could salvage, so one run reports
+//! every error, not only the first.
+
+use std::collections::HashMap;
+
+use fsmc_runtime::Channel;
+
+use crate::ast::*;
+use crate::diagnostics::{Diag, Report};
+use crate::fuzzy;
+use crate::model::{self, Interval};
+use crate::units::{describe_dim, parse_unit, Kind};
+
+/// Coefficients of a plant block: `(group, name, kind, required)`; group ""
+/// is the plant block itself.
+const PLANT_COEFFICIENTS: &[(&str, &str, Kind, bool)] = &[
+    ("", "mass", Kind::Mass, true),
+    ("", "gravity", Kind::Acceleration, true),
+    ("inertia", "Jx", Kind::Inertia, true),
+    ("inertia", "Jy", Kind::Inertia, true),
+    ("inertia", "Jz", Kind::Inertia, true),
+    ("inertia", "Jxz", Kind::Inertia, true),
+    ("geometry", "S", Kind::Area, true),
+    ("geometry", "b", Kind::Length, true),
+    ("geometry", "c", Kind::Length, true),
+    ("air", "rho", Kind::Density, true),
+    ("propeller", "S_prop", Kind::Area, true),
+    ("propeller", "C_prop", Kind::Dimensionless, true),
+    ("propeller", "k_motor", Kind::Speed, true),
+    ("propeller", "k_Tp", Kind::Dimensionless, true),
+    ("propeller", "k_Omega", Kind::Dimensionless, true),
+    ("longitudinal", "C_L_0", Kind::Dimensionless, true),
+    ("longitudinal", "C_L_alpha", Kind::Dimensionless, true),
+    ("longitudinal", "C_L_q", Kind::Dimensionless, true),
+    ("longitudinal", "C_L_delta_e", Kind::Dimensionless, true),
+    ("longitudinal", "C_D_0", Kind::Dimensionless, true),
+    ("longitudinal", "C_D_alpha", Kind::Dimensionless, true),
+    ("longitudinal", "C_D_q", Kind::Dimensionless, true),
+    ("longitudinal", "C_D_delta_e", Kind::Dimensionless, true),
+    // Table 3.2's parasitic drag; the linear model of model.md §1 does not use it.
+    ("longitudinal", "C_D_p", Kind::Dimensionless, false),
+    ("longitudinal", "C_m_0", Kind::Dimensionless, true),
+    ("longitudinal", "C_m_alpha", Kind::Dimensionless, true),
+    ("longitudinal", "C_m_q", Kind::Dimensionless, true),
+    ("longitudinal", "C_m_delta_e", Kind::Dimensionless, true),
+    ("lateral", "C_Y_0", Kind::Dimensionless, true),
+    ("lateral", "C_Y_beta", Kind::Dimensionless, true),
+    ("lateral", "C_Y_p", Kind::Dimensionless, true),
+    ("lateral", "C_Y_r", Kind::Dimensionless, true),
+    ("lateral", "C_Y_delta_a", Kind::Dimensionless, true),
+    ("lateral", "C_Y_delta_r", Kind::Dimensionless, true),
+    ("lateral", "C_l_0", Kind::Dimensionless, true),
+    ("lateral", "C_l_beta", Kind::Dimensionless, true),
+    ("lateral", "C_l_p", Kind::Dimensionless, true),
+    ("lateral", "C_l_r", Kind::Dimensionless, true),
+    ("lateral", "C_l_delta_a", Kind::Dimensionless, true),
+    ("lateral", "C_l_delta_r", Kind::Dimensionless, true),
+    ("lateral", "C_n_0", Kind::Dimensionless, true),
+    ("lateral", "C_n_beta", Kind::Dimensionless, true),
+    ("lateral", "C_n_p", Kind::Dimensionless, true),
+    ("lateral", "C_n_r", Kind::Dimensionless, true),
+    ("lateral", "C_n_delta_a", Kind::Dimensionless, true),
+    ("lateral", "C_n_delta_r", Kind::Dimensionless, true),
+    ("envelope", "airspeed", Kind::Speed, true),
+    ("envelope", "alpha", Kind::Angle, true),
+];
+
+const PLANT_GROUPS: &[&str] =
+    &["inertia", "geometry", "air", "propeller", "longitudinal", "lateral", "envelope"];
+
+/// Coefficients that are ranges rather than numbers.
+fn is_range_coefficient(name: &str) -> bool {
+    matches!(name, "airspeed" | "alpha")
+}
+
+const LIMITS: &[(&str, Kind)] = &[
+    ("thrust", Kind::Force),
+    ("aileron", Kind::Angle),
+    ("elevator", Kind::Angle),
+    ("rudder", Kind::Angle),
+];
+
+const SECTIONS: &[&str] = &["plant", "rulebase", "limits", "surface", "options"];
+const SURFACE_SETTINGS: &[&str] = &["slope", "gain", "switch"];
+const SWITCH_LAWS: &[&str] = &["sign", "sat", "tanh", "fuzzy"];
+const RULEBASE_SETTINGS: &[&str] = &["defuzzify"];
+const DEFUZZIFIERS: &[&str] = &["center_of_average", "centroid"];
+const OPTIONS: &[&str] = &["allocation", "compensate", "reference_derivatives", "roll_reference"];
+
+/// The closest candidate to a misspelt name, if any is close.
+pub(crate) fn suggest<'a>(name: &str, candidates: &[&'a str]) -> Option<&'a str> {
+    fn distance(a: &str, b: &str) -> usize {
+        let a: Vec<char> = a.to_lowercase().chars().collect();
+        let b: Vec<char> = b.to_lowercase().chars().collect();
+        let mut prev: Vec<usize> = (0..=b.len()).collect();
+        for (i, ca) in a.iter().enumerate() {
+            let mut cur = vec![i + 1];
+            for (j, cb) in b.iter().enumerate() {
+                let sub = prev[j] + usize::from(ca != cb);
+                cur.push(sub.min(prev[j + 1] + 1).min(cur[j] + 1));
+            }
+            prev = cur;
+        }
+        prev[b.len()]
+    }
+    if name.len() > 64 {
+        return None;
+    }
+    candidates
+        .iter()
+        .map(|c| (distance(name, c), *c))
+        .filter(|(d, c)| *d <= (c.len() / 3).max(1))
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, c)| c)
+}
+
+fn list(names: &[&str]) -> String {
+    names.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
+}
+
+fn help_known(name: &str, known: &[&str], what: &str) -> String {
+    match suggest(name, known) {
+        Some(s) => format!("did you mean `{s}`?"),
+        None => format!("{what} are: {}", list(known)),
+    }
+}
+
+/// Inputs of the checker: the spec's controller and the plant block it uses.
+pub(crate) struct Input<'a> {
+    pub controller: &'a Controller,
+    pub plant: Option<&'a PlantDef>,
+    pub source: model::SourceInfo,
+}
+
+pub(crate) struct Checker<'r> {
+    r: &'r mut Report,
+}
+
+/// Values of one settings block, first occurrence of each key.
+type Seen<'a> = HashMap<&'a str, &'a Setting>;
+
+impl<'r> Checker<'r> {
+    pub(crate) fn new(r: &'r mut Report) -> Self {
+        Checker { r }
+    }
+
+    pub(crate) fn report(&mut self) -> &mut Report {
+        self.r
+    }
+
+    fn emit(&mut self, d: Diag) {
+        self.r.push(d);
+    }
+
+    // ---------------------------------------------------------------- files
+
+    /// E003: a spec file holds exactly one `controller { }` and nothing else.
+    pub(crate) fn check_single_controller<'f>(&mut self, file: &'f File, fid: usize) -> Option<&'f Controller> {
+        let mut found = None;
+        for item in &file.items {
+            match item {
+                Item::Controller(c) if found.is_none() => found = Some(c),
+                Item::Controller(c) => self.emit(
+                    Diag::error("E003", "a spec holds exactly one controller")
+                        .at(c.name.span, "second controller")
+                        .help("put each controller in its own file"),
+                ),
+                Item::Plant(p) => self.emit(
+                    Diag::error("E003", "a plant block outside a controller")
+                        .at(p.name.span, "top-level plant in a controller spec")
+                        .help("move it into the controller, or into its own file and write `plant \"file.fsmc\"`"),
+                ),
+            }
+        }
+        if found.is_none() {
+            let end = Span { file: fid, start: 0, end: 0 };
+            self.emit(
+                Diag::error("E003", "no `controller` in this spec")
+                    .at(end, "expected `controller Name { … }`")
+                    .help("a spec is `controller Name { plant … limits … rulebase … surface … options … }`"),
+            );
+        }
+        found
+    }
+
+    /// E003: an included plant file holds exactly one `plant name { }`.
+    pub(crate) fn check_plant_file<'f>(&mut self, file: &'f File, include: &PlantInclude, fid: usize) -> Option<&'f PlantDef> {
+        let mut found = None;
+        for item in &file.items {
+            match item {
+                Item::Plant(p) if found.is_none() => found = Some(p),
+                Item::Plant(p) => self.emit(
+                    Diag::error("E003", "a plant file holds exactly one plant block")
+                        .at(p.name.span, "second plant block"),
+                ),
+                Item::Controller(c) => self.emit(
+                    Diag::error("E003", "a plant file cannot hold a controller")
+                        .at(c.name.span, "controller in an included plant file")
+                        .also(include.span, "included here"),
+                ),
+            }
+        }
+        if found.is_none() {
+            self.emit(
+                Diag::error("E003", "the included file holds no plant block")
+                    .at(Span { file: fid, start: 0, end: 0 }, "expected `plant name { … }`")
+                    .also(include.span, "included here"),
+            );
+        }
+        found
+    }
+
+    // -------------------------------------------------------------- numbers
+
+    /// E021: numbers must be finite (`1e400` overflows, `1/0` divides by zero).
+    fn check_finite(&mut self, n: &Number) -> Option<f64> {
+        if n.value.is_finite() {
+            Some(n.value)
+        } else {
+            self.emit(
+                Diag::error("E021", format!("`{}` is not a finite number", n.text))
+                    .at(n.span, "overflows or divides by zero")
+                    .help("numbers must be finite reals within ±1.8e308"),
+            );
+            None
+        }
+    }
+
+    /// E020: a written unit must have the quantity's dimension; returns the
+    /// factor to SI (1 for a bare number).
+    fn check_unit(&mut self, unit: Option<&UnitText>, kind: Kind, what: &str) -> Option<f64> {
+        let Some(u) = unit else { return Some(1.0) };
+        match parse_unit(&u.text) {
+            Some((factor, dim)) if kind.accepts(dim) => Some(factor),
+            Some((_, dim)) => {
+                self.emit(
+                    Diag::error("E020", format!("wrong unit for {what}: `{}` is {}", u.text, describe_dim(dim)))
+                        .at(u.span, format!("expected {}", kind.describe()))
+                        .help(format!(
+                            "{what} is {}; a bare number is read in SI units",
+                            kind.describe()
+                        )),
+                );
+                None
+            }
+            None => {
+                self.emit(
+                    Diag::error("E020", format!("unknown unit `{}`", u.text))
+                        .at(u.span, "not a unit")
+                        .help("units: kg m km s min h N rad deg, with powers (m2), products (kg m2) and one `/` (m/s2)"),
+                );
+                None
+            }
+        }
+    }
+
+    /// A quantity in SI.
+    fn quantity(&mut self, q: &Quantity, kind: Kind, what: &str) -> Option<f64> {
+        let v = self.check_finite(&q.number);
+        let f = self.check_unit(q.unit.as_ref(), kind, what);
+        Some(v? * f?)
+    }
+
+    /// E019: the value has the wrong shape (a range where a number is expected …).
+    fn check_value_shape(&mut self, s: &Setting, expected: &str) {
+        let found = match &s.value {
+            Value::Quantity(_) => "a number".to_string(),
+            Value::Range(_) => "a range".to_string(),
+            Value::Call(c) => format!("`{}`", c.name.name),
+        };
+        let mut d = Diag::error("E019", format!("`{}` expects {expected}, found {found}", s.key.name))
+            .at(s.value.span(), format!("expected {expected}"));
+        if let Value::Call(c) = &s.value {
+            let l = c.name.name.to_ascii_lowercase();
+            if l == "nan" || l.starts_with("inf") {
+                d = d.help("NaN and infinity are not numbers in .fsmc; write a finite value");
+            }
+        }
+        self.emit(d);
+    }
+
+    fn expect_number(&mut self, s: &Setting, kind: Kind) -> Option<f64> {
+        match &s.value {
+            Value::Quantity(q) => self.quantity(q, kind, &format!("`{}`", s.key.name)),
+            _ => {
+                self.check_value_shape(s, "a number");
+                None
+            }
+        }
+    }
+
+    fn range(&mut self, r: &RangeAst, kind: Kind, what: &str) -> Option<Interval> {
+        match r {
+            RangeAst::Dots { lo, hi, .. } => {
+                // A unit written on one side applies to both.
+                let lo_unit = lo.unit.as_ref().or(hi.unit.as_ref());
+                let hi_unit = hi.unit.as_ref().or(lo.unit.as_ref());
+                let a = self.check_finite(&lo.number);
+                let b = self.check_finite(&hi.number);
+                let fa = self.check_unit(lo_unit, kind, what);
+                let fb = if hi.unit.is_some() && lo.unit.is_some() {
+                    self.check_unit(hi_unit, kind, what)
+                } else {
+                    fa
+                };
+                Some(Interval::new(a? * fa?, b? * fb?))
+            }
+            RangeAst::PlusMinus { half, .. } => {
+                let h = self.quantity(half, kind, what)?;
+                Some(Interval::new(-h, h))
+            }
+        }
+    }
+
+    fn expect_range(&mut self, s: &Setting, kind: Kind) -> Option<Interval> {
+        match &s.value {
+            Value::Range(r) => self.range(r, kind, &format!("`{}`", s.key.name)),
+            _ => {
+                self.check_value_shape(s, "a range `a .. b` or `±a`");
+                None
+            }
+        }
+    }
+
+    /// E040: a range needs `min < max`.
+    fn check_range_order(&mut self, iv: Interval, span: Span, what: &str) -> bool {
+        if iv.min < iv.max {
+            return true;
+        }
+        self.emit(
+            Diag::error("E040", format!("empty range for {what}: min {} ≥ max {}", iv.min, iv.max))
+                .at(span, "min must be below max")
+                .help("write `min .. max` with min < max, or `±a` with a > 0"),
+        );
+        false
+    }
+
+    // ---------------------------------------------------------------- names
+
+    /// E011: each key appears once in a block; returns the first of each.
+    fn check_duplicate_settings<'a>(&mut self, settings: &[&'a Setting], what: &str) -> Seen<'a> {
+        let mut seen: Seen<'a> = HashMap::new();
+        for s in settings {
+            if let Some(first) = seen.get(s.key.name.as_str()) {
+                self.emit(
+                    Diag::error("E011", format!("duplicate {what} `{}`", s.key.name))
+                        .at(s.key.span, "defined again here")
+                        .also(first.key.span, "first defined here")
+                        .help("remove one of them"),
+                );
+            } else {
+                seen.insert(s.key.name.as_str(), s);
+            }
+        }
+        seen
+    }
+
+    /// E010: a key must be one the block knows.
+    fn check_known(&mut self, key: &Ident, known: &[&str], what: &str, plural: &str) -> bool {
+        if known.contains(&key.name.as_str()) {
+            return true;
+        }
+        self.emit(
+            Diag::error("E010", format!("unknown {what} `{}`", key.name))
+                .at(key.span, format!("not a known {what}"))
+                .help(help_known(&key.name, known, plural)),
+        );
+        false
+    }
+
+    /// E014: a keyword value (`allocation lift`, `defuzzify centroid`) must be one of the known ones.
+    fn check_keyword<'k>(&mut self, s: &Setting, known: &[&'k str]) -> Option<&'k str> {
+        match &s.value {
+            Value::Call(c) if c.args.is_none() => {
+                if let Some(k) = known.iter().find(|k| **k == c.name.name) {
+                    return Some(k);
+                }
+                self.emit(
+                    Diag::error("E014", format!("unknown value `{}` for `{}`", c.name.name, s.key.name))
+                        .at(c.name.span, "not a known value")
+                        .help(help_known(&c.name.name, known, "the values")),
+                );
+                None
+            }
+            _ => {
+                self.check_value_shape(s, &format!("one of {}", list(known)));
+                None
+            }
+        }
+    }
+
+    // ---------------------------------------------------------------- plant
+
+    /// E018 (missing plant), E011 (two plants): the controller names one plant.
+    pub(crate) fn check_plant_source<'a>(&mut self, c: &'a Controller) -> Option<&'a Section> {
+        let mut found: Option<&Section> = None;
+        for s in &c.sections {
+            let span = match s {
+                Section::PlantInclude(i) => i.span,
+                Section::Plant(p) => p.name.span,
+                _ => continue,
+            };
+            match found {
+                None => found = Some(s),
+                Some(first) => {
+                    let first_span = match first {
+                        Section::PlantInclude(i) => i.span,
+                        Section::Plant(p) => p.name.span,
+                        _ => span,
+                    };
+                    self.emit(
+                        Diag::error("E011", "duplicate plant")
+                            .at(span, "second plant")
+                            .also(first_span, "first plant")
+                            .help("a controller uses exactly one plant"),
+                    );
+                }
+            }
+        }
+        if found.is_none() {
+            self.emit(
+                Diag::error("E018", format!("controller `{}` has no plant", c.name.name))
+                    .at(c.name.span, "missing `plant`")
+                    .help("add `plant \"aerosonde_plant.fsmc\"` or an inline `plant name { … }` block"),
+            );
+        }
+        found
+    }
+
+    /// Lowers a plant block; `None` if anything is missing or invalid.
+    fn plant(&mut self, p: &PlantDef) -> Option<model::Plant> {
+        let mut entries: Vec<(&str, &Setting)> = Vec::new();
+        let mut groups: HashMap<&str, &Group> = HashMap::new();
+        for item in &p.items {
+            match item {
+                PlantItem::Setting(s) => entries.push(("", s)),
+                PlantItem::Group(g) => {
+                    if !self.check_known(&g.name, PLANT_GROUPS, "plant group", "plant groups") {
+                        continue;
+                    }
+                    if let Some(first) = groups.get(g.name.name.as_str()) {
+                        self.emit(
+                            Diag::error("E011", format!("duplicate plant group `{}`", g.name.name))
+                                .at(g.name.span, "defined again here")
+                                .also(first.name.span, "first defined here")
+                                .help("merge the two groups"),
+                        );
+                    } else {
+                        groups.insert(g.name.name.as_str(), g);
+                    }
+                    entries.extend(g.settings.iter().map(|s| (g.name.name.as_str(), s)));
+                }
+            }
+        }
+        let known: Vec<(&str, &Setting)> =
+            entries.into_iter().filter(|(g, s)| self.check_coefficient_name(g, s)).collect();
+        let settings: Vec<&Setting> = known.iter().map(|(_, s)| *s).collect();
+        let seen = self.check_duplicate_settings(&settings, "coefficient");
+        let mut values: HashMap<&str, (f64, Span)> = HashMap::new();
+        let mut ranges: HashMap<&str, (Interval, Span)> = HashMap::new();
+        for &(_, name, kind, _) in PLANT_COEFFICIENTS {
+            let Some(s) = seen.get(name) else { continue };
+            if is_range_coefficient(name) {
+                if let Some(iv) = self.expect_range(s, kind) {
+                    ranges.insert(name, (iv, s.value.span()));
+                }
+            } else if let Some(v) = self.expect_number(s, kind) {
+                values.insert(name, (v, s.value.span()));
+            }
+        }
+        let complete = self.check_missing_coefficients(p, &groups, &seen);
+        let positive = self.check_positive_parameters(&values);
+        let inertia = self.check_inertia(&values);
+        let envelope = self.check_envelope(&ranges);
+        if !(complete && positive && inertia && envelope) || values.len() + ranges.len() < seen.len() {
+            return None;
+        }
+        let v = |n: &str| values.get(n).map(|x| x.0).unwrap_or(0.0);
+        let mut aero = model::Aero::default();
+        for &(group, name, _, _) in PLANT_COEFFICIENTS {
+            if group == "longitudinal" || group == "lateral" {
+                set_aero(&mut aero, name, v(name));
+            }
+        }
+        Some(model::Plant {
+            name: p.name.name.clone(),
+            mass: v("mass"),
+            gravity: v("gravity"),
+            jx: v("Jx"),
+            jy: v("Jy"),
+            jz: v("Jz"),
+            jxz: v("Jxz"),
+            wing_area: v("S"),
+            span: v("b"),
+            chord: v("c"),
+            rho: v("rho"),
+            s_prop: v("S_prop"),
+            c_prop: v("C_prop"),
+            k_motor: v("k_motor"),
+            k_tp: v("k_Tp"),
+            k_omega: v("k_Omega"),
+            aero,
+            envelope: model::Envelope { airspeed: ranges["airspeed"].0, alpha: ranges["alpha"].0 },
+        })
+    }
+
+    /// E010: a coefficient must exist, and in the group where it is written.
+    fn check_coefficient_name(&mut self, group: &str, s: &Setting) -> bool {
+        let name = s.key.name.as_str();
+        if PLANT_COEFFICIENTS.iter().any(|(g, n, _, _)| *g == group && *n == name) {
+            return true;
+        }
+        let here = if group.is_empty() { "the plant block".to_string() } else { format!("`{group}`") };
+        let mut d = Diag::error("E010", format!("unknown coefficient `{name}` in {here}"))
+            .at(s.key.span, "not a coefficient of this group");
+        if let Some((g, _, _, _)) = PLANT_COEFFICIENTS.iter().find(|(_, n, _, _)| *n == name) {
+            d = d.help(if g.is_empty() {
+                format!("`{name}` belongs directly in the plant block")
+            } else {
+                format!("`{name}` belongs in `{g} {{ … }}`")
+            });
+        } else {
+            let in_group: Vec<&str> =
+                PLANT_COEFFICIENTS.iter().filter(|(g, _, _, _)| *g == group).map(|(_, n, _, _)| *n).collect();
+            let all: Vec<&str> = PLANT_COEFFICIENTS.iter().map(|(_, n, _, _)| *n).collect();
+            d = d.help(match suggest(name, &all) {
+                Some(sug) => format!("did you mean `{sug}`?"),
+                None => format!("coefficients of {here}: {}", list(&in_group)),
+            });
+        }
+        self.emit(d);
+        false
+    }
+
+    /// E015: every coefficient of Table 3.2 (and the envelope) is required.
+    fn check_missing_coefficients(&mut self, p: &PlantDef, groups: &HashMap<&str, &Group>, seen: &Seen<'_>) -> bool {
+        let mut ok = true;
+        for group in std::iter::once("").chain(PLANT_GROUPS.iter().copied()) {
+            let missing: Vec<&str> = PLANT_COEFFICIENTS
+                .iter()
+                .filter(|(g, n, _, req)| *g == group && *req && !seen.contains_key(n))
+                .map(|(_, n, _, _)| *n)
+                .collect();
+            if missing.is_empty() {
+                continue;
+            }
+            ok = false;
+            let (span, place) = match groups.get(group) {
+                Some(g) => (g.name.span, format!("`{group}`")),
+                None if group.is_empty() => (p.name.span, format!("plant `{}`", p.name.name)),
+                None => (p.name.span, format!("plant `{}` (no `{group}` group)", p.name.name)),
+            };
+            let what = if missing.len() == 1 { "coefficient" } else { "coefficients" };
+            let help = if group.is_empty() {
+                format!("add {} to the plant block", list(&missing))
+            } else {
+                format!("add {} inside `{group} {{ … }}`", list(&missing))
+            };
+            self.emit(
+                Diag::error("E015", format!("missing {what} {} in {place}", list(&missing)))
+                    .at(span, format!("{} missing", missing.len()))
+                    .help(help),
+            );
+        }
+        ok
+    }
+
+    /// E051: mass, gravity, geometry, air density and propeller constants are positive.
+    fn check_positive_parameters(&mut self, values: &HashMap<&str, (f64, Span)>) -> bool {
+        let mut ok = true;
+        for name in ["mass", "gravity", "S", "b", "c", "rho", "S_prop", "C_prop", "k_motor"] {
+            if let Some(&(v, span)) = values.get(name) {
+                if v <= 0.0 {
+                    ok = false;
+                    self.emit(
+                        Diag::error("E051", format!("`{name}` must be positive, found {v}"))
+                            .at(span, "not positive")
+                            .help("the model divides by it or scales forces with it (model.md §1)"),
+                    );
+                }
+            }
+        }
+        ok
+    }
+
+    /// E050: the inertia tensor is positive definite: Jx, Jy, Jz > 0 and Jx·Jz > Jxz².
+    fn check_inertia(&mut self, values: &HashMap<&str, (f64, Span)>) -> bool {
+        let mut ok = true;
+        for name in ["Jx", "Jy", "Jz"] {
+            if let Some(&(v, span)) = values.get(name) {
+                if v <= 0.0 {
+                    ok = false;
+                    self.emit(
+                        Diag::error("E050", format!("inertia is not positive definite: `{name}` = {v}"))
+                            .at(span, "must be positive")
+                            .help("moments of inertia are positive"),
+                    );
+                }
+            }
+        }
+        if let (Some(&(jx, _)), Some(&(jz, _)), Some(&(jxz, span))) =
+            (values.get("Jx"), values.get("Jz"), values.get("Jxz"))
+        {
+            if ok && jx * jz <= jxz * jxz {
+                ok = false;
+                self.emit(
+                    Diag::error(
+                        "E050",
+                        format!("inertia is not positive definite: Jx·Jz = {} ≤ Jxz² = {}", jx * jz, jxz * jxz),
+                    )
+                    .at(span, "too large for Jx and Jz")
+                    .help("Γ = Jx·Jz − Jxz² must be positive (model.md §1)"),
+                );
+            }
+        }
+        ok
+    }
+
+    /// E040 and E052: envelope ranges are ordered; airspeed is strictly positive.
+    fn check_envelope(&mut self, ranges: &HashMap<&str, (Interval, Span)>) -> bool {
+        let mut ok = true;
+        if let Some(&(iv, span)) = ranges.get("alpha") {
+            ok &= self.check_range_order(iv, span, "`alpha`");
+        }
+        if let Some(&(iv, span)) = ranges.get("airspeed") {
+            if !self.check_range_order(iv, span, "`airspeed`") {
+                return false;
+            }
+            if iv.min <= 0.0 {
+                ok = false;
+                let msg = if iv.contains(0.0) {
+                    "the airspeed envelope includes 0 m/s".to_string()
+                } else {
+                    format!("the airspeed envelope is not positive: {} .. {} m/s", iv.min, iv.max)
+                };
+                self.emit(
+                    Diag::error("E052", msg)
+                        .at(span, "minimum airspeed must be above 0")
+                        .help("the attitude gains divide by Va²; a fixed wing needs airspeed, e.g. `airspeed 12 .. 30 m/s`"),
+                );
+            }
+        }
+        ok
+    }
+
+    // --------------------------------------------------------------- limits
+
+    /// Blocks of one kind; E011 if a single-instance block appears twice.
+    fn blocks<'a>(&mut self, c: &'a Controller, kind: &str) -> Vec<&'a Block> {
+        c.sections
+            .iter()
+            .filter_map(|s| match s {
+                Section::Block(b) if b.kind.name == kind => Some(b),
+                _ => None,
+            })
+            .collect()
+    }
+
+    fn single_block<'a>(&mut self, c: &'a Controller, kind: &str) -> Option<&'a Block> {
+        let blocks = self.blocks(c, kind);
+        for b in blocks.iter().skip(1) {
+            self.emit(
+                Diag::error("E011", format!("duplicate `{kind}` block"))
+                    .at(b.kind.span, "defined again here")
+                    .also(blocks[0].kind.span, "first defined here")
+                    .help("merge the two blocks"),
+            );
+        }
+        for b in &blocks {
+            if let Some(n) = &b.name {
+                self.emit(
+                    Diag::error("E019", format!("`{kind}` takes no name"))
+                        .at(n.span, "unexpected name")
+                        .help(format!("write `{kind} {{ … }}`")),
+                );
+            }
+        }
+        blocks.first().copied()
+    }
+
+    fn limits(&mut self, c: &Controller, plant: Option<&model::Plant>) -> Option<model::Limits> {
+        let Some(b) = self.single_block(c, "limits") else {
+            self.emit(
+                Diag::error("E017", "missing `limits` block")
+                    .at(c.name.span, "controller without actuator limits")
+                    .help("add `limits { thrust 0 .. 270 N  aileron ±0.92 rad  elevator ±0.92 rad  rudder ±0.92 rad }`"),
+            );
+            return None;
+        };
+        let names: Vec<&str> = LIMITS.iter().map(|l| l.0).collect();
+        let known: Vec<&Setting> =
+            b.settings.iter().filter(|s| self.check_known(&s.key, &names, "limit", "limits")).collect();
+        let seen = self.check_duplicate_settings(&known, "limit");
+        let mut got: HashMap<&str, Interval> = HashMap::new();
+        for &(name, kind) in LIMITS {
+            if let Some(s) = seen.get(name) {
+                if let Some(iv) = self.expect_range(s, kind) {
+                    if self.check_range_order(iv, s.value.span(), &format!("`{name}`")) {
+                        got.insert(name, iv);
+                    }
+                }
+            }
+        }
+        let missing: Vec<&str> = names.iter().copied().filter(|n| !seen.contains_key(n)).collect();
+        if !missing.is_empty() {
+            self.emit(
+                Diag::error("E017", format!("missing limits {}", list(&missing)))
+                    .at(b.kind.span, format!("{} missing", missing.len()))
+                    .help("every actuator needs a range: thrust in N, surfaces in rad or deg"),
+            );
+        }
+        if let (Some(p), Some(t), Some(s)) = (plant, got.get("thrust"), seen.get("thrust")) {
+            self.check_thrust_weight(p, *t, s.value.span());
+        }
+        Some(model::Limits {
+            thrust: *got.get("thrust")?,
+            aileron: *got.get("aileron")?,
+            elevator: *got.get("elevator")?,
+            rudder: *got.get("rudder")?,
+        })
+    }
+
+    /// W001: a maximum thrust below the weight m·g cannot hold a vertical climb
+    /// or the thrust-vectoring allocation's hover.
+    fn check_thrust_weight(&mut self, p: &model::Plant, thrust: Interval, span: Span) {
+        let weight = p.mass * p.gravity;
+        if thrust.max < weight {
+            self.emit(
+                Diag::warning("W001", format!("maximum thrust {} N is below the weight m·g = {:.2} N", thrust.max, weight))
+                    .at(span, "below the weight")
+                    .help("allocation `thesis` carries the weight with thrust; raise the limit or use `allocation lift`"),
+            );
+        }
+    }
+
+    // ----------------------------------------------------------- rule bases
+
+    fn rule_bases(&mut self, c: &Controller) -> Vec<(String, Option<model::RuleBase>, Span)> {
+        let mut out: Vec<(String, Option<model::RuleBase>, Span)> = Vec::new();
+        for s in &c.sections {
+            let Section::RuleBase(rb) = s else { continue };
+            if let Some((_, _, first)) = out.iter().find(|(n, _, _)| *n == rb.name.name) {
+                self.emit(
+                    Diag::error("E011", format!("duplicate rule base `{}`", rb.name.name))
+                        .at(rb.name.span, "defined again here")
+                        .also(*first, "first defined here")
+                        .help("give each rule base its own name"),
+                );
+                continue;
+            }
+            let lowered = self.rule_base(rb);
+            out.push((rb.name.name.clone(), lowered, rb.name.span));
+        }
+        out
+    }
+
+    fn rule_base(&mut self, rb: &RuleBaseAst) -> Option<model::RuleBase> {
+        let mut input: Option<&UniverseAst> = None;
+        let mut output: Option<&UniverseAst> = None;
+        let mut rules: Option<&RulesAst> = None;
+        let mut settings: Vec<&Setting> = Vec::new();
+        for item in &rb.items {
+            match item {
+                RuleBaseItem::Universe(u) => {
+                    let slot = if u.is_input { &mut input } else { &mut output };
+                    match slot {
+                        Some(first) => {
+                            let kw = if u.is_input { "input" } else { "output" };
+                            let first_span = first.keyword;
+                            self.emit(
+                                Diag::error("E011", format!("duplicate `{kw}` in rule base `{}`", rb.name.name))
+                                    .at(u.keyword, "defined again here")
+                                    .also(first_span, "first defined here")
+                                    .help("a rule base has one input and one output"),
+                            );
+                        }
+                        None => *slot = Some(u),
+                    }
+                }
+                RuleBaseItem::Rules(r) => match rules {
+                    Some(first) => self.emit(
+                        Diag::error("E011", format!("duplicate `rules` in rule base `{}`", rb.name.name))
+                            .at(r.span, "defined again here")
+                            .also(first.span, "first defined here")
+                            .help("put all rules in one `rules { … }`"),
+                    ),
+                    None => rules = Some(r),
+                },
+                RuleBaseItem::Setting(s) => {
+                    if self.check_known(&s.key, RULEBASE_SETTINGS, "rule-base setting", "rule-base settings") {
+                        settings.push(s);
+                    }
+                }
+            }
+        }
+        let seen = self.check_duplicate_settings(&settings, "setting");
+        let defuzzifier = match seen.get("defuzzify") {
+            Some(s) => self.check_keyword(s, DEFUZZIFIERS).map(|d| match d {
+                "centroid" => model::Defuzzifier::Centroid,
+                _ => model::Defuzzifier::CenterOfAverage,
+            }),
+            None => Some(model::Defuzzifier::CenterOfAverage),
+        };
+        for (slot, what) in [(input.is_none(), "input"), (output.is_none(), "output"), (rules.is_none(), "rules")] {
+            if slot {
+                let example = match what {
+                    "input" => "input s in -1 .. 1 { NB NM NS ZE PS PM PB }",
+                    "output" => "output u in -1 .. 1 { NB NM NS ZE PS PM PB }",
+                    _ => "rules { NB -> NB  …  PB -> PB }",
+                };
+                self.emit(
+                    Diag::error("E018", format!("rule base `{}` has no `{what}`", rb.name.name))
+                        .at(rb.name.span, format!("missing `{what}`"))
+                        .help(format!("add `{example}`")),
+                );
+            }
+        }
+        let input_u = input.and_then(|u| self.universe(u));
+        let output_u = output.and_then(|u| self.universe(u));
+        let (input_u, output_u, rules_ast, defuzzifier) = (input_u?, output_u?, rules?, defuzzifier?);
+        let rule_idx = self.check_rules(rb, input?, &input_u, output?, &output_u, rules_ast)?;
+        let model_rb = model::RuleBase {
+            name: rb.name.name.clone(),
+            input: input_u,
+            output: output_u,
+            rules: rule_idx,
+            defuzzifier,
+        };
+        if !self.check_gaps(&model_rb, input?) {
+            return None;
+        }
+        if !self.check_sector(&model_rb, rb) {
+            return None;
+        }
+        Some(model_rb)
+    }
+
+    fn universe(&mut self, u: &UniverseAst) -> Option<model::Universe> {
+        let what = format!("universe `{}`", u.name.name);
+        let range = self.range(&u.range, Kind::Dimensionless, &what)?;
+        if !self.check_range_order(range, u.range.span(), &what) {
+            return None;
+        }
+        if !self.check_term_form(u) {
+            return None;
+        }
+        let names_ok = self.check_duplicate_terms(u);
+        let terms = if u.terms.iter().all(|t| t.tri.is_none()) {
+            if !self.check_term_count(u) {
+                return None;
+            }
+            even_terms(u, range)
+        } else {
+            let mut terms = Vec::new();
+            let mut ok = true;
+            for t in &u.terms {
+                let Some(tri) = &t.tri else { continue };
+                let v: Vec<Option<f64>> = tri.iter().map(|n| self.check_finite(n)).collect();
+                let (Some(a), Some(b), Some(c)) = (v[0], v[1], v[2]) else {
+                    ok = false;
+                    continue;
+                };
+                ok &= self.check_triangle(t, a, b, c);
+                terms.push(model::Term { name: t.name.name.clone(), a, b, c });
+            }
+            if !ok {
+                return None;
+            }
+            if !self.check_term_order(u, &terms) {
+                return None;
+            }
+            terms
+        };
+        if !names_ok {
+            return None;
+        }
+        Some(model::Universe { name: u.name.name.clone(), range, terms })
+    }
+
+    /// E033: terms are either all generated evenly or all given with `tri(…)`.
+    fn check_term_form(&mut self, u: &UniverseAst) -> bool {
+        let explicit = u.terms.iter().filter(|t| t.tri.is_some()).count();
+        if explicit == 0 || explicit == u.terms.len() {
+            return true;
+        }
+        let bare = u.terms.iter().find(|t| t.tri.is_none()).map(|t| t.name.span).unwrap_or(u.name.span);
+        let given = u.terms.iter().find(|t| t.tri.is_some()).map(|t| t.name.span).unwrap_or(u.name.span);
+        self.emit(
+            Diag::error("E033", format!("universe `{}` mixes generated and explicit terms", u.name.name))
+                .at(bare, "generated term")
+                .also(given, "explicit term")
+                .help("give every term a `tri(a, b, c)`, or none to space them evenly"),
+        );
+        false
+    }
+
+    /// E034: evenly generated terms come in an odd number ≥ 3 (a ZE term at the centre).
+    fn check_term_count(&mut self, u: &UniverseAst) -> bool {
+        let n = u.terms.len();
+        if n >= 3 && n % 2 == 1 {
+            return true;
+        }
+        self.emit(
+            Diag::error("E034", format!("universe `{}` has {n} generated terms; expected an odd number ≥ 3", u.name.name))
+                .at(u.name.span, format!("{n} terms"))
+                .help("evenly spaced terms need a centre term: use 3, 5, 7 (the thesis), … terms, or give each a `tri(a, b, c)`"),
+        );
+        false
+    }
+
+    /// E011: term names are unique within a universe.
+    fn check_duplicate_terms(&mut self, u: &UniverseAst) -> bool {
+        let mut ok = true;
+        for (i, t) in u.terms.iter().enumerate() {
+            if let Some(first) = u.terms[..i].iter().find(|f| f.name.name == t.name.name) {
+                ok = false;
+                self.emit(
+                    Diag::error("E011", format!("duplicate term `{}` in universe `{}`", t.name.name, u.name.name))
+                        .at(t.name.span, "defined again here")
+                        .also(first.name.span, "first defined here")
+                        .help("each term needs its own name"),
+                );
+            }
+        }
+        ok
+    }
+
+    /// E030: a triangle `tri(a, b, c)` needs `a ≤ b ≤ c` and `a < c`.
+    fn check_triangle(&mut self, t: &TermAst, a: f64, b: f64, c: f64) -> bool {
+        if a <= b && b <= c && a < c {
+            return true;
+        }
+        self.emit(
+            Diag::error("E030", format!("triangle `{}` is tri({a}, {b}, {c}): not a ≤ b ≤ c", t.name.name))
+                .at(t.span, "corners out of order")
+                .help("write tri(left foot, peak, right foot) with left < right"),
+        );
+        false
+    }
+
+    /// E031: terms are listed in order of their peaks (NB before NM …).
+    fn check_term_order(&mut self, u: &UniverseAst, terms: &[model::Term]) -> bool {
+        for i in 1..terms.len() {
+            if terms[i].b < terms[i - 1].b {
+                let (cur, prev) = (&u.terms[i], &u.terms[i - 1]);
+                self.emit(
+                    Diag::error(
+                        "E031",
+                        format!(
+                            "terms out of order in universe `{}`: `{}` (peak {}) after `{}` (peak {})",
+                            u.name.name, cur.name.name, terms[i].b, prev.name.name, terms[i - 1].b
+                        ),
+                    )
+                    .at(cur.span, "peak left of the previous term's")
+                    .also(prev.span, "previous term")
+                    .help("list the terms from the most negative peak to the most positive"),
+                );
+                return false;
+            }
+        }
+        true
+    }
+
+    /// E013 (unknown term), E038 (duplicate rule), E037 (missing rule): one
+    /// rule per input term, naming known terms. Returns `rules[i]`.
+    fn check_rules(
+        &mut self,
+        rb: &RuleBaseAst,
+        input_ast: &UniverseAst,
+        input: &model::Universe,
+        output_ast: &UniverseAst,
+        output: &model::Universe,
+        rules: &RulesAst,
+    ) -> Option<Vec<usize>> {
+        let mut map: Vec<Option<(usize, Span)>> = vec![None; input.terms.len()];
+        let mut ok = true;
+        let in_names: Vec<&str> = input.terms.iter().map(|t| t.name.as_str()).collect();
+        let out_names: Vec<&str> = output.terms.iter().map(|t| t.name.as_str()).collect();
+        for r in &rules.rules {
+            let i = self.check_rule_term(&r.input, &in_names, input_ast);
+            let o = self.check_rule_term(&r.output, &out_names, output_ast);
+            let (Some(i), Some(o)) = (i, o) else {
+                ok = false;
+                continue;
+            };
+            match map[i] {
+                Some((_, first)) => {
+                    ok = false;
+                    self.emit(
+                        Diag::error("E038", format!("two rules for input term `{}`", r.input.name))
+                            .at(r.span, "second rule")
+                            .also(first, "first rule")
+                            .help("each input term has exactly one rule"),
+                    );
+                }
+                None => map[i] = Some((o, r.span)),
+            }
+        }
+        let missing: Vec<&str> =
+            map.iter().zip(&in_names).filter(|(m, _)| m.is_none()).map(|(_, n)| *n).collect();
+        if ok && !missing.is_empty() {
+            ok = false;
+            self.emit(
+                Diag::error("E037", format!("rule base `{}` has no rule for {}", rb.name.name, list(&missing)))
+                    .at(rules.span, format!("{} input term(s) without a rule", missing.len()))
+                    .help(format!("add `{} -> …`", missing[0])),
+            );
+        }
+        if !ok {
+            return None;
+        }
+        Some(map.into_iter().map(|m| m.map(|x| x.0).unwrap_or(0)).collect())
+    }
+
+    /// E013: a rule names a term of its universe.
+    fn check_rule_term(&mut self, name: &Ident, names: &[&str], u: &UniverseAst) -> Option<usize> {
+        if let Some(i) = names.iter().position(|n| *n == name.name) {
+            return Some(i);
+        }
+        let kind = if u.is_input { "input" } else { "output" };
+        self.emit(
+            Diag::error("E013", format!("unknown {kind} term `{}`", name.name))
+                .at(name.span, format!("not a term of `{}`", u.name.name))
+                .also(u.name.span, format!("{kind} `{}` declared here", u.name.name))
+                .help(help_known(&name.name, names, "its terms")),
+        );
+        None
+    }
+
+    /// E032: every point of the input universe has Σμ > 0 (else centre of
+    /// average divides by zero). Σμ changes shape only at term corners, so
+    /// the corners and the midpoints between them decide it exactly.
+    fn check_gaps(&mut self, rb: &model::RuleBase, u: &UniverseAst) -> bool {
+        let pts = fuzzy::breakpoints(rb);
+        let mut candidates = pts.clone();
+        candidates.extend(pts.windows(2).map(|w| 0.5 * (w[0] + w[1])));
+        candidates.sort_by(f64::total_cmp);
+        if let Some(x) = candidates.into_iter().find(|&x| fuzzy::total_membership(&rb.input.terms, x) <= 0.0) {
+            self.emit(
+                Diag::error("E032", format!("gap in universe `{}`: no term covers {x}", u.name.name))
+                    .at(u.span, format!("every membership is 0 at {x}"))
+                    .help("make neighbouring triangles overlap: each foot at or beyond the next peak"),
+            );
+            return false;
+        }
+        true
+    }
+
+    /// E039: the sector condition x·F(x) > 0 for x ≠ 0 (model.md §3.7), on a
+    /// fine grid plus every breakpoint and points next to 0.
+    fn check_sector(&mut self, rb: &model::RuleBase, ast: &RuleBaseAst) -> bool {
+        let (lo, hi) = (rb.input.range.min, rb.input.range.max);
+        if !(lo < 0.0 && hi > 0.0) {
+            self.emit(
+                Diag::error("E039", format!("rule base `{}` is not sector-bounded: its input universe {lo} .. {hi} does not contain 0 inside", rb.name))
+                    .at(ast.name.span, "F cannot change sign with s")
+                    .help("use a universe symmetric about 0, e.g. `-1 .. 1`"),
+            );
+            return false;
+        }
+        const N: usize = 2000;
+        let mut xs: Vec<f64> = (0..=N).map(|i| lo + (hi - lo) * i as f64 / N as f64).collect();
+        for b in fuzzy::breakpoints(rb) {
+            let eps = (hi - lo) * 1e-9;
+            xs.extend([b, b - eps, b + eps]);
+        }
+        for k in 1..=9 {
+            let d = (hi - lo) * 10f64.powi(-k);
+            xs.extend([d, -d]);
+        }
+        xs.retain(|x| *x != 0.0 && *x >= lo && *x <= hi);
+        xs.sort_by(f64::total_cmp);
+        if let Some(&x) = xs.iter().find(|&&x| x * fuzzy::eval(rb, x) <= 0.0) {
+            let f = fuzzy::eval(rb, x);
+            self.emit(
+                Diag::error("E039", format!("rule base `{}` is not sector-bounded: F({x}) = {f}", rb.name))
+                    .at(ast.name.span, "x·F(x) must be > 0 for x ≠ 0")
+                    .help("negative inputs must map to negative outputs and positive to positive (e.g. NB -> NB … PB -> PB); otherwise the fuzzy term breaks the Lyapunov argument"),
+            );
+            return false;
+        }
+        true
+    }
+
+    /// W002: centre of average with F(x) = x on a symmetric universe [-L, L]
+    /// is exactly the boundary layer `sat`. For centre of average F is a
+    /// ratio of linear functions between breakpoints, so agreement at both
+    /// ends and the midpoint of every piece proves it everywhere.
+    fn lint_equivalent_sat(&mut self, rb: &model::RuleBase, name_span: Span) {
+        let (lo, hi) = (rb.input.range.min, rb.input.range.max);
+        if rb.defuzzifier != model::Defuzzifier::CenterOfAverage || lo != -hi {
+            return;
+        }
+        let pts = fuzzy::breakpoints(rb);
+        let mut xs = pts.clone();
+        xs.extend(pts.windows(2).map(|w| 0.5 * (w[0] + w[1])));
+        let tol = 1e-12 * hi;
+        if !xs.iter().all(|&x| (fuzzy::eval(rb, x) - x).abs() <= tol) {
+            return;
+        }
+        let (what, suggestion) = if hi == 1.0 {
+            (
+                "exactly the boundary layer `sat(s/scale)`".to_string(),
+                "write `switch sat(S)` where the surfaces say `fuzzy(…, scale S)`; keep the fuzzy rule base only if you change its terms, rules or defuzzifier".to_string(),
+            )
+        } else {
+            (
+                format!("exactly {hi}·sat(s/({hi}·scale))"),
+                format!("write `switch sat({hi}·S)` with the gain multiplied by {hi}, where the surfaces say `fuzzy(…, scale S)`"),
+            )
+        };
+        self.emit(
+            Diag::warning("W002", format!("rule base `{}` is {what}", rb.name))
+                .at(name_span, "evenly spaced complementary triangles, identity rules, centre of average")
+                .note("F(x) = x on the universe (model.md §3.7), so the fuzzy term adds nothing over `sat`")
+                .help(suggestion),
+        );
+    }
+
+    // ------------------------------------------------------------- surfaces
+
+    fn surfaces(
+        &mut self,
+        c: &Controller,
+        rule_bases: &[(String, Option<model::RuleBase>, Span)],
+        plant: Option<&model::Plant>,
+    ) -> Option<[model::Surface; 6]> {
+        let blocks = self.blocks(c, "surface");
+        let mut by_channel: [Option<&Block>; 6] = [None; 6];
+        for b in &blocks {
+            let Some(name) = &b.name else {
+                self.emit(
+                    Diag::error("E018", "surface without a channel name")
+                        .at(b.kind.span, "expected `surface x { … }`")
+                        .help("channels: `x`, `y`, `z`, `roll`, `pitch`, `yaw`"),
+                );
+                continue;
+            };
+            let names: Vec<&str> = Channel::ALL.iter().map(|c| c.name()).collect();
+            if !self.check_known(name, &names, "surface", "surfaces") {
+                continue;
+            }
+            let ch = Channel::from_name(&name.name).expect("checked above") as usize;
+            match by_channel[ch] {
+                Some(first) => {
+                    let first_span = first.name.as_ref().map(|n| n.span).unwrap_or(first.kind.span);
+                    self.emit(
+                        Diag::error("E011", format!("duplicate surface `{}`", name.name))
+                            .at(name.span, "defined again here")
+                            .also(first_span, "first defined here")
+                            .help("each channel has one surface"),
+                    );
+                }
+                None => by_channel[ch] = Some(b),
+            }
+        }
+        self.check_missing_surfaces(c, &by_channel);
+        let mut out: Vec<Option<model::Surface>> = Vec::new();
+        for ch in Channel::ALL {
+            out.push(by_channel[ch as usize].and_then(|b| self.surface(ch, b, rule_bases, plant)));
+        }
+        let v: Vec<model::Surface> = out.into_iter().collect::<Option<Vec<_>>>()?;
+        v.try_into().ok()
+    }
+
+    /// E016: all six surfaces x y z roll pitch yaw are required.
+    fn check_missing_surfaces(&mut self, c: &Controller, by_channel: &[Option<&Block>; 6]) {
+        let missing: Vec<&str> = Channel::ALL
+            .iter()
+            .filter(|ch| by_channel[**ch as usize].is_none())
+            .map(|ch| ch.name())
+            .collect();
+        if missing.is_empty() {
+            return;
+        }
+        self.emit(
+            Diag::error("E016", format!("missing surfaces {}", list(&missing)))
+                .at(c.name.span, format!("{} of 6 surfaces missing", missing.len()))
+                .help(format!("add `surface {} {{ slope …  gain …  switch … }}`", missing[0])),
+        );
+    }
+
+    fn surface(
+        &mut self,
+        ch: Channel,
+        b: &Block,
+        rule_bases: &[(String, Option<model::RuleBase>, Span)],
+        plant: Option<&model::Plant>,
+    ) -> Option<model::Surface> {
+        let known: Vec<&Setting> = b
+            .settings
+            .iter()
+            .filter(|s| self.check_known(&s.key, SURFACE_SETTINGS, "surface setting", "surface settings"))
+            .collect();
+        let seen = self.check_duplicate_settings(&known, "setting");
+        let missing: Vec<&str> = SURFACE_SETTINGS.iter().copied().filter(|n| !seen.contains_key(n)).collect();
+        let name_span = b.name.as_ref().map(|n| n.span).unwrap_or(b.kind.span);
+        if !missing.is_empty() {
+            self.emit(
+                Diag::error("E018", format!("surface `{}` has no {}", ch.name(), list(&missing)))
+                    .at(name_span, format!("missing {}", list(&missing)))
+                    .help("a surface needs `slope c`, `gain k` and `switch sign|sat(w)|tanh(eps)|fuzzy(rulebase, scale s)`"),
+            );
+        }
+        let position = matches!(ch, Channel::X | Channel::Y | Channel::Z);
+        let (gain_kind, rate_kind) =
+            if position { (Kind::Force, Kind::Speed) } else { (Kind::Angle, Kind::AngularRate) };
+        let slope = seen.get("slope").and_then(|s| {
+            let v = self.expect_number(s, Kind::Frequency)?;
+            self.check_slope(ch, v, s.value.span()).then_some(v)
+        });
+        let gain = seen.get("gain").and_then(|s| {
+            let k = self.expect_number(s, gain_kind)?;
+            match plant {
+                Some(p) => self.check_reachability(p, ch, k, s.value.span()).then_some(k),
+                None => Some(k),
+            }
+        });
+        let law = seen.get("switch").and_then(|s| self.switching_law(s, rate_kind, rule_bases));
+        Some(model::Surface { channel: ch, slope: slope?, gain: gain?, law: law? })
+    }
+
+    /// E041: the surface slope c must be positive (s = ė + c·e Hurwitz).
+    fn check_slope(&mut self, ch: Channel, c: f64, span: Span) -> bool {
+        if c > 0.0 {
+            return true;
+        }
+        self.emit(
+            Diag::error("E041", format!("slope of surface `{}` must be positive, found {c}", ch.name()))
+                .at(span, "not positive")
+                .help("on s = 0 the error obeys ė = −c·e, which decays only for c > 0"),
+        );
+        false
+    }
+
+    /// E043 (g = 0 or changing sign over the envelope), E042 (g·k ≤ 0):
+    /// reachability needs g·k > 0 at both ends of the airspeed envelope
+    /// (model.md §3.1; errata 18: k_roll > 0 for the Aerosonde).
+    fn check_reachability(&mut self, p: &model::Plant, ch: Channel, k: f64, span: Span) -> bool {
+        let (va0, va1) = (p.envelope.airspeed.min, p.envelope.airspeed.max);
+        let (g0, g1) = (p.input_gain(ch, va0), p.input_gain(ch, va1));
+        let unit = if matches!(ch, Channel::X | Channel::Y | Channel::Z) { "1/kg" } else { "1/s²" };
+        let range = format!("g = {g0:+.4} … {g1:+.4} {unit} over airspeed {va0} … {va1} m/s");
+        if !(g0.is_finite() && g1.is_finite()) || g0 == 0.0 || g1 == 0.0 || (g0 > 0.0) != (g1 > 0.0) {
+            self.emit(
+                Diag::error("E043", format!("channel `{}` is not controllable: {range}", ch.name()))
+                    .at(span, "no gain sign can satisfy g·k > 0")
+                    .help(control_derivative_help(ch)),
+            );
+            return false;
+        }
+        if g0 * k > 0.0 {
+            return true;
+        }
+        let want = if g0 > 0.0 { "> 0" } else { "< 0" };
+        let mut d = Diag::error(
+            "E042",
+            format!("gain of surface `{}` has the wrong sign: g·k must be > 0", ch.name()),
+        )
+        .at(span, format!("k = {k}, needs k {want}"))
+        .note(range)
+        .help(format!("write the gain as {} (reachability, model.md §3.1)", -k));
+        if ch == Channel::Roll {
+            d = d.note("the thesis claims k_roll < 0; that is wrong (errata 18): g_phi2 > 0");
+        }
+        self.emit(d);
+        false
+    }
+
+    fn switching_law(
+        &mut self,
+        s: &Setting,
+        rate_kind: Kind,
+        rule_bases: &[(String, Option<model::RuleBase>, Span)],
+    ) -> Option<model::SwitchingLaw> {
+        let Value::Call(c) = &s.value else {
+            self.check_value_shape(s, "a switching law `sign`, `sat(w)`, `tanh(eps)` or `fuzzy(rulebase, scale s)`");
+            return None;
+        };
+        if !self.check_known(&c.name, SWITCH_LAWS, "switching law", "switching laws") {
+            return None;
+        }
+        let args = c.args.as_deref().unwrap_or(&[]);
+        match c.name.name.as_str() {
+            "sign" => {
+                if c.args.is_some() {
+                    self.bad_args(c, "`sign` takes no arguments");
+                    return None;
+                }
+                Some(model::SwitchingLaw::Sign)
+            }
+            "sat" | "tanh" => {
+                let key = if c.name.name == "sat" { "width" } else { "eps" };
+                let [arg] = args else {
+                    self.bad_args(c, &format!("`{}` takes one argument: `{}({key} …)`", c.name.name, c.name.name));
+                    return None;
+                };
+                let q = self.law_arg(c, arg, key)?;
+                let v = self.quantity(q, rate_kind, &format!("`{key}`"))?;
+                if !self.check_law_parameter(key, v, q.span) {
+                    return None;
+                }
+                Some(if key == "width" {
+                    model::SwitchingLaw::Sat { width: v }
+                } else {
+                    model::SwitchingLaw::Tanh { eps: v }
+                })
+            }
+            _ => {
+                let [rb_arg, scale_arg] = args else {
+                    self.bad_args(c, "`fuzzy` takes a rule base and a scale: `fuzzy(seven, scale 1)`");
+                    return None;
+                };
+                let (Some(rb_name), None) = (&rb_arg.key, &rb_arg.value) else {
+                    self.bad_args(c, "the first argument of `fuzzy` is a rule base name");
+                    return None;
+                };
+                let q = self.law_arg(c, scale_arg, "scale");
+                let rb = self.check_rule_base_ref(rb_name, rule_bases);
+                let v = self.quantity(q?, rate_kind, "`scale`")?;
+                if !self.check_law_parameter("scale", v, q?.span) {
+                    return None;
+                }
+                Some(model::SwitchingLaw::Fuzzy { rule_base: rb??, scale: v })
+            }
+        }
+    }
+
+    /// `0.5` or `key 0.5`.
+    fn law_arg<'a>(&mut self, c: &Call, arg: &'a Arg, key: &str) -> Option<&'a Quantity> {
+        match (&arg.key, &arg.value) {
+            (None, Some(q)) => Some(q),
+            (Some(k), Some(q)) if k.name == key => Some(q),
+            (Some(k), Some(_)) => {
+                self.emit(
+                    Diag::error("E019", format!("unknown argument `{}` of `{}`", k.name, c.name.name))
+                        .at(k.span, format!("expected `{key}`"))
+                        .help(format!("write `{key} …` or just the number")),
+                );
+                None
+            }
+            _ => {
+                self.bad_args(c, &format!("expected a number for `{key}`"));
+                None
+            }
+        }
+    }
+
+    /// E019 for a switching law called with the wrong arguments.
+    fn bad_args(&mut self, c: &Call, help: &str) {
+        self.emit(
+            Diag::error("E019", format!("wrong arguments for `{}`", c.name.name))
+                .at(c.span, "unexpected arguments")
+                .help(help.to_string()),
+        );
+    }
+
+    /// E012: `fuzzy(name, …)` names a declared rule base. Returns `Some(None)`
+    /// when it exists but failed its own checks.
+    fn check_rule_base_ref(
+        &mut self,
+        name: &Ident,
+        rule_bases: &[(String, Option<model::RuleBase>, Span)],
+    ) -> Option<Option<model::RuleBase>> {
+        if let Some((_, rb, _)) = rule_bases.iter().find(|(n, _, _)| *n == name.name) {
+            return Some(rb.clone());
+        }
+        let names: Vec<&str> = rule_bases.iter().map(|(n, _, _)| n.as_str()).collect();
+        let help = if names.is_empty() {
+            "declare it: `rulebase name { input … output … rules { … } }`".to_string()
+        } else {
+            help_known(&name.name, &names, "the rule bases")
+        };
+        self.emit(
+            Diag::error("E012", format!("unknown rule base `{}`", name.name))
+                .at(name.span, "no rule base of this name")
+                .help(help),
+        );
+        None
+    }
+
+    /// E053: boundary-layer width, tanh ε, fuzzy scale and filter ω are positive.
+    fn check_law_parameter(&mut self, what: &str, v: f64, span: Span) -> bool {
+        if v > 0.0 {
+            return true;
+        }
+        self.emit(
+            Diag::error("E053", format!("`{what}` must be positive, found {v}"))
+                .at(span, "not positive")
+                .help(format!("the law divides by `{what}`")),
+        );
+        false
+    }
+
+    // -------------------------------------------------------------- options
+
+    fn options(&mut self, c: &Controller) -> Option<model::Options> {
+        let block = self.single_block(c, "options");
+        let settings: Vec<&Setting> = block
+            .map(|b| b.settings.iter().filter(|s| self.check_known(&s.key, OPTIONS, "option", "options")).collect())
+            .unwrap_or_default();
+        let seen = self.check_duplicate_settings(&settings, "option");
+        let mut ok = true;
+        let allocation = match seen.get("allocation") {
+            Some(s) => match self.check_keyword(s, &["thesis", "lift"]) {
+                Some("lift") => model::Allocation::Lift,
+                Some(_) => model::Allocation::Thesis,
+                None => {
+                    ok = false;
+                    model::Allocation::Thesis
+                }
+            },
+            None => model::Allocation::Thesis,
+        };
+        let compensate = match seen.get("compensate") {
+            Some(s) => self.compensation(s).unwrap_or_else(|| {
+                ok = false;
+                model::Compensation { position: false, attitude: false }
+            }),
+            None => model::Compensation { position: false, attitude: false },
+        };
+        let reference_derivatives = match seen.get("reference_derivatives") {
+            Some(s) => self.reference_derivatives(s).unwrap_or_else(|| {
+                ok = false;
+                model::ReferenceDerivatives::Zero
+            }),
+            None => model::ReferenceDerivatives::Zero,
+        };
+        let default_roll = match allocation {
+            model::Allocation::Lift => model::RollReference::CoordinatedTurn,
+            model::Allocation::Thesis => model::RollReference::Zero,
+        };
+        let roll_reference = match seen.get("roll_reference") {
+            Some(s) => match self.check_keyword(s, &["zero", "trajectory", "coordinated_turn"]) {
+                Some("zero") => model::RollReference::Zero,
+                Some("trajectory") => model::RollReference::Trajectory,
+                Some(_) => model::RollReference::CoordinatedTurn,
+                None => {
+                    ok = false;
+                    default_roll
+                }
+            },
+            None => default_roll,
+        };
+        if ok {
+            ok = self.check_option_conflicts(allocation, roll_reference, &seen);
+        }
+        ok.then_some(model::Options { allocation, compensate, reference_derivatives, roll_reference })
+    }
+
+    /// `none`, `model`, `model(position)`, `model(attitude)`, `model(position, attitude)`.
+    fn compensation(&mut self, s: &Setting) -> Option<model::Compensation> {
+        let Value::Call(c) = &s.value else {
+            self.check_value_shape(s, "`none` or `model`");
+            return None;
+        };
+        match (c.name.name.as_str(), &c.args) {
+            ("none", None) => Some(model::Compensation { position: false, attitude: false }),
+            ("model", None) => Some(model::Compensation { position: true, attitude: true }),
+            ("model", Some(args)) => {
+                let mut comp = model::Compensation { position: false, attitude: false };
+                for a in args {
+                    let key = match (&a.key, &a.value) {
+                        (Some(k), None) => k,
+                        _ => {
+                            self.bad_args(c, "write `model(position)`, `model(attitude)` or `model(position, attitude)`");
+                            return None;
+                        }
+                    };
+                    match key.name.as_str() {
+                        "position" => comp.position = true,
+                        "attitude" => comp.attitude = true,
+                        _ => {
+                            self.emit(
+                                Diag::error("E014", format!("unknown loop `{}` in `compensate model(…)`", key.name))
+                                    .at(key.span, "not a loop")
+                                    .help(help_known(&key.name, &["position", "attitude"], "the loops")),
+                            );
+                            return None;
+                        }
+                    }
+                }
+                Some(comp)
+            }
+            _ => {
+                self.check_keyword(s, &["none", "model"]);
+                None
+            }
+        }
+    }
+
+    /// `zero` or `filter(omega 30 rad/s)`.
+    fn reference_derivatives(&mut self, s: &Setting) -> Option<model::ReferenceDerivatives> {
+        let Value::Call(c) = &s.value else {
+            self.check_value_shape(s, "`zero` or `filter(omega …)`");
+            return None;
+        };
+        match (c.name.name.as_str(), c.args.as_deref()) {
+            ("zero", None) => Some(model::ReferenceDerivatives::Zero),
+            ("filter", Some([arg])) => {
+                let q = self.law_arg(c, arg, "omega")?;
+                let w = self.quantity(q, Kind::Frequency, "`omega`")?;
+                self.check_law_parameter("omega", w, q.span)
+                    .then_some(model::ReferenceDerivatives::Filter { omega: w })
+            }
+            ("filter", _) => {
+                self.bad_args(c, "write `filter(omega 30 rad/s)`");
+                None
+            }
+            _ => {
+                self.check_keyword(s, &["zero", "filter"]);
+                None
+            }
+        }
+    }
+
+    /// E054: `roll_reference coordinated_turn` goes with `allocation lift` and
+    /// only with it (the lift allocation sets φ_d itself, model.md §3.4).
+    fn check_option_conflicts(&mut self, a: model::Allocation, roll: model::RollReference, seen: &Seen<'_>) -> bool {
+        use model::{Allocation::*, RollReference::*};
+        let conflict = match (a, roll) {
+            (Lift, Zero) | (Lift, Trajectory) => {
+                Some("`allocation lift` sets the roll reference itself (coordinated turns, model.md §3.4)")
+            }
+            (Thesis, CoordinatedTurn) => Some("`roll_reference coordinated_turn` needs `allocation lift`"),
+            _ => None,
+        };
+        let Some(why) = conflict else { return true };
+        let mut d = Diag::error("E054", "conflicting options: allocation and roll reference");
+        if let Some(s) = seen.get("roll_reference") {
+            d = d.at(s.value.span(), "conflicts with the allocation");
+        }
+        if let Some(s) = seen.get("allocation") {
+            d = d.also(s.value.span(), "allocation chosen here");
+        }
+        let help = match a {
+            Lift => "drop `roll_reference` (it defaults to `coordinated_turn`) or use `allocation thesis`",
+            Thesis => "use `allocation lift`, or `roll_reference zero` / `trajectory`",
+        };
+        self.emit(d.note(why).help(help));
+        false
+    }
+
+    // ---------------------------------------------------------- controller
+
+    /// E010: top-level sections are plant, rulebase, limits, surface, options.
+    fn check_sections(&mut self, c: &Controller) {
+        for s in &c.sections {
+            if let Section::Block(b) = s {
+                self.check_known(&b.kind, SECTIONS, "section", "sections");
+            }
+        }
+    }
+
+    /// Checks a controller against its plant and builds the model.
+    pub(crate) fn controller(&mut self, input: Input<'_>) -> Option<model::Model> {
+        let c = input.controller;
+        self.check_sections(c);
+        let plant = input.plant.and_then(|p| self.plant(p));
+        let limits = self.limits(c, plant.as_ref());
+        let rule_bases = self.rule_bases(c);
+        let surfaces = self.surfaces(c, &rule_bases, plant.as_ref());
+        let options = self.options(c);
+        if let Some(surfaces) = &surfaces {
+            for (name, rb, span) in &rule_bases {
+                let used = surfaces.iter().any(|s| {
+                    matches!(&s.law, model::SwitchingLaw::Fuzzy { rule_base, .. } if rule_base.name == *name)
+                });
+                if let (true, Some(rb)) = (used, rb) {
+                    self.lint_equivalent_sat(rb, *span);
+                }
+            }
+        }
+        let model = model::Model {
+            name: c.name.name.clone(),
+            source: input.source,
+            plant: plant?,
+            limits: limits?,
+            rule_bases: rule_bases.into_iter().map(|(_, rb, _)| rb).collect::<Option<Vec<_>>>()?,
+            surfaces: surfaces?,
+            options: options?,
+        };
+        (!self.r.has_errors()).then_some(model)
+    }
+}
+
+fn control_derivative_help(ch: Channel) -> &'static str {
+    match ch {
+        Channel::Roll => "g_phi2 = ½ρVa²Sb·C_p_delta_a: check C_l_delta_a and C_n_delta_a",
+        Channel::Pitch => "g_theta3 = ρVa²cS·C_m_delta_e/(2Jy): check C_m_delta_e",
+        Channel::Yaw => "g_psi2 = ½ρVa²Sb·C_r_delta_r: check C_l_delta_r and C_n_delta_r",
+        _ => "g = 1/m: check the mass",
+    }
+}
+
+/// Evenly spaced triangles: peaks b_i across the universe, feet at the
+/// neighbouring peaks; the end triangles extend one step beyond the
+/// universe (inputs clamp to it), model.md §3.7.
+fn even_terms(u: &UniverseAst, range: Interval) -> Vec<model::Term> {
+    let n = u.terms.len();
+    let (lo, hi) = (range.min, range.max);
+    let peak = |i: isize| {
+        let k = (n - 1) as f64;
+        (lo * (k - i as f64) + hi * i as f64) / k
+    };
+    u.terms
+        .iter()
+        .enumerate()
+        .map(|(i, t)| {
+            let i = i as isize;
+            model::Term { name: t.name.name.clone(), a: peak(i - 1), b: peak(i), c: peak(i + 1) }
+        })
+        .collect()
+}
+
+fn set_aero(a: &mut model::Aero, name: &str, v: f64) {
+    let slot = match name {
+        "C_L_0" => &mut a.c_l_0,
+        "C_L_alpha" => &mut a.c_l_alpha,
+        "C_L_q" => &mut a.c_l_q,
+        "C_L_delta_e" => &mut a.c_l_delta_e,
+        "C_D_0" => &mut a.c_d_0,
+        "C_D_alpha" => &mut a.c_d_alpha,
+        "C_D_q" => &mut a.c_d_q,
+        "C_D_delta_e" => &mut a.c_d_delta_e,
+        "C_m_0" => &mut a.c_m_0,
+        "C_m_alpha" => &mut a.c_m_alpha,
+        "C_m_q" => &mut a.c_m_q,
+        "C_m_delta_e" => &mut a.c_m_delta_e,
+        "C_Y_0" => &mut a.c_y_0,
+        "C_Y_beta" => &mut a.c_y_beta,
+        "C_Y_p" => &mut a.c_y_p,
+        "C_Y_r" => &mut a.c_y_r,
+        "C_Y_delta_a" => &mut a.c_y_delta_a,
+        "C_Y_delta_r" => &mut a.c_y_delta_r,
+        "C_l_0" => &mut a.c_ell_0,
+        "C_l_beta" => &mut a.c_ell_beta,
+        "C_l_p" => &mut a.c_ell_p,
+        "C_l_r" => &mut a.c_ell_r,
+        "C_l_delta_a" => &mut a.c_ell_delta_a,
+        "C_l_delta_r" => &mut a.c_ell_delta_r,
+        "C_n_0" => &mut a.c_n_0,
+        "C_n_beta" => &mut a.c_n_beta,
+        "C_n_p" => &mut a.c_n_p,
+        "C_n_r" => &mut a.c_n_r,
+        "C_n_delta_a" => &mut a.c_n_delta_a,
+        "C_n_delta_r" => &mut a.c_n_delta_r,
+        _ => return, // C_D_p: accepted, unused by the linear model
+    };
+    *slot = v;
+}

@@ -1,0 +1,209 @@
+//! Diagnostics: an error collector that the parser and every check write
+//! into, and [`Report`], which renders them with codespan-reporting
+//! (`file:line:col`, the source line, a caret label and a `help:` hint).
+
+use std::fmt;
+
+use codespan_reporting::diagnostic::{Diagnostic, Label, Severity};
+use codespan_reporting::files::SimpleFiles;
+use codespan_reporting::term::{self, termcolor};
+
+use crate::ast::Span;
+
+/// At most this many diagnostics are kept; a pathological input (a 10 MB
+/// file of duplicate settings) would otherwise produce millions.
+pub const MAX_DIAGNOSTICS: usize = 50;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Level {
+    Error,
+    Warning,
+}
+
+/// One diagnostic: a stable code (`E020`), a message, labelled spans, hints.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Diag {
+    pub level: Level,
+    pub code: &'static str,
+    pub message: String,
+    /// `(span, label, primary)`.
+    pub labels: Vec<(Span, String, bool)>,
+    /// Rendered as `= help: …` / `= note: …`; each string carries its prefix.
+    pub notes: Vec<String>,
+}
+
+impl Diag {
+    pub fn error(code: &'static str, message: impl Into<String>) -> Diag {
+        Diag { level: Level::Error, code, message: message.into(), labels: vec![], notes: vec![] }
+    }
+    pub fn warning(code: &'static str, message: impl Into<String>) -> Diag {
+        Diag { level: Level::Warning, code, message: message.into(), labels: vec![], notes: vec![] }
+    }
+    /// The primary label: where the problem is.
+    pub fn at(mut self, span: Span, label: impl Into<String>) -> Diag {
+        self.labels.push((span, label.into(), true));
+        self
+    }
+    /// A secondary label: related place.
+    pub fn also(mut self, span: Span, label: impl Into<String>) -> Diag {
+        self.labels.push((span, label.into(), false));
+        self
+    }
+    pub fn help(mut self, text: impl Into<String>) -> Diag {
+        self.notes.push(format!("help: {}", text.into()));
+        self
+    }
+    pub fn note(mut self, text: impl Into<String>) -> Diag {
+        self.notes.push(format!("note: {}", text.into()));
+        self
+    }
+}
+
+/// Everything reported while loading one spec, with the sources it points into.
+#[derive(Clone, Default, PartialEq)]
+pub struct Report {
+    /// `(name, text)` of every file a diagnostic may point into.
+    files: Vec<(String, String)>,
+    diags: Vec<Diag>,
+    /// Diagnostics dropped beyond [`MAX_DIAGNOSTICS`].
+    dropped: usize,
+    io: bool,
+}
+
+impl fmt::Debug for Report {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.render(false))
+    }
+}
+
+impl fmt::Display for Report {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.render(false))
+    }
+}
+
+impl Report {
+    pub fn new() -> Report {
+        Report::default()
+    }
+
+    /// Registers a source file; returns its index for [`Span::file`].
+    pub fn add_file(&mut self, name: impl Into<String>, text: impl Into<String>) -> usize {
+        self.files.push((name.into(), text.into()));
+        self.files.len() - 1
+    }
+
+    pub fn file_name(&self, file: usize) -> &str {
+        self.files.get(file).map(|f| f.0.as_str()).unwrap_or("")
+    }
+
+    pub fn push(&mut self, diag: Diag) {
+        if self.diags.len() < MAX_DIAGNOSTICS {
+            self.diags.push(diag);
+        } else {
+            self.dropped += 1;
+        }
+    }
+
+    /// An I/O error (exit code 2 in the CLI): the spec itself could not be read.
+    pub fn push_io(&mut self, diag: Diag) {
+        self.io = true;
+        self.push(diag);
+    }
+
+    /// True when the spec could not be read at all (as opposed to being invalid).
+    pub fn is_io(&self) -> bool {
+        self.io
+    }
+
+    pub fn has_errors(&self) -> bool {
+        self.diags.iter().any(|d| d.level == Level::Error)
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.diags.is_empty()
+    }
+
+    pub fn len(&self) -> usize {
+        self.diags.len()
+    }
+
+    /// Codes of the diagnostics, in report order (`["E020", "W001"]`).
+    pub fn codes(&self) -> Vec<&'static str> {
+        self.diags.iter().map(|d| d.code).collect()
+    }
+
+    pub fn diagnostics(&self) -> &[Diag] {
+        &self.diags
+    }
+
+    /// Splits off the warnings, keeping the files (for [`crate::Loaded::warnings`]).
+    pub(crate) fn warnings_only(&self) -> Report {
+        Report {
+            files: self.files.clone(),
+            diags: self.diags.iter().filter(|d| d.level == Level::Warning).cloned().collect(),
+            dropped: 0,
+            io: false,
+        }
+    }
+
+    /// Renders every diagnostic; ANSI colour only when `color`.
+    pub fn render(&self, color: bool) -> String {
+        let mut files = SimpleFiles::new();
+        for (name, text) in &self.files {
+            files.add(name.as_str(), text.as_str());
+        }
+        let mut buf =
+            if color { termcolor::Buffer::ansi() } else { termcolor::Buffer::no_color() };
+        let config = term::Config::default();
+        for d in &self.diags {
+            let severity = match d.level {
+                Level::Error => Severity::Error,
+                Level::Warning => Severity::Warning,
+            };
+            let labels = d
+                .labels
+                .iter()
+                .filter(|(s, _, _)| s.file < self.files.len())
+                .map(|(s, text, primary)| {
+                    let label = if *primary {
+                        Label::primary(s.file, s.start..s.end)
+                    } else {
+                        Label::secondary(s.file, s.start..s.end)
+                    };
+                    label.with_message(text)
+                })
+                .collect();
+            let diag = Diagnostic::new(severity)
+                .with_code(d.code)
+                .with_message(&d.message)
+                .with_labels(labels)
+                .with_notes(d.notes.clone());
+            if term::emit(&mut buf, &config, &files, &diag).is_err() {
+                // A span outside its file is a bug in the checker; fall back
+                // to the bare message rather than losing the diagnostic.
+                let text = format!("{}[{}]: {}\n", level_name(d.level), d.code, d.message);
+                buf_write(&mut buf, &text);
+            }
+        }
+        if self.dropped > 0 {
+            buf_write(
+                &mut buf,
+                &format!("note: {} more diagnostics not shown\n", self.dropped),
+            );
+        }
+        String::from_utf8_lossy(buf.as_slice()).into_owned()
+    }
+}
+
+fn level_name(level: Level) -> &'static str {
+    match level {
+        Level::Error => "error",
+        Level::Warning => "warning",
+    }
+}
+
+fn buf_write(buf: &mut termcolor::Buffer, text: &str) {
+    use std::io::Write;
+    let _ = buf.write_all(text.as_bytes());
+}

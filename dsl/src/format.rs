@@ -1,0 +1,244 @@
+//! `fsmc fmt`: the canonical text of a parsed file. Four-space indent, one
+//! item per line; a block or group goes on one line when it fits in
+//! [`WIDTH`] columns and holds no comment. Numbers and units are printed as
+//! written (`1/3` stays `1/3`), `+-` becomes `±`. Comments are kept: each
+//! is printed before the item that follows it, or after the item it trails
+//! on the same source line.
+
+use crate::ast::*;
+
+pub const WIDTH: usize = 100;
+
+pub fn format(file: &File, src: &str) -> String {
+    let mut f = Fmt { src, comments: &file.comments, next: 0, out: Vec::new(), last_end: None, indent: 0 };
+    for (i, item) in file.items.iter().enumerate() {
+        if i > 0 {
+            f.blank();
+        }
+        match item {
+            Item::Controller(c) => f.controller(c),
+            Item::Plant(p) => f.plant(p),
+        }
+    }
+    f.flush_before(usize::MAX);
+    let mut s = f.out.join("\n");
+    s.push('\n');
+    s
+}
+
+struct Fmt<'a> {
+    src: &'a str,
+    comments: &'a [Comment],
+    next: usize,
+    out: Vec<String>,
+    /// Source end of the last item printed (for trailing comments).
+    last_end: Option<usize>,
+    indent: usize,
+}
+
+impl Fmt<'_> {
+    fn same_line(&self, a: usize, b: usize) -> bool {
+        let (a, b) = (a.min(b), a.max(b).min(self.src.len()));
+        !self.src.get(a..b).unwrap_or("\n").contains('\n')
+    }
+
+    /// Prints every comment that starts before `pos`.
+    fn flush_before(&mut self, pos: usize) {
+        while let Some(c) = self.comments.get(self.next) {
+            if c.span.start >= pos {
+                break;
+            }
+            self.next += 1;
+            let trailing = match self.last_end {
+                Some(e) => e <= c.span.start && self.same_line(e, c.span.start) && !c.text.contains('\n'),
+                None => false,
+            };
+            match self.out.last_mut() {
+                Some(last) if trailing => {
+                    last.push_str("  ");
+                    last.push_str(&c.text);
+                }
+                _ => {
+                    let pad = "    ".repeat(self.indent);
+                    for (i, l) in c.text.lines().enumerate() {
+                        // Continuation lines of a block comment keep their own indentation.
+                        self.out.push(if i == 0 { format!("{pad}{l}") } else { l.to_string() });
+                    }
+                }
+            }
+            self.last_end = Some(c.span.end);
+        }
+    }
+
+    fn line(&mut self, start: usize, end: usize, text: String) {
+        self.flush_before(start);
+        self.out.push(format!("{}{}", "    ".repeat(self.indent), text));
+        self.last_end = Some(end);
+    }
+
+    fn blank(&mut self) {
+        if self.out.last().is_some_and(|l| !l.is_empty()) {
+            self.out.push(String::new());
+        }
+    }
+
+    fn has_comment_within(&self, span: Span) -> bool {
+        self.comments.iter().any(|c| c.span.start > span.start && c.span.start < span.end)
+    }
+
+    /// `head { items }` on one line when short and comment-free, else one item per line.
+    fn block(&mut self, span: Span, head: &str, items: Vec<(Span, String)>) {
+        let one = if items.is_empty() {
+            format!("{head} {{ }}")
+        } else {
+            format!(
+                "{head} {{ {} }}",
+                items.iter().map(|(_, t)| t.as_str()).collect::<Vec<_>>().join("  ")
+            )
+        };
+        if !self.has_comment_within(span) && one.len() + 4 * self.indent <= WIDTH {
+            self.line(span.start, span.end, one);
+            return;
+        }
+        let head_end = items.first().map(|(s, _)| s.start).unwrap_or(span.end);
+        self.line(span.start, head_end.min(span.start + head.len() + 2), format!("{head} {{"));
+        self.indent += 1;
+        for (s, t) in items {
+            self.line(s.start, s.end, t);
+        }
+        self.flush_before(span.end.saturating_sub(1));
+        self.indent -= 1;
+        self.line(span.end.saturating_sub(1), span.end, "}".to_string());
+    }
+
+    fn controller(&mut self, c: &Controller) {
+        self.line(c.span.start, c.name.span.end, format!("controller {} {{", c.name.name));
+        self.indent += 1;
+        let mut prev_surface = false;
+        for (i, s) in c.sections.iter().enumerate() {
+            let is_surface = matches!(s, Section::Block(b) if b.kind.name == "surface");
+            if i > 0 && !(is_surface && prev_surface) {
+                self.blank();
+            }
+            prev_surface = is_surface;
+            match s {
+                Section::PlantInclude(inc) => {
+                    self.line(inc.span.start, inc.span.end, format!("plant \"{}\"", inc.path))
+                }
+                Section::Plant(p) => self.plant(p),
+                Section::RuleBase(rb) => self.rulebase(rb),
+                Section::Block(b) => {
+                    let head = match &b.name {
+                        Some(n) => format!("{} {}", b.kind.name, n.name),
+                        None => b.kind.name.clone(),
+                    };
+                    let items = b.settings.iter().map(|s| (s.span, setting(s))).collect();
+                    self.block(b.span, &head, items);
+                }
+            }
+        }
+        self.flush_before(c.span.end.saturating_sub(1));
+        self.indent -= 1;
+        self.line(c.span.end.saturating_sub(1), c.span.end, "}".to_string());
+    }
+
+    fn plant(&mut self, p: &PlantDef) {
+        self.line(p.span.start, p.name.span.end, format!("plant {} {{", p.name.name));
+        self.indent += 1;
+        for item in &p.items {
+            match item {
+                PlantItem::Setting(s) => self.line(s.span.start, s.span.end, setting(s)),
+                PlantItem::Group(g) => {
+                    let items = g.settings.iter().map(|s| (s.span, setting(s))).collect();
+                    self.block(g.span, &g.name.name, items);
+                }
+            }
+        }
+        self.flush_before(p.span.end.saturating_sub(1));
+        self.indent -= 1;
+        self.line(p.span.end.saturating_sub(1), p.span.end, "}".to_string());
+    }
+
+    fn rulebase(&mut self, rb: &RuleBaseAst) {
+        self.line(rb.span.start, rb.name.span.end, format!("rulebase {} {{", rb.name.name));
+        self.indent += 1;
+        for item in &rb.items {
+            match item {
+                RuleBaseItem::Universe(u) => {
+                    let head = format!(
+                        "{} {} in {}",
+                        if u.is_input { "input" } else { "output" },
+                        u.name.name,
+                        range(&u.range)
+                    );
+                    let terms = u
+                        .terms
+                        .iter()
+                        .map(|t| {
+                            let text = match &t.tri {
+                                None => t.name.name.clone(),
+                                Some([a, b, c]) => {
+                                    format!("{} tri({}, {}, {})", t.name.name, a.text, b.text, c.text)
+                                }
+                            };
+                            (t.span, text)
+                        })
+                        .collect();
+                    self.block(u.span, &head, terms);
+                }
+                RuleBaseItem::Rules(r) => {
+                    let rules = r
+                        .rules
+                        .iter()
+                        .map(|x| (x.span, format!("{} -> {}", x.input.name, x.output.name)))
+                        .collect();
+                    self.block(r.span, "rules", rules);
+                }
+                RuleBaseItem::Setting(s) => self.line(s.span.start, s.span.end, setting(s)),
+            }
+        }
+        self.flush_before(rb.span.end.saturating_sub(1));
+        self.indent -= 1;
+        self.line(rb.span.end.saturating_sub(1), rb.span.end, "}".to_string());
+    }
+}
+
+fn setting(s: &Setting) -> String {
+    format!("{} {}", s.key.name, value(&s.value))
+}
+
+fn value(v: &Value) -> String {
+    match v {
+        Value::Quantity(q) => quantity(q),
+        Value::Range(r) => range(r),
+        Value::Call(c) => match &c.args {
+            None => c.name.name.clone(),
+            Some(args) => {
+                let args: Vec<String> = args
+                    .iter()
+                    .map(|a| match (&a.key, &a.value) {
+                        (Some(k), Some(q)) => format!("{} {}", k.name, quantity(q)),
+                        (Some(k), None) => k.name.clone(),
+                        (None, Some(q)) => quantity(q),
+                        (None, None) => String::new(),
+                    })
+                    .collect();
+                format!("{}({})", c.name.name, args.join(", "))
+            }
+        },
+    }
+}
+
+fn quantity(q: &Quantity) -> String {
+    match &q.unit {
+        Some(u) => format!("{} {}", q.number.text, u.text),
+        None => q.number.text.clone(),
+    }
+}
+
+fn range(r: &RangeAst) -> String {
+    match r {
+        RangeAst::Dots { lo, hi, .. } => format!("{} .. {}", quantity(lo), quantity(hi)),
+        RangeAst::PlusMinus { half, .. } => format!("±{}", quantity(half)),
+    }
+}
