@@ -16,7 +16,7 @@ pub mod trajectory;
 
 pub use design::{DesignGains, DesignPlant};
 pub use disturbance::Disturbance;
-// pub use metrics::Metrics;
+pub use metrics::Metrics;
 pub use plant::{Aircraft, FullPlant, Gammas, Inputs, Trim};
-// pub use scenario::{fly, ActuatorLimits, Flight, PlantKind, Scenario};
+pub use scenario::{fly, ActuatorLimits, Flight, PlantKind, Scenario};
 pub use trajectory::Trajectory;

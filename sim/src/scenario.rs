@@ -1,0 +1,711 @@
+//! Scenarios of scenarios.md and the closed-loop runner [`fly`].
+use std::fmt;
+use std::sync::Arc;
+
+use fsmc_runtime::{Command, Controller, Reference, State};
+use nalgebra::Vector3;
+
+use crate::design::{DesignInputs, DesignPlant};
+use crate::disturbance::Disturbance;
+use crate::plant::{rotation, Aircraft, FullPlant, Inputs, TrimError};
+use crate::trajectory::{CsvTrajectory, Helix, HelixWide, Step, Tnl, Trajectory};
+
+/// Which plant a scenario flies (model.md §1 or §2).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PlantKind {
+    /// The 12-state 6-DoF plant; consumes δt and the surfaces.
+    Full,
+    /// The decoupled design plant (d = 0); consumes thrust U1 and the surfaces.
+    Design,
+}
+
+impl PlantKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            PlantKind::Full => "full",
+            PlantKind::Design => "design",
+        }
+    }
+}
+
+/// A reference step, for the settling-time metric: time [s], size (NED) [m].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepChange {
+    pub time: f64,
+    pub delta: [f64; 3],
+}
+
+/// One closed-loop test case.
+#[derive(Clone)]
+pub struct Scenario {
+    pub name: String,
+    pub plant: PlantKind,
+    pub aircraft: Aircraft,
+    pub trajectory: Arc<dyn Trajectory>,
+    /// Initial plant state: full `[pn pe pd u v w φ θ ψ p q r]`, design
+    /// `[pn pe pd vn ve vd φ θ ψ φ' θ' ψ']`.
+    pub initial: [f64; 12],
+    pub duration: f64,
+    /// Controller and plant step [s] (1 kHz).
+    pub dt: f64,
+    pub disturbance: Option<Disturbance>,
+    /// Steady wind in NED [m/s] (full plant only; the design plant has no air).
+    pub wind_ned: [f64; 3],
+    pub step: Option<StepChange>,
+    /// True when `initial` is a trim, whose air-relative velocity must be kept
+    /// when wind is added.
+    trimmed: bool,
+}
+
+impl fmt::Debug for Scenario {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Scenario")
+            .field("name", &self.name)
+            .field("plant", &self.plant)
+            .field("initial", &self.initial)
+            .field("duration", &self.duration)
+            .field("dt", &self.dt)
+            .field("disturbance", &self.disturbance.as_ref().map(|d| d.seed))
+            .field("wind_ned", &self.wind_ned)
+            .finish()
+    }
+}
+
+/// Why a scenario could not be built.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ScenarioError {
+    UnknownName(String),
+    /// The scenario exists only on the other plant.
+    WrongPlant { name: &'static str, plant: PlantKind },
+    Trim(TrimError),
+    BadTrajectory(String),
+}
+
+impl fmt::Display for ScenarioError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ScenarioError::UnknownName(n) => write!(
+                f,
+                "unknown scenario '{n}' (known: {})",
+                Scenario::NAMES.join(", ")
+            ),
+            ScenarioError::WrongPlant { name, plant } => {
+                write!(f, "scenario '{name}' is not defined on the {} plant", plant.name())
+            }
+            ScenarioError::Trim(e) => write!(f, "initial trim failed: {e}"),
+            ScenarioError::BadTrajectory(e) => write!(f, "trajectory: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for ScenarioError {}
+
+impl From<TrimError> for ScenarioError {
+    fn from(e: TrimError) -> Self {
+        ScenarioError::Trim(e)
+    }
+}
+
+/// The 1 kHz step of every scenario (scenarios.md).
+pub const DT: f64 = 0.001;
+
+impl Scenario {
+    /// Built-in scenario names.
+    pub const NAMES: [&'static str; 4] = ["helix", "helix-wide", "tnl", "step"];
+
+    fn base(name: &str, plant: PlantKind, aircraft: Aircraft, trajectory: Arc<dyn Trajectory>) -> Scenario {
+        Scenario {
+            name: name.to_string(),
+            plant,
+            aircraft,
+            duration: trajectory.duration(),
+            trajectory,
+            initial: [0.0; 12],
+            dt: DT,
+            disturbance: None,
+            wind_ned: [0.0; 3],
+            step: None,
+            trimmed: false,
+        }
+    }
+
+    /// A built-in scenario by name on `plant` (`None`: the scenario's own plant;
+    /// tnl and step default to the full plant).
+    pub fn by_name(name: &str, plant: Option<PlantKind>, aircraft: Aircraft) -> Result<Scenario, ScenarioError> {
+        match (name, plant) {
+            ("helix", None | Some(PlantKind::Design)) => Ok(Scenario::helix(aircraft)),
+            ("helix", Some(p)) => Err(ScenarioError::WrongPlant { name: "helix", plant: p }),
+            ("helix-wide", None | Some(PlantKind::Full)) => Scenario::helix_wide(aircraft),
+            ("helix-wide", Some(p)) => Err(ScenarioError::WrongPlant { name: "helix-wide", plant: p }),
+            ("tnl", p) => Ok(Scenario::tnl(aircraft, p.unwrap_or(PlantKind::Full))),
+            ("step", p) => Scenario::step(aircraft, p.unwrap_or(PlantKind::Full)),
+            _ => Err(ScenarioError::UnknownName(name.to_string())),
+        }
+    }
+
+    /// Thesis 5.2.1 on the design plant, from rest at the origin, level, ψ = 0.
+    pub fn helix(aircraft: Aircraft) -> Scenario {
+        Scenario::base("helix", PlantKind::Design, aircraft, Arc::new(Helix))
+    }
+
+    /// The flyable helix on the full plant, from the 20 m/s trim at
+    /// (0, 0, h = 100) heading north.
+    pub fn helix_wide(aircraft: Aircraft) -> Result<Scenario, ScenarioError> {
+        let mut s = Scenario::base("helix-wide", PlantKind::Full, aircraft, Arc::new(HelixWide));
+        s.initial = trim_state(&aircraft, [0.0, 0.0, -100.0], 0.0)?;
+        s.trimmed = true;
+        Ok(s)
+    }
+
+    /// Take-off, navigation, landing from the catapult release: (0, 0, −1.45),
+    /// θ = 15°, 15 m/s along the body axis (α = 0).
+    pub fn tnl(aircraft: Aircraft, plant: PlantKind) -> Scenario {
+        let mut s = Scenario::base("tnl", plant, aircraft, Arc::new(Tnl::new()));
+        let theta = 15f64.to_radians();
+        s.initial = match plant {
+            PlantKind::Full => [0.0, 0.0, -1.45, 15.0, 0.0, 0.0, 0.0, theta, 0.0, 0.0, 0.0, 0.0],
+            PlantKind::Design => {
+                let v = rotation(0.0, theta, 0.0) * Vector3::new(15.0, 0.0, 0.0);
+                [0.0, 0.0, -1.45, v.x, v.y, v.z, 0.0, theta, 0.0, 0.0, 0.0, 0.0]
+            }
+        };
+        s
+    }
+
+    /// The step response (thesis 5.5–5.6): design plant from rest at the
+    /// origin to (5, 5, h = 5); full plant from the 20 m/s trim at h = 100 with
+    /// a 10 m east / 10 m up shift of the line at t = 5 s.
+    pub fn step(aircraft: Aircraft, plant: PlantKind) -> Result<Scenario, ScenarioError> {
+        let traj = match plant {
+            PlantKind::Full => Step::Full,
+            PlantKind::Design => Step::Design,
+        };
+        let (time, delta) = traj.change();
+        let mut s = Scenario::base("step", plant, aircraft, Arc::new(traj));
+        s.step = Some(StepChange { time, delta });
+        if plant == PlantKind::Full {
+            s.initial = trim_state(&aircraft, [0.0, 0.0, -100.0], 0.0)?;
+            s.trimmed = true;
+        }
+        Ok(s)
+    }
+
+    /// A user trajectory on the full plant, starting in the 20 m/s wings-level
+    /// trim at its first point, heading along its first velocity.
+    pub fn from_trajectory(name: &str, aircraft: Aircraft, trajectory: CsvTrajectory) -> Result<Scenario, ScenarioError> {
+        if !(trajectory.duration() > 0.0) {
+            return Err(ScenarioError::BadTrajectory("duration is not positive".into()));
+        }
+        let r0 = trajectory.reference(0.0);
+        let v = r0.velocity;
+        let psi = if v[0].hypot(v[1]) > 1e-9 { v[1].atan2(v[0]) } else { 0.0 };
+        let mut s = Scenario::base(name, PlantKind::Full, aircraft, Arc::new(trajectory));
+        s.initial = trim_state(&aircraft, r0.position, psi)?;
+        s.trimmed = true;
+        Ok(s)
+    }
+
+    /// Adds the seeded random acceleration (10 ≤ t < 20 s).
+    pub fn with_disturbance(mut self, seed: u64) -> Scenario {
+        self.disturbance = Some(Disturbance::new(seed));
+        self
+    }
+
+    /// Adds a steady NED wind. A trimmed start keeps its airspeed (its ground
+    /// velocity gains the wind).
+    pub fn with_wind(mut self, wind_ned: [f64; 3]) -> Scenario {
+        if self.trimmed && self.plant == PlantKind::Full {
+            let x = &mut self.initial;
+            let old = Vector3::from(self.wind_ned);
+            let dw = rotation(x[6], x[7], x[8]).tr_mul(&(Vector3::from(wind_ned) - old));
+            x[3] += dw.x;
+            x[4] += dw.y;
+            x[5] += dw.z;
+        }
+        self.wind_ned = wind_ned;
+        self
+    }
+
+    /// Steps of the run (samples are `0..=steps()`).
+    pub fn steps(&self) -> usize {
+        (self.duration / self.dt).round().max(0.0) as usize
+    }
+}
+
+fn trim_state(a: &Aircraft, position: [f64; 3], psi: f64) -> Result<[f64; 12], ScenarioError> {
+    Ok(FullPlant::new(*a).trim(20.0)?.state_at(position, psi))
+}
+
+/// Actuator limits of the controller's spec (Table 4.2 for the thesis).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ActuatorLimits {
+    pub thrust_min: f64,
+    pub thrust_max: f64,
+    pub aileron_min: f64,
+    pub aileron_max: f64,
+    pub elevator_min: f64,
+    pub elevator_max: f64,
+    pub rudder_min: f64,
+    pub rudder_max: f64,
+}
+
+impl ActuatorLimits {
+    /// Table 4.2: 0 ≤ U1 ≤ 270 N, |δa|, |δe|, |δr| ≤ 0.92 rad.
+    pub const fn thesis() -> ActuatorLimits {
+        ActuatorLimits {
+            thrust_min: 0.0,
+            thrust_max: 270.0,
+            aileron_min: -0.92,
+            aileron_max: 0.92,
+            elevator_min: -0.92,
+            elevator_max: 0.92,
+            rudder_min: -0.92,
+            rudder_max: 0.92,
+        }
+    }
+
+    /// `[min, max]` of each actuator in [`Actuator::ALL`] order.
+    pub fn ranges(&self) -> [[f64; 2]; 4] {
+        [
+            [self.thrust_min, self.thrust_max],
+            [self.aileron_min, self.aileron_max],
+            [self.elevator_min, self.elevator_max],
+            [self.rudder_min, self.rudder_max],
+        ]
+    }
+}
+
+/// The four actuators of the metrics, in this order everywhere.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Actuator {
+    Thrust,
+    Aileron,
+    Elevator,
+    Rudder,
+}
+
+impl Actuator {
+    pub const ALL: [Actuator; 4] = [Actuator::Thrust, Actuator::Aileron, Actuator::Elevator, Actuator::Rudder];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Actuator::Thrust => "thrust",
+            Actuator::Aileron => "delta_a",
+            Actuator::Elevator => "delta_e",
+            Actuator::Rudder => "delta_r",
+        }
+    }
+
+    pub fn of(self, c: &Command) -> f64 {
+        match self {
+            Actuator::Thrust => c.thrust,
+            Actuator::Aileron => c.delta_a,
+            Actuator::Elevator => c.delta_e,
+            Actuator::Rudder => c.delta_r,
+        }
+    }
+}
+
+/// Slack before a command counts as beyond a limit (relative to the limit).
+pub const LIMIT_EPS: f64 = 1e-9;
+
+/// True when `v` lies within `[lo, hi]` up to [`LIMIT_EPS`].
+pub fn within(v: f64, lo: f64, hi: f64) -> bool {
+    v >= lo - LIMIT_EPS * lo.abs().max(1.0) && v <= hi + LIMIT_EPS * hi.abs().max(1.0)
+}
+
+/// One recorded 1 kHz step: the state at `t` and the command applied on
+/// `[t, t + dt)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    pub t: f64,
+    /// Plant state (its own layout, see [`Scenario::initial`]).
+    pub x: [f64; 12],
+    pub state: State,
+    pub reference: Reference,
+    pub command: Command,
+}
+
+/// Things a correct controller never does.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Defects {
+    /// Steps whose command was beyond a limit (by more than [`LIMIT_EPS`]).
+    pub limit_violations: usize,
+    /// Time and actuator of the first violation.
+    pub first_limit_violation: Option<(f64, &'static str)>,
+    /// Steps with a non-finite command or state.
+    pub non_finite: usize,
+    pub first_non_finite: Option<f64>,
+}
+
+impl Defects {
+    pub fn is_clean(&self) -> bool {
+        self.limit_violations == 0 && self.non_finite == 0
+    }
+}
+
+/// Why a flight was stopped early.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Divergence {
+    pub time: f64,
+    pub reason: String,
+}
+
+/// A flown scenario.
+#[derive(Clone, Debug)]
+pub struct Flight {
+    pub scenario: String,
+    pub plant: PlantKind,
+    pub dt: f64,
+    /// Scheduled duration [s] (the samples stop earlier if diverged).
+    pub duration: f64,
+    pub limits: ActuatorLimits,
+    pub step: Option<StepChange>,
+    pub samples: Vec<Sample>,
+    pub defects: Defects,
+    pub diverged: Option<Divergence>,
+}
+
+impl Flight {
+    /// Every 10th sample at 1 kHz (the 100 Hz log).
+    pub fn trace_100hz(&self) -> impl Iterator<Item = &Sample> {
+        let n = ((0.01 / self.dt).round() as usize).max(1);
+        self.samples.iter().step_by(n)
+    }
+
+    /// Flown to the end without divergence.
+    pub fn completed(&self) -> bool {
+        self.diverged.is_none()
+    }
+}
+
+/// Passed to the progress hook once per simulated second.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Progress {
+    pub t: f64,
+    pub duration: f64,
+    /// Current |p − p_d| [m].
+    pub e_tr: f64,
+}
+
+/// Position error beyond which a flight is abandoned [m].
+pub const MAX_POSITION_ERROR: f64 = 1000.0;
+/// Altitude below which a flight is abandoned [m] (far below the ground).
+pub const MIN_ALTITUDE: f64 = -100.0;
+/// Body speed beyond which a flight is abandoned [m/s].
+pub const MAX_SPEED: f64 = 500.0;
+
+enum Model {
+    Full(FullPlant),
+    Design(DesignPlant),
+}
+
+/// Flies `controller` (reset first) on `scenario`; see [`fly_with_progress`].
+pub fn fly(controller: &mut dyn Controller, scenario: &Scenario, limits: &ActuatorLimits) -> Flight {
+    fly_with_progress(controller, scenario, limits, None)
+}
+
+/// Flies the scenario at its dt: at each step the controller sees the
+/// plant's measurement and the reference, its command is checked against
+/// `limits` (a violation is a defect, applied unclipped), and the plant steps
+/// by RK4 with the command and the disturbance held. Stops early when the
+/// state becomes non-finite or absurd. `progress` is called every simulated
+/// second.
+pub fn fly_with_progress(
+    controller: &mut dyn Controller,
+    scenario: &Scenario,
+    limits: &ActuatorLimits,
+    mut progress: Option<&mut dyn FnMut(&Progress)>,
+) -> Flight {
+    controller.reset();
+    let model = match scenario.plant {
+        PlantKind::Full => Model::Full(FullPlant::new(scenario.aircraft).with_wind(scenario.wind_ned)),
+        PlantKind::Design => Model::Design(DesignPlant::new(&scenario.aircraft)),
+    };
+    let dt = scenario.dt;
+    let n = scenario.steps();
+    let per_second = ((1.0 / dt).round() as usize).max(1);
+    let on_grid = (dt - 0.001).abs() < 1e-15;
+    let mass = scenario.aircraft.mass;
+    let ranges = limits.ranges();
+    let mut flight = Flight {
+        scenario: scenario.name.clone(),
+        plant: scenario.plant,
+        dt,
+        duration: scenario.duration,
+        limits: *limits,
+        step: scenario.step,
+        samples: Vec::with_capacity(n + 1),
+        defects: Defects::default(),
+        diverged: None,
+    };
+    let mut x = scenario.initial;
+    for k in 0..=n {
+        let t = k as f64 * dt;
+        let state = match &model {
+            Model::Full(p) => p.measure(&x),
+            Model::Design(p) => p.measure(&x),
+        };
+        let reference = scenario.trajectory.reference(t);
+        let command = controller.step(&state, &reference, dt);
+        let e_tr = distance(&[x[0], x[1], x[2]], &reference.position);
+
+        let values = [command.thrust, command.delta_a, command.delta_e, command.delta_r];
+        let finite = values.iter().all(|v| v.is_finite())
+            && (scenario.plant == PlantKind::Design || command.delta_t.is_finite());
+        if !finite {
+            note_non_finite(&mut flight.defects, t);
+        } else {
+            let mut bad = Actuator::ALL
+                .iter()
+                .zip(values.iter().zip(&ranges))
+                .find(|(_, (v, r))| !within(**v, r[0], r[1]))
+                .map(|(a, _)| a.name());
+            if scenario.plant == PlantKind::Full && bad.is_none() && !within(command.delta_t, 0.0, 1.0) {
+                bad = Some("delta_t");
+            }
+            if let Some(name) = bad {
+                flight.defects.limit_violations += 1;
+                flight.defects.first_limit_violation.get_or_insert((t, name));
+            }
+        }
+        flight.samples.push(Sample {
+            t,
+            x,
+            state,
+            reference,
+            command,
+        });
+        if let Some(p) = progress.as_deref_mut() {
+            if k % per_second == 0 && k > 0 {
+                p(&Progress {
+                    t,
+                    duration: scenario.duration,
+                    e_tr,
+                });
+            }
+        }
+        if !finite {
+            flight.diverged = Some(Divergence {
+                time: t,
+                reason: "non-finite command".into(),
+            });
+            break;
+        }
+        if k == n {
+            break;
+        }
+
+        let a = match &scenario.disturbance {
+            Some(d) if on_grid => d.at_step(k),
+            Some(d) => d.at_time(t),
+            None => [0.0; 3],
+        };
+        let force = [mass * a[0], mass * a[1], mass * a[2]];
+        x = match &model {
+            Model::Full(p) => {
+                let u = Inputs {
+                    delta_e: command.delta_e,
+                    delta_a: command.delta_a,
+                    delta_r: command.delta_r,
+                    delta_t: command.delta_t,
+                };
+                p.step(&x, &u, &force, dt)
+            }
+            Model::Design(p) => {
+                let u = DesignInputs {
+                    thrust: command.thrust,
+                    delta_a: command.delta_a,
+                    delta_e: command.delta_e,
+                    delta_r: command.delta_r,
+                };
+                p.step(&x, &u, &force, dt)
+            }
+        };
+        let t_next = t + dt;
+        if let Some(reason) = absurd(&x, &scenario.trajectory.reference(t_next), scenario.plant) {
+            if reason.starts_with("non-finite") {
+                note_non_finite(&mut flight.defects, t_next);
+            }
+            flight.diverged = Some(Divergence { time: t_next, reason });
+            break;
+        }
+    }
+    flight
+}
+
+fn note_non_finite(d: &mut Defects, t: f64) {
+    d.non_finite += 1;
+    d.first_non_finite.get_or_insert(t);
+}
+
+fn distance(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+}
+
+/// Why the state is beyond saving, if it is.
+fn absurd(x: &[f64; 12], r: &Reference, plant: PlantKind) -> Option<String> {
+    if !x.iter().all(|v| v.is_finite()) {
+        return Some("non-finite state".into());
+    }
+    let e = distance(&[x[0], x[1], x[2]], &r.position);
+    if e > MAX_POSITION_ERROR {
+        return Some(format!("position error {e:.0} m > {MAX_POSITION_ERROR} m"));
+    }
+    if -x[2] < MIN_ALTITUDE {
+        return Some(format!("altitude {:.0} m, far below ground", -x[2]));
+    }
+    let speed = (x[3] * x[3] + x[4] * x[4] + x[5] * x[5]).sqrt();
+    if speed > MAX_SPEED {
+        return Some(format!("speed {speed:.0} m/s > {MAX_SPEED} m/s"));
+    }
+    if plant == PlantKind::Full && x[9..].iter().any(|w| w.abs() > 100.0) {
+        return Some("body rate > 100 rad/s".into());
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Holds a fixed command (for the trim) — a stand-in controller.
+    struct Hold(Command, usize);
+    impl Controller for Hold {
+        fn step(&mut self, _s: &State, _r: &Reference, _dt: f64) -> Command {
+            self.1 += 1;
+            self.0
+        }
+        fn reset(&mut self) {
+            self.1 = 0;
+        }
+    }
+
+    fn trim_command() -> Command {
+        let t = FullPlant::new(Aircraft::aerosonde()).trim(20.0).unwrap();
+        Command {
+            thrust: t.thrust,
+            delta_e: t.delta_e,
+            delta_t: t.delta_t,
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn trim_flies_the_first_seconds_of_step() {
+        let sc = Scenario::step(Aircraft::aerosonde(), PlantKind::Full).unwrap();
+        let mut c = Hold(trim_command(), 0);
+        let f = fly(&mut c, &sc, &ActuatorLimits::thesis());
+        assert!(f.completed() && f.defects.is_clean(), "{:?} {:?}", f.diverged, f.defects);
+        assert_eq!(f.samples.len(), 30_001);
+        assert_eq!(c.1, 30_001);
+        // Before the step the trim tracks the line exactly.
+        let s = &f.samples[4_000];
+        assert!((s.t - 4.0).abs() < 1e-12);
+        assert!((s.x[0] - s.reference.position[0]).abs() < 1e-6, "{}", s.x[0]);
+        assert!((s.state.va - 20.0).abs() < 1e-9);
+        assert_eq!(f.trace_100hz().count(), 3_001);
+        assert_eq!(f.step.unwrap().delta, [0.0, 10.0, -10.0]);
+    }
+
+    #[test]
+    fn limit_violations_are_defects_not_clipped() {
+        let sc = Scenario::step(Aircraft::aerosonde(), PlantKind::Full).unwrap();
+        let mut cmd = trim_command();
+        cmd.delta_a = 0.93;
+        let mut limits = ActuatorLimits::thesis();
+        limits.elevator_max = 0.92;
+        let f = fly(&mut Hold(cmd, 0), &sc, &limits);
+        assert_eq!(f.defects.first_limit_violation, Some((0.0, "delta_a")));
+        assert!(f.defects.limit_violations > 0);
+        // The roll really responds to 0.93 rad of aileron.
+        assert!(f.samples.iter().any(|s| s.x[6].abs() > 0.5));
+    }
+
+    #[test]
+    fn divergence_and_non_finite_stop_early() {
+        let sc = Scenario::step(Aircraft::aerosonde(), PlantKind::Full).unwrap();
+        let mut cmd = trim_command();
+        cmd.delta_e = f64::NAN;
+        let f = fly(&mut Hold(cmd, 0), &sc, &ActuatorLimits::thesis());
+        assert_eq!(f.defects.non_finite, 1);
+        assert_eq!(f.samples.len(), 1);
+        assert!(!f.completed());
+        // Zero thrust on the design plant: free fall until the reference is 1 km away… or
+        // the ground is far below: either way early.
+        let sc = Scenario::step(Aircraft::aerosonde(), PlantKind::Design).unwrap();
+        let f = fly(&mut Hold(Command::default(), 0), &sc, &ActuatorLimits::thesis());
+        let d = f.diverged.clone().unwrap();
+        assert!(d.reason.contains("altitude"), "{d:?}");
+        assert!(d.time < 5.0 && f.samples.len() < 5_000);
+    }
+
+    #[test]
+    fn design_plant_consumes_thrust_and_progress_ticks() {
+        let sc = Scenario::helix(Aircraft::aerosonde()).with_disturbance(7);
+        let a = Aircraft::aerosonde();
+        // Nose up, thrust = weight: hovers (no disturbance before 10 s).
+        let mut sc = sc;
+        sc.initial[7] = std::f64::consts::FRAC_PI_2;
+        sc.duration = 3.0;
+        let g = crate::design::DesignGains::at(&a, 20.0);
+        let cmd = Command {
+            thrust: a.mass * a.g,
+            delta_e: -g.g_theta2 * sc.initial[7] / g.g_theta3,
+            ..Default::default()
+        };
+        let mut ticks = Vec::new();
+        let mut hook = |p: &Progress| ticks.push(p.t);
+        let f = fly_with_progress(&mut Hold(cmd, 0), &sc, &ActuatorLimits::thesis(), Some(&mut hook));
+        assert_eq!(ticks, vec![1.0, 2.0, 3.0]);
+        let last = f.samples.last().unwrap();
+        assert!(last.x[..3].iter().all(|v| v.abs() < 1e-9), "{:?}", last.x);
+    }
+
+    #[test]
+    fn disturbance_is_applied_as_force() {
+        let a = Aircraft::aerosonde();
+        let mut sc = Scenario::step(a, PlantKind::Design).unwrap().with_disturbance(7);
+        sc.duration = 10.5;
+        sc.initial[7] = std::f64::consts::FRAC_PI_2;
+        let g = crate::design::DesignGains::at(&a, 20.0);
+        let cmd = Command {
+            thrust: a.mass * a.g,
+            delta_e: -g.g_theta2 * sc.initial[7] / g.g_theta3,
+            ..Default::default()
+        };
+        let f = fly(&mut Hold(cmd, 0), &sc, &ActuatorLimits::thesis());
+        let acc = Disturbance::new(7).levels()[0];
+        let last = f.samples.last().unwrap();
+        // Half a second of constant acceleration from rest: v = a t, p = a t²/2.
+        for i in 0..3 {
+            assert!((last.x[3 + i] - acc[i] * 0.5).abs() < 1e-9);
+            assert!((last.x[i] - acc[i] * 0.125).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn scenarios_by_name_and_initial_states() {
+        let a = Aircraft::aerosonde();
+        for name in Scenario::NAMES {
+            let s = Scenario::by_name(name, None, a).unwrap();
+            assert_eq!(s.dt, 0.001);
+            assert!(s.trajectory.reference(0.0).is_finite());
+        }
+        assert!(Scenario::by_name("helix", Some(PlantKind::Full), a).is_err());
+        assert!(Scenario::by_name("nope", None, a).is_err());
+        let t = Scenario::tnl(a, PlantKind::Design);
+        assert!((t.initial[3] - 15.0 * 15f64.to_radians().cos()).abs() < 1e-12);
+        assert!((t.initial[5] + 15.0 * 15f64.to_radians().sin()).abs() < 1e-12);
+        assert_eq!(Scenario::tnl(a, PlantKind::Full).duration, 84.5);
+        // Wind keeps the trimmed airspeed.
+        let s = Scenario::helix_wide(a).unwrap().with_wind([3.0, -2.0, 0.5]);
+        let p = FullPlant::new(a).with_wind(s.wind_ned);
+        assert!((p.air_data(&s.initial).0 - 20.0).abs() < 1e-12);
+        // A CSV trajectory heading east starts heading east.
+        let csv = "t,north,east,h\n0,0,0,50\n1,0,20,50\n2,0,40,50\n";
+        let s = Scenario::from_trajectory("user", a, CsvTrajectory::parse(csv).unwrap()).unwrap();
+        assert!((s.initial[8] - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+        assert_eq!(s.initial[2], -50.0);
+    }
+}
