@@ -1,0 +1,342 @@
+//! The control-law IR: a straight-line [`Program`] of scalar operations in
+//! SSA form (instruction `i` defines register `i`), with named constants,
+//! constant tables for the fuzzy kernels, and controller memory slots.
+//!
+//! Both backends (the interpreter and the Rust emitter) execute exactly these
+//! operations in this order and call the same `fsmc_runtime` kernels, so they
+//! agree bit for bit.
+
+use fsmc_dsl::model::SourceInfo;
+use fsmc_runtime::Channel;
+
+/// A register: the value defined by instruction `Reg.0`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Reg(pub u32);
+/// Index into [`Program::consts`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct ConstId(pub u32);
+/// Index into [`Program::tables`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct TableId(pub u32);
+/// Index into [`Program::memory`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct SlotId(pub u32);
+
+/// The type of a register or memory slot.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Ty {
+    F64,
+    Bool,
+    /// Instructions that define nothing (stores, outputs).
+    Unit,
+}
+
+/// An operand: a register, a named constant, or a literal (small exact
+/// numbers such as 0, 1, 0.5; booleans are `Lit(0.0)`/`Lit(1.0)` only in
+/// memory initialisers).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Operand {
+    Reg(Reg),
+    Const(ConstId),
+    Lit(f64),
+}
+
+/// A folded constant, emitted as `const NAME: f64 = <exact literal>;`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Const {
+    /// SCREAMING_SNAKE_CASE name, e.g. `G_PHI2_OVER_VA2`.
+    pub name: String,
+    pub value: f64,
+    /// What it is and where it comes from (`½ ρ S b C_pδa, model.md §2`).
+    pub doc: String,
+}
+
+/// A constant table for a fuzzy kernel.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Table {
+    pub name: String,
+    pub doc: String,
+    pub data: TableData,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum TableData {
+    Numbers(Vec<f64>),
+    /// Triangles `[a, b, c]`.
+    Triangles(Vec<[f64; 3]>),
+}
+
+/// One memory slot of the controller (a field of the generated struct).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Slot {
+    /// snake_case field name.
+    pub name: String,
+    pub ty: Ty,
+    /// Value after `new()`/`reset()` (`0.0`/`1.0` for booleans).
+    pub init: f64,
+    pub doc: String,
+}
+
+/// Fields of [`fsmc_runtime::State`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StateField {
+    Pn,
+    Pe,
+    Pd,
+    U,
+    V,
+    W,
+    Phi,
+    Theta,
+    Psi,
+    P,
+    Q,
+    R,
+    Va,
+    Alpha,
+    Beta,
+}
+
+impl StateField {
+    pub const ALL: [StateField; 15] = [
+        StateField::Pn,
+        StateField::Pe,
+        StateField::Pd,
+        StateField::U,
+        StateField::V,
+        StateField::W,
+        StateField::Phi,
+        StateField::Theta,
+        StateField::Psi,
+        StateField::P,
+        StateField::Q,
+        StateField::R,
+        StateField::Va,
+        StateField::Alpha,
+        StateField::Beta,
+    ];
+
+    /// The Rust field name.
+    pub const fn name(self) -> &'static str {
+        match self {
+            StateField::Pn => "pn",
+            StateField::Pe => "pe",
+            StateField::Pd => "pd",
+            StateField::U => "u",
+            StateField::V => "v",
+            StateField::W => "w",
+            StateField::Phi => "phi",
+            StateField::Theta => "theta",
+            StateField::Psi => "psi",
+            StateField::P => "p",
+            StateField::Q => "q",
+            StateField::R => "r",
+            StateField::Va => "va",
+            StateField::Alpha => "alpha",
+            StateField::Beta => "beta",
+        }
+    }
+
+    pub fn get(self, x: &fsmc_runtime::State) -> f64 {
+        match self {
+            StateField::Pn => x.pn,
+            StateField::Pe => x.pe,
+            StateField::Pd => x.pd,
+            StateField::U => x.u,
+            StateField::V => x.v,
+            StateField::W => x.w,
+            StateField::Phi => x.phi,
+            StateField::Theta => x.theta,
+            StateField::Psi => x.psi,
+            StateField::P => x.p,
+            StateField::Q => x.q,
+            StateField::R => x.r,
+            StateField::Va => x.va,
+            StateField::Alpha => x.alpha,
+            StateField::Beta => x.beta,
+        }
+    }
+}
+
+/// Fields of [`fsmc_runtime::Reference`]; the index is the NED axis.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RefField {
+    Position(u8),
+    Velocity(u8),
+    Acceleration(u8),
+    Roll,
+}
+
+impl RefField {
+    pub fn get(self, r: &fsmc_runtime::Reference) -> f64 {
+        match self {
+            RefField::Position(i) => r.position[i as usize % 3],
+            RefField::Velocity(i) => r.velocity[i as usize % 3],
+            RefField::Acceleration(i) => r.acceleration[i as usize % 3],
+            RefField::Roll => r.roll,
+        }
+    }
+}
+
+/// What a step reads.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Input {
+    State(StateField),
+    Reference(RefField),
+    Dt,
+}
+
+/// Fields of [`fsmc_runtime::Command`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OutputField {
+    Thrust,
+    DeltaA,
+    DeltaE,
+    DeltaR,
+    DeltaT,
+    Surface(Channel),
+    /// `attitude_reference[i]`: 0 φ_d, 1 θ_d, 2 ψ_d.
+    AttitudeReference(u8),
+    Held,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum UnOp {
+    Neg,
+    Abs,
+    Sqrt,
+    Sin,
+    Cos,
+    Asin,
+    Tanh,
+    Exp,
+    Sign,
+    WrapPi,
+    /// f64 → bool.
+    IsFinite,
+    /// bool → bool.
+    Not,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BinOp {
+    Add,
+    Sub,
+    Mul,
+    Div,
+    Atan2,
+    Min,
+    Max,
+    /// Comparisons, f64 × f64 → bool.
+    Lt,
+    Le,
+    Ge,
+    /// bool × bool → bool.
+    And,
+    Or,
+}
+
+impl BinOp {
+    pub fn is_comparison(self) -> bool {
+        matches!(self, BinOp::Lt | BinOp::Le | BinOp::Ge)
+    }
+}
+
+/// A fuzzy-kernel call (`fsmc_runtime::fuzzy`), on an input already clamped
+/// to the input universe.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Fuzzy {
+    /// `piecewise_linear(x, knots, values, slopes)`: centre of average of a
+    /// complementary partition.
+    Table {
+        knots: TableId,
+        values: TableId,
+        slopes: TableId,
+    },
+    /// `center_of_average(x, input, peaks)`.
+    CenterOfAverage { input: TableId, peaks: TableId },
+    /// `centroid(x, input, consequents, lo, hi)`.
+    Centroid {
+        input: TableId,
+        consequents: TableId,
+        lo: ConstId,
+        hi: ConstId,
+    },
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Op {
+    Input(Input),
+    Load(SlotId),
+    Un(UnOp, Operand),
+    Bin(BinOp, Operand, Operand),
+    /// `math::clamp(x, lo, hi)`.
+    Clamp(Operand, Operand, Operand),
+    /// `if c { a } else { b }`, c a bool.
+    Select(Operand, Operand, Operand),
+    Fuzzy(Fuzzy, Operand),
+    /// Write a memory slot (all stores come after every load).
+    Store(SlotId, Operand),
+    /// Set a field of the returned command.
+    Output(OutputField, Operand),
+}
+
+impl Op {
+    /// The operands read, in order.
+    pub fn operands(&self) -> impl Iterator<Item = Operand> {
+        let v: [Option<Operand>; 3] = match *self {
+            Op::Input(_) | Op::Load(_) => [None, None, None],
+            Op::Un(_, a) | Op::Fuzzy(_, a) | Op::Store(_, a) | Op::Output(_, a) => {
+                [Some(a), None, None]
+            }
+            Op::Bin(_, a, b) => [Some(a), Some(b), None],
+            Op::Clamp(a, b, c) | Op::Select(a, b, c) => [Some(a), Some(b), Some(c)],
+        };
+        v.into_iter().flatten()
+    }
+
+    /// Stores and outputs: kept even though nothing reads them.
+    pub fn is_effect(&self) -> bool {
+        matches!(self, Op::Store(..) | Op::Output(..))
+    }
+}
+
+/// One instruction; it defines register `Reg(index)` unless its type is `Unit`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Inst {
+    pub op: Op,
+    pub ty: Ty,
+    /// A domain name for the value (`s_roll`, `theta_d`); unnamed values may be
+    /// inlined by the emitter.
+    pub name: Option<String>,
+    /// A block comment shown before this instruction (`Roll surface, eq. 4.38`).
+    pub comment: Option<String>,
+}
+
+/// A lowered controller: the whole control law as straight-line code.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Program {
+    /// Rust type name of the controller.
+    pub name: String,
+    pub source: SourceInfo,
+    pub consts: Vec<Const>,
+    pub tables: Vec<Table>,
+    pub memory: Vec<Slot>,
+    pub insts: Vec<Inst>,
+}
+
+impl Program {
+    pub fn constant(&self, id: ConstId) -> &Const {
+        &self.consts[id.0 as usize]
+    }
+    pub fn table(&self, id: TableId) -> &Table {
+        &self.tables[id.0 as usize]
+    }
+    pub fn slot(&self, id: SlotId) -> &Slot {
+        &self.memory[id.0 as usize]
+    }
+    /// Looks a constant up by name.
+    pub fn const_named(&self, name: &str) -> Option<f64> {
+        self.consts.iter().find(|c| c.name == name).map(|c| c.value)
+    }
+}
