@@ -927,6 +927,7 @@ impl<'m> Lw<'m> {
                 let v0 = self.select(started, pv, ZERO);
                 let v0 = self.name(v0, &format!("{an}_f0_rate"));
                 let e0 = self.sub(x0, uin);
+                let e0 = self.name(e0, &format!("{an}_f0_err"));
                 let oe = self.mul(k_om, e0);
                 let kk = self.add(v0, oe);
                 let kdt = self.mul(kk, dt);
@@ -1106,11 +1107,7 @@ impl<'m> Lw<'m> {
         let achans = [Channel::Roll, Channel::Pitch, Channel::Yaw];
         let mut s_att = [ZERO; 3];
         let mut raw_cmd = [ZERO; 3];
-        let info = [
-            ("Roll", "eq. 4.38", "aileron δa"),
-            ("Pitch", "eq. 4.42", "elevator δe"),
-            ("Yaw", "eq. 4.46", "rudder δr"),
-        ];
+        let info = [("Roll",), ("Pitch",), ("Yaw",)];
         for i in 0..3 {
             let c = achans[i];
             let n = c.name();
@@ -1136,14 +1133,13 @@ impl<'m> Lw<'m> {
             let s = self.add(ed, ce);
             s_att[i] = self.name(s, &format!("s_{n}"));
 
-            self.comment(&format!(
-                "{} law ({}): {} = (θ̈_d − c ė − g1 ẏ{} − d̂) / g2 − k σ(s), model.md §3.5, {}",
-                info[i].0,
-                info[i].2,
-                ["delta_a", "delta_e", "delta_r"][i],
-                if i == 1 { " − gθ2 θ" } else { "" },
-                info[i].1
-            ));
+            self.comment(
+                [
+                    "Roll law (aileron): δa = (φ̈_d − cφ ėφ − gφ1 φ̇ − d̂φ) / gφ2 − kφ σ(sφ), model.md §3.5, eq. 4.38",
+                    "Pitch law (elevator): δe = (θ̈_d − cθ ėθ − gθ1 θ̇ − gθ2 θ − d̂θ) / gθ3 − kθ σ(sθ), model.md §3.5, eq. 4.42",
+                    "Yaw law (rudder): δr = (ψ̈_d − cψ ėψ − gψ1 ψ̇ − d̂ψ) / gψ2 − kψ σ(sψ), model.md §3.5, eq. 4.46",
+                ][i],
+            );
             let ced = self.mul(slope, ed);
             let mut num = if rddd == ZERO { self.neg(ced) } else { self.sub(rddd, ced) };
             let (g1, g2) = [(g_phi1, g_phi2), (g_theta1, g_theta3), (g_psi1, g_psi2)][i];
