@@ -1,5 +1,13 @@
-//! `fsmc plant trim` and `fsmc plant replay`.
+//! `fsmc plant trim` and `fsmc plant replay`: the reference plant on its own.
+//!
+//! Exit codes: 0 success, 1 bad data (unusable input file, no trim),
+//! 2 usage or I/O error.
+use std::path::PathBuf;
 use std::process::ExitCode;
+
+use fsmc_sim::csv::CsvErrorKind;
+use fsmc_sim::replay::{parse_inputs, parse_vector, replay, write_output};
+use fsmc_sim::{Aircraft, FullPlant};
 
 #[derive(clap::Subcommand)]
 pub enum PlantCommand {
@@ -9,9 +17,95 @@ pub enum PlantCommand {
         #[arg(long, default_value_t = 20.0)]
         airspeed: f64,
     },
+    /// Replay recorded inputs open loop through the full plant (Table 3.2).
+    Replay {
+        /// Initial state `pn,pe,pd,u,v,w,phi,theta,psi,p,q,r`.
+        #[arg(long, allow_hyphen_values = true)]
+        initial: String,
+        /// Input CSV with a header and at least t,delta_e,delta_a,delta_r,delta_t.
+        #[arg(long)]
+        inputs: PathBuf,
+        /// Step [s]: row k's inputs act on [t_k, t_k + dt).
+        #[arg(long, default_value_t = 0.01)]
+        dt: f64,
+        /// Steady wind `n,e,d` [m/s].
+        #[arg(long, allow_hyphen_values = true)]
+        wind: Option<String>,
+        /// Output CSV (one row per input row, the state at t_k).
+        #[arg(long)]
+        out: PathBuf,
+    },
 }
 
-pub fn run(_cmd: PlantCommand) -> ExitCode {
-    eprintln!("fsmc plant: not implemented yet");
-    ExitCode::from(2)
+pub fn run(cmd: PlantCommand) -> ExitCode {
+    match cmd {
+        PlantCommand::Trim { airspeed } => trim(airspeed),
+        PlantCommand::Replay {
+            initial,
+            inputs,
+            dt,
+            wind,
+            out,
+        } => run_replay(&initial, &inputs, dt, wind.as_deref(), &out),
+    }
+}
+
+fn trim(airspeed: f64) -> ExitCode {
+    let plant = FullPlant::new(Aircraft::aerosonde());
+    match plant.trim(airspeed) {
+        Ok(t) => {
+            println!("wings-level trim at Va = {} m/s (Table 3.2, g = 9.81)", t.va);
+            println!("  alpha   = {:.9} rad ({:.4} deg)", t.alpha, t.alpha.to_degrees());
+            println!("  theta   = {:.9} rad", t.theta);
+            println!("  u, w    = {:.9}, {:.9} m/s", t.state[3], t.state[5]);
+            println!("  delta_e = {:.9} rad", t.delta_e);
+            println!("  delta_t = {:.9}", t.delta_t);
+            println!("  thrust  = {:.6} N", t.thrust);
+            println!("  residual (max |state derivative| but position) = {:.1e}", t.residual);
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(if airspeed.is_finite() && airspeed > 0.0 { 1 } else { 2 })
+        }
+    }
+}
+
+fn run_replay(initial: &str, inputs: &PathBuf, dt: f64, wind: Option<&str>, out: &PathBuf) -> ExitCode {
+    let usage = |msg: String| {
+        eprintln!("error: {msg}");
+        ExitCode::from(2)
+    };
+    let x0: [f64; 12] = match parse_vector(initial, "--initial") {
+        Ok(v) => v,
+        Err(e) => return usage(e),
+    };
+    let wind: [f64; 3] = match wind.map(|w| parse_vector(w, "--wind")).transpose() {
+        Ok(w) => w.unwrap_or([0.0; 3]),
+        Err(e) => return usage(e),
+    };
+    if !(dt.is_finite() && dt > 0.0) {
+        return usage(format!("--dt {dt} must be positive"));
+    }
+    let text = match std::fs::read_to_string(inputs) {
+        Ok(t) => t,
+        Err(e) => return usage(format!("cannot read {}: {e}", inputs.display())),
+    };
+    let trace = match parse_inputs(&text) {
+        Ok(t) => t,
+        Err(e) => {
+            eprintln!("error: {}: {e}", inputs.display());
+            return ExitCode::from(if e.kind == CsvErrorKind::Io { 2 } else { 1 });
+        }
+    };
+    let plant = FullPlant::new(Aircraft::aerosonde()).with_wind(wind);
+    let states = replay(&plant, x0, &trace, dt);
+    if let Some(k) = states.iter().position(|x| !x.iter().all(|v| v.is_finite())) {
+        eprintln!("warning: the state became non-finite at row {} (t = {})", k + 2, trace.t[k]);
+    }
+    if let Err(e) = std::fs::write(out, write_output(&plant, &trace, &states)) {
+        return usage(format!("cannot write {}: {e}", out.display()));
+    }
+    eprintln!("{} rows written to {}", states.len(), out.display());
+    ExitCode::SUCCESS
 }

@@ -678,3 +678,38 @@ mod tests {
         assert!(close(al, (-2.0f64).atan2(20.0), 1e-15));
     }
 }
+
+#[cfg(test)]
+mod order_tests {
+    use super::*;
+
+    /// RK4 on the full plant: the error ratio is ≈ 16 when dt halves
+    /// (constant, off-trim inputs keep the right-hand side smooth).
+    #[test]
+    fn rk4_is_fourth_order_on_the_plant() {
+        let plant = FullPlant::new(Aircraft::aerosonde());
+        let trim = plant.trim(20.0).unwrap();
+        let u = Inputs {
+            delta_a: 0.05,
+            delta_e: trim.delta_e + 0.05,
+            delta_r: -0.02,
+            delta_t: 0.5,
+        };
+        let run = |n: usize| {
+            let dt = 2.0 / n as f64;
+            let mut x = trim.state;
+            for _ in 0..n {
+                x = plant.step(&x, &u, &[0.0; 3], dt);
+            }
+            x
+        };
+        let exact = run(6400);
+        let err = |n: usize| {
+            let x = run(n);
+            (0..12).map(|i| (x[i] - exact[i]).abs()).fold(0.0, f64::max)
+        };
+        let (e1, e2, e3) = (err(50), err(100), err(200));
+        let (r1, r2) = (e1 / e2, e2 / e3);
+        assert!((r1 - 16.0).abs() < 2.0 && (r2 - 16.0).abs() < 2.0, "ratios {r1} {r2}");
+    }
+}
