@@ -1,25 +1,161 @@
 //! `fsmc check` and `fsmc fmt`.
+//!
+//! Exit codes: 0 all specs valid, 1 some spec invalid (diagnostics on
+//! stderr), 2 usage or I/O error (a spec could not be read).
+use std::io::IsTerminal;
 use std::{path::PathBuf, process::ExitCode};
+
+use fsmc_dsl::model::{Allocation, Model, ReferenceDerivatives, RollReference, SwitchingLaw};
+use fsmc_runtime::Channel;
 
 #[derive(clap::Args)]
 pub struct CheckArgs {
     /// Spec files to check.
     #[arg(required = true)]
     pub specs: Vec<PathBuf>,
+    /// Print only diagnostics, no summary.
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 #[derive(clap::Args)]
 pub struct FmtArgs {
     /// Spec file to format.
     pub spec: PathBuf,
+    /// Rewrite the file in place instead of printing it.
+    #[arg(long)]
+    pub write: bool,
+    /// Exit 1 if the file is not in canonical form (prints nothing).
+    #[arg(long, conflicts_with = "write")]
+    pub check: bool,
 }
 
-pub fn run_check(_args: CheckArgs) -> ExitCode {
-    eprintln!("fsmc check: not implemented yet");
-    ExitCode::from(2)
+fn color() -> bool {
+    std::io::stderr().is_terminal()
 }
 
-pub fn run_fmt(_args: FmtArgs) -> ExitCode {
-    eprintln!("fsmc fmt: not implemented yet");
-    ExitCode::from(2)
+pub fn run_check(args: CheckArgs) -> ExitCode {
+    let mut code = 0u8;
+    for path in &args.specs {
+        match fsmc_dsl::load_file(path) {
+            Ok(loaded) => {
+                if !args.quiet {
+                    print!("{}", summary(&loaded.model));
+                }
+                if !loaded.warnings.is_empty() {
+                    eprint!("{}", loaded.warnings.render(color()));
+                }
+            }
+            Err(report) => {
+                eprint!("{}", report.render(color()));
+                code = code.max(if report.is_io() { 2 } else { 1 });
+            }
+        }
+    }
+    ExitCode::from(code)
+}
+
+pub fn run_fmt(args: FmtArgs) -> ExitCode {
+    let text = match fsmc_dsl::format_file(&args.spec) {
+        Ok(t) => t,
+        Err(report) => {
+            eprint!("{}", report.render(color()));
+            return ExitCode::from(if report.is_io() { 2 } else { 1 });
+        }
+    };
+    if args.check {
+        let same = std::fs::read_to_string(&args.spec).is_ok_and(|old| old == text);
+        return ExitCode::from(if same { 0 } else { 1 });
+    }
+    if args.write {
+        if let Err(e) = std::fs::write(&args.spec, text) {
+            eprintln!("error: cannot write `{}`: {e}", args.spec.display());
+            return ExitCode::from(2);
+        }
+        return ExitCode::SUCCESS;
+    }
+    print!("{text}");
+    ExitCode::SUCCESS
+}
+
+fn law(l: &SwitchingLaw, ch: Channel) -> String {
+    let rate = if (ch as usize) < 3 { "m/s" } else { "rad/s" };
+    match l {
+        SwitchingLaw::Sign => "sign".to_string(),
+        SwitchingLaw::Sat { width } => format!("sat(width {width} {rate})"),
+        SwitchingLaw::Tanh { eps } => format!("tanh(eps {eps} {rate})"),
+        SwitchingLaw::Fuzzy { rule_base, scale } => {
+            format!("fuzzy({}, scale {scale} {rate})", rule_base.name)
+        }
+    }
+}
+
+/// One screen per spec: plant, options, and per channel its law, slope,
+/// gain and the reachability sign rule g·k > 0 at the envelope's ends.
+pub fn summary(m: &Model) -> String {
+    use std::fmt::Write;
+    let p = &m.plant;
+    let (va0, va1) = (p.envelope.airspeed.min, p.envelope.airspeed.max);
+    let mut s = String::new();
+    let _ = writeln!(s, "{}: controller {} ✓", m.source.path, m.name);
+    let _ = writeln!(
+        s,
+        "  plant {}: m = {} kg, airspeed {va0} … {va1} m/s, alpha {:.1} … {:.1} deg",
+        p.name,
+        p.mass,
+        p.envelope.alpha.min.to_degrees(),
+        p.envelope.alpha.max.to_degrees()
+    );
+    let o = &m.options;
+    let alloc = match o.allocation {
+        Allocation::Thesis => "thesis",
+        Allocation::Lift => "lift",
+    };
+    let comp = match (o.compensate.position, o.compensate.attitude) {
+        (false, false) => "none",
+        (true, true) => "model",
+        (true, false) => "model(position)",
+        (false, true) => "model(attitude)",
+    };
+    let refd = match o.reference_derivatives {
+        ReferenceDerivatives::Zero => "zero".to_string(),
+        ReferenceDerivatives::Filter { omega } => format!("filter(omega {omega} rad/s)"),
+    };
+    let roll = match o.roll_reference {
+        RollReference::Zero => "zero",
+        RollReference::Trajectory => "trajectory",
+        RollReference::CoordinatedTurn => "coordinated_turn",
+    };
+    let _ = writeln!(
+        s,
+        "  options: allocation {alloc}, compensate {comp}, reference_derivatives {refd}, roll_reference {roll}"
+    );
+    let l = &m.limits;
+    let _ = writeln!(
+        s,
+        "  limits: thrust {} … {} N, aileron ±{}, elevator ±{}, rudder ±{} rad",
+        l.thrust.min,
+        l.thrust.max,
+        l.aileron.max,
+        l.elevator.max,
+        l.rudder.max
+    );
+    let _ = writeln!(s, "  channel  law                              slope  reachability (g at {va0} … {va1} m/s) and gain");
+    for ch in Channel::ALL {
+        let surf = m.surface(ch);
+        let (g0, g1) = (p.input_gain(ch, va0), p.input_gain(ch, va1));
+        let (unit, gain_unit) = if (ch as usize) < 3 { ("1/kg", "N") } else { ("1/s²", "rad") };
+        let sign = if g0 > 0.0 { "k > 0" } else { "k < 0" };
+        let ok = if g0 * surf.gain > 0.0 && g1 * surf.gain > 0.0 { "✓" } else { "✗" };
+        let _ = writeln!(
+            s,
+            "  {:<7}  {:<31}  {:<5}  g = {g0:+.4} … {g1:+.4} {unit} ⇒ {sign}  {ok} k = {} {gain_unit}",
+            ch.name(),
+            law(&surf.law, ch),
+            surf.slope,
+            surf.gain
+        );
+    }
+    let _ = writeln!(s, "  source: {} (sha256 {})", m.source.files.join(", "), &m.source.hash[..16]);
+    s
 }

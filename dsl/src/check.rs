@@ -111,7 +111,7 @@ pub(crate) fn suggest<'a>(name: &str, candidates: &[&'a str]) -> Option<&'a str>
     candidates
         .iter()
         .map(|c| (distance(name, c), *c))
-        .filter(|(d, c)| *d <= (c.len() / 3).max(1))
+        .filter(|(d, c)| c.len() > 2 && *d <= (c.len() / 3).max(1))
         .min_by_key(|(d, _)| *d)
         .map(|(_, c)| c)
 }
@@ -1040,7 +1040,7 @@ impl<'r> Checker<'r> {
         if let Some(x) = candidates.into_iter().find(|&x| fuzzy::total_membership(&rb.input.terms, x) <= 0.0) {
             self.emit(
                 Diag::error("E032", format!("gap in universe `{}`: no term covers {x}", u.name.name))
-                    .at(u.span, format!("every membership is 0 at {x}"))
+                    .at(u.name.span, format!("every membership is 0 at {x}"))
                     .help("make neighbouring triangles overlap: each foot at or beyond the next peak"),
             );
             return false;

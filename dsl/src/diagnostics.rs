@@ -207,3 +207,44 @@ fn buf_write(buf: &mut termcolor::Buffer, text: &str) {
     use std::io::Write;
     let _ = buf.write_all(text.as_bytes());
 }
+
+/// Every diagnostic code and what it means (README table; a test checks
+/// that each has a golden test).
+pub const CODES: &[(&str, &str)] = &[
+    ("E000", "cannot read the spec file (I/O error; the CLI exits 2)"),
+    ("E001", "syntax error: expected tokens"),
+    ("E002", "included plant file not found or unreadable"),
+    ("E003", "file structure: a spec holds exactly one controller, a plant file exactly one plant"),
+    ("E006", "the spec is not valid UTF-8"),
+    ("E010", "unknown name: section, coefficient, plant group, limit, surface, setting, option, switching law"),
+    ("E011", "duplicate definition: coefficient, group, block, surface, rule base, term, setting, plant"),
+    ("E012", "unknown rule base in `fuzzy(…)`"),
+    ("E013", "a rule names an unknown term"),
+    ("E014", "unknown value of a keyword setting (allocation, defuzzify, compensate, …)"),
+    ("E015", "missing plant coefficients"),
+    ("E016", "missing surfaces (all six are required)"),
+    ("E017", "missing limits (thrust, aileron, elevator, rudder)"),
+    ("E018", "missing required item: plant, slope/gain/switch, input/output/rules, surface name"),
+    ("E019", "wrong kind of value (range vs number vs name) or wrong arguments"),
+    ("E020", "unit of the wrong dimension, or unknown unit"),
+    ("E021", "number not finite (overflow such as 1e400, or division by zero in a fraction)"),
+    ("E030", "triangle not a ≤ b ≤ c (with a < c)"),
+    ("E031", "terms not in order of their peaks"),
+    ("E032", "gap in an input universe: a point where every membership is 0"),
+    ("E033", "generated and explicit terms mixed in one universe"),
+    ("E034", "generated terms: an odd count ≥ 3 is required"),
+    ("E037", "input term without a rule"),
+    ("E038", "two rules for one input term"),
+    ("E039", "rule base not sector-bounded: x·F(x) ≤ 0 for some x ≠ 0"),
+    ("E040", "empty range: min ≥ max (limits, envelope, universe)"),
+    ("E041", "surface slope ≤ 0 (not Hurwitz)"),
+    ("E042", "reachability: g·k ≤ 0, the switching gain has the wrong sign"),
+    ("E043", "channel not controllable: g = 0 (or changes sign) over the airspeed envelope"),
+    ("E050", "inertia not positive definite: Jx, Jy, Jz ≤ 0 or Jx·Jz ≤ Jxz²"),
+    ("E051", "non-positive mass, gravity, wing area, span, chord, air density or propeller constant"),
+    ("E052", "airspeed envelope includes 0 or is not positive"),
+    ("E053", "non-positive sat width, tanh eps, fuzzy scale or filter omega"),
+    ("E054", "conflicting options: roll_reference coordinated_turn ⇔ allocation lift"),
+    ("W001", "warning: maximum thrust below the weight m·g"),
+    ("W002", "lint: a fuzzy rule base that is exactly `sat` (evenly spaced, identity rules, centre of average)"),
+];

@@ -141,7 +141,7 @@ pub fn format_str(name: &str, text: &str) -> Result<String, Report> {
     }
 }
 
-/// Reads a spec: `E000` (I/O) when unreadable, `E006` when not UTF-8.
+/// Reads a spec: `E000` (I/O) when unreadable, then [`utf8`].
 fn read_spec(path: &Path, name: &str) -> Result<String, Report> {
     let bytes = std::fs::read(path).map_err(|e| {
         let mut r = Report::new();
@@ -151,14 +151,32 @@ fn read_spec(path: &Path, name: &str) -> Result<String, Report> {
         );
         r
     })?;
+    utf8(name, bytes)
+}
+
+/// `E006` when the bytes are not UTF-8.
+fn utf8(name: &str, bytes: Vec<u8>) -> Result<String, Report> {
     String::from_utf8(bytes).map_err(|e| {
         let mut r = Report::new();
         r.push(
-            Diag::error("E006", format!("`{name}` is not valid UTF-8 (invalid byte at offset {})", e.utf8_error().valid_up_to()))
-                .help("save the spec as UTF-8 text"),
+            Diag::error(
+                "E006",
+                format!(
+                    "`{name}` is not valid UTF-8 (invalid byte at offset {})",
+                    e.utf8_error().valid_up_to()
+                ),
+            )
+            .help("save the spec as UTF-8 text"),
         );
         r
     })
+}
+
+/// [`load_str`] for raw bytes (checks UTF-8 first, `E006`), as [`load_file`]
+/// does after reading; for tests and fuzzing with arbitrary input.
+pub fn load_bytes(name: &str, bytes: &[u8], loader: &dyn SourceLoader) -> Result<Loaded, Report> {
+    let text = utf8(name, bytes.to_vec())?;
+    load_str(name, &text, loader)
 }
 
 /// Include path relative to the including file's directory.

@@ -65,9 +65,24 @@ struct Builder {
 }
 
 impl Builder {
+    /// The pair's span without the whitespace and comments pest's implicit
+    /// skipping leaves at its end (before an optional part that did not match).
     fn span(&self, p: &Pair<'_, Rule>) -> Span {
         let s = p.as_span();
-        Span { file: self.file, start: s.start(), end: s.end() }
+        let start = s.start();
+        let mut end = start + s.as_str().trim_end().len();
+        let comments: Vec<(usize, usize)> = p
+            .clone()
+            .into_inner()
+            .filter(|c| c.as_rule() == Rule::COMMENT)
+            .map(|c| (c.as_span().start(), c.as_span().end()))
+            .collect();
+        for &(cs, ce) in comments.iter().rev() {
+            if ce >= end && cs >= start {
+                end = start + s.as_str()[..cs - start].trim_end().len();
+            }
+        }
+        Span { file: self.file, start, end }
     }
 
     fn ident(&self, p: Pair<'_, Rule>) -> Ident {
@@ -316,7 +331,8 @@ fn syntax_error(file: usize, text: &str, e: pest::error::Error<Rule>) -> Diag {
     };
     let expected = match &e.variant {
         ErrorVariant::ParsingError { positives, .. } => {
-            let mut names: Vec<&str> = positives.iter().map(|r| rule_name(*r)).collect();
+            let mut names: Vec<&str> =
+                positives.iter().map(|r| rule_name(*r)).filter(|n| !n.is_empty()).collect();
             names.sort_unstable();
             names.dedup();
             names
@@ -344,6 +360,9 @@ fn syntax_hint(rest: &str, expected: &[&str]) -> Option<String> {
     }
     if rest.starts_with('{') {
         return Some("blocks nest at most three deep: controller { plant { group { … } } }".into());
+    }
+    if rest.starts_with(|c: char| c.is_ascii_digit() || c == '-' || c == '+') && expected.contains(&"a name") {
+        return Some("a setting is `name value`; did the setting before this number lose its value?".into());
     }
     if rest.starts_with('.') {
         return Some("write numbers with a leading digit and digits after the point: `0.5`".into());
@@ -375,6 +394,8 @@ fn rule_name(r: Rule) -> &'static str {
         Rule::ident | Rule::block | Rule::group | Rule::setting | Rule::term | Rule::rule => "a name",
         Rule::call | Rule::arg => "a value",
         Rule::EOI => "end of file",
-        _ => "a token",
+        // Comments may appear anywhere; listing them helps no one.
+        Rule::COMMENT | Rule::line_comment | Rule::block_comment | Rule::WHITESPACE => "",
+        Rule::file | Rule::item | Rule::section | Rule::setting_value => "a token",
     }
 }
