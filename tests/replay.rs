@@ -6,7 +6,9 @@ use fsmc_sim::replay::{parse_inputs, replay};
 use fsmc_sim::{Aircraft, FullPlant};
 
 const DATA: &str = include_str!("data/open_loop_elevator.csv");
-const STATES: [&str; 12] = ["pn", "pe", "pd", "u", "v", "w", "phi", "theta", "psi", "p", "q", "r"];
+const STATES: [&str; 12] = [
+    "pn", "pe", "pd", "u", "v", "w", "phi", "theta", "psi", "p", "q", "r",
+];
 
 #[test]
 fn elevator_kick_matches_reference_run() {
@@ -26,13 +28,25 @@ fn elevator_kick_matches_reference_run() {
             }
         }
     }
-    eprintln!("largest deviation {:.3e} at row {} ({})", worst.0, worst.1, worst.2);
-    assert!(worst.0 < 1e-6, "row {} state {}: deviation {:e}", worst.1, worst.2, worst.0);
+    eprintln!(
+        "largest deviation {:.3e} at row {} ({})",
+        worst.0, worst.1, worst.2
+    );
+    assert!(
+        worst.0 < 1e-6,
+        "row {} state {}: deviation {:e}",
+        worst.1,
+        worst.2,
+        worst.0
+    );
     // The air data columns agree too.
     let va = table.column("Va").unwrap();
     let alpha = table.column("alpha").unwrap();
     for (k, x) in states.iter().enumerate() {
         let (v, a, _) = plant.air_data(x);
-        assert!((v - va[k]).abs() < 1e-6 && (a - alpha[k]).abs() < 1e-6, "row {k}");
+        assert!(
+            (v - va[k]).abs() < 1e-6 && (a - alpha[k]).abs() < 1e-6,
+            "row {k}"
+        );
     }
 }

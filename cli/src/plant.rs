@@ -54,24 +54,44 @@ fn trim(airspeed: f64) -> ExitCode {
     let plant = FullPlant::new(Aircraft::aerosonde());
     match plant.trim(airspeed) {
         Ok(t) => {
-            println!("wings-level trim at Va = {} m/s (Table 3.2, g = 9.81)", t.va);
-            println!("  alpha   = {:.9} rad ({:.4} deg)", t.alpha, t.alpha.to_degrees());
+            println!(
+                "wings-level trim at Va = {} m/s (Table 3.2, g = 9.81)",
+                t.va
+            );
+            println!(
+                "  alpha   = {:.9} rad ({:.4} deg)",
+                t.alpha,
+                t.alpha.to_degrees()
+            );
             println!("  theta   = {:.9} rad", t.theta);
             println!("  u, w    = {:.9}, {:.9} m/s", t.state[3], t.state[5]);
             println!("  delta_e = {:.9} rad", t.delta_e);
             println!("  delta_t = {:.9}", t.delta_t);
             println!("  thrust  = {:.6} N", t.thrust);
-            println!("  residual (max |state derivative| but position) = {:.1e}", t.residual);
+            println!(
+                "  residual (max |state derivative| but position) = {:.1e}",
+                t.residual
+            );
             ExitCode::SUCCESS
         }
         Err(e) => {
             eprintln!("error: {e}");
-            ExitCode::from(if airspeed.is_finite() && airspeed > 0.0 { 1 } else { 2 })
+            ExitCode::from(if airspeed.is_finite() && airspeed > 0.0 {
+                1
+            } else {
+                2
+            })
         }
     }
 }
 
-fn run_replay(initial: &str, inputs: &PathBuf, dt: f64, wind: Option<&str>, out: &PathBuf) -> ExitCode {
+fn run_replay(
+    initial: &str,
+    inputs: &PathBuf,
+    dt: f64,
+    wind: Option<&str>,
+    out: &PathBuf,
+) -> ExitCode {
     let usage = |msg: String| {
         eprintln!("error: {msg}");
         ExitCode::from(2)
@@ -101,7 +121,11 @@ fn run_replay(initial: &str, inputs: &PathBuf, dt: f64, wind: Option<&str>, out:
     let plant = FullPlant::new(Aircraft::aerosonde()).with_wind(wind);
     let states = replay(&plant, x0, &trace, dt);
     if let Some(k) = states.iter().position(|x| !x.iter().all(|v| v.is_finite())) {
-        eprintln!("warning: the state became non-finite at row {} (t = {})", k + 2, trace.t[k]);
+        eprintln!(
+            "warning: the state became non-finite at row {} (t = {})",
+            k + 2,
+            trace.t[k]
+        );
     }
     if let Err(e) = std::fs::write(out, write_output(&plant, &trace, &states)) {
         return usage(format!("cannot write {}: {e}", out.display()));

@@ -93,7 +93,10 @@ impl Table {
         let header: Vec<String> = head.split(',').map(|s| s.trim().to_string()).collect();
         for (i, h) in header.iter().enumerate() {
             if h.is_empty() {
-                return Err(CsvError::general(format!("header column {} is empty", i + 1)));
+                return Err(CsvError::general(format!(
+                    "header column {} is empty",
+                    i + 1
+                )));
             }
             if header[..i].contains(h) {
                 return Err(CsvError::at(1, h, "duplicate column name"));
@@ -147,7 +150,11 @@ impl Table {
                 match cell.parse::<f64>() {
                     Ok(v) if v.is_finite() => Ok(v),
                     Ok(_) => Err(CsvError::at(*line, name, format!("'{cell}' is not finite"))),
-                    Err(_) => Err(CsvError::at(*line, name, format!("'{cell}' is not a number"))),
+                    Err(_) => Err(CsvError::at(
+                        *line,
+                        name,
+                        format!("'{cell}' is not a number"),
+                    )),
                 }
             })
             .collect()
@@ -184,7 +191,10 @@ mod tests {
     #[test]
     fn errors_name_row_and_column() {
         assert!(Table::parse("").unwrap_err().to_string().contains("empty"));
-        assert!(Table::parse("a,b\n").unwrap_err().to_string().contains("no data"));
+        assert!(Table::parse("a,b\n")
+            .unwrap_err()
+            .to_string()
+            .contains("no data"));
         let e = Table::parse("a,b\n1\n").unwrap_err();
         assert_eq!(e.line, Some(2));
         let t = Table::parse("a,b\n1,2\n3,zz\n").unwrap();
@@ -192,7 +202,11 @@ mod tests {
         assert_eq!((e.line, e.column.as_deref()), (Some(3), Some("b")));
         assert!(e.to_string().contains("row 3") && e.to_string().contains("'b'"));
         let t = Table::parse("a,b\n1,NaN\n").unwrap();
-        assert!(t.column("b").unwrap_err().to_string().contains("not finite"));
+        assert!(t
+            .column("b")
+            .unwrap_err()
+            .to_string()
+            .contains("not finite"));
         assert!(t.column("c").unwrap_err().to_string().contains("missing"));
         let t = Table::parse("t\n0\n1\n1\n").unwrap();
         assert_eq!(t.require_increasing("t").unwrap_err().line, Some(4));

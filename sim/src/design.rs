@@ -100,7 +100,13 @@ impl DesignPlant {
     }
 
     /// One RK4 step, inputs held.
-    pub fn step(&self, x: &[f64; 12], u: &DesignInputs, force_ned: &[f64; 3], dt: f64) -> [f64; 12] {
+    pub fn step(
+        &self,
+        x: &[f64; 12],
+        u: &DesignInputs,
+        force_ned: &[f64; 3],
+        dt: f64,
+    ) -> [f64; 12] {
         rk4_step(x, dt, |y| self.derivatives(y, u, force_ned))
     }
 
@@ -112,7 +118,9 @@ impl DesignPlant {
         let vb = r.tr_mul(&Vector3::new(x[3], x[4], x[5]));
         let [p, q, rr] = body_rates(phi, theta, x[9], x[10], x[11]);
         fsmc_runtime::State::from_array(
-            [x[0], x[1], x[2], vb.x, vb.y, vb.z, phi, theta, psi, p, q, rr],
+            [
+                x[0], x[1], x[2], vb.x, vb.y, vb.z, phi, theta, psi, p, q, rr,
+            ],
             NOMINAL_AIRSPEED,
             theta,
             0.0,

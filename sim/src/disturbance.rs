@@ -85,7 +85,11 @@ mod tests {
         assert_eq!(a, b);
         assert_ne!(a, Disturbance::new(8));
         assert_eq!(a.levels().len(), 20);
-        assert!(a.levels().iter().flatten().all(|v| (-1.0..=1.0).contains(v)));
+        assert!(a
+            .levels()
+            .iter()
+            .flatten()
+            .all(|v| (-1.0..=1.0).contains(v)));
         assert_eq!(a.at_step(9_999), [0.0; 3]);
         assert_eq!(a.at_step(20_000), [0.0; 3]);
         assert_eq!(a.at_step(10_000), a.levels()[0]);

@@ -103,7 +103,10 @@ pub fn saturation_fraction(u: &[f64], lo: f64, hi: f64, eps: f64) -> f64 {
     if u.is_empty() {
         return 0.0;
     }
-    u.iter().filter(|&&v| v <= lo + eps || v >= hi - eps).count() as f64 / u.len() as f64
+    u.iter()
+        .filter(|&&v| v <= lo + eps || v >= hi - eps)
+        .count() as f64
+        / u.len() as f64
 }
 
 /// Largest |u|.
@@ -169,12 +172,15 @@ impl Metrics {
         };
         let settling_time = flight.step.and_then(|StepChange { time, delta }| {
             let mut worst = Some(0.0_f64);
-            for axis in 0..3 {
-                if delta[axis] == 0.0 {
+            for (axis, &d) in delta.iter().enumerate() {
+                if d == 0.0 {
                     continue;
                 }
-                let ea: Vec<f64> = s.iter().map(|x| x.x[axis] - x.reference.position[axis]).collect();
-                worst = match (worst, settling_time(&t, &ea, time, delta[axis])) {
+                let ea: Vec<f64> = s
+                    .iter()
+                    .map(|x| x.x[axis] - x.reference.position[axis])
+                    .collect();
+                worst = match (worst, settling_time(&t, &ea, time, d)) {
                     (Some(w), Some(v)) => Some(w.max(v)),
                     _ => None,
                 };
@@ -235,8 +241,14 @@ mod tests {
         // Step of 10 at t = 1: band 0.2.
         let e = [5.0, -10.0, 0.3, 0.1, -0.15];
         assert_eq!(settling_time(&t, &e, 1.0, 10.0), Some(1.0));
-        assert_eq!(settling_time(&t, &[0.0, 0.0, 0.0, 0.0, 0.3], 1.0, 10.0), None);
-        assert_eq!(settling_time(&t, &[9.0, 0.1, 0.0, 0.0, 0.0], 1.0, -10.0), Some(0.0));
+        assert_eq!(
+            settling_time(&t, &[0.0, 0.0, 0.0, 0.0, 0.3], 1.0, 10.0),
+            None
+        );
+        assert_eq!(
+            settling_time(&t, &[9.0, 0.1, 0.0, 0.0, 0.0], 1.0, -10.0),
+            Some(0.0)
+        );
     }
 
     #[test]
@@ -264,5 +276,53 @@ mod tests {
         assert_eq!(saturation_fraction(&u, -0.92, 0.92, 1e-9), 0.5);
         assert_eq!(rms(&[1.0, -1.0, 1.0, -1.0]), 1.0);
         assert_eq!(max_abs(&u), 0.92);
+    }
+}
+
+#[cfg(test)]
+mod flight_tests {
+    use super::*;
+    use crate::scenario::{fly, ActuatorLimits, PlantKind, Scenario};
+    use crate::{Aircraft, FullPlant};
+    use fsmc_runtime::{Command, Controller, Reference, State};
+
+    struct Hold(Command);
+    impl Controller for Hold {
+        fn step(&mut self, _s: &State, _r: &Reference, _dt: f64) -> Command {
+            self.0
+        }
+        fn reset(&mut self) {}
+    }
+
+    /// Holding the trim through the full step scenario: exact tracking for
+    /// 5 s, then the 10 m east / 10 m up offset is never removed.
+    #[test]
+    fn metrics_of_a_trim_hold_on_step() {
+        let a = Aircraft::aerosonde();
+        let t = FullPlant::new(a).trim(20.0).unwrap();
+        let cmd = Command {
+            thrust: t.thrust,
+            delta_e: t.delta_e,
+            delta_t: t.delta_t,
+            ..Default::default()
+        };
+        let sc = Scenario::step(a, PlantKind::Full).unwrap();
+        let f = fly(&mut Hold(cmd), &sc, &ActuatorLimits::thesis());
+        let m = Metrics::of(&f);
+        let off = 200f64.sqrt();
+        assert_eq!(m.samples, 30_001);
+        assert!((m.flown - 30.0).abs() < 1e-9);
+        assert!((m.steady_state_error - off).abs() < 1e-4);
+        // 25 s of 200 m² out of 30 s.
+        assert!((m.mste - 200.0 * 25.0 / 30.0).abs() < 0.02, "{}", m.mste);
+        assert_eq!(m.settling_time, None);
+        assert!(m.has_step && m.completed && m.limit_violations == 0);
+        let thrust = m.actuators[0];
+        assert_eq!(
+            (thrust.chattering_index, thrust.sign_changes_per_s),
+            (0.0, 0.0)
+        );
+        assert!((thrust.rms - t.thrust).abs() < 1e-9 && thrust.limit_abs == 270.0);
+        assert_eq!(m.actuators[1].saturation_fraction, 0.0);
     }
 }

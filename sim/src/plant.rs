@@ -418,7 +418,7 @@ impl FullPlant {
             }
         }
         // Newton may stop one ulp short of 1e-15 steps; accept a tiny residual.
-        if !converged && !(al.is_finite() && fz(al).abs() < 1e-9) {
+        if !converged && (!al.is_finite() || fz(al).abs() >= 1e-9) {
             return Err(TrimError::NoConvergence(va));
         }
         let delta_e = de(al);
@@ -579,9 +579,18 @@ mod tests {
         for _ in 0..1000 {
             x = plant.step(&x, &t.inputs, &[0.0; 3], 0.01);
         }
-        assert!(close(x[0], t.state[3] * t.alpha.cos() * 10.0 + t.state[5] * t.alpha.sin() * 10.0, 1e-8));
-        for i in 1..12 {
-            assert!(close(x[i], t.state[i], 1e-9), "state {i}: {} vs {}", x[i], t.state[i]);
+        assert!(close(
+            x[0],
+            t.state[3] * t.alpha.cos() * 10.0 + t.state[5] * t.alpha.sin() * 10.0,
+            1e-8
+        ));
+        for (i, (xi, ti)) in x.iter().zip(&t.state).enumerate().skip(1) {
+            assert!(
+                close(*xi, *ti, 1e-9),
+                "state {i}: {} vs {}",
+                x[i],
+                t.state[i]
+            );
         }
     }
 
@@ -628,7 +637,9 @@ mod tests {
         let plant = FullPlant::new(a);
         let (u0, w0) = (12.0, -3.0);
         let theta: f64 = 0.2;
-        let mut x = [0.0, 0.0, -100.0, u0, 0.0, w0, 0.0, theta, 0.4, 0.0, 0.0, 0.0];
+        let mut x = [
+            0.0, 0.0, -100.0, u0, 0.0, w0, 0.0, theta, 0.4, 0.0, 0.0, 0.0,
+        ];
         let inputs = Inputs::default();
         let dt = 0.01;
         for _ in 0..500 {
@@ -637,7 +648,8 @@ mod tests {
         let t = 5.0;
         let r = rotation(0.0, theta, 0.4);
         let v0 = r * Vector3::new(u0, 0.0, w0);
-        let pos = Vector3::new(0.0, 0.0, -100.0) + v0 * t + Vector3::new(0.0, 0.0, 0.5 * a.g * t * t);
+        let pos =
+            Vector3::new(0.0, 0.0, -100.0) + v0 * t + Vector3::new(0.0, 0.0, 0.5 * a.g * t * t);
         let vel = v0 + Vector3::new(0.0, 0.0, a.g * t);
         let vb = r.transpose() * vel;
         for i in 0..3 {
@@ -710,6 +722,9 @@ mod order_tests {
         };
         let (e1, e2, e3) = (err(50), err(100), err(200));
         let (r1, r2) = (e1 / e2, e2 / e3);
-        assert!((r1 - 16.0).abs() < 2.0 && (r2 - 16.0).abs() < 2.0, "ratios {r1} {r2}");
+        assert!(
+            (r1 - 16.0).abs() < 2.0 && (r2 - 16.0).abs() < 2.0,
+            "ratios {r1} {r2}"
+        );
     }
 }

@@ -35,7 +35,12 @@ pub fn parse_inputs(text: &str) -> Result<InputTrace, CsvError> {
 }
 
 /// The state at every input row, starting from `initial` at row 0.
-pub fn replay(plant: &FullPlant, initial: [f64; 12], trace: &InputTrace, dt: f64) -> Vec<[f64; 12]> {
+pub fn replay(
+    plant: &FullPlant,
+    initial: [f64; 12],
+    trace: &InputTrace,
+    dt: f64,
+) -> Vec<[f64; 12]> {
     let mut x = initial;
     let mut out = Vec::with_capacity(trace.inputs.len());
     for (i, u) in trace.inputs.iter().enumerate() {
@@ -72,13 +77,21 @@ pub fn write_output(plant: &FullPlant, trace: &InputTrace, states: &[[f64; 12]])
 pub fn parse_vector<const N: usize>(text: &str, what: &str) -> Result<[f64; N], String> {
     let parts: Vec<&str> = text.split(',').map(str::trim).collect();
     if parts.len() != N {
-        return Err(format!("{what}: expected {N} comma-separated numbers, got {}", parts.len()));
+        return Err(format!(
+            "{what}: expected {N} comma-separated numbers, got {}",
+            parts.len()
+        ));
     }
     let mut out = [0.0; N];
     for (i, p) in parts.iter().enumerate() {
         out[i] = match p.parse::<f64>() {
             Ok(v) if v.is_finite() => v,
-            _ => return Err(format!("{what}: item {} '{p}' is not a finite number", i + 1)),
+            _ => {
+                return Err(format!(
+                    "{what}: item {} '{p}' is not a finite number",
+                    i + 1
+                ))
+            }
         };
     }
     Ok(out)
@@ -91,7 +104,10 @@ mod tests {
 
     #[test]
     fn parses_any_column_order_and_ignores_extras() {
-        let tr = parse_inputs("delta_t, note, t,delta_r,delta_a,delta_e\n0.3,x,0,0,0,-0.1\n0.3,y,0.01,0,0,-0.2\n").unwrap();
+        let tr = parse_inputs(
+            "delta_t, note, t,delta_r,delta_a,delta_e\n0.3,x,0,0,0,-0.1\n0.3,y,0.01,0,0,-0.2\n",
+        )
+        .unwrap();
         assert_eq!(tr.t, vec![0.0, 0.01]);
         assert_eq!(tr.inputs[1].delta_e, -0.2);
         assert_eq!(tr.inputs[0].delta_t, 0.3);
@@ -101,14 +117,19 @@ mod tests {
     fn bad_files_are_errors() {
         let e = parse_inputs("t,delta_e,delta_a,delta_r\n0,0,0,0\n").unwrap_err();
         assert_eq!(e.column.as_deref(), Some("delta_t"));
-        let e = parse_inputs("t,delta_e,delta_a,delta_r,delta_t\n0,0,0,0,0\n0.01,0,nan,0,0\n").unwrap_err();
+        let e = parse_inputs("t,delta_e,delta_a,delta_r,delta_t\n0,0,0,0,0\n0.01,0,nan,0,0\n")
+            .unwrap_err();
         assert_eq!((e.line, e.column.as_deref()), (Some(3), Some("delta_a")));
-        let e = parse_inputs("t,delta_e,delta_a,delta_r,delta_t\n0.02,0,0,0,0\n0.01,0,0,0,0\n").unwrap_err();
+        let e = parse_inputs("t,delta_e,delta_a,delta_r,delta_t\n0.02,0,0,0,0\n0.01,0,0,0,0\n")
+            .unwrap_err();
         assert_eq!((e.line, e.column.as_deref()), (Some(3), Some("t")));
         assert!(parse_inputs("").is_err());
         assert!(parse_vector::<3>("1,2", "wind").is_err());
         assert!(parse_vector::<3>("1,2,inf", "wind").is_err());
-        assert_eq!(parse_vector::<3>(" 1, 2 ,3", "wind").unwrap(), [1.0, 2.0, 3.0]);
+        assert_eq!(
+            parse_vector::<3>(" 1, 2 ,3", "wind").unwrap(),
+            [1.0, 2.0, 3.0]
+        );
     }
 
     #[test]

@@ -76,7 +76,10 @@ impl fmt::Debug for Scenario {
 pub enum ScenarioError {
     UnknownName(String),
     /// The scenario exists only on the other plant.
-    WrongPlant { name: &'static str, plant: PlantKind },
+    WrongPlant {
+        name: &'static str,
+        plant: PlantKind,
+    },
     Trim(TrimError),
     BadTrajectory(String),
 }
@@ -90,7 +93,11 @@ impl fmt::Display for ScenarioError {
                 Scenario::NAMES.join(", ")
             ),
             ScenarioError::WrongPlant { name, plant } => {
-                write!(f, "scenario '{name}' is not defined on the {} plant", plant.name())
+                write!(
+                    f,
+                    "scenario '{name}' is not defined on the {} plant",
+                    plant.name()
+                )
             }
             ScenarioError::Trim(e) => write!(f, "initial trim failed: {e}"),
             ScenarioError::BadTrajectory(e) => write!(f, "trajectory: {e}"),
@@ -113,7 +120,12 @@ impl Scenario {
     /// Built-in scenario names.
     pub const NAMES: [&'static str; 4] = ["helix", "helix-wide", "tnl", "step"];
 
-    fn base(name: &str, plant: PlantKind, aircraft: Aircraft, trajectory: Arc<dyn Trajectory>) -> Scenario {
+    fn base(
+        name: &str,
+        plant: PlantKind,
+        aircraft: Aircraft,
+        trajectory: Arc<dyn Trajectory>,
+    ) -> Scenario {
         Scenario {
             name: name.to_string(),
             plant,
@@ -131,12 +143,22 @@ impl Scenario {
 
     /// A built-in scenario by name on `plant` (`None`: the scenario's own plant;
     /// tnl and step default to the full plant).
-    pub fn by_name(name: &str, plant: Option<PlantKind>, aircraft: Aircraft) -> Result<Scenario, ScenarioError> {
+    pub fn by_name(
+        name: &str,
+        plant: Option<PlantKind>,
+        aircraft: Aircraft,
+    ) -> Result<Scenario, ScenarioError> {
         match (name, plant) {
             ("helix", None | Some(PlantKind::Design)) => Ok(Scenario::helix(aircraft)),
-            ("helix", Some(p)) => Err(ScenarioError::WrongPlant { name: "helix", plant: p }),
+            ("helix", Some(p)) => Err(ScenarioError::WrongPlant {
+                name: "helix",
+                plant: p,
+            }),
             ("helix-wide", None | Some(PlantKind::Full)) => Scenario::helix_wide(aircraft),
-            ("helix-wide", Some(p)) => Err(ScenarioError::WrongPlant { name: "helix-wide", plant: p }),
+            ("helix-wide", Some(p)) => Err(ScenarioError::WrongPlant {
+                name: "helix-wide",
+                plant: p,
+            }),
             ("tnl", p) => Ok(Scenario::tnl(aircraft, p.unwrap_or(PlantKind::Full))),
             ("step", p) => Scenario::step(aircraft, p.unwrap_or(PlantKind::Full)),
             _ => Err(ScenarioError::UnknownName(name.to_string())),
@@ -163,10 +185,14 @@ impl Scenario {
         let mut s = Scenario::base("tnl", plant, aircraft, Arc::new(Tnl::new()));
         let theta = 15f64.to_radians();
         s.initial = match plant {
-            PlantKind::Full => [0.0, 0.0, -1.45, 15.0, 0.0, 0.0, 0.0, theta, 0.0, 0.0, 0.0, 0.0],
+            PlantKind::Full => [
+                0.0, 0.0, -1.45, 15.0, 0.0, 0.0, 0.0, theta, 0.0, 0.0, 0.0, 0.0,
+            ],
             PlantKind::Design => {
                 let v = rotation(0.0, theta, 0.0) * Vector3::new(15.0, 0.0, 0.0);
-                [0.0, 0.0, -1.45, v.x, v.y, v.z, 0.0, theta, 0.0, 0.0, 0.0, 0.0]
+                [
+                    0.0, 0.0, -1.45, v.x, v.y, v.z, 0.0, theta, 0.0, 0.0, 0.0, 0.0,
+                ]
             }
         };
         s
@@ -192,13 +218,23 @@ impl Scenario {
 
     /// A user trajectory on the full plant, starting in the 20 m/s wings-level
     /// trim at its first point, heading along its first velocity.
-    pub fn from_trajectory(name: &str, aircraft: Aircraft, trajectory: CsvTrajectory) -> Result<Scenario, ScenarioError> {
-        if !(trajectory.duration() > 0.0) {
-            return Err(ScenarioError::BadTrajectory("duration is not positive".into()));
+    pub fn from_trajectory(
+        name: &str,
+        aircraft: Aircraft,
+        trajectory: CsvTrajectory,
+    ) -> Result<Scenario, ScenarioError> {
+        if trajectory.duration().is_nan() || trajectory.duration() <= 0.0 {
+            return Err(ScenarioError::BadTrajectory(
+                "duration is not positive".into(),
+            ));
         }
         let r0 = trajectory.reference(0.0);
         let v = r0.velocity;
-        let psi = if v[0].hypot(v[1]) > 1e-9 { v[1].atan2(v[0]) } else { 0.0 };
+        let psi = if v[0].hypot(v[1]) > 1e-9 {
+            v[1].atan2(v[0])
+        } else {
+            0.0
+        };
         let mut s = Scenario::base(name, PlantKind::Full, aircraft, Arc::new(trajectory));
         s.initial = trim_state(&aircraft, r0.position, psi)?;
         s.trimmed = true;
@@ -285,7 +321,12 @@ pub enum Actuator {
 }
 
 impl Actuator {
-    pub const ALL: [Actuator; 4] = [Actuator::Thrust, Actuator::Aileron, Actuator::Elevator, Actuator::Rudder];
+    pub const ALL: [Actuator; 4] = [
+        Actuator::Thrust,
+        Actuator::Aileron,
+        Actuator::Elevator,
+        Actuator::Rudder,
+    ];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -395,13 +436,18 @@ pub const MIN_ALTITUDE: f64 = -100.0;
 /// Body speed beyond which a flight is abandoned [m/s].
 pub const MAX_SPEED: f64 = 500.0;
 
+#[allow(clippy::large_enum_variant)] // one per flight, never moved in the loop
 enum Model {
     Full(FullPlant),
     Design(DesignPlant),
 }
 
 /// Flies `controller` (reset first) on `scenario`; see [`fly_with_progress`].
-pub fn fly(controller: &mut dyn Controller, scenario: &Scenario, limits: &ActuatorLimits) -> Flight {
+pub fn fly(
+    controller: &mut dyn Controller,
+    scenario: &Scenario,
+    limits: &ActuatorLimits,
+) -> Flight {
     fly_with_progress(controller, scenario, limits, None)
 }
 
@@ -419,7 +465,9 @@ pub fn fly_with_progress(
 ) -> Flight {
     controller.reset();
     let model = match scenario.plant {
-        PlantKind::Full => Model::Full(FullPlant::new(scenario.aircraft).with_wind(scenario.wind_ned)),
+        PlantKind::Full => {
+            Model::Full(FullPlant::new(scenario.aircraft).with_wind(scenario.wind_ned))
+        }
         PlantKind::Design => Model::Design(DesignPlant::new(&scenario.aircraft)),
     };
     let dt = scenario.dt;
@@ -450,7 +498,12 @@ pub fn fly_with_progress(
         let command = controller.step(&state, &reference, dt);
         let e_tr = distance(&[x[0], x[1], x[2]], &reference.position);
 
-        let values = [command.thrust, command.delta_a, command.delta_e, command.delta_r];
+        let values = [
+            command.thrust,
+            command.delta_a,
+            command.delta_e,
+            command.delta_r,
+        ];
         let finite = values.iter().all(|v| v.is_finite())
             && (scenario.plant == PlantKind::Design || command.delta_t.is_finite());
         if !finite {
@@ -461,12 +514,18 @@ pub fn fly_with_progress(
                 .zip(values.iter().zip(&ranges))
                 .find(|(_, (v, r))| !within(**v, r[0], r[1]))
                 .map(|(a, _)| a.name());
-            if scenario.plant == PlantKind::Full && bad.is_none() && !within(command.delta_t, 0.0, 1.0) {
+            if scenario.plant == PlantKind::Full
+                && bad.is_none()
+                && !within(command.delta_t, 0.0, 1.0)
+            {
                 bad = Some("delta_t");
             }
             if let Some(name) = bad {
                 flight.defects.limit_violations += 1;
-                flight.defects.first_limit_violation.get_or_insert((t, name));
+                flight
+                    .defects
+                    .first_limit_violation
+                    .get_or_insert((t, name));
             }
         }
         flight.samples.push(Sample {
@@ -527,7 +586,10 @@ pub fn fly_with_progress(
             if reason.starts_with("non-finite") {
                 note_non_finite(&mut flight.defects, t_next);
             }
-            flight.diverged = Some(Divergence { time: t_next, reason });
+            flight.diverged = Some(Divergence {
+                time: t_next,
+                reason,
+            });
             break;
         }
     }
@@ -596,13 +658,22 @@ mod tests {
         let sc = Scenario::step(Aircraft::aerosonde(), PlantKind::Full).unwrap();
         let mut c = Hold(trim_command(), 0);
         let f = fly(&mut c, &sc, &ActuatorLimits::thesis());
-        assert!(f.completed() && f.defects.is_clean(), "{:?} {:?}", f.diverged, f.defects);
+        assert!(
+            f.completed() && f.defects.is_clean(),
+            "{:?} {:?}",
+            f.diverged,
+            f.defects
+        );
         assert_eq!(f.samples.len(), 30_001);
         assert_eq!(c.1, 30_001);
         // Before the step the trim tracks the line exactly.
         let s = &f.samples[4_000];
         assert!((s.t - 4.0).abs() < 1e-12);
-        assert!((s.x[0] - s.reference.position[0]).abs() < 1e-6, "{}", s.x[0]);
+        assert!(
+            (s.x[0] - s.reference.position[0]).abs() < 1e-6,
+            "{}",
+            s.x[0]
+        );
         assert!((s.state.va - 20.0).abs() < 1e-9);
         assert_eq!(f.trace_100hz().count(), 3_001);
         assert_eq!(f.step.unwrap().delta, [0.0, 10.0, -10.0]);
@@ -634,7 +705,11 @@ mod tests {
         // Zero thrust on the design plant: free fall until the reference is 1 km away… or
         // the ground is far below: either way early.
         let sc = Scenario::step(Aircraft::aerosonde(), PlantKind::Design).unwrap();
-        let f = fly(&mut Hold(Command::default(), 0), &sc, &ActuatorLimits::thesis());
+        let f = fly(
+            &mut Hold(Command::default(), 0),
+            &sc,
+            &ActuatorLimits::thesis(),
+        );
         let d = f.diverged.clone().unwrap();
         assert!(d.reason.contains("altitude"), "{d:?}");
         assert!(d.time < 5.0 && f.samples.len() < 5_000);
@@ -656,7 +731,12 @@ mod tests {
         };
         let mut ticks = Vec::new();
         let mut hook = |p: &Progress| ticks.push(p.t);
-        let f = fly_with_progress(&mut Hold(cmd, 0), &sc, &ActuatorLimits::thesis(), Some(&mut hook));
+        let f = fly_with_progress(
+            &mut Hold(cmd, 0),
+            &sc,
+            &ActuatorLimits::thesis(),
+            Some(&mut hook),
+        );
         assert_eq!(ticks, vec![1.0, 2.0, 3.0]);
         let last = f.samples.last().unwrap();
         assert!(last.x[..3].iter().all(|v| v.abs() < 1e-9), "{:?}", last.x);
@@ -665,7 +745,9 @@ mod tests {
     #[test]
     fn disturbance_is_applied_as_force() {
         let a = Aircraft::aerosonde();
-        let mut sc = Scenario::step(a, PlantKind::Design).unwrap().with_disturbance(7);
+        let mut sc = Scenario::step(a, PlantKind::Design)
+            .unwrap()
+            .with_disturbance(7);
         sc.duration = 10.5;
         sc.initial[7] = std::f64::consts::FRAC_PI_2;
         let g = crate::design::DesignGains::at(&a, 20.0);
@@ -678,9 +760,9 @@ mod tests {
         let acc = Disturbance::new(7).levels()[0];
         let last = f.samples.last().unwrap();
         // Half a second of constant acceleration from rest: v = a t, p = a t²/2.
-        for i in 0..3 {
-            assert!((last.x[3 + i] - acc[i] * 0.5).abs() < 1e-9);
-            assert!((last.x[i] - acc[i] * 0.125).abs() < 1e-9);
+        for (i, a) in acc.iter().enumerate() {
+            assert!((last.x[3 + i] - a * 0.5).abs() < 1e-9);
+            assert!((last.x[i] - a * 0.125).abs() < 1e-9);
         }
     }
 

@@ -71,7 +71,8 @@ impl Poly {
     pub fn eval(&self, tau: f64) -> Pva {
         let c = &self.c;
         let p = c[0] + tau * (c[1] + tau * (c[2] + tau * (c[3] + tau * (c[4] + tau * c[5]))));
-        let v = c[1] + tau * (2.0 * c[2] + tau * (3.0 * c[3] + tau * (4.0 * c[4] + tau * 5.0 * c[5])));
+        let v =
+            c[1] + tau * (2.0 * c[2] + tau * (3.0 * c[3] + tau * (4.0 * c[4] + tau * 5.0 * c[5])));
         let a = 2.0 * c[2] + tau * (6.0 * c[3] + tau * (12.0 * c[4] + tau * 20.0 * c[5]));
         (p, v, a)
     }
@@ -143,7 +144,11 @@ impl Trajectory for Step {
             Step::Design => from_neh((5.0, 0.0, 0.0), (5.0, 0.0, 0.0), (5.0, 0.0, 0.0)),
             Step::Full => {
                 let after = if t >= 5.0 { 10.0 } else { 0.0 };
-                from_neh((20.0 * t, 20.0, 0.0), (after, 0.0, 0.0), (100.0 + after, 0.0, 0.0))
+                from_neh(
+                    (20.0 * t, 20.0, 0.0),
+                    (after, 0.0, 0.0),
+                    (100.0 + after, 0.0, 0.0),
+                )
             }
         }
     }
@@ -239,7 +244,11 @@ impl Tnl {
                 return (50.0, 0.0, 0.0);
             }
             let k = self.tan15 / 200.0;
-            (self.h_line + self.tan15 * d - k * d * d, self.tan15 - 2.0 * k * d, -2.0 * k)
+            (
+                self.h_line + self.tan15 * d - k * d * d,
+                self.tan15 - 2.0 * k * d,
+                -2.0 * k,
+            )
         }
     }
 
@@ -293,7 +302,11 @@ impl Trajectory for Tnl {
         if t < TNL_T[1] {
             let (x, vx, ax) = self.takeoff_x.eval(t);
             let (h, dh, ddh) = self.takeoff_h(x);
-            from_neh((x, vx, ax), (0.0, 0.0, 0.0), (h, dh * vx, ddh * vx * vx + dh * ax))
+            from_neh(
+                (x, vx, ax),
+                (0.0, 0.0, 0.0),
+                (h, dh * vx, ddh * vx * vx + dh * ax),
+            )
         } else if t < TNL_T[2] {
             let tau = t - TNL_T[1];
             from_neh(
@@ -303,7 +316,11 @@ impl Trajectory for Tnl {
             )
         } else if t < TNL_T[3] {
             let tau = t - TNL_T[2];
-            from_neh(self.turn_n.eval(tau), self.turn_e.eval(tau), (50.0, 0.0, 0.0))
+            from_neh(
+                self.turn_n.eval(tau),
+                self.turn_e.eval(tau),
+                (50.0, 0.0, 0.0),
+            )
         } else if t < TNL_T[4] {
             let d = TNL_V * (t - TNL_T[3]);
             from_neh(
@@ -385,7 +402,13 @@ impl Piecewise {
     /// Quintic Hermite through knot positions, velocities and accelerations.
     pub fn quintic_hermite(t: &[f64], y: &[f64], v: &[f64], a: &[f64]) -> Piecewise {
         let pieces = (0..t.len() - 1)
-            .map(|i| Poly::quintic([y[i], v[i], a[i]], [y[i + 1], v[i + 1], a[i + 1]], t[i + 1] - t[i]))
+            .map(|i| {
+                Poly::quintic(
+                    [y[i], v[i], a[i]],
+                    [y[i + 1], v[i + 1], a[i + 1]],
+                    t[i + 1] - t[i],
+                )
+            })
             .collect();
         Piecewise {
             knots: t.to_vec(),
@@ -422,21 +445,35 @@ impl CsvTrajectory {
         use crate::csv::{CsvError, Table};
         let table = Table::parse(text)?;
         let t = table.column("t")?;
-        let pos = [table.column("north")?, table.column("east")?, table.column("h")?];
+        let pos = [
+            table.column("north")?,
+            table.column("east")?,
+            table.column("h")?,
+        ];
         let group = |names: [&str; 3]| -> Result<Option<[Vec<f64>; 3]>, CsvError> {
             let found: Vec<bool> = names.iter().map(|n| table.has(n)).collect();
             if found.iter().all(|f| !f) {
                 return Ok(None);
             }
             if let Some(i) = found.iter().position(|f| !f) {
-                return Err(CsvError::missing(names[i], "the others of its group are present"));
+                return Err(CsvError::missing(
+                    names[i],
+                    "the others of its group are present",
+                ));
             }
-            Ok(Some([table.column(names[0])?, table.column(names[1])?, table.column(names[2])?]))
+            Ok(Some([
+                table.column(names[0])?,
+                table.column(names[1])?,
+                table.column(names[2])?,
+            ]))
         };
         let vel = group(["vn", "ve", "vh"])?;
         let acc = group(["an", "ae", "ah"])?;
         if acc.is_some() && vel.is_none() {
-            return Err(CsvError::missing("vn", "accelerations an,ae,ah need velocities"));
+            return Err(CsvError::missing(
+                "vn",
+                "accelerations an,ae,ah need velocities",
+            ));
         }
         table.require_increasing("t")?;
         if t.len() < 2 {
@@ -469,7 +506,11 @@ impl Trajectory for CsvTrajectory {
     /// `t` is relative to the file's first time.
     fn reference(&self, t: f64) -> Reference {
         let tt = self.t0 + t.clamp(0.0, self.duration);
-        from_neh(self.axes[0].eval(tt), self.axes[1].eval(tt), self.axes[2].eval(tt))
+        from_neh(
+            self.axes[0].eval(tt),
+            self.axes[1].eval(tt),
+            self.axes[2].eval(tt),
+        )
     }
     fn duration(&self) -> f64 {
         self.duration
@@ -501,7 +542,12 @@ mod tests {
         for (t, want) in checks {
             let got = neh(&tnl.reference(t));
             for i in 0..3 {
-                assert!((got[i] - want[i]).abs() <= 1e-6, "t={t} axis {i}: {} vs {}", got[i], want[i]);
+                assert!(
+                    (got[i] - want[i]).abs() <= 1e-6,
+                    "t={t} axis {i}: {} vs {}",
+                    got[i],
+                    want[i]
+                );
             }
         }
         assert!((tnl.z_c - 7.749032926).abs() < 1e-9, "Z_c {}", tnl.z_c);
@@ -534,7 +580,10 @@ mod tests {
             let (a, b) = (tnl.reference(t - 1e-9), tnl.reference(t + 1e-9));
             for i in 0..3 {
                 assert!((a.position[i] - b.position[i]).abs() < 1e-6);
-                assert!((a.velocity[i] - b.velocity[i]).abs() < 1e-6, "t={t} axis {i}");
+                assert!(
+                    (a.velocity[i] - b.velocity[i]).abs() < 1e-6,
+                    "t={t} axis {i}"
+                );
             }
         }
         // Largest accelerations: the turn's ends (≈ 4.1 m/s² lateral).
@@ -551,15 +600,26 @@ mod tests {
             if skip.iter().any(|s| (t - s).abs() < 1e-3) {
                 continue;
             }
-            let (m, c, p) = (traj.reference(t - h), traj.reference(t), traj.reference(t + h));
+            let (m, c, p) = (
+                traj.reference(t - h),
+                traj.reference(t),
+                traj.reference(t + h),
+            );
             for i in 0..3 {
                 let v = (p.position[i] - m.position[i]) / (2.0 * h);
                 let a = (p.velocity[i] - m.velocity[i]) / (2.0 * h);
                 let tol = 1e-6 * (1.0 + c.velocity[i].abs());
-                assert!((v - c.velocity[i]).abs() < tol, "t={t} v{i}: {v} vs {}", c.velocity[i]);
+                assert!(
+                    (v - c.velocity[i]).abs() < tol,
+                    "t={t} v{i}: {v} vs {}",
+                    c.velocity[i]
+                );
                 let acc2 = (p.position[i] - 2.0 * c.position[i] + m.position[i]) / (h * h);
                 assert!((a - c.acceleration[i]).abs() < 1e-5, "t={t} a{i}");
-                assert!((acc2 - c.acceleration[i]).abs() < 1e-1, "t={t} a{i} from positions");
+                assert!(
+                    (acc2 - c.acceleration[i]).abs() < 1e-1,
+                    "t={t} a{i} from positions"
+                );
             }
         }
     }
@@ -594,9 +654,16 @@ mod tests {
         let r = Step::Design.reference(0.0);
         assert_eq!(r.position, [5.0, 5.0, -5.0]);
         let r = Step::Full.reference(4.999);
-        assert!((r.position[0] - 99.98).abs() < 1e-12 && r.position[1] == 0.0 && r.position[2] == -100.0);
+        assert!(
+            (r.position[0] - 99.98).abs() < 1e-12
+                && r.position[1] == 0.0
+                && r.position[2] == -100.0
+        );
         let r = Step::Full.reference(5.0);
-        assert_eq!((r.position[1], r.position[2], r.velocity[0]), (10.0, -110.0, 20.0));
+        assert_eq!(
+            (r.position[1], r.position[2], r.velocity[0]),
+            (10.0, -110.0, 20.0)
+        );
     }
 
     #[test]
@@ -643,7 +710,15 @@ mod tests {
         let mut text = String::from("t,north,east,h,vn,ve,vh\n");
         for k in 0..=10 {
             let t = k as f64;
-            text.push_str(&format!("{t},{},{},{},{},{},{}\n", t * t, 3.0 * t, 1.0, 2.0 * t, 3.0, 0.0));
+            text.push_str(&format!(
+                "{t},{},{},{},{},{},{}\n",
+                t * t,
+                3.0 * t,
+                1.0,
+                2.0 * t,
+                3.0,
+                0.0
+            ));
         }
         let traj = CsvTrajectory::parse(&text).unwrap();
         let r = traj.reference(4.3);
@@ -663,6 +738,9 @@ mod tests {
         let e = CsvTrajectory::parse("t,north,east,h\n1,0,0,0\n0,0,0,0\n").unwrap_err();
         assert!(e.to_string().contains("row"), "{e}");
         assert!(CsvTrajectory::parse("t,north,east,h,vn\n0,0,0,0,1\n1,0,0,0,1\n").is_err());
-        assert!(CsvTrajectory::parse("t,north,east,h,an,ae,ah\n0,0,0,0,1,1,1\n1,0,0,0,1,1,1\n").is_err());
+        assert!(
+            CsvTrajectory::parse("t,north,east,h,an,ae,ah\n0,0,0,0,1,1,1\n1,0,0,0,1,1,1\n")
+                .is_err()
+        );
     }
 }
