@@ -216,6 +216,7 @@ pub const CODES: &[(&str, &str)] = &[
     ("E002", "included plant file not found or unreadable"),
     ("E003", "file structure: a spec holds exactly one controller, a plant file exactly one plant"),
     ("E006", "the spec is not valid UTF-8"),
+    ("E007", "file too large (more than 1 MiB)"),
     ("E010", "unknown name: section, coefficient, plant group, limit, surface, setting, option, switching law"),
     ("E011", "duplicate definition: coefficient, group, block, surface, rule base, term, setting, plant"),
     ("E012", "unknown rule base in `fuzzy(…)`"),

@@ -76,7 +76,18 @@ impl Fmt<'_> {
         self.last_end = Some(end);
     }
 
+    /// Appends comments that trail the last printed item on its source line.
+    fn flush_trailing(&mut self) {
+        while let (Some(c), Some(e)) = (self.comments.get(self.next), self.last_end) {
+            if !(e <= c.span.start && self.same_line(e, c.span.start) && !c.text.contains('\n')) {
+                break;
+            }
+            self.flush_before(c.span.start + 1);
+        }
+    }
+
     fn blank(&mut self) {
+        self.flush_trailing();
         if self.out.last().is_some_and(|l| !l.is_empty()) {
             self.out.push(String::new());
         }
@@ -88,12 +99,16 @@ impl Fmt<'_> {
 
     /// `head { items }` on one line when short and comment-free, else one item per line.
     fn block(&mut self, span: Span, head: &str, items: Vec<(Span, String)>) {
+        self.block_sep(span, head, items, "  ")
+    }
+
+    fn block_sep(&mut self, span: Span, head: &str, items: Vec<(Span, String)>, sep: &str) {
         let one = if items.is_empty() {
             format!("{head} {{ }}")
         } else {
             format!(
                 "{head} {{ {} }}",
-                items.iter().map(|(_, t)| t.as_str()).collect::<Vec<_>>().join("  ")
+                items.iter().map(|(_, t)| t.as_str()).collect::<Vec<_>>().join(sep)
             )
         };
         if !self.has_comment_within(span) && one.len() + 4 * self.indent <= WIDTH {
@@ -184,7 +199,8 @@ impl Fmt<'_> {
                             (t.span, text)
                         })
                         .collect();
-                    self.block(u.span, &head, terms);
+                    let sep = if u.terms.iter().all(|t| t.tri.is_none()) { " " } else { "  " };
+                    self.block_sep(u.span, &head, terms, sep);
                 }
                 RuleBaseItem::Rules(r) => {
                     let rules = r

@@ -23,6 +23,22 @@ use sha2::{Digest, Sha256};
 
 pub use diagnostics::{Diag, Level, Report};
 
+/// Largest file accepted (a spec is a few KiB). Parsing is linear but pest
+/// runs at a few MB/s, so this bound keeps every rejection well under a second.
+pub const MAX_FILE_BYTES: usize = 1 << 20;
+
+/// `E007` when a file is larger than [`MAX_FILE_BYTES`].
+fn check_size(report: &mut Report, name: &str, len: usize) -> bool {
+    if len <= MAX_FILE_BYTES {
+        return true;
+    }
+    report.push(
+        Diag::error("E007", format!("`{name}` is too large: {len} bytes (limit {MAX_FILE_BYTES})"))
+            .help("a spec is a few KiB; is this the right file?"),
+    );
+    false
+}
+
 /// Where included plant files come from: the file system ([`FsLoader`]) or
 /// memory (tests, fuzzing).
 pub trait SourceLoader {
@@ -60,6 +76,9 @@ pub fn load_file(path: &Path) -> Result<Loaded, Report> {
 /// resolve `plant "…"` includes through `loader`).
 pub fn load_str(name: &str, text: &str, loader: &dyn SourceLoader) -> Result<Loaded, Report> {
     let mut report = Report::new();
+    if !check_size(&mut report, name, text.len()) {
+        return Err(report);
+    }
     let fid = report.add_file(name, text);
     let file = match parser::parse(fid, text) {
         Ok(f) => f,
@@ -90,6 +109,7 @@ pub fn load_str(name: &str, text: &str, loader: &dyn SourceLoader) -> Result<Loa
                             "the path is relative to the directory of `{name}`; check that the file exists and is UTF-8"
                         )),
                 ),
+                Some(ptext) if !check_size(checker.report(), &path, ptext.len()) => {}
                 Some(ptext) => {
                     let r = checker.report();
                     let pid = r.add_file(path.clone(), ptext.clone());
@@ -131,6 +151,9 @@ pub fn format_file(path: &Path) -> Result<String, Report> {
 /// Canonical text of spec (or plant-file) text; only syntax errors fail.
 pub fn format_str(name: &str, text: &str) -> Result<String, Report> {
     let mut report = Report::new();
+    if !check_size(&mut report, name, text.len()) {
+        return Err(report);
+    }
     let fid = report.add_file(name, text);
     match parser::parse(fid, text) {
         Ok(f) => Ok(format::format(&f, text)),

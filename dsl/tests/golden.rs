@@ -84,8 +84,10 @@ fn every_code_has_a_golden_test() {
     let names: Vec<String> =
         cases().iter().map(|p| p.file_stem().unwrap().to_string_lossy().into_owned()).collect();
     for (code, _) in fsmc_dsl::diagnostics::CODES {
-        if *code == "E000" {
-            continue; // needs a missing file: `unreadable_spec_is_an_io_error` below
+        if *code == "E000" || *code == "E007" {
+            // E000 needs a missing file (`unreadable_spec_is_an_io_error`
+            // below), E007 a file over 1 MiB (`bad_input.rs`).
+            continue;
         }
         assert!(names.iter().any(|n| n.starts_with(code)), "no golden test for {code}");
     }

@@ -1,0 +1,192 @@
+//! No input may panic, hang, or be slow to reject: random bytes, mutations
+//! and truncations of the shipped specs, and explicit pathological cases.
+//! The time bound is a generous guard against hangs, not a benchmark.
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+use fsmc_dsl::SourceLoader;
+use proptest::prelude::*;
+
+/// Serves the shipped plant file to any include, so mutations of a spec
+/// get past the include and exercise the checker.
+struct SpecsLoader;
+
+impl SourceLoader for SpecsLoader {
+    fn load(&self, path: &str) -> Option<String> {
+        let name = Path::new(path).file_name()?.to_str()?;
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../specs").join(name)).ok()
+    }
+}
+
+const GUARD: Duration = Duration::from_secs(1);
+
+fn spec(name: &str) -> String {
+    std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../specs").join(name)).unwrap()
+}
+
+/// Loads and formats `bytes`; returns whether loading succeeded. Panics
+/// (the failure) only if a stage panics or exceeds the guard.
+fn exercise(bytes: &[u8]) -> bool {
+    let t = Instant::now();
+    let loaded = fsmc_dsl::load_bytes("specs/fuzz.fsmc", bytes, &SpecsLoader);
+    if let Err(r) = &loaded {
+        assert!(!r.is_empty(), "an error report must say something");
+        let _ = r.render(false);
+        let _ = r.render(true);
+    }
+    if let Ok(text) = std::str::from_utf8(bytes) {
+        if let Ok(formatted) = fsmc_dsl::format_str("fuzz.fsmc", text) {
+            // Formatting never turns a parseable file into an unparseable one.
+            assert!(fsmc_dsl::format_str("fuzz.fsmc", &formatted).is_ok(), "{formatted}");
+        }
+    }
+    assert!(t.elapsed() < GUARD, "took {:?}", t.elapsed());
+    loaded.is_ok()
+}
+
+fn rejects(bytes: &[u8]) {
+    assert!(!exercise(bytes), "expected an error for {:?}", String::from_utf8_lossy(&bytes[..bytes.len().min(80)]));
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, failure_persistence: None, ..ProptestConfig::default() })]
+
+    #[test]
+    fn random_bytes(bytes in proptest::collection::vec(any::<u8>(), 0..2000)) {
+        exercise(&bytes);
+    }
+
+    #[test]
+    fn random_tokens(words in proptest::collection::vec(prop_oneof![
+        Just("controller"), Just("plant"), Just("rulebase"), Just("{"), Just("}"), Just("("), Just(")"),
+        Just(","), Just("->"), Just(".."), Just("±"), Just("1"), Just("-0.5"), Just("1/3"), Just("1e999"),
+        Just("kg"), Just("m/s"), Just("deg"), Just("x"), Just("surface"), Just("input"), Just("in"),
+        Just("tri"), Just("rules"), Just("\"aerosonde_plant.fsmc\""), Just("// c\n"), Just("/*"),
+    ], 0..200)) {
+        exercise(words.join(" ").as_bytes());
+    }
+
+    #[test]
+    fn truncated_specs(cut in 0usize..4000, which in 0usize..4) {
+        let names = ["aerosonde_fsmc.fsmc", "aerosonde_smc.fsmc", "aerosonde_smc_tanh.fsmc", "aerosonde_plant.fsmc"];
+        let text = spec(names[which]);
+        let mut cut = cut.min(text.len());
+        while !text.is_char_boundary(cut) { cut -= 1; }
+        exercise(text[..cut].as_bytes());
+    }
+
+    #[test]
+    fn mutated_specs(edits in proptest::collection::vec((any::<prop::sample::Index>(), any::<u8>(), 0u8..3), 1..8)) {
+        let mut bytes = spec("aerosonde_fsmc.fsmc").into_bytes();
+        for (at, b, op) in edits {
+            if bytes.is_empty() { break; }
+            let i = at.index(bytes.len());
+            match op {
+                0 => bytes[i] = b,
+                1 => { bytes.remove(i); }
+                _ => bytes.insert(i, b),
+            }
+        }
+        exercise(&bytes);
+    }
+
+    #[test]
+    fn mutated_numbers(i in 0usize..200, text in "(-?[0-9]{1,5}(\\.[0-9]{1,3})?(e-?[0-9]{1,4})?|nan|inf|-inf|1/0|0/0)") {
+        // Replace the i-th number of the spec by an arbitrary literal.
+        let src = spec("aerosonde_fsmc.fsmc");
+        let mut count = 0;
+        let mut out = String::new();
+        let mut rest = src.as_str();
+        while let Some(pos) = rest.find(|c: char| c.is_ascii_digit()) {
+            let end = rest[pos..].find(|c: char| !(c.is_ascii_digit() || c == '.')).map(|e| pos + e).unwrap_or(rest.len());
+            out.push_str(&rest[..pos]);
+            out.push_str(if count == i { &text } else { &rest[pos..end] });
+            count += 1;
+            rest = &rest[end..];
+        }
+        out.push_str(rest);
+        exercise(out.as_bytes());
+    }
+}
+
+fn codes(bytes: &[u8]) -> Vec<&'static str> {
+    let t = Instant::now();
+    let r = fsmc_dsl::load_bytes("big.fsmc", bytes, &SpecsLoader).unwrap_err();
+    assert!(t.elapsed() < GUARD, "took {:?}", t.elapsed());
+    r.codes()
+}
+
+#[test]
+fn ten_megabyte_file() {
+    let line = "    surface x { slope 1  gain 60 N  switch sign }\n";
+    let mut s = String::from("controller Big {\n");
+    while s.len() < 10_000_000 {
+        s.push_str(line);
+    }
+    s.push_str("}\n");
+    assert_eq!(codes(s.as_bytes()), ["E007"]);
+    assert_eq!(fsmc_dsl::format_str("big.fsmc", &s).unwrap_err().codes(), ["E007"]);
+    rejects(s.as_bytes());
+    rejects(&vec![b'a'; 10_000_000]);
+    rejects(&vec![0xff; 10_000_000]);
+}
+
+#[test]
+fn file_at_the_size_limit() {
+    // Just under the limit the file is parsed and checked, still quickly.
+    let line = "    surface x { slope 1  gain 60 N  switch sign }\n";
+    let mut s = String::from("controller Big {\n    plant \"aerosonde_plant.fsmc\"\n");
+    while s.len() + line.len() + 2 < fsmc_dsl::MAX_FILE_BYTES {
+        s.push_str(line);
+    }
+    s.push_str("}\n");
+    let c = codes(s.as_bytes());
+    assert!(c.contains(&"E011"), "{c:?}");
+    assert!(c.len() <= fsmc_dsl::diagnostics::MAX_DIAGNOSTICS);
+    let mut comment = String::from("/*");
+    comment.push_str(&"x".repeat(fsmc_dsl::MAX_FILE_BYTES - 10));
+    assert_eq!(codes(comment.as_bytes()), ["E001"]); // unterminated block comment
+}
+
+#[test]
+fn deep_nesting() {
+    rejects("{".repeat(100_000).as_bytes());
+    let nested = format!("controller C {}{}", "{".repeat(100_000), "}".repeat(100_000));
+    rejects(nested.as_bytes());
+    rejects(format!("controller C {{ options {{ allocation {} }} }}", "(".repeat(100_000)).as_bytes());
+}
+
+#[test]
+fn huge_and_non_finite_numbers() {
+    let base = spec("aerosonde_fsmc.fsmc");
+    for bad in ["1e999", "1e400", "-1e400", "nan", "NaN", "inf", "-inf", "infinity", "1/0", "0/0"] {
+        let text = base.replace("gain 60 N", &format!("gain {bad} N"));
+        assert_ne!(text, base);
+        rejects(text.as_bytes());
+    }
+    // Tiny numbers are fine as numbers (and here rejected only by the checks that apply).
+    let ok = base.replace("slope 1 ", "slope 1e-300 ");
+    assert!(exercise(ok.as_bytes()));
+}
+
+#[test]
+fn invalid_utf8_is_reported() {
+    let mut bytes = spec("aerosonde_fsmc.fsmc").into_bytes();
+    bytes.insert(40, 0xff);
+    let r = fsmc_dsl::load_bytes("x.fsmc", &bytes, &SpecsLoader).unwrap_err();
+    assert_eq!(r.codes(), ["E006"]);
+    let dir = std::env::temp_dir().join(format!("fsmc-dsl-bad-utf8-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("bad.fsmc");
+    std::fs::write(&path, &bytes).unwrap();
+    let r = fsmc_dsl::load_file(&path).unwrap_err();
+    assert_eq!(r.codes(), ["E006"]);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn shipped_specs_still_load_through_the_fuzz_harness() {
+    for name in ["aerosonde_fsmc.fsmc", "aerosonde_smc.fsmc", "aerosonde_smc_tanh.fsmc"] {
+        assert!(exercise(spec(name).as_bytes()), "{name}");
+    }
+}
