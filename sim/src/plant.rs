@@ -294,13 +294,23 @@ impl FullPlant {
     /// NED (the scenario disturbance).
     #[inline]
     pub fn derivatives(&self, x: &[f64; 12], u: &Inputs, force_ned: &[f64; 3]) -> [f64; 12] {
+        self.derivatives_with(x, &Trig::of(x), u, force_ned)
+    }
+
+    /// [`FullPlant::derivatives`] with the Euler angles' sines and cosines given.
+    #[inline(always)]
+    fn derivatives_with(
+        &self,
+        x: &[f64; 12],
+        trig: &Trig,
+        u: &Inputs,
+        force_ned: &[f64; 3],
+    ) -> [f64; 12] {
         let k = &self.pre;
         let a = &self.aircraft;
         let gm = &k.gm;
         let (p, q, rr) = (x[9], x[10], x[11]);
-        let (sf, cf) = x[6].sin_cos();
-        let (st, ct) = x[7].sin_cos();
-        let (sp, cp) = x[8].sin_cos();
+        let [sf, cf, st, ct, sp, cp] = trig.0;
         let rot = rotation_sc(sf, cf, st, ct, sp, cp);
         let vb = Vector3::new(x[3], x[4], x[5]);
 
@@ -310,13 +320,19 @@ impl FullPlant {
         let va2 = ur * ur + vr * vr + wr * wr;
         let va = va2.sqrt();
         let nxz = (ur * ur + wr * wr).sqrt();
-        let (alpha, ca, sa) = if nxz > 0.0 {
-            (wr.atan2(ur), ur / nxz, wr / nxz)
+        let (alpha, ca, sa) = if ur > 0.0 {
+            // atan(wr/ur) = atan2(wr, ur) for ur > 0, and cheaper.
+            let inv = 1.0 / nxz;
+            ((wr / ur).atan(), ur * inv, wr * inv)
+        } else if nxz > 0.0 {
+            let inv = 1.0 / nxz;
+            (wr.atan2(ur), ur * inv, wr * inv)
         } else {
             (0.0, 1.0, 0.0)
         };
         let (beta, inv_va) = if va > 0.0 {
-            ((vr / va).clamp(-1.0, 1.0).asin(), 1.0 / va)
+            let inv = 1.0 / va;
+            ((vr * inv).clamp(-1.0, 1.0).asin(), inv)
         } else {
             (0.0, 0.0)
         };
@@ -352,7 +368,11 @@ impl FullPlant {
         let qs = k.half_rho_s * va2;
         let dt2 = u.delta_t * u.delta_t;
         let thrust = k.k_prop * (k.k_motor2 * dt2 - va2);
-        let fe = rot.tr_mul(&Vector3::from(*force_ned));
+        let fe = if force_ned.iter().all(|f| *f == 0.0) {
+            Vector3::zeros()
+        } else {
+            rot.tr_mul(&Vector3::from(*force_ned))
+        };
         let mg = a.mass * k.g;
         let fx = -mg * st + qs * (-ca * cd + sa * cl) + thrust + fe.x;
         let fy = mg * ct * sf + qs * cy + fe.y;
@@ -362,7 +382,8 @@ impl FullPlant {
         let n = qs * a.b * cn;
 
         let pos = rot * vb;
-        let tt = st / ct;
+        let inv_ct = 1.0 / ct;
+        let tt = st * inv_ct;
         [
             pos.x,
             pos.y,
@@ -372,7 +393,7 @@ impl FullPlant {
             q * x[3] - p * x[4] + fz * k.inv_m,
             p + q * sf * tt + rr * cf * tt,
             q * cf - rr * sf,
-            (q * sf + rr * cf) / ct,
+            (q * sf + rr * cf) * inv_ct,
             gm.g1 * p * q - gm.g2 * q * rr + gm.g3 * l + gm.g4 * n,
             gm.g5 * p * rr - gm.g6 * (p * p - rr * rr) + ma * k.inv_jy,
             gm.g7 * p * q - gm.g1 * q * rr + gm.g4 * l + gm.g8 * n,
@@ -380,9 +401,16 @@ impl FullPlant {
     }
 
     /// One RK4 step of length `dt`, inputs and force held over the step.
+    /// The stages' angle sines and cosines come from those at `x` by the
+    /// addition theorem (the stage increments are small): 3 `sin_cos` calls
+    /// per step instead of 12.
     #[inline]
     pub fn step(&self, x: &[f64; 12], u: &Inputs, force_ned: &[f64; 3], dt: f64) -> [f64; 12] {
-        rk4_step(x, dt, |y| self.derivatives(y, u, force_ned))
+        let base = Trig::of(x);
+        rk4_step(x, dt, |y| {
+            let trig = base.shifted([y[6] - x[6], y[7] - x[7], y[8] - x[8]]);
+            self.derivatives_with(y, &trig, u, force_ned)
+        })
     }
 
     /// Wings-level, constant-altitude trim at airspeed `va` (no wind), heading
@@ -462,6 +490,50 @@ impl FullPlant {
             state,
             residual,
         })
+    }
+}
+
+/// `[sin φ, cos φ, sin θ, cos θ, sin ψ, cos ψ]`.
+#[derive(Clone, Copy, Debug)]
+struct Trig([f64; 6]);
+
+impl Trig {
+    #[inline(always)]
+    fn of(x: &[f64; 12]) -> Trig {
+        let (sf, cf) = x[6].sin_cos();
+        let (st, ct) = x[7].sin_cos();
+        let (sp, cp) = x[8].sin_cos();
+        Trig([sf, cf, st, ct, sp, cp])
+    }
+
+    /// The sines and cosines of the angles plus `d` (exact differences of
+    /// nearby floats): addition theorem with Taylor series of sin d, cos d,
+    /// truncation < 1e-18 for |d| ≤ 0.1; larger steps call `sin_cos`.
+    #[inline(always)]
+    fn shifted(&self, d: [f64; 3]) -> Trig {
+        let mut out = [0.0; 6];
+        for i in 0..3 {
+            let (s0, c0) = (self.0[2 * i], self.0[2 * i + 1]);
+            let di = d[i];
+            let (sd, cd) = if di == 0.0 {
+                (0.0, 1.0)
+            } else if di.abs() <= 0.1 {
+                let d2 = di * di;
+                let sd = di
+                    * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))));
+                let cd = 1.0
+                    - d2 / 2.0
+                        * (1.0
+                            - d2 / 12.0
+                                * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0 * (1.0 - d2 / 90.0))));
+                (sd, cd)
+            } else {
+                di.sin_cos()
+            };
+            out[2 * i] = s0 * cd + c0 * sd;
+            out[2 * i + 1] = c0 * cd - s0 * sd;
+        }
+        Trig(out)
     }
 }
 
@@ -694,6 +766,24 @@ mod tests {
 #[cfg(test)]
 mod order_tests {
     use super::*;
+
+    /// The stage sines/cosines from the addition theorem match `sin_cos`.
+    #[test]
+    fn shifted_trig_matches_direct() {
+        let x = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.7, -1.3, 2.9, 0.0, 0.0, 0.0];
+        let base = Trig::of(&x);
+        for d in [1e-9, -3e-4, 0.02, -0.0999, 0.1, 0.35] {
+            let mut y = x;
+            for v in &mut y[6..9] {
+                *v += d;
+            }
+            let got = base.shifted([y[6] - x[6], y[7] - x[7], y[8] - x[8]]);
+            let want = Trig::of(&y);
+            for i in 0..6 {
+                assert!((got.0[i] - want.0[i]).abs() < 4e-16, "d={d} i={i}");
+            }
+        }
+    }
 
     /// RK4 on the full plant: the error ratio is ≈ 16 when dt halves
     /// (constant, off-trim inputs keep the right-hand side smooth).
