@@ -134,19 +134,23 @@ pub fn summary(m: &Model) -> String {
     let _ = writeln!(
         s,
         "  limits: thrust {} … {} N, aileron ±{}, elevator ±{}, rudder ±{} rad",
-        l.thrust.min,
-        l.thrust.max,
-        l.aileron.max,
-        l.elevator.max,
-        l.rudder.max
+        l.thrust.min, l.thrust.max, l.aileron.max, l.elevator.max, l.rudder.max
     );
     let _ = writeln!(s, "  channel  law                              slope  reachability (g at {va0} … {va1} m/s) and gain");
     for ch in Channel::ALL {
         let surf = m.surface(ch);
         let (g0, g1) = (p.input_gain(ch, va0), p.input_gain(ch, va1));
-        let (unit, gain_unit) = if (ch as usize) < 3 { ("1/kg", "N") } else { ("1/s²", "rad") };
+        let (unit, gain_unit) = if (ch as usize) < 3 {
+            ("1/kg", "N")
+        } else {
+            ("1/s²", "rad")
+        };
         let sign = if g0 > 0.0 { "k > 0" } else { "k < 0" };
-        let ok = if g0 * surf.gain > 0.0 && g1 * surf.gain > 0.0 { "✓" } else { "✗" };
+        let ok = if g0 * surf.gain > 0.0 && g1 * surf.gain > 0.0 {
+            "✓"
+        } else {
+            "✗"
+        };
         let _ = writeln!(
             s,
             "  {:<7}  {:<31}  {:<5}  g = {g0:+.4} … {g1:+.4} {unit} ⇒ {sign}  {ok} k = {} {gain_unit}",
@@ -156,6 +160,11 @@ pub fn summary(m: &Model) -> String {
             surf.gain
         );
     }
-    let _ = writeln!(s, "  source: {} (sha256 {})", m.source.files.join(", "), &m.source.hash[..16]);
+    let _ = writeln!(
+        s,
+        "  source: {} (sha256 {})",
+        m.source.files.join(", "),
+        &m.source.hash[..16]
+    );
     s
 }

@@ -8,7 +8,11 @@ fn root() -> PathBuf {
 }
 
 fn fsmc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_fsmc")).args(args).current_dir(root()).output().unwrap()
+    Command::new(env!("CARGO_BIN_EXE_fsmc"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .unwrap()
 }
 
 fn text(b: &[u8]) -> String {
@@ -24,19 +28,33 @@ fn shipped_specs_check_with_a_summary() {
         "specs/aerosonde_smc_tanh.fsmc",
     ]);
     let stdout = text(&out.stdout);
-    assert_eq!(out.status.code(), Some(0), "{stdout}\n{}", text(&out.stderr));
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{stdout}\n{}",
+        text(&out.stderr)
+    );
     for name in ["AerosondeFsmc", "AerosondeSmc", "AerosondeSmcTanh"] {
         assert!(stdout.contains(&format!("controller {name} ✓")), "{stdout}");
     }
     // Reachability rule per channel, with the envelope's ends.
-    assert!(stdout.contains("roll     fuzzy(seven, scale 0.5 rad/s)"), "{stdout}");
-    assert!(stdout.contains("g = +14.9857 … +93.6609 1/s² ⇒ k > 0  ✓ k = 0.5 rad"), "{stdout}");
+    assert!(
+        stdout.contains("roll     fuzzy(seven, scale 0.5 rad/s)"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("g = +14.9857 … +93.6609 1/s² ⇒ k > 0  ✓ k = 0.5 rad"),
+        "{stdout}"
+    );
     assert!(stdout.contains("⇒ k < 0  ✓ k = -0.5 rad"), "{stdout}");
     assert!(stdout.contains("tanh(eps 1 m/s)"), "{stdout}");
     // The FSMC's rule base is exactly sat: a warning, not an error.
     let stderr = text(&out.stderr);
     assert!(stderr.contains("warning[W002]"), "{stderr}");
-    assert!(!stderr.contains('\u{1b}'), "no colour when stderr is not a terminal");
+    assert!(
+        !stderr.contains('\u{1b}'),
+        "no colour when stderr is not a terminal"
+    );
 }
 
 #[test]
@@ -45,20 +63,31 @@ fn invalid_spec_exits_1_with_diagnostics() {
     assert_eq!(out.status.code(), Some(1));
     let stderr = text(&out.stderr);
     assert!(stderr.contains("error[E042]"), "{stderr}");
-    assert!(stderr.contains("dsl/tests/golden/E042_wrong_gain_sign.fsmc:17:35"), "{stderr}");
+    assert!(
+        stderr.contains("dsl/tests/golden/E042_wrong_gain_sign.fsmc:17:35"),
+        "{stderr}"
+    );
     assert!(out.stdout.is_empty());
 }
 
 #[test]
 fn one_invalid_among_valid_exits_1() {
-    let out = fsmc(&["check", "specs/aerosonde_smc.fsmc", "dsl/tests/golden/E041_slope_not_positive.fsmc"]);
+    let out = fsmc(&[
+        "check",
+        "specs/aerosonde_smc.fsmc",
+        "dsl/tests/golden/E041_slope_not_positive.fsmc",
+    ]);
     assert_eq!(out.status.code(), Some(1));
     assert!(text(&out.stdout).contains("AerosondeSmc"));
 }
 
 #[test]
 fn missing_file_exits_2() {
-    let out = fsmc(&["check", "specs/aerosonde_fsmc.fsmc", "specs/no_such_spec.fsmc"]);
+    let out = fsmc(&[
+        "check",
+        "specs/aerosonde_fsmc.fsmc",
+        "specs/no_such_spec.fsmc",
+    ]);
     assert_eq!(out.status.code(), Some(2));
     assert!(text(&out.stderr).contains("error[E000]: cannot read `specs/no_such_spec.fsmc`"));
     let out = fsmc(&["fmt", "specs/no_such_spec.fsmc"]);
@@ -68,7 +97,10 @@ fn missing_file_exits_2() {
 #[test]
 fn usage_error_exits_2() {
     assert_eq!(fsmc(&["check"]).status.code(), Some(2));
-    assert_eq!(fsmc(&["check", "--no-such-flag", "x.fsmc"]).status.code(), Some(2));
+    assert_eq!(
+        fsmc(&["check", "--no-such-flag", "x.fsmc"]).status.code(),
+        Some(2)
+    );
 }
 
 #[test]
@@ -77,7 +109,12 @@ fn fmt_prints_the_canonical_form() {
     assert_eq!(out.status.code(), Some(0));
     let want = std::fs::read_to_string(root().join("specs/aerosonde_fsmc.fsmc")).unwrap();
     assert_eq!(text(&out.stdout), want);
-    assert_eq!(fsmc(&["fmt", "--check", "specs/aerosonde_plant.fsmc"]).status.code(), Some(0));
+    assert_eq!(
+        fsmc(&["fmt", "--check", "specs/aerosonde_plant.fsmc"])
+            .status
+            .code(),
+        Some(0)
+    );
     let out = fsmc(&["fmt", "dsl/tests/golden/E001_unclosed_block.fsmc"]);
     assert_eq!(out.status.code(), Some(1));
     assert!(text(&out.stderr).contains("error[E001]"));

@@ -5,6 +5,9 @@
 //! meaning. Numbers keep their source text so `fsmc fmt` prints them as
 //! written (`1/3` stays `1/3`).
 
+// Syntax trees are small and short-lived; boxing variants would only add noise.
+#![allow(clippy::large_enum_variant)]
+
 /// A byte range in one source file (`file` indexes [`crate::Report`]'s files).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub struct Span {
@@ -46,8 +49,15 @@ pub struct Quantity {
 /// `a [unit] .. b [unit]` or `±a [unit]` (also written `+-a`).
 #[derive(Clone, Debug, PartialEq)]
 pub enum RangeAst {
-    Dots { lo: Quantity, hi: Quantity, span: Span },
-    PlusMinus { half: Quantity, span: Span },
+    Dots {
+        lo: Quantity,
+        hi: Quantity,
+        span: Span,
+    },
+    PlusMinus {
+        half: Quantity,
+        span: Span,
+    },
 }
 
 impl RangeAst {

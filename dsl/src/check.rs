@@ -67,8 +67,15 @@ const PLANT_COEFFICIENTS: &[(&str, &str, Kind, bool)] = &[
     ("envelope", "alpha", Kind::Angle, true),
 ];
 
-const PLANT_GROUPS: &[&str] =
-    &["inertia", "geometry", "air", "propeller", "longitudinal", "lateral", "envelope"];
+const PLANT_GROUPS: &[&str] = &[
+    "inertia",
+    "geometry",
+    "air",
+    "propeller",
+    "longitudinal",
+    "lateral",
+    "envelope",
+];
 
 /// Coefficients that are ranges rather than numbers.
 fn is_range_coefficient(name: &str) -> bool {
@@ -87,7 +94,12 @@ const SURFACE_SETTINGS: &[&str] = &["slope", "gain", "switch"];
 const SWITCH_LAWS: &[&str] = &["sign", "sat", "tanh", "fuzzy"];
 const RULEBASE_SETTINGS: &[&str] = &["defuzzify"];
 const DEFUZZIFIERS: &[&str] = &["center_of_average", "centroid"];
-const OPTIONS: &[&str] = &["allocation", "compensate", "reference_derivatives", "roll_reference"];
+const OPTIONS: &[&str] = &[
+    "allocation",
+    "compensate",
+    "reference_derivatives",
+    "roll_reference",
+];
 
 /// The closest candidate to a misspelt name, if any is close.
 pub(crate) fn suggest<'a>(name: &str, candidates: &[&'a str]) -> Option<&'a str> {
@@ -117,7 +129,11 @@ pub(crate) fn suggest<'a>(name: &str, candidates: &[&'a str]) -> Option<&'a str>
 }
 
 fn list(names: &[&str]) -> String {
-    names.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
+    names
+        .iter()
+        .map(|n| format!("`{n}`"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 fn help_known(name: &str, known: &[&str], what: &str) -> String {
@@ -157,7 +173,11 @@ impl<'r> Checker<'r> {
     // ---------------------------------------------------------------- files
 
     /// E003: a spec file holds exactly one `controller { }` and nothing else.
-    pub(crate) fn check_single_controller<'f>(&mut self, file: &'f File, fid: usize) -> Option<&'f Controller> {
+    pub(crate) fn check_single_controller<'f>(
+        &mut self,
+        file: &'f File,
+        fid: usize,
+    ) -> Option<&'f Controller> {
         let mut found = None;
         for item in &file.items {
             match item {
@@ -175,7 +195,11 @@ impl<'r> Checker<'r> {
             }
         }
         if found.is_none() {
-            let end = Span { file: fid, start: 0, end: 0 };
+            let end = Span {
+                file: fid,
+                start: 0,
+                end: 0,
+            };
             self.emit(
                 Diag::error("E003", "no `controller` in this spec")
                     .at(end, "expected `controller Name { … }`")
@@ -186,7 +210,12 @@ impl<'r> Checker<'r> {
     }
 
     /// E003: an included plant file holds exactly one `plant name { }`.
-    pub(crate) fn check_plant_file<'f>(&mut self, file: &'f File, include: &PlantInclude, fid: usize) -> Option<&'f PlantDef> {
+    pub(crate) fn check_plant_file<'f>(
+        &mut self,
+        file: &'f File,
+        include: &PlantInclude,
+        fid: usize,
+    ) -> Option<&'f PlantDef> {
         let mut found = None;
         for item in &file.items {
             match item {
@@ -205,7 +234,14 @@ impl<'r> Checker<'r> {
         if found.is_none() {
             self.emit(
                 Diag::error("E003", "the included file holds no plant block")
-                    .at(Span { file: fid, start: 0, end: 0 }, "expected `plant name { … }`")
+                    .at(
+                        Span {
+                            file: fid,
+                            start: 0,
+                            end: 0,
+                        },
+                        "expected `plant name { … }`",
+                    )
                     .also(include.span, "included here"),
             );
         }
@@ -236,12 +272,19 @@ impl<'r> Checker<'r> {
             Some((factor, dim)) if kind.accepts(dim) => Some(factor),
             Some((_, dim)) => {
                 self.emit(
-                    Diag::error("E020", format!("wrong unit for {what}: `{}` is {}", u.text, describe_dim(dim)))
-                        .at(u.span, format!("expected {}", kind.describe()))
-                        .help(format!(
-                            "{what} is {}; a bare number is read in SI units",
-                            kind.describe()
-                        )),
+                    Diag::error(
+                        "E020",
+                        format!(
+                            "wrong unit for {what}: `{}` is {}",
+                            u.text,
+                            describe_dim(dim)
+                        ),
+                    )
+                    .at(u.span, format!("expected {}", kind.describe()))
+                    .help(format!(
+                        "{what} is {}; a bare number is read in SI units",
+                        kind.describe()
+                    )),
                 );
                 None
             }
@@ -270,8 +313,11 @@ impl<'r> Checker<'r> {
             Value::Range(_) => "a range".to_string(),
             Value::Call(c) => format!("`{}`", c.name.name),
         };
-        let mut d = Diag::error("E019", format!("`{}` expects {expected}, found {found}", s.key.name))
-            .at(s.value.span(), format!("expected {expected}"));
+        let mut d = Diag::error(
+            "E019",
+            format!("`{}` expects {expected}, found {found}", s.key.name),
+        )
+        .at(s.value.span(), format!("expected {expected}"));
         if let Value::Call(c) = &s.value {
             let l = c.name.name.to_ascii_lowercase();
             if l == "nan" || l.starts_with("inf") {
@@ -330,9 +376,12 @@ impl<'r> Checker<'r> {
             return true;
         }
         self.emit(
-            Diag::error("E040", format!("empty range for {what}: min {} ≥ max {}", iv.min, iv.max))
-                .at(span, "min must be below max")
-                .help("write `min .. max` with min < max, or `±a` with a > 0"),
+            Diag::error(
+                "E040",
+                format!("empty range for {what}: min {} ≥ max {}", iv.min, iv.max),
+            )
+            .at(span, "min must be below max")
+            .help("write `min .. max` with min < max, or `±a` with a > 0"),
         );
         false
     }
@@ -378,9 +427,12 @@ impl<'r> Checker<'r> {
                     return Some(k);
                 }
                 self.emit(
-                    Diag::error("E014", format!("unknown value `{}` for `{}`", c.name.name, s.key.name))
-                        .at(c.name.span, "not a known value")
-                        .help(help_known(&c.name.name, known, "the values")),
+                    Diag::error(
+                        "E014",
+                        format!("unknown value `{}` for `{}`", c.name.name, s.key.name),
+                    )
+                    .at(c.name.span, "not a known value")
+                    .help(help_known(&c.name.name, known, "the values")),
                 );
                 None
             }
@@ -454,8 +506,10 @@ impl<'r> Checker<'r> {
                 }
             }
         }
-        let known: Vec<(&str, &Setting)> =
-            entries.into_iter().filter(|(g, s)| self.check_coefficient_name(g, s)).collect();
+        let known: Vec<(&str, &Setting)> = entries
+            .into_iter()
+            .filter(|(g, s)| self.check_coefficient_name(g, s))
+            .collect();
         let settings: Vec<&Setting> = known.iter().map(|(_, s)| *s).collect();
         let seen = self.check_duplicate_settings(&settings, "coefficient");
         let mut values: HashMap<&str, (f64, Span)> = HashMap::new();
@@ -474,7 +528,9 @@ impl<'r> Checker<'r> {
         let positive = self.check_positive_parameters(&values);
         let inertia = self.check_inertia(&values);
         let envelope = self.check_envelope(&ranges);
-        if !(complete && positive && inertia && envelope) || values.len() + ranges.len() < seen.len() {
+        if !(complete && positive && inertia && envelope)
+            || values.len() + ranges.len() < seen.len()
+        {
             return None;
         }
         let v = |n: &str| values.get(n).map(|x| x.0).unwrap_or(0.0);
@@ -502,17 +558,27 @@ impl<'r> Checker<'r> {
             k_tp: v("k_Tp"),
             k_omega: v("k_Omega"),
             aero,
-            envelope: model::Envelope { airspeed: ranges["airspeed"].0, alpha: ranges["alpha"].0 },
+            envelope: model::Envelope {
+                airspeed: ranges["airspeed"].0,
+                alpha: ranges["alpha"].0,
+            },
         })
     }
 
     /// E010: a coefficient must exist, and in the group where it is written.
     fn check_coefficient_name(&mut self, group: &str, s: &Setting) -> bool {
         let name = s.key.name.as_str();
-        if PLANT_COEFFICIENTS.iter().any(|(g, n, _, _)| *g == group && *n == name) {
+        if PLANT_COEFFICIENTS
+            .iter()
+            .any(|(g, n, _, _)| *g == group && *n == name)
+        {
             return true;
         }
-        let here = if group.is_empty() { "the plant block".to_string() } else { format!("`{group}`") };
+        let here = if group.is_empty() {
+            "the plant block".to_string()
+        } else {
+            format!("`{group}`")
+        };
         let mut d = Diag::error("E010", format!("unknown coefficient `{name}` in {here}"))
             .at(s.key.span, "not a coefficient of this group");
         if let Some((g, _, _, _)) = PLANT_COEFFICIENTS.iter().find(|(_, n, _, _)| *n == name) {
@@ -522,8 +588,11 @@ impl<'r> Checker<'r> {
                 format!("`{name}` belongs in `{g} {{ … }}`")
             });
         } else {
-            let in_group: Vec<&str> =
-                PLANT_COEFFICIENTS.iter().filter(|(g, _, _, _)| *g == group).map(|(_, n, _, _)| *n).collect();
+            let in_group: Vec<&str> = PLANT_COEFFICIENTS
+                .iter()
+                .filter(|(g, _, _, _)| *g == group)
+                .map(|(_, n, _, _)| *n)
+                .collect();
             let all: Vec<&str> = PLANT_COEFFICIENTS.iter().map(|(_, n, _, _)| *n).collect();
             d = d.help(match suggest(name, &all) {
                 Some(sug) => format!("did you mean `{sug}`?"),
@@ -535,7 +604,12 @@ impl<'r> Checker<'r> {
     }
 
     /// E015: every coefficient of Table 3.2 (and the envelope) is required.
-    fn check_missing_coefficients(&mut self, p: &PlantDef, groups: &HashMap<&str, &Group>, seen: &Seen<'_>) -> bool {
+    fn check_missing_coefficients(
+        &mut self,
+        p: &PlantDef,
+        groups: &HashMap<&str, &Group>,
+        seen: &Seen<'_>,
+    ) -> bool {
         let mut ok = true;
         for group in std::iter::once("").chain(PLANT_GROUPS.iter().copied()) {
             let missing: Vec<&str> = PLANT_COEFFICIENTS
@@ -550,18 +624,28 @@ impl<'r> Checker<'r> {
             let (span, place) = match groups.get(group) {
                 Some(g) => (g.name.span, format!("`{group}`")),
                 None if group.is_empty() => (p.name.span, format!("plant `{}`", p.name.name)),
-                None => (p.name.span, format!("plant `{}` (no `{group}` group)", p.name.name)),
+                None => (
+                    p.name.span,
+                    format!("plant `{}` (no `{group}` group)", p.name.name),
+                ),
             };
-            let what = if missing.len() == 1 { "coefficient" } else { "coefficients" };
+            let what = if missing.len() == 1 {
+                "coefficient"
+            } else {
+                "coefficients"
+            };
             let help = if group.is_empty() {
                 format!("add {} to the plant block", list(&missing))
             } else {
                 format!("add {} inside `{group} {{ … }}`", list(&missing))
             };
             self.emit(
-                Diag::error("E015", format!("missing {what} {} in {place}", list(&missing)))
-                    .at(span, format!("{} missing", missing.len()))
-                    .help(help),
+                Diag::error(
+                    "E015",
+                    format!("missing {what} {} in {place}", list(&missing)),
+                )
+                .at(span, format!("{} missing", missing.len()))
+                .help(help),
             );
         }
         ok
@@ -570,7 +654,9 @@ impl<'r> Checker<'r> {
     /// E051: mass, gravity, geometry, air density and propeller constants are positive.
     fn check_positive_parameters(&mut self, values: &HashMap<&str, (f64, Span)>) -> bool {
         let mut ok = true;
-        for name in ["mass", "gravity", "S", "b", "c", "rho", "S_prop", "C_prop", "k_motor"] {
+        for name in [
+            "mass", "gravity", "S", "b", "c", "rho", "S_prop", "C_prop", "k_motor",
+        ] {
             if let Some(&(v, span)) = values.get(name) {
                 if v <= 0.0 {
                     ok = false;
@@ -593,9 +679,12 @@ impl<'r> Checker<'r> {
                 if v <= 0.0 {
                     ok = false;
                     self.emit(
-                        Diag::error("E050", format!("inertia is not positive definite: `{name}` = {v}"))
-                            .at(span, "must be positive")
-                            .help("moments of inertia are positive"),
+                        Diag::error(
+                            "E050",
+                            format!("inertia is not positive definite: `{name}` = {v}"),
+                        )
+                        .at(span, "must be positive")
+                        .help("moments of inertia are positive"),
                     );
                 }
             }
@@ -608,7 +697,11 @@ impl<'r> Checker<'r> {
                 self.emit(
                     Diag::error(
                         "E050",
-                        format!("inertia is not positive definite: Jx·Jz = {} ≤ Jxz² = {}", jx * jz, jxz * jxz),
+                        format!(
+                            "inertia is not positive definite: Jx·Jz = {} ≤ Jxz² = {}",
+                            jx * jz,
+                            jxz * jxz
+                        ),
                     )
                     .at(span, "too large for Jx and Jz")
                     .help("Γ = Jx·Jz − Jxz² must be positive (model.md §1)"),
@@ -633,7 +726,10 @@ impl<'r> Checker<'r> {
                 let msg = if iv.contains(0.0) {
                     "the airspeed envelope includes 0 m/s".to_string()
                 } else {
-                    format!("the airspeed envelope is not positive: {} .. {} m/s", iv.min, iv.max)
+                    format!(
+                        "the airspeed envelope is not positive: {} .. {} m/s",
+                        iv.min, iv.max
+                    )
                 };
                 self.emit(
                     Diag::error("E052", msg)
@@ -690,8 +786,11 @@ impl<'r> Checker<'r> {
             return None;
         };
         let names: Vec<&str> = LIMITS.iter().map(|l| l.0).collect();
-        let known: Vec<&Setting> =
-            b.settings.iter().filter(|s| self.check_known(&s.key, &names, "limit", "limits")).collect();
+        let known: Vec<&Setting> = b
+            .settings
+            .iter()
+            .filter(|s| self.check_known(&s.key, &names, "limit", "limits"))
+            .collect();
         let seen = self.check_duplicate_settings(&known, "limit");
         let mut got: HashMap<&str, Interval> = HashMap::new();
         for &(name, kind) in LIMITS {
@@ -703,7 +802,11 @@ impl<'r> Checker<'r> {
                 }
             }
         }
-        let missing: Vec<&str> = names.iter().copied().filter(|n| !seen.contains_key(n)).collect();
+        let missing: Vec<&str> = names
+            .iter()
+            .copied()
+            .filter(|n| !seen.contains_key(n))
+            .collect();
         if !missing.is_empty() {
             self.emit(
                 Diag::error("E017", format!("missing limits {}", list(&missing)))
@@ -770,10 +873,13 @@ impl<'r> Checker<'r> {
                             let kw = if u.is_input { "input" } else { "output" };
                             let first_span = first.keyword;
                             self.emit(
-                                Diag::error("E011", format!("duplicate `{kw}` in rule base `{}`", rb.name.name))
-                                    .at(u.keyword, "defined again here")
-                                    .also(first_span, "first defined here")
-                                    .help("a rule base has one input and one output"),
+                                Diag::error(
+                                    "E011",
+                                    format!("duplicate `{kw}` in rule base `{}`", rb.name.name),
+                                )
+                                .at(u.keyword, "defined again here")
+                                .also(first_span, "first defined here")
+                                .help("a rule base has one input and one output"),
                             );
                         }
                         None => *slot = Some(u),
@@ -781,15 +887,23 @@ impl<'r> Checker<'r> {
                 }
                 RuleBaseItem::Rules(r) => match rules {
                     Some(first) => self.emit(
-                        Diag::error("E011", format!("duplicate `rules` in rule base `{}`", rb.name.name))
-                            .at(r.span, "defined again here")
-                            .also(first.span, "first defined here")
-                            .help("put all rules in one `rules { … }`"),
+                        Diag::error(
+                            "E011",
+                            format!("duplicate `rules` in rule base `{}`", rb.name.name),
+                        )
+                        .at(r.span, "defined again here")
+                        .also(first.span, "first defined here")
+                        .help("put all rules in one `rules { … }`"),
                     ),
                     None => rules = Some(r),
                 },
                 RuleBaseItem::Setting(s) => {
-                    if self.check_known(&s.key, RULEBASE_SETTINGS, "rule-base setting", "rule-base settings") {
+                    if self.check_known(
+                        &s.key,
+                        RULEBASE_SETTINGS,
+                        "rule-base setting",
+                        "rule-base settings",
+                    ) {
                         settings.push(s);
                     }
                 }
@@ -803,7 +917,11 @@ impl<'r> Checker<'r> {
             }),
             None => Some(model::Defuzzifier::CenterOfAverage),
         };
-        for (slot, what) in [(input.is_none(), "input"), (output.is_none(), "output"), (rules.is_none(), "rules")] {
+        for (slot, what) in [
+            (input.is_none(), "input"),
+            (output.is_none(), "output"),
+            (rules.is_none(), "rules"),
+        ] {
             if slot {
                 let example = match what {
                     "input" => "input s in -1 .. 1 { NB NM NS ZE PS PM PB }",
@@ -811,15 +929,19 @@ impl<'r> Checker<'r> {
                     _ => "rules { NB -> NB  …  PB -> PB }",
                 };
                 self.emit(
-                    Diag::error("E018", format!("rule base `{}` has no `{what}`", rb.name.name))
-                        .at(rb.name.span, format!("missing `{what}`"))
-                        .help(format!("add `{example}`")),
+                    Diag::error(
+                        "E018",
+                        format!("rule base `{}` has no `{what}`", rb.name.name),
+                    )
+                    .at(rb.name.span, format!("missing `{what}`"))
+                    .help(format!("add `{example}`")),
                 );
             }
         }
         let input_u = input.and_then(|u| self.universe(u));
         let output_u = output.and_then(|u| self.universe(u));
-        let (input_u, output_u, rules_ast, defuzzifier) = (input_u?, output_u?, rules?, defuzzifier?);
+        let (input_u, output_u, rules_ast, defuzzifier) =
+            (input_u?, output_u?, rules?, defuzzifier?);
         let rule_idx = self.check_rules(rb, input?, &input_u, output?, &output_u, rules_ast)?;
         let model_rb = model::RuleBase {
             name: rb.name.name.clone(),
@@ -863,7 +985,12 @@ impl<'r> Checker<'r> {
                     continue;
                 };
                 ok &= self.check_triangle(t, a, b, c);
-                terms.push(model::Term { name: t.name.name.clone(), a, b, c });
+                terms.push(model::Term {
+                    name: t.name.name.clone(),
+                    a,
+                    b,
+                    c,
+                });
             }
             if !ok {
                 return None;
@@ -876,7 +1003,11 @@ impl<'r> Checker<'r> {
         if !names_ok {
             return None;
         }
-        Some(model::Universe { name: u.name.name.clone(), range, terms })
+        Some(model::Universe {
+            name: u.name.name.clone(),
+            range,
+            terms,
+        })
     }
 
     /// E033: terms are either all generated evenly or all given with `tri(…)`.
@@ -885,13 +1016,29 @@ impl<'r> Checker<'r> {
         if explicit == 0 || explicit == u.terms.len() {
             return true;
         }
-        let bare = u.terms.iter().find(|t| t.tri.is_none()).map(|t| t.name.span).unwrap_or(u.name.span);
-        let given = u.terms.iter().find(|t| t.tri.is_some()).map(|t| t.name.span).unwrap_or(u.name.span);
+        let bare = u
+            .terms
+            .iter()
+            .find(|t| t.tri.is_none())
+            .map(|t| t.name.span)
+            .unwrap_or(u.name.span);
+        let given = u
+            .terms
+            .iter()
+            .find(|t| t.tri.is_some())
+            .map(|t| t.name.span)
+            .unwrap_or(u.name.span);
         self.emit(
-            Diag::error("E033", format!("universe `{}` mixes generated and explicit terms", u.name.name))
-                .at(bare, "generated term")
-                .also(given, "explicit term")
-                .help("give every term a `tri(a, b, c)`, or none to space them evenly"),
+            Diag::error(
+                "E033",
+                format!(
+                    "universe `{}` mixes generated and explicit terms",
+                    u.name.name
+                ),
+            )
+            .at(bare, "generated term")
+            .also(given, "explicit term")
+            .help("give every term a `tri(a, b, c)`, or none to space them evenly"),
         );
         false
     }
@@ -917,10 +1064,16 @@ impl<'r> Checker<'r> {
             if let Some(first) = u.terms[..i].iter().find(|f| f.name.name == t.name.name) {
                 ok = false;
                 self.emit(
-                    Diag::error("E011", format!("duplicate term `{}` in universe `{}`", t.name.name, u.name.name))
-                        .at(t.name.span, "defined again here")
-                        .also(first.name.span, "first defined here")
-                        .help("each term needs its own name"),
+                    Diag::error(
+                        "E011",
+                        format!(
+                            "duplicate term `{}` in universe `{}`",
+                            t.name.name, u.name.name
+                        ),
+                    )
+                    .at(t.name.span, "defined again here")
+                    .also(first.name.span, "first defined here")
+                    .help("each term needs its own name"),
                 );
             }
         }
@@ -933,9 +1086,15 @@ impl<'r> Checker<'r> {
             return true;
         }
         self.emit(
-            Diag::error("E030", format!("triangle `{}` is tri({a}, {b}, {c}): not a ≤ b ≤ c", t.name.name))
-                .at(t.span, "corners out of order")
-                .help("write tri(left foot, peak, right foot) with left < right"),
+            Diag::error(
+                "E030",
+                format!(
+                    "triangle `{}` is tri({a}, {b}, {c}): not a ≤ b ≤ c",
+                    t.name.name
+                ),
+            )
+            .at(t.span, "corners out of order")
+            .help("write tri(left foot, peak, right foot) with left < right"),
         );
         false
     }
@@ -989,29 +1148,50 @@ impl<'r> Checker<'r> {
                 Some((_, first)) => {
                     ok = false;
                     self.emit(
-                        Diag::error("E038", format!("two rules for input term `{}`", r.input.name))
-                            .at(r.span, "second rule")
-                            .also(first, "first rule")
-                            .help("each input term has exactly one rule"),
+                        Diag::error(
+                            "E038",
+                            format!("two rules for input term `{}`", r.input.name),
+                        )
+                        .at(r.span, "second rule")
+                        .also(first, "first rule")
+                        .help("each input term has exactly one rule"),
                     );
                 }
                 None => map[i] = Some((o, r.span)),
             }
         }
-        let missing: Vec<&str> =
-            map.iter().zip(&in_names).filter(|(m, _)| m.is_none()).map(|(_, n)| *n).collect();
+        let missing: Vec<&str> = map
+            .iter()
+            .zip(&in_names)
+            .filter(|(m, _)| m.is_none())
+            .map(|(_, n)| *n)
+            .collect();
         if ok && !missing.is_empty() {
             ok = false;
             self.emit(
-                Diag::error("E037", format!("rule base `{}` has no rule for {}", rb.name.name, list(&missing)))
-                    .at(rules.span, format!("{} input term(s) without a rule", missing.len()))
-                    .help(format!("add `{} -> …`", missing[0])),
+                Diag::error(
+                    "E037",
+                    format!(
+                        "rule base `{}` has no rule for {}",
+                        rb.name.name,
+                        list(&missing)
+                    ),
+                )
+                .at(
+                    rules.span,
+                    format!("{} input term(s) without a rule", missing.len()),
+                )
+                .help(format!("add `{} -> …`", missing[0])),
             );
         }
         if !ok {
             return None;
         }
-        Some(map.into_iter().map(|m| m.map(|x| x.0).unwrap_or(0)).collect())
+        Some(
+            map.into_iter()
+                .map(|m| m.map(|x| x.0).unwrap_or(0))
+                .collect(),
+        )
     }
 
     /// E013: a rule names a term of its universe.
@@ -1023,7 +1203,10 @@ impl<'r> Checker<'r> {
         self.emit(
             Diag::error("E013", format!("unknown {kind} term `{}`", name.name))
                 .at(name.span, format!("not a term of `{}`", u.name.name))
-                .also(u.name.span, format!("{kind} `{}` declared here", u.name.name))
+                .also(
+                    u.name.span,
+                    format!("{kind} `{}` declared here", u.name.name),
+                )
                 .help(help_known(&name.name, names, "its terms")),
         );
         None
@@ -1037,11 +1220,17 @@ impl<'r> Checker<'r> {
         let mut candidates = pts.clone();
         candidates.extend(pts.windows(2).map(|w| 0.5 * (w[0] + w[1])));
         candidates.sort_by(f64::total_cmp);
-        if let Some(x) = candidates.into_iter().find(|&x| fuzzy::total_membership(&rb.input.terms, x) <= 0.0) {
+        if let Some(x) = candidates
+            .into_iter()
+            .find(|&x| fuzzy::total_membership(&rb.input.terms, x) <= 0.0)
+        {
             self.emit(
-                Diag::error("E032", format!("gap in universe `{}`: no term covers {x}", u.name.name))
-                    .at(u.name.span, format!("every membership is 0 at {x}"))
-                    .help("make neighbouring triangles overlap: each foot at or beyond the next peak"),
+                Diag::error(
+                    "E032",
+                    format!("gap in universe `{}`: no term covers {x}", u.name.name),
+                )
+                .at(u.name.span, format!("every membership is 0 at {x}"))
+                .help("make neighbouring triangles overlap: each foot at or beyond the next peak"),
             );
             return false;
         }
@@ -1061,7 +1250,9 @@ impl<'r> Checker<'r> {
             return false;
         }
         const N: usize = 2000;
-        let mut xs: Vec<f64> = (0..=N).map(|i| lo + (hi - lo) * i as f64 / N as f64).collect();
+        let mut xs: Vec<f64> = (0..=N)
+            .map(|i| lo + (hi - lo) * i as f64 / N as f64)
+            .collect();
         for b in fuzzy::breakpoints(rb) {
             let eps = (hi - lo) * 1e-9;
             xs.extend([b, b - eps, b + eps]);
@@ -1145,7 +1336,11 @@ impl<'r> Checker<'r> {
             let ch = Channel::from_name(&name.name).expect("checked above") as usize;
             match by_channel[ch] {
                 Some(first) => {
-                    let first_span = first.name.as_ref().map(|n| n.span).unwrap_or(first.kind.span);
+                    let first_span = first
+                        .name
+                        .as_ref()
+                        .map(|n| n.span)
+                        .unwrap_or(first.kind.span);
                     self.emit(
                         Diag::error("E011", format!("duplicate surface `{}`", name.name))
                             .at(name.span, "defined again here")
@@ -1177,8 +1372,14 @@ impl<'r> Checker<'r> {
         }
         self.emit(
             Diag::error("E016", format!("missing surfaces {}", list(&missing)))
-                .at(c.name.span, format!("{} of 6 surfaces missing", missing.len()))
-                .help(format!("add `surface {} {{ slope …  gain …  switch … }}`", missing[0])),
+                .at(
+                    c.name.span,
+                    format!("{} of 6 surfaces missing", missing.len()),
+                )
+                .help(format!(
+                    "add `surface {} {{ slope …  gain …  switch … }}`",
+                    missing[0]
+                )),
         );
     }
 
@@ -1192,10 +1393,21 @@ impl<'r> Checker<'r> {
         let known: Vec<&Setting> = b
             .settings
             .iter()
-            .filter(|s| self.check_known(&s.key, SURFACE_SETTINGS, "surface setting", "surface settings"))
+            .filter(|s| {
+                self.check_known(
+                    &s.key,
+                    SURFACE_SETTINGS,
+                    "surface setting",
+                    "surface settings",
+                )
+            })
             .collect();
         let seen = self.check_duplicate_settings(&known, "setting");
-        let missing: Vec<&str> = SURFACE_SETTINGS.iter().copied().filter(|n| !seen.contains_key(n)).collect();
+        let missing: Vec<&str> = SURFACE_SETTINGS
+            .iter()
+            .copied()
+            .filter(|n| !seen.contains_key(n))
+            .collect();
         let name_span = b.name.as_ref().map(|n| n.span).unwrap_or(b.kind.span);
         if !missing.is_empty() {
             self.emit(
@@ -1205,8 +1417,11 @@ impl<'r> Checker<'r> {
             );
         }
         let position = matches!(ch, Channel::X | Channel::Y | Channel::Z);
-        let (gain_kind, rate_kind) =
-            if position { (Kind::Force, Kind::Speed) } else { (Kind::Angle, Kind::AngularRate) };
+        let (gain_kind, rate_kind) = if position {
+            (Kind::Force, Kind::Speed)
+        } else {
+            (Kind::Angle, Kind::AngularRate)
+        };
         let slope = seen.get("slope").and_then(|s| {
             let v = self.expect_number(s, Kind::Frequency)?;
             self.check_slope(ch, v, s.value.span()).then_some(v)
@@ -1214,12 +1429,21 @@ impl<'r> Checker<'r> {
         let gain = seen.get("gain").and_then(|s| {
             let k = self.expect_number(s, gain_kind)?;
             match plant {
-                Some(p) => self.check_reachability(p, ch, k, s.value.span()).then_some(k),
+                Some(p) => self
+                    .check_reachability(p, ch, k, s.value.span())
+                    .then_some(k),
                 None => Some(k),
             }
         });
-        let law = seen.get("switch").and_then(|s| self.switching_law(s, rate_kind, rule_bases));
-        Some(model::Surface { channel: ch, slope: slope?, gain: gain?, law: law? })
+        let law = seen
+            .get("switch")
+            .and_then(|s| self.switching_law(s, rate_kind, rule_bases));
+        Some(model::Surface {
+            channel: ch,
+            slope: slope?,
+            gain: gain?,
+            law: law?,
+        })
     }
 
     /// E041: the surface slope c must be positive (s = ė + c·e Hurwitz).
@@ -1228,9 +1452,15 @@ impl<'r> Checker<'r> {
             return true;
         }
         self.emit(
-            Diag::error("E041", format!("slope of surface `{}` must be positive, found {c}", ch.name()))
-                .at(span, "not positive")
-                .help("on s = 0 the error obeys ė = −c·e, which decays only for c > 0"),
+            Diag::error(
+                "E041",
+                format!(
+                    "slope of surface `{}` must be positive, found {c}",
+                    ch.name()
+                ),
+            )
+            .at(span, "not positive")
+            .help("on s = 0 the error obeys ė = −c·e, which decays only for c > 0"),
         );
         false
     }
@@ -1241,13 +1471,21 @@ impl<'r> Checker<'r> {
     fn check_reachability(&mut self, p: &model::Plant, ch: Channel, k: f64, span: Span) -> bool {
         let (va0, va1) = (p.envelope.airspeed.min, p.envelope.airspeed.max);
         let (g0, g1) = (p.input_gain(ch, va0), p.input_gain(ch, va1));
-        let unit = if matches!(ch, Channel::X | Channel::Y | Channel::Z) { "1/kg" } else { "1/s²" };
+        let unit = if matches!(ch, Channel::X | Channel::Y | Channel::Z) {
+            "1/kg"
+        } else {
+            "1/s²"
+        };
         let range = format!("g = {g0:+.4} … {g1:+.4} {unit} over airspeed {va0} … {va1} m/s");
-        if !(g0.is_finite() && g1.is_finite()) || g0 == 0.0 || g1 == 0.0 || (g0 > 0.0) != (g1 > 0.0) {
+        if !(g0.is_finite() && g1.is_finite()) || g0 == 0.0 || g1 == 0.0 || (g0 > 0.0) != (g1 > 0.0)
+        {
             self.emit(
-                Diag::error("E043", format!("channel `{}` is not controllable: {range}", ch.name()))
-                    .at(span, "no gain sign can satisfy g·k > 0")
-                    .help(control_derivative_help(ch)),
+                Diag::error(
+                    "E043",
+                    format!("channel `{}` is not controllable: {range}", ch.name()),
+                )
+                .at(span, "no gain sign can satisfy g·k > 0")
+                .help(control_derivative_help(ch)),
             );
             return false;
         }
@@ -1257,11 +1495,17 @@ impl<'r> Checker<'r> {
         let want = if g0 > 0.0 { "> 0" } else { "< 0" };
         let mut d = Diag::error(
             "E042",
-            format!("gain of surface `{}` has the wrong sign: g·k must be > 0", ch.name()),
+            format!(
+                "gain of surface `{}` has the wrong sign: g·k must be > 0",
+                ch.name()
+            ),
         )
         .at(span, format!("k = {k}, needs k {want}"))
         .note(range)
-        .help(format!("write the gain as {} (reachability, model.md §3.1)", -k));
+        .help(format!(
+            "write the gain as {} (reachability, model.md §3.1)",
+            -k
+        ));
         if ch == Channel::Roll {
             d = d.note("the thesis claims k_roll < 0; that is wrong (errata 18): g_phi2 > 0");
         }
@@ -1276,7 +1520,10 @@ impl<'r> Checker<'r> {
         rule_bases: &[(String, Option<model::RuleBase>, Span)],
     ) -> Option<model::SwitchingLaw> {
         let Value::Call(c) = &s.value else {
-            self.check_value_shape(s, "a switching law `sign`, `sat(w)`, `tanh(eps)` or `fuzzy(rulebase, scale s)`");
+            self.check_value_shape(
+                s,
+                "a switching law `sign`, `sat(w)`, `tanh(eps)` or `fuzzy(rulebase, scale s)`",
+            );
             return None;
         };
         if !self.check_known(&c.name, SWITCH_LAWS, "switching law", "switching laws") {
@@ -1294,7 +1541,13 @@ impl<'r> Checker<'r> {
             "sat" | "tanh" => {
                 let key = if c.name.name == "sat" { "width" } else { "eps" };
                 let [arg] = args else {
-                    self.bad_args(c, &format!("`{}` takes one argument: `{}({key} …)`", c.name.name, c.name.name));
+                    self.bad_args(
+                        c,
+                        &format!(
+                            "`{}` takes one argument: `{}({key} …)`",
+                            c.name.name, c.name.name
+                        ),
+                    );
                     return None;
                 };
                 let q = self.law_arg(c, arg, key)?;
@@ -1310,7 +1563,10 @@ impl<'r> Checker<'r> {
             }
             _ => {
                 let [rb_arg, scale_arg] = args else {
-                    self.bad_args(c, "`fuzzy` takes a rule base and a scale: `fuzzy(seven, scale 1)`");
+                    self.bad_args(
+                        c,
+                        "`fuzzy` takes a rule base and a scale: `fuzzy(seven, scale 1)`",
+                    );
                     return None;
                 };
                 let (Some(rb_name), None) = (&rb_arg.key, &rb_arg.value) else {
@@ -1323,7 +1579,10 @@ impl<'r> Checker<'r> {
                 if !self.check_law_parameter("scale", v, q?.span) {
                     return None;
                 }
-                Some(model::SwitchingLaw::Fuzzy { rule_base: rb??, scale: v })
+                Some(model::SwitchingLaw::Fuzzy {
+                    rule_base: rb??,
+                    scale: v,
+                })
             }
         }
     }
@@ -1335,9 +1594,12 @@ impl<'r> Checker<'r> {
             (Some(k), Some(q)) if k.name == key => Some(q),
             (Some(k), Some(_)) => {
                 self.emit(
-                    Diag::error("E019", format!("unknown argument `{}` of `{}`", k.name, c.name.name))
-                        .at(k.span, format!("expected `{key}`"))
-                        .help(format!("write `{key} …` or just the number")),
+                    Diag::error(
+                        "E019",
+                        format!("unknown argument `{}` of `{}`", k.name, c.name.name),
+                    )
+                    .at(k.span, format!("expected `{key}`"))
+                    .help(format!("write `{key} …` or just the number")),
                 );
                 None
             }
@@ -1399,7 +1661,12 @@ impl<'r> Checker<'r> {
     fn options(&mut self, c: &Controller) -> Option<model::Options> {
         let block = self.single_block(c, "options");
         let settings: Vec<&Setting> = block
-            .map(|b| b.settings.iter().filter(|s| self.check_known(&s.key, OPTIONS, "option", "options")).collect())
+            .map(|b| {
+                b.settings
+                    .iter()
+                    .filter(|s| self.check_known(&s.key, OPTIONS, "option", "options"))
+                    .collect()
+            })
             .unwrap_or_default();
         let seen = self.check_duplicate_settings(&settings, "option");
         let mut ok = true;
@@ -1417,9 +1684,15 @@ impl<'r> Checker<'r> {
         let compensate = match seen.get("compensate") {
             Some(s) => self.compensation(s).unwrap_or_else(|| {
                 ok = false;
-                model::Compensation { position: false, attitude: false }
+                model::Compensation {
+                    position: false,
+                    attitude: false,
+                }
             }),
-            None => model::Compensation { position: false, attitude: false },
+            None => model::Compensation {
+                position: false,
+                attitude: false,
+            },
         };
         let reference_derivatives = match seen.get("reference_derivatives") {
             Some(s) => self.reference_derivatives(s).unwrap_or_else(|| {
@@ -1447,7 +1720,12 @@ impl<'r> Checker<'r> {
         if ok {
             ok = self.check_option_conflicts(allocation, roll_reference, &seen);
         }
-        ok.then_some(model::Options { allocation, compensate, reference_derivatives, roll_reference })
+        ok.then_some(model::Options {
+            allocation,
+            compensate,
+            reference_derivatives,
+            roll_reference,
+        })
     }
 
     /// `none`, `model`, `model(position)`, `model(attitude)`, `model(position, attitude)`.
@@ -1457,10 +1735,19 @@ impl<'r> Checker<'r> {
             return None;
         };
         match (c.name.name.as_str(), &c.args) {
-            ("none", None) => Some(model::Compensation { position: false, attitude: false }),
-            ("model", None) => Some(model::Compensation { position: true, attitude: true }),
+            ("none", None) => Some(model::Compensation {
+                position: false,
+                attitude: false,
+            }),
+            ("model", None) => Some(model::Compensation {
+                position: true,
+                attitude: true,
+            }),
             ("model", Some(args)) => {
-                let mut comp = model::Compensation { position: false, attitude: false };
+                let mut comp = model::Compensation {
+                    position: false,
+                    attitude: false,
+                };
                 for a in args {
                     let key = match (&a.key, &a.value) {
                         (Some(k), None) => k,
@@ -1474,9 +1761,16 @@ impl<'r> Checker<'r> {
                         "attitude" => comp.attitude = true,
                         _ => {
                             self.emit(
-                                Diag::error("E014", format!("unknown loop `{}` in `compensate model(…)`", key.name))
-                                    .at(key.span, "not a loop")
-                                    .help(help_known(&key.name, &["position", "attitude"], "the loops")),
+                                Diag::error(
+                                    "E014",
+                                    format!("unknown loop `{}` in `compensate model(…)`", key.name),
+                                )
+                                .at(key.span, "not a loop")
+                                .help(help_known(
+                                    &key.name,
+                                    &["position", "attitude"],
+                                    "the loops",
+                                )),
                             );
                             return None;
                         }
@@ -1518,7 +1812,12 @@ impl<'r> Checker<'r> {
 
     /// E054: `roll_reference coordinated_turn` goes with `allocation lift` and
     /// only with it (the lift allocation sets φ_d itself, model.md §3.4).
-    fn check_option_conflicts(&mut self, a: model::Allocation, roll: model::RollReference, seen: &Seen<'_>) -> bool {
+    fn check_option_conflicts(
+        &mut self,
+        a: model::Allocation,
+        roll: model::RollReference,
+        seen: &Seen<'_>,
+    ) -> bool {
         use model::{Allocation::*, RollReference::*};
         let conflict = match (a, roll) {
             (Lift, Zero) | (Lift, Trajectory) => {
@@ -1578,7 +1877,10 @@ impl<'r> Checker<'r> {
             source: input.source,
             plant: plant?,
             limits: limits?,
-            rule_bases: rule_bases.into_iter().map(|(_, rb, _)| rb).collect::<Option<Vec<_>>>()?,
+            rule_bases: rule_bases
+                .into_iter()
+                .map(|(_, rb, _)| rb)
+                .collect::<Option<Vec<_>>>()?,
             surfaces: surfaces?,
             options: options?,
         };
@@ -1610,7 +1912,12 @@ fn even_terms(u: &UniverseAst, range: Interval) -> Vec<model::Term> {
         .enumerate()
         .map(|(i, t)| {
             let i = i as isize;
-            model::Term { name: t.name.name.clone(), a: peak(i - 1), b: peak(i), c: peak(i + 1) }
+            model::Term {
+                name: t.name.name.clone(),
+                a: peak(i - 1),
+                b: peak(i),
+                c: peak(i + 1),
+            }
         })
         .collect()
 }

@@ -34,10 +34,22 @@ pub struct Diag {
 
 impl Diag {
     pub fn error(code: &'static str, message: impl Into<String>) -> Diag {
-        Diag { level: Level::Error, code, message: message.into(), labels: vec![], notes: vec![] }
+        Diag {
+            level: Level::Error,
+            code,
+            message: message.into(),
+            labels: vec![],
+            notes: vec![],
+        }
     }
     pub fn warning(code: &'static str, message: impl Into<String>) -> Diag {
-        Diag { level: Level::Warning, code, message: message.into(), labels: vec![], notes: vec![] }
+        Diag {
+            level: Level::Warning,
+            code,
+            message: message.into(),
+            labels: vec![],
+            notes: vec![],
+        }
     }
     /// The primary label: where the problem is.
     pub fn at(mut self, span: Span, label: impl Into<String>) -> Diag {
@@ -141,7 +153,12 @@ impl Report {
     pub(crate) fn warnings_only(&self) -> Report {
         Report {
             files: self.files.clone(),
-            diags: self.diags.iter().filter(|d| d.level == Level::Warning).cloned().collect(),
+            diags: self
+                .diags
+                .iter()
+                .filter(|d| d.level == Level::Warning)
+                .cloned()
+                .collect(),
             dropped: 0,
             io: false,
         }
@@ -153,8 +170,11 @@ impl Report {
         for (name, text) in &self.files {
             files.add(name.as_str(), text.as_str());
         }
-        let mut buf =
-            if color { termcolor::Buffer::ansi() } else { termcolor::Buffer::no_color() };
+        let mut buf = if color {
+            termcolor::Buffer::ansi()
+        } else {
+            termcolor::Buffer::no_color()
+        };
         let config = term::Config::default();
         for d in &self.diags {
             let severity = match d.level {

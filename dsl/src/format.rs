@@ -10,7 +10,14 @@ use crate::ast::*;
 pub const WIDTH: usize = 100;
 
 pub fn format(file: &File, src: &str) -> String {
-    let mut f = Fmt { src, comments: &file.comments, next: 0, out: Vec::new(), last_end: None, indent: 0 };
+    let mut f = Fmt {
+        src,
+        comments: &file.comments,
+        next: 0,
+        out: Vec::new(),
+        last_end: None,
+        indent: 0,
+    };
     for (i, item) in file.items.iter().enumerate() {
         if i > 0 {
             f.blank();
@@ -50,7 +57,9 @@ impl Fmt<'_> {
             }
             self.next += 1;
             let trailing = match self.last_end {
-                Some(e) => e <= c.span.start && self.same_line(e, c.span.start) && !c.text.contains('\n'),
+                Some(e) => {
+                    e <= c.span.start && self.same_line(e, c.span.start) && !c.text.contains('\n')
+                }
                 None => false,
             };
             match self.out.last_mut() {
@@ -62,7 +71,11 @@ impl Fmt<'_> {
                     let pad = "    ".repeat(self.indent);
                     for (i, l) in c.text.lines().enumerate() {
                         // Continuation lines of a block comment keep their own indentation.
-                        self.out.push(if i == 0 { format!("{pad}{l}") } else { l.to_string() });
+                        self.out.push(if i == 0 {
+                            format!("{pad}{l}")
+                        } else {
+                            l.to_string()
+                        });
                     }
                 }
             }
@@ -72,7 +85,8 @@ impl Fmt<'_> {
 
     fn line(&mut self, start: usize, end: usize, text: String) {
         self.flush_before(start);
-        self.out.push(format!("{}{}", "    ".repeat(self.indent), text));
+        self.out
+            .push(format!("{}{}", "    ".repeat(self.indent), text));
         self.last_end = Some(end);
     }
 
@@ -94,7 +108,9 @@ impl Fmt<'_> {
     }
 
     fn has_comment_within(&self, span: Span) -> bool {
-        self.comments.iter().any(|c| c.span.start > span.start && c.span.start < span.end)
+        self.comments
+            .iter()
+            .any(|c| c.span.start > span.start && c.span.start < span.end)
     }
 
     /// `head { items }` on one line when short and comment-free, else one item per line.
@@ -108,7 +124,11 @@ impl Fmt<'_> {
         } else {
             format!(
                 "{head} {{ {} }}",
-                items.iter().map(|(_, t)| t.as_str()).collect::<Vec<_>>().join(sep)
+                items
+                    .iter()
+                    .map(|(_, t)| t.as_str())
+                    .collect::<Vec<_>>()
+                    .join(sep)
             )
         };
         if !self.has_comment_within(span) && one.len() + 4 * self.indent <= WIDTH {
@@ -116,7 +136,11 @@ impl Fmt<'_> {
             return;
         }
         let head_end = items.first().map(|(s, _)| s.start).unwrap_or(span.end);
-        self.line(span.start, head_end.min(span.start + head.len() + 2), format!("{head} {{"));
+        self.line(
+            span.start,
+            head_end.min(span.start + head.len() + 2),
+            format!("{head} {{"),
+        );
         self.indent += 1;
         for (s, t) in items {
             self.line(s.start, s.end, t);
@@ -127,7 +151,11 @@ impl Fmt<'_> {
     }
 
     fn controller(&mut self, c: &Controller) {
-        self.line(c.span.start, c.name.span.end, format!("controller {} {{", c.name.name));
+        self.line(
+            c.span.start,
+            c.name.span.end,
+            format!("controller {} {{", c.name.name),
+        );
         self.indent += 1;
         let mut prev_surface = false;
         for (i, s) in c.sections.iter().enumerate() {
@@ -137,9 +165,11 @@ impl Fmt<'_> {
             }
             prev_surface = is_surface;
             match s {
-                Section::PlantInclude(inc) => {
-                    self.line(inc.span.start, inc.span.end, format!("plant \"{}\"", inc.path))
-                }
+                Section::PlantInclude(inc) => self.line(
+                    inc.span.start,
+                    inc.span.end,
+                    format!("plant \"{}\"", inc.path),
+                ),
                 Section::Plant(p) => self.plant(p),
                 Section::RuleBase(rb) => self.rulebase(rb),
                 Section::Block(b) => {
@@ -158,7 +188,11 @@ impl Fmt<'_> {
     }
 
     fn plant(&mut self, p: &PlantDef) {
-        self.line(p.span.start, p.name.span.end, format!("plant {} {{", p.name.name));
+        self.line(
+            p.span.start,
+            p.name.span.end,
+            format!("plant {} {{", p.name.name),
+        );
         self.indent += 1;
         for item in &p.items {
             match item {
@@ -175,7 +209,11 @@ impl Fmt<'_> {
     }
 
     fn rulebase(&mut self, rb: &RuleBaseAst) {
-        self.line(rb.span.start, rb.name.span.end, format!("rulebase {} {{", rb.name.name));
+        self.line(
+            rb.span.start,
+            rb.name.span.end,
+            format!("rulebase {} {{", rb.name.name),
+        );
         self.indent += 1;
         for item in &rb.items {
             match item {
@@ -193,13 +231,20 @@ impl Fmt<'_> {
                             let text = match &t.tri {
                                 None => t.name.name.clone(),
                                 Some([a, b, c]) => {
-                                    format!("{} tri({}, {}, {})", t.name.name, a.text, b.text, c.text)
+                                    format!(
+                                        "{} tri({}, {}, {})",
+                                        t.name.name, a.text, b.text, c.text
+                                    )
                                 }
                             };
                             (t.span, text)
                         })
                         .collect();
-                    let sep = if u.terms.iter().all(|t| t.tri.is_none()) { " " } else { "  " };
+                    let sep = if u.terms.iter().all(|t| t.tri.is_none()) {
+                        " "
+                    } else {
+                        "  "
+                    };
                     self.block_sep(u.span, &head, terms, sep);
                 }
                 RuleBaseItem::Rules(r) => {

@@ -58,8 +58,13 @@ fn centroid(rb: &RuleBase, w: &[f64]) -> f64 {
     for (i, &o) in rb.rules.iter().enumerate() {
         strength[o] = strength[o].max(w[i]);
     }
-    let active: Vec<(&Term, f64)> =
-        rb.output.terms.iter().zip(strength.iter().copied()).filter(|(_, s)| *s > 0.0).collect();
+    let active: Vec<(&Term, f64)> = rb
+        .output
+        .terms
+        .iter()
+        .zip(strength.iter().copied())
+        .filter(|(_, s)| *s > 0.0)
+        .collect();
     if active.is_empty() {
         return 0.0;
     }
@@ -90,7 +95,12 @@ fn centroid(rb: &RuleBase, w: &[f64]) -> f64 {
     points.retain(|y| y.is_finite() && *y >= lo && *y <= hi);
     points.sort_by(f64::total_cmp);
     points.dedup();
-    let mu = |y: f64| active.iter().map(|&(t, s)| membership(t, y).min(s)).fold(0.0, f64::max);
+    let mu = |y: f64| {
+        active
+            .iter()
+            .map(|&(t, s)| membership(t, y).min(s))
+            .fold(0.0, f64::max)
+    };
     let (mut area, mut moment) = (0.0, 0.0);
     for pair in points.windows(2) {
         let (y0, y1) = (pair[0], pair[1]);
@@ -137,14 +147,29 @@ mod tests {
         (0..n)
             .map(|i| {
                 let b = -1.0 + h * i as f64;
-                Term { name: format!("T{i}"), a: b - h, b, c: b + h }
+                Term {
+                    name: format!("T{i}"),
+                    a: b - h,
+                    b,
+                    c: b + h,
+                }
             })
             .collect()
     }
 
     fn seven(defuzzifier: Defuzzifier) -> RuleBase {
-        let u = |name: &str| Universe { name: name.into(), range: Interval::new(-1.0, 1.0), terms: even(7) };
-        RuleBase { name: "seven".into(), input: u("s"), output: u("u"), rules: (0..7).collect(), defuzzifier }
+        let u = |name: &str| Universe {
+            name: name.into(),
+            range: Interval::new(-1.0, 1.0),
+            terms: even(7),
+        };
+        RuleBase {
+            name: "seven".into(),
+            input: u("s"),
+            output: u("u"),
+            rules: (0..7).collect(),
+            defuzzifier,
+        }
     }
 
     #[test]
@@ -152,7 +177,11 @@ mod tests {
         let rb = seven(Defuzzifier::CenterOfAverage);
         for i in -100..=100 {
             let x = i as f64 / 100.0;
-            assert!((eval(&rb, x) - x).abs() < 1e-12, "F({x}) = {}", eval(&rb, x));
+            assert!(
+                (eval(&rb, x) - x).abs() < 1e-12,
+                "F({x}) = {}",
+                eval(&rb, x)
+            );
         }
         assert_eq!(eval(&rb, 5.0), 1.0);
     }
@@ -161,7 +190,11 @@ mod tests {
     fn centroid_at_the_universe_end_is_eight_ninths() {
         // model.md §3.7: with end triangles, centroid gives F(±1) = ±8/9.
         let rb = seven(Defuzzifier::Centroid);
-        assert!((eval(&rb, 1.0) - 8.0 / 9.0).abs() < 1e-12, "{}", eval(&rb, 1.0));
+        assert!(
+            (eval(&rb, 1.0) - 8.0 / 9.0).abs() < 1e-12,
+            "{}",
+            eval(&rb, 1.0)
+        );
         assert!((eval(&rb, -1.0) + 8.0 / 9.0).abs() < 1e-12);
         assert!(eval(&rb, 0.0).abs() < 1e-12);
     }
@@ -169,8 +202,18 @@ mod tests {
     #[test]
     fn centroid_of_a_single_clipped_triangle_is_its_peak_when_symmetric() {
         let mut rb = seven(Defuzzifier::Centroid);
-        rb.input.terms = vec![Term { name: "A".into(), a: -2.0, b: 0.0, c: 2.0 }];
-        rb.output.terms = vec![Term { name: "A".into(), a: -0.5, b: 0.25, c: 1.0 }];
+        rb.input.terms = vec![Term {
+            name: "A".into(),
+            a: -2.0,
+            b: 0.0,
+            c: 2.0,
+        }];
+        rb.output.terms = vec![Term {
+            name: "A".into(),
+            a: -0.5,
+            b: 0.25,
+            c: 1.0,
+        }];
         rb.rules = vec![0];
         for x in [-0.9, -0.3, 0.0, 0.5] {
             assert!((eval(&rb, x) - 0.25).abs() < 1e-12);

@@ -33,8 +33,11 @@ fn check_size(report: &mut Report, name: &str, len: usize) -> bool {
         return true;
     }
     report.push(
-        Diag::error("E007", format!("`{name}` is too large: {len} bytes (limit {MAX_FILE_BYTES})"))
-            .help("a spec is a few KiB; is this the right file?"),
+        Diag::error(
+            "E007",
+            format!("`{name}` is too large: {len} bytes (limit {MAX_FILE_BYTES})"),
+        )
+        .help("a spec is a few KiB; is this the right file?"),
     );
     false
 }
@@ -130,8 +133,16 @@ pub fn load_str(name: &str, text: &str, loader: &dyn SourceLoader) -> Result<Loa
     if let (Some(f), Some((inc, pid))) = (&included, &include_info) {
         plant_def = checker.check_plant_file(f, inc, *pid).cloned();
     }
-    let source = model::SourceInfo { path: name.to_string(), files, hash: sha256_hex(&contents) };
-    let model = checker.controller(check::Input { controller, plant: plant_def.as_ref(), source });
+    let source = model::SourceInfo {
+        path: name.to_string(),
+        files,
+        hash: sha256_hex(&contents),
+    };
+    let model = checker.controller(check::Input {
+        controller,
+        plant: plant_def.as_ref(),
+        source,
+    });
     match model {
         Some(model) if !report.has_errors() => {
             let warnings = report.warnings_only();

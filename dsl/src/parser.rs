@@ -17,12 +17,17 @@ const _GRAMMAR: &str = include_str!("fsmc.pest");
 /// Parses one file; `file` is its index in the report (for spans).
 pub fn parse(file: usize, text: &str) -> Result<File, Diag> {
     let mut pairs = FsmcParser::parse(Rule::file, text).map_err(|e| syntax_error(file, text, e))?;
-    let root = pairs.next().expect("pest returns the `file` pair on success");
+    let root = pairs
+        .next()
+        .expect("pest returns the `file` pair on success");
     let b = Builder { file };
     let mut comments = Vec::new();
     for p in root.clone().into_inner().flatten() {
         if p.as_rule() == Rule::COMMENT {
-            comments.push(Comment { text: p.as_str().trim_end().to_string(), span: b.span(&p) });
+            comments.push(Comment {
+                text: p.as_str().trim_end().to_string(),
+                span: b.span(&p),
+            });
         }
     }
     let mut items = Vec::new();
@@ -82,11 +87,18 @@ impl Builder {
                 end = start + s.as_str()[..cs - start].trim_end().len();
             }
         }
-        Span { file: self.file, start, end }
+        Span {
+            file: self.file,
+            start,
+            end,
+        }
     }
 
     fn ident(&self, p: Pair<'_, Rule>) -> Ident {
-        Ident { name: p.as_str().to_string(), span: self.span(&p) }
+        Ident {
+            name: p.as_str().to_string(),
+            span: self.span(&p),
+        }
     }
 
     fn controller(&self, p: Pair<'_, Rule>) -> Controller {
@@ -102,13 +114,21 @@ impl Builder {
                 _ => None,
             })
             .collect();
-        Controller { name, sections, span }
+        Controller {
+            name,
+            sections,
+            span,
+        }
     }
 
     fn plant_include(&self, p: Pair<'_, Rule>) -> PlantInclude {
         let span = self.span(&p);
         let string = inner(p).next().expect("grammar: include path");
-        let path = string.into_inner().next().map(|s| s.as_str().to_string()).unwrap_or_default();
+        let path = string
+            .into_inner()
+            .next()
+            .map(|s| s.as_str().to_string())
+            .unwrap_or_default();
         PlantInclude { path, span }
     }
 
@@ -131,7 +151,11 @@ impl Builder {
         let mut it = inner(p);
         let name = self.ident(it.next().expect("grammar: group name"));
         let settings = it.map(|s| self.setting(s)).collect();
-        Group { name, settings, span }
+        Group {
+            name,
+            settings,
+            span,
+        }
     }
 
     fn block(&self, p: Pair<'_, Rule>) -> Block {
@@ -147,7 +171,12 @@ impl Builder {
                 _ => {}
             }
         }
-        Block { kind: kind.expect("grammar: block kind"), name, settings, span }
+        Block {
+            kind: kind.expect("grammar: block kind"),
+            name,
+            settings,
+            span,
+        }
     }
 
     fn rulebase(&self, p: Pair<'_, Rule>) -> RuleBaseAst {
@@ -174,7 +203,14 @@ impl Builder {
         let name = self.ident(it.next().expect("grammar: universe name"));
         let range = self.range(it.next().expect("grammar: universe range"));
         let terms = it.map(|t| self.term(t)).collect();
-        UniverseAst { is_input, keyword, name, range, terms, span }
+        UniverseAst {
+            is_input,
+            keyword,
+            name,
+            range,
+            terms,
+            span,
+        }
     }
 
     fn term(&self, p: Pair<'_, Rule>) -> TermAst {
@@ -199,7 +235,11 @@ impl Builder {
                 let mut it = inner(r);
                 let input = self.ident(it.next().expect("grammar: rule input"));
                 let output = self.ident(it.next().expect("grammar: rule output"));
-                RuleAst { input, output, span }
+                RuleAst {
+                    input,
+                    output,
+                    span,
+                }
             })
             .collect();
         RulesAst { rules, span }
@@ -237,18 +277,36 @@ impl Builder {
                 Arg { key, value, span }
             })
             .collect();
-        Call { name, args: has_parens.then_some(args), span }
+        Call {
+            name,
+            args: has_parens.then_some(args),
+            span,
+        }
     }
 
     fn range(&self, p: Pair<'_, Rule>) -> RangeAst {
         let span = self.span(&p);
-        let children: Vec<Pair<'_, Rule>> = p.into_inner().filter(|c| c.as_rule() != Rule::COMMENT).collect();
+        let children: Vec<Pair<'_, Rule>> = p
+            .into_inner()
+            .filter(|c| c.as_rule() != Rule::COMMENT)
+            .collect();
         if children.first().map(|c| c.as_rule()) == Some(Rule::plus_minus) {
             let number = self.scalar(children[1].clone());
             let unit = children.get(2).map(|u| self.unit(u.clone()));
             let end = unit.as_ref().map(|u| u.span.end).unwrap_or(number.span.end);
-            let qspan = Span { file: self.file, start: number.span.start, end };
-            return RangeAst::PlusMinus { half: Quantity { number, unit, span: qspan }, span };
+            let qspan = Span {
+                file: self.file,
+                start: number.span.start,
+                end,
+            };
+            return RangeAst::PlusMinus {
+                half: Quantity {
+                    number,
+                    unit,
+                    span: qspan,
+                },
+                span,
+            };
         }
         // scalar unit? dots scalar unit?
         let mut parts: Vec<Quantity> = Vec::new();
@@ -256,7 +314,11 @@ impl Builder {
             match c.as_rule() {
                 Rule::scalar => {
                     let number = self.scalar(c);
-                    parts.push(Quantity { span: number.span, number, unit: None });
+                    parts.push(Quantity {
+                        span: number.span,
+                        number,
+                        unit: None,
+                    });
                 }
                 Rule::unit => {
                     let u = self.unit(c);
@@ -283,12 +345,19 @@ impl Builder {
 
     fn unit(&self, p: Pair<'_, Rule>) -> UnitText {
         let text = p.as_str().split_whitespace().collect::<Vec<_>>().join(" ");
-        UnitText { text, span: self.span(&p) }
+        UnitText {
+            text,
+            span: self.span(&p),
+        }
     }
 
     fn scalar(&self, p: Pair<'_, Rule>) -> Number {
         let text = p.as_str().to_string();
-        Number { value: scalar_value(&text), text, span: self.span(&p) }
+        Number {
+            value: scalar_value(&text),
+            text,
+            span: self.span(&p),
+        }
     }
 }
 
@@ -323,7 +392,11 @@ fn syntax_error(file: usize, text: &str, e: pest::error::Error<Rule>) -> Diag {
     while !rest.is_char_boundary(len) {
         len -= 1;
     }
-    let span = Span { file, start: pos, end: pos + len };
+    let span = Span {
+        file,
+        start: pos,
+        end: pos + len,
+    };
     let found = if rest.is_empty() {
         "end of file".to_string()
     } else {
@@ -331,8 +404,11 @@ fn syntax_error(file: usize, text: &str, e: pest::error::Error<Rule>) -> Diag {
     };
     let expected = match &e.variant {
         ErrorVariant::ParsingError { positives, .. } => {
-            let mut names: Vec<&str> =
-                positives.iter().map(|r| rule_name(*r)).filter(|n| !n.is_empty()).collect();
+            let mut names: Vec<&str> = positives
+                .iter()
+                .map(|r| rule_name(*r))
+                .filter(|n| !n.is_empty())
+                .collect();
             names.sort_unstable();
             names.dedup();
             names
@@ -344,8 +420,11 @@ fn syntax_error(file: usize, text: &str, e: pest::error::Error<Rule>) -> Diag {
         1 => expected[0].to_string(),
         n => format!("{} or {}", expected[..n - 1].join(", "), expected[n - 1]),
     };
-    let mut d = Diag::error("E001", format!("syntax error: expected {list}, found {found}"))
-        .at(span, format!("expected {list}"));
+    let mut d = Diag::error(
+        "E001",
+        format!("syntax error: expected {list}, found {found}"),
+    )
+    .at(span, format!("expected {list}"));
     if let Some(h) = syntax_hint(rest, &expected) {
         d = d.help(h);
     }
@@ -361,8 +440,12 @@ fn syntax_hint(rest: &str, expected: &[&str]) -> Option<String> {
     if rest.starts_with('{') {
         return Some("blocks nest at most three deep: controller { plant { group { … } } }".into());
     }
-    if rest.starts_with(|c: char| c.is_ascii_digit() || c == '-' || c == '+') && expected.contains(&"a name") {
-        return Some("a setting is `name value`; did the setting before this number lose its value?".into());
+    if rest.starts_with(|c: char| c.is_ascii_digit() || c == '-' || c == '+')
+        && expected.contains(&"a name")
+    {
+        return Some(
+            "a setting is `name value`; did the setting before this number lose its value?".into(),
+        );
     }
     if rest.starts_with('.') {
         return Some("write numbers with a leading digit and digits after the point: `0.5`".into());
@@ -391,7 +474,9 @@ fn rule_name(r: Rule) -> &'static str {
         Rule::string | Rule::string_inner => "a quoted file name",
         Rule::scalar | Rule::number | Rule::unsigned | Rule::quantity | Rule::range => "a number",
         Rule::unit | Rule::unit_prod | Rule::unit_power | Rule::unit_atom => "a unit",
-        Rule::ident | Rule::block | Rule::group | Rule::setting | Rule::term | Rule::rule => "a name",
+        Rule::ident | Rule::block | Rule::group | Rule::setting | Rule::term | Rule::rule => {
+            "a name"
+        }
         Rule::call | Rule::arg => "a value",
         Rule::EOI => "end of file",
         // Comments may appear anywhere; listing them helps no one.

@@ -22,7 +22,12 @@ impl Dim {
         Dim(self.0.map(|e| e * n))
     }
     fn mul(self, o: Dim) -> Dim {
-        Dim([self.0[0] + o.0[0], self.0[1] + o.0[1], self.0[2] + o.0[2], self.0[3] + o.0[3]])
+        Dim([
+            self.0[0] + o.0[0],
+            self.0[1] + o.0[1],
+            self.0[2] + o.0[2],
+            self.0[3] + o.0[3],
+        ])
     }
 }
 
@@ -63,7 +68,11 @@ pub fn parse_unit(text: &str) -> Option<(f64, Dim)> {
         Some((n, d)) => (n.trim(), Some(d.trim())),
         None => (text.trim(), None),
     };
-    let (mut factor, mut dim) = if num == "1" { (1.0, Dim::default()) } else { product(num)? };
+    let (mut factor, mut dim) = if num == "1" {
+        (1.0, Dim::default())
+    } else {
+        product(num)?
+    };
     if let Some(d) = den {
         let (f, dd) = product(d)?;
         factor /= f;
@@ -166,13 +175,18 @@ pub fn describe_dim(d: Dim) -> String {
         return "a time (s)".to_string();
     }
     let names = ["kg", "m", "s", "rad"];
-    let parts: Vec<String> = d
-        .0
-        .iter()
-        .zip(names)
-        .filter(|(e, _)| **e != 0)
-        .map(|(e, n)| if *e == 1 { n.to_string() } else { format!("{n}^{e}") })
-        .collect();
+    let parts: Vec<String> =
+        d.0.iter()
+            .zip(names)
+            .filter(|(e, _)| **e != 0)
+            .map(|(e, n)| {
+                if *e == 1 {
+                    n.to_string()
+                } else {
+                    format!("{n}^{e}")
+                }
+            })
+            .collect();
     parts.join(" ")
 }
 

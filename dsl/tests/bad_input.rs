@@ -14,14 +14,24 @@ struct SpecsLoader;
 impl SourceLoader for SpecsLoader {
     fn load(&self, path: &str) -> Option<String> {
         let name = Path::new(path).file_name()?.to_str()?;
-        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../specs").join(name)).ok()
+        std::fs::read_to_string(
+            Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../specs")
+                .join(name),
+        )
+        .ok()
     }
 }
 
 const GUARD: Duration = Duration::from_secs(1);
 
 fn spec(name: &str) -> String {
-    std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../specs").join(name)).unwrap()
+    std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../specs")
+            .join(name),
+    )
+    .unwrap()
 }
 
 /// Loads and formats `bytes`; returns whether loading succeeded. Panics
@@ -37,7 +47,10 @@ fn exercise(bytes: &[u8]) -> bool {
     if let Ok(text) = std::str::from_utf8(bytes) {
         if let Ok(formatted) = fsmc_dsl::format_str("fuzz.fsmc", text) {
             // Formatting never turns a parseable file into an unparseable one.
-            assert!(fsmc_dsl::format_str("fuzz.fsmc", &formatted).is_ok(), "{formatted}");
+            assert!(
+                fsmc_dsl::format_str("fuzz.fsmc", &formatted).is_ok(),
+                "{formatted}"
+            );
         }
     }
     assert!(t.elapsed() < GUARD, "took {:?}", t.elapsed());
@@ -45,7 +58,11 @@ fn exercise(bytes: &[u8]) -> bool {
 }
 
 fn rejects(bytes: &[u8]) {
-    assert!(!exercise(bytes), "expected an error for {:?}", String::from_utf8_lossy(&bytes[..bytes.len().min(80)]));
+    assert!(
+        !exercise(bytes),
+        "expected an error for {:?}",
+        String::from_utf8_lossy(&bytes[..bytes.len().min(80)])
+    );
 }
 
 proptest! {
@@ -72,7 +89,7 @@ proptest! {
         let text = spec(names[which]);
         let mut cut = cut.min(text.len());
         while !text.is_char_boundary(cut) { cut -= 1; }
-        exercise(text[..cut].as_bytes());
+        exercise(&text.as_bytes()[..cut]);
     }
 
     #[test]
@@ -125,7 +142,10 @@ fn ten_megabyte_file() {
     }
     s.push_str("}\n");
     assert_eq!(codes(s.as_bytes()), ["E007"]);
-    assert_eq!(fsmc_dsl::format_str("big.fsmc", &s).unwrap_err().codes(), ["E007"]);
+    assert_eq!(
+        fsmc_dsl::format_str("big.fsmc", &s).unwrap_err().codes(),
+        ["E007"]
+    );
     rejects(s.as_bytes());
     rejects(&vec![b'a'; 10_000_000]);
     rejects(&vec![0xff; 10_000_000]);
@@ -151,15 +171,27 @@ fn file_at_the_size_limit() {
 #[test]
 fn deep_nesting() {
     rejects("{".repeat(100_000).as_bytes());
-    let nested = format!("controller C {}{}", "{".repeat(100_000), "}".repeat(100_000));
+    let nested = format!(
+        "controller C {}{}",
+        "{".repeat(100_000),
+        "}".repeat(100_000)
+    );
     rejects(nested.as_bytes());
-    rejects(format!("controller C {{ options {{ allocation {} }} }}", "(".repeat(100_000)).as_bytes());
+    rejects(
+        format!(
+            "controller C {{ options {{ allocation {} }} }}",
+            "(".repeat(100_000)
+        )
+        .as_bytes(),
+    );
 }
 
 #[test]
 fn huge_and_non_finite_numbers() {
     let base = spec("aerosonde_fsmc.fsmc");
-    for bad in ["1e999", "1e400", "-1e400", "nan", "NaN", "inf", "-inf", "infinity", "1/0", "0/0"] {
+    for bad in [
+        "1e999", "1e400", "-1e400", "nan", "NaN", "inf", "-inf", "infinity", "1/0", "0/0",
+    ] {
         let text = base.replace("gain 60 N", &format!("gain {bad} N"));
         assert_ne!(text, base);
         rejects(text.as_bytes());
@@ -186,7 +218,11 @@ fn invalid_utf8_is_reported() {
 
 #[test]
 fn shipped_specs_still_load_through_the_fuzz_harness() {
-    for name in ["aerosonde_fsmc.fsmc", "aerosonde_smc.fsmc", "aerosonde_smc_tanh.fsmc"] {
+    for name in [
+        "aerosonde_fsmc.fsmc",
+        "aerosonde_smc.fsmc",
+        "aerosonde_smc_tanh.fsmc",
+    ] {
         assert!(exercise(spec(name).as_bytes()), "{name}");
     }
 }

@@ -33,9 +33,42 @@ const LATERAL: [(&str, f64); 12] = [
 ];
 /// (Va, [g_phi1, g_phi2, g_theta1, g_theta2, g_theta3, g_psi1, g_psi2])
 const GAINS: [(f64, [f64; 7]); 3] = [
-    (10.0, [-4.630667428310105, 10.40676689322041, -0.19953999343376566, -2.217811399647577, -2.9181728942731278, -2.766884975106187, -0.9664230316374884]),
-    (15.0, [-6.946001142465156, 23.415225509745923, -0.2993099901506484, -4.990075649207048, -6.565889012114537, -4.1503274626592805, -2.174451821184349]),
-    (20.0, [-9.26133485662021, 41.62706757288164, -0.3990799868675313, -8.871245598590308, -11.672691577092511, -5.533769950212374, -3.8656921265499538]),
+    (
+        10.0,
+        [
+            -4.630667428310105,
+            10.40676689322041,
+            -0.19953999343376566,
+            -2.217811399647577,
+            -2.9181728942731278,
+            -2.766884975106187,
+            -0.9664230316374884,
+        ],
+    ),
+    (
+        15.0,
+        [
+            -6.946001142465156,
+            23.415225509745923,
+            -0.2993099901506484,
+            -4.990075649207048,
+            -6.565889012114537,
+            -4.1503274626592805,
+            -2.174451821184349,
+        ],
+    ),
+    (
+        20.0,
+        [
+            -9.26133485662021,
+            41.62706757288164,
+            -0.3990799868675313,
+            -8.871245598590308,
+            -11.672691577092511,
+            -5.533769950212374,
+            -3.8656921265499538,
+        ],
+    ),
 ];
 
 /// Thesis Table 3.2, g = 9.81, built without the DSL.
@@ -98,7 +131,10 @@ fn table_3_2() -> Plant {
 
 fn close(name: &str, got: f64, want: f64) {
     let tol = 1e-9 * want.abs().max(1e-300);
-    assert!((got - want).abs() <= tol || got == want, "{name}: got {got:e}, want {want:e}");
+    assert!(
+        (got - want).abs() <= tol || got == want,
+        "{name}: got {got:e}, want {want:e}"
+    );
 }
 
 #[test]
@@ -114,8 +150,18 @@ fn gammas_match_constants_json() {
 fn lateral_coefficients_match_constants_json() {
     let l = table_3_2().lateral();
     let got = [
-        l.c_p_0, l.c_p_beta, l.c_p_p, l.c_p_r, l.c_p_delta_a, l.c_p_delta_r,
-        l.c_r_0, l.c_r_beta, l.c_r_p, l.c_r_r, l.c_r_delta_a, l.c_r_delta_r,
+        l.c_p_0,
+        l.c_p_beta,
+        l.c_p_p,
+        l.c_p_r,
+        l.c_p_delta_a,
+        l.c_p_delta_r,
+        l.c_r_0,
+        l.c_r_beta,
+        l.c_r_p,
+        l.c_r_r,
+        l.c_r_delta_a,
+        l.c_r_delta_r,
     ];
     for ((name, want), got) in LATERAL.iter().zip(got) {
         close(name, got, *want);
@@ -127,14 +173,22 @@ fn design_gains_match_constants_json() {
     let p = table_3_2();
     for (va, want) in GAINS {
         let g = p.design_gains(va);
-        let got = [g.g_phi1, g.g_phi2, g.g_theta1, g.g_theta2, g.g_theta3, g.g_psi1, g.g_psi2];
-        let names = ["g_phi1", "g_phi2", "g_theta1", "g_theta2", "g_theta3", "g_psi1", "g_psi2"];
+        let got = [
+            g.g_phi1, g.g_phi2, g.g_theta1, g.g_theta2, g.g_theta3, g.g_psi1, g.g_psi2,
+        ];
+        let names = [
+            "g_phi1", "g_phi2", "g_theta1", "g_theta2", "g_theta3", "g_psi1", "g_psi2",
+        ];
         for i in 0..7 {
             close(&format!("{} at {va} m/s", names[i]), got[i], want[i]);
         }
         // Input gains and the reachability signs (errata 18: roll is positive).
         close("roll input gain", p.input_gain(Channel::Roll, va), want[1]);
-        close("pitch input gain", p.input_gain(Channel::Pitch, va), want[4]);
+        close(
+            "pitch input gain",
+            p.input_gain(Channel::Pitch, va),
+            want[4],
+        );
         close("yaw input gain", p.input_gain(Channel::Yaw, va), want[6]);
         assert!(p.input_gain(Channel::Roll, va) > 0.0);
         assert!(p.input_gain(Channel::Pitch, va) < 0.0);
@@ -149,6 +203,9 @@ fn shipped_plant_file_is_table_3_2() {
     let model = fsmc_dsl::load_file(&spec).unwrap().model;
     let mut want = table_3_2();
     // deg → rad conversion in the file: the same product, so exact.
-    want.envelope.alpha = Interval::new(-10.0 * std::f64::consts::PI / 180.0, 16.0 * std::f64::consts::PI / 180.0);
+    want.envelope.alpha = Interval::new(
+        -10.0 * std::f64::consts::PI / 180.0,
+        16.0 * std::f64::consts::PI / 180.0,
+    );
     assert_eq!(model.plant, want);
 }

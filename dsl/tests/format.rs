@@ -23,10 +23,19 @@ fn golden_dir() -> PathBuf {
 /// Every valid spec we ship or test: (directory, file name).
 fn valid_specs() -> Vec<(PathBuf, String)> {
     let mut v = Vec::new();
-    for name in ["aerosonde_fsmc.fsmc", "aerosonde_smc.fsmc", "aerosonde_smc_tanh.fsmc"] {
+    for name in [
+        "aerosonde_fsmc.fsmc",
+        "aerosonde_smc.fsmc",
+        "aerosonde_smc_tanh.fsmc",
+    ] {
         v.push((specs_dir(), name.to_string()));
     }
-    for name in ["ok_base.fsmc", "ok_units_and_forms.fsmc", "W001_thrust_below_weight.fsmc", "W002_fuzzy_is_sat.fsmc"] {
+    for name in [
+        "ok_base.fsmc",
+        "ok_units_and_forms.fsmc",
+        "W001_thrust_below_weight.fsmc",
+        "W002_fuzzy_is_sat.fsmc",
+    ] {
         v.push((golden_dir(), name.to_string()));
     }
     v
@@ -43,7 +52,10 @@ fn shipped_specs_are_in_canonical_form() {
         let path = specs_dir().join(name);
         let text = std::fs::read_to_string(&path).unwrap();
         let formatted = fsmc_dsl::format_file(&path).unwrap();
-        assert_eq!(formatted, text, "{name} is not in canonical form (run `fsmc fmt --write`)");
+        assert_eq!(
+            formatted, text,
+            "{name} is not in canonical form (run `fsmc fmt --write`)"
+        );
     }
 }
 
@@ -60,7 +72,11 @@ fn format_round_trips_to_the_same_model() {
         m.source = original.source.clone();
         assert_eq!(m, original, "{name}: formatting changed the model");
         // A fixed point.
-        assert_eq!(fsmc_dsl::format_str(&name, &formatted).unwrap(), formatted, "{name}");
+        assert_eq!(
+            fsmc_dsl::format_str(&name, &formatted).unwrap(),
+            formatted,
+            "{name}"
+        );
     }
 }
 

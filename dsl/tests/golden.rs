@@ -50,17 +50,23 @@ fn golden_diagnostics() {
         let expected_code = stem.split('_').next().unwrap();
         if stem.starts_with("ok_") {
             if !codes.is_empty() {
-                failures.push(format!("{stem}: expected no diagnostics, got {codes:?}\n{text}"));
+                failures.push(format!(
+                    "{stem}: expected no diagnostics, got {codes:?}\n{text}"
+                ));
             }
         } else if stem.starts_with('E') || stem.starts_with('W') {
             if !codes.contains(&expected_code) {
-                failures.push(format!("{stem}: expected {expected_code}, got {codes:?}\n{text}"));
+                failures.push(format!(
+                    "{stem}: expected {expected_code}, got {codes:?}\n{text}"
+                ));
             }
             if stem.starts_with('E') && !is_err {
                 failures.push(format!("{stem}: expected the spec to be rejected"));
             }
         } else if stem == "many_errors" && codes.len() < 4 {
-            failures.push(format!("{stem}: expected several errors at once, got {codes:?}"));
+            failures.push(format!(
+                "{stem}: expected several errors at once, got {codes:?}"
+            ));
         }
         let golden = path.with_extension("stderr");
         if update {
@@ -76,20 +82,30 @@ fn golden_diagnostics() {
             Err(_) => failures.push(format!("{stem}: missing {} (run with UPDATE_GOLDEN=1)", golden.display())),
         }
     }
-    assert!(failures.is_empty(), "{} golden failures:\n\n{}", failures.len(), failures.join("\n\n"));
+    assert!(
+        failures.is_empty(),
+        "{} golden failures:\n\n{}",
+        failures.len(),
+        failures.join("\n\n")
+    );
 }
 
 #[test]
 fn every_code_has_a_golden_test() {
-    let names: Vec<String> =
-        cases().iter().map(|p| p.file_stem().unwrap().to_string_lossy().into_owned()).collect();
+    let names: Vec<String> = cases()
+        .iter()
+        .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())
+        .collect();
     for (code, _) in fsmc_dsl::diagnostics::CODES {
         if *code == "E000" || *code == "E007" {
             // E000 needs a missing file (`unreadable_spec_is_an_io_error`
             // below), E007 a file over 1 MiB (`bad_input.rs`).
             continue;
         }
-        assert!(names.iter().any(|n| n.starts_with(code)), "no golden test for {code}");
+        assert!(
+            names.iter().any(|n| n.starts_with(code)),
+            "no golden test for {code}"
+        );
     }
 }
 
@@ -98,10 +114,15 @@ fn unreadable_spec_is_an_io_error() {
     let r = fsmc_dsl::load_file(Path::new("tests/golden/does_not_exist.fsmc")).unwrap_err();
     assert_eq!(r.codes(), ["E000"]);
     assert!(r.is_io());
-    assert!(r.render(false).starts_with("error[E000]: cannot read `tests/golden/does_not_exist.fsmc`"));
+    assert!(r
+        .render(false)
+        .starts_with("error[E000]: cannot read `tests/golden/does_not_exist.fsmc`"));
     let r = fsmc_dsl::load_file(&golden_dir().join("E006_not_utf8.fsmc")).unwrap_err();
     assert_eq!(r.codes(), ["E006"]);
-    assert!(!r.is_io(), "invalid UTF-8 is an invalid spec, not an I/O error");
+    assert!(
+        !r.is_io(),
+        "invalid UTF-8 is an invalid spec, not an I/O error"
+    );
 }
 
 #[test]

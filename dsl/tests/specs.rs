@@ -5,7 +5,9 @@ use fsmc_dsl::model::*;
 use fsmc_runtime::Channel;
 
 fn load(name: &str) -> fsmc_dsl::Loaded {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../specs").join(name);
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../specs")
+        .join(name);
     match fsmc_dsl::load_file(&path) {
         Ok(l) => l,
         Err(r) => panic!("{name} failed:\n{}", r.render(false)),
@@ -14,9 +16,16 @@ fn load(name: &str) -> fsmc_dsl::Loaded {
 
 #[test]
 fn shipped_specs_pass_every_check() {
-    for name in ["aerosonde_fsmc.fsmc", "aerosonde_smc.fsmc", "aerosonde_smc_tanh.fsmc"] {
+    for name in [
+        "aerosonde_fsmc.fsmc",
+        "aerosonde_smc.fsmc",
+        "aerosonde_smc_tanh.fsmc",
+    ] {
         let l = load(name);
-        assert!(!l.warnings.codes().iter().any(|c| c.starts_with('E')), "{name}");
+        assert!(
+            !l.warnings.codes().iter().any(|c| c.starts_with('E')),
+            "{name}"
+        );
         assert_eq!(l.model.source.files.len(), 2, "{name}: spec and plant file");
         assert_eq!(l.model.source.hash.len(), 64);
     }
@@ -28,13 +37,25 @@ fn fsmc_spec_means_what_it_says() {
     assert_eq!(m.name, "AerosondeFsmc");
     assert_eq!(m.plant.mass, 13.5);
     assert_eq!(m.plant.envelope.airspeed, Interval::new(12.0, 30.0));
-    assert_eq!(m.plant.envelope.alpha.max, 16.0 * std::f64::consts::PI / 180.0);
+    assert_eq!(
+        m.plant.envelope.alpha.max,
+        16.0 * std::f64::consts::PI / 180.0
+    );
     assert_eq!(m.limits.thrust, Interval::new(0.0, 270.0));
     assert_eq!(m.limits.aileron, Interval::new(-0.92, 0.92));
     assert_eq!(m.options.allocation, Allocation::Lift);
     assert_eq!(m.options.roll_reference, RollReference::CoordinatedTurn);
-    assert_eq!(m.options.compensate, Compensation { position: false, attitude: false });
-    assert_eq!(m.options.reference_derivatives, ReferenceDerivatives::Filter { omega: 30.0 });
+    assert_eq!(
+        m.options.compensate,
+        Compensation {
+            position: false,
+            attitude: false
+        }
+    );
+    assert_eq!(
+        m.options.reference_derivatives,
+        ReferenceDerivatives::Filter { omega: 30.0 }
+    );
     let roll = m.surface(Channel::Roll);
     assert_eq!((roll.slope, roll.gain), (10.0, 0.5));
     match &roll.law {
@@ -56,7 +77,11 @@ fn the_three_specs_differ_only_in_the_switching_law() {
     let f = load("aerosonde_fsmc.fsmc").model;
     for (name, x_law, att_law) in [
         ("aerosonde_smc.fsmc", SwitchingLaw::Sign, SwitchingLaw::Sign),
-        ("aerosonde_smc_tanh.fsmc", SwitchingLaw::Tanh { eps: 1.0 }, SwitchingLaw::Tanh { eps: 0.5 }),
+        (
+            "aerosonde_smc_tanh.fsmc",
+            SwitchingLaw::Tanh { eps: 1.0 },
+            SwitchingLaw::Tanh { eps: 0.5 },
+        ),
     ] {
         let mut m = load(name).model;
         for ch in Channel::ALL {
