@@ -9,3 +9,28 @@ pub fn repo_root() -> PathBuf {
         .expect("tests/ has a parent")
         .to_path_buf()
 }
+
+/// The shipped controller specs: `specs/*.fsmc` files that declare a
+/// `controller` (plant files are shared includes), as `(stem, "specs/<stem>.fsmc")`,
+/// sorted by name.
+pub fn controller_specs() -> Vec<(String, String)> {
+    let dir = repo_root().join("specs");
+    let mut out: Vec<(String, String)> = std::fs::read_dir(&dir)
+        .expect("specs/ exists")
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "fsmc"))
+        .filter(|p| {
+            std::fs::read_to_string(p)
+                .map(|t| t.lines().any(|l| l.trim_start().starts_with("controller ")))
+                .unwrap_or(false)
+        })
+        .map(|p| {
+            let stem = p.file_stem().unwrap().to_string_lossy().into_owned();
+            let rel = format!("specs/{stem}.fsmc");
+            (stem, rel)
+        })
+        .collect();
+    out.sort();
+    out
+}

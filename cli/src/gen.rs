@@ -1,16 +1,49 @@
-//! `fsmc gen`.
-use std::{path::PathBuf, process::ExitCode};
+//! `fsmc gen`: the generated Rust controller of a spec, to stdout or a file.
+//!
+//! Exit codes: 0 success, 1 invalid spec (diagnostics on stderr), 2 I/O error.
+use std::{io::Write, path::PathBuf, process::ExitCode};
+
+use fsmc_codegen::Error;
 
 #[derive(clap::Args)]
 pub struct GenArgs {
     /// Spec file.
     pub spec: PathBuf,
-    /// Output file (stdout when absent).
+    /// Output file (stdout when absent); written only when its content changes.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
 }
 
-pub fn run(_args: GenArgs) -> ExitCode {
-    eprintln!("fsmc gen: not implemented yet");
-    ExitCode::from(2)
+pub fn run(args: GenArgs) -> ExitCode {
+    let generated = match fsmc_codegen::generate_file(&args.spec, &args.spec.to_string_lossy()) {
+        Ok(g) => g,
+        Err(e) => return fail(&e),
+    };
+    match &args.output {
+        Some(path) => match fsmc_codegen::builder::write_if_changed(path, &generated.code) {
+            Ok(_) => ExitCode::SUCCESS,
+            Err(e) => fail(&e),
+        },
+        None => {
+            let mut out = std::io::stdout().lock();
+            match out
+                .write_all(generated.code.as_bytes())
+                .and_then(|_| out.flush())
+            {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(e) => {
+                    eprintln!("fsmc gen: cannot write to stdout: {e}");
+                    ExitCode::from(2)
+                }
+            }
+        }
+    }
+}
+
+fn fail(e: &Error) -> ExitCode {
+    eprintln!("{e}");
+    match e {
+        Error::Spec { io: true, .. } | Error::Io { .. } => ExitCode::from(2),
+        Error::Spec { .. } | Error::Lower(_) => ExitCode::from(1),
+    }
 }

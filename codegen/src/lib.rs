@@ -65,6 +65,67 @@ pub fn load_spec(path: &Path) -> Result<Model, Error> {
         })
 }
 
+/// Loads `rel` (a spec path relative to `base`, e.g. a crate's manifest
+/// directory): files are read under `base`, but diagnostics and the model's
+/// [`SourceInfo`](fsmc_dsl::model::SourceInfo) name them relative to it, so
+/// messages and `@generated` headers do not depend on where the checkout is.
+pub fn load_spec_at(base: &Path, rel: &str) -> Result<Model, Error> {
+    let full = base.join(rel);
+    let text = std::fs::read_to_string(&full).map_err(|e| Error::Spec {
+        rendered: format!("error[E000]: cannot read `{rel}`: {e}\n"),
+        io: true,
+    })?;
+    fsmc_dsl::load_str(rel, &text, &BaseLoader(base))
+        .map(|l| l.model)
+        .map_err(|r| Error::Spec {
+            rendered: r.render(false),
+            io: r.is_io(),
+        })
+}
+
+/// Resolves included plant files under a base directory.
+struct BaseLoader<'a>(&'a Path);
+
+impl fsmc_dsl::SourceLoader for BaseLoader<'_> {
+    fn load(&self, path: &str) -> Option<String> {
+        std::fs::read_to_string(self.0.join(path)).ok()
+    }
+}
+
+/// What `fsmc_macros::controller!(rel)` expands to, for a crate whose
+/// manifest directory is `manifest_dir`: the controller, plus
+/// `const _: &str = include_str!(..)` for every file read so cargo rebuilds
+/// when one changes; or `compile_error!` with the plain-text diagnostic.
+pub fn macro_expansion(manifest_dir: &Path, rel: &str) -> proc_macro2::TokenStream {
+    let track = |files: &[String]| {
+        let items = files.iter().filter_map(|f| {
+            let p = manifest_dir.join(f);
+            let p = p.canonicalize().unwrap_or(p);
+            p.exists().then(|| {
+                let s = p.to_string_lossy().into_owned();
+                quote::quote!(const _: &str = include_str!(#s);)
+            })
+        });
+        quote::quote!(#(#items)*)
+    };
+    let result = load_spec_at(manifest_dir, rel).and_then(|model| {
+        let program = lower(&model)?;
+        Ok((model, program))
+    });
+    match result {
+        Ok((model, program)) => {
+            let code = emit::tokens(&program);
+            let deps = track(&model.source.files);
+            quote::quote!(#deps #code)
+        }
+        Err(e) => {
+            let msg = format!("invalid fsmc spec `{rel}`:\n{}", e.to_string().trim_end());
+            let deps = track(&[rel.to_string()]);
+            quote::quote!(#deps ::core::compile_error!(#msg);)
+        }
+    }
+}
+
 /// A spec turned into code.
 #[derive(Clone, Debug)]
 pub struct Generated {

@@ -1,0 +1,46 @@
+//! generated/<stem>.rs must be exactly what fsmc generates today from
+//! specs/<stem>.fsmc. Refresh all of them with
+//! `UPDATE_GENERATED=1 cargo test -p fsmc-tests --test codegen_fresh`.
+use fsmc_tests::{controller_specs, repo_root};
+
+const REFRESH: &str = "UPDATE_GENERATED=1 cargo test -p fsmc-tests --test codegen_fresh";
+
+#[test]
+fn generated_files_are_fresh() {
+    let root = repo_root();
+    let update = std::env::var_os("UPDATE_GENERATED").is_some_and(|v| v != "0");
+    let specs = controller_specs();
+    assert!(!specs.is_empty(), "no controller specs found in specs/");
+    let mut stale = Vec::new();
+    for (stem, rel) in &specs {
+        let model = fsmc_codegen::load_spec_at(&root, rel).unwrap_or_else(|e| panic!("{rel}: {e}"));
+        let program = fsmc_codegen::lower(&model).unwrap_or_else(|e| panic!("{rel}: {e}"));
+        let code = fsmc_codegen::emit::file(&program, &fsmc_codegen::emit::Header::new(&program, rel));
+        let path = root.join("generated").join(format!("{stem}.rs"));
+        let current = std::fs::read_to_string(&path).unwrap_or_default();
+        if current != code {
+            if update {
+                fsmc_codegen::builder::write_if_changed(&path, &code).unwrap();
+                eprintln!("updated generated/{stem}.rs");
+            } else {
+                stale.push(format!("generated/{stem}.rs (from {rel})"));
+            }
+        }
+    }
+    // Generated files of specs that no longer exist are stale too.
+    if let Ok(dir) = std::fs::read_dir(root.join("generated")) {
+        for e in dir.flatten() {
+            let p = e.path();
+            let stem = p.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+            if p.extension().is_some_and(|x| x == "rs") && !specs.iter().any(|(s, _)| *s == stem) {
+                stale.push(format!("generated/{stem}.rs (no spec specs/{stem}.fsmc)"));
+            }
+        }
+    }
+    assert!(
+        stale.is_empty(),
+        "stale generated code:\n  {}\nrefresh with:\n  {REFRESH}\n(or one file: cargo run -p fsmc -- gen specs/<stem>.fsmc -o generated/<stem>.rs; \
+         delete files whose spec is gone)",
+        stale.join("\n  ")
+    );
+}

@@ -1,0 +1,3 @@
+fsmc_macros::controller!("ui_invalid.fsmc");
+
+fn main() {}

@@ -1,0 +1,3 @@
+fsmc_macros::controller!("no_such_spec.fsmc");
+
+fn main() {}

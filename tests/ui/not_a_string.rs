@@ -1,0 +1,3 @@
+fsmc_macros::controller!(specs::aerosonde_fsmc);
+
+fn main() {}
