@@ -9,10 +9,16 @@ use clap::{Parser, Subcommand};
 mod check;
 mod gen;
 mod plant;
+mod plot;
+mod report;
 mod sim;
 
 #[derive(Parser)]
-#[command(name = "fsmc", version, about = "Fuzzy sliding-mode controller compiler for fixed-wing UAVs")]
+#[command(
+    name = "fsmc",
+    version,
+    about = "Fuzzy sliding-mode controller compiler for fixed-wing UAVs"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

@@ -68,8 +68,14 @@ pub fn write_figure(stem: &Path, figure: &Figure) -> Result<()> {
     let height = 220 * figure.panels.len().max(1) as u32 + 40;
     let png = stem.with_extension("png");
     let svg = stem.with_extension("svg");
-    draw_figure(BitMapBackend::new(&png, (1000, height)).into_drawing_area(), figure)?;
-    draw_figure(SVGBackend::new(&svg, (1000, height)).into_drawing_area(), figure)?;
+    draw_figure(
+        BitMapBackend::new(&png, (1000, height)).into_drawing_area(),
+        figure,
+    )?;
+    draw_figure(
+        SVGBackend::new(&svg, (1000, height)).into_drawing_area(),
+        figure,
+    )?;
     Ok(())
 }
 
@@ -78,8 +84,14 @@ pub fn write_path(stem: &Path, figure: &PathFigure) -> Result<()> {
     register_font();
     let png = stem.with_extension("png");
     let svg = stem.with_extension("svg");
-    draw_path(BitMapBackend::new(&png, (900, 800)).into_drawing_area(), figure)?;
-    draw_path(SVGBackend::new(&svg, (900, 800)).into_drawing_area(), figure)?;
+    draw_path(
+        BitMapBackend::new(&png, (900, 800)).into_drawing_area(),
+        figure,
+    )?;
+    draw_path(
+        SVGBackend::new(&svg, (900, 800)).into_drawing_area(),
+        figure,
+    )?;
     Ok(())
 }
 
@@ -102,9 +114,7 @@ where
     DB::ErrorType: 'static,
 {
     root.fill(&WHITE).map_err(boxed)?;
-    let root = root
-        .titled(&figure.title, (FAMILY, 20))
-        .map_err(boxed)?;
+    let root = root.titled(&figure.title, (FAMILY, 20)).map_err(boxed)?;
     let areas = root.split_evenly((figure.panels.len().max(1), 1));
     let (t0, t1) = range(figure.t.iter().copied());
     for (area, panel) in areas.iter().zip(&figure.panels) {
@@ -200,7 +210,12 @@ where
         .draw()
         .map_err(boxed)?;
     let to_xyz = |p: &[f64; 3]| (p[1], p[2], p[0]);
-    let flown: Vec<_> = figure.flown.iter().filter(|p| p.iter().all(|v| v.is_finite())).map(to_xyz).collect();
+    let flown: Vec<_> = figure
+        .flown
+        .iter()
+        .filter(|p| p.iter().all(|v| v.is_finite()))
+        .map(to_xyz)
+        .collect();
     let reference: Vec<_> = figure.reference.iter().map(to_xyz).collect();
     chart
         .draw_series(LineSeries::new(reference, COLORS[1].stroke_width(2)))
@@ -245,8 +260,16 @@ mod tests {
                 title: "sine".into(),
                 y_label: "y".into(),
                 series: vec![
-                    Series { label: "flown".into(), y: t.iter().map(|t| t.sin()).collect(), dashed: false },
-                    Series { label: "ref".into(), y: t.iter().map(|t| t.cos()).collect(), dashed: true },
+                    Series {
+                        label: "flown".into(),
+                        y: t.iter().map(|t| t.sin()).collect(),
+                        dashed: false,
+                    },
+                    Series {
+                        label: "ref".into(),
+                        y: t.iter().map(|t| t.cos()).collect(),
+                        dashed: true,
+                    },
                 ],
                 limits: vec![-0.92, 0.92],
             }],

@@ -1,22 +1,344 @@
-//! `fsmc sim` and `fsmc compare`.
-use std::{path::PathBuf, process::ExitCode};
+//! `fsmc sim` and `fsmc compare`: fly specs (interpreted) on the reference
+//! plants and report the metrics of `scenarios.md`.
+use std::{
+    io::IsTerminal,
+    path::{Path, PathBuf},
+    process::ExitCode,
+    time::Instant,
+};
+
+use fsmc_codegen::Interpreted;
+use fsmc_dsl::model::{Model, Plant};
+use fsmc_sim::{
+    metrics::Metrics,
+    scenario::{fly_with_progress, ActuatorLimits, Flight, PlantKind, Progress, Scenario},
+    trajectory::CsvTrajectory,
+    Aircraft,
+};
+
+use crate::report;
+
+/// Which plant to fly on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum PlantArg {
+    /// The 12-state 6-DoF plant (model.md §1).
+    Full,
+    /// The decoupled design model with d = 0 (model.md §2; the thesis's "pure scenario").
+    Design,
+}
+
+/// Options shared by `sim` and `compare`.
+#[derive(clap::Args, Clone, Debug)]
+pub struct FlightOptions {
+    /// Built-in scenario: helix, helix-wide, tnl, step.
+    #[arg(long, default_value = "tnl")]
+    pub scenario: String,
+    /// Plant (default: the scenario's own — design for helix, full otherwise).
+    #[arg(long, value_enum)]
+    pub plant: Option<PlantArg>,
+    /// Add the seeded random acceleration of scenarios.md (10 ≤ t < 20 s).
+    #[arg(long)]
+    pub disturbance: bool,
+    /// Seed of the disturbance.
+    #[arg(long, default_value_t = 7)]
+    pub seed: u64,
+    /// Fly a user trajectory CSV (`t,north,east,h[,vn,ve,vh,an,ae,ah]`) on the
+    /// full plant instead of a built-in scenario.
+    #[arg(long, value_name = "FILE.csv")]
+    pub trajectory: Option<PathBuf>,
+    /// Steady wind `n,e,d` [m/s] (full plant).
+    #[arg(long, value_name = "N,E,D")]
+    pub wind: Option<String>,
+    /// Write the 100 Hz trace CSV, metrics JSON and plots (PNG + SVG) here.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Print one JSON object instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}
 
 #[derive(clap::Args)]
 pub struct SimArgs {
+    /// Spec to fly.
     pub spec: PathBuf,
+    #[command(flatten)]
+    pub options: FlightOptions,
 }
 
 #[derive(clap::Args)]
 pub struct CompareArgs {
+    /// Specs to fly; TIP is computed against the first.
+    #[arg(required = true)]
     pub specs: Vec<PathBuf>,
+    #[command(flatten)]
+    pub options: FlightOptions,
 }
 
-pub fn run_sim(_args: SimArgs) -> ExitCode {
-    eprintln!("fsmc sim: not implemented yet");
-    ExitCode::from(2)
+/// One spec flown on one scenario.
+pub struct Run {
+    pub spec: PathBuf,
+    pub model: Model,
+    pub flight: Flight,
+    pub metrics: Metrics,
+    /// Steps at which the controller held its last good command.
+    pub held_steps: usize,
 }
 
-pub fn run_compare(_args: CompareArgs) -> ExitCode {
-    eprintln!("fsmc compare: not implemented yet");
-    ExitCode::from(2)
+impl Run {
+    /// Short column label: the spec's file stem.
+    pub fn label(&self) -> String {
+        self.spec
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| self.model.name.clone())
+    }
+
+    /// A flight is good when it completed with no defect.
+    pub fn ok(&self) -> bool {
+        self.flight.completed() && self.flight.defects.is_clean()
+    }
+}
+
+/// Why a run could not start.
+pub enum Failure {
+    /// Invalid spec: diagnostics to print, exit 1 (or 2 when `io`).
+    Spec { rendered: String, io: bool },
+    /// Usage or I/O problem: exit 2.
+    Usage(String),
+}
+
+impl Failure {
+    fn exit(self) -> ExitCode {
+        match self {
+            Failure::Spec { rendered, io } => {
+                eprint!("{rendered}");
+                ExitCode::from(if io { 2 } else { 1 })
+            }
+            Failure::Usage(msg) => {
+                eprintln!("error: {msg}");
+                ExitCode::from(2)
+            }
+        }
+    }
+}
+
+/// The reference plant's parameters from a spec's plant block, so a spec for
+/// another airframe is flown on that airframe (the equations stay the sim's own).
+pub fn aircraft_of(p: &Plant) -> Aircraft {
+    let a = &p.aero;
+    Aircraft {
+        mass: p.mass,
+        jx: p.jx,
+        jy: p.jy,
+        jz: p.jz,
+        jxz: p.jxz,
+        s: p.wing_area,
+        b: p.span,
+        c: p.chord,
+        s_prop: p.s_prop,
+        rho: p.rho,
+        k_motor: p.k_motor,
+        k_tp: p.k_tp,
+        k_omega: p.k_omega,
+        c_prop: p.c_prop,
+        g: p.gravity,
+        c_l0: a.c_l_0,
+        c_l_alpha: a.c_l_alpha,
+        c_l_q: a.c_l_q,
+        c_l_delta_e: a.c_l_delta_e,
+        c_d0: a.c_d_0,
+        c_d_alpha: a.c_d_alpha,
+        c_d_q: a.c_d_q,
+        c_d_delta_e: a.c_d_delta_e,
+        c_m0: a.c_m_0,
+        c_m_alpha: a.c_m_alpha,
+        c_m_q: a.c_m_q,
+        c_m_delta_e: a.c_m_delta_e,
+        c_y0: a.c_y_0,
+        c_y_beta: a.c_y_beta,
+        c_y_p: a.c_y_p,
+        c_y_r: a.c_y_r,
+        c_y_delta_a: a.c_y_delta_a,
+        c_y_delta_r: a.c_y_delta_r,
+        c_ell0: a.c_ell_0,
+        c_ell_beta: a.c_ell_beta,
+        c_ell_p: a.c_ell_p,
+        c_ell_r: a.c_ell_r,
+        c_ell_delta_a: a.c_ell_delta_a,
+        c_ell_delta_r: a.c_ell_delta_r,
+        c_n0: a.c_n_0,
+        c_n_beta: a.c_n_beta,
+        c_n_p: a.c_n_p,
+        c_n_r: a.c_n_r,
+        c_n_delta_a: a.c_n_delta_a,
+        c_n_delta_r: a.c_n_delta_r,
+    }
+}
+
+/// The spec's actuator limits, for the runner's defect check and the metrics.
+pub fn limits_of(m: &Model) -> ActuatorLimits {
+    let l = &m.limits;
+    ActuatorLimits {
+        thrust_min: l.thrust.min,
+        thrust_max: l.thrust.max,
+        aileron_min: l.aileron.min,
+        aileron_max: l.aileron.max,
+        elevator_min: l.elevator.min,
+        elevator_max: l.elevator.max,
+        rudder_min: l.rudder.min,
+        rudder_max: l.rudder.max,
+    }
+}
+
+fn parse_wind(text: &str) -> Result<[f64; 3], Failure> {
+    fsmc_sim::replay::parse_vector::<3>(text, "--wind").map_err(Failure::Usage)
+}
+
+/// Builds the scenario the options describe, for a spec's airframe.
+pub fn scenario_of(o: &FlightOptions, aircraft: Aircraft) -> Result<Scenario, Failure> {
+    let plant = o.plant.map(|p| match p {
+        PlantArg::Full => PlantKind::Full,
+        PlantArg::Design => PlantKind::Design,
+    });
+    let mut scenario = if let Some(path) = &o.trajectory {
+        if plant == Some(PlantKind::Design) {
+            return Err(Failure::Usage(
+                "--trajectory flies on the full plant only".into(),
+            ));
+        }
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| Failure::Usage(format!("cannot read {}: {e}", path.display())))?;
+        let trajectory = CsvTrajectory::parse(&text)
+            .map_err(|e| Failure::Usage(format!("{}: {e}", path.display())))?;
+        let name = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "trajectory".into());
+        Scenario::from_trajectory(&name, aircraft, trajectory)
+            .map_err(|e| Failure::Usage(format!("{}: {e}", path.display())))?
+    } else {
+        Scenario::by_name(&o.scenario, plant, aircraft)
+            .map_err(|e| Failure::Usage(e.to_string()))?
+    };
+    if o.disturbance {
+        scenario = scenario.with_disturbance(o.seed);
+    }
+    if let Some(w) = &o.wind {
+        let wind = parse_wind(w)?;
+        if scenario.plant == PlantKind::Design && wind != [0.0; 3] {
+            return Err(Failure::Usage("--wind needs the full plant".into()));
+        }
+        scenario = scenario.with_wind(wind);
+    }
+    Ok(scenario)
+}
+
+/// Loads a spec and flies it; prints a progress line on stderr (terminal
+/// only) when the flight takes more than a second of wall time.
+pub fn fly_spec(spec: &Path, o: &FlightOptions) -> Result<Run, Failure> {
+    let model = fsmc_dsl::load_file(spec)
+        .map(|l| l.model)
+        .map_err(|r| Failure::Spec {
+            rendered: r.render(std::io::stderr().is_terminal()),
+            io: r.is_io(),
+        })?;
+    let mut controller = Interpreted::new(&model).map_err(|e| Failure::Spec {
+        rendered: format!("error: {}: {e}\n", spec.display()),
+        io: false,
+    })?;
+    let scenario = scenario_of(o, aircraft_of(&model.plant))?;
+    let limits = limits_of(&model);
+    let started = Instant::now();
+    let show = std::io::stderr().is_terminal();
+    let label = spec.display().to_string();
+    let mut shown = false;
+    let mut progress = |p: &Progress| {
+        if show && started.elapsed().as_secs_f64() > 1.0 {
+            shown = true;
+            eprint!(
+                "\r  {label}: {:5.1} / {:.1} s   e_tr {:8.3} m ",
+                p.t, p.duration, p.e_tr
+            );
+        }
+    };
+    let flight = fly_with_progress(&mut controller, &scenario, &limits, Some(&mut progress));
+    if shown {
+        eprintln!();
+    }
+    let metrics = Metrics::of(&flight);
+    let held_steps = flight.samples.iter().filter(|s| s.command.held).count();
+    Ok(Run {
+        spec: spec.to_path_buf(),
+        model,
+        flight,
+        metrics,
+        held_steps,
+    })
+}
+
+fn write_outputs(dir: &Path, runs: &[Run]) -> Result<(), Failure> {
+    let io = |e: std::io::Error| Failure::Usage(format!("cannot write to {}: {e}", dir.display()));
+    std::fs::create_dir_all(dir).map_err(io)?;
+    for run in runs {
+        let sub = if runs.len() == 1 {
+            dir.to_path_buf()
+        } else {
+            dir.join(run.label())
+        };
+        std::fs::create_dir_all(&sub).map_err(io)?;
+        report::write_run(&sub, run)
+            .map_err(|e| Failure::Usage(format!("{}: {e}", sub.display())))?;
+    }
+    Ok(())
+}
+
+fn finish(runs: &[Run]) -> ExitCode {
+    let mut code = ExitCode::SUCCESS;
+    for run in runs {
+        if !run.ok() {
+            eprintln!("{}: {}", run.spec.display(), report::verdict(run));
+            code = ExitCode::from(1);
+        }
+    }
+    code
+}
+
+pub fn run_sim(args: SimArgs) -> ExitCode {
+    let run = match fly_spec(&args.spec, &args.options) {
+        Ok(r) => r,
+        Err(f) => return f.exit(),
+    };
+    let runs = [run];
+    if let Some(dir) = &args.options.out {
+        if let Err(f) = write_outputs(dir, &runs) {
+            return f.exit();
+        }
+    }
+    if args.options.json {
+        println!("{}", report::run_json(&runs[0], None));
+    } else {
+        print!("{}", report::table(&runs));
+    }
+    finish(&runs)
+}
+
+pub fn run_compare(args: CompareArgs) -> ExitCode {
+    let mut runs = Vec::new();
+    for spec in &args.specs {
+        match fly_spec(spec, &args.options) {
+            Ok(r) => runs.push(r),
+            Err(f) => return f.exit(),
+        }
+    }
+    if let Some(dir) = &args.options.out {
+        if let Err(f) = write_outputs(dir, &runs) {
+            return f.exit();
+        }
+    }
+    if args.options.json {
+        println!("{}", report::compare_json(&runs));
+    } else {
+        print!("{}", report::table(&runs));
+    }
+    finish(&runs)
 }

@@ -1,0 +1,401 @@
+//! What `fsmc sim` and `fsmc compare` print and write: the side-by-side
+//! metrics table, the JSON object (keys documented in the README and kept
+//! stable), the 100 Hz trace CSV and the plots.
+use std::{fmt::Write as _, path::Path};
+
+use fsmc_sim::{
+    metrics::{tip, Metrics},
+    scenario::{Actuator, PlantKind},
+};
+use serde_json::{json, Value};
+
+use crate::{plot, sim::Run};
+
+/// Names of the actuators in JSON and tables, in `Actuator::ALL` order.
+const ACTUATORS: [&str; 4] = ["thrust", "aileron", "elevator", "rudder"];
+
+fn plant_name(p: PlantKind) -> &'static str {
+    match p {
+        PlantKind::Full => "full",
+        PlantKind::Design => "design",
+    }
+}
+
+/// One line saying whether the flight is good, and if not why.
+pub fn verdict(run: &Run) -> String {
+    let f = &run.flight;
+    if let Some(d) = &f.diverged {
+        return format!("diverged at t = {:.3} s: {}", d.time, d.reason);
+    }
+    if let Some((t, what)) = f.defects.first_limit_violation {
+        return format!(
+            "{} command(s) beyond a limit, first at t = {t:.3} s ({what})",
+            f.defects.limit_violations
+        );
+    }
+    if let Some(t) = f.defects.first_non_finite {
+        return format!("non-finite command at t = {t:.3} s");
+    }
+    "ok".into()
+}
+
+fn settling(m: &Metrics) -> Value {
+    match (m.has_step, m.settling_time) {
+        (false, _) => Value::Null,
+        (true, Some(t)) => json!(t),
+        (true, None) => json!("not settled"),
+    }
+}
+
+/// The JSON object of one run. With `first` (compare), `tip_of_first_percent`
+/// is eq. 5.6 with this run as the baseline: how much the first spec's MSTE
+/// improves on this run's (the thesis's TIP of FSMC over SMC).
+pub fn run_json(run: &Run, first: Option<&Run>) -> Value {
+    let m = &run.metrics;
+    let f = &run.flight;
+    let mut actuators = serde_json::Map::new();
+    for (name, a) in ACTUATORS.iter().zip(&m.actuators) {
+        actuators.insert(
+            (*name).into(),
+            json!({
+                "chattering_index": a.chattering_index,
+                "sign_changes_per_s": a.sign_changes_per_s,
+                "saturation_fraction": a.saturation_fraction,
+                "rms": a.rms,
+                "peak_abs": a.max_abs,
+                "limit_abs": a.limit_abs,
+            }),
+        );
+    }
+    json!({
+        "spec": run.spec.display().to_string(),
+        "controller": run.model.name,
+        "scenario": f.scenario,
+        "plant": plant_name(f.plant),
+        "duration_s": f.duration,
+        "flown_s": m.flown,
+        "samples": m.samples,
+        "completed": m.completed,
+        "ok": run.ok(),
+        "verdict": verdict(run),
+        "mste_m2": m.mste,
+        "rms_m": m.rms,
+        "max_e_tr_m": m.max_e_tr,
+        "tip_of_first_percent": first.map(|f| tip(m.mste, f.metrics.mste)),
+        "settling_time_s": settling(m),
+        "steady_state_error_m": m.steady_state_error,
+        "limit_violations": m.limit_violations,
+        "non_finite": m.non_finite,
+        "held_steps": run.held_steps,
+        "actuators": Value::Object(actuators),
+    })
+}
+
+/// `{"runs": [...]}`, each with the first run's TIP over it.
+pub fn compare_json(runs: &[Run]) -> Value {
+    let first = runs.first();
+    json!({
+        "runs": runs.iter().map(|r| run_json(r, first)).collect::<Vec<_>>(),
+    })
+}
+
+fn num(v: f64, digits: usize) -> String {
+    if v.is_finite() {
+        format!("{v:.digits$}")
+    } else {
+        "—".into()
+    }
+}
+
+/// The side-by-side table (thesis §5.4–5.6), one column per run.
+pub fn table(runs: &[Run]) -> String {
+    let mut out = String::new();
+    let Some(first) = runs.first() else {
+        return out;
+    };
+    let f = &first.flight;
+    let _ = writeln!(
+        out,
+        "scenario {} on the {} plant, {:.1} s at {:.0} Hz{}",
+        f.scenario,
+        plant_name(f.plant),
+        f.duration,
+        1.0 / f.dt,
+        if runs.iter().any(|r| r.flight.samples.len() > 1) {
+            ""
+        } else {
+            " (no samples)"
+        }
+    );
+    let width = runs
+        .iter()
+        .map(|r| r.label().len())
+        .max()
+        .unwrap_or(0)
+        .max(12)
+        + 2;
+    let mut row = |name: &str, cells: Vec<String>| {
+        let _ = write!(out, "{name:<34}");
+        for c in cells {
+            let _ = write!(out, "{c:>width$}");
+        }
+        out.push('\n');
+    };
+    let each = |g: &dyn Fn(&Run) -> String| runs.iter().map(g).collect::<Vec<_>>();
+    row("", each(&|r| r.label()));
+    row(
+        "status",
+        each(&|r| {
+            if r.ok() {
+                "ok".into()
+            } else if r.flight.diverged.is_some() {
+                "DIVERGED".into()
+            } else {
+                "DEFECT".into()
+            }
+        }),
+    );
+    row("flown [s]", each(&|r| num(r.metrics.flown, 2)));
+    row("RMS e_tr [m]", each(&|r| num(r.metrics.rms, 4)));
+    row("MSTE [m²]", each(&|r| num(r.metrics.mste, 5)));
+    row(
+        &format!("TIP of {} [%]", first.label()),
+        each(&|r| num(tip(r.metrics.mste, first.metrics.mste), 1)),
+    );
+    row("max e_tr [m]", each(&|r| num(r.metrics.max_e_tr, 3)));
+    if first.metrics.has_step {
+        row(
+            "settling time (2 %) [s]",
+            each(&|r| {
+                r.metrics
+                    .settling_time
+                    .map_or("not settled".into(), |t| num(t, 3))
+            }),
+        );
+    }
+    row(
+        "steady-state error [m]",
+        each(&|r| num(r.metrics.steady_state_error, 4)),
+    );
+    for (i, name) in ACTUATORS.iter().enumerate() {
+        let unit = if Actuator::ALL[i] == Actuator::Thrust {
+            "N"
+        } else {
+            "rad"
+        };
+        row(
+            &format!("{name}: chattering index [1/s]"),
+            each(&|r| num(r.metrics.actuators[i].chattering_index, 4)),
+        );
+        row(
+            &format!("{name}: sign changes [1/s]"),
+            each(&|r| num(r.metrics.actuators[i].sign_changes_per_s, 1)),
+        );
+        row(
+            &format!("{name}: saturated [%]"),
+            each(&|r| num(100.0 * r.metrics.actuators[i].saturation_fraction, 2)),
+        );
+        row(
+            &format!("{name}: RMS [{unit}]"),
+            each(&|r| num(r.metrics.actuators[i].rms, 3)),
+        );
+        row(
+            &format!("{name}: peak / limit [{unit}]"),
+            each(&|r| {
+                let a = &r.metrics.actuators[i];
+                format!("{} / {}", num(a.max_abs, 2), num(a.limit_abs, 2))
+            }),
+        );
+    }
+    row(
+        "limit violations",
+        each(&|r| r.metrics.limit_violations.to_string()),
+    );
+    row(
+        "held (bad input) steps",
+        each(&|r| r.held_steps.to_string()),
+    );
+    out
+}
+
+/// Header of the trace CSV.
+pub const TRACE_HEADER: &str = "t,pn,pe,pd,u,v,w,phi,theta,psi,p,q,r,Va,alpha,beta,\
+ref_n,ref_e,ref_d,ref_vn,ref_ve,ref_vd,phi_d,theta_d,psi_d,\
+thrust,delta_a,delta_e,delta_r,delta_t,s_x,s_y,s_z,s_roll,s_pitch,s_yaw,e_tr,held";
+
+/// The 100 Hz trace as CSV text.
+pub fn trace_csv(run: &Run) -> String {
+    let mut out = String::with_capacity(run.flight.samples.len() / 10 * 400);
+    out.push_str(TRACE_HEADER);
+    out.push('\n');
+    for s in run.flight.trace_100hz() {
+        let st = &s.state;
+        let r = &s.reference;
+        let c = &s.command;
+        let e = fsmc_sim::metrics::e_tr(&[s.x[0], s.x[1], s.x[2]], &r.position);
+        let air = [st.va, st.alpha, st.beta];
+        let actuators = [c.thrust, c.delta_a, c.delta_e, c.delta_r, c.delta_t];
+        let values =
+            s.x.iter()
+                .chain(&air)
+                .chain(&r.position)
+                .chain(&r.velocity)
+                .chain(&c.attitude_reference)
+                .chain(&actuators)
+                .chain(&c.surfaces)
+                .chain(std::iter::once(&e));
+        let _ = write!(out, "{}", s.t);
+        for v in values {
+            let _ = write!(out, ",{v}");
+        }
+        let _ = writeln!(out, ",{}", u8::from(c.held));
+    }
+    out
+}
+
+/// Writes trace.csv, metrics.json and the four figures into `dir`.
+pub fn write_run(dir: &Path, run: &Run) -> Result<(), Box<dyn std::error::Error>> {
+    std::fs::write(dir.join("trace.csv"), trace_csv(run))?;
+    std::fs::write(
+        dir.join("metrics.json"),
+        serde_json::to_string_pretty(&run_json(run, None))? + "\n",
+    )?;
+    let trace: Vec<_> = run.flight.trace_100hz().collect();
+    let t: Vec<f64> = trace.iter().map(|s| s.t).collect();
+    let title = |what: &str| {
+        format!(
+            "{} — {} ({} plant): {what}",
+            run.label(),
+            run.flight.scenario,
+            plant_name(run.flight.plant)
+        )
+    };
+    let col = |f: &dyn Fn(&fsmc_sim::scenario::Sample) -> f64| {
+        trace.iter().map(|s| f(s)).collect::<Vec<f64>>()
+    };
+    let pair = |label: &str, unit: &str, flown: Vec<f64>, reference: Vec<f64>| plot::Panel {
+        title: label.into(),
+        y_label: unit.into(),
+        series: vec![
+            plot::Series {
+                label: "flown".into(),
+                y: flown,
+                dashed: false,
+            },
+            plot::Series {
+                label: "reference".into(),
+                y: reference,
+                dashed: true,
+            },
+        ],
+        limits: vec![],
+    };
+    plot::write_path(
+        &dir.join("path"),
+        &plot::PathFigure {
+            title: title("3-D path"),
+            flown: trace.iter().map(|s| [s.x[0], s.x[1], -s.x[2]]).collect(),
+            reference: trace
+                .iter()
+                .map(|s| {
+                    [
+                        s.reference.position[0],
+                        s.reference.position[1],
+                        -s.reference.position[2],
+                    ]
+                })
+                .collect(),
+        },
+    )?;
+    let e_tr = col(&|s| fsmc_sim::metrics::e_tr(&[s.x[0], s.x[1], s.x[2]], &s.reference.position));
+    plot::write_figure(
+        &dir.join("position"),
+        &plot::Figure {
+            title: title("position tracking"),
+            t: t.clone(),
+            panels: vec![
+                pair(
+                    "north",
+                    "m",
+                    col(&|s| s.x[0]),
+                    col(&|s| s.reference.position[0]),
+                ),
+                pair(
+                    "east",
+                    "m",
+                    col(&|s| s.x[1]),
+                    col(&|s| s.reference.position[1]),
+                ),
+                pair(
+                    "altitude h",
+                    "m",
+                    col(&|s| -s.x[2]),
+                    col(&|s| -s.reference.position[2]),
+                ),
+                plot::Panel {
+                    title: "tracking error e_tr".into(),
+                    y_label: "m".into(),
+                    series: vec![plot::Series {
+                        label: "e_tr".into(),
+                        y: e_tr,
+                        dashed: false,
+                    }],
+                    limits: vec![],
+                },
+            ],
+        },
+    )?;
+    let deg = 180.0 / std::f64::consts::PI;
+    plot::write_figure(
+        &dir.join("attitude"),
+        &plot::Figure {
+            title: title("attitude tracking"),
+            t: t.clone(),
+            panels: vec![
+                pair(
+                    "roll φ",
+                    "deg",
+                    col(&|s| s.x[6] * deg),
+                    col(&|s| s.command.attitude_reference[0] * deg),
+                ),
+                pair(
+                    "pitch θ",
+                    "deg",
+                    col(&|s| s.x[7] * deg),
+                    col(&|s| s.command.attitude_reference[1] * deg),
+                ),
+                pair(
+                    "yaw ψ",
+                    "deg",
+                    col(&|s| s.x[8] * deg),
+                    col(&|s| s.command.attitude_reference[2] * deg),
+                ),
+            ],
+        },
+    )?;
+    let limits = run.flight.limits.ranges();
+    let actuator = |i: usize, label: &str, unit: &str| plot::Panel {
+        title: label.into(),
+        y_label: unit.into(),
+        series: vec![plot::Series {
+            label: label.into(),
+            y: col(&|s| Actuator::ALL[i].of(&s.command)),
+            dashed: false,
+        }],
+        limits: limits[i].to_vec(),
+    };
+    plot::write_figure(
+        &dir.join("actuators"),
+        &plot::Figure {
+            title: title("actuator commands and limits"),
+            t,
+            panels: vec![
+                actuator(0, "thrust U1", "N"),
+                actuator(1, "aileron δa", "rad"),
+                actuator(2, "elevator δe", "rad"),
+                actuator(3, "rudder δr", "rad"),
+            ],
+        },
+    )?;
+    Ok(())
+}
