@@ -142,13 +142,13 @@ fn cases() -> Vec<(Vec<Tri>, Vec<Tri>, f64, f64)> {
 #[test]
 fn centroid_matches_the_definition() {
     let mut worst: f64 = 0.0;
-    for (input, cons, lo, hi) in cases() {
+    for (case, (input, cons, lo, hi)) in cases().into_iter().enumerate() {
         for x in grid(&input, -1.0, 1.0, 4000) {
             let fast = fuzzy::centroid(x, &input, &cons, lo, hi);
             let slow = slow_centroid(x, &input, &cons, lo, hi);
             let err = (fast - slow).abs();
             worst = worst.max(err);
-            assert!(err <= 1e-12, "x = {x}: kernel {fast}, definition {slow}, |Δ| = {err:e}");
+            assert!(err <= 1e-12, "case {case}, x = {x}: kernel {fast}, definition {slow}, |Δ| = {err:e}");
         }
     }
     eprintln!("centroid: worst |kernel − definition| = {worst:e}");

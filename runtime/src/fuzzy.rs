@@ -174,7 +174,23 @@ pub fn centroid(x: f64, input: &[[f64; 3]], consequents: &[[f64; 3]], lo: f64, h
             if best.0 == f64::NEG_INFINITY {
                 best = (0.0, 0.0);
             }
-            let (v0, m0) = best;
+            // A steeper line that meets the active one at y (up to rounding)
+            // is above it just right of y: it takes over now. Slopes only
+            // increase, so this settles within n rounds.
+            let (mut v0, mut m0) = best;
+            for _ in 0..input.len() {
+                let mut switched = false;
+                for (h, t) in fired() {
+                    let (v, m) = piece_eval(piece_at(t, h, mid), t, h, y);
+                    if m > m0 && !(y + (v0 - v) / (m - m0) > y) {
+                        (v0, m0) = (v, m);
+                        switched = true;
+                    }
+                }
+                if !switched {
+                    break;
+                }
+            }
             let mut z = next;
             if inner <= max_outer {
                 for (h, t) in fired() {
