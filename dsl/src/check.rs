@@ -303,7 +303,30 @@ impl<'r> Checker<'r> {
     fn quantity(&mut self, q: &Quantity, kind: Kind, what: &str) -> Option<f64> {
         let v = self.check_finite(&q.number);
         let f = self.check_unit(q.unit.as_ref(), kind, what);
-        Some(v? * f?)
+        let v = v? * f?;
+        if q.unit.is_none() {
+            self.check_bare_angle(&q.number, v, kind, what);
+        }
+        Some(v)
+    }
+
+    /// W003: a bare angle is in radians; one beyond ±90° was probably meant
+    /// in degrees (`alpha -10 .. 16` is ±16 rad, not degrees).
+    fn check_bare_angle(&mut self, n: &Number, v: f64, kind: Kind, what: &str) {
+        if kind != Kind::Angle || v.abs() <= std::f64::consts::FRAC_PI_2 {
+            return;
+        }
+        self.emit(
+            Diag::warning(
+                "W003",
+                format!(
+                    "{what}: a bare angle is in radians, and {v} rad is {:.0}°",
+                    v.to_degrees()
+                ),
+            )
+            .at(n.span, "read as radians")
+            .help(format!("if you meant degrees, write `{} deg`", n.text)),
+        );
     }
 
     /// E019: the value has the wrong shape (a range where a number is expected …).
@@ -351,7 +374,12 @@ impl<'r> Checker<'r> {
                 } else {
                     fa
                 };
-                Some(Interval::new(a? * fa?, b? * fb?))
+                let iv = Interval::new(a? * fa?, b? * fb?);
+                if lo.unit.is_none() && hi.unit.is_none() {
+                    self.check_bare_angle(&lo.number, iv.min, kind, what);
+                    self.check_bare_angle(&hi.number, iv.max, kind, what);
+                }
+                Some(iv)
             }
             RangeAst::PlusMinus { half, .. } => {
                 let h = self.quantity(half, kind, what)?;
