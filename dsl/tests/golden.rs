@@ -137,3 +137,15 @@ fn color_only_when_asked() {
     .unwrap_err();
     assert!(r.render(true).contains('\u{1b}'));
 }
+
+#[test]
+fn readme_lists_every_code() {
+    let readme =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
+    for (code, meaning) in fsmc_dsl::diagnostics::CODES {
+        assert!(
+            readme.contains(&format!("| {code} | {} |", meaning.replace('|', "\\|"))),
+            "README lacks {code}"
+        );
+    }
+}
