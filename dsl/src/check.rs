@@ -89,6 +89,12 @@ const LIMITS: &[(&str, Kind)] = &[
     ("rudder", Kind::Angle),
 ];
 
+/// Most rule bases a spec may declare (E036).
+pub const MAX_RULE_BASES: usize = 16;
+
+/// Most terms a universe may have (E035).
+pub const MAX_TERMS: usize = 21;
+
 const SECTIONS: &[&str] = &["plant", "rulebase", "limits", "surface", "options"];
 const SURFACE_SETTINGS: &[&str] = &["slope", "gain", "switch"];
 const SWITCH_LAWS: &[&str] = &["sign", "sat", "tanh", "fuzzy"];
@@ -881,6 +887,14 @@ impl<'r> Checker<'r> {
                 );
                 continue;
             }
+            if out.len() == MAX_RULE_BASES {
+                self.emit(
+                    Diag::error("E036", format!("more than {MAX_RULE_BASES} rule bases"))
+                        .at(rb.name.span, "one too many")
+                        .help("six surfaces need at most six rule bases"),
+                );
+                break;
+            }
             let lowered = self.rule_base(rb);
             out.push((rb.name.name.clone(), lowered, rb.name.span));
         }
@@ -993,7 +1007,7 @@ impl<'r> Checker<'r> {
         if !self.check_range_order(range, u.range.span(), &what) {
             return None;
         }
-        if !self.check_term_form(u) {
+        if !self.check_term_form(u) || !self.check_term_limit(u) {
             return None;
         }
         let names_ok = self.check_duplicate_terms(u);
@@ -1081,6 +1095,27 @@ impl<'r> Checker<'r> {
             Diag::error("E034", format!("universe `{}` has {n} generated terms; expected an odd number ≥ 3", u.name.name))
                 .at(u.name.span, format!("{n} terms"))
                 .help("evenly spaced terms need a centre term: use 3, 5, 7 (the thesis), … terms, or give each a `tri(a, b, c)`"),
+        );
+        false
+    }
+
+    /// E035: at most [`MAX_TERMS`] terms per universe (the thesis uses 7); keeps
+    /// the exact centroid and the sector check cheap on hostile input.
+    fn check_term_limit(&mut self, u: &UniverseAst) -> bool {
+        if u.terms.len() <= MAX_TERMS {
+            return true;
+        }
+        self.emit(
+            Diag::error(
+                "E035",
+                format!(
+                    "universe `{}` has {} terms; at most {MAX_TERMS} are allowed",
+                    u.name.name,
+                    u.terms.len()
+                ),
+            )
+            .at(u.name.span, "too many terms")
+            .help("a switching term needs few terms: the thesis uses 7"),
         );
         false
     }

@@ -254,6 +254,8 @@ pub const CODES: &[(&str, &str)] = &[
     ("E032", "gap in an input universe: a point where every membership is 0"),
     ("E033", "generated and explicit terms mixed in one universe"),
     ("E034", "generated terms: an odd count ≥ 3 is required"),
+    ("E035", "more than 21 terms in a universe"),
+    ("E036", "more than 16 rule bases in a spec"),
     ("E037", "input term without a rule"),
     ("E038", "two rules for one input term"),
     ("E039", "rule base not sector-bounded: x·F(x) ≤ 0 for some x ≠ 0"),

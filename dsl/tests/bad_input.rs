@@ -226,3 +226,61 @@ fn shipped_specs_still_load_through_the_fuzz_harness() {
         assert!(exercise(spec(name).as_bytes()), "{name}");
     }
 }
+
+#[test]
+fn expensive_rule_bases_stay_fast() {
+    // Worst case for the exact centroid: the maximum number of terms, all
+    // overlapping everywhere, so every output term is active at every x.
+    let n = fsmc_dsl::check::MAX_TERMS;
+    let terms = |p: &str| {
+        (0..n)
+            .map(|i| {
+                format!(
+                    "{p}{i} tri(-1, {}, 1)",
+                    -1.0 + 2.0 * i as f64 / (n - 1) as f64
+                )
+            })
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    let rules = (0..n)
+        .map(|i| format!("I{i} -> O{i}"))
+        .collect::<Vec<_>>()
+        .join("  ");
+    let rb = format!(
+        "rulebase wide {{\n input s in -1 .. 1 {{ {} }}\n output u in -1 .. 1 {{ {} }}\n rules {{ {rules} }}\n defuzzify centroid\n }}\n",
+        terms("I"),
+        terms("O")
+    );
+    let base = spec("aerosonde_fsmc.fsmc");
+    let text = base.replace(
+        "    rulebase seven {",
+        &format!("{rb}\n    rulebase seven {{"),
+    );
+    exercise(text.as_bytes());
+    // Many small rule bases up to the size limit.
+    let small = "rulebase rNAME { input s in -1 .. 1 { N Z P } output u in -1 .. 1 { N Z P } rules { N -> N  Z -> Z  P -> P } }\n";
+    let mut many = String::new();
+    let mut i = 0;
+    while base.len() + many.len() + small.len() + 16 < fsmc_dsl::MAX_FILE_BYTES {
+        many.push_str(&small.replace("NAME", &i.to_string()));
+        i += 1;
+    }
+    let text = base.replace(
+        "    rulebase seven {",
+        &format!("{many}\n    rulebase seven {{"),
+    );
+    let t = Instant::now();
+    let r = fsmc_dsl::load_bytes("many.fsmc", text.as_bytes(), &SpecsLoader).unwrap_err();
+    assert!(t.elapsed() < GUARD, "{i} rule bases took {:?}", t.elapsed());
+    assert!(r.codes().contains(&"E036"));
+    // The most rule bases allowed, each of the expensive kind.
+    let wide: String = (0..fsmc_dsl::check::MAX_RULE_BASES - 1)
+        .map(|k| rb.replace("wide", &format!("wide{k}")))
+        .collect();
+    let text = base.replace(
+        "    rulebase seven {",
+        &format!("{wide}\n    rulebase seven {{"),
+    );
+    assert!(exercise(text.as_bytes()));
+}
