@@ -1782,6 +1782,7 @@ impl<'r> Checker<'r> {
         };
         if ok {
             ok = self.check_option_conflicts(allocation, roll_reference, &seen);
+            self.check_ignored_compensation(allocation, compensate, &seen);
         }
         ok.then_some(model::Options {
             allocation,
@@ -1903,6 +1904,34 @@ impl<'r> Checker<'r> {
         };
         self.emit(d.note(why).help(help));
         false
+    }
+
+    /// W004: `allocation lift` inverts the aerodynamic model itself and
+    /// ignores d̂x, d̂y, d̂z (model.md §3.4), so position compensation is a no-op.
+    fn check_ignored_compensation(
+        &mut self,
+        a: model::Allocation,
+        c: model::Compensation,
+        seen: &Seen<'_>,
+    ) {
+        let (model::Allocation::Lift, true, Some(s)) = (a, c.position, seen.get("compensate"))
+        else {
+            return;
+        };
+        let help = if c.attitude {
+            "write `compensate model(attitude)` to say what happens"
+        } else {
+            "write `compensate none` to say what happens"
+        };
+        self.emit(
+            Diag::warning(
+                "W004",
+                "position compensation is ignored by `allocation lift`",
+            )
+            .at(s.value.span(), "d̂x, d̂y, d̂z unused")
+            .note("the lift allocation inverts the aerodynamic model itself (model.md §3.4)")
+            .help(help),
+        );
     }
 
     // ---------------------------------------------------------- controller

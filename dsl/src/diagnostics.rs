@@ -271,4 +271,5 @@ pub const CODES: &[(&str, &str)] = &[
     ("W001", "warning: maximum thrust below the weight m·g"),
     ("W002", "lint: a fuzzy rule base that is exactly `sat` (evenly spaced, identity rules, centre of average)"),
     ("W003", "warning: a bare angle beyond ±90° (read as radians; did you mean deg?)"),
+    ("W004", "warning: position compensation with `allocation lift`, which ignores it"),
 ];

@@ -46,10 +46,12 @@ fn exercise(bytes: &[u8]) -> bool {
     }
     if let Ok(text) = std::str::from_utf8(bytes) {
         if let Ok(formatted) = fsmc_dsl::format_str("fuzz.fsmc", text) {
-            // Formatting never turns a parseable file into an unparseable one.
-            assert!(
-                fsmc_dsl::format_str("fuzz.fsmc", &formatted).is_ok(),
-                "{formatted}"
+            // Formatting keeps a file parseable and is idempotent.
+            let again = fsmc_dsl::format_str("fuzz.fsmc", &formatted);
+            assert_eq!(
+                again.as_deref().ok(),
+                Some(formatted.as_str()),
+                "input:\n{text}"
             );
         }
     }
@@ -105,6 +107,37 @@ proptest! {
             }
         }
         exercise(&bytes);
+    }
+
+    #[test]
+    fn comments_anywhere_keep_the_model(at in proptest::collection::vec((any::<prop::sample::Index>(), any::<bool>()), 1..12)) {
+        // Comments at arbitrary whitespace positions: the spec still loads to
+        // the same model, and its canonical form is a fixed point.
+        let src = spec("aerosonde_fsmc.fsmc");
+        // Spaces outside the spec's own comments.
+        let spaces: Vec<usize> = src
+            .char_indices()
+            .filter(|&(i, c)| c == ' ' && !src[src[..i].rfind('\n').map_or(0, |l| l + 1)..i].contains("//"))
+            .map(|(i, _)| i)
+            .collect();
+        let mut cuts: Vec<(usize, bool)> = at.iter().map(|(i, line)| (spaces[i.index(spaces.len())], *line)).collect();
+        cuts.sort();
+        let mut text = src.clone();
+        for &(pos, line) in cuts.iter().rev() {
+            text.insert_str(pos, if line { " // note\n" } else { " /* note */ " });
+        }
+        let want = fsmc_dsl::load_str("specs/a.fsmc", &src, &SpecsLoader).unwrap().model;
+        let got = fsmc_dsl::load_str("specs/a.fsmc", &text, &SpecsLoader).unwrap().model;
+        prop_assert_eq!(&got.surfaces, &want.surfaces);
+        let formatted = fsmc_dsl::format_str("a.fsmc", &text).unwrap();
+        let again = fsmc_dsl::load_str("specs/a.fsmc", &formatted, &SpecsLoader)
+            .unwrap_or_else(|r| panic!("{r}\n{formatted}"))
+            .model;
+        let mut again = again;
+        again.source = got.source.clone();
+        prop_assert_eq!(&again, &got);
+        prop_assert_eq!(fsmc_dsl::format_str("a.fsmc", &formatted).unwrap(), formatted.clone());
+        prop_assert_eq!(formatted.matches("note").count(), cuts.len());
     }
 
     #[test]
