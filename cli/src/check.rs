@@ -5,7 +5,9 @@
 use std::io::IsTerminal;
 use std::{path::PathBuf, process::ExitCode};
 
-use fsmc_dsl::model::{Allocation, Model, ReferenceDerivatives, RollReference, SwitchingLaw};
+use fsmc_dsl::model::{
+    Allocation, Model, Plant, ReferenceDerivatives, RollReference, SwitchingLaw,
+};
 use fsmc_runtime::Channel;
 
 #[derive(clap::Args)]
@@ -37,6 +39,24 @@ fn color() -> bool {
 pub fn run_check(args: CheckArgs) -> ExitCode {
     let mut code = 0u8;
     for path in &args.specs {
+        // A plant file (as included by specs) is checked on its own.
+        if std::fs::read_to_string(path).is_ok_and(|t| fsmc_dsl::is_plant_file(&t)) {
+            match fsmc_dsl::load_plant_file(path) {
+                Ok(loaded) => {
+                    if !args.quiet {
+                        print!("{}", plant_summary(&path.to_string_lossy(), &loaded.plant));
+                    }
+                    if !loaded.warnings.is_empty() {
+                        eprint!("{}", loaded.warnings.render(color()));
+                    }
+                }
+                Err(report) => {
+                    eprint!("{}", report.render(color()));
+                    code = code.max(if report.is_io() { 2 } else { 1 });
+                }
+            }
+            continue;
+        }
         match fsmc_dsl::load_file(path) {
             Ok(loaded) => {
                 if !args.quiet {
@@ -76,6 +96,32 @@ pub fn run_fmt(args: FmtArgs) -> ExitCode {
     }
     print!("{text}");
     ExitCode::SUCCESS
+}
+
+/// A plant file: its envelope and the input gain of each channel at the envelope's ends.
+pub fn plant_summary(path: &str, p: &Plant) -> String {
+    use std::fmt::Write;
+    let (va0, va1) = (p.envelope.airspeed.min, p.envelope.airspeed.max);
+    let mut s = String::new();
+    let _ = writeln!(s, "{path}: plant {} ✓", p.name);
+    let _ = writeln!(
+        s,
+        "  m = {} kg, airspeed {va0} … {va1} m/s, alpha {:.1} … {:.1} deg",
+        p.mass,
+        p.envelope.alpha.min.to_degrees(),
+        p.envelope.alpha.max.to_degrees()
+    );
+    for ch in Channel::ALL {
+        let (g0, g1) = (p.input_gain(ch, va0), p.input_gain(ch, va1));
+        let unit = if (ch as usize) < 3 { "1/kg" } else { "1/s²" };
+        let sign = if g0 > 0.0 { "k > 0" } else { "k < 0" };
+        let _ = writeln!(
+            s,
+            "  {:<7}  g = {g0:+.4} … {g1:+.4} {unit} ⇒ {sign}",
+            ch.name()
+        );
+    }
+    s
 }
 
 fn law(l: &SwitchingLaw, ch: Channel) -> String {

@@ -119,3 +119,21 @@ fn fmt_prints_the_canonical_form() {
     assert_eq!(out.status.code(), Some(1));
     assert!(text(&out.stderr).contains("error[E001]"));
 }
+
+#[test]
+fn plant_files_check_on_their_own() {
+    let out = fsmc(&["check", "specs/aerosonde_plant.fsmc"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    assert!(stdout.contains("plant aerosonde ✓"), "{stdout}");
+    assert!(
+        stdout.contains("roll     g = +14.9857 … +93.6609 1/s² ⇒ k > 0"),
+        "{stdout}"
+    );
+    let out = fsmc(&[
+        "check",
+        "dsl/tests/golden/common/plant_E051_not_positive.fsmc",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(text(&out.stderr).contains("error[E051]"));
+}

@@ -516,7 +516,7 @@ impl<'r> Checker<'r> {
     }
 
     /// Lowers a plant block; `None` if anything is missing or invalid.
-    fn plant(&mut self, p: &PlantDef) -> Option<model::Plant> {
+    pub(crate) fn plant(&mut self, p: &PlantDef) -> Option<model::Plant> {
         let mut entries: Vec<(&str, &Setting)> = Vec::new();
         let mut groups: HashMap<&str, &Group> = HashMap::new();
         for item in &p.items {

@@ -152,6 +152,71 @@ pub fn load_str(name: &str, text: &str, loader: &dyn SourceLoader) -> Result<Loa
     }
 }
 
+/// A checked plant file (`plant name { … }` alone, as included by specs).
+#[derive(Clone, Debug)]
+pub struct LoadedPlant {
+    pub plant: model::Plant,
+    pub warnings: Report,
+}
+
+/// True when `text` parses as a plant file: one `plant name { … }` and no controller.
+pub fn is_plant_file(text: &str) -> bool {
+    text.len() <= MAX_FILE_BYTES
+        && parser::parse(0, text).is_ok_and(|f| matches!(f.items.as_slice(), [ast::Item::Plant(_)]))
+}
+
+/// Loads and checks a plant file on its own (`fsmc check aerosonde_plant.fsmc`).
+pub fn load_plant_file(path: &Path) -> Result<LoadedPlant, Report> {
+    let name = path.to_string_lossy().into_owned();
+    let text = read_spec(path, &name)?;
+    load_plant_str(&name, &text)
+}
+
+/// [`load_plant_file`] for text in memory.
+pub fn load_plant_str(name: &str, text: &str) -> Result<LoadedPlant, Report> {
+    let mut report = Report::new();
+    if !check_size(&mut report, name, text.len()) {
+        return Err(report);
+    }
+    let fid = report.add_file(name, text);
+    let file = match parser::parse(fid, text) {
+        Ok(f) => f,
+        Err(d) => {
+            report.push(d);
+            return Err(report);
+        }
+    };
+    let mut checker = check::Checker::new(&mut report);
+    let plant = match file.items.as_slice() {
+        [ast::Item::Plant(p)] => checker.plant(p),
+        _ => {
+            checker.report().push(
+                Diag::error(
+                    "E003",
+                    "a plant file holds exactly one plant block and no controller",
+                )
+                .at(
+                    ast::Span {
+                        file: fid,
+                        start: 0,
+                        end: 0,
+                    },
+                    "expected `plant name { … }`",
+                )
+                .help("check the controller spec instead; it includes its plant file"),
+            );
+            None
+        }
+    };
+    match plant {
+        Some(plant) if !report.has_errors() => Ok(LoadedPlant {
+            plant,
+            warnings: report.warnings_only(),
+        }),
+        _ => Err(report),
+    }
+}
+
 /// Canonical text of a spec file (its plant include stays an include).
 pub fn format_file(path: &Path) -> Result<String, Report> {
     let name = path.to_string_lossy().into_owned();

@@ -95,3 +95,28 @@ fn the_three_specs_differ_only_in_the_switching_law() {
         assert_eq!(m, f, "{name}");
     }
 }
+
+#[test]
+fn plant_file_checks_on_its_own() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../specs/aerosonde_plant.fsmc");
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(fsmc_dsl::is_plant_file(&text));
+    let p = fsmc_dsl::load_plant_file(&path).unwrap();
+    assert!(p.warnings.is_empty());
+    assert_eq!(p.plant, load("aerosonde_fsmc.fsmc").model.plant);
+    let bad = text.replace("mass 13.5 kg", "mass -1 kg");
+    assert_eq!(
+        fsmc_dsl::load_plant_str("p.fsmc", &bad)
+            .unwrap_err()
+            .codes(),
+        ["E051"]
+    );
+    let spec = std::fs::read_to_string(path.with_file_name("aerosonde_smc.fsmc")).unwrap();
+    assert!(!fsmc_dsl::is_plant_file(&spec));
+    assert_eq!(
+        fsmc_dsl::load_plant_str("s.fsmc", &spec)
+            .unwrap_err()
+            .codes(),
+        ["E003"]
+    );
+}
