@@ -207,24 +207,25 @@ impl AerosondeSmc {
         // k_motor [m/s].
         const K_MOTOR: f64 = 80.0;
         // Input validation: every input finite and not absurd, dt > 0 (else hold the last good command)
-        let input_ok = math::abs(x.pn) <= POSITION_BOUND
-            && math::abs(x.pe) <= POSITION_BOUND && math::abs(x.pd) <= POSITION_BOUND
-            && math::abs(x.u) <= VELOCITY_BOUND && math::abs(x.v) <= VELOCITY_BOUND
-            && math::abs(x.w) <= VELOCITY_BOUND && math::abs(x.phi) <= ANGLE_BOUND
-            && math::abs(x.theta) <= ANGLE_BOUND && math::abs(x.psi) <= ANGLE_BOUND
-            && math::abs(x.p) <= RATE_BOUND && math::abs(x.q) <= RATE_BOUND
-            && math::abs(x.r) <= RATE_BOUND && math::abs(x.va) <= VELOCITY_BOUND
-            && math::abs(x.alpha) <= ANGLE_BOUND && math::abs(x.beta) <= ANGLE_BOUND
-            && math::abs(r.position[0]) <= POSITION_BOUND
-            && math::abs(r.velocity[0]) <= VELOCITY_BOUND
-            && math::abs(r.acceleration[0]) <= VELOCITY_BOUND
-            && math::abs(r.position[1]) <= POSITION_BOUND
-            && math::abs(r.velocity[1]) <= VELOCITY_BOUND
-            && math::abs(r.acceleration[1]) <= VELOCITY_BOUND
-            && math::abs(r.position[2]) <= POSITION_BOUND
-            && math::abs(r.velocity[2]) <= VELOCITY_BOUND
-            && math::abs(r.acceleration[2]) <= VELOCITY_BOUND
-            && math::abs(r.roll) <= ANGLE_BOUND && math::abs(dt) <= DT_BOUND && 0.0 < dt;
+        let input_ok = (math::abs(x.pn) <= POSITION_BOUND)
+            & (math::abs(x.pe) <= POSITION_BOUND) & (math::abs(x.pd) <= POSITION_BOUND)
+            & (math::abs(x.u) <= VELOCITY_BOUND) & (math::abs(x.v) <= VELOCITY_BOUND)
+            & (math::abs(x.w) <= VELOCITY_BOUND) & (math::abs(x.phi) <= ANGLE_BOUND)
+            & (math::abs(x.theta) <= ANGLE_BOUND) & (math::abs(x.psi) <= ANGLE_BOUND)
+            & (math::abs(x.p) <= RATE_BOUND) & (math::abs(x.q) <= RATE_BOUND)
+            & (math::abs(x.r) <= RATE_BOUND) & (math::abs(x.va) <= VELOCITY_BOUND)
+            & (math::abs(x.alpha) <= ANGLE_BOUND) & (math::abs(x.beta) <= ANGLE_BOUND)
+            & (math::abs(r.position[0]) <= POSITION_BOUND)
+            & (math::abs(r.velocity[0]) <= VELOCITY_BOUND)
+            & (math::abs(r.acceleration[0]) <= VELOCITY_BOUND)
+            & (math::abs(r.position[1]) <= POSITION_BOUND)
+            & (math::abs(r.velocity[1]) <= VELOCITY_BOUND)
+            & (math::abs(r.acceleration[1]) <= VELOCITY_BOUND)
+            & (math::abs(r.position[2]) <= POSITION_BOUND)
+            & (math::abs(r.velocity[2]) <= VELOCITY_BOUND)
+            & (math::abs(r.acceleration[2]) <= VELOCITY_BOUND)
+            & (math::abs(r.roll) <= ANGLE_BOUND) & (math::abs(dt) <= DT_BOUND)
+            & (0.0 < dt);
         // Controller memory at the start of the step
         let prev_started = self.started;
         let prev_thrust = self.thrust;
@@ -255,12 +256,9 @@ impl AerosondeSmc {
         let va = math::clamp(x.va, VA_MIN, VA_MAX);
         let va2 = va * va;
         // Attitude trigonometry and the body→NED rotation R (model.md §1)
-        let s_phi = math::sin(x.phi);
-        let c_phi = math::cos(x.phi);
-        let s_theta = math::sin(x.theta);
-        let c_theta = math::cos(x.theta);
-        let s_psi = math::sin(x.psi);
-        let c_psi = math::cos(x.psi);
+        let (s_phi, c_phi) = math::sin_cos(x.phi);
+        let (s_theta, c_theta) = math::sin_cos(x.theta);
+        let (s_psi, c_psi) = math::sin_cos(x.psi);
         let r11 = c_theta * c_psi;
         let s_phi_s_theta = s_phi * s_theta;
         let c_phi_s_theta = c_phi * s_theta;
@@ -330,7 +328,7 @@ impl AerosondeSmc {
         let u1_stall = (lift_wanted - qbar_s * C_L_TRIM_AT_ALPHA_MAX) / SIN_ALPHA_MAX;
         let alpha_d_raw_1 = (lift_wanted / qbar_s - C_L_TRIM_0) / C_L_TRIM_ALPHA;
         let alpha_d_1 = math::clamp(alpha_d_raw_1, ALPHA_MIN, ALPHA_MAX);
-        let c_alpha_d_1 = math::cos(alpha_d_1);
+        let (s_alpha_d_1, c_alpha_d_1) = math::sin_cos(alpha_d_1);
         let u1_drag_1 = (m_f_t + qbar_s * (C_D_TRIM_0 + C_D_TRIM_ALPHA * alpha_d_1))
             / c_alpha_d_1;
         let u1_1 = math::clamp(
@@ -342,11 +340,10 @@ impl AerosondeSmc {
             THRUST_MIN,
             THRUST_MAX,
         );
-        let s_alpha_d_1 = math::sin(alpha_d_1);
         let alpha_d_raw_2 = ((lift_wanted - u1_1 * s_alpha_d_1) / qbar_s - C_L_TRIM_0)
             / C_L_TRIM_ALPHA;
         let alpha_d_2 = math::clamp(alpha_d_raw_2, ALPHA_MIN, ALPHA_MAX);
-        let c_alpha_d_2 = math::cos(alpha_d_2);
+        let (s_alpha_d_2, c_alpha_d_2) = math::sin_cos(alpha_d_2);
         let u1_drag_2 = (m_f_t + qbar_s * (C_D_TRIM_0 + C_D_TRIM_ALPHA * alpha_d_2))
             / c_alpha_d_2;
         let u1_2 = math::clamp(
@@ -358,11 +355,10 @@ impl AerosondeSmc {
             THRUST_MIN,
             THRUST_MAX,
         );
-        let s_alpha_d_2 = math::sin(alpha_d_2);
         let alpha_d_raw_3 = ((lift_wanted - u1_2 * s_alpha_d_2) / qbar_s - C_L_TRIM_0)
             / C_L_TRIM_ALPHA;
         let alpha_d_3 = math::clamp(alpha_d_raw_3, ALPHA_MIN, ALPHA_MAX);
-        let c_alpha_d_3 = math::cos(alpha_d_3);
+        let (s_alpha_d_3, c_alpha_d_3) = math::sin_cos(alpha_d_3);
         let u1_drag_3 = (m_f_t + qbar_s * (C_D_TRIM_0 + C_D_TRIM_ALPHA * alpha_d_3))
             / c_alpha_d_3;
         let u1_3 = math::clamp(
@@ -374,14 +370,13 @@ impl AerosondeSmc {
             THRUST_MIN,
             THRUST_MAX,
         );
-        let s_alpha_d = math::sin(alpha_d_3);
         // Desired body axes x_b = cα v̂ + sα ŵ, z_b = sα v̂ − cα ŵ, y_b = z_b × x_b → θ_d, ψ_d, φ_d
-        let x_b_n = c_alpha_d_3 * v_hat_n + s_alpha_d * w_hat_n;
-        let z_b_n = s_alpha_d * v_hat_n - c_alpha_d_3 * w_hat_n;
-        let x_b_e = c_alpha_d_3 * v_hat_e + s_alpha_d * w_hat_e;
-        let z_b_e = s_alpha_d * v_hat_e - c_alpha_d_3 * w_hat_e;
-        let x_b_d = c_alpha_d_3 * v_hat_d + s_alpha_d * w_hat_d;
-        let z_b_d = s_alpha_d * v_hat_d - c_alpha_d_3 * w_hat_d;
+        let x_b_n = c_alpha_d_3 * v_hat_n + s_alpha_d_3 * w_hat_n;
+        let z_b_n = s_alpha_d_3 * v_hat_n - c_alpha_d_3 * w_hat_n;
+        let x_b_e = c_alpha_d_3 * v_hat_e + s_alpha_d_3 * w_hat_e;
+        let z_b_e = s_alpha_d_3 * v_hat_e - c_alpha_d_3 * w_hat_e;
+        let x_b_d = c_alpha_d_3 * v_hat_d + s_alpha_d_3 * w_hat_d;
+        let z_b_d = s_alpha_d_3 * v_hat_d - c_alpha_d_3 * w_hat_d;
         let y_b_d = z_b_n * x_b_e - z_b_e * x_b_n;
         let theta_d_raw = -math::asin(math::clamp(x_b_d, -1.0, 1.0));
         let psi_d_atan2 = math::atan2(x_b_e, x_b_n);
@@ -463,12 +458,11 @@ impl AerosondeSmc {
         ) / K_MOTOR;
         let delta_t = math::clamp(delta_t_raw, 0.0, 1.0);
         // Hold the last good command when the input or any raw result is unusable
-        let good = input_ok && u1_3.is_finite() && delta_a_raw.is_finite()
-            && delta_e_raw.is_finite() && delta_r_raw.is_finite()
-            && delta_t_raw.is_finite() && s_x.is_finite() && s_y.is_finite()
-            && s_z.is_finite() && s_roll.is_finite() && s_pitch.is_finite()
-            && s_yaw.is_finite() && phi_d.is_finite() && theta_d.is_finite()
-            && psi_d.is_finite();
+        let good = input_ok & u1_3.is_finite() & delta_a_raw.is_finite()
+            & delta_e_raw.is_finite() & delta_r_raw.is_finite() & delta_t_raw.is_finite()
+            & s_x.is_finite() & s_y.is_finite() & s_z.is_finite() & s_roll.is_finite()
+            & s_pitch.is_finite() & s_yaw.is_finite() & phi_d.is_finite()
+            & theta_d.is_finite() & psi_d.is_finite();
         let out_thrust = if good { thrust } else { prev_thrust };
         let out_delta_a = if good { delta_a } else { prev_delta_a };
         let out_delta_e = if good { delta_e } else { prev_delta_e };
@@ -508,7 +502,7 @@ impl AerosondeSmc {
         self.filter_theta_rate = if good { theta_d_dot } else { prev_filter_theta_rate };
         self.filter_psi = if good { psi_d } else { prev_filter_psi };
         self.filter_psi_rate = if good { psi_d_dot } else { prev_filter_psi_rate };
-        self.started = good || prev_started;
+        self.started = good | prev_started;
         ::fsmc_runtime::Command {
             thrust: out_thrust,
             delta_a: out_delta_a,

@@ -48,6 +48,12 @@ mod smc {
 mod smc_tanh {
     fsmc_macros::controller!("../specs/aerosonde_smc_tanh.fsmc");
 }
+mod fsmc_thesis {
+    fsmc_macros::controller!("../specs/aerosonde_fsmc_thesis.fsmc");
+}
+mod compensated {
+    fsmc_macros::controller!("ui/specs/compensated.fsmc");
+}
 
 fn inputs() -> Vec<(State, Reference, f64)> {
     let mut v = Vec::new();
@@ -94,6 +100,8 @@ fn steps_do_not_allocate() {
         ("aerosonde_fsmc", Box::new(fsmc::AerosondeFsmc::new())),
         ("aerosonde_smc", Box::new(smc::AerosondeSmc::new())),
         ("aerosonde_smc_tanh", Box::new(smc_tanh::AerosondeSmcTanh::new())),
+        ("aerosonde_fsmc_thesis", Box::new(fsmc_thesis::AerosondeFsmcThesis::new())),
+        ("../tests/ui/specs/compensated", Box::new(compensated::CompensatedVariant::new())),
     ];
     for (stem, g) in gens.iter_mut() {
         let m = fsmc_codegen::load_spec_at(&root, &format!("specs/{stem}.fsmc")).unwrap();

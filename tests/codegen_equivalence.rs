@@ -19,23 +19,45 @@ mod smc {
 mod smc_tanh {
     fsmc_macros::controller!("../specs/aerosonde_smc_tanh.fsmc");
 }
+mod fsmc_thesis {
+    fsmc_macros::controller!("../specs/aerosonde_fsmc_thesis.fsmc");
+}
+mod smc_thesis {
+    fsmc_macros::controller!("../specs/aerosonde_smc_thesis.fsmc");
+}
+mod smc_tanh_thesis {
+    fsmc_macros::controller!("../specs/aerosonde_smc_tanh_thesis.fsmc");
+}
+/// Test-only: model compensation, trajectory roll, raw references, centroid, sat.
+mod compensated {
+    fsmc_macros::controller!("ui/specs/compensated.fsmc");
+}
 
-/// Every shipped controller spec with a constructor of its generated code.
-fn specs() -> Vec<(&'static str, fn() -> Box<dyn Controller>)> {
-    let list: Vec<(&'static str, fn() -> Box<dyn Controller>)> = vec![
+type Make = fn() -> Box<dyn Controller>;
+
+/// Every shipped controller spec (by stem) and the test-only variants (by
+/// path from the repository root), each with its generated code.
+fn specs() -> Vec<(&'static str, Make)> {
+    let shipped_list: Vec<(&'static str, Make)> = vec![
         ("aerosonde_fsmc", || Box::new(fsmc::AerosondeFsmc::new())),
+        ("aerosonde_fsmc_thesis", || Box::new(fsmc_thesis::AerosondeFsmcThesis::new())),
         ("aerosonde_smc", || Box::new(smc::AerosondeSmc::new())),
         ("aerosonde_smc_tanh", || Box::new(smc_tanh::AerosondeSmcTanh::new())),
+        ("aerosonde_smc_tanh_thesis", || Box::new(smc_tanh_thesis::AerosondeSmcTanhThesis::new())),
+        ("aerosonde_smc_thesis", || Box::new(smc_thesis::AerosondeSmcThesis::new())),
     ];
     // Fail when a spec is shipped without being covered here.
     let shipped: Vec<String> = fsmc_tests::controller_specs().into_iter().map(|(s, _)| s).collect();
-    let covered: Vec<String> = list.iter().map(|(s, _)| s.to_string()).collect();
+    let covered: Vec<String> = shipped_list.iter().map(|(s, _)| s.to_string()).collect();
     assert_eq!(shipped, covered, "add every shipped spec to this test");
+    let mut list = shipped_list;
+    list.push(("tests/ui/specs/compensated.fsmc", || Box::new(compensated::CompensatedVariant::new())));
     list
 }
 
 fn model(stem: &str) -> Model {
-    fsmc_codegen::load_spec_at(&repo_root(), &format!("specs/{stem}.fsmc")).unwrap()
+    let rel = if stem.ends_with(".fsmc") { stem.to_string() } else { format!("specs/{stem}.fsmc") };
+    fsmc_codegen::load_spec_at(&repo_root(), &rel).unwrap()
 }
 
 fn bits(c: &Command) -> Vec<u64> {
@@ -231,7 +253,7 @@ proptest! {
         xs in proptest::collection::vec(any_f64(), 15),
         rs in proptest::collection::vec(any_f64(), 10),
         dts in proptest::collection::vec(any_f64(), 3),
-        which in 0usize..3,
+        which in 0usize..7,
     ) {
         let (stem, make) = specs()[which];
         let m = model(stem);

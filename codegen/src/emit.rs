@@ -174,9 +174,10 @@ pub fn f64_literal(v: f64) -> TokenStream {
 #[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 enum Prec {
     Select = 0,
-    Or = 3,
-    And = 4,
-    Cmp = 5,
+    /// `<`, `<=`, `>=` bind looser than `|` and `&` in Rust.
+    Cmp = 3,
+    Or = 4,
+    And = 5,
     Sum = 7,
     Product = 8,
     Unary = 9,
@@ -209,7 +210,9 @@ impl<'p> Emitter<'p> {
             .enumerate()
             .map(|(i, inst)| match inst.op {
                 Op::Input(_) => true,
-                Op::Load(_) | Op::Store(..) | Op::Output(..) => false,
+                Op::Load(_) | Op::Store(..) | Op::Output(..) | Op::SinCos(_) | Op::CosOf(_) => {
+                    false
+                }
                 _ => inst.name.is_none() && uses[i] == 1,
             })
             .collect();
@@ -356,6 +359,20 @@ impl<'p> Emitter<'p> {
                 continue;
             }
             let stmt = match inst.op {
+                Op::CosOf(_) => continue,
+                Op::SinCos(a) => {
+                    let sn = format_ident!("{}", self.names[i]);
+                    let cos = self.prog.insts.iter().position(|x| x.op == Op::CosOf(Reg(i as u32)));
+                    let cn = match cos {
+                        Some(j) => {
+                            let n = format_ident!("{}", self.names[j]);
+                            quote!(#n)
+                        }
+                        None => quote!(_),
+                    };
+                    let a = self.arg(a);
+                    quote!(let (#sn, #cn) = math::sin_cos(#a);)
+                }
                 Op::Store(SlotId(s), a) => {
                     let f = format_ident!("{}", self.prog.memory[s as usize].name);
                     let (e, _) = self.operand(a);
@@ -545,8 +562,10 @@ impl<'p> Emitter<'p> {
                     BinOp::Lt => infix(quote!(<), Prec::Cmp),
                     BinOp::Le => infix(quote!(<=), Prec::Cmp),
                     BinOp::Ge => infix(quote!(>=), Prec::Cmp),
-                    BinOp::And => infix(quote!(&&), Prec::And),
-                    BinOp::Or => infix(quote!(||), Prec::Or),
+                    // Non-short-circuit: every operand is pure, and `&`/`|`
+                    // keep the checks branch-free.
+                    BinOp::And => infix(quote!(&), Prec::And),
+                    BinOp::Or => infix(quote!(|), Prec::Or),
                     BinOp::Atan2 => call2("atan2"),
                     BinOp::Min => call2("min"),
                     BinOp::Max => call2("max"),
@@ -589,7 +608,9 @@ impl<'p> Emitter<'p> {
                 };
                 (t, Prec::Atom)
             }
-            Op::Store(..) | Op::Output(..) => (TokenStream::new(), Prec::Atom),
+            Op::Store(..) | Op::Output(..) | Op::SinCos(_) | Op::CosOf(_) => {
+                (TokenStream::new(), Prec::Atom)
+            }
         }
     }
 }

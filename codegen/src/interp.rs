@@ -22,6 +22,8 @@ pub struct Interpreted {
     triangles: Vec<Vec<[f64; 3]>>,
     /// One register per instruction (booleans as 0/1).
     regs: Vec<f64>,
+    /// The cos half of each `SinCos` instruction.
+    aux: Vec<f64>,
     memory: Vec<f64>,
 }
 
@@ -49,6 +51,7 @@ impl Interpreted {
             }
         }
         let regs = vec![0.0; program.insts.len()];
+        let aux = vec![0.0; program.insts.len()];
         let memory = program.memory.iter().map(|s| s.init).collect();
         Interpreted {
             program,
@@ -56,6 +59,7 @@ impl Interpreted {
             numbers,
             triangles,
             regs,
+            aux,
             memory,
         }
     }
@@ -129,6 +133,12 @@ impl Interpreted {
                         BinOp::Or => b(a != 0.0 || c != 0.0),
                     }
                 }
+                Op::SinCos(a) => {
+                    let (s, c) = math::sin_cos(self.val(a));
+                    self.aux[i] = c;
+                    s
+                }
+                Op::CosOf(Reg(j)) => self.aux[j as usize],
                 Op::Clamp(a, lo, hi) => math::clamp(self.val(a), self.val(lo), self.val(hi)),
                 Op::Select(c, a, e) => {
                     if self.truth(c) {

@@ -275,6 +275,10 @@ pub enum Op {
     /// `if c { a } else { b }`, c a bool.
     Select(Operand, Operand, Operand),
     Fuzzy(Fuzzy, Operand),
+    /// `math::sin_cos(x)`: defines sin(x); its cos is read by [`Op::CosOf`].
+    SinCos(Operand),
+    /// The cos half of the [`Op::SinCos`] in the given register.
+    CosOf(Reg),
     /// Write a memory slot (all stores come after every load).
     Store(SlotId, Operand),
     /// Set a field of the returned command.
@@ -286,7 +290,12 @@ impl Op {
     pub fn operands(&self) -> impl Iterator<Item = Operand> {
         let v: [Option<Operand>; 3] = match *self {
             Op::Input(_) | Op::Load(_) => [None, None, None],
-            Op::Un(_, a) | Op::Fuzzy(_, a) | Op::Store(_, a) | Op::Output(_, a) => {
+            Op::CosOf(r) => [Some(Operand::Reg(r)), None, None],
+            Op::Un(_, a)
+            | Op::Fuzzy(_, a)
+            | Op::SinCos(a)
+            | Op::Store(_, a)
+            | Op::Output(_, a) => {
                 [Some(a), None, None]
             }
             Op::Bin(_, a, b) => [Some(a), Some(b), None],

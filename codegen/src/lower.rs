@@ -256,12 +256,16 @@ impl<'m> Lw<'m> {
     fn sqrt(&mut self, a: V) -> V {
         self.un(UnOp::Sqrt, a)
     }
-    fn sin(&mut self, a: V) -> V {
-        self.un(UnOp::Sin, a)
+    /// (sin a, cos a) through one `sin_cos` call, named `s_<n>` / `c_<n>`.
+    fn sincos(&mut self, a: V, n: &str) -> (V, V) {
+        let s = self.push(Op::SinCos(a), Ty::F64);
+        let s = self.name(s, &format!("s_{n}"));
+        let Operand::Reg(r) = s else { unreachable!("push returns a register") };
+        let c = self.push(Op::CosOf(r), Ty::F64);
+        let c = self.name(c, &format!("c_{n}"));
+        (s, c)
     }
-    fn cos(&mut self, a: V) -> V {
-        self.un(UnOp::Cos, a)
-    }
+
     fn atan2(&mut self, y: V, x: V) -> V {
         self.bin(BinOp::Atan2, y, x)
     }
@@ -513,18 +517,9 @@ impl<'m> Lw<'m> {
         let phi = self.st(S::Phi);
         let theta = self.st(S::Theta);
         let psi = self.st(S::Psi);
-        let sphi = self.sin(phi);
-        let sphi = self.name(sphi, "s_phi");
-        let cphi = self.cos(phi);
-        let cphi = self.name(cphi, "c_phi");
-        let sth = self.sin(theta);
-        let sth = self.name(sth, "s_theta");
-        let cth = self.cos(theta);
-        let cth = self.name(cth, "c_theta");
-        let spsi = self.sin(psi);
-        let spsi = self.name(spsi, "s_psi");
-        let cpsi = self.cos(psi);
-        let cpsi = self.name(cpsi, "c_psi");
+        let (sphi, cphi) = self.sincos(phi, "phi");
+        let (sth, cth) = self.sincos(theta, "theta");
+        let (spsi, cpsi) = self.sincos(psi, "psi");
         let r11 = self.mul(cth, cpsi);
         let r11 = self.name(r11, "r11");
         let t = self.mul(sphi, sth);
@@ -606,10 +601,7 @@ impl<'m> Lw<'m> {
         };
         let mut dhat = [ZERO; 3];
         if let Some(qbar_s) = qbar_s {
-            let sa = self.sin(alpha);
-            let sa = self.name(sa, "s_alpha");
-            let ca = self.cos(alpha);
-            let ca = self.name(ca, "c_alpha");
+            let (sa, ca) = self.sincos(alpha, "alpha");
             // c/(2 Va) q and b/(2 Va) p, r
             let hc = 0.5 * p.chord;
             let hb = 0.5 * p.span;
@@ -831,15 +823,13 @@ impl<'m> Lw<'m> {
             let u1_stall = self.div(st, k_samax);
             let u1_stall = self.name(u1_stall, "u1_stall");
             let mut u1 = ZERO;
-            let mut alpha_d = ZERO;
             let mut cos_a = ZERO;
+            let mut sin_a = ZERO;
             for it in 1..=3 {
                 let lift_req = if it == 1 {
                     mfn
                 } else {
-                    let s = self.sin(alpha_d);
-                    let s = self.name(s, &format!("s_alpha_d_{}", it - 1));
-                    let x = self.mul(u1, s);
+                    let x = self.mul(u1, sin_a);
                     self.sub(mfn, x)
                 };
                 let clr = self.div(lift_req, qbar_s);
@@ -847,10 +837,9 @@ impl<'m> Lw<'m> {
                 let araw = self.div(x, k_cla);
                 let araw = self.name(araw, &format!("alpha_d_raw_{it}"));
                 let ad = self.clamp(araw, k_amin, k_amax);
-                alpha_d = self.name(ad, &format!("alpha_d_{it}"));
+                let alpha_d = self.name(ad, &format!("alpha_d_{it}"));
+                (sin_a, cos_a) = self.sincos(alpha_d, &format!("alpha_d_{it}"));
                 let cd = self.lin(k_cd0, &[(k_cda, alpha_d)]);
-                let c = self.cos(alpha_d);
-                cos_a = self.name(c, &format!("c_alpha_d_{it}"));
                 let dr = self.mul(qbar_s, cd);
                 let num = self.add(mft, dr);
                 let x = self.div(num, cos_a);
@@ -861,8 +850,6 @@ impl<'m> Lw<'m> {
                 let x = self.clamp(x, k_tmin, k_tmax);
                 u1 = self.name(x, &format!("u1_{it}"));
             }
-            let s = self.sin(alpha_d);
-            let sin_a = self.name(s, "s_alpha_d");
 
             self.comment("Desired body axes x_b = cα v̂ + sα ŵ, z_b = sα v̂ − cα ŵ, y_b = z_b × x_b → θ_d, ψ_d, φ_d");
             let mut xb = [ZERO; 3];
@@ -1435,6 +1422,8 @@ fn prune(prog: &mut Program) {
             Op::Clamp(a, b, c) => Op::Clamp(remap(a), remap(b), remap(c)),
             Op::Select(a, b, c) => Op::Select(remap(a), remap(b), remap(c)),
             Op::Fuzzy(f, a) => Op::Fuzzy(f, remap(a)),
+            Op::SinCos(a) => Op::SinCos(remap(a)),
+            Op::CosOf(Reg(j)) => Op::CosOf(Reg(map[j as usize])),
             Op::Store(s, a) => Op::Store(s, remap(a)),
             Op::Output(f, a) => Op::Output(f, remap(a)),
             op => op,
@@ -1490,6 +1479,7 @@ fn prune(prog: &mut Program) {
                 };
                 Op::Fuzzy(f, cm(a))
             }
+            Op::SinCos(a) => Op::SinCos(cm(a)),
             Op::Store(s, a) => Op::Store(s, cm(a)),
             Op::Output(f, a) => Op::Output(f, cm(a)),
             op => op,

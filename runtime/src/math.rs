@@ -106,6 +106,12 @@ pub fn min(x: f64, y: f64) -> f64 {
     libm::fmin(x, y)
 }
 
+/// (sin(x), cos(x)) with one shared argument reduction.
+#[inline]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    libm::sincos(x)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
