@@ -6,12 +6,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-mod check;
-mod gen;
-mod plant;
-mod plot;
-mod report;
-mod sim;
+use fsmc::{check, gen, plant, sim};
 
 #[derive(Parser)]
 #[command(
