@@ -115,20 +115,20 @@ impl AerosondeFsmcThesis {
         const SLOPE_Y: f64 = 1.0;
         // Surface slope c [1/s].
         const SLOPE_Z: f64 = 1.0;
-        // Fuzzy input scale s_max (x = s/s_max).
-        const FUZZY_SCALE_X: f64 = 1.0;
+        // 1/s_max, the fuzzy input scale (x = s/s_max).
+        const INV_FUZZY_SCALE_X: f64 = 1.0;
         // Fuzzy input universe, lower end.
         const SEVEN_INPUT_MIN: f64 = -1.0;
         // Fuzzy input universe, upper end.
         const SEVEN_INPUT_MAX: f64 = 1.0;
         // Switching gain k [N].
         const GAIN_X: f64 = 60.0;
-        // Fuzzy input scale s_max (x = s/s_max).
-        const FUZZY_SCALE_Y: f64 = 1.0;
+        // 1/s_max, the fuzzy input scale (x = s/s_max).
+        const INV_FUZZY_SCALE_Y: f64 = 1.0;
         // Switching gain k [N].
         const GAIN_Y: f64 = 60.0;
-        // Fuzzy input scale s_max (x = s/s_max).
-        const FUZZY_SCALE_Z: f64 = 1.0;
+        // 1/s_max, the fuzzy input scale (x = s/s_max).
+        const INV_FUZZY_SCALE_Z: f64 = 1.0;
         // Switching gain k [N].
         const GAIN_Z: f64 = 60.0;
         // Below this horizontal force ψ_d is held: 0.01 m g [N].
@@ -147,34 +147,34 @@ impl AerosondeFsmcThesis {
         const TWO_OMEGA: f64 = 60.0;
         // gφ1/Va = ¼ ρ S b² C_pp.
         const G_PHI1_OVER_VA: f64 = -0.4630667428310104;
-        // gφ2/Va² = ½ ρ S b C_pδa.
-        const G_PHI2_OVER_VA2: f64 = 0.10406766893220412;
         // gθ1/Va = ρ c² S C_mq/(4 Jy).
         const G_THETA1_OVER_VA: f64 = -0.019953999343376567;
         // gθ2/Va² = ρ c S C_mα/(2 Jy).
         const G_THETA2_OVER_VA2: f64 = -0.022178113996475776;
-        // gθ3/Va² = ρ c S C_mδe/(2 Jy) (errata 17).
-        const G_THETA3_OVER_VA2: f64 = -0.029181728942731282;
         // gψ1/Va = ¼ ρ S b² C_rr (errata 13).
         const G_PSI1_OVER_VA: f64 = -0.2766884975106187;
-        // gψ2/Va² = ½ ρ S b C_rδr (errata 14).
-        const G_PSI2_OVER_VA2: f64 = -0.009664230316374886;
+        // Va²/g2 of the channel's input gain.
+        const INV_G_PHI2_OVER_VA2: f64 = 9.60913231035721;
+        // Va²/g2 of the channel's input gain.
+        const INV_G_THETA3_OVER_VA2: f64 = -34.26801756545972;
+        // Va²/g2 of the channel's input gain.
+        const INV_G_PSI2_OVER_VA2: f64 = -103.47435514917512;
         // Surface slope c [1/s].
         const SLOPE_ROLL: f64 = 10.0;
-        // Fuzzy input scale s_max (x = s/s_max).
-        const FUZZY_SCALE_ROLL: f64 = 0.5;
+        // 1/s_max, the fuzzy input scale (x = s/s_max).
+        const INV_FUZZY_SCALE_ROLL: f64 = 2.0;
         // Switching gain k [rad].
         const GAIN_ROLL: f64 = 0.5;
         // Surface slope c [1/s].
         const SLOPE_PITCH: f64 = 10.0;
-        // Fuzzy input scale s_max (x = s/s_max).
-        const FUZZY_SCALE_PITCH: f64 = 0.5;
+        // 1/s_max, the fuzzy input scale (x = s/s_max).
+        const INV_FUZZY_SCALE_PITCH: f64 = 2.0;
         // Switching gain k [rad].
         const GAIN_PITCH: f64 = -0.5;
         // Surface slope c [1/s].
         const SLOPE_YAW: f64 = 10.0;
-        // Fuzzy input scale s_max (x = s/s_max).
-        const FUZZY_SCALE_YAW: f64 = 0.5;
+        // 1/s_max, the fuzzy input scale (x = s/s_max).
+        const INV_FUZZY_SCALE_YAW: f64 = 2.0;
         // Switching gain k [rad].
         const GAIN_YAW: f64 = -0.5;
         // Deflection limit, lower [rad].
@@ -191,8 +191,8 @@ impl AerosondeFsmcThesis {
         const RUDDER_MAX: f64 = 0.92;
         // 2/(ρ S_prop C_prop) [m²/(N s²)·m²].
         const TWO_OVER_RHO_SPROP_CPROP: f64 = 7.780159457480145;
-        // k_motor [m/s].
-        const K_MOTOR: f64 = 80.0;
+        // 1/k_motor [s/m].
+        const INV_K_MOTOR: f64 = 0.0125;
         // Input term peaks (complementary partition: centre of average is piecewise linear through them).
         const SEVEN_KNOTS: [f64; 7] = [
             -1.0,
@@ -261,6 +261,8 @@ impl AerosondeFsmcThesis {
         // Airspeed clamped into the envelope before any gain uses it (model.md §3.0)
         let va = math::clamp(x.va, VA_MIN, VA_MAX);
         let va2 = va * va;
+        let inv_va = 1.0 / va;
+        let inv_va2 = inv_va * inv_va;
         // Attitude trigonometry and the body→NED rotation R (model.md §1)
         let (s_phi, c_phi) = math::sin_cos(x.phi);
         let (s_theta, c_theta) = math::sin_cos(x.theta);
@@ -293,7 +295,7 @@ impl AerosondeFsmcThesis {
         let s_z = e_z_dot + SLOPE_Z * e_z;
         // North (x) force U_x = m (a_d − c ė) − d̂ − k σ(s), model.md §3.2 (eqs. 4.31–4.34 corrected)
         let u_x_eq = MASS * (r.acceleration[0] - SLOPE_X * e_x_dot);
-        let x_x = math::clamp(s_x / FUZZY_SCALE_X, SEVEN_INPUT_MIN, SEVEN_INPUT_MAX);
+        let x_x = math::clamp(s_x * INV_FUZZY_SCALE_X, SEVEN_INPUT_MIN, SEVEN_INPUT_MAX);
         let sigma_x = fuzzy::piecewise_linear(
             x_x,
             &SEVEN_KNOTS,
@@ -303,7 +305,7 @@ impl AerosondeFsmcThesis {
         let u_x = u_x_eq - GAIN_X * sigma_x;
         // East (y) force U_y = m (a_d − c ė) − d̂ − k σ(s), model.md §3.2 (eqs. 4.31–4.34 corrected)
         let u_y_eq = MASS * (r.acceleration[1] - SLOPE_Y * e_y_dot);
-        let x_y = math::clamp(s_y / FUZZY_SCALE_Y, SEVEN_INPUT_MIN, SEVEN_INPUT_MAX);
+        let x_y = math::clamp(s_y * INV_FUZZY_SCALE_Y, SEVEN_INPUT_MIN, SEVEN_INPUT_MAX);
         let sigma_y = fuzzy::piecewise_linear(
             x_y,
             &SEVEN_KNOTS,
@@ -313,7 +315,7 @@ impl AerosondeFsmcThesis {
         let u_y = u_y_eq - GAIN_Y * sigma_y;
         // Down (z) force U_z = m (a_d − c ė) − d̂ − k σ(s), model.md §3.2 (eqs. 4.31–4.34 corrected)
         let u_z_eq = MASS * (r.acceleration[2] - SLOPE_Z * e_z_dot);
-        let x_z = math::clamp(s_z / FUZZY_SCALE_Z, SEVEN_INPUT_MIN, SEVEN_INPUT_MAX);
+        let x_z = math::clamp(s_z * INV_FUZZY_SCALE_Z, SEVEN_INPUT_MIN, SEVEN_INPUT_MAX);
         let sigma_z = fuzzy::piecewise_linear(
             x_z,
             &SEVEN_KNOTS,
@@ -361,28 +363,29 @@ impl AerosondeFsmcThesis {
         let psi_d_ddot = OMEGA_SQ * (psi_d_raw - psi_d) - TWO_OMEGA * psi_d_dot;
         // Euler rates from the body rates (model.md §1)
         let q_s_phi_r_c_phi = x.q * s_phi + x.r * c_phi;
-        let t_theta = s_theta / c_theta;
+        let inv_c_theta = 1.0 / c_theta;
+        let t_theta = s_theta * inv_c_theta;
         let d_phi1 = q_s_phi_r_c_phi * t_theta;
         let phi_dot = x.p + d_phi1;
         let theta_dot = x.q * c_phi - x.r * s_phi;
-        let psi_dot = q_s_phi_r_c_phi / c_theta;
+        let psi_dot = q_s_phi_r_c_phi * inv_c_theta;
         // Design gains at the clamped airspeed, g(Va) (model.md §2, eqs. 4.1–4.7 corrected)
         let g_phi1 = G_PHI1_OVER_VA * va;
-        let g_phi2 = G_PHI2_OVER_VA2 * va2;
         let g_theta1 = G_THETA1_OVER_VA * va;
         let g_theta2 = G_THETA2_OVER_VA2 * va2;
-        let g_theta3 = G_THETA3_OVER_VA2 * va2;
         let g_psi1 = G_PSI1_OVER_VA * va;
-        let g_psi2 = G_PSI2_OVER_VA2 * va2;
+        let inv_g_phi2 = INV_G_PHI2_OVER_VA2 * inv_va2;
+        let inv_g_theta3 = INV_G_THETA3_OVER_VA2 * inv_va2;
+        let inv_g_psi2 = INV_G_PSI2_OVER_VA2 * inv_va2;
         // Roll surface s = ė + c e, model.md §3.5
         let e_phi = x.phi - phi_d;
         let e_phi_dot = phi_dot - phi_d_dot;
         let s_roll = e_phi_dot + SLOPE_ROLL * e_phi;
         // Roll law (aileron): δa = (φ̈_d − cφ ėφ − gφ1 φ̇ − d̂φ) / gφ2 − kφ σ(sφ), model.md §3.5, eq. 4.38
         let delta_a_eq = (phi_d_ddot - SLOPE_ROLL * e_phi_dot - g_phi1 * phi_dot)
-            / g_phi2;
+            * inv_g_phi2;
         let x_roll = math::clamp(
-            s_roll / FUZZY_SCALE_ROLL,
+            s_roll * INV_FUZZY_SCALE_ROLL,
             SEVEN_INPUT_MIN,
             SEVEN_INPUT_MAX,
         );
@@ -399,9 +402,9 @@ impl AerosondeFsmcThesis {
         let s_pitch = e_theta_dot + SLOPE_PITCH * e_theta;
         // Pitch law (elevator): δe = (θ̈_d − cθ ėθ − gθ1 θ̇ − gθ2 θ − d̂θ) / gθ3 − kθ σ(sθ), model.md §3.5, eq. 4.42
         let delta_e_eq = (theta_d_ddot - SLOPE_PITCH * e_theta_dot - g_theta1 * theta_dot
-            - g_theta2 * x.theta) / g_theta3;
+            - g_theta2 * x.theta) * inv_g_theta3;
         let x_pitch = math::clamp(
-            s_pitch / FUZZY_SCALE_PITCH,
+            s_pitch * INV_FUZZY_SCALE_PITCH,
             SEVEN_INPUT_MIN,
             SEVEN_INPUT_MAX,
         );
@@ -418,9 +421,9 @@ impl AerosondeFsmcThesis {
         let s_yaw = e_psi_dot + SLOPE_YAW * e_psi;
         // Yaw law (rudder): δr = (ψ̈_d − cψ ėψ − gψ1 ψ̇ − d̂ψ) / gψ2 − kψ σ(sψ), model.md §3.5, eq. 4.46
         let delta_r_eq = (psi_d_ddot - SLOPE_YAW * e_psi_dot - g_psi1 * psi_dot)
-            / g_psi2;
+            * inv_g_psi2;
         let x_yaw = math::clamp(
-            s_yaw / FUZZY_SCALE_YAW,
+            s_yaw * INV_FUZZY_SCALE_YAW,
             SEVEN_INPUT_MIN,
             SEVEN_INPUT_MAX,
         );
@@ -439,7 +442,7 @@ impl AerosondeFsmcThesis {
         // Throttle from thrust, inverse propeller law δt = √(2 U1/(ρ S_prop C_prop) + Va²)/k_motor, clamped to [0, 1]
         let delta_t_raw = math::sqrt(
             math::max(TWO_OVER_RHO_SPROP_CPROP * thrust + va2, 0.0),
-        ) / K_MOTOR;
+        ) * INV_K_MOTOR;
         let delta_t = math::clamp(delta_t_raw, 0.0, 1.0);
         // Hold the last good command when the input or any raw result is unusable
         let good = input_ok & u1.is_finite() & delta_a_raw.is_finite()

@@ -122,18 +122,20 @@ impl AerosondeSmcTanh {
         const SLOPE_Y: f64 = 1.0;
         // Surface slope c [1/s].
         const SLOPE_Z: f64 = 1.0;
-        // ε of tanh(s/ε).
-        const TANH_EPS_X: f64 = 1.0;
+        // 1/ε of tanh(s/ε).
+        const INV_TANH_EPS_X: f64 = 1.0;
         // Switching gain k [N].
         const GAIN_X: f64 = 60.0;
-        // ε of tanh(s/ε).
-        const TANH_EPS_Y: f64 = 1.0;
+        // 1/ε of tanh(s/ε).
+        const INV_TANH_EPS_Y: f64 = 1.0;
         // Switching gain k [N].
         const GAIN_Y: f64 = 60.0;
-        // ε of tanh(s/ε).
-        const TANH_EPS_Z: f64 = 1.0;
+        // 1/ε of tanh(s/ε).
+        const INV_TANH_EPS_Z: f64 = 1.0;
         // Switching gain k [N].
         const GAIN_Z: f64 = 60.0;
+        // 1/m [1/kg].
+        const INV_MASS: f64 = 0.07407407407407407;
         // Gravity g [m/s²].
         const GRAVITY: f64 = 9.81;
         // Guards v̂ = v/|v| against |v| = 0 [m/s].
@@ -142,8 +144,8 @@ impl AerosondeSmcTanh {
         const LIFT_DIRECTION_MIN: f64 = 0.0981;
         // Trimmed lift curve C_L,trim(α) = C_L_TRIM_0 + C_L_TRIM_ALPHA α (δe from C_m = 0).
         const C_L_TRIM_0: f64 = 0.29683360000000003;
-        // Trimmed lift-curve slope [1/rad].
-        const C_L_TRIM_ALPHA: f64 = 3.7236000000000002;
+        // 1/(trimmed lift-curve slope) [rad].
+        const INV_C_L_TRIM_ALPHA: f64 = 0.26855731012998174;
         // Trimmed drag C_D(α, δe_bal(α)) = C_D_TRIM_0 + C_D_TRIM_ALPHA α.
         const C_D_TRIM_0: f64 = 0.03;
         // Trimmed drag slope [1/rad].
@@ -152,8 +154,8 @@ impl AerosondeSmcTanh {
         const ALPHA_MIN: f64 = -0.17453292519943295;
         // Angle-of-attack envelope, upper end [rad].
         const ALPHA_MAX: f64 = 0.2792526803190927;
-        // sin α_max.
-        const SIN_ALPHA_MAX: f64 = 0.27563735581699916;
+        // 1/sin α_max.
+        const INV_SIN_ALPHA_MAX: f64 = 3.6279552785433005;
         // C_L,trim(α_max).
         const C_L_TRIM_AT_ALPHA_MAX: f64 = 1.3366588804361739;
         // Thrust limit, lower [N] (Table 4.2).
@@ -162,6 +164,8 @@ impl AerosondeSmcTanh {
         const THRUST_MAX: f64 = 270.0;
         // ½ ρ S [kg/m].
         const HALF_RHO_S: f64 = 0.34875500000000004;
+        // 1/(½ ρ S) [m/kg].
+        const INV_HALF_RHO_S: f64 = 2.8673424036931365;
         // Reference-filter natural frequency ω [rad/s].
         const OMEGA: f64 = 30.0;
         // −ω [rad/s].
@@ -172,34 +176,34 @@ impl AerosondeSmcTanh {
         const TWO_OMEGA: f64 = 60.0;
         // gφ1/Va = ¼ ρ S b² C_pp.
         const G_PHI1_OVER_VA: f64 = -0.4630667428310104;
-        // gφ2/Va² = ½ ρ S b C_pδa.
-        const G_PHI2_OVER_VA2: f64 = 0.10406766893220412;
         // gθ1/Va = ρ c² S C_mq/(4 Jy).
         const G_THETA1_OVER_VA: f64 = -0.019953999343376567;
         // gθ2/Va² = ρ c S C_mα/(2 Jy).
         const G_THETA2_OVER_VA2: f64 = -0.022178113996475776;
-        // gθ3/Va² = ρ c S C_mδe/(2 Jy) (errata 17).
-        const G_THETA3_OVER_VA2: f64 = -0.029181728942731282;
         // gψ1/Va = ¼ ρ S b² C_rr (errata 13).
         const G_PSI1_OVER_VA: f64 = -0.2766884975106187;
-        // gψ2/Va² = ½ ρ S b C_rδr (errata 14).
-        const G_PSI2_OVER_VA2: f64 = -0.009664230316374886;
+        // Va²/g2 of the channel's input gain.
+        const INV_G_PHI2_OVER_VA2: f64 = 9.60913231035721;
+        // Va²/g2 of the channel's input gain.
+        const INV_G_THETA3_OVER_VA2: f64 = -34.26801756545972;
+        // Va²/g2 of the channel's input gain.
+        const INV_G_PSI2_OVER_VA2: f64 = -103.47435514917512;
         // Surface slope c [1/s].
         const SLOPE_ROLL: f64 = 10.0;
-        // ε of tanh(s/ε).
-        const TANH_EPS_ROLL: f64 = 0.5;
+        // 1/ε of tanh(s/ε).
+        const INV_TANH_EPS_ROLL: f64 = 2.0;
         // Switching gain k [rad].
         const GAIN_ROLL: f64 = 0.5;
         // Surface slope c [1/s].
         const SLOPE_PITCH: f64 = 10.0;
-        // ε of tanh(s/ε).
-        const TANH_EPS_PITCH: f64 = 0.5;
+        // 1/ε of tanh(s/ε).
+        const INV_TANH_EPS_PITCH: f64 = 2.0;
         // Switching gain k [rad].
         const GAIN_PITCH: f64 = -0.5;
         // Surface slope c [1/s].
         const SLOPE_YAW: f64 = 10.0;
-        // ε of tanh(s/ε).
-        const TANH_EPS_YAW: f64 = 0.5;
+        // 1/ε of tanh(s/ε).
+        const INV_TANH_EPS_YAW: f64 = 2.0;
         // Switching gain k [rad].
         const GAIN_YAW: f64 = -0.5;
         // Deflection limit, lower [rad].
@@ -216,8 +220,8 @@ impl AerosondeSmcTanh {
         const RUDDER_MAX: f64 = 0.92;
         // 2/(ρ S_prop C_prop) [m²/(N s²)·m²].
         const TWO_OVER_RHO_SPROP_CPROP: f64 = 7.780159457480145;
-        // k_motor [m/s].
-        const K_MOTOR: f64 = 80.0;
+        // 1/k_motor [s/m].
+        const INV_K_MOTOR: f64 = 0.0125;
         // Input validation: every input finite and not absurd, dt > 0 (else hold the last good command)
         let input_ok = (math::abs(x.pn) <= POSITION_BOUND)
             & (math::abs(x.pe) <= POSITION_BOUND) & (math::abs(x.pd) <= POSITION_BOUND)
@@ -267,6 +271,8 @@ impl AerosondeSmcTanh {
         // Airspeed clamped into the envelope before any gain uses it (model.md §3.0)
         let va = math::clamp(x.va, VA_MIN, VA_MAX);
         let va2 = va * va;
+        let inv_va = 1.0 / va;
+        let inv_va2 = inv_va * inv_va;
         // Attitude trigonometry and the body→NED rotation R (model.md §1)
         let (s_phi, c_phi) = math::sin_cos(x.phi);
         let (s_theta, c_theta) = math::sin_cos(x.theta);
@@ -299,28 +305,29 @@ impl AerosondeSmcTanh {
         let s_z = e_z_dot + SLOPE_Z * e_z;
         // North (x) force U_x = m (a_d − c ė) − d̂ − k σ(s), model.md §3.2 (eqs. 4.31–4.34 corrected)
         let u_x_eq = MASS * (r.acceleration[0] - SLOPE_X * e_x_dot);
-        let sigma_x = math::tanh(s_x / TANH_EPS_X);
+        let sigma_x = math::tanh(s_x * INV_TANH_EPS_X);
         let u_x = u_x_eq - GAIN_X * sigma_x;
         // East (y) force U_y = m (a_d − c ė) − d̂ − k σ(s), model.md §3.2 (eqs. 4.31–4.34 corrected)
         let u_y_eq = MASS * (r.acceleration[1] - SLOPE_Y * e_y_dot);
-        let sigma_y = math::tanh(s_y / TANH_EPS_Y);
+        let sigma_y = math::tanh(s_y * INV_TANH_EPS_Y);
         let u_y = u_y_eq - GAIN_Y * sigma_y;
         // Down (z) force U_z = m (a_d − c ė) − d̂ − k σ(s), model.md §3.2 (eqs. 4.31–4.34 corrected)
         let u_z_eq = MASS * (r.acceleration[2] - SLOPE_Z * e_z_dot);
-        let sigma_z = math::tanh(s_z / TANH_EPS_Z);
+        let sigma_z = math::tanh(s_z * INV_TANH_EPS_Z);
         let u_z = u_z_eq - GAIN_Z * sigma_z;
         let psi_d_prev = if prev_started { prev_psi_d_raw } else { x.psi };
         // Allocation, lift-based (model.md §3.4): specific force f = U/m − g_e, split along the velocity
-        let f_n = u_x / MASS;
-        let f_e = u_y / MASS;
-        let f_d = u_z / MASS - GRAVITY;
+        let f_n = u_x * INV_MASS;
+        let f_e = u_y * INV_MASS;
+        let f_d = u_z * INV_MASS - GRAVITY;
         let speed = math::max(
             math::sqrt(v_n * v_n + v_e * v_e + v_d * v_d),
             SPEED_FLOOR,
         );
-        let v_hat_n = v_n / speed;
-        let v_hat_e = v_e / speed;
-        let v_hat_d = v_d / speed;
+        let inv_speed = 1.0 / speed;
+        let v_hat_n = v_n * inv_speed;
+        let v_hat_e = v_e * inv_speed;
+        let v_hat_d = v_d * inv_speed;
         let f_t = f_n * v_hat_n + f_e * v_hat_e + f_d * v_hat_d;
         let f_normal_n = f_n - f_t * v_hat_n;
         let f_normal_e = f_e - f_t * v_hat_e;
@@ -330,15 +337,30 @@ impl AerosondeSmcTanh {
         );
         // Lift direction ŵ = f_n/|f_n|; the previous one while |f_n| < 0.01 g
         let lift_dir_ok = f_normal >= LIFT_DIRECTION_MIN;
-        let w_hat_n = if lift_dir_ok { f_normal_n / f_normal } else { prev_lift_dir_n };
-        let w_hat_e = if lift_dir_ok { f_normal_e / f_normal } else { prev_lift_dir_e };
-        let w_hat_d = if lift_dir_ok { f_normal_d / f_normal } else { prev_lift_dir_d };
+        let inv_f_normal = 1.0 / f_normal;
+        let w_hat_n = if lift_dir_ok {
+            f_normal_n * inv_f_normal
+        } else {
+            prev_lift_dir_n
+        };
+        let w_hat_e = if lift_dir_ok {
+            f_normal_e * inv_f_normal
+        } else {
+            prev_lift_dir_e
+        };
+        let w_hat_d = if lift_dir_ok {
+            f_normal_d * inv_f_normal
+        } else {
+            prev_lift_dir_d
+        };
         // Joint thrust / angle-of-attack solve on the trimmed lift curve, 3 iterations from U1 = 0 (model.md §3.4)
         let qbar_s = HALF_RHO_S * va2;
+        let inv_qbar_s = INV_HALF_RHO_S * inv_va2;
         let lift_wanted = MASS * f_normal;
         let m_f_t = MASS * f_t;
-        let u1_stall = (lift_wanted - qbar_s * C_L_TRIM_AT_ALPHA_MAX) / SIN_ALPHA_MAX;
-        let alpha_d_raw_1 = (lift_wanted / qbar_s - C_L_TRIM_0) / C_L_TRIM_ALPHA;
+        let u1_stall = (lift_wanted - qbar_s * C_L_TRIM_AT_ALPHA_MAX)
+            * INV_SIN_ALPHA_MAX;
+        let alpha_d_raw_1 = (lift_wanted * inv_qbar_s - C_L_TRIM_0) * INV_C_L_TRIM_ALPHA;
         let alpha_d_1 = math::clamp(alpha_d_raw_1, ALPHA_MIN, ALPHA_MAX);
         let (s_alpha_d_1, c_alpha_d_1) = math::sin_cos(alpha_d_1);
         let u1_drag_1 = (m_f_t + qbar_s * (C_D_TRIM_0 + C_D_TRIM_ALPHA * alpha_d_1))
@@ -352,8 +374,8 @@ impl AerosondeSmcTanh {
             THRUST_MIN,
             THRUST_MAX,
         );
-        let alpha_d_raw_2 = ((lift_wanted - u1_1 * s_alpha_d_1) / qbar_s - C_L_TRIM_0)
-            / C_L_TRIM_ALPHA;
+        let alpha_d_raw_2 = ((lift_wanted - u1_1 * s_alpha_d_1) * inv_qbar_s
+            - C_L_TRIM_0) * INV_C_L_TRIM_ALPHA;
         let alpha_d_2 = math::clamp(alpha_d_raw_2, ALPHA_MIN, ALPHA_MAX);
         let (s_alpha_d_2, c_alpha_d_2) = math::sin_cos(alpha_d_2);
         let u1_drag_2 = (m_f_t + qbar_s * (C_D_TRIM_0 + C_D_TRIM_ALPHA * alpha_d_2))
@@ -367,8 +389,8 @@ impl AerosondeSmcTanh {
             THRUST_MIN,
             THRUST_MAX,
         );
-        let alpha_d_raw_3 = ((lift_wanted - u1_2 * s_alpha_d_2) / qbar_s - C_L_TRIM_0)
-            / C_L_TRIM_ALPHA;
+        let alpha_d_raw_3 = ((lift_wanted - u1_2 * s_alpha_d_2) * inv_qbar_s
+            - C_L_TRIM_0) * INV_C_L_TRIM_ALPHA;
         let alpha_d_3 = math::clamp(alpha_d_raw_3, ALPHA_MIN, ALPHA_MAX);
         let (s_alpha_d_3, c_alpha_d_3) = math::sin_cos(alpha_d_3);
         let u1_drag_3 = (m_f_t + qbar_s * (C_D_TRIM_0 + C_D_TRIM_ALPHA * alpha_d_3))
@@ -419,27 +441,28 @@ impl AerosondeSmcTanh {
         let psi_d_ddot = OMEGA_SQ * (psi_d_raw - psi_d) - TWO_OMEGA * psi_d_dot;
         // Euler rates from the body rates (model.md §1)
         let q_s_phi_r_c_phi = x.q * s_phi + x.r * c_phi;
-        let t_theta = s_theta / c_theta;
+        let inv_c_theta = 1.0 / c_theta;
+        let t_theta = s_theta * inv_c_theta;
         let d_phi1 = q_s_phi_r_c_phi * t_theta;
         let phi_dot = x.p + d_phi1;
         let theta_dot = x.q * c_phi - x.r * s_phi;
-        let psi_dot = q_s_phi_r_c_phi / c_theta;
+        let psi_dot = q_s_phi_r_c_phi * inv_c_theta;
         // Design gains at the clamped airspeed, g(Va) (model.md §2, eqs. 4.1–4.7 corrected)
         let g_phi1 = G_PHI1_OVER_VA * va;
-        let g_phi2 = G_PHI2_OVER_VA2 * va2;
         let g_theta1 = G_THETA1_OVER_VA * va;
         let g_theta2 = G_THETA2_OVER_VA2 * va2;
-        let g_theta3 = G_THETA3_OVER_VA2 * va2;
         let g_psi1 = G_PSI1_OVER_VA * va;
-        let g_psi2 = G_PSI2_OVER_VA2 * va2;
+        let inv_g_phi2 = INV_G_PHI2_OVER_VA2 * inv_va2;
+        let inv_g_theta3 = INV_G_THETA3_OVER_VA2 * inv_va2;
+        let inv_g_psi2 = INV_G_PSI2_OVER_VA2 * inv_va2;
         // Roll surface s = ė + c e, model.md §3.5
         let e_phi = x.phi - phi_d;
         let e_phi_dot = phi_dot - phi_d_dot;
         let s_roll = e_phi_dot + SLOPE_ROLL * e_phi;
         // Roll law (aileron): δa = (φ̈_d − cφ ėφ − gφ1 φ̇ − d̂φ) / gφ2 − kφ σ(sφ), model.md §3.5, eq. 4.38
         let delta_a_eq = (phi_d_ddot - SLOPE_ROLL * e_phi_dot - g_phi1 * phi_dot)
-            / g_phi2;
-        let sigma_roll = math::tanh(s_roll / TANH_EPS_ROLL);
+            * inv_g_phi2;
+        let sigma_roll = math::tanh(s_roll * INV_TANH_EPS_ROLL);
         let delta_a_raw = delta_a_eq - GAIN_ROLL * sigma_roll;
         // Pitch surface s = ė + c e, model.md §3.5
         let e_theta = x.theta - theta_d;
@@ -447,8 +470,8 @@ impl AerosondeSmcTanh {
         let s_pitch = e_theta_dot + SLOPE_PITCH * e_theta;
         // Pitch law (elevator): δe = (θ̈_d − cθ ėθ − gθ1 θ̇ − gθ2 θ − d̂θ) / gθ3 − kθ σ(sθ), model.md §3.5, eq. 4.42
         let delta_e_eq = (theta_d_ddot - SLOPE_PITCH * e_theta_dot - g_theta1 * theta_dot
-            - g_theta2 * x.theta) / g_theta3;
-        let sigma_pitch = math::tanh(s_pitch / TANH_EPS_PITCH);
+            - g_theta2 * x.theta) * inv_g_theta3;
+        let sigma_pitch = math::tanh(s_pitch * INV_TANH_EPS_PITCH);
         let delta_e_raw = delta_e_eq - GAIN_PITCH * sigma_pitch;
         // Yaw surface s = ė + c e, model.md §3.5 (yaw error wrapped to (−π, π])
         let e_psi = math::wrap_pi(x.psi - psi_d);
@@ -456,8 +479,8 @@ impl AerosondeSmcTanh {
         let s_yaw = e_psi_dot + SLOPE_YAW * e_psi;
         // Yaw law (rudder): δr = (ψ̈_d − cψ ėψ − gψ1 ψ̇ − d̂ψ) / gψ2 − kψ σ(sψ), model.md §3.5, eq. 4.46
         let delta_r_eq = (psi_d_ddot - SLOPE_YAW * e_psi_dot - g_psi1 * psi_dot)
-            / g_psi2;
-        let sigma_yaw = math::tanh(s_yaw / TANH_EPS_YAW);
+            * inv_g_psi2;
+        let sigma_yaw = math::tanh(s_yaw * INV_TANH_EPS_YAW);
         let delta_r_raw = delta_r_eq - GAIN_YAW * sigma_yaw;
         // Saturation after the law (model.md §3.6, Table 4.2)
         let thrust = math::clamp(u1_3, THRUST_MIN, THRUST_MAX);
@@ -467,7 +490,7 @@ impl AerosondeSmcTanh {
         // Throttle from thrust, inverse propeller law δt = √(2 U1/(ρ S_prop C_prop) + Va²)/k_motor, clamped to [0, 1]
         let delta_t_raw = math::sqrt(
             math::max(TWO_OVER_RHO_SPROP_CPROP * thrust + va2, 0.0),
-        ) / K_MOTOR;
+        ) * INV_K_MOTOR;
         let delta_t = math::clamp(delta_t_raw, 0.0, 1.0);
         // Hold the last good command when the input or any raw result is unusable
         let good = input_ok & u1_3.is_finite() & delta_a_raw.is_finite()

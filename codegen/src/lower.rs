@@ -512,6 +512,11 @@ impl<'m> Lw<'m> {
         let va = self.name(va, "va");
         let va2 = self.mul(va, va);
         let va2 = self.name(va2, "va2");
+        // Divisions are the slowest scalar op: divide once, multiply after.
+        let inv_va = self.div(ONE, va);
+        let inv_va = self.name(inv_va, "inv_va");
+        let inv_va2 = self.mul(inv_va, inv_va);
+        let inv_va2 = self.name(inv_va2, "inv_va2");
 
         self.comment("Attitude trigonometry and the body→NED rotation R (model.md §1)");
         let phi = self.st(S::Phi);
@@ -610,7 +615,7 @@ impl<'m> Lw<'m> {
             let cyp = self.knz("C_Y_P_HALF_B", aero.c_y_p * hb, "C_Yp b/2 [m].");
             let cyr = self.knz("C_Y_R_HALF_B", aero.c_y_r * hb, "C_Yr b/2 [m].");
             let q_over_va = if clq.is_some() || cdq.is_some() {
-                let x = self.div(qr, va);
+                let x = self.mul(qr, inv_va);
                 Some(self.name(x, "q_over_va"))
             } else {
                 None
@@ -641,7 +646,7 @@ impl<'m> Lw<'m> {
             let cydr = self.knz("C_Y_DELTA_R", aero.c_y_delta_r, "C_Yδr [1/rad].");
             let rate_part = if cyp.is_some() || cyr.is_some() {
                 let x = self.lin(None, &[(cyp, pr), (cyr, rr)]);
-                self.div(x, va)
+                self.mul(x, inv_va)
             } else {
                 ZERO
             };
@@ -737,7 +742,8 @@ impl<'m> Lw<'m> {
             let fnames = ["f_n", "f_e", "f_d"];
             let mut f = [ZERO; 3];
             for i in 0..3 {
-                let a = self.div(force[i], mass);
+                let inv_m = self.k("INV_MASS", 1.0 / p.mass, "1/m [1/kg].");
+                let a = self.mul(force[i], inv_m);
                 let a = if i == 2 {
                     let g = self.k("GRAVITY", p.gravity, "Gravity g [m/s²].");
                     self.sub(a, g)
@@ -755,9 +761,11 @@ impl<'m> Lw<'m> {
             let vmin = self.k("SPEED_FLOOR", 1.0e-6, "Guards v̂ = v/|v| against |v| = 0 [m/s].");
             let vn = self.bin(BinOp::Max, vn, vmin);
             let vn = self.name(vn, "speed");
+            let inv_vn = self.div(ONE, vn);
+            let inv_vn = self.name(inv_vn, "inv_speed");
             let mut vh = [ZERO; 3];
             for (i, n) in ["v_hat_n", "v_hat_e", "v_hat_d"].iter().enumerate() {
-                let x = self.div(vel[i], vn);
+                let x = self.mul(vel[i], inv_vn);
                 vh[i] = self.name(x, n);
             }
             let ft = self.lin(None, &[(Some(f[0]), vh[0]), (Some(f[1]), vh[1]), (Some(f[2]), vh[2])]);
@@ -779,9 +787,11 @@ impl<'m> Lw<'m> {
             let wmin = self.k("LIFT_DIRECTION_MIN", 0.01 * p.gravity, "Below this normal specific force ŵ is kept: 0.01 g [m/s²].");
             let wok = self.bin(BinOp::Ge, fnn, wmin);
             let wok = self.name(wok, "lift_dir_ok");
+            let inv_fnn = self.div(ONE, fnn);
+            let inv_fnn = self.name(inv_fnn, "inv_f_normal");
             let mut wv = [ZERO; 3];
             for (i, n) in ["w_hat_n", "w_hat_e", "w_hat_d"].iter().enumerate() {
-                let x = self.div(fnv[i], fnn);
+                let x = self.mul(fnv[i], inv_fnn);
                 let x = self.select(wok, x, prev_w[i]);
                 wv[i] = self.name(x, n);
             }
@@ -801,18 +811,21 @@ impl<'m> Lw<'m> {
             let amin = p.envelope.alpha.min;
             let amax = p.envelope.alpha.max;
             let k_cl0 = self.k("C_L_TRIM_0", cl_trim0, "Trimmed lift curve C_L,trim(α) = C_L_TRIM_0 + C_L_TRIM_ALPHA α (δe from C_m = 0).");
-            let k_cla = self.k("C_L_TRIM_ALPHA", cl_trima, "Trimmed lift-curve slope [1/rad].");
+            let k_cla = self.k("INV_C_L_TRIM_ALPHA", 1.0 / cl_trima, "1/(trimmed lift-curve slope) [rad].");
             let k_cd0 = self.knz("C_D_TRIM_0", cd_trim0, "Trimmed drag C_D(α, δe_bal(α)) = C_D_TRIM_0 + C_D_TRIM_ALPHA α.");
             let k_cda = self.knz("C_D_TRIM_ALPHA", cd_trima, "Trimmed drag slope [1/rad].");
             let k_amin = self.k("ALPHA_MIN", amin, "Angle-of-attack envelope, lower end [rad].");
             let k_amax = self.k("ALPHA_MAX", amax, "Angle-of-attack envelope, upper end [rad].");
-            let k_samax = self.k("SIN_ALPHA_MAX", amax.sin(), "sin α_max.");
+            let k_samax = self.k("INV_SIN_ALPHA_MAX", 1.0 / amax.sin(), "1/sin α_max.");
             let k_clmax = self.k("C_L_TRIM_AT_ALPHA_MAX", cl_trim0 + cl_trima * amax, "C_L,trim(α_max).");
             let k_tmin = self.k("THRUST_MIN", lim.thrust.min, "Thrust limit, lower [N] (Table 4.2).");
             let k_tmax = self.k("THRUST_MAX", lim.thrust.max, "Thrust limit, upper [N] (Table 4.2).");
             let k_hrs = self.k("HALF_RHO_S", 0.5 * p.rho * p.wing_area, "½ ρ S [kg/m].");
             let qbar_s = self.mul(k_hrs, va2);
             let qbar_s = self.name(qbar_s, "qbar_s");
+            let k_ihrs = self.k("INV_HALF_RHO_S", 1.0 / (0.5 * p.rho * p.wing_area), "1/(½ ρ S) [m/kg].");
+            let inv_qbar_s = self.mul(k_ihrs, inv_va2);
+            let inv_qbar_s = self.name(inv_qbar_s, "inv_qbar_s");
             let mfn = self.mul(mass, fnn);
             let mfn = self.name(mfn, "lift_wanted");
             let mft = self.mul(mass, ft);
@@ -820,7 +833,7 @@ impl<'m> Lw<'m> {
             // stall thrust rule: (m |f_n| − q̄S C_L,trim(α_max)) / sin α_max
             let l = self.mul(qbar_s, k_clmax);
             let st = self.sub(mfn, l);
-            let u1_stall = self.div(st, k_samax);
+            let u1_stall = self.mul(st, k_samax);
             let u1_stall = self.name(u1_stall, "u1_stall");
             let mut u1 = ZERO;
             let mut cos_a = ZERO;
@@ -832,9 +845,9 @@ impl<'m> Lw<'m> {
                     let x = self.mul(u1, sin_a);
                     self.sub(mfn, x)
                 };
-                let clr = self.div(lift_req, qbar_s);
+                let clr = self.mul(lift_req, inv_qbar_s);
                 let x = self.sub(clr, k_cl0);
-                let araw = self.div(x, k_cla);
+                let araw = self.mul(x, k_cla);
                 let araw = self.name(araw, &format!("alpha_d_raw_{it}"));
                 let ad = self.clamp(araw, k_amin, k_amax);
                 let alpha_d = self.name(ad, &format!("alpha_d_{it}"));
@@ -947,7 +960,9 @@ impl<'m> Lw<'m> {
         let b2 = self.mul(rr, cphi);
         let qs_rc = self.add(a, b2);
         let qs_rc = self.name(qs_rc, "q_s_phi_r_c_phi");
-        let tth = self.div(sth, cth);
+        let inv_cth = self.div(ONE, cth);
+        let inv_cth = self.name(inv_cth, "inv_c_theta");
+        let tth = self.mul(sth, inv_cth);
         let tth = self.name(tth, "t_theta");
         let d_phi1 = self.mul(qs_rc, tth);
         let d_phi1 = self.name(d_phi1, "d_phi1");
@@ -957,7 +972,7 @@ impl<'m> Lw<'m> {
         let b2 = self.mul(rr, sphi);
         let theta_dot = self.sub(a, b2);
         let theta_dot = self.name(theta_dot, "theta_dot");
-        let psi_dot = self.div(qs_rc, cth);
+        let psi_dot = self.mul(qs_rc, inv_cth);
         let psi_dot = self.name(psi_dot, "psi_dot");
 
         self.comment("Design gains at the clamped airspeed, g(Va) (model.md §2, eqs. 4.1–4.7 corrected)");
@@ -984,6 +999,20 @@ impl<'m> Lw<'m> {
         let k = self.k("G_PSI2_OVER_VA2", 0.5 * rho * sw * bspan * lat.c_r_delta_r, "gψ2/Va² = ½ ρ S b C_rδr (errata 14).");
         let x = self.mul(k, va2);
         let g_psi2 = self.name(x, "g_psi2");
+        let _ = (g_phi2, g_theta3, g_psi2);
+        let mut inv_g2 = [ZERO; 3];
+        for (i, (n, v)) in [
+            ("INV_G_PHI2_OVER_VA2", 0.5 * rho * sw * bspan * lat.c_p_delta_a),
+            ("INV_G_THETA3_OVER_VA2", rho * chord * sw * aero.c_m_delta_e / (2.0 * jy)),
+            ("INV_G_PSI2_OVER_VA2", 0.5 * rho * sw * bspan * lat.c_r_delta_r),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let k = self.k(n, 1.0 / v, "Va²/g2 of the channel's input gain.");
+            let x = self.mul(k, inv_va2);
+            inv_g2[i] = self.name(x, ["inv_g_phi2", "inv_g_theta3", "inv_g_psi2"][i]);
+        }
 
         // d̂φ, d̂θ, d̂ψ (eqs. 4.2, 4.3, 4.6 corrected, ḋ neglected, previous command).
         let (dphi, dtheta, dpsi) = if opts.compensate.attitude {
@@ -1006,7 +1035,7 @@ impl<'m> Lw<'m> {
             let cpb = self.knz("C_P_BETA", lat.c_p_beta, "C_pβ.");
             let cpr = self.knz("C_P_R_HALF_B", lat.c_p_r * hb, "C_pr b/2 [m].");
             let cpdr = self.knz("C_P_DELTA_R", lat.c_p_delta_r, "C_pδr.");
-            let r_over_va = self.div(rr, va);
+            let r_over_va = self.mul(rr, inv_va);
             let terms: Vec<(Option<V>, V)> = [(cpb, beta), (cpr, r_over_va), (cpdr, prev_dr)]
                 .into_iter()
                 .filter(|(c, _)| c.is_some())
@@ -1061,7 +1090,7 @@ impl<'m> Lw<'m> {
             let crb = self.knz("C_R_BETA", lat.c_r_beta, "C_rβ.");
             let crp = self.knz("C_R_P_HALF_B", lat.c_r_p * hb, "C_rp b/2 [m].");
             let crda = self.knz("C_R_DELTA_A", lat.c_r_delta_a, "C_rδa.");
-            let p_over_va = self.div(pr, va);
+            let p_over_va = self.mul(pr, inv_va);
             let terms: Vec<(Option<V>, V)> = [(crb, beta), (crp, p_over_va), (crda, prev_da)]
                 .into_iter()
                 .filter(|(c, _)| c.is_some())
@@ -1129,7 +1158,7 @@ impl<'m> Lw<'m> {
             );
             let ced = self.mul(slope, ed);
             let mut num = if rddd == ZERO { self.neg(ced) } else { self.sub(rddd, ced) };
-            let (g1, g2) = [(g_phi1, g_phi2), (g_theta1, g_theta3), (g_psi1, g_psi2)][i];
+            let g1 = [g_phi1, g_theta1, g_psi1][i];
             let x = self.mul(g1, rates[i]);
             num = self.sub(num, x);
             if i == 1 {
@@ -1140,7 +1169,7 @@ impl<'m> Lw<'m> {
             if dh != ZERO {
                 num = self.sub(num, dh);
             }
-            let ueq = self.div(num, g2);
+            let ueq = self.mul(num, inv_g2[i]);
             let ueq = self.name(ueq, &format!("{}_eq", ["delta_a", "delta_e", "delta_r"][i]));
             let sw = self.switching(surf, s_att[i])?;
             let kk = self.k(&format!("GAIN_{}", n.to_uppercase()), surf.gain, "Switching gain k [rad].");
@@ -1168,8 +1197,8 @@ impl<'m> Lw<'m> {
         let x = self.add(x, va2);
         let x = self.bin(BinOp::Max, x, ZERO);
         let x = self.sqrt(x);
-        let km = self.k("K_MOTOR", p.k_motor, "k_motor [m/s].");
-        let dtr = self.div(x, km);
+        let km = self.k("INV_K_MOTOR", 1.0 / p.k_motor, "1/k_motor [s/m].");
+        let dtr = self.mul(x, km);
         let dtr = self.name(dtr, "delta_t_raw");
         let dtc = self.clamp(dtr, ZERO, ONE);
         let dtc = self.name(dtc, "delta_t");
@@ -1256,24 +1285,24 @@ impl<'m> Lw<'m> {
                 self.name(x, &format!("sigma_{n}"))
             }
             SwitchingLaw::Sat { width } => {
-                let w = self.k(&format!("SAT_WIDTH_{up}"), *width, "Boundary-layer width Φ of sat(s/Φ).");
-                let x = self.div(s, w);
+                let w = self.k(&format!("INV_SAT_WIDTH_{up}"), 1.0 / *width, "1/Φ, Φ the boundary-layer width of sat(s/Φ).");
+                let x = self.mul(s, w);
                 let x = self.clamp(x, Operand::Lit(-1.0), ONE);
                 self.name(x, &format!("sigma_{n}"))
             }
             SwitchingLaw::Tanh { eps } => {
-                let e = self.k(&format!("TANH_EPS_{up}"), *eps, "ε of tanh(s/ε).");
-                let x = self.div(s, e);
+                let e = self.k(&format!("INV_TANH_EPS_{up}"), 1.0 / *eps, "1/ε of tanh(s/ε).");
+                let x = self.mul(s, e);
                 let x = self.un(UnOp::Tanh, x);
                 self.name(x, &format!("sigma_{n}"))
             }
             SwitchingLaw::Fuzzy { rule_base, scale } => {
-                let sc = self.k(&format!("FUZZY_SCALE_{up}"), *scale, "Fuzzy input scale s_max (x = s/s_max).");
+                let sc = self.k(&format!("INV_FUZZY_SCALE_{up}"), 1.0 / *scale, "1/s_max, the fuzzy input scale (x = s/s_max).");
                 let rb = rule_base;
                 let rbn = rb.name.to_uppercase();
                 let lo = self.k(&format!("{rbn}_INPUT_MIN"), rb.input.range.min, "Fuzzy input universe, lower end.");
                 let hi = self.k(&format!("{rbn}_INPUT_MAX"), rb.input.range.max, "Fuzzy input universe, upper end.");
-                let x = self.div(s, sc);
+                let x = self.mul(s, sc);
                 let x = self.clamp(x, lo, hi);
                 let x = self.name(x, &format!("x_{n}"));
                 let call = self.fuzzy_call(rb)?;

@@ -28,6 +28,7 @@ pub fn membership(x: f64, t: &[f64; 3]) -> f64 {
 /// Wang's centre-average defuzzifier `Σ c_i μ_i / Σ μ_i`: `input[i]` is the
 /// antecedent of rule i, `peaks[i]` the peak of its consequent. Zero when no
 /// rule fires.
+#[inline]
 pub fn center_of_average(x: f64, input: &[[f64; 3]], peaks: &[f64]) -> f64 {
     let mut num = 0.0;
     let mut den = 0.0;
@@ -54,6 +55,7 @@ pub fn center_of_average(x: f64, input: &[[f64; 3]], peaks: &[f64]) -> f64 {
 /// Each segment is evaluated from its nearer knot, so with `values == knots`
 /// (identity rules) the result is exactly `x` for evenly spaced knots with one
 /// at 0 (`x − knot` is then exact by Sterbenz's lemma and the slope is exactly 1).
+#[inline]
 pub fn piecewise_linear(x: f64, knots: &[f64], values: &[f64], slopes: &[f64]) -> f64 {
     let n = knots.len().min(values.len());
     if n == 0 {
