@@ -74,7 +74,11 @@ fn inputs() -> Vec<(State, Reference, f64)> {
             alpha: 0.17,
             ..State::default()
         };
-        let r = Reference { position: [20.0 * t + 5.0, 3.0, -100.0], velocity: [20.0, 0.0, 0.0], ..Reference::default() };
+        let r = Reference {
+            position: [20.0 * t + 5.0, 3.0, -100.0],
+            velocity: [20.0, 0.0, 0.0],
+            ..Reference::default()
+        };
         let dt = if k % 50 == 49 { f64::NAN } else { 0.01 };
         v.push((x, r, dt));
     }
@@ -99,15 +103,32 @@ fn steps_do_not_allocate() {
     let mut gens: Vec<(&str, Box<dyn Controller>)> = vec![
         ("aerosonde_fsmc", Box::new(fsmc::AerosondeFsmc::new())),
         ("aerosonde_smc", Box::new(smc::AerosondeSmc::new())),
-        ("aerosonde_smc_tanh", Box::new(smc_tanh::AerosondeSmcTanh::new())),
-        ("aerosonde_fsmc_thesis", Box::new(fsmc_thesis::AerosondeFsmcThesis::new())),
-        ("../tests/ui/specs/compensated", Box::new(compensated::CompensatedVariant::new())),
+        (
+            "aerosonde_smc_tanh",
+            Box::new(smc_tanh::AerosondeSmcTanh::new()),
+        ),
+        (
+            "aerosonde_fsmc_thesis",
+            Box::new(fsmc_thesis::AerosondeFsmcThesis::new()),
+        ),
+        (
+            "../tests/ui/specs/compensated",
+            Box::new(compensated::CompensatedVariant::new()),
+        ),
     ];
     for (stem, g) in gens.iter_mut() {
         let m = fsmc_codegen::load_spec_at(&root, &format!("specs/{stem}.fsmc")).unwrap();
         let mut interp = Interpreted::new(&m).unwrap();
-        assert_eq!(count(g.as_mut(), &inputs), 0, "{stem}: generated step allocated");
-        assert_eq!(count(&mut interp, &inputs), 0, "{stem}: interpreted step allocated");
+        assert_eq!(
+            count(g.as_mut(), &inputs),
+            0,
+            "{stem}: generated step allocated"
+        );
+        assert_eq!(
+            count(&mut interp, &inputs),
+            0,
+            "{stem}: interpreted step allocated"
+        );
         // The counter works at all:
         let before = ALLOCATIONS.load(Ordering::SeqCst);
         std::hint::black_box(vec![1u8; 16]);

@@ -40,23 +40,40 @@ type Make = fn() -> Box<dyn Controller>;
 fn specs() -> Vec<(&'static str, Make)> {
     let shipped_list: Vec<(&'static str, Make)> = vec![
         ("aerosonde_fsmc", || Box::new(fsmc::AerosondeFsmc::new())),
-        ("aerosonde_fsmc_thesis", || Box::new(fsmc_thesis::AerosondeFsmcThesis::new())),
+        ("aerosonde_fsmc_thesis", || {
+            Box::new(fsmc_thesis::AerosondeFsmcThesis::new())
+        }),
         ("aerosonde_smc", || Box::new(smc::AerosondeSmc::new())),
-        ("aerosonde_smc_tanh", || Box::new(smc_tanh::AerosondeSmcTanh::new())),
-        ("aerosonde_smc_tanh_thesis", || Box::new(smc_tanh_thesis::AerosondeSmcTanhThesis::new())),
-        ("aerosonde_smc_thesis", || Box::new(smc_thesis::AerosondeSmcThesis::new())),
+        ("aerosonde_smc_tanh", || {
+            Box::new(smc_tanh::AerosondeSmcTanh::new())
+        }),
+        ("aerosonde_smc_tanh_thesis", || {
+            Box::new(smc_tanh_thesis::AerosondeSmcTanhThesis::new())
+        }),
+        ("aerosonde_smc_thesis", || {
+            Box::new(smc_thesis::AerosondeSmcThesis::new())
+        }),
     ];
     // Fail when a spec is shipped without being covered here.
-    let shipped: Vec<String> = fsmc_tests::controller_specs().into_iter().map(|(s, _)| s).collect();
+    let shipped: Vec<String> = fsmc_tests::controller_specs()
+        .into_iter()
+        .map(|(s, _)| s)
+        .collect();
     let covered: Vec<String> = shipped_list.iter().map(|(s, _)| s.to_string()).collect();
     assert_eq!(shipped, covered, "add every shipped spec to this test");
     let mut list = shipped_list;
-    list.push(("tests/ui/specs/compensated.fsmc", || Box::new(compensated::CompensatedVariant::new())));
+    list.push(("tests/ui/specs/compensated.fsmc", || {
+        Box::new(compensated::CompensatedVariant::new())
+    }));
     list
 }
 
 fn model(stem: &str) -> Model {
-    let rel = if stem.ends_with(".fsmc") { stem.to_string() } else { format!("specs/{stem}.fsmc") };
+    let rel = if stem.ends_with(".fsmc") {
+        stem.to_string()
+    } else {
+        format!("specs/{stem}.fsmc")
+    };
     fsmc_codegen::load_spec_at(&repo_root(), &rel).unwrap()
 }
 
@@ -106,8 +123,16 @@ fn random_reference(rng: &mut StdRng, x: &State) -> Reference {
             x.pe + rng.gen_range(-50.0..50.0),
             x.pd + rng.gen_range(-20.0..20.0),
         ],
-        velocity: [rng.gen_range(-25.0..25.0), rng.gen_range(-25.0..25.0), rng.gen_range(-3.0..3.0)],
-        acceleration: [rng.gen_range(-5.0..5.0), rng.gen_range(-5.0..5.0), rng.gen_range(-2.0..2.0)],
+        velocity: [
+            rng.gen_range(-25.0..25.0),
+            rng.gen_range(-25.0..25.0),
+            rng.gen_range(-3.0..3.0),
+        ],
+        acceleration: [
+            rng.gen_range(-5.0..5.0),
+            rng.gen_range(-5.0..5.0),
+            rng.gen_range(-2.0..2.0),
+        ],
         roll: rng.gen_range(-0.5..0.5),
     }
 }
@@ -127,7 +152,15 @@ fn drift(rng: &mut StdRng, x: &mut State, dt: f64) {
 
 /// Occasionally spoil one input (NaN, ±inf, absurd, bad dt).
 fn spoil(rng: &mut StdRng, x: &mut State, r: &mut Reference, dt: &mut f64) {
-    let bad = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e300, -1e12, 0.0, -1.0];
+    let bad = [
+        f64::NAN,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        1e300,
+        -1e12,
+        0.0,
+        -1.0,
+    ];
     let v = bad[rng.gen_range(0..bad.len())];
     match rng.gen_range(0..6) {
         0 => x.phi = v,
@@ -154,7 +187,11 @@ fn generated_equals_interpreter_bit_for_bit() {
             let mut x = random_state(&mut rng);
             let mut r = random_reference(&mut rng, &x);
             for k in 0..length {
-                let mut dt = if rng.gen_bool(0.5) { 0.001 } else { rng.gen_range(1e-4..0.2) };
+                let mut dt = if rng.gen_bool(0.5) {
+                    0.001
+                } else {
+                    rng.gen_range(1e-4..0.2)
+                };
                 drift(&mut rng, &mut x, dt);
                 if k % 10 == 0 {
                     r = random_reference(&mut rng, &x);
@@ -175,7 +212,10 @@ fn generated_equals_interpreter_bit_for_bit() {
             }
         }
         assert!(steps >= 100_000);
-        assert!(held > 100 && held < steps / 10, "{stem}: hold path exercised {held} times");
+        assert!(
+            held > 100 && held < steps / 10,
+            "{stem}: hold path exercised {held} times"
+        );
     }
 }
 
@@ -210,12 +250,21 @@ fn closed_loop_flight_is_bit_identical() {
     use fsmc_sim::scenario::{fly, ActuatorLimits, Scenario};
     for (stem, make) in specs() {
         let m = model(stem);
-        let mut twin = Twin { gen: make(), interp: Interpreted::new(&m).unwrap(), steps: 0, first_diff: None };
+        let mut twin = Twin {
+            gen: make(),
+            interp: Interpreted::new(&m).unwrap(),
+            steps: 0,
+            first_diff: None,
+        };
         let scenario = Scenario::by_name("tnl", None, Aircraft::aerosonde()).unwrap();
         let flight = fly(&mut twin, &scenario, &ActuatorLimits::thesis());
         assert!(twin.steps > 1000, "{stem}: only {} steps flown", twin.steps);
         assert!(twin.first_diff.is_none(), "{stem}: {:?}", twin.first_diff);
-        eprintln!("{stem}: {} closed-loop steps identical (completed: {})", twin.steps, flight.completed());
+        eprintln!(
+            "{stem}: {} closed-loop steps identical (completed: {})",
+            twin.steps,
+            flight.completed()
+        );
     }
 }
 

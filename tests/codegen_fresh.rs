@@ -15,7 +15,8 @@ fn generated_files_are_fresh() {
     for (stem, rel) in &specs {
         let model = fsmc_codegen::load_spec_at(&root, rel).unwrap_or_else(|e| panic!("{rel}: {e}"));
         let program = fsmc_codegen::lower(&model).unwrap_or_else(|e| panic!("{rel}: {e}"));
-        let code = fsmc_codegen::emit::file(&program, &fsmc_codegen::emit::Header::new(&program, rel));
+        let code =
+            fsmc_codegen::emit::file(&program, &fsmc_codegen::emit::Header::new(&program, rel));
         let path = root.join("generated").join(format!("{stem}.rs"));
         let current = std::fs::read_to_string(&path).unwrap_or_default();
         if current != code {
@@ -31,7 +32,10 @@ fn generated_files_are_fresh() {
     if let Ok(dir) = std::fs::read_dir(root.join("generated")) {
         for e in dir.flatten() {
             let p = e.path();
-            let stem = p.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+            let stem = p
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default();
             if p.extension().is_some_and(|x| x == "rs") && !specs.iter().any(|(s, _)| *s == stem) {
                 stale.push(format!("generated/{stem}.rs (no spec specs/{stem}.fsmc)"));
             }

@@ -12,8 +12,20 @@ fn mu(x: f64, t: &Tri) -> f64 {
     // tri(a, b, c) by the textbook formula max(min((x−a)/(b−a), (c−x)/(c−b)), 0),
     // with shoulders for a = b or b = c.
     let [a, b, c] = *t;
-    let left = if b > a { (x - a) / (b - a) } else if x >= a { 1.0 } else { 0.0 };
-    let right = if c > b { (c - x) / (c - b) } else if x <= c { 1.0 } else { 0.0 };
+    let left = if b > a {
+        (x - a) / (b - a)
+    } else if x >= a {
+        1.0
+    } else {
+        0.0
+    };
+    let right = if c > b {
+        (c - x) / (c - b)
+    } else if x <= c {
+        1.0
+    } else {
+        0.0
+    };
     left.min(right).max(0.0)
 }
 
@@ -101,7 +113,9 @@ fn tris(u: &fsmc_dsl::model::Universe) -> Vec<Tri> {
 
 /// Grid over the universe, including every term corner exactly.
 fn grid(input: &[Tri], lo: f64, hi: f64, n: usize) -> Vec<f64> {
-    let mut g: Vec<f64> = (0..=n).map(|i| lo + (hi - lo) * i as f64 / n as f64).collect();
+    let mut g: Vec<f64> = (0..=n)
+        .map(|i| lo + (hi - lo) * i as f64 / n as f64)
+        .collect();
     for t in input {
         g.extend(t.iter().copied().filter(|v| *v >= lo && *v <= hi));
     }
@@ -148,7 +162,10 @@ fn centroid_matches_the_definition() {
             let slow = slow_centroid(x, &input, &cons, lo, hi);
             let err = (fast - slow).abs();
             worst = worst.max(err);
-            assert!(err <= 1e-12, "case {case}, x = {x}: kernel {fast}, definition {slow}, |Δ| = {err:e}");
+            assert!(
+                err <= 1e-12,
+                "case {case}, x = {x}: kernel {fast}, definition {slow}, |Δ| = {err:e}"
+            );
         }
     }
     eprintln!("centroid: worst |kernel − definition| = {worst:e}");
@@ -199,7 +216,9 @@ fn piecewise_table_matches_center_of_average_on_complementary_partitions() {
     // Non-identity consequents (a monotone odd map), still complementary input.
     let peaks = [-1.0, -0.5, -0.2, 0.0, 0.2, 0.5, 1.0];
     let knots: Vec<f64> = t.iter().map(|x| x[1]).collect();
-    let slopes: Vec<f64> = (0..6).map(|i| (peaks[i + 1] - peaks[i]) / (knots[i + 1] - knots[i])).collect();
+    let slopes: Vec<f64> = (0..6)
+        .map(|i| (peaks[i + 1] - peaks[i]) / (knots[i + 1] - knots[i]))
+        .collect();
     for x in grid(&t, -1.0, 1.0, 20000) {
         let table = fuzzy::piecewise_linear(x, &knots, &peaks, &slopes);
         let coa = slow_center_of_average(x, &t, &peaks);
@@ -213,9 +232,21 @@ fn evenly_spaced_identity_center_of_average_is_exactly_the_clamp() {
     let seven = fixture::seven(fsmc_dsl::model::Defuzzifier::CenterOfAverage);
     let t = tris(&seven.input);
     let knots: Vec<f64> = t.iter().map(|x| x[1]).collect();
-    let slopes: Vec<f64> = (0..6).map(|i| (knots[i + 1] - knots[i]) / (knots[i + 1] - knots[i])).collect();
+    let slopes: Vec<f64> = (0..6)
+        .map(|i| (knots[i + 1] - knots[i]) / (knots[i + 1] - knots[i]))
+        .collect();
     let mut xs = grid(&t, -1.5, 1.5, 30000);
-    xs.extend([1e-300, -1e-300, 1e-17, -1e-17, 0.1, -0.1, 1.0 / 3.0, 2.0 / 3.0, f64::EPSILON]);
+    xs.extend([
+        1e-300,
+        -1e-300,
+        1e-17,
+        -1e-17,
+        0.1,
+        -0.1,
+        1.0 / 3.0,
+        2.0 / 3.0,
+        f64::EPSILON,
+    ]);
     for x in xs {
         let c = x.clamp(-1.0, 1.0);
         let f = fuzzy::piecewise_linear(c, &knots, &knots, &slopes);

@@ -57,13 +57,15 @@ impl Builder {
     pub fn compile(&self) -> Result<Vec<PathBuf>, Error> {
         let out_dir = match &self.out_dir {
             Some(d) => d.clone(),
-            None => std::env::var_os("OUT_DIR").map(PathBuf::from).ok_or_else(|| Error::Io {
-                path: PathBuf::from("OUT_DIR"),
-                source: std::io::Error::new(
-                    std::io::ErrorKind::NotFound,
-                    "OUT_DIR is not set: call out_dir() outside build scripts",
-                ),
-            })?,
+            None => std::env::var_os("OUT_DIR")
+                .map(PathBuf::from)
+                .ok_or_else(|| Error::Io {
+                    path: PathBuf::from("OUT_DIR"),
+                    source: std::io::Error::new(
+                        std::io::ErrorKind::NotFound,
+                        "OUT_DIR is not set: call out_dir() outside build scripts",
+                    ),
+                })?,
         };
         let base = std::env::var_os("CARGO_MANIFEST_DIR").map(PathBuf::from);
         // Generate everything first: an invalid spec writes nothing.
@@ -83,7 +85,10 @@ impl Builder {
                 }
             }
             let program = lower(&model)?;
-            let code = emit::file(&program, &emit::Header::new(&program, &spec.to_string_lossy()));
+            let code = emit::file(
+                &program,
+                &emit::Header::new(&program, &spec.to_string_lossy()),
+            );
             let stem = spec
                 .file_stem()
                 .map(|s| s.to_string_lossy().into_owned())

@@ -317,8 +317,14 @@ impl<'p> Emitter<'p> {
 
     fn step_body(&mut self) -> TokenStream {
         let mut out = TokenStream::new();
-        out.extend(quote!(use ::fsmc_runtime::{fuzzy, math};));
-        out.extend(self.comment("Constants folded from the plant coefficients and the spec (exact literals)"));
+        out.extend(quote!(
+            use ::fsmc_runtime::{fuzzy, math};
+        ));
+        out.extend(
+            self.comment(
+                "Constants folded from the plant coefficients and the spec (exact literals)",
+            ),
+        );
         for c in &self.prog.consts {
             let n = format_ident!("{}", c.name);
             let v = f64_literal(c.value);
@@ -362,7 +368,11 @@ impl<'p> Emitter<'p> {
                 Op::CosOf(_) => continue,
                 Op::SinCos(a) => {
                     let sn = format_ident!("{}", self.names[i]);
-                    let cos = self.prog.insts.iter().position(|x| x.op == Op::CosOf(Reg(i as u32)));
+                    let cos = self
+                        .prog
+                        .insts
+                        .iter()
+                        .position(|x| x.op == Op::CosOf(Reg(i as u32)));
                     let cn = match cos {
                         Some(j) => {
                             let n = format_ident!("{}", self.names[j]);
@@ -424,8 +434,12 @@ impl<'p> Emitter<'p> {
         }
         scalars.sort_by_key(|(k, _)| *k);
         let scalars = scalars.into_iter().map(|(_, t)| t);
-        let surfaces = surfaces.iter().map(|t| if t.is_empty() { quote!(0.0) } else { t.clone() });
-        let att = att.iter().map(|t| if t.is_empty() { quote!(0.0) } else { t.clone() });
+        let surfaces = surfaces
+            .iter()
+            .map(|t| if t.is_empty() { quote!(0.0) } else { t.clone() });
+        let att = att
+            .iter()
+            .map(|t| if t.is_empty() { quote!(0.0) } else { t.clone() });
         out.extend(quote! {
             ::fsmc_runtime::Command {
                 #(#scalars)*
@@ -628,7 +642,17 @@ mod tests {
 
     #[test]
     fn literals_round_trip() {
-        for v in [0.0, -0.0, 1.0, 0.1, 1.0 / 3.0, -2.5e-300, 1e22, 13.5, f64::MIN_POSITIVE] {
+        for v in [
+            0.0,
+            -0.0,
+            1.0,
+            0.1,
+            1.0 / 3.0,
+            -2.5e-300,
+            1e22,
+            13.5,
+            f64::MIN_POSITIVE,
+        ] {
             let s = f64_literal(v).to_string().replace(' ', "");
             let p: f64 = s.parse().unwrap();
             assert_eq!(p.to_bits(), v.to_bits(), "{v} -> {s}");

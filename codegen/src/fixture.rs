@@ -68,7 +68,9 @@ pub fn evenly(name: &str, lo: f64, hi: f64, n: usize) -> Universe {
     let peak = |i: usize| if i + 1 == n { hi } else { lo + i as f64 * step };
     let terms = (0..n)
         .map(|i| Term {
-            name: names.get(i).map_or_else(|| format!("T{i}"), |s| s.to_string()),
+            name: names
+                .get(i)
+                .map_or_else(|| format!("T{i}"), |s| s.to_string()),
             a: if i == 0 { lo - step } else { peak(i - 1) },
             b: peak(i),
             c: if i + 1 == n { hi + step } else { peak(i + 1) },

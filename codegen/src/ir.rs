@@ -291,11 +291,7 @@ impl Op {
         let v: [Option<Operand>; 3] = match *self {
             Op::Input(_) | Op::Load(_) => [None, None, None],
             Op::CosOf(r) => [Some(Operand::Reg(r)), None, None],
-            Op::Un(_, a)
-            | Op::Fuzzy(_, a)
-            | Op::SinCos(a)
-            | Op::Store(_, a)
-            | Op::Output(_, a) => {
+            Op::Un(_, a) | Op::Fuzzy(_, a) | Op::SinCos(a) | Op::Store(_, a) | Op::Output(_, a) => {
                 [Some(a), None, None]
             }
             Op::Bin(_, a, b) => [Some(a), Some(b), None],

@@ -34,7 +34,10 @@ pub enum Error {
     /// The checked model could not be lowered.
     Lower(LowerError),
     /// Writing output failed.
-    Io { path: PathBuf, source: std::io::Error },
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
 }
 
 impl fmt::Display for Error {
@@ -103,7 +106,9 @@ pub fn macro_expansion(manifest_dir: &Path, rel: &str) -> proc_macro2::TokenStre
             let p = p.canonicalize().unwrap_or(p);
             p.exists().then(|| {
                 let s = p.to_string_lossy().into_owned();
-                quote::quote!(const _: &str = include_str!(#s);)
+                quote::quote!(
+                    const _: &str = include_str!(#s);
+                )
             })
         });
         quote::quote!(#(#items)*)

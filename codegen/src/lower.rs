@@ -260,7 +260,9 @@ impl<'m> Lw<'m> {
     fn sincos(&mut self, a: V, n: &str) -> (V, V) {
         let s = self.push(Op::SinCos(a), Ty::F64);
         let s = self.name(s, &format!("s_{n}"));
-        let Operand::Reg(r) = s else { unreachable!("push returns a register") };
+        let Operand::Reg(r) = s else {
+            unreachable!("push returns a register")
+        };
         let c = self.push(Op::CosOf(r), Ty::F64);
         let c = self.name(c, &format!("c_{n}"));
         (s, c)
@@ -352,7 +354,8 @@ impl<'m> Lw<'m> {
         let m = self.m;
         let p = &m.plant;
         let opts = m.options;
-        if opts.allocation == Allocation::Thesis && opts.roll_reference == RollReference::CoordinatedTurn
+        if opts.allocation == Allocation::Thesis
+            && opts.roll_reference == RollReference::CoordinatedTurn
         {
             return Err(LowerError(
                 "roll_reference coordinated_turn needs allocation lift".into(),
@@ -379,7 +382,12 @@ impl<'m> Lw<'m> {
         let mut sl_s = Vec::new();
         for c in Channel::ALL {
             let n = format!("s_{}", c.name());
-            sl_s.push(self.slot(&n, Ty::F64, 0.0, "Last good sliding-surface value (logging)."));
+            sl_s.push(self.slot(
+                &n,
+                Ty::F64,
+                0.0,
+                "Last good sliding-surface value (logging).",
+            ));
         }
         let sl_att: Vec<SlotId> = ["phi_d", "theta_d", "psi_d"]
             .iter()
@@ -400,17 +408,21 @@ impl<'m> Lw<'m> {
         );
         let lift = opts.allocation == Allocation::Lift;
         let sl_w: Vec<SlotId> = if lift {
-            [("lift_dir_n", 0.0), ("lift_dir_e", 0.0), ("lift_dir_d", -1.0)]
-                .iter()
-                .map(|(n, init)| {
-                    self.slot(
-                        n,
-                        Ty::F64,
-                        *init,
-                        "Last lift direction ŵ, NED (model.md §3.4); starts straight up.",
-                    )
-                })
-                .collect()
+            [
+                ("lift_dir_n", 0.0),
+                ("lift_dir_e", 0.0),
+                ("lift_dir_d", -1.0),
+            ]
+            .iter()
+            .map(|(n, init)| {
+                self.slot(
+                    n,
+                    Ty::F64,
+                    *init,
+                    "Last lift direction ŵ, NED (model.md §3.4); starts straight up.",
+                )
+            })
+            .collect()
         } else {
             Vec::new()
         };
@@ -444,15 +456,35 @@ impl<'m> Lw<'m> {
         // -- constants used everywhere --------------------------------------
         let mass = self.k("MASS", p.mass, "Mass m [kg].");
         let weight = self.k("WEIGHT", p.mass * p.gravity, "Weight m g [N].");
-        let va_min = self.k("VA_MIN", p.envelope.airspeed.min, "Airspeed envelope, lower end [m/s] (model.md §3.0).");
-        let va_max = self.k("VA_MAX", p.envelope.airspeed.max, "Airspeed envelope, upper end [m/s].");
+        let va_min = self.k(
+            "VA_MIN",
+            p.envelope.airspeed.min,
+            "Airspeed envelope, lower end [m/s] (model.md §3.0).",
+        );
+        let va_max = self.k(
+            "VA_MAX",
+            p.envelope.airspeed.max,
+            "Airspeed envelope, upper end [m/s].",
+        );
 
         // -- input validation -----------------------------------------------
         self.comment("Input validation: every input finite and not absurd, dt > 0 (else hold the last good command)");
         let b = INPUT_BOUNDS;
-        let kb_pos = self.k("POSITION_BOUND", b.position, "Largest plausible position [m].");
-        let kb_vel = self.k("VELOCITY_BOUND", b.velocity, "Largest plausible speed [m/s] or acceleration [m/s²].");
-        let kb_ang = self.k("ANGLE_BOUND", b.angle, "Largest plausible angle [rad] (ψ may wind up).");
+        let kb_pos = self.k(
+            "POSITION_BOUND",
+            b.position,
+            "Largest plausible position [m].",
+        );
+        let kb_vel = self.k(
+            "VELOCITY_BOUND",
+            b.velocity,
+            "Largest plausible speed [m/s] or acceleration [m/s²].",
+        );
+        let kb_ang = self.k(
+            "ANGLE_BOUND",
+            b.angle,
+            "Largest plausible angle [rad] (ψ may wind up).",
+        );
         let kb_rate = self.k("RATE_BOUND", b.rate, "Largest plausible body rate [rad/s].");
         let kb_dt = self.k("DT_BOUND", b.dt, "Largest plausible step [s].");
         let mut checks: Vec<(Input, V)> = Vec::new();
@@ -559,7 +591,14 @@ impl<'m> Lw<'m> {
         let (u, v, w) = (self.st(S::U), self.st(S::V), self.st(S::W));
         let mut vel = [ZERO; 3];
         for (i, name) in ["v_n", "v_e", "v_d"].iter().enumerate() {
-            let x = self.lin(None, &[(Some(rot[i][0]), u), (Some(rot[i][1]), v), (Some(rot[i][2]), w)]);
+            let x = self.lin(
+                None,
+                &[
+                    (Some(rot[i][0]), u),
+                    (Some(rot[i][1]), v),
+                    (Some(rot[i][2]), w),
+                ],
+            );
             vel[i] = self.name(x, name);
         }
 
@@ -582,7 +621,11 @@ impl<'m> Lw<'m> {
             let vdi = self.input(Input::Reference(RefField::Velocity(i as u8)));
             let ed = self.sub(vel[i], vdi);
             let ed = self.name(ed, &format!("e_{n}_dot"));
-            let slope = self.k(&format!("SLOPE_{}", n.to_uppercase()), m.surface(c).slope, "Surface slope c [1/s].");
+            let slope = self.k(
+                &format!("SLOPE_{}", n.to_uppercase()),
+                m.surface(c).slope,
+                "Surface slope c [1/s].",
+            );
             let ce = self.mul(slope, e);
             let s = self.add(ed, ce);
             s_pos[i] = self.name(s, &format!("s_{n}"));
@@ -599,9 +642,8 @@ impl<'m> Lw<'m> {
             let k = self.k("HALF_RHO_S", 0.5 * p.rho * p.wing_area, "½ ρ S [kg/m].");
             let x = self.mul(k, va2);
             Some(self.name(x, "qbar_s"))
-        } else if lift {
-            None
         } else {
+            // Zero, or ignored by allocation lift (it inverts the aerodynamics itself).
             None
         };
         let mut dhat = [ZERO; 3];
@@ -627,7 +669,8 @@ impl<'m> Lw<'m> {
             if let Some(qv) = q_over_va {
                 terms.insert(1, (clq, qv));
             }
-            let terms: Vec<(Option<V>, V)> = terms.into_iter().filter(|(c, _)| c.is_some()).collect();
+            let terms: Vec<(Option<V>, V)> =
+                terms.into_iter().filter(|(c, _)| c.is_some()).collect();
             let c_l = self.lin(cl0, &terms);
             let c_l = self.name(c_l, "c_lift");
             let cd0 = self.knz("C_D_0", aero.c_d_0, "Drag coefficient C_D0.");
@@ -637,7 +680,8 @@ impl<'m> Lw<'m> {
             if let Some(qv) = q_over_va {
                 terms.insert(1, (cdq, qv));
             }
-            let terms: Vec<(Option<V>, V)> = terms.into_iter().filter(|(c, _)| c.is_some()).collect();
+            let terms: Vec<(Option<V>, V)> =
+                terms.into_iter().filter(|(c, _)| c.is_some()).collect();
             let c_d = self.lin(cd0, &terms);
             let c_d = self.name(c_d, "c_drag");
             let cy0 = self.knz("C_Y_0", aero.c_y_0, "Side-force coefficient C_Y0.");
@@ -669,7 +713,14 @@ impl<'m> Lw<'m> {
             let fzb = self.mul(qbar_s, fzb);
             let fzb = self.name(fzb, "f_aero_z");
             for (i, n) in ["d_hat_x", "d_hat_y", "d_hat_z"].iter().enumerate() {
-                let x = self.lin(None, &[(Some(rot[i][0]), fxb), (Some(rot[i][1]), fyb), (Some(rot[i][2]), fzb)]);
+                let x = self.lin(
+                    None,
+                    &[
+                        (Some(rot[i][0]), fxb),
+                        (Some(rot[i][1]), fyb),
+                        (Some(rot[i][2]), fzb),
+                    ],
+                );
                 dhat[i] = self.name(x, n);
             }
         }
@@ -689,10 +740,18 @@ impl<'m> Lw<'m> {
             let ce = self.mul(slope, edot_pos[i]);
             let acc = self.sub(ad, ce);
             let ueq = self.mul(mass, acc);
-            let ueq = if dhat[i] != ZERO { self.sub(ueq, dhat[i]) } else { ueq };
+            let ueq = if dhat[i] != ZERO {
+                self.sub(ueq, dhat[i])
+            } else {
+                ueq
+            };
             let ueq = self.name(ueq, &format!("u_{n}_eq"));
             let sw = self.switching(surf, s_pos[i])?;
-            let kk = self.k(&format!("GAIN_{}", n.to_uppercase()), surf.gain, "Switching gain k [N].");
+            let kk = self.k(
+                &format!("GAIN_{}", n.to_uppercase()),
+                surf.gain,
+                "Switching gain k [N].",
+            );
             let ks = self.mul(kk, sw);
             let ui = self.sub(ueq, ks);
             force[i] = self.name(ui, &format!("u_{n}"));
@@ -726,7 +785,11 @@ impl<'m> Lw<'m> {
             let raw = self.name(raw, "psi_d_atan2");
             let unwrapped = two_pi_wrap(self, raw);
             let unwrapped = self.name(unwrapped, "psi_d_unwrapped");
-            let hold = self.k("HEADING_HOLD_FORCE", 0.01 * p.mass * p.gravity, "Below this horizontal force ψ_d is held: 0.01 m g [N].");
+            let hold = self.k(
+                "HEADING_HOLD_FORCE",
+                0.01 * p.mass * p.gravity,
+                "Below this horizontal force ψ_d is held: 0.01 m g [N].",
+            );
             let small = self.bin(BinOp::Lt, h, hold);
             let psi_d = self.select(small, psi_prev, unwrapped);
             let psi_d = self.name(psi_d, "psi_d_raw");
@@ -758,7 +821,11 @@ impl<'m> Lw<'m> {
             let s = self.add(a, b2);
             let s = self.add(s, c2);
             let vn = self.sqrt(s);
-            let vmin = self.k("SPEED_FLOOR", 1.0e-6, "Guards v̂ = v/|v| against |v| = 0 [m/s].");
+            let vmin = self.k(
+                "SPEED_FLOOR",
+                1.0e-6,
+                "Guards v̂ = v/|v| against |v| = 0 [m/s].",
+            );
             let vn = self.bin(BinOp::Max, vn, vmin);
             let vn = self.name(vn, "speed");
             let inv_vn = self.div(ONE, vn);
@@ -768,10 +835,20 @@ impl<'m> Lw<'m> {
                 let x = self.mul(vel[i], inv_vn);
                 vh[i] = self.name(x, n);
             }
-            let ft = self.lin(None, &[(Some(f[0]), vh[0]), (Some(f[1]), vh[1]), (Some(f[2]), vh[2])]);
+            let ft = self.lin(
+                None,
+                &[
+                    (Some(f[0]), vh[0]),
+                    (Some(f[1]), vh[1]),
+                    (Some(f[2]), vh[2]),
+                ],
+            );
             let ft = self.name(ft, "f_t");
             let mut fnv = [ZERO; 3];
-            for (i, n) in ["f_normal_n", "f_normal_e", "f_normal_d"].iter().enumerate() {
+            for (i, n) in ["f_normal_n", "f_normal_e", "f_normal_d"]
+                .iter()
+                .enumerate()
+            {
                 let x = self.mul(ft, vh[i]);
                 let x = self.sub(f[i], x);
                 fnv[i] = self.name(x, n);
@@ -784,7 +861,11 @@ impl<'m> Lw<'m> {
             let fnn = self.sqrt(s);
             let fnn = self.name(fnn, "f_normal");
             self.comment("Lift direction ŵ = f_n/|f_n|; the previous one while |f_n| < 0.01 g");
-            let wmin = self.k("LIFT_DIRECTION_MIN", 0.01 * p.gravity, "Below this normal specific force ŵ is kept: 0.01 g [m/s²].");
+            let wmin = self.k(
+                "LIFT_DIRECTION_MIN",
+                0.01 * p.gravity,
+                "Below this normal specific force ŵ is kept: 0.01 g [m/s²].",
+            );
             let wok = self.bin(BinOp::Ge, fnn, wmin);
             let wok = self.name(wok, "lift_dir_ok");
             let inv_fnn = self.div(ONE, fnn);
@@ -799,7 +880,9 @@ impl<'m> Lw<'m> {
             self.comment("Joint thrust / angle-of-attack solve on the trimmed lift curve, 3 iterations from U1 = 0 (model.md §3.4)");
             let cm_de = aero.c_m_delta_e;
             if cm_de == 0.0 {
-                return Err(LowerError("C_m_delta_e = 0: no pitch balance for the trimmed lift curve".into()));
+                return Err(LowerError(
+                    "C_m_delta_e = 0: no pitch balance for the trimmed lift curve".into(),
+                ));
             }
             let cl_trim0 = aero.c_l_0 - aero.c_l_delta_e * aero.c_m_0 / cm_de;
             let cl_trima = aero.c_l_alpha - aero.c_l_delta_e * aero.c_m_alpha / cm_de;
@@ -810,20 +893,56 @@ impl<'m> Lw<'m> {
             let cd_trima = aero.c_d_alpha - aero.c_d_delta_e * aero.c_m_alpha / cm_de;
             let amin = p.envelope.alpha.min;
             let amax = p.envelope.alpha.max;
-            let k_cl0 = self.k("C_L_TRIM_0", cl_trim0, "Trimmed lift curve C_L,trim(α) = C_L_TRIM_0 + C_L_TRIM_ALPHA α (δe from C_m = 0).");
-            let k_cla = self.k("INV_C_L_TRIM_ALPHA", 1.0 / cl_trima, "1/(trimmed lift-curve slope) [rad].");
-            let k_cd0 = self.knz("C_D_TRIM_0", cd_trim0, "Trimmed drag C_D(α, δe_bal(α)) = C_D_TRIM_0 + C_D_TRIM_ALPHA α.");
+            let k_cl0 = self.k(
+                "C_L_TRIM_0",
+                cl_trim0,
+                "Trimmed lift curve C_L,trim(α) = C_L_TRIM_0 + C_L_TRIM_ALPHA α (δe from C_m = 0).",
+            );
+            let k_cla = self.k(
+                "INV_C_L_TRIM_ALPHA",
+                1.0 / cl_trima,
+                "1/(trimmed lift-curve slope) [rad].",
+            );
+            let k_cd0 = self.knz(
+                "C_D_TRIM_0",
+                cd_trim0,
+                "Trimmed drag C_D(α, δe_bal(α)) = C_D_TRIM_0 + C_D_TRIM_ALPHA α.",
+            );
             let k_cda = self.knz("C_D_TRIM_ALPHA", cd_trima, "Trimmed drag slope [1/rad].");
-            let k_amin = self.k("ALPHA_MIN", amin, "Angle-of-attack envelope, lower end [rad].");
-            let k_amax = self.k("ALPHA_MAX", amax, "Angle-of-attack envelope, upper end [rad].");
+            let k_amin = self.k(
+                "ALPHA_MIN",
+                amin,
+                "Angle-of-attack envelope, lower end [rad].",
+            );
+            let k_amax = self.k(
+                "ALPHA_MAX",
+                amax,
+                "Angle-of-attack envelope, upper end [rad].",
+            );
             let k_samax = self.k("INV_SIN_ALPHA_MAX", 1.0 / amax.sin(), "1/sin α_max.");
-            let k_clmax = self.k("C_L_TRIM_AT_ALPHA_MAX", cl_trim0 + cl_trima * amax, "C_L,trim(α_max).");
-            let k_tmin = self.k("THRUST_MIN", lim.thrust.min, "Thrust limit, lower [N] (Table 4.2).");
-            let k_tmax = self.k("THRUST_MAX", lim.thrust.max, "Thrust limit, upper [N] (Table 4.2).");
+            let k_clmax = self.k(
+                "C_L_TRIM_AT_ALPHA_MAX",
+                cl_trim0 + cl_trima * amax,
+                "C_L,trim(α_max).",
+            );
+            let k_tmin = self.k(
+                "THRUST_MIN",
+                lim.thrust.min,
+                "Thrust limit, lower [N] (Table 4.2).",
+            );
+            let k_tmax = self.k(
+                "THRUST_MAX",
+                lim.thrust.max,
+                "Thrust limit, upper [N] (Table 4.2).",
+            );
             let k_hrs = self.k("HALF_RHO_S", 0.5 * p.rho * p.wing_area, "½ ρ S [kg/m].");
             let qbar_s = self.mul(k_hrs, va2);
             let qbar_s = self.name(qbar_s, "qbar_s");
-            let k_ihrs = self.k("INV_HALF_RHO_S", 1.0 / (0.5 * p.rho * p.wing_area), "1/(½ ρ S) [m/kg].");
+            let k_ihrs = self.k(
+                "INV_HALF_RHO_S",
+                1.0 / (0.5 * p.rho * p.wing_area),
+                "1/(½ ρ S) [m/kg].",
+            );
             let inv_qbar_s = self.mul(k_ihrs, inv_va2);
             let inv_qbar_s = self.name(inv_qbar_s, "inv_qbar_s");
             let mfn = self.mul(mass, fnn);
@@ -901,8 +1020,16 @@ impl<'m> Lw<'m> {
             (u1, phi_d, th, psi_d, Some(wv))
         };
 
-        let k_tmin = self.k("THRUST_MIN", lim.thrust.min, "Thrust limit, lower [N] (Table 4.2).");
-        let k_tmax = self.k("THRUST_MAX", lim.thrust.max, "Thrust limit, upper [N] (Table 4.2).");
+        let k_tmin = self.k(
+            "THRUST_MIN",
+            lim.thrust.min,
+            "Thrust limit, lower [N] (Table 4.2).",
+        );
+        let k_tmax = self.k(
+            "THRUST_MAX",
+            lim.thrust.max,
+            "Thrust limit, upper [N] (Table 4.2).",
+        );
 
         // -- reference filters (§3.5) -----------------------------------------------
         let raws = [phi_d_raw, theta_d_raw, psi_d_raw];
@@ -911,7 +1038,11 @@ impl<'m> Lw<'m> {
         let mut filt_new = Vec::new();
         if let Some(omega) = omega {
             self.comment("Critically damped reference filters, exact over dt (model.md §3.5): x1 = u + (e0 + k dt) E, v1 = (v0 − ω k dt) E");
-            let k_om = self.k("OMEGA", omega, "Reference-filter natural frequency ω [rad/s].");
+            let k_om = self.k(
+                "OMEGA",
+                omega,
+                "Reference-filter natural frequency ω [rad/s].",
+            );
             let k_nom = self.k("NEG_OMEGA", -omega, "−ω [rad/s].");
             let k_om2 = self.k("OMEGA_SQ", omega * omega, "ω² [1/s²].");
             let k_2om = self.k("TWO_OMEGA", 2.0 * omega, "2ω [1/s].");
@@ -975,36 +1106,75 @@ impl<'m> Lw<'m> {
         let psi_dot = self.mul(qs_rc, inv_cth);
         let psi_dot = self.name(psi_dot, "psi_dot");
 
-        self.comment("Design gains at the clamped airspeed, g(Va) (model.md §2, eqs. 4.1–4.7 corrected)");
+        self.comment(
+            "Design gains at the clamped airspeed, g(Va) (model.md §2, eqs. 4.1–4.7 corrected)",
+        );
         let lat = p.lateral();
         let (rho, sw, bspan, chord, jy) = (p.rho, p.wing_area, p.span, p.chord, p.jy);
-        let k = self.k("G_PHI1_OVER_VA", 0.25 * rho * sw * bspan * bspan * lat.c_p_p, "gφ1/Va = ¼ ρ S b² C_pp.");
+        let k = self.k(
+            "G_PHI1_OVER_VA",
+            0.25 * rho * sw * bspan * bspan * lat.c_p_p,
+            "gφ1/Va = ¼ ρ S b² C_pp.",
+        );
         let x = self.mul(k, va);
         let g_phi1 = self.name(x, "g_phi1");
-        let k = self.k("G_PHI2_OVER_VA2", 0.5 * rho * sw * bspan * lat.c_p_delta_a, "gφ2/Va² = ½ ρ S b C_pδa.");
+        let k = self.k(
+            "G_PHI2_OVER_VA2",
+            0.5 * rho * sw * bspan * lat.c_p_delta_a,
+            "gφ2/Va² = ½ ρ S b C_pδa.",
+        );
         let x = self.mul(k, va2);
         let g_phi2 = self.name(x, "g_phi2");
-        let k = self.k("G_THETA1_OVER_VA", rho * chord * chord * sw * aero.c_m_q / (4.0 * jy), "gθ1/Va = ρ c² S C_mq/(4 Jy).");
+        let k = self.k(
+            "G_THETA1_OVER_VA",
+            rho * chord * chord * sw * aero.c_m_q / (4.0 * jy),
+            "gθ1/Va = ρ c² S C_mq/(4 Jy).",
+        );
         let x = self.mul(k, va);
         let g_theta1 = self.name(x, "g_theta1");
-        let k = self.k("G_THETA2_OVER_VA2", rho * chord * sw * aero.c_m_alpha / (2.0 * jy), "gθ2/Va² = ρ c S C_mα/(2 Jy).");
+        let k = self.k(
+            "G_THETA2_OVER_VA2",
+            rho * chord * sw * aero.c_m_alpha / (2.0 * jy),
+            "gθ2/Va² = ρ c S C_mα/(2 Jy).",
+        );
         let x = self.mul(k, va2);
         let g_theta2 = self.name(x, "g_theta2");
-        let k = self.k("G_THETA3_OVER_VA2", rho * chord * sw * aero.c_m_delta_e / (2.0 * jy), "gθ3/Va² = ρ c S C_mδe/(2 Jy) (errata 17).");
+        let k = self.k(
+            "G_THETA3_OVER_VA2",
+            rho * chord * sw * aero.c_m_delta_e / (2.0 * jy),
+            "gθ3/Va² = ρ c S C_mδe/(2 Jy) (errata 17).",
+        );
         let x = self.mul(k, va2);
         let g_theta3 = self.name(x, "g_theta3");
-        let k = self.k("G_PSI1_OVER_VA", 0.25 * rho * sw * bspan * bspan * lat.c_r_r, "gψ1/Va = ¼ ρ S b² C_rr (errata 13).");
+        let k = self.k(
+            "G_PSI1_OVER_VA",
+            0.25 * rho * sw * bspan * bspan * lat.c_r_r,
+            "gψ1/Va = ¼ ρ S b² C_rr (errata 13).",
+        );
         let x = self.mul(k, va);
         let g_psi1 = self.name(x, "g_psi1");
-        let k = self.k("G_PSI2_OVER_VA2", 0.5 * rho * sw * bspan * lat.c_r_delta_r, "gψ2/Va² = ½ ρ S b C_rδr (errata 14).");
+        let k = self.k(
+            "G_PSI2_OVER_VA2",
+            0.5 * rho * sw * bspan * lat.c_r_delta_r,
+            "gψ2/Va² = ½ ρ S b C_rδr (errata 14).",
+        );
         let x = self.mul(k, va2);
         let g_psi2 = self.name(x, "g_psi2");
         let _ = (g_phi2, g_theta3, g_psi2);
         let mut inv_g2 = [ZERO; 3];
         for (i, (n, v)) in [
-            ("INV_G_PHI2_OVER_VA2", 0.5 * rho * sw * bspan * lat.c_p_delta_a),
-            ("INV_G_THETA3_OVER_VA2", rho * chord * sw * aero.c_m_delta_e / (2.0 * jy)),
-            ("INV_G_PSI2_OVER_VA2", 0.5 * rho * sw * bspan * lat.c_r_delta_r),
+            (
+                "INV_G_PHI2_OVER_VA2",
+                0.5 * rho * sw * bspan * lat.c_p_delta_a,
+            ),
+            (
+                "INV_G_THETA3_OVER_VA2",
+                rho * chord * sw * aero.c_m_delta_e / (2.0 * jy),
+            ),
+            (
+                "INV_G_PSI2_OVER_VA2",
+                0.5 * rho * sw * bspan * lat.c_r_delta_r,
+            ),
         ]
         .into_iter()
         .enumerate()
@@ -1058,7 +1228,11 @@ impl<'m> Lw<'m> {
                 None
             };
             if let Some(d2) = dt_sq {
-                let k = self.k("PROP_ROLL_TORQUE", g.g3 * prop_torque, "Γ3 k_Tp k_Ω² (propeller torque into ṗ).");
+                let k = self.k(
+                    "PROP_ROLL_TORQUE",
+                    g.g3 * prop_torque,
+                    "Γ3 k_Tp k_Ω² (propeller torque into ṗ).",
+                );
                 let x = self.mul(k, d2);
                 dphi = self.sub(dphi, x);
             }
@@ -1069,7 +1243,11 @@ impl<'m> Lw<'m> {
             let pr_ = self.mul(pr, rr);
             let pr_ = self.name(pr_, "pr");
             let diff = self.sub(pp, rr2);
-            let m0 = self.knz("PITCH_MOMENT_0_OVER_VA2", rho * chord * sw * aero.c_m_0 / (2.0 * jy), "ρ c S C_m0/(2 Jy).");
+            let m0 = self.knz(
+                "PITCH_MOMENT_0_OVER_VA2",
+                rho * chord * sw * aero.c_m_0 / (2.0 * jy),
+                "ρ c S C_m0/(2 Jy).",
+            );
             let m0t = match m0 {
                 Some(k) => self.mul(k, va2),
                 None => ZERO,
@@ -1107,7 +1285,11 @@ impl<'m> Lw<'m> {
             let a = self.mul(g_psi1, d_psi1);
             let mut dpsi = self.sub(x, a);
             if let Some(d2) = dt_sq {
-                let k = self.k("PROP_YAW_TORQUE", g.g4 * prop_torque, "Γ4 k_Tp k_Ω² (propeller torque into ṙ).");
+                let k = self.k(
+                    "PROP_YAW_TORQUE",
+                    g.g4 * prop_torque,
+                    "Γ4 k_Tp k_Ω² (propeller torque into ṙ).",
+                );
                 let x = self.mul(k, d2);
                 dpsi = self.sub(dpsi, x);
             }
@@ -1133,18 +1315,30 @@ impl<'m> Lw<'m> {
             self.comment(&format!(
                 "{} surface s = ė + c e, model.md §3.5{}",
                 info[i].0,
-                if i == 2 { " (yaw error wrapped to (−π, π])" } else { "" }
+                if i == 2 {
+                    " (yaw error wrapped to (−π, π])"
+                } else {
+                    ""
+                }
             ));
             let e = self.sub(ang_in[i], rd);
             let e = if i == 2 { self.un(UnOp::WrapPi, e) } else { e };
             let e = self.name(e, &format!("e_{an}"));
-            let ed = if rdd == ZERO { rates[i] } else { self.sub(rates[i], rdd) };
+            let ed = if rdd == ZERO {
+                rates[i]
+            } else {
+                self.sub(rates[i], rdd)
+            };
             let ed = if rdd == ZERO {
                 ed
             } else {
                 self.name(ed, &format!("e_{an}_dot"))
             };
-            let slope = self.k(&format!("SLOPE_{}", n.to_uppercase()), surf.slope, "Surface slope c [1/s].");
+            let slope = self.k(
+                &format!("SLOPE_{}", n.to_uppercase()),
+                surf.slope,
+                "Surface slope c [1/s].",
+            );
             let ce = self.mul(slope, e);
             let s = self.add(ed, ce);
             s_att[i] = self.name(s, &format!("s_{n}"));
@@ -1157,7 +1351,11 @@ impl<'m> Lw<'m> {
                 ][i],
             );
             let ced = self.mul(slope, ed);
-            let mut num = if rddd == ZERO { self.neg(ced) } else { self.sub(rddd, ced) };
+            let mut num = if rddd == ZERO {
+                self.neg(ced)
+            } else {
+                self.sub(rddd, ced)
+            };
             let g1 = [g_phi1, g_theta1, g_psi1][i];
             let x = self.mul(g1, rates[i]);
             num = self.sub(num, x);
@@ -1172,7 +1370,11 @@ impl<'m> Lw<'m> {
             let ueq = self.mul(num, inv_g2[i]);
             let ueq = self.name(ueq, &format!("{}_eq", ["delta_a", "delta_e", "delta_r"][i]));
             let sw = self.switching(surf, s_att[i])?;
-            let kk = self.k(&format!("GAIN_{}", n.to_uppercase()), surf.gain, "Switching gain k [rad].");
+            let kk = self.k(
+                &format!("GAIN_{}", n.to_uppercase()),
+                surf.gain,
+                "Switching gain k [rad].",
+            );
             let ks = self.mul(kk, sw);
             let u = self.sub(ueq, ks);
             raw_cmd[i] = self.name(u, &format!("{}_raw", ["delta_a", "delta_e", "delta_r"][i]));
@@ -1186,13 +1388,25 @@ impl<'m> Lw<'m> {
         let lnames = ["AILERON", "ELEVATOR", "RUDDER"];
         let mut cmd = [ZERO; 3];
         for i in 0..3 {
-            let lo = self.k(&format!("{}_MIN", lnames[i]), lims[i].min, "Deflection limit, lower [rad].");
-            let hi = self.k(&format!("{}_MAX", lnames[i]), lims[i].max, "Deflection limit, upper [rad].");
+            let lo = self.k(
+                &format!("{}_MIN", lnames[i]),
+                lims[i].min,
+                "Deflection limit, lower [rad].",
+            );
+            let hi = self.k(
+                &format!("{}_MAX", lnames[i]),
+                lims[i].max,
+                "Deflection limit, upper [rad].",
+            );
             let x = self.clamp(raw_cmd[i], lo, hi);
             cmd[i] = self.name(x, ["delta_a", "delta_e", "delta_r"][i]);
         }
         self.comment("Throttle from thrust, inverse propeller law δt = √(2 U1/(ρ S_prop C_prop) + Va²)/k_motor, clamped to [0, 1]");
-        let k = self.k("TWO_OVER_RHO_SPROP_CPROP", 2.0 / (p.rho * p.s_prop * p.c_prop), "2/(ρ S_prop C_prop) [m²/(N s²)·m²].");
+        let k = self.k(
+            "TWO_OVER_RHO_SPROP_CPROP",
+            2.0 / (p.rho * p.s_prop * p.c_prop),
+            "2/(ρ S_prop C_prop) [m²/(N s²)·m²].",
+        );
         let x = self.mul(k, thrust);
         let x = self.add(x, va2);
         let x = self.bin(BinOp::Max, x, ZERO);
@@ -1218,7 +1432,13 @@ impl<'m> Lw<'m> {
         }
         let ok = self.name(okv, "good");
         let outs = [
-            (OutputField::Thrust, thrust, prev_thrust, sl_thrust, "out_thrust"),
+            (
+                OutputField::Thrust,
+                thrust,
+                prev_thrust,
+                sl_thrust,
+                "out_thrust",
+            ),
             (OutputField::DeltaA, cmd[0], prev_da, sl_da, "out_delta_a"),
             (OutputField::DeltaE, cmd[1], prev_de, sl_de, "out_delta_e"),
             (OutputField::DeltaR, cmd[2], prev_dr, sl_dr, "out_delta_r"),
@@ -1285,23 +1505,43 @@ impl<'m> Lw<'m> {
                 self.name(x, &format!("sigma_{n}"))
             }
             SwitchingLaw::Sat { width } => {
-                let w = self.k(&format!("INV_SAT_WIDTH_{up}"), 1.0 / *width, "1/Φ, Φ the boundary-layer width of sat(s/Φ).");
+                let w = self.k(
+                    &format!("INV_SAT_WIDTH_{up}"),
+                    1.0 / *width,
+                    "1/Φ, Φ the boundary-layer width of sat(s/Φ).",
+                );
                 let x = self.mul(s, w);
                 let x = self.clamp(x, Operand::Lit(-1.0), ONE);
                 self.name(x, &format!("sigma_{n}"))
             }
             SwitchingLaw::Tanh { eps } => {
-                let e = self.k(&format!("INV_TANH_EPS_{up}"), 1.0 / *eps, "1/ε of tanh(s/ε).");
+                let e = self.k(
+                    &format!("INV_TANH_EPS_{up}"),
+                    1.0 / *eps,
+                    "1/ε of tanh(s/ε).",
+                );
                 let x = self.mul(s, e);
                 let x = self.un(UnOp::Tanh, x);
                 self.name(x, &format!("sigma_{n}"))
             }
             SwitchingLaw::Fuzzy { rule_base, scale } => {
-                let sc = self.k(&format!("INV_FUZZY_SCALE_{up}"), 1.0 / *scale, "1/s_max, the fuzzy input scale (x = s/s_max).");
+                let sc = self.k(
+                    &format!("INV_FUZZY_SCALE_{up}"),
+                    1.0 / *scale,
+                    "1/s_max, the fuzzy input scale (x = s/s_max).",
+                );
                 let rb = rule_base;
                 let rbn = rb.name.to_uppercase();
-                let lo = self.k(&format!("{rbn}_INPUT_MIN"), rb.input.range.min, "Fuzzy input universe, lower end.");
-                let hi = self.k(&format!("{rbn}_INPUT_MAX"), rb.input.range.max, "Fuzzy input universe, upper end.");
+                let lo = self.k(
+                    &format!("{rbn}_INPUT_MIN"),
+                    rb.input.range.min,
+                    "Fuzzy input universe, lower end.",
+                );
+                let hi = self.k(
+                    &format!("{rbn}_INPUT_MAX"),
+                    rb.input.range.max,
+                    "Fuzzy input universe, upper end.",
+                );
                 let x = self.mul(s, sc);
                 let x = self.clamp(x, lo, hi);
                 let x = self.name(x, &format!("x_{n}"));
@@ -1332,24 +1572,59 @@ impl<'m> Lw<'m> {
                         .map(|i| (peaks[i + 1] - peaks[i]) / (knots[i + 1] - knots[i]))
                         .collect();
                     let kn = self.table(&format!("{rbn}_KNOTS"), "Input term peaks (complementary partition: centre of average is piecewise linear through them).", TableData::Numbers(knots));
-                    let va = self.table(&format!("{rbn}_VALUES"), "Consequent peaks of the rule of each input term.", TableData::Numbers(peaks));
-                    let sl = self.table(&format!("{rbn}_SLOPES"), "Slopes between consecutive knots.", TableData::Numbers(slopes));
+                    let va = self.table(
+                        &format!("{rbn}_VALUES"),
+                        "Consequent peaks of the rule of each input term.",
+                        TableData::Numbers(peaks),
+                    );
+                    let sl = self.table(
+                        &format!("{rbn}_SLOPES"),
+                        "Slopes between consecutive knots.",
+                        TableData::Numbers(slopes),
+                    );
                     Fuzzy::Table {
                         knots: kn,
                         values: va,
                         slopes: sl,
                     }
                 } else {
-                    let it = self.table(&format!("{rbn}_INPUT"), "Input terms [a, b, c].", TableData::Triangles(input));
-                    let pk = self.table(&format!("{rbn}_PEAKS"), "Consequent peak of each rule.", TableData::Numbers(peaks));
-                    Fuzzy::CenterOfAverage { input: it, peaks: pk }
+                    let it = self.table(
+                        &format!("{rbn}_INPUT"),
+                        "Input terms [a, b, c].",
+                        TableData::Triangles(input),
+                    );
+                    let pk = self.table(
+                        &format!("{rbn}_PEAKS"),
+                        "Consequent peak of each rule.",
+                        TableData::Numbers(peaks),
+                    );
+                    Fuzzy::CenterOfAverage {
+                        input: it,
+                        peaks: pk,
+                    }
                 }
             }
             Defuzzifier::Centroid => {
-                let it = self.table(&format!("{rbn}_INPUT"), "Input terms [a, b, c].", TableData::Triangles(input));
-                let ct = self.table(&format!("{rbn}_CONSEQUENTS"), "Consequent term [a, b, c] of each rule.", TableData::Triangles(cons));
-                let lo = self.const_id(&format!("{rbn}_OUTPUT_MIN"), rb.output.range.min, "Fuzzy output universe, lower end.");
-                let hi = self.const_id(&format!("{rbn}_OUTPUT_MAX"), rb.output.range.max, "Fuzzy output universe, upper end.");
+                let it = self.table(
+                    &format!("{rbn}_INPUT"),
+                    "Input terms [a, b, c].",
+                    TableData::Triangles(input),
+                );
+                let ct = self.table(
+                    &format!("{rbn}_CONSEQUENTS"),
+                    "Consequent term [a, b, c] of each rule.",
+                    TableData::Triangles(cons),
+                );
+                let lo = self.const_id(
+                    &format!("{rbn}_OUTPUT_MIN"),
+                    rb.output.range.min,
+                    "Fuzzy output universe, lower end.",
+                );
+                let hi = self.const_id(
+                    &format!("{rbn}_OUTPUT_MAX"),
+                    rb.output.range.max,
+                    "Fuzzy output universe, upper end.",
+                );
                 Fuzzy::Centroid {
                     input: it,
                     consequents: ct,
@@ -1374,10 +1649,16 @@ fn axis_word(c: Channel) -> &'static str {
 
 fn validate_rule_base(rb: &RuleBase) -> Result<(), LowerError> {
     if rb.input.terms.is_empty() || rb.rules.len() != rb.input.terms.len() {
-        return Err(LowerError(format!("rule base {}: one rule per input term needed", rb.name)));
+        return Err(LowerError(format!(
+            "rule base {}: one rule per input term needed",
+            rb.name
+        )));
     }
     if rb.rules.iter().any(|&o| o >= rb.output.terms.len()) {
-        return Err(LowerError(format!("rule base {}: a rule names a missing output term", rb.name)));
+        return Err(LowerError(format!(
+            "rule base {}: a rule names a missing output term",
+            rb.name
+        )));
     }
     Ok(())
 }

@@ -27,5 +27,9 @@ fn trim_gives_sane_command() {
         println!("{k}: {cmd:?}");
         assert!(!cmd.held);
     }
-    println!("{} insts, {} consts", c.program().insts.len(), c.program().consts.len());
+    println!(
+        "{} insts, {} consts",
+        c.program().insts.len(),
+        c.program().consts.len()
+    );
 }

@@ -184,7 +184,9 @@ pub fn centroid(x: f64, input: &[[f64; 3]], consequents: &[[f64; 3]], lo: f64, h
                 let mut switched = false;
                 for (h, t) in fired() {
                     let (v, m) = piece_eval(piece_at(t, h, mid), t, h, y);
-                    if m > m0 && !(y + (v0 - v) / (m - m0) > y) {
+                    let cross = y + (v0 - v) / (m - m0);
+                    // `!(cross > y)`: also takes over when cross is NaN.
+                    if m > m0 && cross.partial_cmp(&y) != Some(core::cmp::Ordering::Greater) {
                         (v0, m0) = (v, m);
                         switched = true;
                     }
