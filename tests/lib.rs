@@ -12,7 +12,8 @@ pub fn repo_root() -> PathBuf {
 
 /// The shipped controller specs: `specs/*.fsmc` files that declare a
 /// `controller` (plant files are shared includes), as `(stem, "specs/<stem>.fsmc")`,
-/// sorted by name.
+/// sorted by name. Hidden files (`.sweep-*` scratch variants of tools/sweep.py)
+/// are not shipped specs.
 pub fn controller_specs() -> Vec<(String, String)> {
     let dir = repo_root().join("specs");
     let mut out: Vec<(String, String)> = std::fs::read_dir(&dir)
@@ -20,6 +21,10 @@ pub fn controller_specs() -> Vec<(String, String)> {
         .filter_map(|e| e.ok())
         .map(|e| e.path())
         .filter(|p| p.extension().is_some_and(|x| x == "fsmc"))
+        .filter(|p| {
+            p.file_name()
+                .is_some_and(|n| !n.to_string_lossy().starts_with('.'))
+        })
         .filter(|p| {
             std::fs::read_to_string(p)
                 .map(|t| t.lines().any(|l| l.trim_start().starts_with("controller ")))

@@ -37,8 +37,8 @@ def set_field(body, field, value):
         return re.sub(r"gain\s+([-+]?)[0-9.eE]+", repl, body)
     if field == "scale":
         body = re.sub(r"scale\s+[0-9.eE]+", f"scale {value}", body)
-        body = re.sub(r"tanh\(\s*[0-9.eE]+", f"tanh({value}", body)
-        return re.sub(r"sat\(\s*[0-9.eE]+", f"sat({value}", body)
+        body = re.sub(r"tanh\(\s*(eps\s+)?[0-9][0-9.eE+-]*", f"tanh(eps {value}", body)
+        return re.sub(r"sat\(\s*(width\s+)?[0-9][0-9.eE+-]*", f"sat(width {value}", body)
     raise SystemExit(f"unknown field {field!r}")
 
 
