@@ -44,7 +44,7 @@ pub fn run_check(args: CheckArgs) -> ExitCode {
             match fsmc_dsl::load_plant_file(path) {
                 Ok(loaded) => {
                     if !args.quiet {
-                        print!("{}", plant_summary(&path.to_string_lossy(), &loaded.plant));
+                        crate::out!("{}", plant_summary(&path.to_string_lossy(), &loaded.plant));
                     }
                     if !loaded.warnings.is_empty() {
                         eprint!("{}", loaded.warnings.render(color()));
@@ -60,7 +60,7 @@ pub fn run_check(args: CheckArgs) -> ExitCode {
         match fsmc_dsl::load_file(path) {
             Ok(loaded) => {
                 if !args.quiet {
-                    print!("{}", summary(&loaded.model));
+                    crate::out!("{}", summary(&loaded.model));
                 }
                 if !loaded.warnings.is_empty() {
                     eprint!("{}", loaded.warnings.render(color()));
@@ -94,7 +94,7 @@ pub fn run_fmt(args: FmtArgs) -> ExitCode {
         }
         return ExitCode::SUCCESS;
     }
-    print!("{text}");
+    crate::out!("{text}");
     ExitCode::SUCCESS
 }
 

@@ -7,3 +7,43 @@ pub mod plant;
 pub mod plot;
 pub mod report;
 pub mod sim;
+
+/// Standard output that never panics: a closed pipe (`fsmc … | head`) ends
+/// the process quietly, any other write error exits 2 with a message.
+pub mod out {
+    use std::io::{ErrorKind, Write};
+
+    /// Writes `text` to stdout and flushes.
+    pub fn write(text: &str) {
+        let mut stdout = std::io::stdout().lock();
+        if let Err(e) = stdout
+            .write_all(text.as_bytes())
+            .and_then(|()| stdout.flush())
+        {
+            if e.kind() == ErrorKind::BrokenPipe {
+                std::process::exit(0);
+            }
+            eprintln!("error: cannot write to standard output: {e}");
+            std::process::exit(2);
+        }
+    }
+}
+
+/// `println!` through [`out::write`].
+#[macro_export]
+macro_rules! outln {
+    () => {
+        $crate::out::write("\n")
+    };
+    ($($arg:tt)*) => {
+        $crate::out::write(&format!("{}\n", format_args!($($arg)*)))
+    };
+}
+
+/// `print!` through [`out::write`].
+#[macro_export]
+macro_rules! out {
+    ($($arg:tt)*) => {
+        $crate::out::write(&format!($($arg)*))
+    };
+}

@@ -54,21 +54,21 @@ fn trim(airspeed: f64) -> ExitCode {
     let plant = FullPlant::new(Aircraft::aerosonde());
     match plant.trim(airspeed) {
         Ok(t) => {
-            println!(
+            crate::outln!(
                 "wings-level trim at Va = {} m/s (Table 3.2, g = 9.81)",
                 t.va
             );
-            println!(
+            crate::outln!(
                 "  alpha   = {:.9} rad ({:.4} deg)",
                 t.alpha,
                 t.alpha.to_degrees()
             );
-            println!("  theta   = {:.9} rad", t.theta);
-            println!("  u, w    = {:.9}, {:.9} m/s", t.state[3], t.state[5]);
-            println!("  delta_e = {:.9} rad", t.delta_e);
-            println!("  delta_t = {:.9}", t.delta_t);
-            println!("  thrust  = {:.6} N", t.thrust);
-            println!(
+            crate::outln!("  theta   = {:.9} rad", t.theta);
+            crate::outln!("  u, w    = {:.9}, {:.9} m/s", t.state[3], t.state[5]);
+            crate::outln!("  delta_e = {:.9} rad", t.delta_e);
+            crate::outln!("  delta_t = {:.9}", t.delta_t);
+            crate::outln!("  thrust  = {:.6} N", t.thrust);
+            crate::outln!(
                 "  residual (max |state derivative| but position) = {:.1e}",
                 t.residual
             );

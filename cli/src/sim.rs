@@ -315,9 +315,9 @@ pub fn run_sim(args: SimArgs) -> ExitCode {
         }
     }
     if args.options.json {
-        println!("{}", report::run_json(&runs[0], None));
+        crate::outln!("{}", report::run_json(&runs[0], None));
     } else {
-        print!("{}", report::table(&runs));
+        crate::out!("{}", report::table(&runs));
     }
     finish(&runs)
 }
@@ -336,9 +336,9 @@ pub fn run_compare(args: CompareArgs) -> ExitCode {
         }
     }
     if args.options.json {
-        println!("{}", report::compare_json(&runs));
+        crate::outln!("{}", report::compare_json(&runs));
     } else {
-        print!("{}", report::table(&runs));
+        crate::out!("{}", report::table(&runs));
     }
     finish(&runs)
 }
