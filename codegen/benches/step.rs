@@ -5,8 +5,9 @@
 //! `CARGO_TARGET_DIR=… cargo bench -p fsmc-codegen --bench step`
 use std::hint::black_box;
 use std::path::Path;
+use std::time::Instant;
 
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{criterion_group, Criterion};
 use fsmc_codegen::Interpreted;
 use fsmc_runtime::{Controller, Reference, State};
 
@@ -74,5 +75,49 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
+/// Median ns per step of `f` over `rounds` interleaved rounds of `n` steps.
+fn per_step_ns(samples: &mut [f64]) -> f64 {
+    samples.sort_by(|a, b| a.total_cmp(b));
+    samples[samples.len() / 2]
+}
+
+/// The side-by-side figure the issue asks for: generated and interpreted
+/// timed in alternating rounds of the same run, so machine load hits both
+/// alike; prints both medians and their ratio.
+fn ratio_summary() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let model = fsmc_codegen::load_spec_at(&root, "specs/aerosonde_fsmc.fsmc").expect("spec loads");
+    let inputs = inputs();
+    let mut gen = generated::AerosondeFsmc::new();
+    let mut interp = Interpreted::new(&model).expect("lowers");
+    let (rounds, n_gen, n_int) = (41, 20_000usize, 2_000usize);
+    let (mut g_ns, mut i_ns) = (Vec::new(), Vec::new());
+    for _ in 0..rounds {
+        let t = Instant::now();
+        for k in 0..n_gen {
+            let (x, r) = &inputs[k & 1023];
+            black_box(gen.step(black_box(x), black_box(r), black_box(0.01)));
+        }
+        g_ns.push(t.elapsed().as_nanos() as f64 / n_gen as f64);
+        let t = Instant::now();
+        for k in 0..n_int {
+            let (x, r) = &inputs[k & 1023];
+            black_box(interp.step(black_box(x), black_box(r), black_box(0.01)));
+        }
+        i_ns.push(t.elapsed().as_nanos() as f64 / n_int as f64);
+    }
+    let (g, i) = (per_step_ns(&mut g_ns), per_step_ns(&mut i_ns));
+    println!(
+        "fsmc_step side by side ({rounds} alternating rounds): generated {g:.1} ns, \
+         interpreted {i:.1} ns, generated is {:.1}x faster",
+        i / g
+    );
+}
+
 criterion_group!(benches, bench);
-criterion_main!(benches);
+
+fn main() {
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+    ratio_summary();
+}
