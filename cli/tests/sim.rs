@@ -1,0 +1,204 @@
+//! `fsmc sim` / `fsmc compare` end to end: exit codes, JSON, outputs, user
+//! trajectories and bad input.
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn fsmc(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_fsmc"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .unwrap()
+}
+
+fn json(out: &Output) -> serde_json::Value {
+    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
+        panic!(
+            "not JSON ({e}): {}\n{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        )
+    })
+}
+
+#[test]
+fn sim_json_has_the_documented_keys() {
+    let out = fsmc(&[
+        "sim",
+        "specs/aerosonde_fsmc.fsmc",
+        "--scenario",
+        "step",
+        "--plant",
+        "full",
+        "--disturbance",
+        "--json",
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let v = json(&out);
+    for key in [
+        "spec",
+        "controller",
+        "scenario",
+        "plant",
+        "duration_s",
+        "flown_s",
+        "samples",
+        "completed",
+        "ok",
+        "verdict",
+        "mste_m2",
+        "rms_m",
+        "max_e_tr_m",
+        "tip_of_first_percent",
+        "settling_time_s",
+        "steady_state_error_m",
+        "limit_violations",
+        "non_finite",
+        "held_steps",
+        "actuators",
+    ] {
+        assert!(v.get(key).is_some(), "missing key {key}");
+    }
+    for a in ["thrust", "aileron", "elevator", "rudder"] {
+        for k in [
+            "chattering_index",
+            "sign_changes_per_s",
+            "saturation_fraction",
+            "rms",
+            "peak_abs",
+            "limit_abs",
+        ] {
+            assert!(v["actuators"][a][k].is_number(), "{a}.{k}");
+        }
+    }
+    assert_eq!(v["plant"], "full");
+    assert!(v["settling_time_s"].is_number(), "{}", v["settling_time_s"]);
+}
+
+#[test]
+fn compare_reports_tip_of_the_first_over_each() {
+    let out = fsmc(&[
+        "compare",
+        "specs/aerosonde_fsmc.fsmc",
+        "specs/aerosonde_smc.fsmc",
+        "--scenario",
+        "helix-wide",
+        "--json",
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let v = json(&out);
+    let runs = v["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 2);
+    assert_eq!(runs[0]["tip_of_first_percent"], 0.0);
+    let (m0, m1) = (
+        runs[0]["mste_m2"].as_f64().unwrap(),
+        runs[1]["mste_m2"].as_f64().unwrap(),
+    );
+    let tip = runs[1]["tip_of_first_percent"].as_f64().unwrap();
+    assert!((tip - (m1 - m0) / m1 * 100.0).abs() < 1e-9);
+}
+
+#[test]
+fn user_trajectory_flies_and_writes_trace_and_plots() {
+    let dir = std::env::temp_dir().join(format!("fsmc-sim-test-{}", std::process::id()));
+    let out = fsmc(&[
+        "sim",
+        "specs/aerosonde_fsmc.fsmc",
+        "--trajectory",
+        "cli/tests/data/s_turn.csv",
+        "--out",
+        dir.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v = json(&out);
+    assert!(v["ok"].as_bool().unwrap());
+    assert!(v["rms_m"].as_f64().unwrap() < 1.0, "{}", v["rms_m"]);
+    for f in [
+        "trace.csv",
+        "metrics.json",
+        "path.png",
+        "path.svg",
+        "position.png",
+        "position.svg",
+        "attitude.png",
+        "attitude.svg",
+        "actuators.png",
+        "actuators.svg",
+    ] {
+        let len = std::fs::metadata(dir.join(f)).map(|m| m.len()).unwrap_or(0);
+        assert!(len > 100, "{f}: {len} bytes");
+    }
+    let trace = std::fs::read_to_string(dir.join("trace.csv")).unwrap();
+    let rows = trace.lines().count();
+    assert_eq!(rows, 1 + 3001, "100 Hz over 30 s plus a header");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn bad_input_is_a_clear_error_not_a_panic() {
+    // Unknown scenario, unreadable spec, bad trajectory file: usage/I/O → 2.
+    for args in [
+        &["sim", "specs/aerosonde_fsmc.fsmc", "--scenario", "loop"][..],
+        &["sim", "specs/nope.fsmc"][..],
+        &[
+            "sim",
+            "specs/aerosonde_fsmc.fsmc",
+            "--trajectory",
+            "specs/aerosonde_fsmc.fsmc",
+        ][..],
+        &[
+            "sim",
+            "specs/aerosonde_fsmc.fsmc",
+            "--trajectory",
+            "no/such.csv",
+        ][..],
+        &["sim", "specs/aerosonde_fsmc.fsmc", "--wind", "1,2"][..],
+        &[
+            "sim",
+            "specs/aerosonde_fsmc.fsmc",
+            "--scenario",
+            "helix",
+            "--plant",
+            "full",
+        ][..],
+    ] {
+        let out = fsmc(args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
+        assert!(!stderr.trim().is_empty(), "{args:?}: no message");
+    }
+    // An invalid spec: diagnostics and exit 1.
+    let dir = std::env::temp_dir().join(format!("fsmc-bad-spec-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.fsmc");
+    std::fs::write(&bad, "controller X { surface x { slope -1 } }").unwrap();
+    let out = fsmc(&["sim", bad.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("error["));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_diverging_flight_exits_1_with_a_reason() {
+    let out = fsmc(&[
+        "sim",
+        "specs/aerosonde_fsmc_thesis.fsmc",
+        "--scenario",
+        "tnl",
+        "--plant",
+        "full",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("diverged at t ="));
+}
