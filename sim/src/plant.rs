@@ -3,7 +3,9 @@
 //!
 //! Independent of the controller and of `fsmc-dsl` by design: the plant is
 //! the yardstick, so it shares no equations or code with what it measures.
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Matrix3;
+#[cfg(test)]
+use nalgebra::Vector3;
 
 use crate::rk4::rk4_step;
 
@@ -175,56 +177,228 @@ pub fn rotation(phi: f64, theta: f64, psi: f64) -> Matrix3<f64> {
     let (sf, cf) = phi.sin_cos();
     let (st, ct) = theta.sin_cos();
     let (sp, cp) = psi.sin_cos();
-    rotation_sc(sf, cf, st, ct, sp, cp)
+    let r = Rot::of(&Trig([sf, cf, st, ct, sp, cp])).0;
+    Matrix3::new(r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8])
 }
 
-#[inline(always)]
-fn rotation_sc(sf: f64, cf: f64, st: f64, ct: f64, sp: f64, cp: f64) -> Matrix3<f64> {
-    Matrix3::new(
-        ct * cp,
-        sf * st * cp - cf * sp,
-        cf * st * cp + sf * sp,
-        ct * sp,
-        sf * st * sp + cf * cp,
-        cf * st * sp - sf * cp,
-        -st,
-        sf * ct,
-        cf * ct,
-    )
+/// The rotation body→NED (model.md §1) as row-major plain floats: the hot
+/// derivative multiplies by hand instead of building a `Matrix3`.
+#[derive(Clone, Copy, Debug)]
+struct Rot([f64; 9]);
+
+impl Rot {
+    #[inline(always)]
+    fn of(t: &Trig) -> Rot {
+        let [sf, cf, st, ct, sp, cp] = t.0;
+        let (sfst, cfst) = (sf * st, cf * st);
+        Rot([
+            ct * cp,
+            sfst * cp - cf * sp,
+            cfst * cp + sf * sp,
+            ct * sp,
+            sfst * sp + cf * cp,
+            cfst * sp - sf * cp,
+            -st,
+            sf * ct,
+            cf * ct,
+        ])
+    }
+
+    /// `R v` (body → NED).
+    #[inline(always)]
+    fn mul(&self, v: [f64; 3]) -> [f64; 3] {
+        let r = &self.0;
+        [
+            r[0] * v[0] + r[1] * v[1] + r[2] * v[2],
+            r[3] * v[0] + r[4] * v[1] + r[5] * v[2],
+            r[6] * v[0] + r[7] * v[1] + r[8] * v[2],
+        ]
+    }
+
+    /// `Rᵀ v` (NED → body).
+    #[inline(always)]
+    fn tr_mul(&self, v: [f64; 3]) -> [f64; 3] {
+        let r = &self.0;
+        [
+            r[0] * v[0] + r[3] * v[1] + r[6] * v[2],
+            r[1] * v[0] + r[4] * v[1] + r[7] * v[2],
+            r[2] * v[0] + r[5] * v[1] + r[8] * v[2],
+        ]
+    }
 }
 
-/// Parameter products that do not depend on the state, computed once.
+/// A linear coefficient set folded with its force or moment scale `k`
+/// (model.md §1): `k C_•0`, `k C_•α` (or β), the rate terms `k C_•q c/2`
+/// (or `k C_•p b/2`, `k C_•r b/2`, which multiply `Va q`, `Va p`, `Va r`
+/// since `q̄ (c/2Va) q ∝ Va q`) and the surface terms.
+#[derive(Clone, Copy, Debug)]
+struct Folded {
+    k0: f64,
+    angle: f64,
+    p: f64,
+    q: f64,
+    r: f64,
+    de: f64,
+    da: f64,
+    dr: f64,
+}
+
+impl Folded {
+    /// Longitudinal `k (C0, Cα, Cq c/2, Cδe)`.
+    fn lon(k: f64, half_c: f64, c: [f64; 4]) -> Folded {
+        Folded {
+            k0: k * c[0],
+            angle: k * c[1],
+            p: 0.0,
+            q: k * c[2] * half_c,
+            r: 0.0,
+            de: k * c[3],
+            da: 0.0,
+            dr: 0.0,
+        }
+    }
+
+    /// Lateral `k (C0, Cβ, Cp b/2, Cr b/2, Cδa, Cδr)`.
+    fn lat(k: f64, half_b: f64, c: [f64; 6]) -> Folded {
+        Folded {
+            k0: k * c[0],
+            angle: k * c[1],
+            p: k * c[2] * half_b,
+            q: 0.0,
+            r: k * c[3] * half_b,
+            de: 0.0,
+            da: k * c[4],
+            dr: k * c[5],
+        }
+    }
+
+    /// The part fixed by the held surfaces (per step).
+    #[inline(always)]
+    fn held(&self, u: &Inputs) -> f64 {
+        self.k0 + self.de * u.delta_e + self.da * u.delta_a + self.dr * u.delta_r
+    }
+}
+
+/// Parameter products that do not depend on the state, computed once. Forces
+/// are per unit mass; the roll and yaw moments come pre-multiplied by Γ
+/// (`Γ3 C_ℓ + Γ4 C_n`, `Γ4 C_ℓ + Γ8 C_n`, model.md §1–2), so each
+/// derivative is a handful of multiply-adds.
 #[derive(Clone, Copy, Debug)]
 struct Precomputed {
-    inv_m: f64,
     g: f64,
-    half_rho_s: f64,
-    half_c: f64,
-    half_b: f64,
-    inv_jy: f64,
-    gm: Gammas,
-    /// ½ ρ S_prop C_prop.
-    k_prop: f64,
-    k_motor2: f64,
-    /// k_Tp k_Ω².
-    k_torque: f64,
+    inv_m: f64,
+    /// ½ρS/m · (C_L, C_D, C_Y).
+    lift: Folded,
+    drag: Folded,
+    side: Folded,
+    /// ½ρSc/Jy · C_m.
+    pitch: Folded,
+    /// ½ρSb · (Γ3 C_ℓ + Γ4 C_n) and ½ρSb · (Γ4 C_ℓ + Γ8 C_n).
+    roll: Folded,
+    yaw: Folded,
+    /// ½ρ S_prop C_prop / m, and times k_motor².
+    prop: f64,
+    prop_motor: f64,
+    /// Γ3 k_Tp k_Ω², Γ4 k_Tp k_Ω² (the propeller torque in ṗ, ṙ).
+    torque_p: f64,
+    torque_r: f64,
+    g1: f64,
+    g2: f64,
+    g5: f64,
+    g6: f64,
+    g7: f64,
 }
 
 impl Precomputed {
     fn new(a: &Aircraft) -> Precomputed {
+        let gm = a.gammas();
+        let (half_c, half_b) = (0.5 * a.c, 0.5 * a.b);
+        let qs = 0.5 * a.rho * a.s;
+        let qs_m = qs / a.mass;
+        let qsb = qs * a.b;
+        let lat = |ell: f64, n: f64, g_ell: f64, g_n: f64| g_ell * ell + g_n * n;
+        let ell = [
+            a.c_ell0,
+            a.c_ell_beta,
+            a.c_ell_p,
+            a.c_ell_r,
+            a.c_ell_delta_a,
+            a.c_ell_delta_r,
+        ];
+        let n = [
+            a.c_n0,
+            a.c_n_beta,
+            a.c_n_p,
+            a.c_n_r,
+            a.c_n_delta_a,
+            a.c_n_delta_r,
+        ];
+        let combined = |g_ell: f64, g_n: f64| {
+            let mut c = [0.0; 6];
+            for i in 0..6 {
+                c[i] = lat(ell[i], n[i], g_ell, g_n);
+            }
+            c
+        };
+        let prop = 0.5 * a.rho * a.s_prop * a.c_prop / a.mass;
+        let torque = a.k_tp * a.k_omega * a.k_omega;
         Precomputed {
-            inv_m: 1.0 / a.mass,
             g: a.g,
-            half_rho_s: 0.5 * a.rho * a.s,
-            half_c: 0.5 * a.c,
-            half_b: 0.5 * a.b,
-            inv_jy: 1.0 / a.jy,
-            gm: a.gammas(),
-            k_prop: 0.5 * a.rho * a.s_prop * a.c_prop,
-            k_motor2: a.k_motor * a.k_motor,
-            k_torque: a.k_tp * a.k_omega * a.k_omega,
+            inv_m: 1.0 / a.mass,
+            lift: Folded::lon(qs_m, half_c, [a.c_l0, a.c_l_alpha, a.c_l_q, a.c_l_delta_e]),
+            drag: Folded::lon(qs_m, half_c, [a.c_d0, a.c_d_alpha, a.c_d_q, a.c_d_delta_e]),
+            side: Folded::lat(
+                qs_m,
+                half_b,
+                [
+                    a.c_y0,
+                    a.c_y_beta,
+                    a.c_y_p,
+                    a.c_y_r,
+                    a.c_y_delta_a,
+                    a.c_y_delta_r,
+                ],
+            ),
+            pitch: Folded::lon(
+                qs * a.c / a.jy,
+                half_c,
+                [a.c_m0, a.c_m_alpha, a.c_m_q, a.c_m_delta_e],
+            ),
+            roll: Folded::lat(qsb, half_b, combined(gm.g3, gm.g4)),
+            yaw: Folded::lat(qsb, half_b, combined(gm.g4, gm.g8)),
+            prop,
+            prop_motor: prop * a.k_motor * a.k_motor,
+            torque_p: gm.g3 * torque,
+            torque_r: gm.g4 * torque,
+            g1: gm.g1,
+            g2: gm.g2,
+            g5: gm.g5,
+            g6: gm.g6,
+            g7: gm.g7,
         }
     }
+}
+
+/// What the held inputs and environment fix for a whole RK4 step: the
+/// input-dependent parts of every force and moment, computed once per step
+/// instead of once per stage.
+#[derive(Clone, Copy, Debug)]
+struct Held {
+    lift: f64,
+    drag: f64,
+    side: f64,
+    pitch: f64,
+    roll: f64,
+    yaw: f64,
+    /// ½ρ S_prop C_prop (k_motor δt)² / m.
+    thrust: f64,
+    torque_p: f64,
+    torque_r: f64,
+    /// Extra NED force per unit mass, `None` when zero.
+    force: Option<[f64; 3]>,
+    /// Steady NED wind, `None` when calm.
+    wind: Option<[f64; 3]>,
+    gust: [f64; 3],
 }
 
 /// The full 6-DoF plant (model.md §1): parameters plus the environment
@@ -264,24 +438,40 @@ impl FullPlant {
         &self.aircraft
     }
 
-    /// Body-axis air-relative velocity `[ur vr wr]` (model.md §1 air data).
+    /// The steady wind, `None` when calm (the common case skips `Rᵀ w`).
     #[inline(always)]
-    fn relative_velocity(&self, x: &[f64; 12], r: &Matrix3<f64>) -> Vector3<f64> {
-        let vb = Vector3::new(x[3], x[4], x[5]);
-        let w = &self.wind_ned;
-        let gust = Vector3::from(self.gust_body);
-        if w[0] == 0.0 && w[1] == 0.0 && w[2] == 0.0 {
-            vb - gust
-        } else {
-            vb - (r.tr_mul(&Vector3::from(*w)) + gust)
+    fn wind(&self) -> Option<[f64; 3]> {
+        let w = self.wind_ned;
+        (w != [0.0; 3]).then_some(w)
+    }
+
+    /// The per-step constants for inputs `u` and extra force `force_ned`.
+    #[inline(always)]
+    fn held(&self, u: &Inputs, force_ned: &[f64; 3]) -> Held {
+        let k = &self.pre;
+        let dt2 = u.delta_t * u.delta_t;
+        let calm = |v: &[f64; 3]| v.iter().all(|c| *c == 0.0);
+        Held {
+            lift: k.lift.held(u),
+            drag: k.drag.held(u),
+            side: k.side.held(u),
+            pitch: k.pitch.held(u),
+            roll: k.roll.held(u),
+            yaw: k.yaw.held(u),
+            thrust: k.prop_motor * dt2,
+            torque_p: k.torque_p * dt2,
+            torque_r: k.torque_r * dt2,
+            force: (!calm(force_ned)).then(|| force_ned.map(|f| f * k.inv_m)),
+            wind: self.wind(),
+            gust: self.gust_body,
         }
     }
 
     /// True air data `(Va, α, β)` of state `x`.
     pub fn air_data(&self, x: &[f64; 12]) -> (f64, f64, f64) {
-        let r = rotation(x[6], x[7], x[8]);
-        let vr = self.relative_velocity(x, &r);
-        air_data_of(vr.x, vr.y, vr.z)
+        let rot = Rot::of(&Trig::of(x));
+        let [ur, vr, wr] = relative_velocity(x, &rot, &self.wind(), &self.gust_body);
+        air_data_of(ur, vr, wr)
     }
 
     /// The measurement the controller sees: the true state and true air data.
@@ -294,32 +484,26 @@ impl FullPlant {
     /// NED (the scenario disturbance).
     #[inline]
     pub fn derivatives(&self, x: &[f64; 12], u: &Inputs, force_ned: &[f64; 3]) -> [f64; 12] {
-        self.derivatives_with(x, &Trig::of(x), u, force_ned)
+        self.derivatives_with(x, &Trig::of(x), &self.held(u, force_ned))
     }
 
-    /// [`FullPlant::derivatives`] with the Euler angles' sines and cosines given.
+    /// [`FullPlant::derivatives`] with the Euler angles' sines and cosines and
+    /// the per-step constants given (model.md §1, coefficients folded in
+    /// [`Precomputed`]).
     #[inline(always)]
-    fn derivatives_with(
-        &self,
-        x: &[f64; 12],
-        trig: &Trig,
-        u: &Inputs,
-        force_ned: &[f64; 3],
-    ) -> [f64; 12] {
+    fn derivatives_with(&self, x: &[f64; 12], trig: &Trig, h: &Held) -> [f64; 12] {
         let k = &self.pre;
-        let a = &self.aircraft;
-        let gm = &k.gm;
-        let (p, q, rr) = (x[9], x[10], x[11]);
-        let [sf, cf, st, ct, sp, cp] = trig.0;
-        let rot = rotation_sc(sf, cf, st, ct, sp, cp);
-        let vb = Vector3::new(x[3], x[4], x[5]);
+        let [u, v, w] = [x[3], x[4], x[5]];
+        let (p, q, r) = (x[9], x[10], x[11]);
+        let [sf, cf, st, ct, _, _] = trig.0;
+        let rot = Rot::of(trig);
 
-        // Air data.
-        let vrel = self.relative_velocity(x, &rot);
-        let (ur, vr, wr) = (vrel.x, vrel.y, vrel.z);
-        let va2 = ur * ur + vr * vr + wr * wr;
+        // Air data: α = atan2(wr, ur), β = asin(vr/Va), once per stage.
+        let [ur, vr, wr] = relative_velocity(x, &rot, &h.wind, &h.gust);
+        let nxz2 = ur * ur + wr * wr;
+        let va2 = nxz2 + vr * vr;
         let va = va2.sqrt();
-        let nxz = (ur * ur + wr * wr).sqrt();
+        let nxz = nxz2.sqrt();
         let (alpha, ca, sa) = if ur > 0.0 {
             // atan(wr/ur) = atan2(wr, ur) for ur > 0, and cheaper.
             let inv = 1.0 / nxz;
@@ -330,86 +514,59 @@ impl FullPlant {
         } else {
             (0.0, 1.0, 0.0)
         };
-        let (beta, inv_va) = if va > 0.0 {
-            let inv = 1.0 / va;
-            ((vr * inv).clamp(-1.0, 1.0).asin(), inv)
+        let beta = if va > 0.0 {
+            (vr / va).clamp(-1.0, 1.0).asin()
         } else {
-            (0.0, 0.0)
+            0.0
         };
-        let qc = k.half_c * inv_va * q;
-        let pb = k.half_b * inv_va * p;
-        let rb = k.half_b * inv_va * rr;
-        let de = u.delta_e;
-        let (da, dr) = (u.delta_a, u.delta_r);
 
-        // Linear aerodynamic coefficients [3.35–3.56].
-        let cl = a.c_l0 + a.c_l_alpha * alpha + a.c_l_q * qc + a.c_l_delta_e * de;
-        let cd = a.c_d0 + a.c_d_alpha * alpha + a.c_d_q * qc + a.c_d_delta_e * de;
-        let cm = a.c_m0 + a.c_m_alpha * alpha + a.c_m_q * qc + a.c_m_delta_e * de;
-        let cy = a.c_y0
-            + a.c_y_beta * beta
-            + a.c_y_p * pb
-            + a.c_y_r * rb
-            + a.c_y_delta_a * da
-            + a.c_y_delta_r * dr;
-        let cell = a.c_ell0
-            + a.c_ell_beta * beta
-            + a.c_ell_p * pb
-            + a.c_ell_r * rb
-            + a.c_ell_delta_a * da
-            + a.c_ell_delta_r * dr;
-        let cn = a.c_n0
-            + a.c_n_beta * beta
-            + a.c_n_p * pb
-            + a.c_n_r * rb
-            + a.c_n_delta_a * da
-            + a.c_n_delta_r * dr;
-
-        let qs = k.half_rho_s * va2;
-        let dt2 = u.delta_t * u.delta_t;
-        let thrust = k.k_prop * (k.k_motor2 * dt2 - va2);
-        let fe = if force_ned.iter().all(|f| *f == 0.0) {
-            Vector3::zeros()
-        } else {
-            rot.tr_mul(&Vector3::from(*force_ned))
+        // Forces per unit mass and moments (over Γ, Jy): q̄S C = Va² (held +
+        // C_α α) + Va (rate terms), the rate terms' 1/Va folded away.
+        let (vp, vq, vr_) = (va * p, va * q, va * r);
+        let lift = va2 * (h.lift + k.lift.angle * alpha) + k.lift.q * vq;
+        let drag = va2 * (h.drag + k.drag.angle * alpha) + k.drag.q * vq;
+        let pitch = va2 * (h.pitch + k.pitch.angle * alpha) + k.pitch.q * vq;
+        let side = va2 * (h.side + k.side.angle * beta) + (k.side.p * vp + k.side.r * vr_);
+        let roll = va2 * (h.roll + k.roll.angle * beta) + (k.roll.p * vp + k.roll.r * vr_);
+        let yaw = va2 * (h.yaw + k.yaw.angle * beta) + (k.yaw.p * vp + k.yaw.r * vr_);
+        let thrust = h.thrust - k.prop * va2;
+        let [fx, fy, fz] = match &h.force {
+            None => [0.0; 3],
+            Some(f) => rot.tr_mul(*f),
         };
-        let mg = a.mass * k.g;
-        let fx = -mg * st + qs * (-ca * cd + sa * cl) + thrust + fe.x;
-        let fy = mg * ct * sf + qs * cy + fe.y;
-        let fz = mg * ct * cf + qs * (-sa * cd - ca * cl) + fe.z;
-        let l = qs * a.b * cell - k.k_torque * dt2;
-        let ma = qs * a.c * cm;
-        let n = qs * a.b * cn;
+        let (gct, g) = (k.g * ct, k.g);
 
-        let pos = rot * vb;
+        let pos = rot.mul([u, v, w]);
         let inv_ct = 1.0 / ct;
-        let tt = st * inv_ct;
+        let qr = q * sf + r * cf;
         [
-            pos.x,
-            pos.y,
-            pos.z,
-            rr * x[4] - q * x[5] + fx * k.inv_m,
-            p * x[5] - rr * x[3] + fy * k.inv_m,
-            q * x[3] - p * x[4] + fz * k.inv_m,
-            p + q * sf * tt + rr * cf * tt,
-            q * cf - rr * sf,
-            (q * sf + rr * cf) * inv_ct,
-            gm.g1 * p * q - gm.g2 * q * rr + gm.g3 * l + gm.g4 * n,
-            gm.g5 * p * rr - gm.g6 * (p * p - rr * rr) + ma * k.inv_jy,
-            gm.g7 * p * q - gm.g1 * q * rr + gm.g4 * l + gm.g8 * n,
+            pos[0],
+            pos[1],
+            pos[2],
+            r * v - q * w + (-g * st + (sa * lift - ca * drag) + thrust + fx),
+            p * w - r * u + (gct * sf + side + fy),
+            q * u - p * v + (gct * cf - (sa * drag + ca * lift) + fz),
+            p + qr * (st * inv_ct),
+            q * cf - r * sf,
+            qr * inv_ct,
+            k.g1 * p * q - k.g2 * q * r + (roll - h.torque_p),
+            k.g5 * p * r - k.g6 * (p * p - r * r) + pitch,
+            k.g7 * p * q - k.g1 * q * r + (yaw - h.torque_r),
         ]
     }
 
     /// One RK4 step of length `dt`, inputs and force held over the step.
-    /// The stages' angle sines and cosines come from those at `x` by the
+    /// The input-dependent constants are folded once per step, and the
+    /// stages' angle sines and cosines come from those at `x` by the
     /// addition theorem (the stage increments are small): 3 `sin_cos` calls
     /// per step instead of 12.
     #[inline]
     pub fn step(&self, x: &[f64; 12], u: &Inputs, force_ned: &[f64; 3], dt: f64) -> [f64; 12] {
         let base = Trig::of(x);
+        let held = self.held(u, force_ned);
         rk4_step(x, dt, |y| {
             let trig = base.shifted([y[6] - x[6], y[7] - x[7], y[8] - x[8]]);
-            self.derivatives_with(y, &trig, u, force_ned)
+            self.derivatives_with(y, &trig, &held)
         })
     }
 
@@ -493,6 +650,22 @@ impl FullPlant {
     }
 }
 
+/// Body-axis air-relative velocity `[ur vr wr]` (model.md §1 air data).
+#[inline(always)]
+fn relative_velocity(x: &[f64; 12], rot: &Rot, wind: &Option<[f64; 3]>, g: &[f64; 3]) -> [f64; 3] {
+    match wind {
+        None => [x[3] - g[0], x[4] - g[1], x[5] - g[2]],
+        Some(w) => {
+            let wb = rot.tr_mul(*w);
+            [
+                x[3] - (wb[0] + g[0]),
+                x[4] - (wb[1] + g[1]),
+                x[5] - (wb[2] + g[2]),
+            ]
+        }
+    }
+}
+
 /// `[sin φ, cos φ, sin θ, cos θ, sin ψ, cos ψ]`.
 #[derive(Clone, Copy, Debug)]
 struct Trig([f64; 6]);
@@ -507,31 +680,41 @@ impl Trig {
     }
 
     /// The sines and cosines of the angles plus `d` (exact differences of
-    /// nearby floats): addition theorem with Taylor series of sin d, cos d,
-    /// truncation < 1e-18 for |d| ≤ 0.1; larger steps call `sin_cos`.
+    /// nearby floats): addition theorem with Taylor series of sin d and
+    /// cos d − 1 (truncation < 1e-18 for |d| ≤ 0.1, coefficients as constant
+    /// reciprocals so no division); larger steps call `sin_cos`.
     #[inline(always)]
     fn shifted(&self, d: [f64; 3]) -> Trig {
+        const S3: f64 = -1.0 / 6.0;
+        const S5: f64 = 1.0 / 120.0;
+        const S7: f64 = -1.0 / 5040.0;
+        const S9: f64 = 1.0 / 362880.0;
+        const C2: f64 = -0.5;
+        const C4: f64 = 1.0 / 24.0;
+        const C6: f64 = -1.0 / 720.0;
+        const C8: f64 = 1.0 / 40320.0;
+        const C10: f64 = -1.0 / 3628800.0;
         let mut out = [0.0; 6];
         for i in 0..3 {
             let (s0, c0) = (self.0[2 * i], self.0[2 * i + 1]);
             let di = d[i];
-            let (sd, cd) = if di == 0.0 {
-                (0.0, 1.0)
-            } else if di.abs() <= 0.1 {
+            if di == 0.0 {
+                out[2 * i] = s0;
+                out[2 * i + 1] = c0;
+                continue;
+            }
+            // sin d and cos d − 1.
+            let (sd, cm1) = if di.abs() <= 0.1 {
                 let d2 = di * di;
-                let sd = di
-                    * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))));
-                let cd = 1.0
-                    - d2 / 2.0
-                        * (1.0
-                            - d2 / 12.0
-                                * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0 * (1.0 - d2 / 90.0))));
-                (sd, cd)
+                let sd = di + di * d2 * (S3 + d2 * (S5 + d2 * (S7 + d2 * S9)));
+                let cm1 = d2 * (C2 + d2 * (C4 + d2 * (C6 + d2 * (C8 + d2 * C10))));
+                (sd, cm1)
             } else {
-                di.sin_cos()
+                let (sd, cd) = di.sin_cos();
+                (sd, cd - 1.0)
             };
-            out[2 * i] = s0 * cd + c0 * sd;
-            out[2 * i + 1] = c0 * cd - s0 * sd;
+            out[2 * i] = s0 + (c0 * sd + s0 * cm1);
+            out[2 * i + 1] = c0 + (c0 * cm1 - s0 * sd);
         }
         Trig(out)
     }

@@ -1,7 +1,9 @@
 //! Fixed-step classical Runge–Kutta (model.md §1: RK4, inputs held over each step).
 
 /// One RK4 step of `x' = f(x)` over `dt`; the caller holds its inputs constant
-/// inside `f` for the whole step.
+/// inside `f` for the whole step. The four stages share one call site of `f`,
+/// so the compiler inlines a large right-hand side once instead of calling it
+/// four times (same arithmetic as the textbook unrolled form).
 #[inline(always)]
 pub fn rk4_step<const N: usize>(
     x: &[f64; N],
@@ -9,21 +11,19 @@ pub fn rk4_step<const N: usize>(
     mut f: impl FnMut(&[f64; N]) -> [f64; N],
 ) -> [f64; N] {
     let h2 = 0.5 * dt;
-    let k1 = f(x);
-    let mut y = [0.0; N];
-    for i in 0..N {
-        y[i] = x[i] + h2 * k1[i];
+    let offsets = [h2, h2, dt];
+    let mut k = [[0.0; N]; 4];
+    let mut y = *x;
+    for s in 0..4 {
+        k[s] = f(&y);
+        if s < 3 {
+            for i in 0..N {
+                y[i] = x[i] + offsets[s] * k[s][i];
+            }
+        }
     }
-    let k2 = f(&y);
-    for i in 0..N {
-        y[i] = x[i] + h2 * k2[i];
-    }
-    let k3 = f(&y);
-    for i in 0..N {
-        y[i] = x[i] + dt * k3[i];
-    }
-    let k4 = f(&y);
     let h6 = dt / 6.0;
+    let [k1, k2, k3, k4] = k;
     let mut out = [0.0; N];
     for i in 0..N {
         out[i] = x[i] + h6 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
