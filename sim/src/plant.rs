@@ -521,20 +521,29 @@ impl FullPlant {
         };
 
         // Forces per unit mass and moments (over Γ, Jy): q̄S C = Va² (held +
-        // C_α α) + Va (rate terms), the rate terms' 1/Va folded away.
+        // C_α α) + Va (rate terms), the rate terms' 1/Va folded away. Each
+        // sum adds its α or β term last: those come from atan/asin, the
+        // slowest link of the chain from one RK4 stage to the next.
         let (vp, vq, vr_) = (va * p, va * q, va * r);
-        let lift = va2 * (h.lift + k.lift.angle * alpha) + k.lift.q * vq;
-        let drag = va2 * (h.drag + k.drag.angle * alpha) + k.drag.q * vq;
-        let pitch = va2 * (h.pitch + k.pitch.angle * alpha) + k.pitch.q * vq;
-        let side = va2 * (h.side + k.side.angle * beta) + (k.side.p * vp + k.side.r * vr_);
-        let roll = va2 * (h.roll + k.roll.angle * beta) + (k.roll.p * vp + k.roll.r * vr_);
-        let yaw = va2 * (h.yaw + k.yaw.angle * beta) + (k.yaw.p * vp + k.yaw.r * vr_);
+        let lift0 = va2 * h.lift + k.lift.q * vq;
+        let drag0 = va2 * h.drag + k.drag.q * vq;
+        let (lift_a, drag_a) = (va2 * k.lift.angle, va2 * k.drag.angle);
         let thrust = h.thrust - k.prop * va2;
         let [fx, fy, fz] = match &h.force {
             None => [0.0; 3],
             Some(f) => rot.tr_mul(*f),
         };
-        let (gct, g) = (k.g * ct, k.g);
+        let gct = k.g * ct;
+        // Body x and z aerodynamic force: (sα C_L − cα C_D, −sα C_D − cα C_L).
+        let ax = (sa * lift0 - ca * drag0) + (sa * lift_a - ca * drag_a) * alpha;
+        let az = (sa * drag0 + ca * lift0) + (sa * drag_a + ca * lift_a) * alpha;
+        let beta_term =
+            |c: &Folded, held: f64| (va2 * held + (c.p * vp + c.r * vr_), va2 * c.angle);
+        let (side0, side_b) = beta_term(&k.side, h.side);
+        let (roll0, roll_b) = beta_term(&k.roll, h.roll);
+        let (yaw0, yaw_b) = beta_term(&k.yaw, h.yaw);
+        let pitch0 = va2 * h.pitch + k.pitch.q * vq;
+        let pitch_a = va2 * k.pitch.angle;
 
         let pos = rot.mul([u, v, w]);
         let inv_ct = 1.0 / ct;
@@ -543,15 +552,15 @@ impl FullPlant {
             pos[0],
             pos[1],
             pos[2],
-            r * v - q * w + (-g * st + (sa * lift - ca * drag) + thrust + fx),
-            p * w - r * u + (gct * sf + side + fy),
-            q * u - p * v + (gct * cf - (sa * drag + ca * lift) + fz),
+            (r * v - q * w + (thrust - k.g * st + fx)) + ax,
+            (p * w - r * u + (gct * sf + fy + side0)) + side_b * beta,
+            (q * u - p * v + (gct * cf + fz)) - az,
             p + qr * (st * inv_ct),
             q * cf - r * sf,
             qr * inv_ct,
-            k.g1 * p * q - k.g2 * q * r + (roll - h.torque_p),
-            k.g5 * p * r - k.g6 * (p * p - r * r) + pitch,
-            k.g7 * p * q - k.g1 * q * r + (yaw - h.torque_r),
+            (k.g1 * p * q - k.g2 * q * r + (roll0 - h.torque_p)) + roll_b * beta,
+            (k.g5 * p * r - k.g6 * (p * p - r * r) + pitch0) + pitch_a * alpha,
+            (k.g7 * p * q - k.g1 * q * r + (yaw0 - h.torque_r)) + yaw_b * beta,
         ]
     }
 
@@ -999,5 +1008,207 @@ mod order_tests {
             (r1 - 16.0).abs() < 2.0 && (r2 - 16.0).abs() < 2.0,
             "ratios {r1} {r2}"
         );
+    }
+}
+
+#[cfg(test)]
+mod folded_tests {
+    use super::*;
+
+    /// model.md §1 written out plainly (no folding, nalgebra), the check on
+    /// the folded hot derivative.
+    fn plain(plant: &FullPlant, x: &[f64; 12], u: &Inputs, f_ned: &[f64; 3]) -> [f64; 12] {
+        let a = plant.aircraft();
+        let g = a.gammas();
+        let r = rotation(x[6], x[7], x[8]);
+        let vb = Vector3::new(x[3], x[4], x[5]);
+        let vrel =
+            vb - (r.transpose() * Vector3::from(plant.wind_ned) + Vector3::from(plant.gust_body));
+        let (va, al, be) = air_data_of(vrel.x, vrel.y, vrel.z);
+        let (p, q, rr) = (x[9], x[10], x[11]);
+        let (qc, pb, rb) = (
+            a.c / (2.0 * va) * q,
+            a.b / (2.0 * va) * p,
+            a.b / (2.0 * va) * rr,
+        );
+        let (de, da, dr) = (u.delta_e, u.delta_a, u.delta_r);
+        let cl = a.c_l0 + a.c_l_alpha * al + a.c_l_q * qc + a.c_l_delta_e * de;
+        let cd = a.c_d0 + a.c_d_alpha * al + a.c_d_q * qc + a.c_d_delta_e * de;
+        let cm = a.c_m0 + a.c_m_alpha * al + a.c_m_q * qc + a.c_m_delta_e * de;
+        let lat = |c: [f64; 6]| c[0] + c[1] * be + c[2] * pb + c[3] * rb + c[4] * da + c[5] * dr;
+        let cy = lat([
+            a.c_y0,
+            a.c_y_beta,
+            a.c_y_p,
+            a.c_y_r,
+            a.c_y_delta_a,
+            a.c_y_delta_r,
+        ]);
+        let cell = lat([
+            a.c_ell0,
+            a.c_ell_beta,
+            a.c_ell_p,
+            a.c_ell_r,
+            a.c_ell_delta_a,
+            a.c_ell_delta_r,
+        ]);
+        let cn = lat([
+            a.c_n0,
+            a.c_n_beta,
+            a.c_n_p,
+            a.c_n_r,
+            a.c_n_delta_a,
+            a.c_n_delta_r,
+        ]);
+        let qs = 0.5 * a.rho * va * va * a.s;
+        let (sa, ca) = al.sin_cos();
+        let (st, ct) = x[7].sin_cos();
+        let (sf, cf) = x[6].sin_cos();
+        let mg = a.mass * a.g;
+        let fe = r.transpose() * Vector3::from(*f_ned);
+        let fx = -mg * st + qs * (-ca * cd + sa * cl) + a.thrust(u.delta_t, va) + fe.x;
+        let fy = mg * ct * sf + qs * cy + fe.y;
+        let fz = mg * ct * cf + qs * (-sa * cd - ca * cl) + fe.z;
+        let kt = a.k_tp * a.k_omega * u.delta_t;
+        let l = qs * a.b * cell - kt * a.k_omega * u.delta_t;
+        let (ma, n) = (qs * a.c * cm, qs * a.b * cn);
+        let pos = r * vb;
+        let m = a.mass;
+        [
+            pos.x,
+            pos.y,
+            pos.z,
+            rr * x[4] - q * x[5] + fx / m,
+            p * x[5] - rr * x[3] + fy / m,
+            q * x[3] - p * x[4] + fz / m,
+            p + q * sf * st / ct + rr * cf * st / ct,
+            q * cf - rr * sf,
+            (q * sf + rr * cf) / ct,
+            g.g1 * p * q - g.g2 * q * rr + g.g3 * l + g.g4 * n,
+            g.g5 * p * rr - g.g6 * (p * p - rr * rr) + ma / a.jy,
+            g.g7 * p * q - g.g1 * q * rr + g.g4 * l + g.g8 * n,
+        ]
+    }
+
+    /// Every coefficient live (the Aerosonde zeros C_Lq, C_Dq, C_Y0, C_Yp,
+    /// k_Tp… made non-zero) so a folding slip in any term shows.
+    fn busy() -> Aircraft {
+        let mut a = Aircraft::aerosonde();
+        a.c_l_q = 7.95;
+        a.c_d_q = 0.4;
+        a.c_d_delta_e = 0.05;
+        a.c_y0 = 0.01;
+        a.c_y_p = 0.07;
+        a.c_y_r = 0.11;
+        a.c_y_delta_a = 0.02;
+        a.c_ell0 = 0.003;
+        a.c_n0 = -0.002;
+        a.k_tp = 1e-4;
+        a.k_omega = 30.0;
+        a
+    }
+
+    fn states() -> [[f64; 12]; 3] {
+        [
+            [
+                1.0, 2.0, -50.0, 19.0, 1.5, 2.5, 0.3, 0.15, -2.0, 0.2, -0.1, 0.3,
+            ],
+            [
+                0.0, 0.0, 0.0, 14.0, -3.0, 4.0, -0.8, -0.4, 3.0, -1.0, 0.6, -0.2,
+            ],
+            [
+                5.0, -5.0, -10.0, -2.0, 0.5, 9.0, 1.2, 1.1, 0.5, 0.0, 0.0, 0.0,
+            ],
+        ]
+    }
+
+    #[test]
+    fn folded_derivative_matches_model() {
+        let u = Inputs {
+            delta_e: -0.1,
+            delta_a: 0.05,
+            delta_r: -0.03,
+            delta_t: 0.6,
+        };
+        let base = FullPlant::new(busy());
+        let envs = [
+            base,
+            base.with_wind([3.0, -2.0, 0.5]),
+            base.with_gust([0.5, 1.0, -0.7]),
+            base.with_wind([-4.0, 1.0, 0.0]).with_gust([0.0, -0.3, 0.2]),
+        ];
+        for plant in &envs {
+            for f in [[0.0; 3], [10.0, -5.0, 20.0]] {
+                for x in &states() {
+                    let got = plant.derivatives(x, &u, &f);
+                    let want = plain(plant, x, &u, &f);
+                    for i in 0..12 {
+                        let tol = 1e-12 * (1.0 + want[i].abs());
+                        assert!(
+                            (got[i] - want[i]).abs() <= tol,
+                            "i={i} {} vs {} (wind {:?}, gust {:?}, f {f:?})",
+                            got[i],
+                            want[i],
+                            plant.wind_ned,
+                            plant.gust_body
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    /// The calm-air and no-force fast paths agree with the general paths
+    /// (taken for a wind or force too small to matter) to rounding.
+    #[test]
+    fn fast_paths_match_general_paths() {
+        let calm = FullPlant::new(busy());
+        let breeze = calm.with_wind([1e-300, 0.0, 0.0]);
+        let u = Inputs {
+            delta_e: -0.1,
+            delta_a: 0.05,
+            delta_r: -0.03,
+            delta_t: 0.6,
+        };
+        for x in &states() {
+            let fast = calm.step(x, &u, &[0.0; 3], 0.01);
+            for (plant, f) in [(breeze, [0.0; 3]), (calm, [0.0, 0.0, 1e-300])] {
+                let general = plant.step(x, &u, &f, 0.01);
+                for i in 0..12 {
+                    assert!(
+                        (fast[i] - general[i]).abs() <= 1e-14 * (1.0 + fast[i].abs()),
+                        "i={i}"
+                    );
+                }
+            }
+        }
+    }
+
+    /// `step` is the classical RK4 of `derivatives` (the stage trig shift and
+    /// per-step folding change nothing beyond rounding).
+    #[test]
+    fn step_is_rk4_of_derivatives() {
+        let plant = FullPlant::new(busy()).with_wind([2.0, 1.0, -0.5]);
+        let u = Inputs {
+            delta_e: 0.02,
+            delta_a: -0.04,
+            delta_r: 0.01,
+            delta_t: 0.4,
+        };
+        let f = [3.0, 0.0, -2.0];
+        for x in &states() {
+            for dt in [0.001, 0.01, 0.1] {
+                let got = plant.step(x, &u, &f, dt);
+                let want = crate::rk4::rk4_step(x, dt, |y| plant.derivatives(y, &u, &f));
+                for i in 0..12 {
+                    assert!(
+                        (got[i] - want[i]).abs() <= 1e-13 * (1.0 + want[i].abs()),
+                        "dt={dt} i={i} {} vs {}",
+                        got[i],
+                        want[i]
+                    );
+                }
+            }
+        }
     }
 }
