@@ -98,7 +98,7 @@ impl AerosondeFsmc {
         r: &::fsmc_runtime::Reference,
         dt: f64,
     ) -> ::fsmc_runtime::Command {
-        use ::fsmc_runtime::{fuzzy, math};
+        use ::fsmc_runtime::math;
         // Constants folded from the plant coefficients and the spec (exact literals)
         // Mass m [kg].
         const MASS: f64 = 13.5;
@@ -226,28 +226,6 @@ impl AerosondeFsmc {
         const TWO_OVER_RHO_SPROP_CPROP: f64 = 7.780159457480145;
         // 1/k_motor [s/m].
         const INV_K_MOTOR: f64 = 0.0125;
-        // Input term peaks (complementary partition: centre of average is piecewise linear through them).
-        const SEVEN_KNOTS: [f64; 7] = [
-            -1.0,
-            -0.6666666666666666,
-            -0.3333333333333333,
-            0.0,
-            0.3333333333333333,
-            0.6666666666666666,
-            1.0,
-        ];
-        // Consequent peaks of the rule of each input term.
-        const SEVEN_VALUES: [f64; 7] = [
-            -1.0,
-            -0.6666666666666666,
-            -0.3333333333333333,
-            0.0,
-            0.3333333333333333,
-            0.6666666666666666,
-            1.0,
-        ];
-        // Slopes between consecutive knots.
-        const SEVEN_SLOPES: [f64; 6] = [1.0, 1.0, 1.0, 1.0, 1.0, 1.0];
         // Input validation: every input finite and not absurd, dt > 0 (else hold the last good command)
         let input_ok = (math::abs(x.pn) <= POSITION_BOUND)
             & (math::abs(x.pe) <= POSITION_BOUND) & (math::abs(x.pd) <= POSITION_BOUND)
@@ -332,33 +310,18 @@ impl AerosondeFsmc {
         // North (x) force U_x = m (a_d − c ė) − d̂ − k σ(s), model.md §3.2 (eqs. 4.31–4.34 corrected)
         let u_x_eq = MASS * (r.acceleration[0] - SLOPE_X * e_x_dot);
         let x_x = math::clamp(s_x * INV_FUZZY_SCALE_X, SEVEN_INPUT_MIN, SEVEN_INPUT_MAX);
-        let sigma_x = fuzzy::piecewise_linear(
-            x_x,
-            &SEVEN_KNOTS,
-            &SEVEN_VALUES,
-            &SEVEN_SLOPES,
-        );
-        let u_x = u_x_eq - GAIN_X * sigma_x;
+        // Rule base `seven` is the identity on its universe: σ = F(x) = x
+        let u_x = u_x_eq - GAIN_X * x_x;
         // East (y) force U_y = m (a_d − c ė) − d̂ − k σ(s), model.md §3.2 (eqs. 4.31–4.34 corrected)
         let u_y_eq = MASS * (r.acceleration[1] - SLOPE_Y * e_y_dot);
         let x_y = math::clamp(s_y * INV_FUZZY_SCALE_Y, SEVEN_INPUT_MIN, SEVEN_INPUT_MAX);
-        let sigma_y = fuzzy::piecewise_linear(
-            x_y,
-            &SEVEN_KNOTS,
-            &SEVEN_VALUES,
-            &SEVEN_SLOPES,
-        );
-        let u_y = u_y_eq - GAIN_Y * sigma_y;
+        // Rule base `seven` is the identity on its universe: σ = F(x) = x
+        let u_y = u_y_eq - GAIN_Y * x_y;
         // Down (z) force U_z = m (a_d − c ė) − d̂ − k σ(s), model.md §3.2 (eqs. 4.31–4.34 corrected)
         let u_z_eq = MASS * (r.acceleration[2] - SLOPE_Z * e_z_dot);
         let x_z = math::clamp(s_z * INV_FUZZY_SCALE_Z, SEVEN_INPUT_MIN, SEVEN_INPUT_MAX);
-        let sigma_z = fuzzy::piecewise_linear(
-            x_z,
-            &SEVEN_KNOTS,
-            &SEVEN_VALUES,
-            &SEVEN_SLOPES,
-        );
-        let u_z = u_z_eq - GAIN_Z * sigma_z;
+        // Rule base `seven` is the identity on its universe: σ = F(x) = x
+        let u_z = u_z_eq - GAIN_Z * x_z;
         let psi_d_prev = if prev_started { prev_psi_d_raw } else { x.psi };
         // Allocation, lift-based (model.md §3.4): specific force f = U/m − g_e, split along the velocity
         let f_n = u_x * INV_MASS;
@@ -511,13 +474,8 @@ impl AerosondeFsmc {
             SEVEN_INPUT_MIN,
             SEVEN_INPUT_MAX,
         );
-        let sigma_roll = fuzzy::piecewise_linear(
-            x_roll,
-            &SEVEN_KNOTS,
-            &SEVEN_VALUES,
-            &SEVEN_SLOPES,
-        );
-        let delta_a_raw = delta_a_eq - GAIN_ROLL * sigma_roll;
+        // Rule base `seven` is the identity on its universe: σ = F(x) = x
+        let delta_a_raw = delta_a_eq - GAIN_ROLL * x_roll;
         // Pitch surface s = ė + c e, model.md §3.5
         let e_theta = x.theta - theta_d;
         let e_theta_dot = theta_dot - theta_d_dot;
@@ -530,13 +488,8 @@ impl AerosondeFsmc {
             SEVEN_INPUT_MIN,
             SEVEN_INPUT_MAX,
         );
-        let sigma_pitch = fuzzy::piecewise_linear(
-            x_pitch,
-            &SEVEN_KNOTS,
-            &SEVEN_VALUES,
-            &SEVEN_SLOPES,
-        );
-        let delta_e_raw = delta_e_eq - GAIN_PITCH * sigma_pitch;
+        // Rule base `seven` is the identity on its universe: σ = F(x) = x
+        let delta_e_raw = delta_e_eq - GAIN_PITCH * x_pitch;
         // Yaw surface s = ė + c e, model.md §3.5 (yaw error wrapped to (−π, π])
         let e_psi = math::wrap_pi(x.psi - psi_d);
         let e_psi_dot = psi_dot - psi_d_dot;
@@ -549,13 +502,8 @@ impl AerosondeFsmc {
             SEVEN_INPUT_MIN,
             SEVEN_INPUT_MAX,
         );
-        let sigma_yaw = fuzzy::piecewise_linear(
-            x_yaw,
-            &SEVEN_KNOTS,
-            &SEVEN_VALUES,
-            &SEVEN_SLOPES,
-        );
-        let delta_r_raw = delta_r_eq - GAIN_YAW * sigma_yaw;
+        // Rule base `seven` is the identity on its universe: σ = F(x) = x
+        let delta_r_raw = delta_r_eq - GAIN_YAW * x_yaw;
         // Saturation after the law (model.md §3.6, Table 4.2)
         let thrust = math::clamp(u1_3, THRUST_MIN, THRUST_MAX);
         let delta_a = math::clamp(delta_a_raw, AILERON_MIN, AILERON_MAX);

@@ -89,7 +89,7 @@ impl AerosondeSmcTanhThesis {
         r: &::fsmc_runtime::Reference,
         dt: f64,
     ) -> ::fsmc_runtime::Command {
-        use ::fsmc_runtime::{fuzzy, math};
+        use ::fsmc_runtime::math;
         // Constants folded from the plant coefficients and the spec (exact literals)
         // Mass m [kg].
         const MASS: f64 = 13.5;

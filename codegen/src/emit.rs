@@ -317,9 +317,21 @@ impl<'p> Emitter<'p> {
 
     fn step_body(&mut self) -> TokenStream {
         let mut out = TokenStream::new();
-        out.extend(quote!(
-            use ::fsmc_runtime::{fuzzy, math};
-        ));
+        // Import only what the body calls, so generated code has no unused imports.
+        if self
+            .prog
+            .insts
+            .iter()
+            .any(|i| matches!(i.op, Op::Fuzzy(..)))
+        {
+            out.extend(quote!(
+                use ::fsmc_runtime::{fuzzy, math};
+            ));
+        } else {
+            out.extend(quote!(
+                use ::fsmc_runtime::math;
+            ));
+        }
         out.extend(
             self.comment(
                 "Constants folded from the plant coefficients and the spec (exact literals)",

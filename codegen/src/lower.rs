@@ -1545,6 +1545,15 @@ impl<'m> Lw<'m> {
                 let x = self.mul(s, sc);
                 let x = self.clamp(x, lo, hi);
                 let x = self.name(x, &format!("x_{n}"));
+                if is_identity(rb) {
+                    // F(x) = x exactly on the universe (model.md §3.7; lint W002):
+                    // the clamped input is the defuzzified output, no table needed.
+                    self.comment(&format!(
+                        "Rule base `{}` is the identity on its universe: σ = F(x) = x",
+                        rb.name
+                    ));
+                    return Ok(self.name(x, &format!("sigma_{n}")));
+                }
                 let call = self.fuzzy_call(rb)?;
                 let f = self.push(Op::Fuzzy(call, x), Ty::F64);
                 self.name(f, &format!("sigma_{n}"))
@@ -1634,6 +1643,25 @@ impl<'m> Lw<'m> {
             }
         })
     }
+}
+
+/// True when centre of average over a complementary input partition maps
+/// every input term's peak to itself and the universe ends at the end peaks:
+/// then F is piecewise linear through (b_i, b_i), i.e. F(x) = x on the
+/// (clamped) universe.
+fn is_identity(rb: &RuleBase) -> bool {
+    let input: Vec<[f64; 3]> = rb.input.terms.iter().map(|t| [t.a, t.b, t.c]).collect();
+    let (lo, hi) = (rb.input.range.min, rb.input.range.max);
+    rb.defuzzifier == Defuzzifier::CenterOfAverage
+        && complementary(&input, lo, hi)
+        && input.first().is_some_and(|t| t[1] == lo)
+        && input.last().is_some_and(|t| t[1] == hi)
+        && rb.rules.len() == input.len()
+        && rb
+            .rules
+            .iter()
+            .zip(&input)
+            .all(|(&o, t)| rb.output.terms.get(o).is_some_and(|c| c.b == t[1]))
 }
 
 fn axis_word(c: Channel) -> &'static str {

@@ -86,6 +86,10 @@ pub fn sign(x: f64) -> f64 {
 #[inline]
 pub fn wrap_pi(x: f64) -> f64 {
     const TWO_PI: f64 = 2.0 * core::f64::consts::PI;
+    // Already in range (the usual case): exactly x, and no floor.
+    if x > -core::f64::consts::PI && x <= core::f64::consts::PI {
+        return x;
+    }
     let mut y = x - TWO_PI * libm::floor((x + core::f64::consts::PI) / TWO_PI);
     // floor puts y in [−π, π); move −π to +π.
     if y <= -core::f64::consts::PI {
