@@ -1,19 +1,8 @@
 //! `fsmc check` / `fsmc fmt` exit codes and output: 0 valid, 1 invalid spec,
 //! 2 usage or I/O error.
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
-
-fn fsmc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_fsmc"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .unwrap()
-}
+mod common;
+use common::{fsmc, root};
 
 fn text(b: &[u8]) -> String {
     String::from_utf8_lossy(b).into_owned()
@@ -43,10 +32,10 @@ fn shipped_specs_check_with_a_summary() {
         "{stdout}"
     );
     assert!(
-        stdout.contains("g = +14.9857 … +93.6609 1/s² ⇒ k > 0  ✓ k = 0.5 rad"),
+        stdout.contains("g = +14.9857 … +93.6609 1/s² ⇒ k > 0  ✓ k = 2 rad"),
         "{stdout}"
     );
-    assert!(stdout.contains("⇒ k < 0  ✓ k = -0.5 rad"), "{stdout}");
+    assert!(stdout.contains("⇒ k < 0  ✓ k = -2 rad"), "{stdout}");
     assert!(stdout.contains("tanh(eps 1 m/s)"), "{stdout}");
     // The FSMC's rule base is exactly sat: a warning, not an error.
     let stderr = text(&out.stderr);

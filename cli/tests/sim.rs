@@ -1,19 +1,9 @@
 //! `fsmc sim` / `fsmc compare` end to end: exit codes, JSON, outputs, user
 //! trajectories and bad input.
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
-
-fn fsmc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_fsmc"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .unwrap()
-}
+mod common;
+use common::fsmc;
 
 fn json(out: &Output) -> serde_json::Value {
     serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
