@@ -396,9 +396,24 @@ struct Held {
     torque_r: f64,
     /// Extra NED force per unit mass, `None` when zero.
     force: Option<[f64; 3]>,
-    /// Steady NED wind, `None` when calm.
+    /// Steady NED wind and body gust, `None` when zero.
     wind: Option<[f64; 3]>,
-    gust: [f64; 3],
+    gust: Option<[f64; 3]>,
+}
+
+/// The body of [`FullPlant::step`], a macro so that the RK4 stage closure is
+/// defined inside each compiled variant (a closure inherits its enclosing
+/// function's target features, and only then inlines into it).
+macro_rules! step_body {
+    ($plant:expr, $x:expr, $u:expr, $force:expr, $dt:expr) => {{
+        let (plant, x) = ($plant, $x);
+        let base = Trig::of(x);
+        let held = plant.held($u, $force);
+        rk4_step(x, $dt, |y| {
+            let trig = base.shifted([y[6] - x[6], y[7] - x[7], y[8] - x[8]]);
+            plant.derivatives_with(y, &trig, &held)
+        })
+    }};
 }
 
 /// The full 6-DoF plant (model.md §1): parameters plus the environment
@@ -445,6 +460,13 @@ impl FullPlant {
         (w != [0.0; 3]).then_some(w)
     }
 
+    /// The gust, `None` when zero.
+    #[inline(always)]
+    fn gust(&self) -> Option<[f64; 3]> {
+        let g = self.gust_body;
+        (g != [0.0; 3]).then_some(g)
+    }
+
     /// The per-step constants for inputs `u` and extra force `force_ned`.
     #[inline(always)]
     fn held(&self, u: &Inputs, force_ned: &[f64; 3]) -> Held {
@@ -463,14 +485,14 @@ impl FullPlant {
             torque_r: k.torque_r * dt2,
             force: (!calm(force_ned)).then(|| force_ned.map(|f| f * k.inv_m)),
             wind: self.wind(),
-            gust: self.gust_body,
+            gust: self.gust(),
         }
     }
 
     /// True air data `(Va, α, β)` of state `x`.
     pub fn air_data(&self, x: &[f64; 12]) -> (f64, f64, f64) {
         let rot = Rot::of(&Trig::of(x));
-        let [ur, vr, wr] = relative_velocity(x, &rot, &self.wind(), &self.gust_body);
+        let [ur, vr, wr] = relative_velocity(x, &rot, &self.wind(), &self.gust());
         air_data_of(ur, vr, wr)
     }
 
@@ -571,12 +593,27 @@ impl FullPlant {
     /// per step instead of 12.
     #[inline]
     pub fn step(&self, x: &[f64; 12], u: &Inputs, force_ned: &[f64; 3], dt: f64) -> [f64; 12] {
-        let base = Trig::of(x);
-        let held = self.held(u, force_ned);
-        rk4_step(x, dt, |y| {
-            let trig = base.shifted([y[6] - x[6], y[7] - x[7], y[8] - x[8]]);
-            self.derivatives_with(y, &trig, &held)
-        })
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked just above).
+            return unsafe { self.step_avx2(x, u, force_ned, dt) };
+        }
+        self.step_generic(x, u, force_ned, dt)
+    }
+
+    /// [`FullPlant::step`] compiled for AVX2 (VEX three-operand encoding,
+    /// ≈ 15 % faster). Bit-identical to [`FullPlant::step_generic`]: the
+    /// same IEEE operations in the same order (Rust never fuses a multiply
+    /// and an add on its own), only encoded differently.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn step_avx2(&self, x: &[f64; 12], u: &Inputs, force_ned: &[f64; 3], dt: f64) -> [f64; 12] {
+        step_body!(self, x, u, force_ned, dt)
+    }
+
+    #[inline(always)]
+    fn step_generic(&self, x: &[f64; 12], u: &Inputs, force_ned: &[f64; 3], dt: f64) -> [f64; 12] {
+        step_body!(self, x, u, force_ned, dt)
     }
 
     /// Wings-level, constant-altitude trim at airspeed `va` (no wind), heading
@@ -659,17 +696,26 @@ impl FullPlant {
     }
 }
 
-/// Body-axis air-relative velocity `[ur vr wr]` (model.md §1 air data).
+/// Body-axis air-relative velocity `[ur vr wr]` (model.md §1 air data);
+/// `None` skips a zero wind or gust.
 #[inline(always)]
-fn relative_velocity(x: &[f64; 12], rot: &Rot, wind: &Option<[f64; 3]>, g: &[f64; 3]) -> [f64; 3] {
-    match wind {
-        None => [x[3] - g[0], x[4] - g[1], x[5] - g[2]],
-        Some(w) => {
+fn relative_velocity(
+    x: &[f64; 12],
+    rot: &Rot,
+    wind: &Option<[f64; 3]>,
+    gust: &Option<[f64; 3]>,
+) -> [f64; 3] {
+    let vb = [x[3], x[4], x[5]];
+    match (wind, gust) {
+        (None, None) => vb,
+        (None, Some(g)) => [vb[0] - g[0], vb[1] - g[1], vb[2] - g[2]],
+        (Some(w), g) => {
             let wb = rot.tr_mul(*w);
+            let g = g.unwrap_or([0.0; 3]);
             [
-                x[3] - (wb[0] + g[0]),
-                x[4] - (wb[1] + g[1]),
-                x[5] - (wb[2] + g[2]),
+                vb[0] - (wb[0] + g[0]),
+                vb[1] - (wb[1] + g[1]),
+                vb[2] - (wb[2] + g[2]),
             ]
         }
     }
@@ -714,9 +760,11 @@ impl Trig {
             }
             // sin d and cos d − 1.
             let (sd, cm1) = if di.abs() <= 0.1 {
+                // Estrin's scheme: a shorter dependency chain than Horner's.
                 let d2 = di * di;
-                let sd = di + di * d2 * (S3 + d2 * (S5 + d2 * (S7 + d2 * S9)));
-                let cm1 = d2 * (C2 + d2 * (C4 + d2 * (C6 + d2 * (C8 + d2 * C10))));
+                let d4 = d2 * d2;
+                let sd = di + di * d2 * ((S3 + d2 * S5) + d4 * (S7 + d2 * S9));
+                let cm1 = d2 * ((C2 + d2 * C4) + d4 * ((C6 + d2 * C8) + d4 * C10));
                 (sd, cm1)
             } else {
                 let (sd, cd) = di.sin_cos();
@@ -1172,7 +1220,12 @@ mod folded_tests {
         };
         for x in &states() {
             let fast = calm.step(x, &u, &[0.0; 3], 0.01);
-            for (plant, f) in [(breeze, [0.0; 3]), (calm, [0.0, 0.0, 1e-300])] {
+            let puff = calm.with_gust([0.0, 1e-300, 0.0]);
+            for (plant, f) in [
+                (breeze, [0.0; 3]),
+                (puff, [0.0; 3]),
+                (calm, [0.0, 0.0, 1e-300]),
+            ] {
                 let general = plant.step(x, &u, &f, 0.01);
                 for i in 0..12 {
                     assert!(
@@ -1207,6 +1260,38 @@ mod folded_tests {
                         got[i],
                         want[i]
                     );
+                }
+            }
+        }
+    }
+
+    /// The AVX2 build of `step` gives the same bits as the generic one.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn avx2_step_is_bit_identical() {
+        if !std::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        let u = Inputs {
+            delta_e: -0.1,
+            delta_a: 0.05,
+            delta_r: -0.03,
+            delta_t: 0.6,
+        };
+        let calm = FullPlant::new(busy());
+        for plant in [
+            calm,
+            calm.with_wind([3.0, -2.0, 0.5]).with_gust([0.1, 0.2, 0.3]),
+        ] {
+            for f in [[0.0; 3], [10.0, -5.0, 20.0]] {
+                for x0 in &states() {
+                    let (mut a, mut b) = (*x0, *x0);
+                    for _ in 0..200 {
+                        a = plant.step_generic(&a, &u, &f, 0.01);
+                        // SAFETY: AVX2 checked at the top of the test.
+                        b = unsafe { plant.step_avx2(&b, &u, &f, 0.01) };
+                    }
+                    assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits));
                 }
             }
         }
