@@ -76,7 +76,7 @@ fn tnl_full_plant() {
     }
     assert_rms_at_most(&fsmc, 0.5); // issue target; measured 0.446
     assert_rms_at_most(&tanh, 0.5); // measured 0.446
-    assert_rms_at_most(&smc, 7.5); // measured 5.79: chattering through the thrust ≥ 0 clamp
+    assert_rms_at_most(&smc, 7.5); // measured 5.84: chattering through the thrust ≥ 0 clamp
     assert!(
         fsmc.metrics.mste < smc.metrics.mste,
         "FSMC must track better than sign-SMC"
@@ -95,7 +95,7 @@ fn helix_wide_full_plant() {
     }
     assert_rms_at_most(&fsmc, 0.08); // issue target 0.5; measured 0.055
     assert_rms_at_most(&tanh, 0.08); // measured 0.058
-    assert_rms_at_most(&smc, 0.15); // measured 0.108
+    assert_rms_at_most(&smc, 0.15); // measured 0.113
     assert_chatters_far_less(&fsmc, &smc);
 }
 

@@ -247,6 +247,16 @@ pub fn fly_spec(spec: &Path, o: &FlightOptions) -> Result<Run, Failure> {
         io: false,
     })?;
     let scenario = scenario_of(o, aircraft_of(&model.plant))?;
+    if scenario.plant == PlantKind::Design
+        && model.options.allocation == fsmc_dsl::model::Allocation::Lift
+    {
+        eprintln!(
+            "warning: {}: `allocation lift` inverts the lift model, but the design plant has no \
+             aerodynamics (model.md §2, d = 0); expect it not to fly. The thesis allocation \
+             (`allocation thesis`) is the one for the design plant.",
+            spec.display()
+        );
+    }
     let limits = limits_of(&model);
     let started = Instant::now();
     let show = std::io::stderr().is_terminal();
