@@ -25,6 +25,15 @@ impl SourceLoader for SpecsLoader {
 
 const GUARD: Duration = Duration::from_secs(1);
 
+/// `text` with the value after `key ` in `surface x { … }` replaced by
+/// `value`, so the tests do not depend on the shipped spec's tuned numbers.
+fn with_first_value(text: &str, key: &str, value: &str) -> String {
+    let surface = text.find("surface x {").expect("surface x");
+    let at = surface + text[surface..].find(&format!("{key} ")).expect(key) + key.len() + 1;
+    let end = at + text[at..].find(char::is_whitespace).unwrap();
+    format!("{}{value}{}", &text[..at], &text[end..])
+}
+
 fn spec(name: &str) -> String {
     std::fs::read_to_string(
         Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -225,12 +234,12 @@ fn huge_and_non_finite_numbers() {
     for bad in [
         "1e999", "1e400", "-1e400", "nan", "NaN", "inf", "-inf", "infinity", "1/0", "0/0",
     ] {
-        let text = base.replace("gain 60 N", &format!("gain {bad} N"));
+        let text = with_first_value(&base, "gain", bad);
         assert_ne!(text, base);
         rejects(text.as_bytes());
     }
     // Tiny numbers are fine as numbers (and here rejected only by the checks that apply).
-    let ok = base.replace("slope 1 ", "slope 1e-300 ");
+    let ok = with_first_value(&base, "slope", "1e-300");
     assert!(exercise(ok.as_bytes()));
 }
 
