@@ -57,7 +57,7 @@ fn fsmc_spec_means_what_it_says() {
         ReferenceDerivatives::Filter { omega: 30.0 }
     );
     let roll = m.surface(Channel::Roll);
-    assert_eq!((roll.slope, roll.gain), (10.0, 0.5));
+    assert_eq!((roll.slope, roll.gain), (10.0, 2.0));
     match &roll.law {
         SwitchingLaw::Fuzzy { rule_base, scale } => {
             assert_eq!(*scale, 0.5);
@@ -68,8 +68,9 @@ fn fsmc_spec_means_what_it_says() {
         }
         other => panic!("{other:?}"),
     }
-    assert_eq!(m.surface(Channel::Pitch).gain, -0.5);
-    assert_eq!(m.surface(Channel::X).gain, 60.0);
+    assert_eq!(m.surface(Channel::Pitch).gain, -2.0);
+    assert_eq!(m.surface(Channel::X).gain, 40.0);
+    assert_eq!(m.surface(Channel::X).slope, 0.8);
 }
 
 #[test]
