@@ -118,18 +118,33 @@ fn run_replay(
             return ExitCode::from(if e.kind == CsvErrorKind::Io { 2 } else { 1 });
         }
     };
-    let plant = FullPlant::new(Aircraft::aerosonde()).with_wind(wind);
-    let states = replay(&plant, x0, &trace, dt);
-    if let Some(k) = states.iter().position(|x| !x.iter().all(|v| v.is_finite())) {
+    // Row k's inputs act on [t_k, t_k + dt): warn when the file's spacing is
+    // not dt, since the output rows are then not at the file's times.
+    if let Some(k) = trace
+        .t
+        .windows(2)
+        .position(|w| ((w[1] - w[0]) - dt).abs() > 1e-9 * dt.max(1.0))
+    {
         eprintln!(
-            "warning: the state became non-finite at row {} (t = {})",
+            "warning: rows {} and {} are {} s apart, not --dt {dt} s; every row is stepped by --dt",
             k + 2,
-            trace.t[k]
+            k + 3,
+            trace.t[k + 1] - trace.t[k]
         );
     }
+    let plant = FullPlant::new(Aircraft::aerosonde()).with_wind(wind);
+    let states = replay(&plant, x0, &trace, dt);
     if let Err(e) = std::fs::write(out, write_output(&plant, &trace, &states)) {
         return usage(format!("cannot write {}: {e}", out.display()));
     }
     eprintln!("{} rows written to {}", states.len(), out.display());
+    if let Some(k) = states.iter().position(|x| !x.iter().all(|v| v.is_finite())) {
+        eprintln!(
+            "error: the state became non-finite at row {} (t = {}): inputs out of range?",
+            k + 2,
+            trace.t[k]
+        );
+        return ExitCode::from(1);
+    }
     ExitCode::SUCCESS
 }

@@ -36,6 +36,18 @@ pub fn verdict(run: &Run) -> String {
     if let Some(t) = f.defects.first_non_finite {
         return format!("non-finite command at t = {t:.3} s");
     }
+    if run.held_steps > 0 {
+        let first = f
+            .samples
+            .iter()
+            .find(|s| s.command.held)
+            .map_or(0.0, |s| s.t);
+        return format!(
+            "the controller held its command on {} step(s), first at t = {first:.3} s \
+             (input non-finite or beyond its bounds)",
+            run.held_steps
+        );
+    }
     "ok".into()
 }
 

@@ -93,9 +93,10 @@ impl Run {
             .unwrap_or_else(|| self.model.name.clone())
     }
 
-    /// A flight is good when it completed with no defect.
+    /// A flight is good when it completed with no defect and the controller
+    /// never had to hold its command (a held step flew no control law).
     pub fn ok(&self) -> bool {
-        self.flight.completed() && self.flight.defects.is_clean()
+        self.flight.completed() && self.flight.defects.is_clean() && self.held_steps == 0
     }
 }
 
@@ -105,6 +106,8 @@ pub enum Failure {
     Spec { rendered: String, io: bool },
     /// Usage or I/O problem: exit 2.
     Usage(String),
+    /// Bad data in an input file (trajectory CSV): exit 1.
+    Data(String),
 }
 
 impl Failure {
@@ -117,6 +120,10 @@ impl Failure {
             Failure::Usage(msg) => {
                 eprintln!("error: {msg}");
                 ExitCode::from(2)
+            }
+            Failure::Data(msg) => {
+                eprintln!("error: {msg}");
+                ExitCode::from(1)
             }
         }
     }
@@ -209,13 +216,13 @@ pub fn scenario_of(o: &FlightOptions, aircraft: Aircraft) -> Result<Scenario, Fa
         let text = std::fs::read_to_string(path)
             .map_err(|e| Failure::Usage(format!("cannot read {}: {e}", path.display())))?;
         let trajectory = CsvTrajectory::parse(&text)
-            .map_err(|e| Failure::Usage(format!("{}: {e}", path.display())))?;
+            .map_err(|e| Failure::Data(format!("{}: {e}", path.display())))?;
         let name = path
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_else(|| "trajectory".into());
         Scenario::from_trajectory(&name, aircraft, trajectory)
-            .map_err(|e| Failure::Usage(format!("{}: {e}", path.display())))?
+            .map_err(|e| Failure::Data(format!("{}: {e}", path.display())))?
     } else {
         Scenario::by_name(&o.scenario, plant, aircraft)
             .map_err(|e| Failure::Usage(e.to_string()))?

@@ -136,16 +136,10 @@ fn user_trajectory_flies_and_writes_trace_and_plots() {
 
 #[test]
 fn bad_input_is_a_clear_error_not_a_panic() {
-    // Unknown scenario, unreadable spec, bad trajectory file: usage/I/O → 2.
+    // Unknown scenario, unreadable files, bad arguments: usage/I/O → 2.
     for args in [
         &["sim", "specs/aerosonde_fsmc.fsmc", "--scenario", "loop"][..],
         &["sim", "specs/nope.fsmc"][..],
-        &[
-            "sim",
-            "specs/aerosonde_fsmc.fsmc",
-            "--trajectory",
-            "specs/aerosonde_fsmc.fsmc",
-        ][..],
         &[
             "sim",
             "specs/aerosonde_fsmc.fsmc",
@@ -168,9 +162,40 @@ fn bad_input_is_a_clear_error_not_a_panic() {
         assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
         assert!(!stderr.trim().is_empty(), "{args:?}: no message");
     }
-    // An invalid spec: diagnostics and exit 1.
+    // Bad data in a trajectory file: a clear message and exit 1.
     let dir = std::env::temp_dir().join(format!("fsmc-bad-spec-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
+    let write = |name: &str, text: &str| {
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        p.to_string_lossy().into_owned()
+    };
+    let bad_files = [
+        "specs/aerosonde_fsmc.fsmc".to_string(),
+        write("long.csv", "t,north,east,h\n0,0,0,100\n1e9,20,0,100\n"),
+        write("short.csv", "t,north,east,h\n0,0,0,100\n1e-300,0,0,100\n"),
+        write(
+            "dup.csv",
+            "t,north,east,h\n0,0,0,100\n0,1,0,100\n1,2,0,100\n",
+        ),
+    ];
+    for file in &bad_files {
+        let out = fsmc(&["sim", "specs/aerosonde_fsmc.fsmc", "--trajectory", file]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{file}: {stderr}");
+        assert!(stderr.starts_with("error: "), "{file}: {stderr}");
+    }
+    // A trajectory beyond the controller's input bounds: every step is held,
+    // which is a failed flight, not a good one.
+    let far = write(
+        "far.csv",
+        "t,north,east,h\n0,0,0,1e300\n5,100,0,1e300\n10,200,0,1e300\n",
+    );
+    let out = fsmc(&["sim", "specs/aerosonde_fsmc.fsmc", "--trajectory", &far]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("held its command"), "{stderr}");
+    // An invalid spec: diagnostics and exit 1.
     let bad = dir.join("bad.fsmc");
     std::fs::write(&bad, "controller X { surface x { slope -1 } }").unwrap();
     let out = fsmc(&["sim", bad.to_str().unwrap()]);

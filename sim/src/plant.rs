@@ -658,6 +658,7 @@ impl FullPlant {
         let thrust = a.mass * a.g * al.sin() - qs * (-al.cos() * cd + al.sin() * cl);
         let delta_t = a
             .throttle_for(thrust, va)
+            .filter(|dt| *dt <= 1.0)
             .ok_or(TrimError::NoThrottle(va))?;
         let inputs = Inputs {
             delta_e,
@@ -682,6 +683,10 @@ impl FullPlant {
         let still = FullPlant::new(*a);
         let d = still.derivatives(&state, &inputs, &[0.0; 3]);
         let residual = d[3..].iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        // A trim the model cannot hold (overflow at absurd airspeeds) is no trim.
+        if residual.is_nan() || residual > 1e-6 {
+            return Err(TrimError::NoConvergence(va));
+        }
         Ok(Trim {
             va,
             alpha: al,
@@ -824,7 +829,8 @@ impl Trim {
 pub enum TrimError {
     BadAirspeed(f64),
     NoConvergence(f64),
-    /// The drag needs negative thrust below what δt = 0 gives.
+    /// The drag needs negative thrust below what δt = 0 gives, or more
+    /// than δt = 1 gives.
     NoThrottle(f64),
 }
 
@@ -833,7 +839,7 @@ impl std::fmt::Display for TrimError {
         match self {
             TrimError::BadAirspeed(v) => write!(f, "airspeed {v} m/s is not positive and finite"),
             TrimError::NoConvergence(v) => write!(f, "trim at {v} m/s did not converge"),
-            TrimError::NoThrottle(v) => write!(f, "no throttle in [0, ∞) trims at {v} m/s"),
+            TrimError::NoThrottle(v) => write!(f, "no throttle in [0, 1] trims at {v} m/s"),
         }
     }
 }
@@ -883,6 +889,15 @@ mod tests {
     }
 
     /// Holding the trim keeps every state but pn constant.
+    #[test]
+    fn no_trim_beyond_full_throttle() {
+        let plant = FullPlant::new(Aircraft::aerosonde());
+        // 1e9 m/s would need δt ≈ 1.3e7: not a trim.
+        assert_eq!(plant.trim(1e9).unwrap_err(), TrimError::NoThrottle(1e9));
+        assert!(plant.trim(f64::NAN).is_err());
+        assert!(plant.trim(20.0).unwrap().delta_t <= 1.0);
+    }
+
     #[test]
     fn trim_is_an_equilibrium() {
         let plant = FullPlant::new(Aircraft::aerosonde());

@@ -23,6 +23,14 @@ pub fn parse_inputs(text: &str) -> Result<InputTrace, CsvError> {
     let dr = table.column("delta_r")?;
     let dt = table.column("delta_t")?;
     table.require_increasing("t")?;
+    // model.md §0: the throttle is a fraction, δt ∈ [0, 1].
+    if let Some(i) = dt.iter().position(|v| !(0.0..=1.0).contains(v)) {
+        return Err(CsvError::at(
+            table.line(i),
+            "delta_t",
+            format!("throttle {} is outside [0, 1]", dt[i]),
+        ));
+    }
     let inputs = (0..t.len())
         .map(|i| Inputs {
             delta_e: de[i],
@@ -120,6 +128,9 @@ mod tests {
         let e = parse_inputs("t,delta_e,delta_a,delta_r,delta_t\n0,0,0,0,0\n0.01,0,nan,0,0\n")
             .unwrap_err();
         assert_eq!((e.line, e.column.as_deref()), (Some(3), Some("delta_a")));
+        let e = parse_inputs("t,delta_e,delta_a,delta_r,delta_t\n0,0,0,0,0.5\n0.01,0,0,0,1.5\n")
+            .unwrap_err();
+        assert_eq!((e.line, e.column.as_deref()), (Some(3), Some("delta_t")));
         let e = parse_inputs("t,delta_e,delta_a,delta_r,delta_t\n0.02,0,0,0,0\n0.01,0,0,0,0\n")
             .unwrap_err();
         assert_eq!((e.line, e.column.as_deref()), (Some(3), Some("t")));

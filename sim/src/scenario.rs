@@ -116,6 +116,10 @@ impl From<TrimError> for ScenarioError {
 /// The 1 kHz step of every scenario (scenarios.md).
 pub const DT: f64 = 0.001;
 
+/// Longest user trajectory [s]: a flight keeps every 1 kHz sample (about
+/// 0.4 kB each) for the metrics, so 10 minutes is about 250 MB.
+pub const MAX_DURATION: f64 = 600.0;
+
 impl Scenario {
     /// Built-in scenario names.
     pub const NAMES: [&'static str; 4] = ["helix", "helix-wide", "tnl", "step"];
@@ -223,10 +227,18 @@ impl Scenario {
         aircraft: Aircraft,
         trajectory: CsvTrajectory,
     ) -> Result<Scenario, ScenarioError> {
-        if trajectory.duration().is_nan() || trajectory.duration() <= 0.0 {
-            return Err(ScenarioError::BadTrajectory(
-                "duration is not positive".into(),
-            ));
+        let duration = trajectory.duration();
+        if duration.is_nan() || duration < 2.0 * DT {
+            return Err(ScenarioError::BadTrajectory(format!(
+                "duration {duration} s is shorter than two control steps ({} s)",
+                2.0 * DT
+            )));
+        }
+        if duration > MAX_DURATION {
+            return Err(ScenarioError::BadTrajectory(format!(
+                "duration {duration} s is longer than the {MAX_DURATION} s a flight may last \
+                 (every 1 kHz step is kept for the metrics)"
+            )));
         }
         let r0 = trajectory.reference(0.0);
         let v = r0.velocity;
