@@ -65,6 +65,12 @@ pub fn run_check(args: CheckArgs) -> ExitCode {
                 if !loaded.warnings.is_empty() {
                     eprint!("{}", loaded.warnings.render(color()));
                 }
+                // Valid means it compiles too: a spec whose numbers overflow
+                // when folded is refused here rather than by `gen` or `sim`.
+                if let Err(e) = fsmc_codegen::lower(&loaded.model) {
+                    eprintln!("error: {}: {e}", path.display());
+                    code = code.max(1);
+                }
             }
             Err(report) => {
                 eprint!("{}", report.render(color()));

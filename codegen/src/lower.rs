@@ -75,6 +75,25 @@ pub fn lower(model: &Model) -> Result<Program, LowerError> {
     lw.control_law()?;
     let mut prog = lw.finish();
     prune(&mut prog);
+    // A valid spec can still fold to an overflow (e.g. `Jx 1e300` makes Γ
+    // infinite, `omega 1e300` makes ω² infinite): such a controller could only
+    // ever hold its command, so refuse it here, with the constant's name.
+    if let Some(c) = prog.consts.iter().find(|c| !c.value.is_finite()) {
+        return Err(LowerError(format!(
+            "constant {} = {} is not finite: the spec's numbers overflow ({})",
+            c.name, c.value, c.doc
+        )));
+    }
+    let finite = |t: &Table| match &t.data {
+        TableData::Numbers(v) => v.iter().all(|x| x.is_finite()),
+        TableData::Triangles(v) => v.iter().flatten().all(|x| x.is_finite()),
+    };
+    if let Some(t) = prog.tables.iter().find(|t| !finite(t)) {
+        return Err(LowerError(format!(
+            "table {} has a non-finite entry: the spec's numbers overflow",
+            t.name
+        )));
+    }
     Ok(prog)
 }
 

@@ -33,3 +33,24 @@ fn trim_gives_sane_command() {
         c.program().consts.len()
     );
 }
+
+/// A spec that checks but folds to an overflow is refused by name, not
+/// compiled into a controller that can only hold its command.
+#[test]
+fn overflowing_constants_are_refused() {
+    let refused = |m: &fsmc_dsl::model::Model| match fsmc_codegen::lower(m) {
+        Ok(_) => panic!("lowered a model whose constants overflow"),
+        Err(e) => e.to_string(),
+    };
+    let mut m = fixture::aerosonde_fsmc();
+    m.options.reference_derivatives =
+        fsmc_dsl::model::ReferenceDerivatives::Filter { omega: 1e300 };
+    let e = refused(&m);
+    assert!(e.contains("OMEGA_SQ") && e.contains("is not finite"), "{e}");
+    let mut m = fixture::aerosonde_fsmc();
+    m.plant.aero.c_ell_delta_a = 1e-320; // g_φ2 > 0 but 1/g_φ2 overflows
+    m.plant.aero.c_n_delta_a = 0.0;
+    let e = refused(&m);
+    assert!(e.contains("INV_G_PHI2"), "{e}");
+    assert!(fsmc_codegen::lower(&fixture::aerosonde_fsmc()).is_ok());
+}
