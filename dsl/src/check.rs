@@ -865,7 +865,7 @@ impl<'r> Checker<'r> {
         let weight = p.mass * p.gravity;
         if thrust.max < weight {
             self.emit(
-                Diag::warning("W001", format!("maximum thrust {} N is below the weight m·g = {:.2} N", thrust.max, weight))
+                Diag::warning("W001", format!("maximum thrust {} N is below the weight m·g = {} N", plain(thrust.max), fixed2(weight)))
                     .at(span, "below the weight")
                     .help("allocation `thesis` carries the weight with thrust; raise the limit or use `allocation lift`"),
             );
@@ -1539,7 +1539,13 @@ impl<'r> Checker<'r> {
         } else {
             "1/s²"
         };
-        let range = format!("g = {g0:+.4} … {g1:+.4} {unit} over airspeed {va0} … {va1} m/s");
+        let range = format!(
+            "g = {} … {} {unit} over airspeed {} … {} m/s",
+            signed(g0),
+            signed(g1),
+            plain(va0),
+            plain(va1)
+        );
         if !(g0.is_finite() && g1.is_finite()) || g0 == 0.0 || g1 == 0.0 || (g0 > 0.0) != (g1 > 0.0)
         {
             self.emit(
@@ -1563,11 +1569,11 @@ impl<'r> Checker<'r> {
                 ch.name()
             ),
         )
-        .at(span, format!("k = {k}, needs k {want}"))
+        .at(span, format!("k = {}, needs k {want}", plain(k)))
         .note(range)
         .help(format!(
             "write the gain as {} (reachability, model.md §3.1)",
-            -k
+            plain(-k)
         ));
         if ch == Channel::Roll {
             d = d.note("the thesis claims k_roll < 0; that is wrong (errata 18): g_phi2 > 0");
@@ -2049,4 +2055,51 @@ fn set_aero(a: &mut model::Aero, name: &str, v: f64) {
         _ => return, // C_D_p: accepted, unused by the linear model
     };
     *slot = v;
+}
+
+/// Extreme magnitudes in messages: scientific notation, not 300 digits.
+fn extreme(v: f64) -> bool {
+    v.is_finite() && v != 0.0 && !(1e-6..1e9).contains(&v.abs())
+}
+
+/// A number as written (`{}`), or `1.2346e300` when extreme.
+fn plain(v: f64) -> String {
+    if extreme(v) {
+        format!("{v:.4e}")
+    } else {
+        format!("{v}")
+    }
+}
+
+/// A signed number to 4 decimals (`+14.9857`), or `+1.2346e300` when extreme.
+fn signed(v: f64) -> String {
+    if extreme(v) {
+        format!("{v:+.4e}")
+    } else {
+        format!("{v:+.4}")
+    }
+}
+
+/// A number to 2 decimals, or scientific when extreme.
+fn fixed2(v: f64) -> String {
+    if extreme(v) {
+        format!("{v:.4e}")
+    } else {
+        format!("{v:.2}")
+    }
+}
+
+#[cfg(test)]
+mod number_format_tests {
+    use super::*;
+
+    #[test]
+    fn extreme_numbers_print_short() {
+        assert_eq!(plain(1e300), "1.0000e300");
+        assert_eq!(plain(12.0), "12");
+        assert_eq!(signed(14.985_712), "+14.9857");
+        assert_eq!(signed(-1e-300), "-1.0000e-300");
+        assert_eq!(fixed2(132.435), "132.44");
+        assert!(fixed2(1e300).len() < 12);
+    }
 }
