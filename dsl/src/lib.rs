@@ -42,6 +42,23 @@ fn check_size(report: &mut Report, name: &str, len: usize) -> bool {
     false
 }
 
+/// The size limit, then the parse: a report holding the file (for later
+/// diagnostics), its id and its AST, or the report with the one error.
+fn parse_file(name: &str, text: &str) -> Result<(Report, usize, ast::File), Report> {
+    let mut report = Report::new();
+    if !check_size(&mut report, name, text.len()) {
+        return Err(report);
+    }
+    let fid = report.add_file(name, text);
+    match parser::parse(fid, text) {
+        Ok(file) => Ok((report, fid, file)),
+        Err(d) => {
+            report.push(d);
+            Err(report)
+        }
+    }
+}
+
 /// Where included plant files come from: the file system ([`FsLoader`]) or
 /// memory (tests, fuzzing).
 pub trait SourceLoader {
@@ -78,18 +95,7 @@ pub fn load_file(path: &Path) -> Result<Loaded, Report> {
 /// Loads and checks spec text named `name` (used in diagnostics and to
 /// resolve `plant "…"` includes through `loader`).
 pub fn load_str(name: &str, text: &str, loader: &dyn SourceLoader) -> Result<Loaded, Report> {
-    let mut report = Report::new();
-    if !check_size(&mut report, name, text.len()) {
-        return Err(report);
-    }
-    let fid = report.add_file(name, text);
-    let file = match parser::parse(fid, text) {
-        Ok(f) => f,
-        Err(d) => {
-            report.push(d);
-            return Err(report);
-        }
-    };
+    let (mut report, fid, file) = parse_file(name, text)?;
     let mut files = vec![name.to_string()];
     let mut contents = vec![text.to_string()];
     let mut checker = check::Checker::new(&mut report);
@@ -174,18 +180,7 @@ pub fn load_plant_file(path: &Path) -> Result<LoadedPlant, Report> {
 
 /// [`load_plant_file`] for text in memory.
 pub fn load_plant_str(name: &str, text: &str) -> Result<LoadedPlant, Report> {
-    let mut report = Report::new();
-    if !check_size(&mut report, name, text.len()) {
-        return Err(report);
-    }
-    let fid = report.add_file(name, text);
-    let file = match parser::parse(fid, text) {
-        Ok(f) => f,
-        Err(d) => {
-            report.push(d);
-            return Err(report);
-        }
-    };
+    let (mut report, fid, file) = parse_file(name, text)?;
     let mut checker = check::Checker::new(&mut report);
     let plant = match file.items.as_slice() {
         [ast::Item::Plant(p)] => checker.plant(p),
@@ -226,18 +221,8 @@ pub fn format_file(path: &Path) -> Result<String, Report> {
 
 /// Canonical text of spec (or plant-file) text; only syntax errors fail.
 pub fn format_str(name: &str, text: &str) -> Result<String, Report> {
-    let mut report = Report::new();
-    if !check_size(&mut report, name, text.len()) {
-        return Err(report);
-    }
-    let fid = report.add_file(name, text);
-    match parser::parse(fid, text) {
-        Ok(f) => Ok(format::format(&f, text)),
-        Err(d) => {
-            report.push(d);
-            Err(report)
-        }
-    }
+    let (_, _, file) = parse_file(name, text)?;
+    Ok(format::format(&file, text))
 }
 
 /// Reads a spec: `E000` (I/O) when unreadable, then [`utf8`].
