@@ -8,14 +8,8 @@ use fsmc_tests::repo_root;
 
 fn fly(spec: &str, scenario: &str, plant: PlantArg, disturbance: bool) -> Run {
     let options = FlightOptions {
-        scenario: scenario.into(),
-        plant: Some(plant),
         disturbance,
-        seed: 7,
-        trajectory: None,
-        wind: None,
-        out: None,
-        json: false,
+        ..FlightOptions::new(scenario, plant)
     };
     let path = repo_root().join("specs").join(format!("{spec}.fsmc"));
     match fly_spec(&path, &options) {

@@ -38,16 +38,7 @@ fn readme_main_command_and_its_output_match() {
     let len = readme[start..].find("```").expect("block is closed");
     let documented = &readme[start..start + len];
 
-    let options = FlightOptions {
-        scenario: "tnl".into(),
-        plant: Some(fsmc::sim::PlantArg::Full),
-        disturbance: false,
-        seed: 7,
-        trajectory: None,
-        wind: None,
-        out: None,
-        json: false,
-    };
+    let options = FlightOptions::new("tnl", fsmc::sim::PlantArg::Full);
     // Run from the repository root so the labels are the command's.
     let runs: Vec<_> = MAIN_COMMAND_SPECS
         .iter()

@@ -57,6 +57,23 @@ pub struct FlightOptions {
     pub json: bool,
 }
 
+impl FlightOptions {
+    /// A built-in scenario on `plant` with the command line's defaults (no
+    /// disturbance, seed 7, no wind, no output files) — for library callers.
+    pub fn new(scenario: &str, plant: PlantArg) -> Self {
+        FlightOptions {
+            scenario: scenario.into(),
+            plant: Some(plant),
+            disturbance: false,
+            seed: 7,
+            trajectory: None,
+            wind: None,
+            out: None,
+            json: false,
+        }
+    }
+}
+
 #[derive(clap::Args)]
 pub struct SimArgs {
     /// Spec to fly.
