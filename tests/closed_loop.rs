@@ -147,7 +147,7 @@ fn thesis_specs_on_the_design_plant() {
     }
 }
 
-/// model.md §3.3: the thesis's allocation treats lift as a disturbance and
+/// docs/model.md §3.3: the thesis's allocation treats lift as a disturbance and
 /// cannot fly the full plant. The comparison in the README shows this; the
 /// test keeps the claim true and the divergence detection working.
 #[test]

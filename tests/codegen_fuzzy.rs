@@ -1,5 +1,5 @@
 //! The fuzzy kernels of fsmc_runtime::fuzzy against a slow, direct
-//! evaluation of the definition (model.md §3.7): firing strength = membership,
+//! evaluation of the definition (docs/model.md §3.7): firing strength = membership,
 //! implication min, aggregation max; the centroid integral by a quadrature
 //! that is exact for this integrand (Simpson on every interval between a
 //! superset of its breakpoints, found independently of the kernel).
@@ -191,7 +191,7 @@ fn centroid_agrees_with_a_dense_sampled_integral() {
         let fast = fuzzy::centroid(x, &t, &t, -1.0, 1.0);
         assert!((fast - m / a).abs() < 1e-9, "x = {x}: {fast} vs {}", m / a);
     }
-    // End terms: F(±1) = ±8/9 (model.md §3.7).
+    // End terms: F(±1) = ±8/9 (docs/model.md §3.7).
     assert!((fuzzy::centroid(1.0, &t, &t, -1.0, 1.0) - 8.0 / 9.0).abs() < 1e-15);
     assert!((fuzzy::centroid(-1.0, &t, &t, -1.0, 1.0) + 8.0 / 9.0).abs() < 1e-15);
 }

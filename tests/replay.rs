@@ -1,5 +1,5 @@
 //! The full plant against the independent open-loop reference run
-//! (shared/reference/data, model.md §1): replaying the recorded inputs from the
+//! (tests/data, docs/model.md §1): replaying the recorded inputs from the
 //! first row's state at dt = 0.01 s reproduces every state to 1e-6.
 use fsmc_sim::csv::Table;
 use fsmc_sim::replay::{parse_inputs, replay};

@@ -1,5 +1,5 @@
 //! `fsmc sim` and `fsmc compare`: fly specs (interpreted) on the reference
-//! plants and report the metrics of `scenarios.md`.
+//! plants and report the metrics of `docs/scenarios.md`.
 use std::{
     io::IsTerminal,
     path::{Path, PathBuf},
@@ -21,9 +21,9 @@ use crate::report;
 /// Which plant to fly on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum PlantArg {
-    /// The 12-state 6-DoF plant (model.md §1).
+    /// The 12-state 6-DoF plant (docs/model.md §1).
     Full,
-    /// The decoupled design model with d = 0 (model.md §2; the thesis's "pure scenario").
+    /// The decoupled design model with d = 0 (docs/model.md §2; the thesis's "pure scenario").
     Design,
 }
 
@@ -36,7 +36,7 @@ pub struct FlightOptions {
     /// Plant (default: the scenario's own — design for helix, full otherwise).
     #[arg(long, value_enum)]
     pub plant: Option<PlantArg>,
-    /// Add the seeded random acceleration of scenarios.md (10 ≤ t < 20 s).
+    /// Add the seeded random acceleration of docs/scenarios.md (10 ≤ t < 20 s).
     #[arg(long)]
     pub disturbance: bool,
     /// Seed of the disturbance.
@@ -276,7 +276,7 @@ pub fn fly_spec(spec: &Path, o: &FlightOptions) -> Result<Run, Failure> {
     {
         eprintln!(
             "warning: {}: `allocation lift` inverts the lift model, but the design plant has no \
-             aerodynamics (model.md §2, d = 0); expect it not to fly. The thesis allocation \
+             aerodynamics (docs/model.md §2, d = 0); expect it not to fly. The thesis allocation \
              (`allocation thesis`) is the one for the design plant.",
             spec.display()
         );

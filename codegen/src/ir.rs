@@ -47,7 +47,7 @@ pub struct Const {
     /// SCREAMING_SNAKE_CASE name, e.g. `G_PHI2_OVER_VA2`.
     pub name: String,
     pub value: f64,
-    /// What it is and where it comes from (`½ ρ S b C_pδa, model.md §2`).
+    /// What it is and where it comes from (`½ ρ S b C_pδa, docs/model.md §2`).
     pub doc: String,
 }
 

@@ -4,7 +4,7 @@
 //! Model ──lower──▶ Program ──┬── Interpreted (fsmc_runtime::Controller)
 //!                            └── emit ──▶ Rust tokens / formatted file
 //! ```
-//! The control law (`model.md` §3) lives in [`lower`] only; both backends
+//! The control law (`docs/model.md` §3) lives in [`lower`] only; both backends
 //! execute its [`Program`] operation for operation, so generated code and the
 //! interpreter agree bit for bit.
 use std::fmt;

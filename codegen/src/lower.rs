@@ -1,4 +1,4 @@
-//! Lowering: the control law of `model.md` §3, written once, from a checked
+//! Lowering: the control law of `docs/model.md` §3, written once, from a checked
 //! [`Model`] to a straight-line [`Program`].
 //!
 //! Design choices (documented here because both backends inherit them):
@@ -423,7 +423,7 @@ impl<'m> Lw<'m> {
             "psi_d_raw",
             Ty::F64,
             0.0,
-            "Last unfiltered, unwrapped heading reference ψ_d [rad] (model.md §3.3).",
+            "Last unfiltered, unwrapped heading reference ψ_d [rad] (docs/model.md §3.3).",
         );
         let lift = opts.allocation == Allocation::Lift;
         let sl_w: Vec<SlotId> = if lift {
@@ -438,7 +438,7 @@ impl<'m> Lw<'m> {
                     n,
                     Ty::F64,
                     *init,
-                    "Last lift direction ŵ, NED (model.md §3.4); starts straight up.",
+                    "Last lift direction ŵ, NED (docs/model.md §3.4); starts straight up.",
                 )
             })
             .collect()
@@ -457,7 +457,7 @@ impl<'m> Lw<'m> {
                         &format!("filter_{a}"),
                         Ty::F64,
                         0.0,
-                        "Reference filter state: angle [rad] (model.md §3.5).",
+                        "Reference filter state: angle [rad] (docs/model.md §3.5).",
                     );
                     let v = self.slot(
                         &format!("filter_{a}_rate"),
@@ -478,7 +478,7 @@ impl<'m> Lw<'m> {
         let va_min = self.k(
             "VA_MIN",
             p.envelope.airspeed.min,
-            "Airspeed envelope, lower end [m/s] (model.md §3.0).",
+            "Airspeed envelope, lower end [m/s] (docs/model.md §3.0).",
         );
         let va_max = self.k(
             "VA_MAX",
@@ -557,7 +557,7 @@ impl<'m> Lw<'m> {
             .collect();
 
         // -- air data and attitude --------------------------------------------
-        self.comment("Airspeed clamped into the envelope before any gain uses it (model.md §3.0)");
+        self.comment("Airspeed clamped into the envelope before any gain uses it (docs/model.md §3.0)");
         let va_in = self.st(S::Va);
         let va = self.clamp(va_in, va_min, va_max);
         let va = self.name(va, "va");
@@ -569,7 +569,7 @@ impl<'m> Lw<'m> {
         let inv_va2 = self.mul(inv_va, inv_va);
         let inv_va2 = self.name(inv_va2, "inv_va2");
 
-        self.comment("Attitude trigonometry and the body→NED rotation R (model.md §1)");
+        self.comment("Attitude trigonometry and the body→NED rotation R (docs/model.md §1)");
         let phi = self.st(S::Phi);
         let theta = self.st(S::Theta);
         let psi = self.st(S::Psi);
@@ -630,7 +630,7 @@ impl<'m> Lw<'m> {
             let c = chans[i];
             let n = c.name();
             self.comment(&format!(
-                "{} position surface s = ė + c e (NED), model.md §3.1",
+                "{} position surface s = ė + c e (NED), docs/model.md §3.1",
                 axis_word(c)
             ));
             let pi = self.st(pos_fields[i]);
@@ -657,7 +657,7 @@ impl<'m> Lw<'m> {
         let (pr, qr, rr) = (self.st(S::P), self.st(S::Q), self.st(S::R));
         let aero = p.aero;
         let qbar_s = if opts.compensate.position && !lift {
-            self.comment("Position disturbance estimate d̂: aerodynamic force in NED with the previous surfaces (model.md §2, eq. 4.14 corrected)");
+            self.comment("Position disturbance estimate d̂: aerodynamic force in NED with the previous surfaces (docs/model.md §2, eq. 4.14 corrected)");
             let k = self.k("HALF_RHO_S", 0.5 * p.rho * p.wing_area, "½ ρ S [kg/m].");
             let x = self.mul(k, va2);
             Some(self.name(x, "qbar_s"))
@@ -751,7 +751,7 @@ impl<'m> Lw<'m> {
             let n = c.name();
             let surf = m.surface(c);
             self.comment(&format!(
-                "{} force U_{n} = m (a_d − c ė) − d̂ − k σ(s), model.md §3.2 (eqs. 4.31–4.34 corrected)",
+                "{} force U_{n} = m (a_d − c ė) − d̂ − k σ(s), docs/model.md §3.2 (eqs. 4.31–4.34 corrected)",
                 axis_word(c)
             ));
             let ad = self.input(Input::Reference(RefField::Acceleration(i as u8)));
@@ -785,7 +785,7 @@ impl<'m> Lw<'m> {
             lw.add(psi_prev, d)
         };
         let (thrust_raw, phi_d_raw, theta_d_raw, psi_d_raw, new_w) = if !lift {
-            self.comment("Allocation, thesis (model.md §3.3, eq. 4.19 corrected): thrust magnitude and attitude references");
+            self.comment("Allocation, thesis (docs/model.md §3.3, eq. 4.19 corrected): thrust magnitude and attitude references");
             let [ux, uy, uz] = force;
             let a = self.mul(ux, ux);
             let b2 = self.mul(uy, uy);
@@ -820,7 +820,7 @@ impl<'m> Lw<'m> {
             };
             (u1, phi_d, th, psi_d, None)
         } else {
-            self.comment("Allocation, lift-based (model.md §3.4): specific force f = U/m − g_e, split along the velocity");
+            self.comment("Allocation, lift-based (docs/model.md §3.4): specific force f = U/m − g_e, split along the velocity");
             let fnames = ["f_n", "f_e", "f_d"];
             let mut f = [ZERO; 3];
             for i in 0..3 {
@@ -896,7 +896,7 @@ impl<'m> Lw<'m> {
                 wv[i] = self.name(x, n);
             }
 
-            self.comment("Joint thrust / angle-of-attack solve on the trimmed lift curve, 3 iterations from U1 = 0 (model.md §3.4)");
+            self.comment("Joint thrust / angle-of-attack solve on the trimmed lift curve, 3 iterations from U1 = 0 (docs/model.md §3.4)");
             let cm_de = aero.c_m_delta_e;
             if cm_de == 0.0 {
                 return Err(LowerError(
@@ -1056,7 +1056,7 @@ impl<'m> Lw<'m> {
         let mut refs = [(ZERO, ZERO, ZERO); 3];
         let mut filt_new = Vec::new();
         if let Some(omega) = omega {
-            self.comment("Critically damped reference filters, exact over dt (model.md §3.5): x1 = u + (e0 + k dt) E, v1 = (v0 − ω k dt) E");
+            self.comment("Critically damped reference filters, exact over dt (docs/model.md §3.5): x1 = u + (e0 + k dt) E, v1 = (v0 − ω k dt) E");
             let k_om = self.k(
                 "OMEGA",
                 omega,
@@ -1105,7 +1105,7 @@ impl<'m> Lw<'m> {
         }
 
         // -- inner loop: Euler rates, surfaces, gains (§3.5, §2) ------------------------
-        self.comment("Euler rates from the body rates (model.md §1)");
+        self.comment("Euler rates from the body rates (docs/model.md §1)");
         let a = self.mul(qr, sphi);
         let b2 = self.mul(rr, cphi);
         let qs_rc = self.add(a, b2);
@@ -1126,7 +1126,7 @@ impl<'m> Lw<'m> {
         let psi_dot = self.name(psi_dot, "psi_dot");
 
         self.comment(
-            "Design gains at the clamped airspeed, g(Va) (model.md §2, eqs. 4.1–4.7 corrected)",
+            "Design gains at the clamped airspeed, g(Va) (docs/model.md §2, eqs. 4.1–4.7 corrected)",
         );
         let lat = p.lateral();
         let (rho, sw, bspan, chord, jy) = (p.rho, p.wing_area, p.span, p.chord, p.jy);
@@ -1161,21 +1161,21 @@ impl<'m> Lw<'m> {
         let k = self.k(
             "G_THETA3_OVER_VA2",
             rho * chord * sw * aero.c_m_delta_e / (2.0 * jy),
-            "gθ3/Va² = ρ c S C_mδe/(2 Jy) (errata 17).",
+            "gθ3/Va² = ρ c S C_mδe/(2 Jy) (docs/corrections.md item 17).",
         );
         let x = self.mul(k, va2);
         let g_theta3 = self.name(x, "g_theta3");
         let k = self.k(
             "G_PSI1_OVER_VA",
             0.25 * rho * sw * bspan * bspan * lat.c_r_r,
-            "gψ1/Va = ¼ ρ S b² C_rr (errata 13).",
+            "gψ1/Va = ¼ ρ S b² C_rr (docs/corrections.md item 13).",
         );
         let x = self.mul(k, va);
         let g_psi1 = self.name(x, "g_psi1");
         let k = self.k(
             "G_PSI2_OVER_VA2",
             0.5 * rho * sw * bspan * lat.c_r_delta_r,
-            "gψ2/Va² = ½ ρ S b C_rδr (errata 14).",
+            "gψ2/Va² = ½ ρ S b C_rδr (docs/corrections.md item 14).",
         );
         let x = self.mul(k, va2);
         let g_psi2 = self.name(x, "g_psi2");
@@ -1208,11 +1208,11 @@ impl<'m> Lw<'m> {
             self.comment("Attitude disturbance estimates d̂φ, d̂θ, d̂ψ: eqs. 4.2, 4.3, 4.6 corrected, ḋ terms neglected, previous command");
             let g = p.gammas();
             let hb = 0.5 * bspan;
-            let k_g1 = self.knz("GAMMA_1", g.g1, "Γ1 (model.md §1).");
+            let k_g1 = self.knz("GAMMA_1", g.g1, "Γ1 (docs/model.md §1).");
             let k_g2 = self.knz("GAMMA_2", g.g2, "Γ2.");
             let k_g5 = self.knz("GAMMA_5", g.g5, "Γ5.");
             let k_g6 = self.knz("GAMMA_6", g.g6, "Γ6.");
-            let k_g7 = self.knz("GAMMA_7", g.g7, "Γ7 (errata 8).");
+            let k_g7 = self.knz("GAMMA_7", g.g7, "Γ7 (docs/corrections.md item 8).");
             let k_hrsb = self.k("HALF_RHO_S_B", 0.5 * rho * sw * bspan, "½ ρ S b [kg].");
             let prop_torque = p.k_tp * p.k_omega * p.k_omega;
             let pq = self.mul(pr, qr);
@@ -1332,7 +1332,7 @@ impl<'m> Lw<'m> {
             let an = angle_names[i];
             let (rd, rdd, rddd) = refs[i];
             self.comment(&format!(
-                "{} surface s = ė + c e, model.md §3.5{}",
+                "{} surface s = ė + c e, docs/model.md §3.5{}",
                 info[i].0,
                 if i == 2 {
                     " (yaw error wrapped to (−π, π])"
@@ -1364,9 +1364,9 @@ impl<'m> Lw<'m> {
 
             self.comment(
                 [
-                    "Roll law (aileron): δa = (φ̈_d − cφ ėφ − gφ1 φ̇ − d̂φ) / gφ2 − kφ σ(sφ), model.md §3.5, eq. 4.38",
-                    "Pitch law (elevator): δe = (θ̈_d − cθ ėθ − gθ1 θ̇ − gθ2 θ − d̂θ) / gθ3 − kθ σ(sθ), model.md §3.5, eq. 4.42",
-                    "Yaw law (rudder): δr = (ψ̈_d − cψ ėψ − gψ1 ψ̇ − d̂ψ) / gψ2 − kψ σ(sψ), model.md §3.5, eq. 4.46",
+                    "Roll law (aileron): δa = (φ̈_d − cφ ėφ − gφ1 φ̇ − d̂φ) / gφ2 − kφ σ(sφ), docs/model.md §3.5, eq. 4.38",
+                    "Pitch law (elevator): δe = (θ̈_d − cθ ėθ − gθ1 θ̇ − gθ2 θ − d̂θ) / gθ3 − kθ σ(sθ), docs/model.md §3.5, eq. 4.42",
+                    "Yaw law (rudder): δr = (ψ̈_d − cψ ėψ − gψ1 ψ̇ − d̂ψ) / gψ2 − kψ σ(sψ), docs/model.md §3.5, eq. 4.46",
                 ][i],
             );
             let ced = self.mul(slope, ed);
@@ -1400,7 +1400,7 @@ impl<'m> Lw<'m> {
         }
 
         // -- saturation and throttle (§3.6) -----------------------------------------------
-        self.comment("Saturation after the law (model.md §3.6, Table 4.2)");
+        self.comment("Saturation after the law (docs/model.md §3.6, Table 4.2)");
         let thrust = self.clamp(thrust_raw, k_tmin, k_tmax);
         let thrust = self.name(thrust, "thrust");
         let lims = [lim.aileron, lim.elevator, lim.rudder];
@@ -1514,7 +1514,7 @@ impl<'m> Lw<'m> {
         Ok(())
     }
 
-    /// σ(s) of a surface's switching law (model.md §3.1, §3.7).
+    /// σ(s) of a surface's switching law (docs/model.md §3.1, §3.7).
     fn switching(&mut self, surf: &Surface, s: V) -> Result<V, LowerError> {
         let n = surf.channel.name();
         let up = n.to_uppercase();
@@ -1565,7 +1565,7 @@ impl<'m> Lw<'m> {
                 let x = self.clamp(x, lo, hi);
                 let x = self.name(x, &format!("x_{n}"));
                 if is_identity(rb) {
-                    // F(x) = x exactly on the universe (model.md §3.7; lint W002):
+                    // F(x) = x exactly on the universe (docs/model.md §3.7; lint W002):
                     // the clamped input is the defuzzified output, no table needed.
                     self.comment(&format!(
                         "Rule base `{}` is the identity on its universe: σ = F(x) = x",

@@ -39,7 +39,7 @@ const PLANT_COEFFICIENTS: &[(&str, &str, Kind, bool)] = &[
     ("longitudinal", "C_D_alpha", Kind::Dimensionless, true),
     ("longitudinal", "C_D_q", Kind::Dimensionless, true),
     ("longitudinal", "C_D_delta_e", Kind::Dimensionless, true),
-    // Table 3.2's parasitic drag; the linear model of model.md §1 does not use it.
+    // Table 3.2's parasitic drag; the linear model of docs/model.md §1 does not use it.
     ("longitudinal", "C_D_p", Kind::Dimensionless, false),
     ("longitudinal", "C_m_0", Kind::Dimensionless, true),
     ("longitudinal", "C_m_alpha", Kind::Dimensionless, true),
@@ -697,7 +697,7 @@ impl<'r> Checker<'r> {
                     self.emit(
                         Diag::error("E051", format!("`{name}` must be positive, found {v}"))
                             .at(span, "not positive")
-                            .help("the model divides by it or scales forces with it (model.md §1)"),
+                            .help("the model divides by it or scales forces with it (docs/model.md §1)"),
                     );
                 }
             }
@@ -738,7 +738,7 @@ impl<'r> Checker<'r> {
                         ),
                     )
                     .at(span, "too large for Jx and Jz")
-                    .help("Γ = Jx·Jz − Jxz² must be positive (model.md §1)"),
+                    .help("Γ = Jx·Jz − Jxz² must be positive (docs/model.md §1)"),
                 );
             }
         }
@@ -1300,7 +1300,7 @@ impl<'r> Checker<'r> {
         true
     }
 
-    /// E039: the sector condition x·F(x) > 0 for x ≠ 0 (model.md §3.7), on a
+    /// E039: the sector condition x·F(x) > 0 for x ≠ 0 (docs/model.md §3.7), on a
     /// fine grid plus every breakpoint and points next to 0.
     fn check_sector(&mut self, rb: &model::RuleBase, ast: &RuleBaseAst) -> bool {
         let (lo, hi) = (rb.input.range.min, rb.input.range.max);
@@ -1368,7 +1368,7 @@ impl<'r> Checker<'r> {
         self.emit(
             Diag::warning("W002", format!("rule base `{}` is {what}", rb.name))
                 .at(name_span, "evenly spaced complementary triangles, identity rules, centre of average")
-                .note("F(x) = x on the universe (model.md §3.7), so the fuzzy term adds nothing over `sat`")
+                .note("F(x) = x on the universe (docs/model.md §3.7), so the fuzzy term adds nothing over `sat`")
                 .help(suggestion),
         );
     }
@@ -1530,7 +1530,7 @@ impl<'r> Checker<'r> {
 
     /// E043 (g = 0 or changing sign over the envelope), E042 (g·k ≤ 0):
     /// reachability needs g·k > 0 at both ends of the airspeed envelope
-    /// (model.md §3.1; errata 18: k_roll > 0 for the Aerosonde).
+    /// (docs/model.md §3.1; docs/corrections.md item 18: k_roll > 0 for the Aerosonde).
     fn check_reachability(&mut self, p: &model::Plant, ch: Channel, k: f64, span: Span) -> bool {
         let (va0, va1) = (p.envelope.airspeed.min, p.envelope.airspeed.max);
         let (g0, g1) = (p.input_gain(ch, va0), p.input_gain(ch, va1));
@@ -1572,11 +1572,11 @@ impl<'r> Checker<'r> {
         .at(span, format!("k = {}, needs k {want}", plain(k)))
         .note(range)
         .help(format!(
-            "write the gain as {} (reachability, model.md §3.1)",
+            "write the gain as {} (reachability, docs/model.md §3.1)",
             plain(-k)
         ));
         if ch == Channel::Roll {
-            d = d.note("the thesis claims k_roll < 0; that is wrong (errata 18): g_phi2 > 0");
+            d = d.note("the thesis claims k_roll < 0; that is wrong (docs/corrections.md item 18): g_phi2 > 0");
         }
         self.emit(d);
         false
@@ -1881,7 +1881,7 @@ impl<'r> Checker<'r> {
     }
 
     /// E054: `roll_reference coordinated_turn` goes with `allocation lift` and
-    /// only with it (the lift allocation sets φ_d itself, model.md §3.4).
+    /// only with it (the lift allocation sets φ_d itself, docs/model.md §3.4).
     fn check_option_conflicts(
         &mut self,
         a: model::Allocation,
@@ -1891,7 +1891,7 @@ impl<'r> Checker<'r> {
         use model::{Allocation::*, RollReference::*};
         let conflict = match (a, roll) {
             (Lift, Zero) | (Lift, Trajectory) => {
-                Some("`allocation lift` sets the roll reference itself (coordinated turns, model.md §3.4)")
+                Some("`allocation lift` sets the roll reference itself (coordinated turns, docs/model.md §3.4)")
             }
             (Thesis, CoordinatedTurn) => Some("`roll_reference coordinated_turn` needs `allocation lift`"),
             _ => None,
@@ -1913,7 +1913,7 @@ impl<'r> Checker<'r> {
     }
 
     /// W004: `allocation lift` inverts the aerodynamic model itself and
-    /// ignores d̂x, d̂y, d̂z (model.md §3.4), so position compensation is a no-op.
+    /// ignores d̂x, d̂y, d̂z (docs/model.md §3.4), so position compensation is a no-op.
     fn check_ignored_compensation(
         &mut self,
         a: model::Allocation,
@@ -1935,7 +1935,7 @@ impl<'r> Checker<'r> {
                 "position compensation is ignored by `allocation lift`",
             )
             .at(s.value.span(), "d̂x, d̂y, d̂z unused")
-            .note("the lift allocation inverts the aerodynamic model itself (model.md §3.4)")
+            .note("the lift allocation inverts the aerodynamic model itself (docs/model.md §3.4)")
             .help(help),
         );
     }
@@ -1997,7 +1997,7 @@ fn control_derivative_help(ch: Channel) -> &'static str {
 
 /// Evenly spaced triangles: peaks b_i across the universe, feet at the
 /// neighbouring peaks; the end triangles extend one step beyond the
-/// universe (inputs clamp to it), model.md §3.7.
+/// universe (inputs clamp to it), docs/model.md §3.7.
 fn even_terms(u: &UniverseAst, range: Interval) -> Vec<model::Term> {
     let n = u.terms.len();
     let (lo, hi) = (range.min, range.max);

@@ -1,10 +1,10 @@
 //! Quantities derived from the plant coefficients that both the checker
 //! (reachability sign) and the code generator (constant folding) need.
-//! Equations: `shared/reference/model.md` §1 (Γ) and §2 (design gains).
+//! Equations: `docs/model.md` §1 (Γ) and §2 (design gains).
 
 use crate::model::Plant;
 
-/// Inertia constants Γ, Γ1…Γ8 (model.md §1).
+/// Inertia constants Γ, Γ1…Γ8 (docs/model.md §1).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Gammas {
     pub gamma: f64,
@@ -19,7 +19,7 @@ pub struct Gammas {
 }
 
 /// Combined lateral coefficients `C_p• = Γ3 C_ℓ• + Γ4 C_n•`,
-/// `C_r• = Γ4 C_ℓ• + Γ8 C_n•` (model.md §2).
+/// `C_r• = Γ4 C_ℓ• + Γ8 C_n•` (docs/model.md §2).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Lateral {
     pub c_p_0: f64,
@@ -36,7 +36,7 @@ pub struct Lateral {
     pub c_r_delta_r: f64,
 }
 
-/// Decoupled attitude-model gains at one airspeed (model.md §2, eqs. 4.1–4.7).
+/// Decoupled attitude-model gains at one airspeed (docs/model.md §2, eqs. 4.1–4.7).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DesignGains {
     pub g_phi1: f64,
@@ -104,7 +104,7 @@ impl Plant {
         }
     }
 
-    /// The input gain g of a channel at airspeed `va` (model.md §3.1):
+    /// The input gain g of a channel at airspeed `va` (docs/model.md §3.1):
     /// 1/m for positions, gφ2, gθ3, gψ2 for the angles.
     pub fn input_gain(&self, channel: fsmc_runtime::Channel, va: f64) -> f64 {
         use fsmc_runtime::Channel::*;

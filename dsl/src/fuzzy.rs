@@ -1,4 +1,4 @@
-//! Evaluation of a checked rule base (model.md §3.7), used by the checks
+//! Evaluation of a checked rule base (docs/model.md §3.7), used by the checks
 //! (sector condition, gaps, the `sat` lint). Codegen has its own kernels.
 
 use crate::model::{Defuzzifier, RuleBase, Term};
@@ -246,7 +246,7 @@ mod tests {
 
     #[test]
     fn centroid_at_the_universe_end_is_eight_ninths() {
-        // model.md §3.7: with end triangles, centroid gives F(±1) = ±8/9.
+        // docs/model.md §3.7: with end triangles, centroid gives F(±1) = ±8/9.
         let rb = seven(Defuzzifier::Centroid);
         assert!(
             (eval(&rb, 1.0) - 8.0 / 9.0).abs() < 1e-12,

@@ -87,7 +87,7 @@ pub struct Plant {
     pub envelope: Envelope,
 }
 
-/// Linear aerodynamic coefficients (model.md §1). Dimensionless, per rad.
+/// Linear aerodynamic coefficients (docs/model.md §1). Dimensionless, per rad.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct Aero {
     pub c_l_0: f64,
@@ -126,7 +126,7 @@ pub struct Aero {
 /// The flight envelope the controller is designed for.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Envelope {
-    /// Airspeed range [m/s]; measured `Va` is clamped into it (model.md §3.0).
+    /// Airspeed range [m/s]; measured `Va` is clamped into it (docs/model.md §3.0).
     pub airspeed: Interval,
     /// Angle-of-attack range [rad] (allocation `lift` clamps α_d into it).
     pub alpha: Interval,
@@ -156,7 +156,7 @@ pub struct Surface {
     pub law: SwitchingLaw,
 }
 
-/// The switching function σ of model.md §3.1.
+/// The switching function σ of docs/model.md §3.1.
 #[derive(Clone, Debug, PartialEq)]
 pub enum SwitchingLaw {
     /// σ = sign(s).
@@ -219,13 +219,13 @@ pub struct Options {
 /// How the outer loop's force demand becomes thrust and attitude references.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Allocation {
-    /// model.md §3.3: thrust vectoring, lift treated as a disturbance.
+    /// docs/model.md §3.3: thrust vectoring, lift treated as a disturbance.
     Thesis,
-    /// model.md §3.4: lift-based coordinated turns (sets φ_d too).
+    /// docs/model.md §3.4: lift-based coordinated turns (sets φ_d too).
     Lift,
 }
 
-/// Model-based disturbance compensation d̂ (model.md §3.2, §3.5).
+/// Model-based disturbance compensation d̂ (docs/model.md §3.2, §3.5).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Compensation {
     /// d̂x, d̂y, d̂z from the aerodynamic force in NED (ignored by `allocation lift`).
@@ -250,6 +250,6 @@ pub enum RollReference {
     Zero,
     /// φ_d = `Reference::roll` supplied with the trajectory.
     Trajectory,
-    /// φ_d from the lift direction (only with `allocation lift`, model.md §3.4).
+    /// φ_d from the lift direction (only with `allocation lift`, docs/model.md §3.4).
     CoordinatedTurn,
 }

@@ -1,4 +1,4 @@
-//! `derived.rs` against `shared/reference/constants.json` (values copied
+//! `derived.rs` against independently computed reference values (copied
 //! here), relative tolerance 1e-9; and the shipped plant file against
 //! Table 3.2 built by hand.
 use std::path::Path;
@@ -182,7 +182,7 @@ fn design_gains_match_constants_json() {
         for i in 0..7 {
             close(&format!("{} at {va} m/s", names[i]), got[i], want[i]);
         }
-        // Input gains and the reachability signs (errata 18: roll is positive).
+        // Input gains and the reachability signs (docs/corrections.md item 18: roll is positive).
         close("roll input gain", p.input_gain(Channel::Roll, va), want[1]);
         close(
             "pitch input gain",

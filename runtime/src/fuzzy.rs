@@ -1,4 +1,4 @@
-//! Fuzzy-system kernels for the switching term of `model.md` §3.7.
+//! Fuzzy-system kernels for the switching term of `docs/model.md` §3.7.
 //!
 //! One input, triangular terms `[a, b, c]` (`a ≤ b ≤ c`, peak at `b`; `a = b`
 //! or `b = c` give shoulders), one rule per input term (AND = min is trivial
@@ -6,7 +6,7 @@
 //! slices so generated code can hand over `const` tables; the interpreter
 //! calls the very same functions, so both agree bit for bit.
 //!
-//! Callers clamp the input to the input universe first (`model.md` §3.7: end
+//! Callers clamp the input to the input universe first (`docs/model.md` §3.7: end
 //! triangles stop firing beyond it). No kernel allocates or panics; a point
 //! where no rule fires evaluates to 0.
 

@@ -2,7 +2,7 @@
 //! controllers that fsmc generates, the fsmc interpreter and the simulators.
 //!
 //! * [`State`] — what the controller measures: the 12 plant states of
-//!   `model.md` §0 plus the air data (`Va`, `α`, `β`) of §3.0.
+//!   `docs/model.md` §0 plus the air data (`Va`, `α`, `β`) of §3.0.
 //! * [`Reference`] — what it must track: position, velocity and acceleration
 //!   in NED, and the roll reference.
 //! * [`Command`] — what it outputs: thrust and throttle, the three surface
@@ -63,7 +63,7 @@ impl Channel {
     }
 }
 
-/// Measured aircraft state: the 12 states of `model.md` §0 and the air data
+/// Measured aircraft state: the 12 states of `docs/model.md` §0 and the air data
 /// of §3.0. SI units, angles in radians.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct State {
@@ -100,7 +100,7 @@ pub struct State {
 }
 
 impl State {
-    /// The 12 plant states in `model.md` order `pn pe pd u v w φ θ ψ p q r`.
+    /// The 12 plant states in `docs/model.md` order `pn pe pd u v w φ θ ψ p q r`.
     pub const fn to_array(&self) -> [f64; 12] {
         [
             self.pn, self.pe, self.pd, self.u, self.v, self.w, self.phi, self.theta, self.psi,
@@ -177,7 +177,7 @@ pub struct Command {
     /// Rudder δr [rad].
     pub delta_r: f64,
     /// Throttle δt ∈ [0, 1] (consumed by the full plant), from thrust by the
-    /// inverse propeller law (`model.md` §3.6).
+    /// inverse propeller law (`docs/model.md` §3.6).
     pub delta_t: f64,
     /// Sliding-surface values `s` in [`Channel`] order, for logging.
     pub surfaces: [f64; 6],

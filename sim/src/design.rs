@@ -1,4 +1,4 @@
-//! The decoupled design plant of model.md §2 with d = 0 (the thesis's "pure
+//! The decoupled design plant of docs/model.md §2 with d = 0 (the thesis's "pure
 //! scenario"): a thrust-vectoring point mass with decoupled attitude.
 //!
 //! State `x = [pn pe pd vn ve vd φ θ ψ φ' θ' ψ']` (position and velocity in
@@ -8,10 +8,10 @@ use nalgebra::Vector3;
 use crate::plant::{rotation, Aircraft};
 use crate::rk4::rk4_step;
 
-/// Nominal airspeed of the design plant's attitude gains [m/s] (model.md §2).
+/// Nominal airspeed of the design plant's attitude gains [m/s] (docs/model.md §2).
 pub const NOMINAL_AIRSPEED: f64 = 20.0;
 
-/// The attitude gains g(Va) of model.md §2 [4.1–4.17].
+/// The attitude gains g(Va) of docs/model.md §2 [4.1–4.17].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DesignGains {
     pub g_phi1: f64,
@@ -72,7 +72,7 @@ impl DesignPlant {
         }
     }
 
-    /// model.md §2 with d = 0; `force_ned` [N] is the scenario disturbance.
+    /// docs/model.md §2 with d = 0; `force_ned` [N] is the scenario disturbance.
     #[inline]
     pub fn derivatives(&self, x: &[f64; 12], u: &DesignInputs, force_ned: &[f64; 3]) -> [f64; 12] {
         let g = &self.gains;
@@ -110,7 +110,7 @@ impl DesignPlant {
         rk4_step(x, dt, |y| self.derivatives(y, u, force_ned))
     }
 
-    /// The controller's measurement (model.md §3.0): `u v w = Rᵀ v_ned`,
+    /// The controller's measurement (docs/model.md §3.0): `u v w = Rᵀ v_ned`,
     /// `p q r` from the Euler rates, `Va = 20`, `α = θ`, `β = 0`.
     pub fn measure(&self, x: &[f64; 12]) -> fsmc_runtime::State {
         let (phi, theta, psi) = (x[6], x[7], x[8]);
@@ -128,7 +128,7 @@ impl DesignPlant {
     }
 }
 
-/// Body rates from Euler rates: the inverse of the kinematics of model.md §1,
+/// Body rates from Euler rates: the inverse of the kinematics of docs/model.md §1,
 /// `p = φ' − sθ ψ'`, `q = cφ θ' + sφ cθ ψ'`, `r = −sφ θ' + cφ cθ ψ'`.
 pub fn body_rates(phi: f64, theta: f64, phi_d: f64, theta_d: f64, psi_d: f64) -> [f64; 3] {
     let (sf, cf) = phi.sin_cos();
@@ -163,7 +163,7 @@ mod tests {
         assert!((g15.g_psi2 - -2.174451821184349).abs() < 1e-12);
     }
 
-    /// Euler rates → body rates inverts the kinematic matrix of model.md §1.
+    /// Euler rates → body rates inverts the kinematic matrix of docs/model.md §1.
     #[test]
     fn body_rates_invert_euler_kinematics() {
         let (phi, theta) = (0.4_f64, -0.6_f64);

@@ -1,4 +1,4 @@
-//! The scenario disturbance of scenarios.md: a seeded, piecewise-constant
+//! The scenario disturbance of docs/scenarios.md: a seeded, piecewise-constant
 //! random acceleration in NED for 10 ≤ t < 20 s, redrawn every 500 steps.
 
 /// Default seed of `--disturbance`.

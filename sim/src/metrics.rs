@@ -1,4 +1,4 @@
-//! The metrics of scenarios.md (eq. 5.4–5.6 plus chattering), over every
+//! The metrics of docs/scenarios.md (eq. 5.4–5.6 plus chattering), over every
 //! 1 kHz step of a [`Flight`]. Each is a pure function of plain slices.
 use crate::scenario::{Actuator, Flight, StepChange};
 

@@ -1,4 +1,4 @@
-//! The full 12-state 6-DoF Aerosonde plant of model.md §1 (the reference for
+//! The full 12-state 6-DoF Aerosonde plant of docs/model.md §1 (the reference for
 //! closed-loop verification), its air data, and the wings-level trim.
 //!
 //! Independent of the controller and of `fsmc-dsl` by design: the plant is
@@ -9,7 +9,7 @@ use nalgebra::Vector3;
 
 use crate::rk4::rk4_step;
 
-/// Airframe, propulsion and environment parameters (model.md §1, thesis
+/// Airframe, propulsion and environment parameters (docs/model.md §1, thesis
 /// Table 3.2). Public fields so a spec's plant block can override any of them.
 /// `c_ell_*` are the rolling-moment coefficients (the table's lateral "C_l…").
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -31,7 +31,7 @@ pub struct Aircraft {
     pub k_tp: f64,
     pub k_omega: f64,
     pub c_prop: f64,
-    /// Gravity [m/s²] (model.md §0: 9.81).
+    /// Gravity [m/s²] (docs/model.md §0: 9.81).
     pub g: f64,
     pub c_l0: f64,
     pub c_l_alpha: f64,
@@ -117,7 +117,7 @@ impl Aircraft {
         }
     }
 
-    /// The inertia constants Γ, Γ1…Γ8 of model.md §1.
+    /// The inertia constants Γ, Γ1…Γ8 of docs/model.md §1.
     pub fn gammas(&self) -> Gammas {
         let (jx, jy, jz, jxz) = (self.jx, self.jy, self.jz, self.jxz);
         let gamma = jx * jz - jxz * jxz;
@@ -135,7 +135,7 @@ impl Aircraft {
     }
 
     /// Thrust of the first-edition propeller law at throttle `delta_t` and
-    /// airspeed `va` (model.md §1).
+    /// airspeed `va` (docs/model.md §1).
     pub fn thrust(&self, delta_t: f64, va: f64) -> f64 {
         let k = self.k_motor * delta_t;
         0.5 * self.rho * self.s_prop * self.c_prop * (k * k - va * va)
@@ -148,7 +148,7 @@ impl Aircraft {
     }
 }
 
-/// Inertia constants (model.md §1), `gamma = Jx Jz − Jxz²`.
+/// Inertia constants (docs/model.md §1), `gamma = Jx Jz − Jxz²`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Gammas {
     pub gamma: f64,
@@ -162,7 +162,7 @@ pub struct Gammas {
     pub g8: f64,
 }
 
-/// The four plant inputs of model.md §0.
+/// The four plant inputs of docs/model.md §0.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Inputs {
     pub delta_e: f64,
@@ -172,7 +172,7 @@ pub struct Inputs {
     pub delta_t: f64,
 }
 
-/// Rotation body→NED of model.md §1 (3-2-1 Euler angles).
+/// Rotation body→NED of docs/model.md §1 (3-2-1 Euler angles).
 pub fn rotation(phi: f64, theta: f64, psi: f64) -> Matrix3<f64> {
     let (sf, cf) = phi.sin_cos();
     let (st, ct) = theta.sin_cos();
@@ -181,7 +181,7 @@ pub fn rotation(phi: f64, theta: f64, psi: f64) -> Matrix3<f64> {
     Matrix3::new(r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8])
 }
 
-/// The rotation body→NED (model.md §1) as row-major plain floats: the hot
+/// The rotation body→NED (docs/model.md §1) as row-major plain floats: the hot
 /// derivative multiplies by hand instead of building a `Matrix3`.
 #[derive(Clone, Copy, Debug)]
 struct Rot([f64; 9]);
@@ -228,7 +228,7 @@ impl Rot {
 }
 
 /// A linear coefficient set folded with its force or moment scale `k`
-/// (model.md §1): `k C_•0`, `k C_•α` (or β), the rate terms `k C_•q c/2`
+/// (docs/model.md §1): `k C_•0`, `k C_•α` (or β), the rate terms `k C_•q c/2`
 /// (or `k C_•p b/2`, `k C_•r b/2`, which multiply `Va q`, `Va p`, `Va r`
 /// since `q̄ (c/2Va) q ∝ Va q`) and the surface terms.
 #[derive(Clone, Copy, Debug)]
@@ -281,7 +281,7 @@ impl Folded {
 
 /// Parameter products that do not depend on the state, computed once. Forces
 /// are per unit mass; the roll and yaw moments come pre-multiplied by Γ
-/// (`Γ3 C_ℓ + Γ4 C_n`, `Γ4 C_ℓ + Γ8 C_n`, model.md §1–2), so each
+/// (`Γ3 C_ℓ + Γ4 C_n`, `Γ4 C_ℓ + Γ8 C_n`, docs/model.md §1–2), so each
 /// derivative is a handful of multiply-adds.
 #[derive(Clone, Copy, Debug)]
 struct Precomputed {
@@ -416,7 +416,7 @@ macro_rules! step_body {
     }};
 }
 
-/// The full 6-DoF plant (model.md §1): parameters plus the environment
+/// The full 6-DoF plant (docs/model.md §1): parameters plus the environment
 /// (steady NED wind, body gust). Stateless: the state `x = [pn pe pd u v w φ θ
 /// ψ p q r]` is passed in, so one plant can step many states.
 #[derive(Clone, Copy, Debug)]
@@ -502,7 +502,7 @@ impl FullPlant {
         fsmc_runtime::State::from_array(*x, va, alpha, beta)
     }
 
-    /// State derivative (model.md §1) with `force_ned` [N] an extra force in
+    /// State derivative (docs/model.md §1) with `force_ned` [N] an extra force in
     /// NED (the scenario disturbance).
     #[inline]
     pub fn derivatives(&self, x: &[f64; 12], u: &Inputs, force_ned: &[f64; 3]) -> [f64; 12] {
@@ -510,7 +510,7 @@ impl FullPlant {
     }
 
     /// [`FullPlant::derivatives`] with the Euler angles' sines and cosines and
-    /// the per-step constants given (model.md §1, coefficients folded in
+    /// the per-step constants given (docs/model.md §1, coefficients folded in
     /// [`Precomputed`]).
     #[inline(always)]
     fn derivatives_with(&self, x: &[f64; 12], trig: &Trig, h: &Held) -> [f64; 12] {
@@ -701,7 +701,7 @@ impl FullPlant {
     }
 }
 
-/// Body-axis air-relative velocity `[ur vr wr]` (model.md §1 air data);
+/// Body-axis air-relative velocity `[ur vr wr]` (docs/model.md §1 air data);
 /// `None` skips a zero wind or gust.
 #[inline(always)]
 fn relative_velocity(
@@ -798,7 +798,7 @@ pub fn air_data_of(ur: f64, vr: f64, wr: f64) -> (f64, f64, f64) {
     (va, alpha, beta)
 }
 
-/// A wings-level trim (model.md §1 check values).
+/// A wings-level trim (docs/model.md §1 check values).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Trim {
     pub va: f64,
@@ -935,7 +935,7 @@ mod tests {
         assert!(close(v.y, 1.0, 1e-15));
     }
 
-    /// The Γ form equals J⁻¹(M − ω × Jω) (errata 22's check).
+    /// The Γ form equals J⁻¹(M − ω × Jω) (docs/corrections.md item 22's check).
     #[test]
     fn gamma_form_equals_inertia_inverse() {
         let a = Aircraft::aerosonde();
@@ -1078,7 +1078,7 @@ mod order_tests {
 mod folded_tests {
     use super::*;
 
-    /// model.md §1 written out plainly (no folding, nalgebra), the check on
+    /// docs/model.md §1 written out plainly (no folding, nalgebra), the check on
     /// the folded hot derivative.
     fn plain(plant: &FullPlant, x: &[f64; 12], u: &Inputs, f_ned: &[f64; 3]) -> [f64; 12] {
         let a = plant.aircraft();

@@ -23,7 +23,7 @@ pub fn parse_inputs(text: &str) -> Result<InputTrace, CsvError> {
     let dr = table.column("delta_r")?;
     let dt = table.column("delta_t")?;
     table.require_increasing("t")?;
-    // model.md §0: the throttle is a fraction, δt ∈ [0, 1].
+    // docs/model.md §0: the throttle is a fraction, δt ∈ [0, 1].
     if let Some(i) = dt.iter().position(|v| !(0.0..=1.0).contains(v)) {
         return Err(CsvError::at(
             table.line(i),

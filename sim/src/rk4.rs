@@ -1,4 +1,4 @@
-//! Fixed-step classical Runge–Kutta (model.md §1: RK4, inputs held over each step).
+//! Fixed-step classical Runge–Kutta (docs/model.md §1: RK4, inputs held over each step).
 
 /// One RK4 step of `x' = f(x)` over `dt`; the caller holds its inputs constant
 /// inside `f` for the whole step. The four stages share one call site of `f`,

@@ -1,4 +1,4 @@
-//! Scenarios of scenarios.md and the closed-loop runner [`fly`].
+//! Scenarios of docs/scenarios.md and the closed-loop runner [`fly`].
 use std::fmt;
 use std::sync::Arc;
 
@@ -10,7 +10,7 @@ use crate::disturbance::Disturbance;
 use crate::plant::{rotation, Aircraft, FullPlant, Inputs, TrimError};
 use crate::trajectory::{CsvTrajectory, Helix, HelixWide, Step, Tnl, Trajectory};
 
-/// Which plant a scenario flies (model.md §1 or §2).
+/// Which plant a scenario flies (docs/model.md §1 or §2).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PlantKind {
     /// The 12-state 6-DoF plant; consumes δt and the surfaces.
@@ -113,7 +113,7 @@ impl From<TrimError> for ScenarioError {
     }
 }
 
-/// The 1 kHz step of every scenario (scenarios.md).
+/// The 1 kHz step of every scenario (docs/scenarios.md).
 pub const DT: f64 = 0.001;
 
 /// Longest user trajectory [s]: a flight keeps every 1 kHz sample (about

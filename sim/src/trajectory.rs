@@ -1,4 +1,4 @@
-//! Reference trajectories of scenarios.md, with analytic first and second
+//! Reference trajectories of docs/scenarios.md, with analytic first and second
 //! derivatives. Altitude `h` is up; references are NED (`pd = −h`).
 use fsmc_runtime::Reference;
 
@@ -32,7 +32,7 @@ pub struct Poly {
 
 impl Poly {
     /// The cubic with end positions and velocities `p0, v0, p1, v1` over
-    /// `[0, T]` (eq. 5.1, `hermite` of scenarios.md).
+    /// `[0, T]` (eq. 5.1, `hermite` of docs/scenarios.md).
     pub fn hermite(p0: f64, v0: f64, p1: f64, v1: f64, t: f64) -> Poly {
         let d = (p1 - p0) / t;
         Poly {
@@ -117,7 +117,7 @@ impl Trajectory for HelixWide {
     }
 }
 
-/// The step scenario's reference (scenarios.md "step").
+/// The step scenario's reference (docs/scenarios.md "step").
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Step {
     /// Design plant: (north, east, h) = (5, 5, 5) m from t = 0, 30 s.
@@ -157,7 +157,7 @@ impl Trajectory for Step {
     }
 }
 
-/// Take-off, navigation, landing (scenarios.md "tnl", thesis 5.3).
+/// Take-off, navigation, landing (docs/scenarios.md "tnl", thesis 5.3).
 #[derive(Clone, Debug)]
 pub struct Tnl {
     tan15: f64,
@@ -177,7 +177,7 @@ pub struct Tnl {
     /// Glide slope: altitude at s = 60 and flare start s_f.
     h60: f64,
     s_flare: f64,
-    /// Flare constants of Appendix B (errata 26).
+    /// Flare constants of Appendix B (docs/corrections.md item 26).
     pub z_c: f64,
     pub k_x: f64,
 }
@@ -267,7 +267,7 @@ impl Tnl {
 }
 
 /// Solves Appendix B's `(Z_f0 + Z_c) exp(−tanγ L / (Z_f0 + Z_c)) = Z_c` for
-/// Z_c (errata 26), `L = X_t − X_f0`; a root exists only if `L tanγ > Z_f0`.
+/// Z_c (docs/corrections.md item 26), `L = X_t − X_f0`; a root exists only if `L tanγ > Z_f0`.
 pub fn flare_z_c(z_f0: f64, len: f64, tan_gamma: f64) -> Option<f64> {
     let f = |z: f64| (z_f0 + z) * (-tan_gamma * len / (z_f0 + z)).exp() - z;
     if !(len * tan_gamma > z_f0 && z_f0 > 0.0) {
@@ -562,9 +562,9 @@ mod tests {
         assert_eq!(tnl.duration(), 84.5);
     }
 
-    /// Errata 26's example: γ = 3°, Z_f0 = 10 m, L = 300 m.
+    /// docs/corrections.md item 26 example: γ = 3°, Z_f0 = 10 m, L = 300 m.
     #[test]
-    fn flare_example_of_errata() {
+    fn flare_example_of_corrections() {
         let tan3 = 3f64.to_radians().tan();
         let z = flare_z_c(10.0, 300.0, tan3).unwrap();
         assert!((z - 5.958).abs() < 5e-4, "{z}");
