@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use fsmc::{check, gen, plant, sim};
+use fsmc::{check, gen, plant, sim, tune};
 
 #[derive(Parser)]
 #[command(
@@ -34,6 +34,8 @@ enum Command {
     Sim(sim::SimArgs),
     /// Fly several specs on the same scenario and print them side by side.
     Compare(sim::CompareArgs),
+    /// Search a spec's slopes, gains and widths for the best objective (CMA-ES).
+    Tune(tune::TuneArgs),
 }
 
 fn main() -> ExitCode {
@@ -45,5 +47,6 @@ fn main() -> ExitCode {
         Command::Plant(c) => plant::run(c),
         Command::Sim(a) => sim::run_sim(a),
         Command::Compare(a) => sim::run_compare(a),
+        Command::Tune(a) => tune::run(a),
     }
 }

@@ -1,0 +1,281 @@
+//! The tunable numbers of a spec and how a tuned value is written back.
+//!
+//! A spec's tunable parameters are the numbers a control engineer tunes by
+//! hand: in every `surface` block, each numeric setting (`slope`, `gain`, and
+//! any later one such as an integral slope) and each numeric argument of its
+//! switching law (`scale`, `eps`, `width`); in `options`, each numeric
+//! argument of a setting's call (`filter(omega …)`). The plant, limits and
+//! rule bases are the problem, not the design, and are never touched.
+//!
+//! The search runs on magnitudes: a parameter's value is `sign · |v₀| · eᶻ`
+//! with the sign of the spec's own value, so every reachability sign the
+//! checker proved (g·k > 0) stays true by construction. A zero cannot be
+//! scaled and is not tunable.
+//!
+//! Writing back replaces the source text of each tuned number in place, so
+//! the layout, units and comments of the input survive unchanged.
+use fsmc_dsl::ast::{Block, Item, Section, Value};
+
+/// One tunable number of a spec.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Param {
+    /// `x.slope`, `roll.gain`, `pitch.scale`, `reference_derivatives.omega`.
+    pub name: String,
+    /// The block (`x`, `roll`, `options`) and the key (`slope`, `scale`).
+    pub block: String,
+    pub key: String,
+    /// Byte range of the number's text in the spec.
+    pub start: usize,
+    pub end: usize,
+    /// The value as written (in the written unit).
+    pub value: f64,
+}
+
+impl Param {
+    /// True when `selector` names this parameter: its full name, its key
+    /// (`slope`), its block (`roll`), or a channel group (`position` = x y z,
+    /// `attitude` = roll pitch yaw).
+    pub fn matches(&self, selector: &str) -> bool {
+        let group = match self.block.as_str() {
+            "x" | "y" | "z" => "position",
+            "roll" | "pitch" | "yaw" => "attitude",
+            _ => "",
+        };
+        selector == self.name || selector == self.key || selector == self.block || selector == group
+    }
+}
+
+/// The tunable numbers of spec text, in source order. Syntax errors come
+/// back as the rendered diagnostic.
+pub fn tunable(name: &str, text: &str) -> Result<Vec<Param>, String> {
+    let file = fsmc_dsl::parser::parse(0, text).map_err(|d| {
+        let mut r = fsmc_dsl::Report::new();
+        r.add_file(name, text);
+        r.push(d);
+        r.render(false)
+    })?;
+    let mut out = Vec::new();
+    for item in &file.items {
+        let Item::Controller(c) = item else { continue };
+        for section in &c.sections {
+            let Section::Block(b) = section else { continue };
+            match b.kind.name.as_str() {
+                "surface" => surface_params(b, &mut out),
+                "options" => option_params(b, &mut out),
+                _ => {}
+            }
+        }
+    }
+    out.retain(|p| p.value != 0.0 && p.value.is_finite());
+    Ok(out)
+}
+
+fn surface_params(b: &Block, out: &mut Vec<Param>) {
+    let Some(block) = b.name.as_ref().map(|n| n.name.clone()) else {
+        return;
+    };
+    for s in &b.settings {
+        match &s.value {
+            Value::Quantity(q) => out.push(param(&block, &s.key.name, &q.number)),
+            Value::Call(call) => call_params(&block, &call.name.name, call, out),
+            Value::Range(_) => {}
+        }
+    }
+}
+
+fn option_params(b: &Block, out: &mut Vec<Param>) {
+    for s in &b.settings {
+        if let Value::Call(call) = &s.value {
+            call_params(&s.key.name, &s.key.name, call, out);
+        }
+    }
+}
+
+/// Numeric arguments of a call: keyed ones by their key, a lone unkeyed one
+/// by the call's name (`sat(0.5)` → `x.sat`).
+fn call_params(block: &str, call_name: &str, call: &fsmc_dsl::ast::Call, out: &mut Vec<Param>) {
+    let Some(args) = &call.args else { return };
+    let unkeyed = args
+        .iter()
+        .filter(|a| a.key.is_none() && a.value.is_some())
+        .count();
+    for a in args {
+        let Some(q) = &a.value else { continue };
+        let key = match &a.key {
+            Some(k) => k.name.clone(),
+            None if unkeyed == 1 => call_name.to_string(),
+            None => continue,
+        };
+        out.push(param(block, &key, &q.number));
+    }
+}
+
+fn param(block: &str, key: &str, n: &fsmc_dsl::ast::Number) -> Param {
+    Param {
+        name: format!("{block}.{key}"),
+        block: block.to_string(),
+        key: key.to_string(),
+        start: n.span.start,
+        end: n.span.end,
+        value: n.value,
+    }
+}
+
+/// The parameters `--params` selects (comma-separated selectors, see
+/// [`Param::matches`]); `None` selects all. An unknown selector is an error
+/// listing what exists.
+pub fn select(all: &[Param], list: Option<&str>) -> Result<Vec<Param>, String> {
+    let Some(list) = list else {
+        return Ok(all.to_vec());
+    };
+    let selectors: Vec<&str> = list.split(',').map(str::trim).filter(|s| !s.is_empty()).collect();
+    if selectors.is_empty() {
+        return Err("--params is empty".into());
+    }
+    for s in &selectors {
+        if !all.iter().any(|p| p.matches(s)) {
+            let names: Vec<&str> = all.iter().map(|p| p.name.as_str()).collect();
+            return Err(format!(
+                "--params: `{s}` names no tunable parameter of this spec; it has {} \
+                 (or a key such as `slope`, a block such as `roll`, or `position` / `attitude`)",
+                names.join(", ")
+            ));
+        }
+    }
+    Ok(all
+        .iter()
+        .filter(|p| selectors.iter().any(|s| p.matches(s)))
+        .cloned()
+        .collect())
+}
+
+/// A number written for a spec: 6 significant digits, no exponent for
+/// ordinary magnitudes, and never `-0`.
+pub fn format_number(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let mag = v.abs().log10().floor() as i32;
+    if !(-4..=8).contains(&mag) {
+        return format!("{v:.5e}");
+    }
+    let decimals = (5 - mag).max(0) as usize;
+    let mut s = format!("{v:.decimals$}");
+    if s.contains('.') {
+        while s.ends_with('0') {
+            s.pop();
+        }
+        if s.ends_with('.') {
+            s.pop();
+        }
+    }
+    s
+}
+
+/// `text` with each parameter's number replaced by its new value.
+pub fn rewrite(text: &str, params: &[Param], values: &[f64]) -> String {
+    let mut edits: Vec<(usize, usize, String)> = params
+        .iter()
+        .zip(values)
+        .map(|(p, v)| (p.start, p.end, format_number(*v)))
+        .collect();
+    edits.sort_by_key(|e| e.0);
+    let mut out = String::with_capacity(text.len() + 16);
+    let mut at = 0;
+    for (start, end, new) in edits {
+        out.push_str(&text[at..start]);
+        out.push_str(&new);
+        at = end;
+    }
+    out.push_str(&text[at..]);
+    out
+}
+
+/// The value of `p` for search coordinate `z` (magnitude scaled by eᶻ, sign kept).
+pub fn value_at(p: &Param, z: f64) -> f64 {
+    // Rounded as it will be written, so the spec flown is the spec written.
+    format_number(p.value * z.exp()).parse().unwrap_or(p.value)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const SPEC: &str = "controller C {
+    plant \"p.fsmc\"
+    // position loop
+    surface x { slope 0.8  gain 40 N  switch fuzzy(seven, scale 1 m/s) }
+    surface roll { slope 10  gain -2 rad  switch sat(0.5) }
+    surface yaw { slope 0  gain -2 rad  switch tanh(eps 0.5 rad/s) }
+    options { allocation lift  reference_derivatives filter(omega 30 rad/s) }
+}
+";
+
+    #[test]
+    fn finds_slopes_gains_switch_widths_and_filter_omega() {
+        let p = tunable("t.fsmc", SPEC).unwrap();
+        let names: Vec<&str> = p.iter().map(|p| p.name.as_str()).collect();
+        assert_eq!(
+            names,
+            [
+                "x.slope",
+                "x.gain",
+                "x.scale",
+                "roll.slope",
+                "roll.gain",
+                "roll.sat",
+                "yaw.gain",
+                "yaw.eps",
+                "reference_derivatives.omega"
+            ]
+        );
+        assert_eq!(p[4].value, -2.0);
+    }
+
+    #[test]
+    fn rewrite_changes_only_the_numbers() {
+        let p = tunable("t.fsmc", SPEC).unwrap();
+        let mut v: Vec<f64> = p.iter().map(|p| p.value).collect();
+        v[0] = 1.25;
+        v[4] = -3.5;
+        let out = rewrite(SPEC, &p, &v);
+        assert!(out.contains("surface x { slope 1.25  gain 40 N"));
+        assert!(out.contains("surface roll { slope 10  gain -3.5 rad"));
+        assert!(out.contains("// position loop"));
+        assert_eq!(out.lines().count(), SPEC.lines().count());
+        // Unchanged values are rewritten to the same text.
+        let same = rewrite(SPEC, &p, &p.iter().map(|p| p.value).collect::<Vec<_>>());
+        assert_eq!(same, SPEC);
+    }
+
+    #[test]
+    fn selectors() {
+        let p = tunable("t.fsmc", SPEC).unwrap();
+        let s = select(&p, Some("slope, attitude")).unwrap();
+        let names: Vec<&str> = s.iter().map(|p| p.name.as_str()).collect();
+        assert_eq!(
+            names,
+            ["x.slope", "roll.slope", "roll.gain", "roll.sat", "yaw.gain", "yaw.eps"]
+        );
+        let e = select(&p, Some("slope,bogus")).unwrap_err();
+        assert!(e.contains("`bogus`") && e.contains("x.slope"), "{e}");
+        assert!(select(&p, Some(" , ")).is_err());
+    }
+
+    #[test]
+    fn numbers_are_written_readably() {
+        assert_eq!(format_number(40.0), "40");
+        assert_eq!(format_number(0.8), "0.8");
+        assert_eq!(format_number(-2.3456789), "-2.34568");
+        assert_eq!(format_number(123456.789), "123457");
+        assert_eq!(format_number(1.5e-7), "1.50000e-7");
+        assert_eq!(format_number(-0.0), "0");
+    }
+
+    #[test]
+    fn the_sign_is_kept() {
+        let p = tunable("t.fsmc", SPEC).unwrap();
+        assert_eq!(value_at(&p[4], 0.5).signum(), -1.0);
+        assert_eq!(value_at(&p[0], -1.0).signum(), 1.0);
+    }
+}
