@@ -274,14 +274,15 @@ fn candidate_text(text: &str, params: &[Param], z: &[f64]) -> String {
 
 fn header(args: &TuneArgs, start: &Evaluation, best: &Evaluation, generations: usize) -> String {
     format!(
-        "{HEADER} objective {:.5} (start {:.5}) on {}, seed {}, budget {}, {} generations; \
-         see `fsmc tune --help`",
+        "{HEADER} objective {:.5} (start {:.5}) on {}, seed {}, budget {}, {} generations \
+         of {} (README, \"Tuning\")",
         best.cost,
         start.cost,
         args.scenario.join(","),
         args.seed,
         args.budget,
-        generations
+        generations,
+        args.params.as_deref().unwrap_or("all parameters")
     )
 }
 

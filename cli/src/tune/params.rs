@@ -149,17 +149,17 @@ pub fn select(all: &[Param], list: Option<&str>) -> Result<Vec<Param>, String> {
         .collect())
 }
 
-/// A number written for a spec: 6 significant digits, no exponent for
-/// ordinary magnitudes, and never `-0`.
+/// A number written for a spec: 4 significant digits (finer than any gain
+/// matters), no exponent for ordinary magnitudes, and never `-0`.
 pub fn format_number(v: f64) -> String {
     if v == 0.0 {
         return "0".into();
     }
     let mag = v.abs().log10().floor() as i32;
     if !(-4..=8).contains(&mag) {
-        return format!("{v:.5e}");
+        return format!("{v:.3e}");
     }
-    let decimals = (5 - mag).max(0) as usize;
+    let decimals = (3 - mag).max(0) as usize;
     let mut s = format!("{v:.decimals$}");
     if s.contains('.') {
         while s.ends_with('0') {
@@ -266,9 +266,10 @@ mod tests {
     fn numbers_are_written_readably() {
         assert_eq!(format_number(40.0), "40");
         assert_eq!(format_number(0.8), "0.8");
-        assert_eq!(format_number(-2.3456789), "-2.34568");
+        assert_eq!(format_number(-2.3456789), "-2.346");
         assert_eq!(format_number(123456.789), "123457");
-        assert_eq!(format_number(1.5e-7), "1.50000e-7");
+        assert_eq!(format_number(0.012345), "0.01235");
+        assert_eq!(format_number(1.5e-7), "1.500e-7");
         assert_eq!(format_number(-0.0), "0");
     }
 
