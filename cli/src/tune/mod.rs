@@ -179,7 +179,7 @@ pub fn tune(args: &TuneArgs) -> Result<Outcome, (String, u8)> {
     let mut es = Cmaes::new(vec![0.0; params.len()], SIGMA0, -bound, bound, args.seed);
     let mut best = (start.clone(), vec![0.0; params.len()]);
     let mut evaluations = 1;
-    let show = std::io::stderr().is_terminal() && !args.json;
+    let show = std::io::stderr().is_terminal();
     let stopped_by;
     loop {
         if args.generations.is_some_and(|g| es.generation() >= g) {
@@ -228,7 +228,7 @@ pub fn tune(args: &TuneArgs) -> Result<Outcome, (String, u8)> {
         );
         if show {
             eprint!("\r{line} ");
-        } else if !args.json {
+        } else {
             eprintln!("{line}");
         }
     }
