@@ -66,9 +66,25 @@ pub struct TuneArgs {
     /// Where to write the tuned spec (default: `<spec>_tuned.fsmc` beside it).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Also fly every candidate in this environment (a Monte-Carlo campaign
+    /// with the same draws for every candidate), e.g. specs/env/realistic.fsmc.
+    #[arg(long, value_name = "FILE")]
+    pub env: Option<PathBuf>,
+    /// Campaign flights per scenario for each candidate (with `--env`).
+    #[arg(long, default_value_t = 20, value_name = "N")]
+    pub flights: u64,
+    /// Held-out flights per scenario for the final validation (with `--env`):
+    /// start and tuned spec on draws the search never saw.
+    #[arg(long, default_value_t = 200, value_name = "N")]
+    pub validation_flights: u64,
     /// Print one JSON object instead of the report.
     #[arg(long)]
     pub json: bool,
+}
+
+/// Seed of the held-out validation draws: never the search's.
+pub fn holdout_seed(seed: u64) -> u64 {
+    seed.wrapping_add(1_000_003)
 }
 
 /// `10m` → 600 s. Units: ms, s, m (minutes), h; a bare number is seconds.
@@ -110,6 +126,8 @@ pub struct Outcome {
     pub stopped_by: &'static str,
     pub text: String,
     pub out: PathBuf,
+    /// Start and tuned spec on the held-out campaign (with `--env`).
+    pub validation: Option<(Evaluation, Evaluation)>,
 }
 
 /// Runs the tuner: every error is a message for stderr and an exit code.
@@ -124,6 +142,9 @@ pub fn tune(args: &TuneArgs) -> Result<Outcome, (String, u8)> {
     }
     if !(args.max_rms.is_finite() && args.max_rms > 0.0) {
         return Err(usage("--max-rms must be a positive number of metres".into()));
+    }
+    if args.env.is_some() && (args.flights == 0 || args.validation_flights == 0) {
+        return Err(usage("--flights and --validation-flights must be at least 1".into()));
     }
     if let Some(d) = args.max_duration {
         if !(d.is_finite() && d > 0.0) {
@@ -169,9 +190,23 @@ pub fn tune(args: &TuneArgs) -> Result<Outcome, (String, u8)> {
         scenarios: args.scenario.clone(),
         threshold: args.max_rms,
         max_duration: args.max_duration,
+        campaign: args.env.as_ref().map(|env| objective::CampaignObjective {
+            environment: env.clone(),
+            flights: args.flights,
+            seed: args.seed,
+            threads,
+        }),
     };
+    if let Some(env) = &args.env {
+        fsmc_dsl::load_environment_file(env).map_err(|r| {
+            (
+                r.render(std::io::stderr().is_terminal()),
+                if r.is_io() { 2 } else { 1 },
+            )
+        })?;
+    }
     let started = Instant::now();
-    let start = objective.evaluate(&text);
+    let start = evaluate_all(&objective, std::slice::from_ref(&text), threads).remove(0);
     if let Some(why) = &start.invalid {
         return Err((format!("{name}: cannot fly the starting spec: {why}"), 1));
     }
@@ -238,6 +273,20 @@ pub fn tune(args: &TuneArgs) -> Result<Outcome, (String, u8)> {
     let values = values_of(&params, &best.1);
     let head = header(args, &start, &best.0, es.generation());
     let written = write_spec(&args.spec, &out, &text, &params, &values, &head).map_err(|e| (e, 2))?;
+    let validation = objective.campaign.as_ref().map(|_| {
+        let seed = holdout_seed(args.seed);
+        let tuned_text = params::rewrite(&text, &params, &values);
+        if !args.json {
+            eprintln!(
+                "validating start and tuned spec on {} held-out flights per scenario (seed {seed})",
+                args.validation_flights
+            );
+        }
+        (
+            objective.evaluate_with_campaign(&text, seed, args.validation_flights),
+            objective.evaluate_with_campaign(&tuned_text, seed, args.validation_flights),
+        )
+    });
     Ok(Outcome {
         params,
         start,
@@ -249,6 +298,7 @@ pub fn tune(args: &TuneArgs) -> Result<Outcome, (String, u8)> {
         stopped_by,
         text: written,
         out,
+        validation,
     })
 }
 
@@ -387,7 +437,32 @@ pub fn outcome_json(o: &Outcome, args: &TuneArgs) -> serde_json::Value {
         })).collect::<Vec<_>>(),
         "start": scenario_rows(&o.start),
         "tuned": scenario_rows(&o.best),
+        "search_campaign": o.start.campaign.as_ref().map(|_| json!({
+            "start": campaign_json(&o.start),
+            "tuned": campaign_json(&o.best),
+        })),
+        "validation": o.validation.as_ref().map(|(a, b)| json!({
+            "seed": holdout_seed(args.seed),
+            "flights_per_scenario": args.validation_flights,
+            "start": campaign_json(a),
+            "tuned": campaign_json(b),
+        })),
     })
+}
+
+fn campaign_json(e: &Evaluation) -> serde_json::Value {
+    match &e.campaign {
+        None => serde_json::Value::Null,
+        Some(c) => json!({
+            "flights": c.flights,
+            "tracked": c.tracked,
+            "tracked_fraction": c.tracked_fraction,
+            "crashed": c.crashed,
+            "diverged": c.diverged,
+            "infeasible": c.infeasible,
+            "rms_m": { "median": c.median_rms_m, "p95": c.p95_rms_m },
+        }),
+    }
 }
 
 /// The human report.
@@ -440,6 +515,29 @@ pub fn report(o: &Outcome) -> String {
             status(a),
             status(b)
         ));
+    }
+    let campaign_line = |what: &str, e: &Evaluation| match &e.campaign {
+        Some(c) => format!(
+            "{what:<22} tracked {:>5.1} % ({}/{}), crashed {}, diverged {}, infeasible {}, p95 RMS {}\n",
+            100.0 * c.tracked_fraction,
+            c.tracked,
+            c.flights,
+            c.crashed,
+            c.diverged,
+            c.infeasible,
+            c.p95_rms_m.map(|v| format!("{v:.3} m")).unwrap_or_else(|| "failed".into())
+        ),
+        None => String::new(),
+    };
+    if o.start.campaign.is_some() {
+        s.push_str("search campaign (the draws every candidate flew):\n");
+        s.push_str(&campaign_line("  start", &o.start));
+        s.push_str(&campaign_line("  tuned", &o.best));
+    }
+    if let Some((a, b)) = &o.validation {
+        s.push_str("held-out campaign (draws the search never saw):\n");
+        s.push_str(&campaign_line("  start", a));
+        s.push_str(&campaign_line("  tuned", b));
     }
     s.push_str(&format!("wrote {}\n", o.out.display()));
     s

@@ -12,8 +12,13 @@
 //!   sign-SMC's ≈ 500 1/s cost as much as 0.5 of the threshold, a boundary
 //!   layer's ≈ 0.1 1/s nothing), Σ sat their saturated fractions.
 //!
-//! The objective is the mean of the scenario costs. A candidate that does
-//! not pass the checker (a bound it enforces) costs [`INVALID`].
+//! The objective is the mean of the scenario costs. With an environment
+//! (`--env FILE --flights N`), every candidate also flies the same
+//! Monte-Carlo campaign (the same N draws per scenario, seed `--seed`:
+//! common random numbers, so candidates differ only by their gains), which
+//! adds `10·(1 − tracked fraction) + p95 RMS/threshold` (a p95 that is a
+//! failed flight counts as 10). A candidate that does not pass the checker
+//! (a bound it enforces) costs [`INVALID`].
 use std::path::{Path, PathBuf};
 
 use fsmc_codegen::Interpreted;
@@ -42,6 +47,32 @@ pub struct Objective {
     pub threshold: f64,
     /// Fly only the first seconds of each scenario (`None`: all of it).
     pub max_duration: Option<f64>,
+    /// The campaign every candidate also flies, if any.
+    pub campaign: Option<CampaignObjective>,
+}
+
+/// A Monte-Carlo campaign as part of the objective.
+#[derive(Clone, Debug)]
+pub struct CampaignObjective {
+    pub environment: PathBuf,
+    pub flights: u64,
+    pub seed: u64,
+    pub threads: usize,
+}
+
+/// A candidate's campaign figures (over all its scenarios).
+#[derive(Clone, Debug, PartialEq)]
+pub struct CampaignScore {
+    pub flights: u64,
+    pub tracked: u64,
+    pub tracked_fraction: f64,
+    pub crashed: u64,
+    pub diverged: u64,
+    pub infeasible: u64,
+    /// `None`: the 95th percentile is a failed flight.
+    pub p95_rms_m: Option<f64>,
+    pub median_rms_m: Option<f64>,
+    pub cost: f64,
 }
 
 /// One scenario flown by one candidate.
@@ -68,6 +99,7 @@ pub struct Evaluation {
     pub scenarios: Vec<ScenarioScore>,
     /// Why the candidate could not be flown (checker or lowering error).
     pub invalid: Option<String>,
+    pub campaign: Option<CampaignScore>,
 }
 
 impl Objective {
@@ -101,7 +133,80 @@ impl Objective {
             cost,
             scenarios: scores,
             invalid: None,
+            campaign: None,
         }
+    }
+
+    /// [`evaluate`](Self::evaluate) plus the campaign of `self.campaign`
+    /// (with `seed`, so validation can fly held-out draws).
+    pub fn evaluate_with_campaign(&self, text: &str, seed: u64, flights: u64) -> Evaluation {
+        let mut e = self.evaluate(text);
+        let Some(c) = &self.campaign else { return e };
+        if e.invalid.is_some() {
+            return e;
+        }
+        match self.campaign_score(text, c, seed, flights) {
+            Ok(score) => {
+                e.cost += score.cost;
+                e.campaign = Some(score);
+            }
+            Err(why) => {
+                e.cost = INVALID;
+                e.invalid = Some(why);
+            }
+        }
+        e
+    }
+
+    /// Flies the candidate's campaign. The candidate is written to a hidden
+    /// file beside the spec (so its plant include resolves) for the flight.
+    fn campaign_score(
+        &self,
+        text: &str,
+        c: &CampaignObjective,
+        seed: u64,
+        flights: u64,
+    ) -> Result<CampaignScore, String> {
+        use std::sync::atomic::{AtomicU64, Ordering};
+        static NEXT: AtomicU64 = AtomicU64::new(0);
+        let dir = self.spec.parent().unwrap_or(Path::new(""));
+        let tmp = dir.join(format!(
+            ".fsmc-tune-{}-{}.fsmc",
+            std::process::id(),
+            NEXT.fetch_add(1, Ordering::Relaxed)
+        ));
+        std::fs::write(&tmp, text).map_err(|e| format!("cannot write {}: {e}", tmp.display()))?;
+        let scenarios = self.scenarios.join(",");
+        let mut args = crate::campaign::RunArgs::new(&[&tmp], &c.environment, flights, &scenarios);
+        args.seed = seed;
+        args.threads = Some(c.threads.max(1));
+        args.duration = self.max_duration;
+        let result = crate::campaign::run_campaign(&args, false);
+        std::fs::remove_file(&tmp).ok();
+        let (_, report) = result.map_err(|f| match f {
+            crate::sim::Failure::Usage(m) | crate::sim::Failure::Data(m) => m,
+            crate::sim::Failure::Spec { rendered, .. } => rendered,
+        })?;
+        let s = &report
+            .specs
+            .first()
+            .ok_or_else(|| "the campaign flew no spec".to_string())?
+            .overall;
+        let fraction = s.tracked_fraction.unwrap_or(0.0);
+        let p95 = s.rms_m.p95;
+        let cost = 10.0 * (1.0 - fraction)
+            + p95.map(|v| (v / self.threshold).min(10.0)).unwrap_or(10.0);
+        Ok(CampaignScore {
+            flights: s.flights,
+            tracked: s.tracked,
+            tracked_fraction: fraction,
+            crashed: s.crashed,
+            diverged: s.diverged,
+            infeasible: s.infeasible,
+            p95_rms_m: p95,
+            median_rms_m: s.rms_m.median,
+            cost,
+        })
     }
 
     fn scenario(&self, model: &Model, name: &str) -> Result<Scenario, String> {
@@ -166,11 +271,20 @@ fn invalid(why: String) -> Evaluation {
         cost: INVALID,
         scenarios: Vec::new(),
         invalid: Some(why),
+        campaign: None,
     }
 }
 
 /// Evaluates every text on `threads` worker threads; results in input order.
+/// With a campaign, candidates go one after another and each campaign flies
+/// in parallel instead.
 pub fn evaluate_all(objective: &Objective, texts: &[String], threads: usize) -> Vec<Evaluation> {
+    if let Some(c) = &objective.campaign {
+        return texts
+            .iter()
+            .map(|t| objective.evaluate_with_campaign(t, c.seed, c.flights))
+            .collect();
+    }
     use std::sync::{
         atomic::{AtomicUsize, Ordering},
         Mutex,
