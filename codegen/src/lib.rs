@@ -26,7 +26,11 @@ pub use lower::{lower, LowerError};
 use fsmc_dsl::model::Model;
 
 /// Why a spec could not be turned into code.
-#[derive(Debug)]
+///
+/// `Debug` prints the same text as `Display` (the rendered diagnostic), so a
+/// build script's `fn main() -> Result<(), Box<dyn std::error::Error>>` that
+/// returns it with `?` shows the report as the compiler would, not an
+/// escaped struct.
 pub enum Error {
     /// The spec is invalid (or unreadable, `io`); `rendered` is the plain-text
     /// diagnostic report.
@@ -47,6 +51,12 @@ impl fmt::Display for Error {
             Error::Lower(e) => write!(f, "{e}"),
             Error::Io { path, source } => write!(f, "{}: {source}", path.display()),
         }
+    }
+}
+
+impl fmt::Debug for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        fmt::Display::fmt(self, f)
     }
 }
 
@@ -100,6 +110,17 @@ impl fsmc_dsl::SourceLoader for BaseLoader<'_> {
 /// `const _: &str = include_str!(..)` for every file read so cargo rebuilds
 /// when one changes; or `compile_error!` with the plain-text diagnostic.
 pub fn macro_expansion(manifest_dir: &Path, rel: &str) -> proc_macro2::TokenStream {
+    macro_expansion_with_runtime(manifest_dir, rel, quote::quote!(::fsmc_runtime))
+}
+
+/// [`macro_expansion`] with the generated code naming the runtime crate
+/// through `runtime` (`fsmc_macros::controller!` passes `$crate::runtime`,
+/// so a crate depending only on `fsmc-macros` compiles the expansion).
+pub fn macro_expansion_with_runtime(
+    manifest_dir: &Path,
+    rel: &str,
+    runtime: proc_macro2::TokenStream,
+) -> proc_macro2::TokenStream {
     let track = |files: &[String]| {
         let items = files.iter().filter_map(|f| {
             let p = manifest_dir.join(f);
@@ -119,7 +140,7 @@ pub fn macro_expansion(manifest_dir: &Path, rel: &str) -> proc_macro2::TokenStre
     });
     match result {
         Ok((model, program)) => {
-            let code = emit::tokens(&program);
+            let code = emit::tokens_with_runtime(&program, runtime);
             let deps = track(&model.source.files);
             quote::quote!(#deps #code)
         }

@@ -1,0 +1,192 @@
+//! The README's three ways to use a generated controller (macro, `build.rs`
+//! `Builder`, checked-in `fsmc gen` file), each built as its own crate
+//! *outside* this workspace from the README's own snippets — so a newcomer
+//! who copies them gets a crate that compiles.
+//!
+//! The snippets are the README's `<!-- route NAME: FILE -->` code blocks,
+//! written verbatim; the only change is that each `fsmc-… = "0.1"`
+//! requirement becomes a path to this checkout (the crates are not on a
+//! registry here). Cargo runs `--offline` with a copy of this workspace's
+//! `Cargo.lock`, so dependency versions are the workspace's.
+//!
+//! Slow only the first time: all routes share one target directory under
+//! this workspace's target dir (`tests/outside-crate`), kept between runs.
+//! The crates themselves live under the system temp dir (not inside this
+//! workspace, which cargo would otherwise take as their workspace).
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use fsmc_tests::repo_root;
+
+/// `(route, file, contents)` of every `<!-- route NAME: FILE -->` block.
+fn readme_routes() -> Vec<(String, String, String)> {
+    let readme = std::fs::read_to_string(repo_root().join("README.md")).unwrap();
+    let mut out = Vec::new();
+    let mut lines = readme.lines();
+    while let Some(line) = lines.next() {
+        let Some(tag) = line
+            .trim()
+            .strip_prefix("<!-- route ")
+            .and_then(|t| t.strip_suffix("-->"))
+        else {
+            continue;
+        };
+        let (route, file) = tag.trim().split_once(": ").expect("`route NAME: FILE`");
+        let fence = lines.next().expect("a code block after the route tag");
+        assert!(
+            fence.starts_with("```"),
+            "{route} {file}: expected a code block"
+        );
+        let body: Vec<&str> = lines
+            .by_ref()
+            .take_while(|l| !l.starts_with("```"))
+            .collect();
+        out.push((route.to_string(), file.to_string(), body.join("\n") + "\n"));
+    }
+    out
+}
+
+/// This workspace's target directory (where this test binary lives).
+fn target_dir() -> PathBuf {
+    // <target>/<profile>/deps/outside_crate-<hash>
+    let exe = std::env::current_exe().unwrap();
+    exe.ancestors().nth(3).unwrap().to_path_buf()
+}
+
+/// The `fsmc-… = "0.1"` requirements as paths to this checkout.
+fn localise(manifest: &str) -> String {
+    let root = repo_root();
+    manifest
+        .lines()
+        .map(|l| {
+            let crate_dir = |name: &str| match name {
+                "fsmc-macros" => Some("macros"),
+                "fsmc-runtime" => Some("runtime"),
+                "fsmc-codegen" => Some("codegen"),
+                _ => None,
+            };
+            match l.split_once(" = ") {
+                Some((name, req)) if req.starts_with('"') && crate_dir(name).is_some() => {
+                    let dir = root.join(crate_dir(name).unwrap());
+                    format!("{name} = {{ path = {:?} }}", dir.to_string_lossy())
+                }
+                _ => l.to_string(),
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+        + "\n"
+}
+
+/// Writes one route's crate into `dir` (README files, localised manifest,
+/// the spec and its plant file, the workspace's lock file).
+fn write_crate(dir: &Path, route: &str, files: &[(String, String, String)]) {
+    std::fs::create_dir_all(dir.join("src")).unwrap();
+    std::fs::create_dir_all(dir.join("specs")).unwrap();
+    let specs = repo_root().join("specs");
+    for f in ["aerosonde_fsmc.fsmc", "aerosonde_plant.fsmc"] {
+        std::fs::copy(specs.join(f), dir.join("specs").join(f)).unwrap();
+    }
+    std::fs::copy(repo_root().join("Cargo.lock"), dir.join("Cargo.lock")).unwrap();
+    for (r, file, body) in files {
+        if r != route {
+            continue;
+        }
+        let body = if file == "Cargo.toml" {
+            localise(body)
+        } else {
+            body.clone()
+        };
+        write_if_changed(&dir.join(file), &body);
+    }
+}
+
+/// Keeps mtimes (and so cargo's fingerprints) of unchanged files.
+fn write_if_changed(path: &Path, body: &str) {
+    if std::fs::read_to_string(path).is_ok_and(|old| old == body) {
+        return;
+    }
+    std::fs::write(path, body).unwrap();
+}
+
+/// `cargo build --offline` of the crate in `dir`; (success, stderr).
+fn cargo_build(dir: &Path) -> (bool, String) {
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let out = Command::new(cargo)
+        .current_dir(dir)
+        .args(["build", "--offline", "--quiet", "--target-dir"])
+        .arg(target_dir().join("tests").join("outside-crate"))
+        .env_remove("CARGO_TARGET_DIR")
+        .env_remove("CARGO_BUILD_TARGET_DIR")
+        .env("CARGO_TERM_COLOR", "never")
+        .output()
+        .expect("cargo runs");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// A directory for the crates, outside this workspace, stable per checkout
+/// (so the shared target dir's fingerprints stay valid between runs).
+fn crates_dir() -> PathBuf {
+    let root = repo_root().to_string_lossy().into_owned();
+    let tag: u64 = root.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ b as u64).wrapping_mul(0x100_0000_01b3)
+    });
+    std::env::temp_dir().join(format!("fsmc-outside-crate-{tag:016x}"))
+}
+
+#[test]
+fn readme_routes_build_outside_the_workspace() {
+    let files = readme_routes();
+    let mut routes: Vec<String> = files.iter().map(|(r, ..)| r.clone()).collect();
+    routes.dedup();
+    assert_eq!(
+        routes,
+        ["macro", "build", "checked-in"],
+        "README route blocks"
+    );
+    let base = crates_dir();
+    for route in &routes {
+        let dir = base.join(route);
+        write_crate(&dir, route, &files);
+        if route == "checked-in" {
+            // What `fsmc gen specs/aerosonde_fsmc.fsmc -o src/controller.rs`
+            // writes: the checked-in generated file (kept fresh by codegen_fresh).
+            let generated =
+                std::fs::read_to_string(repo_root().join("generated/aerosonde_fsmc.rs")).unwrap();
+            write_if_changed(&dir.join("src/controller.rs"), &generated);
+        }
+        let (ok, stderr) = cargo_build(&dir);
+        assert!(
+            ok,
+            "route `{route}` ({}) does not build:\n{stderr}",
+            dir.display()
+        );
+    }
+
+    // The build route with an invalid spec: the build fails and shows the
+    // rendered diagnostic (Builder's error returned with `?` from main).
+    let dir = base.join("build-invalid");
+    write_crate(&dir, "build", &files);
+    let spec = std::fs::read_to_string(dir.join("specs/aerosonde_fsmc.fsmc")).unwrap();
+    write_if_changed(
+        &dir.join("specs/aerosonde_fsmc.fsmc"),
+        &spec.replacen("switch fuzzy", "switch fuzy", 1),
+    );
+    let (ok, stderr) = cargo_build(&dir);
+    assert!(!ok, "an invalid spec must fail the build");
+    assert!(
+        stderr.contains("Error: error[E010]: unknown switching law `fuzy`"),
+        "the build script's error is the rendered report:\n{stderr}"
+    );
+    assert!(
+        stderr.contains("\n  ┌─ specs/aerosonde_fsmc.fsmc:") || stderr.contains("┌─"),
+        "with its source snippet on its own lines:\n{stderr}"
+    );
+    assert!(
+        !stderr.contains("rendered:"),
+        "not a Debug struct:\n{stderr}"
+    );
+}
