@@ -98,7 +98,9 @@ pub const MAX_TERMS: usize = 21;
 const SECTIONS: &[&str] = &["plant", "rulebase", "limits", "surface", "options"];
 const SURFACE_SETTINGS: &[&str] = &["slope", "gain", "switch"];
 const SWITCH_LAWS: &[&str] = &["sign", "sat", "tanh", "fuzzy"];
-const RULEBASE_SETTINGS: &[&str] = &["defuzzify"];
+const RULEBASE_SETTINGS: &[&str] = &["defuzzify", "allow"];
+/// Lints a rule base may acknowledge with `allow W…` (like Rust's `#[allow]`).
+const RULEBASE_LINTS: &[&str] = &["W002"];
 const DEFUZZIFIERS: &[&str] = &["center_of_average", "centroid"];
 const OPTIONS: &[&str] = &[
     "allocation",
@@ -158,6 +160,8 @@ pub(crate) struct Input<'a> {
 
 pub(crate) struct Checker<'r> {
     r: &'r mut Report,
+    /// Rule bases that acknowledge W002 (`allow W002`).
+    allow_w002: Vec<String>,
 }
 
 /// Values of one settings block, first occurrence of each key.
@@ -165,7 +169,10 @@ type Seen<'a> = HashMap<&'a str, &'a Setting>;
 
 impl<'r> Checker<'r> {
     pub(crate) fn new(r: &'r mut Report) -> Self {
-        Checker { r }
+        Checker {
+            r,
+            allow_w002: Vec::new(),
+        }
     }
 
     pub(crate) fn report(&mut self) -> &mut Report {
@@ -959,6 +966,11 @@ impl<'r> Checker<'r> {
             }),
             None => Some(model::Defuzzifier::CenterOfAverage),
         };
+        if let Some(s) = seen.get("allow") {
+            if self.check_keyword(s, RULEBASE_LINTS) == Some("W002") {
+                self.allow_w002.push(rb.name.name.clone());
+            }
+        }
         for (slot, what) in [
             (input.is_none(), "input"),
             (output.is_none(), "output"),
@@ -1328,11 +1340,25 @@ impl<'r> Checker<'r> {
         xs.sort_by(f64::total_cmp);
         if let Some(&x) = xs.iter().find(|&&x| x * fuzzy::eval(rb, x) <= 0.0) {
             let f = fuzzy::eval(rb, x);
-            self.emit(
-                Diag::error("E039", format!("rule base `{}` is not sector-bounded: F({x}) = {f}", rb.name))
-                    .at(ast.name.span, "x·F(x) must be > 0 for x ≠ 0")
-                    .help("negative inputs must map to negative outputs and positive to positive (e.g. NB -> NB … PB -> PB); otherwise the fuzzy term breaks the Lyapunov argument"),
+            let mut d = Diag::error(
+                "E039",
+                format!(
+                    "rule base `{}` is not sector-bounded: F({x}) = {f}",
+                    rb.name
+                ),
             );
+            d = match offending_rule(rb, ast, x) {
+                Some((rule, peak)) => d
+                    .at(
+                        rule.span,
+                        format!(
+                            "fires at s = {x} with output peak {peak}, not of the sign of s: x·F(x) must be > 0 for x ≠ 0"
+                        ),
+                    )
+                    .also(ast.name.span, "in this rule base"),
+                None => d.at(ast.name.span, "x·F(x) must be > 0 for x ≠ 0"),
+            };
+            self.emit(d.help("negative inputs must map to negative outputs and positive to positive (e.g. NB -> NB … PB -> PB); otherwise the fuzzy term breaks the Lyapunov argument"));
             return false;
         }
         true
@@ -1342,8 +1368,13 @@ impl<'r> Checker<'r> {
     /// is exactly the boundary layer `sat`. For centre of average F is a
     /// ratio of linear functions between breakpoints, so agreement at both
     /// ends and the midpoint of every piece proves it everywhere.
+    /// `allow W002` in the rule base acknowledges it (the warning is then not
+    /// reported).
     fn lint_equivalent_sat(&mut self, rb: &model::RuleBase, name_span: Span) {
         let (lo, hi) = (rb.input.range.min, rb.input.range.max);
+        if self.allow_w002.contains(&rb.name) {
+            return;
+        }
         if rb.defuzzifier != model::Defuzzifier::CenterOfAverage || lo != -hi {
             return;
         }
@@ -1357,12 +1388,12 @@ impl<'r> Checker<'r> {
         let (what, suggestion) = if hi == 1.0 {
             (
                 "exactly the boundary layer `sat(s/scale)`".to_string(),
-                "write `switch sat(S)` where the surfaces say `fuzzy(…, scale S)`; keep the fuzzy rule base only if you change its terms, rules or defuzzifier".to_string(),
+                "write `switch sat(S)` where the surfaces say `fuzzy(…, scale S)`; keep the fuzzy rule base only if you change its terms, rules or defuzzifier, or write `allow W002` in it to keep it knowingly".to_string(),
             )
         } else {
             (
                 format!("exactly {hi}·sat(s/({hi}·scale))"),
-                format!("write `switch sat({hi}·S)` with the gain multiplied by {hi}, where the surfaces say `fuzzy(…, scale S)`"),
+                format!("write `switch sat({hi}·S)` with the gain multiplied by {hi}, where the surfaces say `fuzzy(…, scale S)`, or write `allow W002` in the rule base to keep it knowingly"),
             )
         };
         self.emit(
@@ -1562,19 +1593,31 @@ impl<'r> Checker<'r> {
             return true;
         }
         let want = if g0 > 0.0 { "> 0" } else { "< 0" };
+        let problem = if k == 0.0 {
+            "is zero"
+        } else {
+            "has the wrong sign"
+        };
         let mut d = Diag::error(
             "E042",
             format!(
-                "gain of surface `{}` has the wrong sign: g·k must be > 0",
+                "gain of surface `{}` {problem}: g·k must be > 0",
                 ch.name()
             ),
         )
         .at(span, format!("k = {}, needs k {want}", plain(k)))
         .note(range)
-        .help(format!(
-            "write the gain as {} (reachability, docs/model.md §3.1)",
-            plain(-k)
-        ));
+        .help(if k == 0.0 {
+            // -k would be "-0", which is zero again: say what is needed.
+            format!(
+                "a zero gain has no reaching term, so the surface is never reached: write a gain {want} (reachability, docs/model.md §3.1)"
+            )
+        } else {
+            format!(
+                "write the gain as {} (reachability, docs/model.md §3.1)",
+                plain(-k)
+            )
+        });
         if ch == Channel::Roll {
             d = d.note("the thesis claims k_roll < 0; that is wrong (docs/corrections.md item 18): g_phi2 > 0");
         }
@@ -2087,6 +2130,33 @@ fn fixed2(v: f64) -> String {
     } else {
         format!("{v:.2}")
     }
+}
+
+/// The rule to blame for `x·F(x) ≤ 0` at `x`: of the rules firing there, the
+/// strongest whose output term peaks on the wrong side of 0 (or at 0), with
+/// that peak. `None` when no single rule is to blame.
+fn offending_rule<'a>(
+    rb: &model::RuleBase,
+    ast: &'a RuleBaseAst,
+    x: f64,
+) -> Option<(&'a RuleAst, f64)> {
+    let (i, _, peak) = rb
+        .input
+        .terms
+        .iter()
+        .enumerate()
+        .filter_map(|(i, t)| {
+            let mu = fuzzy::membership(t, x);
+            let peak = rb.output.terms.get(*rb.rules.get(i)?)?.b;
+            (mu > 0.0 && peak * x <= 0.0).then_some((i, mu, peak))
+        })
+        .max_by(|a, b| a.1.total_cmp(&b.1))?;
+    let name = &rb.input.terms[i].name;
+    let rule = ast.items.iter().find_map(|item| match item {
+        RuleBaseItem::Rules(r) => r.rules.iter().find(|r| &r.input.name == name),
+        _ => None,
+    })?;
+    Some((rule, peak))
 }
 
 #[cfg(test)]

@@ -238,16 +238,23 @@ fn read_spec(path: &Path, name: &str) -> Result<String, Report> {
     utf8(name, bytes)
 }
 
-/// `E006` when the bytes are not UTF-8.
+/// `E006` when the bytes are not UTF-8, naming the first bad byte by
+/// line:col (columns count characters, as in every other diagnostic).
 fn utf8(name: &str, bytes: Vec<u8>) -> Result<String, Report> {
     String::from_utf8(bytes).map_err(|e| {
+        let bytes = e.as_bytes();
+        let at = e.utf8_error().valid_up_to();
+        // The prefix up to the bad byte is valid UTF-8 by definition.
+        let valid = std::str::from_utf8(&bytes[..at]).unwrap_or_default();
+        let line = valid.matches('\n').count() + 1;
+        let col = valid.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
         let mut r = Report::new();
         r.push(
             Diag::error(
                 "E006",
                 format!(
-                    "`{name}` is not valid UTF-8 (invalid byte at offset {})",
-                    e.utf8_error().valid_up_to()
+                    "`{name}` is not valid UTF-8: byte 0x{:02X} at {name}:{line}:{col}",
+                    bytes[at]
                 ),
             )
             .help("save the spec as UTF-8 text"),

@@ -376,6 +376,9 @@ fn syntax_error(file: usize, text: &str, e: pest::error::Error<Rule>) -> Diag {
         InputLocation::Pos(p) => p,
         InputLocation::Span((s, _)) => s,
     };
+    if let Some(d) = unclosed_block(file, text, pos) {
+        return d;
+    }
     // Label the offending token (or the end of input).
     let rest = &text[pos..];
     let len = match rest.chars().next() {
@@ -429,6 +432,152 @@ fn syntax_error(file: usize, text: &str, e: pest::error::Error<Rule>) -> Diag {
         d = d.help(h);
     }
     d
+}
+
+/// An opening brace seen by [`unclosed_block`].
+struct Open {
+    pos: usize,
+    line: usize,
+    /// Indentation of the line the `{` is on.
+    indent: usize,
+    /// Whether the block's content shows where it ends: it continues on the
+    /// `{`'s line, or its next line is indented deeper. (A block whose
+    /// content sits at its own indentation gives no such evidence.)
+    indented: Option<bool>,
+}
+
+/// A missing `}` makes pest fail at the *next* block (`surface y {` read as a
+/// setting of the unclosed one) or at the end of the file. When the file has
+/// more `{` than `}`, find the block that was left open — by indentation: a
+/// line that starts, no deeper than the block's own line, with something
+/// other than `}` — and report E001 at its `{` instead, if the parse failed
+/// at or after that line.
+fn unclosed_block(file: usize, text: &str, err: usize) -> Option<Diag> {
+    let b = text.as_bytes();
+    let (mut i, mut line) = (0, 0);
+    let mut stack: Vec<Open> = Vec::new();
+    let mut suspect: Option<(usize, usize)> = None; // (open pos, next item pos)
+    let (mut opens, mut closes) = (0usize, 0usize);
+    let mut line_start = true;
+    let mut indent = 0;
+    while i < b.len() {
+        let c = b[i];
+        if c == b'\n' {
+            line += 1;
+            line_start = true;
+            indent = 0;
+            i += 1;
+            continue;
+        }
+        if line_start && (c == b' ' || c == b'\t') {
+            indent += 1;
+            i += 1;
+            continue;
+        }
+        if b[i..].starts_with(b"//") {
+            while i < b.len() && b[i] != b'\n' {
+                i += 1;
+            }
+            continue;
+        }
+        let first = std::mem::replace(&mut line_start, false);
+        if first && suspect.is_none() {
+            if let Some(top) = stack.last_mut() {
+                if top.line < line {
+                    let deeper = *top.indented.get_or_insert(indent > top.indent);
+                    if c != b'}' && indent <= top.indent && deeper {
+                        suspect = Some((top.pos, i));
+                    }
+                }
+            }
+        }
+        match c {
+            b'/' if b.get(i + 1) == Some(&b'*') => {
+                i += 2;
+                while i < b.len() && !b[i..].starts_with(b"*/") {
+                    line += usize::from(b[i] == b'\n');
+                    i += 1;
+                }
+                i += 2;
+                continue;
+            }
+            b'"' => {
+                i += 1;
+                while i < b.len() && b[i] != b'"' && b[i] != b'\n' {
+                    i += 1;
+                }
+                if i < b.len() && b[i] == b'"' {
+                    i += 1;
+                }
+                continue;
+            }
+            b'{' => {
+                opens += 1;
+                if let Some(top) = stack.last_mut() {
+                    if top.line == line {
+                        top.indented.get_or_insert(true);
+                    }
+                }
+                stack.push(Open {
+                    pos: i,
+                    line,
+                    indent,
+                    indented: None,
+                });
+            }
+            b'}' => {
+                closes += 1;
+                stack.pop();
+            }
+            _ if c.is_ascii_whitespace() => {}
+            _ => {
+                if let Some(top) = stack.last_mut() {
+                    if top.line == line && top.indented.is_none() {
+                        top.indented = Some(true);
+                    }
+                }
+            }
+        }
+        i += 1;
+    }
+    if opens <= closes {
+        return None;
+    }
+    let at_eof = text[err.min(text.len())..].trim().is_empty();
+    let (open, next) = match suspect {
+        Some((open, next)) if next <= err => (open, Some(next)),
+        _ if at_eof => (stack.last()?.pos, None),
+        _ => return None,
+    };
+    let head_start = text[..open].rfind('\n').map_or(0, |n| n + 1);
+    let head = text[head_start..open].trim();
+    let what = if head.is_empty() {
+        "this block".to_string()
+    } else {
+        format!("`{head}`")
+    };
+    let span = |start: usize, len: usize| Span {
+        file,
+        start,
+        end: start + len,
+    };
+    let mut d = Diag::error("E001", format!("syntax error: {what} is never closed"))
+        .at(span(open, 1), "this `{` has no matching `}`");
+    d = match next {
+        Some(n) => {
+            let len = text[n..]
+                .find(|c: char| c.is_whitespace())
+                .unwrap_or(text.len() - n)
+                .min(40);
+            let mut len = len;
+            while !text.is_char_boundary(n + len) {
+                len -= 1;
+            }
+            d.also(span(n, len), "the next item starts here, still inside it")
+        }
+        None => d.also(span(text.len(), 0), "the file ends here"),
+    };
+    Some(d.help(format!("add `}}` to close {what} before what follows it")))
 }
 
 fn syntax_hint(rest: &str, expected: &[&str]) -> Option<String> {
