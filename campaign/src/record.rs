@@ -1,0 +1,193 @@
+//! One small record per flight: the verdict, the scalar metrics and the draw
+//! that was flown — never per-step samples.
+use serde::{Deserialize, Serialize};
+
+use fsmc_sim::{
+    metrics::Metrics,
+    scenario::{Actuator, Flight},
+};
+
+/// How a flight ended, in order of precedence.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Verdict {
+    /// Flown to the end with RMS e_tr ≤ the campaign's threshold.
+    Tracked,
+    /// Flown to the end, RMS e_tr above the threshold.
+    Untracked,
+    /// Hit the ground (the flight ends there).
+    Crashed,
+    /// Stopped early: non-finite or absurd state (docs/scenarios.md).
+    Diverged,
+    /// The draw makes the reference physically unflyable; not flown to a
+    /// verdict and counted apart, never among failures or successes.
+    Infeasible,
+}
+
+impl Verdict {
+    pub fn name(self) -> &'static str {
+        match self {
+            Verdict::Tracked => "tracked",
+            Verdict::Untracked => "untracked",
+            Verdict::Crashed => "crashed",
+            Verdict::Diverged => "diverged",
+            Verdict::Infeasible => "infeasible",
+        }
+    }
+
+    /// Flown to the scheduled end (tracked or not).
+    pub fn completed(self) -> bool {
+        matches!(self, Verdict::Tracked | Verdict::Untracked)
+    }
+}
+
+/// The draw a flight flew: what the per-flight CSV and the scatter plots show.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct DrawInfo {
+    /// Mean wind, NED [m/s].
+    pub wind_ned: [f64; 3],
+    /// Trim angle of attack of the flown (true) plant at 20 m/s [rad]; `None`
+    /// when it has no trim.
+    pub trim_alpha_rad: Option<f64>,
+    /// Perturbation factors, named by [`crate::Header::factor_names`].
+    pub factors: Vec<f64>,
+}
+
+impl DrawInfo {
+    /// Horizontal-and-vertical mean wind speed [m/s].
+    pub fn wind_speed(&self) -> f64 {
+        let w = self.wind_ned;
+        (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt()
+    }
+}
+
+/// Where and how a `tnl` flight met the runway.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Touchdown {
+    /// Along-track position error at contact [m] (positive: long).
+    pub along_m: f64,
+    /// Cross-track position error at contact [m].
+    pub cross_m: f64,
+    /// Sink rate at contact [m/s].
+    pub sink_m_s: f64,
+}
+
+/// One flight of a campaign.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FlightRecord {
+    /// Index into [`crate::Header::specs`].
+    pub spec: u32,
+    /// Index into [`crate::Header::scenarios`].
+    pub scenario: u32,
+    /// Draw (flight) index: the same draw for every spec.
+    pub draw: u64,
+    pub verdict: Verdict,
+    /// Short reason for crashed, diverged and infeasible flights, counted
+    /// apart in the report (e.g. "altitude", "stall-limited airspeed").
+    pub reason: Option<String>,
+    /// The full message (with its numbers).
+    pub detail: Option<String>,
+    /// Simulated time flown [s].
+    pub flown_s: f64,
+    /// RMS e_tr over the flown part [m] (`None`: not finite or not flown).
+    pub rms_m: Option<f64>,
+    pub max_e_tr_m: Option<f64>,
+    /// Chattering index [1/s] of the commands, [`Actuator::ALL`] order.
+    pub chattering_command: [f64; 4],
+    /// Chattering index [1/s] of the actuator positions (what the plant saw).
+    pub chattering_position: [f64; 4],
+    /// Fraction of steps with the command at a limit.
+    pub saturation_fraction: [f64; 4],
+    /// Fraction of steps with the actuator moving at its rate limit.
+    pub rate_limited_fraction: [f64; 4],
+    pub touchdown: Option<Touchdown>,
+    pub draw_info: DrawInfo,
+}
+
+fn finite(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
+}
+
+fn zero_if_nan(v: f64) -> f64 {
+    if v.is_finite() {
+        v
+    } else {
+        0.0
+    }
+}
+
+/// The leading words of a reason, up to the first word with a digit or a
+/// sign ("position error 1234 m > 1000 m" → "position error"): reasons are
+/// counted by kind, their numbers stay in `detail`.
+pub fn reason_kind(message: &str) -> String {
+    let words: Vec<&str> = message
+        .split([' ', ','])
+        .filter(|w| !w.is_empty())
+        .take_while(|w| w.chars().all(|c| c.is_alphabetic() || c == '-' || c == '_'))
+        .collect();
+    if words.is_empty() {
+        message.to_string()
+    } else {
+        words.join(" ")
+    }
+}
+
+/// The record of a flight flown by today's [`fsmc_sim::scenario::fly`]: the
+/// plant is the spec's own and the surfaces follow their commands exactly, so
+/// the position chattering equals the command chattering and nothing is rate
+/// limited. A completed flight is tracked when its RMS e_tr ≤ `threshold_m`.
+pub fn record_of(
+    (spec, scenario, draw): (u32, u32, u64),
+    flight: &Flight,
+    metrics: &Metrics,
+    threshold_m: f64,
+    draw_info: DrawInfo,
+) -> FlightRecord {
+    let rms = finite(metrics.rms);
+    let (verdict, reason, detail) = match &flight.diverged {
+        Some(d) => (
+            Verdict::Diverged,
+            Some(reason_kind(&d.reason)),
+            Some(format!("{} at t = {:.3} s", d.reason, d.time)),
+        ),
+        None if rms.is_some_and(|r| r <= threshold_m) => (Verdict::Tracked, None, None),
+        None => (Verdict::Untracked, None, None),
+    };
+    let per = |f: &dyn Fn(usize) -> f64| [0, 1, 2, 3].map(|i| zero_if_nan(f(i)));
+    let chattering = per(&|i| metrics.actuators[i].chattering_index);
+    debug_assert_eq!(Actuator::ALL.len(), 4);
+    FlightRecord {
+        spec,
+        scenario,
+        draw,
+        verdict,
+        reason,
+        detail,
+        flown_s: metrics.flown,
+        rms_m: rms,
+        max_e_tr_m: finite(metrics.max_e_tr),
+        chattering_command: chattering,
+        chattering_position: chattering,
+        saturation_fraction: per(&|i| metrics.actuators[i].saturation_fraction),
+        rate_limited_fraction: [0.0; 4],
+        touchdown: None,
+        draw_info,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reasons_are_counted_by_kind() {
+        assert_eq!(
+            reason_kind("position error 1234 m > 1000 m"),
+            "position error"
+        );
+        assert_eq!(reason_kind("altitude -120 m, far below ground"), "altitude");
+        assert_eq!(reason_kind("body rate > 100 rad/s"), "body rate");
+        assert_eq!(reason_kind("non-finite state"), "non-finite state");
+        assert_eq!(reason_kind("42"), "42");
+    }
+}
