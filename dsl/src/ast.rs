@@ -211,10 +211,28 @@ pub struct Controller {
     pub span: Span,
 }
 
+/// `name { (setting | group)* }` inside an environment (wind, sensors, …).
+#[derive(Clone, Debug, PartialEq)]
+pub struct EnvBlock {
+    pub name: Ident,
+    /// Settings and groups in source order (groups reuse [`PlantItem::Group`]).
+    pub items: Vec<PlantItem>,
+    pub span: Span,
+}
+
+/// `environment Name { block* }`: the world a controller flies in.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EnvironmentAst {
+    pub name: Ident,
+    pub blocks: Vec<EnvBlock>,
+    pub span: Span,
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub enum Item {
     Controller(Controller),
     Plant(PlantDef),
+    Environment(EnvironmentAst),
 }
 
 /// A comment as written, for the formatter.

@@ -13,6 +13,8 @@ use crate::fuzzy;
 use crate::model::{self, Interval};
 use crate::units::{describe_dim, parse_unit, Kind};
 
+pub(crate) mod environment;
+
 /// Coefficients of a plant block: `(group, name, kind, required)`; group ""
 /// is the plant block itself.
 const PLANT_COEFFICIENTS: &[(&str, &str, Kind, bool)] = &[
@@ -198,6 +200,11 @@ impl<'r> Checker<'r> {
                         .at(p.name.span, "top-level plant in a controller spec")
                         .help("move it into the controller, or into its own file and write `plant \"file.fsmc\"`"),
                 ),
+                Item::Environment(e) => self.emit(
+                    Diag::error("E003", "an environment in a controller spec")
+                        .at(e.name.span, "environments live in their own file")
+                        .help("move it into its own file and pass it with `--env FILE`"),
+                ),
             }
         }
         if found.is_none() {
@@ -233,6 +240,11 @@ impl<'r> Checker<'r> {
                 Item::Controller(c) => self.emit(
                     Diag::error("E003", "a plant file cannot hold a controller")
                         .at(c.name.span, "controller in an included plant file")
+                        .also(include.span, "included here"),
+                ),
+                Item::Environment(e) => self.emit(
+                    Diag::error("E003", "a plant file cannot hold an environment")
+                        .at(e.name.span, "environment in an included plant file")
                         .also(include.span, "included here"),
                 ),
             }
@@ -298,7 +310,7 @@ impl<'r> Checker<'r> {
                 self.emit(
                     Diag::error("E020", format!("unknown unit `{}`", u.text))
                         .at(u.span, "not a unit")
-                        .help("units: kg m km s min h N rad deg, with powers (m2), products (kg m2) and one `/` (m/s2)"),
+                        .help("units: kg m km s min h N rad deg Hz % sample, with powers (m2), products (kg m2) and one `/` (m/s2)"),
                 );
                 None
             }

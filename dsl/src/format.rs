@@ -25,6 +25,7 @@ pub fn format(file: &File, src: &str) -> String {
         match item {
             Item::Controller(c) => f.controller(c),
             Item::Plant(p) => f.plant(p),
+            Item::Environment(e) => f.environment(e),
         }
     }
     f.flush_before(usize::MAX);
@@ -206,6 +207,56 @@ impl Fmt<'_> {
         self.flush_before(p.span.end.saturating_sub(1));
         self.indent -= 1;
         self.line(p.span.end.saturating_sub(1), p.span.end, "}".to_string());
+    }
+
+    /// An environment: each block on one line when it holds only settings
+    /// and fits; otherwise one setting per line and its groups as blocks.
+    fn environment(&mut self, e: &EnvironmentAst) {
+        self.line(
+            e.span.start,
+            e.name.span.end,
+            format!("environment {} {{", e.name.name),
+        );
+        self.indent += 1;
+        for (i, b) in e.blocks.iter().enumerate() {
+            if i > 0 {
+                self.blank();
+            }
+            let has_group = b.items.iter().any(|i| matches!(i, PlantItem::Group(_)));
+            if !has_group {
+                let items = b
+                    .items
+                    .iter()
+                    .filter_map(|i| match i {
+                        PlantItem::Setting(s) => Some((s.span, setting(s))),
+                        PlantItem::Group(_) => None,
+                    })
+                    .collect();
+                self.block(b.span, &b.name.name, items);
+                continue;
+            }
+            self.line(
+                b.span.start,
+                b.name.span.end,
+                format!("{} {{", b.name.name),
+            );
+            self.indent += 1;
+            for item in &b.items {
+                match item {
+                    PlantItem::Setting(s) => self.line(s.span.start, s.span.end, setting(s)),
+                    PlantItem::Group(g) => {
+                        let items = g.settings.iter().map(|s| (s.span, setting(s))).collect();
+                        self.block(g.span, &g.name.name, items);
+                    }
+                }
+            }
+            self.flush_before(b.span.end.saturating_sub(1));
+            self.indent -= 1;
+            self.line(b.span.end.saturating_sub(1), b.span.end, "}".to_string());
+        }
+        self.flush_before(e.span.end.saturating_sub(1));
+        self.indent -= 1;
+        self.line(e.span.end.saturating_sub(1), e.span.end, "}".to_string());
     }
 
     fn rulebase(&mut self, rb: &RuleBaseAst) {

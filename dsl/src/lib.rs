@@ -11,6 +11,7 @@ pub mod ast;
 pub mod check;
 pub mod derived;
 pub mod diagnostics;
+pub mod environment;
 pub mod format;
 pub mod fuzzy;
 pub mod model;
@@ -212,6 +213,85 @@ pub fn load_plant_str(name: &str, text: &str) -> Result<LoadedPlant, Report> {
     }
 }
 
+/// A checked environment file (`environment name { … }`).
+#[derive(Clone, Debug)]
+pub struct LoadedEnvironment {
+    pub environment: environment::Environment,
+    pub warnings: Report,
+}
+
+/// True when `text` parses as an environment file: one `environment name { … }` and nothing else.
+pub fn is_environment_file(text: &str) -> bool {
+    text.len() <= MAX_FILE_BYTES
+        && parser::parse(0, text)
+            .is_ok_and(|f| matches!(f.items.as_slice(), [ast::Item::Environment(_)]))
+}
+
+/// Loads and checks an environment file (`fsmc sim --env FILE`). An
+/// unreadable file is `E000` with [`Report::is_io`] set.
+pub fn load_environment_file(path: &Path) -> Result<LoadedEnvironment, Report> {
+    let name = path.to_string_lossy().into_owned();
+    let text = read_spec(path, &name)?;
+    load_environment_str(&name, &text)
+}
+
+/// [`load_environment_file`] for raw bytes (checks UTF-8 first, `E006`).
+pub fn load_environment_bytes(name: &str, bytes: &[u8]) -> Result<LoadedEnvironment, Report> {
+    let text = utf8(name, bytes.to_vec())?;
+    load_environment_str(name, &text)
+}
+
+/// [`load_environment_file`] for text in memory; `name` is used in
+/// diagnostics and as [`environment::Environment::source`]'s path.
+pub fn load_environment_str(name: &str, text: &str) -> Result<LoadedEnvironment, Report> {
+    let (mut report, fid, file) = parse_file(name, text)?;
+    let source = model::SourceInfo {
+        path: name.to_string(),
+        files: vec![name.to_string()],
+        hash: sha256_hex(&[text.to_string()]),
+    };
+    let mut checker = check::Checker::new(&mut report);
+    let env = match file.items.as_slice() {
+        [ast::Item::Environment(e)] => checker.environment(e, source),
+        items => {
+            let at = items
+                .iter()
+                .find_map(|i| match i {
+                    ast::Item::Controller(c) => Some(c.name.span),
+                    ast::Item::Plant(p) => Some(p.name.span),
+                    ast::Item::Environment(_) => None,
+                })
+                .or_else(|| {
+                    items.iter().skip(1).find_map(|i| match i {
+                        ast::Item::Environment(e) => Some(e.name.span),
+                        _ => None,
+                    })
+                })
+                .unwrap_or(ast::Span {
+                    file: fid,
+                    start: 0,
+                    end: 0,
+                });
+            checker.report().push(
+                Diag::error(
+                    "E003",
+                    "an environment file holds exactly one environment block and nothing else",
+                )
+                .at(at, "expected a single `environment name { … }`")
+                .help("put controllers, plants and each environment in files of their own"),
+            );
+            None
+        }
+    };
+    match env {
+        Some(environment) if !report.has_errors() => Ok(LoadedEnvironment {
+            environment,
+            warnings: report.warnings_only(),
+        }),
+        _ => Err(report),
+    }
+}
+
 /// Canonical text of a spec file (its plant include stays an include).
 pub fn format_file(path: &Path) -> Result<String, Report> {
     let name = path.to_string_lossy().into_owned();
@@ -219,7 +299,7 @@ pub fn format_file(path: &Path) -> Result<String, Report> {
     format_str(&name, &text)
 }
 
-/// Canonical text of spec (or plant-file) text; only syntax errors fail.
+/// Canonical text of spec, plant-file or environment text; only syntax errors fail.
 pub fn format_str(name: &str, text: &str) -> Result<String, Report> {
     let (_, _, file) = parse_file(name, text)?;
     Ok(format::format(&file, text))

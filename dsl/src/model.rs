@@ -9,8 +9,8 @@
 
 use fsmc_runtime::Channel;
 
-/// A closed interval `[min, max]` in SI units.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// A closed interval `[min, max]` in SI units (default `[0, 0]`).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct Interval {
     pub min: f64,
     pub max: f64,

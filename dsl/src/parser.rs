@@ -35,6 +35,7 @@ pub fn parse(file: usize, text: &str) -> Result<File, Diag> {
         match p.as_rule() {
             Rule::controller => items.push(Item::Controller(b.controller(p))),
             Rule::plant_def => items.push(Item::Plant(b.plant_def(p))),
+            Rule::environment => items.push(Item::Environment(b.environment(p))),
             _ => {}
         }
     }
@@ -57,6 +58,7 @@ fn inner(p: Pair<'_, Rule>) -> impl Iterator<Item = Pair<'_, Rule>> {
                 | Rule::dots
                 | Rule::kw_controller
                 | Rule::kw_plant
+                | Rule::kw_environment
                 | Rule::kw_rulebase
                 | Rule::kw_rules
                 | Rule::kw_in
@@ -144,6 +146,29 @@ impl Builder {
             })
             .collect();
         PlantDef { name, items, span }
+    }
+
+    fn environment(&self, p: Pair<'_, Rule>) -> EnvironmentAst {
+        let span = self.span(&p);
+        let mut it = inner(p);
+        let name = self.ident(it.next().expect("grammar: environment name"));
+        let blocks = it
+            .filter(|b| b.as_rule() == Rule::env_block)
+            .map(|b| {
+                let span = self.span(&b);
+                let mut it = inner(b);
+                let name = self.ident(it.next().expect("grammar: block name"));
+                let items = it
+                    .filter_map(|s| match s.as_rule() {
+                        Rule::group => Some(PlantItem::Group(self.group(s))),
+                        Rule::setting => Some(PlantItem::Setting(self.setting(s))),
+                        _ => None,
+                    })
+                    .collect();
+                EnvBlock { name, items, span }
+            })
+            .collect();
+        EnvironmentAst { name, blocks, span }
     }
 
     fn group(&self, p: Pair<'_, Rule>) -> Group {
@@ -458,6 +483,7 @@ fn rule_name(r: Rule) -> &'static str {
     match r {
         Rule::controller | Rule::kw_controller => "`controller`",
         Rule::plant_def | Rule::plant_include | Rule::kw_plant => "`plant`",
+        Rule::environment | Rule::kw_environment => "`environment`",
         Rule::rulebase | Rule::kw_rulebase => "`rulebase`",
         Rule::kw_rules | Rule::rules => "`rules`",
         Rule::kw_in => "`in`",
@@ -474,7 +500,13 @@ fn rule_name(r: Rule) -> &'static str {
         Rule::string | Rule::string_inner => "a quoted file name",
         Rule::scalar | Rule::number | Rule::unsigned | Rule::quantity | Rule::range => "a number",
         Rule::unit | Rule::unit_prod | Rule::unit_power | Rule::unit_atom => "a unit",
-        Rule::ident | Rule::block | Rule::group | Rule::setting | Rule::term | Rule::rule => {
+        Rule::ident
+        | Rule::block
+        | Rule::env_block
+        | Rule::group
+        | Rule::setting
+        | Rule::term
+        | Rule::rule => {
             "a name"
         }
         Rule::call | Rule::arg => "a value",

@@ -6,28 +6,36 @@
 //! Angles are a dimension of their own here (so `thrust 0 .. 270 rad` is
 //! an error), except for rates: `1/s`, `rad/s` and `deg/s` are all accepted
 //! where a frequency or an angular rate is expected.
+//!
+//! Environment files add three units with dimensions of their own, so that
+//! they cannot be mistaken for others: `Hz` (cycles per second: a sample
+//! rate, never an angular rate — `omega 30 Hz` is an error, not 30 rad/s),
+//! `sample`/`samples` (a count of controller periods) and `%` (dimensionless,
+//! 1 % = 0.01).
 
-/// Exponents of kg, m, s, rad.
+/// Exponents of kg, m, s, rad, cycle (Hz = cycle/s), sample.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub struct Dim(pub [i8; 4]);
+pub struct Dim(pub [i8; 6]);
 
-const KG: Dim = Dim([1, 0, 0, 0]);
-const M: Dim = Dim([0, 1, 0, 0]);
-const S: Dim = Dim([0, 0, 1, 0]);
-const RAD: Dim = Dim([0, 0, 0, 1]);
-const NEWTON: Dim = Dim([1, 1, -2, 0]);
+const KG: Dim = Dim([1, 0, 0, 0, 0, 0]);
+const M: Dim = Dim([0, 1, 0, 0, 0, 0]);
+const S: Dim = Dim([0, 0, 1, 0, 0, 0]);
+const RAD: Dim = Dim([0, 0, 0, 1, 0, 0]);
+const NEWTON: Dim = Dim([1, 1, -2, 0, 0, 0]);
+const HERTZ: Dim = Dim([0, 0, -1, 0, 1, 0]);
+const SAMPLE: Dim = Dim([0, 0, 0, 0, 0, 1]);
+const ONE: Dim = Dim([0; 6]);
 
 impl Dim {
     fn pow(self, n: i8) -> Dim {
         Dim(self.0.map(|e| e * n))
     }
     fn mul(self, o: Dim) -> Dim {
-        Dim([
-            self.0[0] + o.0[0],
-            self.0[1] + o.0[1],
-            self.0[2] + o.0[2],
-            self.0[3] + o.0[3],
-        ])
+        let mut d = self.0;
+        for (e, f) in d.iter_mut().zip(o.0) {
+            *e += f;
+        }
+        Dim(d)
     }
 }
 
@@ -42,6 +50,10 @@ const ATOMS: &[(&str, f64, Dim)] = &[
     ("N", 1.0, NEWTON),
     ("rad", 1.0, RAD),
     ("deg", std::f64::consts::PI / 180.0, RAD),
+    ("Hz", 1.0, HERTZ),
+    ("samples", 1.0, SAMPLE),
+    ("sample", 1.0, SAMPLE),
+    ("%", 0.01, ONE),
 ];
 
 fn product(text: &str) -> Option<(f64, Dim)> {
@@ -98,6 +110,16 @@ pub enum Kind {
     Frequency,
     /// rad/s, also written 1/s or deg/s.
     AngularRate,
+    /// A duration (s).
+    Time,
+    /// A relative size, 1 = 100 %: written `%` or bare.
+    Fraction,
+    /// A sampling rate (Hz), never written rad/s.
+    SampleRate,
+    /// A whole number of controller samples (`1 sample`).
+    Samples,
+    /// A thrust rate limit (N/s).
+    ForceRate,
 }
 
 impl Kind {
@@ -105,16 +127,21 @@ impl Kind {
         match self {
             Kind::Dimensionless => Dim::default(),
             Kind::Mass => KG,
-            Kind::Acceleration => Dim([0, 1, -2, 0]),
-            Kind::Inertia => Dim([1, 2, 0, 0]),
-            Kind::Area => Dim([0, 2, 0, 0]),
+            Kind::Acceleration => Dim([0, 1, -2, 0, 0, 0]),
+            Kind::Inertia => Dim([1, 2, 0, 0, 0, 0]),
+            Kind::Area => Dim([0, 2, 0, 0, 0, 0]),
             Kind::Length => M,
-            Kind::Density => Dim([1, -3, 0, 0]),
-            Kind::Speed => Dim([0, 1, -1, 0]),
+            Kind::Density => Dim([1, -3, 0, 0, 0, 0]),
+            Kind::Speed => Dim([0, 1, -1, 0, 0, 0]),
             Kind::Angle => RAD,
             Kind::Force => NEWTON,
-            Kind::Frequency => Dim([0, 0, -1, 0]),
-            Kind::AngularRate => Dim([0, 0, -1, 1]),
+            Kind::Frequency => Dim([0, 0, -1, 0, 0, 0]),
+            Kind::AngularRate => Dim([0, 0, -1, 1, 0, 0]),
+            Kind::Time => S,
+            Kind::Fraction => ONE,
+            Kind::SampleRate => HERTZ,
+            Kind::Samples => SAMPLE,
+            Kind::ForceRate => Dim([1, 1, -3, 0, 0, 0]),
         }
     }
 
@@ -133,6 +160,11 @@ impl Kind {
             Kind::Force => "a force (N)",
             Kind::Frequency => "a frequency (1/s or rad/s)",
             Kind::AngularRate => "an angular rate (rad/s)",
+            Kind::Time => "a time (s)",
+            Kind::Fraction => "a fraction (% or a bare number, 1 = 100 %)",
+            Kind::SampleRate => "a sampling rate (Hz)",
+            Kind::Samples => "a number of samples (sample)",
+            Kind::ForceRate => "a force rate (N/s)",
         }
     }
 
@@ -141,7 +173,7 @@ impl Kind {
         let want = self.dim();
         match self {
             Kind::Frequency | Kind::AngularRate => {
-                d.0[..3] == want.0[..3] && (d.0[3] == 0 || d.0[3] == 1)
+                d.0[..3] == want.0[..3] && (d.0[3] == 0 || d.0[3] == 1) && d.0[4..] == [0, 0]
             }
             _ => d == want,
         }
@@ -163,6 +195,10 @@ pub fn describe_dim(d: Dim) -> String {
         Kind::Force,
         Kind::Frequency,
         Kind::AngularRate,
+        Kind::Time,
+        Kind::SampleRate,
+        Kind::Samples,
+        Kind::ForceRate,
     ] {
         if k.dim() == d {
             return match k {
@@ -171,10 +207,7 @@ pub fn describe_dim(d: Dim) -> String {
             };
         }
     }
-    if d == S {
-        return "a time (s)".to_string();
-    }
-    let names = ["kg", "m", "s", "rad"];
+    let names = ["kg", "m", "s", "rad", "cycle", "sample"];
     let parts: Vec<String> =
         d.0.iter()
             .zip(names)
@@ -209,5 +242,12 @@ mod tests {
         assert!(Kind::Frequency.accepts(parse_unit("1/s").unwrap().1));
         assert!(!Kind::Force.accepts(parse_unit("rad").unwrap().1));
         assert_eq!(parse_unit("furlong"), None);
+        assert_eq!(parse_unit("%"), Some((0.01, Kind::Fraction.dim())));
+        assert!(Kind::SampleRate.accepts(parse_unit("Hz").unwrap().1));
+        assert!(!Kind::Frequency.accepts(parse_unit("Hz").unwrap().1));
+        assert!(!Kind::SampleRate.accepts(parse_unit("1/s").unwrap().1));
+        assert!(Kind::Samples.accepts(parse_unit("sample").unwrap().1));
+        assert!(Kind::ForceRate.accepts(parse_unit("N/s").unwrap().1));
+        assert!(Kind::Time.accepts(parse_unit("min").unwrap().1));
     }
 }
