@@ -98,6 +98,8 @@ pub struct Stats {
     pub infeasible_reasons: BTreeMap<String, u64>,
     /// Crashed and diverged flights by reason.
     pub failure_reasons: BTreeMap<String, u64>,
+    /// Feasible flights with a command beyond a limit or a held command.
+    pub defective: u64,
     pub rms_m: Percentiles,
     pub max_e_tr_m: Option<f64>,
     /// Means over completed flights [1/s]; `None` when none completed.
@@ -186,6 +188,10 @@ impl Stats {
             infeasible,
             infeasible_reasons,
             failure_reasons,
+            defective: records
+                .iter()
+                .filter(|r| r.verdict != Verdict::Infeasible && r.defective())
+                .count() as u64,
             rms_m: Percentiles::of(rms),
             max_e_tr_m: completed
                 .iter()

@@ -101,7 +101,18 @@ pub struct FlightRecord {
     /// Fraction of steps with the actuator moving at its rate limit.
     pub rate_limited_fraction: [f64; 4],
     pub touchdown: Option<Touchdown>,
+    /// Steps whose command was beyond a limit, and steps at which the
+    /// controller held its last command (an input it refused): a flight with
+    /// either is counted `defective` in the report, whatever its verdict.
+    pub limit_violations: u64,
+    pub held_steps: u64,
     pub draw_info: DrawInfo,
+}
+
+impl FlightRecord {
+    pub fn defective(&self) -> bool {
+        self.limit_violations > 0 || self.held_steps > 0
+    }
 }
 
 fn finite(v: f64) -> Option<f64> {
@@ -171,6 +182,8 @@ pub fn record_of(
         saturation_fraction: per(&|i| metrics.actuators[i].saturation_fraction),
         rate_limited_fraction: [0.0; 4],
         touchdown: None,
+        limit_violations: flight.defects.limit_violations as u64,
+        held_steps: flight.samples.iter().filter(|s| s.command.held).count() as u64,
         draw_info,
     }
 }

@@ -80,6 +80,8 @@ fn synthetic(seed: u64) -> impl Fn(Job) -> FlightRecord + Sync {
                 cross_m: d - 0.5,
                 sink_m_s: a,
             }),
+            limit_violations: 0,
+            held_steps: (d < 0.01) as u64,
             draw_info: DrawInfo {
                 wind_ned: [c, d, 0.0],
                 trim_alpha_rad: Some(0.05 + a * 0.01),

@@ -1,6 +1,8 @@
 //! The `fsmc` command as a library: each module is one subcommand group, so
 //! integration tests (the closed-loop bounds, the README's results table)
 //! exercise exactly what the binary runs.
+pub mod campaign;
+pub mod campaign_plot;
 pub mod check;
 pub mod gen;
 pub mod plant;

@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use fsmc::{check, gen, plant, sim};
+use fsmc::{campaign, check, gen, plant, sim};
 
 #[derive(Parser)]
 #[command(
@@ -34,6 +34,9 @@ enum Command {
     Sim(sim::SimArgs),
     /// Fly several specs on the same scenario and print them side by side.
     Compare(sim::CompareArgs),
+    /// Monte-Carlo flights of specs in an environment (paired, parallel,
+    /// shardable); `campaign merge DIR...` combines shards.
+    Campaign(campaign::CampaignArgs),
 }
 
 fn main() -> ExitCode {
@@ -45,5 +48,6 @@ fn main() -> ExitCode {
         Command::Plant(c) => plant::run(c),
         Command::Sim(a) => sim::run_sim(a),
         Command::Compare(a) => sim::run_compare(a),
+        Command::Campaign(a) => campaign::run_cli(a),
     }
 }

@@ -9,8 +9,8 @@ use std::{error::Error, path::Path, sync::Once};
 use plotters::{coord::Shift, prelude::*, style::FontStyle};
 
 const FONT: &[u8] = include_bytes!("../assets/DejaVuSansMono.ttf");
-const FAMILY: &str = "sans-serif";
-const COLORS: [RGBColor; 4] = [
+pub(crate) const FAMILY: &str = "sans-serif";
+pub(crate) const COLORS: [RGBColor; 4] = [
     RGBColor(31, 119, 180),  // blue: flown
     RGBColor(214, 39, 40),   // red: reference
     RGBColor(44, 160, 44),   // green
@@ -50,7 +50,7 @@ pub struct PathFigure {
 
 type Result<T> = std::result::Result<T, Box<dyn Error>>;
 
-fn register_font() {
+pub(crate) fn register_font() {
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
         // Registration only fails for a corrupt font, which include_bytes! rules out.
@@ -58,7 +58,7 @@ fn register_font() {
     });
 }
 
-fn boxed<E: Error + Send + Sync + 'static>(e: E) -> Box<dyn Error> {
+pub(crate) fn boxed<E: Error + Send + Sync + 'static>(e: E) -> Box<dyn Error> {
     Box::new(e)
 }
 

@@ -128,7 +128,7 @@ pub enum Failure {
 }
 
 impl Failure {
-    fn exit(self) -> ExitCode {
+    pub fn exit(self) -> ExitCode {
         match self {
             Failure::Spec { rendered, io } => {
                 eprint!("{rendered}");

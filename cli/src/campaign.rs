@@ -1,0 +1,841 @@
+//! `fsmc campaign`: Monte-Carlo flights of several specs in one environment
+//! (paired draws, parallel, shardable), and `fsmc campaign merge` of shard
+//! outputs. The machinery is the `fsmc-campaign` crate; this module loads the
+//! files, flies the jobs and prints and writes the results.
+use std::{
+    fmt::Write as _,
+    io::{BufWriter, IsTerminal, Write as _},
+    path::{Path, PathBuf},
+    process::ExitCode,
+    sync::Mutex,
+    time::Instant,
+};
+
+use fsmc_campaign::{
+    merge, record_of, report, run, shard::sha256_hex, shard::FORMAT, DrawInfo, FlightRecord,
+    Header, Job, PerActuator, Report, Shard, ShardResult, SpecId, Stats,
+};
+use fsmc_codegen::Interpreted;
+use fsmc_dsl::{environment::Environment, model::Model};
+use fsmc_sim::{
+    metrics::Metrics,
+    scenario::{fly, ActuatorLimits, Flight, PlantKind, Scenario},
+    FullPlant,
+};
+
+use crate::{
+    campaign_plot,
+    sim::{aircraft_of, limits_of, Failure},
+};
+
+#[derive(clap::Args)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+pub struct CampaignArgs {
+    #[command(subcommand)]
+    pub command: Option<CampaignCommand>,
+    #[command(flatten)]
+    pub run: RunArgs,
+}
+
+#[derive(clap::Subcommand)]
+pub enum CampaignCommand {
+    /// Combine the shard outputs (`--out DIR` of each shard) into the report
+    /// of the unsharded campaign.
+    Merge(MergeArgs),
+}
+
+/// `fsmc campaign SPEC... --env FILE …`.
+#[derive(clap::Args, Clone, Debug)]
+pub struct RunArgs {
+    /// Specs to fly; every spec flies the same draws (paired).
+    #[arg(required = true)]
+    pub specs: Vec<PathBuf>,
+    /// Environment file (`environment NAME { … }`, e.g. specs/env/realistic.fsmc).
+    #[arg(long, value_name = "FILE", required = true)]
+    pub env: Option<PathBuf>,
+    /// Flights per spec and scenario (draw indices 0..N).
+    #[arg(long, default_value_t = 100, value_name = "N")]
+    pub flights: u64,
+    /// Seed of the draws.
+    #[arg(long, default_value_t = 1, value_name = "S")]
+    pub seed: u64,
+    /// Built-in scenarios, comma-separated (helix, helix-wide, tnl, step).
+    #[arg(long, default_value = "tnl,helix-wide", value_name = "A,B")]
+    pub scenario: String,
+    /// Worker threads (default: one per core).
+    #[arg(long, value_name = "T")]
+    pub threads: Option<usize>,
+    /// Fly only shard K of N (1 ≤ K ≤ N): the K-th slice of the draw indices.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// Print one JSON object (keys in the README) instead of the table.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the per-flight CSV, this shard's result (for merge), the report
+    /// JSON and the plots here.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+}
+
+impl RunArgs {
+    /// A campaign with the command line's defaults, for library callers.
+    pub fn new(specs: &[&Path], env: &Path, flights: u64, scenarios: &str) -> RunArgs {
+        RunArgs {
+            specs: specs.iter().map(|p| p.to_path_buf()).collect(),
+            env: Some(env.to_path_buf()),
+            flights,
+            seed: 1,
+            scenario: scenarios.into(),
+            threads: Some(1),
+            shard: None,
+            json: false,
+            out: None,
+        }
+    }
+}
+
+#[derive(clap::Args, Clone, Debug)]
+pub struct MergeArgs {
+    /// Shard output folders (or `shard-K-of-N.json` files).
+    #[arg(required = true)]
+    pub dirs: Vec<PathBuf>,
+    /// Print one JSON object instead of the table.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the merged per-flight CSV, result, report JSON and plots here.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+}
+
+/// A spec ready to fly: its controller (cloned per flight), its airframe's
+/// scenarios and its limits.
+struct Flyer {
+    path: PathBuf,
+    controller: Interpreted,
+    limits: ActuatorLimits,
+    /// One per campaign scenario, in the header's order.
+    scenarios: Vec<Scenario>,
+}
+
+/// A loaded campaign, ready to run.
+pub struct Prepared {
+    pub header: Header,
+    pub shard: Shard,
+    pub threads: usize,
+    environment: Environment,
+    env_path: PathBuf,
+    flyers: Vec<Flyer>,
+}
+
+fn usage(msg: impl Into<String>) -> Failure {
+    Failure::Usage(msg.into())
+}
+
+fn spec_failure(r: fsmc_dsl::Report) -> Failure {
+    Failure::Spec {
+        rendered: r.render(std::io::stderr().is_terminal()),
+        io: r.is_io(),
+    }
+}
+
+fn label_of(path: &Path, model: &Model) -> String {
+    path.file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| model.name.clone())
+}
+
+/// Checks the arguments and loads specs and environment.
+pub fn prepare(args: &RunArgs) -> Result<Prepared, Failure> {
+    if args.flights == 0 {
+        return Err(usage("--flights must be at least 1"));
+    }
+    if args.threads == Some(0) {
+        return Err(usage("--threads must be at least 1"));
+    }
+    let shard = match &args.shard {
+        Some(s) => Shard::parse(s).map_err(|e| usage(e.to_string()))?,
+        None => Shard::ALL,
+    };
+    let names: Vec<String> = args
+        .scenario
+        .split(',')
+        .map(|s| s.trim().to_string())
+        .filter(|s| !s.is_empty())
+        .collect();
+    if names.is_empty() {
+        return Err(usage(format!(
+            "--scenario: no scenario given (known: {})",
+            Scenario::NAMES.join(", ")
+        )));
+    }
+    for (i, n) in names.iter().enumerate() {
+        if !Scenario::NAMES.contains(&n.as_str()) {
+            return Err(usage(format!(
+                "--scenario: unknown scenario '{n}' (known: {})",
+                Scenario::NAMES.join(", ")
+            )));
+        }
+        if names[..i].contains(n) {
+            return Err(usage(format!("--scenario: '{n}' is listed twice")));
+        }
+    }
+    let env_path = args
+        .env
+        .clone()
+        .ok_or_else(|| usage("--env FILE is required (e.g. specs/env/ideal.fsmc)"))?;
+    let environment = fsmc_dsl::load_environment_file(&env_path)
+        .map_err(spec_failure)?
+        .environment;
+    if !environment.is_ideal() {
+        return Err(usage(format!(
+            "{}: environment '{}' perturbs the flight, and this build of fsmc flies only the \
+             ideal world (the environment models are not in it yet); use an environment \
+             equivalent to specs/env/ideal.fsmc",
+            env_path.display(),
+            environment.name
+        )));
+    }
+    let mut flyers = Vec::new();
+    let mut specs = Vec::new();
+    for path in &args.specs {
+        let model = fsmc_dsl::load_file(path).map_err(spec_failure)?.model;
+        let controller = Interpreted::new(&model).map_err(|e| Failure::Spec {
+            rendered: format!("error: {}: {e}\n", path.display()),
+            io: false,
+        })?;
+        let aircraft = aircraft_of(&model.plant);
+        let scenarios = names
+            .iter()
+            .map(|n| Scenario::by_name(n, None, aircraft))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| Failure::Data(format!("{}: {e}", path.display())))?;
+        specs.push(SpecId {
+            label: label_of(path, &model),
+            sha256: model.source.hash.clone(),
+        });
+        flyers.push(Flyer {
+            path: path.clone(),
+            limits: limits_of(&model),
+            controller,
+            scenarios,
+        });
+    }
+    let threads = args.threads.unwrap_or_else(|| {
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    });
+    let environment_sha256 = if environment.source.hash.is_empty() {
+        sha256_hex(format!("{environment:?}").as_bytes())
+    } else {
+        environment.source.hash.clone()
+    };
+    let header = Header {
+        format: FORMAT,
+        specs,
+        environment: environment.name.clone(),
+        environment_sha256,
+        seed: args.seed,
+        flights: args.flights,
+        scenarios: names,
+        threshold_m: environment.tracking.max_rms,
+        factor_names: Vec::new(),
+    };
+    Ok(Prepared {
+        header,
+        shard,
+        threads,
+        environment,
+        env_path,
+        flyers,
+    })
+}
+
+/// What the draw changed in the flight: nothing yet beyond the scenario
+/// (the ideal world); the trim α is the flown plant's.
+fn draw_info(scenario: &Scenario) -> DrawInfo {
+    let trim_alpha_rad = match scenario.plant {
+        PlantKind::Full => FullPlant::new(scenario.aircraft)
+            .trim(20.0)
+            .ok()
+            .map(|t| t.alpha),
+        PlantKind::Design => None,
+    };
+    DrawInfo {
+        wind_ned: scenario.wind_ned,
+        trim_alpha_rad,
+        factors: Vec::new(),
+    }
+}
+
+impl Prepared {
+    /// The environment flown.
+    pub fn environment(&self) -> &Environment {
+        &self.environment
+    }
+
+    /// Flies one job with every sample kept (for the worst flight's path).
+    fn fly_full(&self, job: Job) -> (Flight, FlightRecord) {
+        let f = &self.flyers[job.spec];
+        let scenario = &f.scenarios[job.scenario];
+        let mut controller = f.controller.clone();
+        let flight = fly(&mut controller, scenario, &f.limits);
+        let metrics = Metrics::of(&flight);
+        let record = record_of(
+            (job.spec as u32, job.scenario as u32, job.draw),
+            &flight,
+            &metrics,
+            self.header.threshold_m,
+            draw_info(scenario),
+        );
+        (flight, record)
+    }
+
+    /// Flies one job: the one place that knows how a campaign flight is flown.
+    fn fly_job(&self, job: Job) -> FlightRecord {
+        self.fly_full(job).1
+    }
+
+    /// Flies this shard; a progress bar on stderr when `progress`.
+    pub fn run(&self, progress: bool) -> Result<ShardResult, Failure> {
+        let started = Instant::now();
+        let last = Mutex::new(None::<Instant>);
+        let bar = |done: usize, total: usize| {
+            if !progress {
+                return;
+            }
+            let mut last = last.lock().unwrap_or_else(|p| p.into_inner());
+            let now = Instant::now();
+            if done < total && last.is_some_and(|l| now.duration_since(l).as_secs_f64() < 0.2) {
+                return;
+            }
+            *last = Some(now);
+            eprint!("\r{}", progress_line(done, total, started.elapsed().as_secs_f64()));
+            if done == total {
+                eprintln!();
+            }
+        };
+        let records = run(
+            &self.header,
+            self.shard,
+            self.threads,
+            &|job| self.fly_job(job),
+            &bar,
+        )
+        .map_err(|e| usage(e.to_string()))?;
+        Ok(ShardResult {
+            campaign: self.header.clone(),
+            shard: self.shard,
+            spec_paths: self
+                .flyers
+                .iter()
+                .map(|f| f.path.display().to_string())
+                .collect(),
+            environment_path: self.env_path.display().to_string(),
+            records,
+        })
+    }
+}
+
+/// `[#####-----]  412/1000 flights  41 %  20 s, ETA 28 s`.
+pub fn progress_line(done: usize, total: usize, elapsed: f64) -> String {
+    const WIDTH: usize = 30;
+    let frac = if total == 0 {
+        1.0
+    } else {
+        done as f64 / total as f64
+    };
+    let filled = ((frac * WIDTH as f64).round() as usize).min(WIDTH);
+    let eta = if done == 0 {
+        "ETA —".to_string()
+    } else if done == total {
+        "done".to_string()
+    } else {
+        format!("ETA {}", clock(elapsed / done as f64 * (total - done) as f64))
+    };
+    format!(
+        "  [{}{}] {done:>w$}/{total} flights {:>3.0} %  {}, {eta}   ",
+        "#".repeat(filled),
+        "-".repeat(WIDTH - filled),
+        frac * 100.0,
+        clock(elapsed),
+        w = total.to_string().len()
+    )
+}
+
+fn clock(s: f64) -> String {
+    let s = s.max(0.0).round() as u64;
+    if s >= 3600 {
+        format!("{}h{:02}m", s / 3600, s / 60 % 60)
+    } else if s >= 60 {
+        format!("{}m{:02}s", s / 60, s % 60)
+    } else {
+        format!("{s} s")
+    }
+}
+
+fn opt(v: Option<f64>, digits: usize) -> String {
+    match v {
+        Some(v) if v.is_finite() => format!("{v:.digits$}"),
+        _ => "—".into(),
+    }
+}
+
+fn per(v: Option<PerActuator>, i: usize, digits: usize) -> String {
+    opt(
+        v.map(|p| [p.thrust, p.aileron, p.elevator, p.rudder][i]),
+        digits,
+    )
+}
+
+fn reasons(m: &std::collections::BTreeMap<String, u64>) -> String {
+    m.iter()
+        .map(|(k, v)| format!("{v} {k}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+const ACTUATORS: [&str; 4] = ["thrust", "aileron", "elevator", "rudder"];
+
+/// The campaign table: one column per spec, a section per scenario and one
+/// over all scenarios.
+pub fn table(r: &Report) -> String {
+    let mut out = String::new();
+    let h = &r.campaign;
+    let _ = writeln!(
+        out,
+        "campaign: environment {} ({}…), seed {}, {} flights per spec and scenario, \
+         tracked = completed with RMS e_tr ≤ {} m",
+        h.environment,
+        &h.environment_sha256[..h.environment_sha256.len().min(12)],
+        h.seed,
+        h.flights,
+        h.threshold_m
+    );
+    let width = r
+        .specs
+        .iter()
+        .map(|s| s.spec.chars().count())
+        .max()
+        .unwrap_or(0)
+        .max(12)
+        + 2;
+    let mut sections: Vec<(String, Vec<&Stats>)> = h
+        .scenarios
+        .iter()
+        .map(|name| {
+            (
+                format!("scenario {name}"),
+                r.specs.iter().map(|s| &s.scenarios[name]).collect(),
+            )
+        })
+        .collect();
+    if h.scenarios.len() > 1 {
+        sections.push((
+            "all scenarios".into(),
+            r.specs.iter().map(|s| &s.overall).collect(),
+        ));
+    }
+    for (title, stats) in sections {
+        let _ = writeln!(out);
+        let _ = write!(out, "{title:<34}");
+        for s in &r.specs {
+            let _ = write!(out, "{:>width$}", s.spec);
+        }
+        let _ = writeln!(out);
+        let mut row = |name: &str, f: &dyn Fn(&Stats) -> String| {
+            let _ = write!(out, "  {name:<32}");
+            for s in &stats {
+                let _ = write!(out, "{:>width$}", f(s));
+            }
+            let _ = writeln!(out);
+        };
+        row("flights", &|s| s.flights.to_string());
+        row("tracked fraction", &|s| {
+            s.tracked_fraction
+                .map_or("—".into(), |f| format!("{:.1} %", f * 100.0))
+        });
+        row("tracked", &|s| s.tracked.to_string());
+        row("untracked (completed)", &|s| s.untracked.to_string());
+        row("crashed", &|s| s.crashed.to_string());
+        row("diverged", &|s| s.diverged.to_string());
+        row("infeasible (counted apart)", &|s| s.infeasible.to_string());
+        row("defective (limit/held)", &|s| s.defective.to_string());
+        row("RMS e_tr median [m]", &|s| opt(s.rms_m.median, 3));
+        row("RMS e_tr p95 [m]", &|s| opt(s.rms_m.p95, 3));
+        row("RMS e_tr max [m]", &|s| opt(s.rms_m.max, 3));
+        row("max e_tr, completed [m]", &|s| opt(s.max_e_tr_m, 3));
+        for (i, a) in ACTUATORS.iter().enumerate() {
+            row(&format!("chattering cmd {a} [1/s]"), &|s| {
+                per(s.chattering_command, i, 4)
+            });
+        }
+        for (i, a) in ACTUATORS.iter().enumerate() {
+            row(&format!("chattering pos {a} [1/s]"), &|s| {
+                per(s.chattering_position, i, 4)
+            });
+        }
+        for (i, a) in ACTUATORS.iter().enumerate() {
+            row(&format!("saturated {a}"), &|s| {
+                per(s.saturation_fraction, i, 4)
+            });
+        }
+        for (i, a) in ACTUATORS.iter().enumerate() {
+            row(&format!("rate-limited {a}"), &|s| {
+                per(s.rate_limited_fraction, i, 4)
+            });
+        }
+        if stats.iter().any(|s| s.touchdown.is_some()) {
+            fn td(s: &Stats, f: &dyn Fn(&fsmc_campaign::TouchdownStats) -> String) -> String {
+                s.touchdown.as_ref().map_or("—".into(), f)
+            }
+            row("touchdowns", &|s| td(s, &|t| t.count.to_string()));
+            row("touchdown along mean ± σ [m]", &|s| {
+                td(s, &|t| format!("{:.1} ± {:.1}", t.along_mean_m, t.along_std_m))
+            });
+            row("touchdown cross mean ± σ [m]", &|s| {
+                td(s, &|t| format!("{:.2} ± {:.2}", t.cross_mean_m, t.cross_std_m))
+            });
+            row("sink rate mean / max [m/s]", &|s| {
+                td(s, &|t| format!("{:.2} / {:.2}", t.sink_mean_m_s, t.sink_max_m_s))
+            });
+        }
+        let notes: Vec<String> = r
+            .specs
+            .iter()
+            .zip(&stats)
+            .filter_map(|(spec, s)| {
+                let mut parts = Vec::new();
+                if !s.failure_reasons.is_empty() {
+                    parts.push(format!("failed: {}", reasons(&s.failure_reasons)));
+                }
+                if !s.infeasible_reasons.is_empty() {
+                    parts.push(format!("infeasible: {}", reasons(&s.infeasible_reasons)));
+                }
+                (!parts.is_empty()).then(|| format!("  {}: {}", spec.spec, parts.join("; ")))
+            })
+            .collect();
+        for n in notes {
+            let _ = writeln!(out, "{n}");
+        }
+    }
+    out
+}
+
+/// Quotes a command-line word for a POSIX shell when it needs it.
+fn shell_word(w: &str) -> String {
+    if !w.is_empty()
+        && w.chars()
+            .all(|c| c.is_ascii_alphanumeric() || "-_./=:,+@%".contains(c))
+    {
+        w.to_string()
+    } else {
+        format!("'{}'", w.replace('\'', r"'\''"))
+    }
+}
+
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+fn num_or_empty(v: Option<f64>) -> String {
+    v.filter(|v| v.is_finite())
+        .map_or(String::new(), |v| v.to_string())
+}
+
+/// The per-flight CSV: one row per flight, with the command that flies that
+/// flight again.
+pub fn flights_csv(result: &ShardResult, out: &mut dyn std::io::Write) -> std::io::Result<()> {
+    let h = &result.campaign;
+    let mut cols: Vec<String> = [
+        "seed",
+        "draw",
+        "spec",
+        "scenario",
+        "verdict",
+        "reason",
+        "flown_s",
+        "rms_m",
+        "max_e_tr_m",
+        "wind_n_m_s",
+        "wind_e_m_s",
+        "wind_d_m_s",
+        "wind_speed_m_s",
+        "trim_alpha_deg",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    cols.extend(h.factor_names.iter().map(|f| format!("factor_{f}")));
+    for group in [
+        "chattering_cmd",
+        "chattering_pos",
+        "saturated",
+        "rate_limited",
+    ] {
+        cols.extend(ACTUATORS.iter().map(|a| format!("{group}_{a}")));
+    }
+    cols.extend(
+        [
+            "touchdown_along_m",
+            "touchdown_cross_m",
+            "touchdown_sink_m_s",
+            "limit_violations",
+            "held_steps",
+            "detail",
+            "fly_again",
+        ]
+        .iter()
+        .map(|s| s.to_string()),
+    );
+    writeln!(out, "{}", cols.join(","))?;
+    for r in &result.records {
+        let spec_path = result
+            .spec_paths
+            .get(r.spec as usize)
+            .cloned()
+            .unwrap_or_default();
+        let scenario = &h.scenarios[r.scenario as usize];
+        let d = &r.draw_info;
+        let mut row = vec![
+            h.seed.to_string(),
+            r.draw.to_string(),
+            csv_field(&h.specs[r.spec as usize].label),
+            scenario.clone(),
+            r.verdict.name().to_string(),
+            csv_field(r.reason.as_deref().unwrap_or("")),
+            r.flown_s.to_string(),
+            num_or_empty(r.rms_m),
+            num_or_empty(r.max_e_tr_m),
+            d.wind_ned[0].to_string(),
+            d.wind_ned[1].to_string(),
+            d.wind_ned[2].to_string(),
+            d.wind_speed().to_string(),
+            num_or_empty(d.trim_alpha_rad.map(f64::to_degrees)),
+        ];
+        row.extend(d.factors.iter().map(|f| f.to_string()));
+        for group in [
+            r.chattering_command,
+            r.chattering_position,
+            r.saturation_fraction,
+            r.rate_limited_fraction,
+        ] {
+            row.extend(group.iter().map(|v| v.to_string()));
+        }
+        let td = r.touchdown;
+        row.push(num_or_empty(td.map(|t| t.along_m)));
+        row.push(num_or_empty(td.map(|t| t.cross_m)));
+        row.push(num_or_empty(td.map(|t| t.sink_m_s)));
+        row.push(r.limit_violations.to_string());
+        row.push(r.held_steps.to_string());
+        row.push(csv_field(r.detail.as_deref().unwrap_or("")));
+        let again = format!(
+            "fsmc sim {} --scenario {} --env {} --draw {} --seed {}",
+            shell_word(&spec_path),
+            shell_word(scenario),
+            shell_word(&result.environment_path),
+            r.draw,
+            h.seed
+        );
+        row.push(csv_field(&again));
+        writeln!(out, "{}", row.join(","))?;
+    }
+    Ok(())
+}
+
+fn write_json<T: serde::Serialize>(path: &Path, value: &T, pretty: bool) -> Result<(), Failure> {
+    let io = |e: &dyn std::fmt::Display| usage(format!("cannot write {}: {e}", path.display()));
+    let file = std::fs::File::create(path).map_err(|e| io(&e))?;
+    let mut w = BufWriter::new(file);
+    if pretty {
+        serde_json::to_writer_pretty(&mut w, value).map_err(|e| io(&e))?;
+    } else {
+        serde_json::to_writer(&mut w, value).map_err(|e| io(&e))?;
+    }
+    w.write_all(b"\n")
+        .and_then(|()| w.flush())
+        .map_err(|e| io(&e))
+}
+
+/// The worst completed-or-not flight: the highest RMS among feasible
+/// flights, a failed flight (crashed, diverged) before any completed one.
+pub fn worst(records: &[FlightRecord]) -> Option<&FlightRecord> {
+    records
+        .iter()
+        .filter(|r| r.verdict != fsmc_campaign::Verdict::Infeasible)
+        .max_by(|a, b| {
+            let key = |r: &FlightRecord| {
+                if r.verdict.completed() {
+                    r.rms_m.unwrap_or(f64::INFINITY)
+                } else {
+                    f64::INFINITY
+                }
+            };
+            key(a).total_cmp(&key(b)).then(b.draw.cmp(&a.draw))
+        })
+}
+
+/// Writes `DIR/shard-K-of-N.json` (for merge), `DIR/flights[-K-of-N].csv`,
+/// `DIR/report[-K-of-N].json` and the plots; `worst_path` is the flown path
+/// and reference of the worst flight, when it could be flown again.
+pub fn write_outputs(
+    dir: &Path,
+    result: &ShardResult,
+    report: &Report,
+    worst_path: Option<(&FlightRecord, &Flight)>,
+) -> Result<Vec<PathBuf>, Failure> {
+    std::fs::create_dir_all(dir)
+        .map_err(|e| usage(format!("cannot create {}: {e}", dir.display())))?;
+    let suffix = if result.shard == Shard::ALL {
+        String::new()
+    } else {
+        format!("-{}-of-{}", result.shard.k, result.shard.n)
+    };
+    let mut written = Vec::new();
+    let shard_path = dir.join(format!("{}.json", result.shard.stem()));
+    write_json(&shard_path, result, false)?;
+    written.push(shard_path);
+    let report_path = dir.join(format!("report{suffix}.json"));
+    write_json(&report_path, report, true)?;
+    written.push(report_path);
+    let csv_path = dir.join(format!("flights{suffix}.csv"));
+    let io = |e: std::io::Error| usage(format!("cannot write {}: {e}", csv_path.display()));
+    let mut w = BufWriter::new(std::fs::File::create(&csv_path).map_err(io)?);
+    flights_csv(result, &mut w)
+        .and_then(|()| w.flush())
+        .map_err(io)?;
+    written.push(csv_path.clone());
+    let plots = campaign_plot::write_all(dir, &suffix, result, worst_path)
+        .map_err(|e| usage(format!("cannot write the plots in {}: {e}", dir.display())))?;
+    written.extend(plots);
+    Ok(written)
+}
+
+/// Runs a campaign (or a shard of it) as the command line describes.
+pub fn run_campaign(args: &RunArgs, progress: bool) -> Result<(ShardResult, Report), Failure> {
+    let prepared = prepare(args)?;
+    let result = prepared.run(progress)?;
+    let report = report(&result.campaign, &result.records);
+    if let Some(dir) = &args.out {
+        let worst = worst(&result.records).map(|w| {
+            let (flight, _) = prepared.fly_full(Job {
+                spec: w.spec as usize,
+                scenario: w.scenario as usize,
+                draw: w.draw,
+            });
+            (w.clone(), flight)
+        });
+        write_outputs(
+            dir,
+            &result,
+            &report,
+            worst.as_ref().map(|(r, f)| (r, f)),
+        )?;
+    }
+    Ok((result, report))
+}
+
+/// Shard files in `path`: the file itself, or every `shard-K-of-N.json` in
+/// the folder.
+fn shard_files(path: &Path) -> Result<Vec<PathBuf>, Failure> {
+    if path.is_file() {
+        return Ok(vec![path.to_path_buf()]);
+    }
+    let entries = std::fs::read_dir(path)
+        .map_err(|e| usage(format!("cannot read {}: {e}", path.display())))?;
+    let mut files: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.file_name().and_then(|n| n.to_str()).is_some_and(|n| {
+                n.starts_with("shard-") && n.ends_with(".json") && n.contains("-of-")
+            })
+        })
+        .collect();
+    files.sort();
+    if files.is_empty() {
+        return Err(usage(format!(
+            "{}: no shard-K-of-N.json in this folder (write them with `fsmc campaign … --out DIR`)",
+            path.display()
+        )));
+    }
+    Ok(files)
+}
+
+/// Reads and merges shard outputs.
+pub fn merge_paths(paths: &[PathBuf]) -> Result<(ShardResult, Report), Failure> {
+    let mut shards = Vec::new();
+    for p in paths {
+        for file in shard_files(p)? {
+            let text = std::fs::read_to_string(&file)
+                .map_err(|e| usage(format!("cannot read {}: {e}", file.display())))?;
+            let shard: ShardResult = serde_json::from_str(&text).map_err(|e| {
+                Failure::Data(format!(
+                    "{}: not a campaign shard file ({e})",
+                    file.display()
+                ))
+            })?;
+            shards.push((file.display().to_string(), shard));
+        }
+    }
+    let merged = merge(shards).map_err(|e| Failure::Data(format!("cannot merge: {e}")))?;
+    let report = report(&merged.campaign, &merged.records);
+    Ok((merged, report))
+}
+
+fn print(report: &Report, json: bool) {
+    if json {
+        match serde_json::to_string_pretty(report) {
+            Ok(s) => crate::outln!("{s}"),
+            Err(e) => eprintln!("error: {e}"),
+        }
+    } else {
+        crate::out!("{}", table(report));
+    }
+}
+
+pub fn run_cli(args: CampaignArgs) -> ExitCode {
+    match args.command {
+        Some(CampaignCommand::Merge(m)) => match merge_paths(&m.dirs) {
+            Ok((merged, report)) => {
+                if let Some(dir) = &m.out {
+                    if let Err(f) = write_outputs(dir, &merged, &report, None) {
+                        return f.exit();
+                    }
+                }
+                print(&report, m.json);
+                ExitCode::SUCCESS
+            }
+            Err(f) => f.exit(),
+        },
+        None => {
+            let progress = std::io::stderr().is_terminal();
+            match run_campaign(&args.run, progress) {
+                Ok((_, report)) => {
+                    print(&report, args.run.json);
+                    ExitCode::SUCCESS
+                }
+                Err(f) => f.exit(),
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn progress_line_and_words() {
+        let l = progress_line(250, 1000, 10.0);
+        assert!(l.contains(" 250/1000 flights  25 %"), "{l}");
+        assert!(l.contains("ETA 30 s"), "{l}");
+        assert!(progress_line(1000, 1000, 75.0).contains("1m15s, done"));
+        assert_eq!(shell_word("specs/a.fsmc"), "specs/a.fsmc");
+        assert_eq!(shell_word("my spec.fsmc"), "'my spec.fsmc'");
+        assert_eq!(csv_field("a, b"), "\"a, b\"");
+    }
+}

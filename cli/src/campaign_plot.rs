@@ -1,0 +1,438 @@
+//! Campaign plots (PNG + SVG): the CDF of the RMS tracking error per spec,
+//! chattering box plots, RMS against the draw's trim α and wind speed, and
+//! the worst flight's path. Built on the font and colours of `plot.rs`.
+use std::{
+    error::Error,
+    ops::Range,
+    path::{Path, PathBuf},
+};
+
+use fsmc_campaign::{FlightRecord, ShardResult, Verdict};
+use fsmc_sim::scenario::Flight;
+use plotters::{coord::Shift, prelude::*};
+
+use crate::plot::{self, boxed, register_font, COLORS, FAMILY};
+
+type Result<T> = std::result::Result<T, Box<dyn Error>>;
+
+/// Smallest value drawn on a log axis (zero chattering is drawn there).
+const LOG_FLOOR: f64 = 1e-4;
+
+fn color(i: usize) -> RGBColor {
+    // COLORS[1] is the reference red of the flight plots; specs take the others first.
+    const ORDER: [usize; 4] = [0, 2, 3, 1];
+    COLORS[ORDER[i % ORDER.len()]]
+}
+
+/// Log range over finite values (floored at [`LOG_FLOOR`]), padded; never empty.
+fn log_range(values: impl Iterator<Item = f64>) -> Range<f64> {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in values.filter(|v| v.is_finite()) {
+        let v = v.max(LOG_FLOOR);
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if !lo.is_finite() {
+        return 0.01..10.0;
+    }
+    (lo / 1.5)..(hi * 1.5).max(lo * 10.0)
+}
+
+fn lin_range(values: impl Iterator<Item = f64>) -> Range<f64> {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in values.filter(|v| v.is_finite()) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if !lo.is_finite() {
+        return -1.0..1.0;
+    }
+    let pad = ((hi - lo) * 0.05).max(1e-3 * (1.0 + lo.abs().max(hi.abs())));
+    (lo - pad)..(hi + pad)
+}
+
+/// Draws with `$draw` into `<stem>.png` and `<stem>.svg`; the two paths.
+macro_rules! write_both {
+    ($stem:expr, $size:expr, $draw:ident, $($arg:expr),*) => {{
+        let png = $stem.with_extension("png");
+        let svg = $stem.with_extension("svg");
+        $draw(BitMapBackend::new(&png, $size).into_drawing_area(), $($arg),*)?;
+        $draw(SVGBackend::new(&svg, $size).into_drawing_area(), $($arg),*)?;
+        vec![png, svg]
+    }};
+}
+
+/// One line or point set per spec.
+struct SpecSeries<T> {
+    label: String,
+    data: T,
+}
+
+/// The CDF panel of one scenario: per spec the sorted RMS of its completed
+/// flights and the number of feasible flights (the CDF's denominator, so a
+/// curve tops out at the completed fraction).
+struct CdfPanel {
+    title: String,
+    specs: Vec<SpecSeries<(Vec<f64>, usize)>>,
+}
+
+fn draw_cdf<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, panels: &[CdfPanel]) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE).map_err(boxed)?;
+    let root = root
+        .titled(
+            "CDF of RMS e_tr (feasible flights; failed flights never arrive)",
+            (FAMILY, 18),
+        )
+        .map_err(boxed)?;
+    let areas = root.split_evenly((1, panels.len().max(1)));
+    for (area, panel) in areas.iter().zip(panels) {
+        let x = log_range(panel.specs.iter().flat_map(|s| s.data.0.iter().copied()));
+        let mut chart = ChartBuilder::on(area)
+            .caption(&panel.title, (FAMILY, 15))
+            .margin(8)
+            .x_label_area_size(32)
+            .y_label_area_size(50)
+            .build_cartesian_2d(x.clone().log_scale(), 0.0..1.0)
+            .map_err(boxed)?;
+        chart
+            .configure_mesh()
+            .x_desc("RMS e_tr [m]")
+            .y_desc("fraction of flights")
+            .label_style((FAMILY, 12))
+            .draw()
+            .map_err(boxed)?;
+        for (i, s) in panel.specs.iter().enumerate() {
+            let (values, feasible) = &s.data;
+            let n = (*feasible).max(1) as f64;
+            let mut points = vec![(x.start, 0.0)];
+            for (k, v) in values.iter().enumerate() {
+                let v = v.max(LOG_FLOOR);
+                points.push((v, k as f64 / n));
+                points.push((v, (k + 1) as f64 / n));
+            }
+            points.push((x.end, values.len() as f64 / n));
+            let c = color(i);
+            chart
+                .draw_series(LineSeries::new(points, c.stroke_width(2)))
+                .map_err(boxed)?
+                .label(s.label.as_str())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
+        }
+        chart
+            .configure_series_labels()
+            .label_font((FAMILY, 12))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::LowerRight)
+            .draw()
+            .map_err(boxed)?;
+    }
+    root.present().map_err(boxed)?;
+    Ok(())
+}
+
+/// Quartiles and extremes of sorted values.
+fn five(sorted: &[f64]) -> Option<[f64; 5]> {
+    if sorted.is_empty() {
+        return None;
+    }
+    let q = |p: f64| {
+        let rank = ((p * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len());
+        sorted[rank - 1]
+    };
+    Some([sorted[0], q(0.25), q(0.5), q(0.75), sorted[sorted.len() - 1]])
+}
+
+/// One box plot panel: an actuator, a box per (spec, commands|positions).
+struct BoxPanel {
+    title: String,
+    boxes: Vec<(String, usize, Vec<f64>)>,
+}
+
+fn draw_boxes<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, panels: &[BoxPanel]) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE).map_err(boxed)?;
+    let root = root
+        .titled(
+            "chattering index per completed flight [1/s] (box: quartiles, whiskers: min–max)",
+            (FAMILY, 18),
+        )
+        .map_err(boxed)?;
+    let areas = root.split_evenly((2, 2));
+    for (area, panel) in areas.iter().zip(panels) {
+        let y = log_range(panel.boxes.iter().flat_map(|b| b.2.iter().copied()));
+        let n = panel.boxes.len().max(1);
+        let labels: Vec<String> = panel.boxes.iter().map(|b| b.0.clone()).collect();
+        let mut chart = ChartBuilder::on(area)
+            .caption(&panel.title, (FAMILY, 15))
+            .margin(8)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d(-0.5..(n as f64 - 0.5), y.clone().log_scale())
+            .map_err(boxed)?;
+        chart
+            .configure_mesh()
+            .disable_x_mesh()
+            .x_labels(n)
+            .x_label_formatter(&|x| {
+                let i = x.round();
+                if (x - i).abs() < 0.01 && i >= 0.0 {
+                    labels.get(i as usize).cloned().unwrap_or_default()
+                } else {
+                    String::new()
+                }
+            })
+            .y_desc("chattering index [1/s]")
+            .label_style((FAMILY, 11))
+            .draw()
+            .map_err(boxed)?;
+        for (i, (_, spec, values)) in panel.boxes.iter().enumerate() {
+            let mut sorted: Vec<f64> = values.iter().map(|v| v.max(LOG_FLOOR)).collect();
+            sorted.sort_by(f64::total_cmp);
+            let Some([lo, q1, med, q3, hi]) = five(&sorted) else {
+                continue;
+            };
+            let c = color(*spec);
+            let x = i as f64;
+            let w = 0.3;
+            chart
+                .draw_series([
+                    Rectangle::new([(x - w, q1), (x + w, q3)], c.mix(0.25).filled()),
+                    Rectangle::new([(x - w, q1), (x + w, q3)], c.stroke_width(1)),
+                ])
+                .map_err(boxed)?;
+            chart
+                .draw_series([
+                    PathElement::new(vec![(x - w, med), (x + w, med)], c.stroke_width(3)),
+                    PathElement::new(vec![(x, q3), (x, hi)], c.stroke_width(1)),
+                    PathElement::new(vec![(x, q1), (x, lo)], c.stroke_width(1)),
+                    PathElement::new(vec![(x - w / 2.0, hi), (x + w / 2.0, hi)], c.stroke_width(1)),
+                    PathElement::new(vec![(x - w / 2.0, lo), (x + w / 2.0, lo)], c.stroke_width(1)),
+                ])
+                .map_err(boxed)?;
+        }
+    }
+    root.present().map_err(boxed)?;
+    Ok(())
+}
+
+/// One scatter panel: per spec, (x, RMS) of its completed flights.
+struct ScatterPanel {
+    title: String,
+    specs: Vec<SpecSeries<Vec<(f64, f64)>>>,
+}
+
+fn draw_scatter<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    (title, x_desc, panels): (&str, &str, &[ScatterPanel]),
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE).map_err(boxed)?;
+    let root = root.titled(title, (FAMILY, 18)).map_err(boxed)?;
+    let areas = root.split_evenly((1, panels.len().max(1)));
+    for (area, panel) in areas.iter().zip(panels) {
+        let all = || panel.specs.iter().flat_map(|s| s.data.iter());
+        let x = lin_range(all().map(|p| p.0));
+        let y = log_range(all().map(|p| p.1));
+        let mut chart = ChartBuilder::on(area)
+            .caption(&panel.title, (FAMILY, 15))
+            .margin(8)
+            .x_label_area_size(32)
+            .y_label_area_size(50)
+            .build_cartesian_2d(x, y.log_scale())
+            .map_err(boxed)?;
+        chart
+            .configure_mesh()
+            .x_desc(x_desc)
+            .y_desc("RMS e_tr [m]")
+            .label_style((FAMILY, 12))
+            .draw()
+            .map_err(boxed)?;
+        for (i, s) in panel.specs.iter().enumerate() {
+            let c = color(i);
+            chart
+                .draw_series(
+                    s.data
+                        .iter()
+                        .map(|&(x, y)| Circle::new((x, y.max(LOG_FLOOR)), 3, c.mix(0.7).filled())),
+                )
+                .map_err(boxed)?
+                .label(s.label.as_str())
+                .legend(move |(x, y)| Circle::new((x + 8, y), 4, c.filled()));
+        }
+        chart
+            .configure_series_labels()
+            .label_font((FAMILY, 12))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()
+            .map_err(boxed)?;
+    }
+    root.present().map_err(boxed)?;
+    Ok(())
+}
+
+const ACTUATORS: [&str; 4] = ["thrust", "aileron", "elevator", "rudder"];
+
+/// Writes every campaign plot into `dir` (`<name><suffix>.png/.svg`); the
+/// worst flight's path when it was flown again with its samples.
+pub fn write_all(
+    dir: &Path,
+    suffix: &str,
+    result: &ShardResult,
+    worst: Option<(&FlightRecord, &Flight)>,
+) -> Result<Vec<PathBuf>> {
+    register_font();
+    let h = &result.campaign;
+    let of = |spec: usize, scenario: usize| {
+        result
+            .records
+            .iter()
+            .filter(move |r| r.spec as usize == spec && r.scenario as usize == scenario)
+    };
+    let completed = |r: &&FlightRecord| r.verdict.completed();
+    let mut written = Vec::new();
+
+    let cdf: Vec<CdfPanel> = (0..h.scenarios.len())
+        .map(|j| CdfPanel {
+            title: h.scenarios[j].clone(),
+            specs: h
+                .specs
+                .iter()
+                .enumerate()
+                .map(|(i, s)| {
+                    let mut v: Vec<f64> = of(i, j)
+                        .filter(completed)
+                        .filter_map(|r| r.rms_m)
+                        .collect();
+                    v.sort_by(f64::total_cmp);
+                    let feasible = of(i, j).filter(|r| r.verdict != Verdict::Infeasible).count();
+                    SpecSeries {
+                        label: s.label.clone(),
+                        data: (v, feasible),
+                    }
+                })
+                .collect(),
+        })
+        .collect();
+    let width = 500 * h.scenarios.len().max(1) as u32;
+    let stem = dir.join(format!("rms_cdf{suffix}"));
+    written.extend(write_both!(stem, (width, 450), draw_cdf, &cdf));
+
+    let boxes: Vec<BoxPanel> = (0..4)
+        .map(|a| BoxPanel {
+            title: ACTUATORS[a].into(),
+            boxes: h
+                .specs
+                .iter()
+                .enumerate()
+                .flat_map(|(i, s)| {
+                    let values = |pos: bool| {
+                        result
+                            .records
+                            .iter()
+                            .filter(|r| r.spec as usize == i && r.verdict.completed())
+                            .map(|r| {
+                                if pos {
+                                    r.chattering_position[a]
+                                } else {
+                                    r.chattering_command[a]
+                                }
+                            })
+                            .collect::<Vec<f64>>()
+                    };
+                    [
+                        (format!("{} cmd", s.label), i, values(false)),
+                        (format!("{} pos", s.label), i, values(true)),
+                    ]
+                })
+                .collect(),
+        })
+        .collect();
+    let stem = dir.join(format!("chattering{suffix}"));
+    let w = (260 * h.specs.len().max(1) as u32).max(900);
+    written.extend(write_both!(stem, (w, 800), draw_boxes, &boxes));
+
+    let scatter = |x: &dyn Fn(&FlightRecord) -> Option<f64>| -> Vec<ScatterPanel> {
+        (0..h.scenarios.len())
+            .map(|j| ScatterPanel {
+                title: h.scenarios[j].clone(),
+                specs: h
+                    .specs
+                    .iter()
+                    .enumerate()
+                    .map(|(i, s)| SpecSeries {
+                        label: s.label.clone(),
+                        data: of(i, j)
+                            .filter(completed)
+                            .filter_map(|r| Some((x(r)?, r.rms_m?)))
+                            .collect(),
+                    })
+                    .collect(),
+            })
+            .collect()
+    };
+    let alpha = scatter(&|r| r.draw_info.trim_alpha_rad.map(f64::to_degrees));
+    let stem = dir.join(format!("rms_vs_alpha{suffix}"));
+    written.extend(write_both!(
+        stem,
+        (width, 450),
+        draw_scatter,
+        (
+            "RMS e_tr against the flown plant's trim α at 20 m/s (completed flights)",
+            "trim α [deg]",
+            &alpha
+        )
+    ));
+    let wind = scatter(&|r| Some(r.draw_info.wind_speed()));
+    let stem = dir.join(format!("rms_vs_wind{suffix}"));
+    written.extend(write_both!(
+        stem,
+        (width, 450),
+        draw_scatter,
+        (
+            "RMS e_tr against the draw's mean wind speed (completed flights)",
+            "mean wind [m/s]",
+            &wind
+        )
+    ));
+
+    if let Some((record, flight)) = worst {
+        let trace: Vec<_> = flight.trace_100hz().collect();
+        let figure = plot::PathFigure {
+            title: format!(
+                "worst flight: {} on {}, draw {} — {}{}",
+                h.specs[record.spec as usize].label,
+                h.scenarios[record.scenario as usize],
+                record.draw,
+                record.verdict.name(),
+                record
+                    .rms_m
+                    .map_or(String::new(), |r| format!(", RMS {r:.2} m"))
+            ),
+            flown: trace
+                .iter()
+                .map(|s| [s.x[0], s.x[1], -s.x[2]])
+                .collect(),
+            reference: trace
+                .iter()
+                .map(|s| {
+                    let p = s.reference.position;
+                    [p[0], p[1], -p[2]]
+                })
+                .collect(),
+        };
+        let stem = dir.join(format!("worst_path{suffix}"));
+        plot::write_path(&stem, &figure)?;
+        written.push(stem.with_extension("png"));
+        written.push(stem.with_extension("svg"));
+    }
+    Ok(written)
+}
