@@ -7,6 +7,7 @@
 pub mod csv;
 pub mod design;
 pub mod disturbance;
+pub mod env;
 pub mod metrics;
 pub mod plant;
 pub mod replay;
@@ -16,6 +17,7 @@ pub mod trajectory;
 
 pub use design::{DesignGains, DesignPlant};
 pub use disturbance::Disturbance;
+pub use env::{fly_in, Draw, Environment, FlightSummary, Outcome};
 pub use metrics::Metrics;
 pub use plant::{Aircraft, FullPlant, Gammas, Inputs, Trim};
 pub use scenario::{fly, ActuatorLimits, Flight, PlantKind, Scenario};

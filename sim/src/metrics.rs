@@ -115,7 +115,7 @@ pub fn max_abs(u: &[f64]) -> f64 {
 }
 
 /// Per-actuator metrics.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ActuatorMetrics {
     /// Chattering index [1/s] over the actuator's range.
     pub chattering_index: f64,
@@ -131,7 +131,7 @@ pub struct ActuatorMetrics {
 }
 
 /// All metrics of one flight.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Metrics {
     /// 1 kHz samples used and the flown time span [s].
     pub samples: usize,

@@ -12,7 +12,7 @@ use crate::rk4::rk4_step;
 /// Airframe, propulsion and environment parameters (docs/model.md §1, thesis
 /// Table 3.2). Public fields so a spec's plant block can override any of them.
 /// `c_ell_*` are the rolling-moment coefficients (the table's lateral "C_l…").
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Aircraft {
     pub mass: f64,
     pub jx: f64,

@@ -5,13 +5,13 @@ use std::sync::Arc;
 use fsmc_runtime::{Command, Controller, Reference, State};
 use nalgebra::Vector3;
 
-use crate::design::{DesignInputs, DesignPlant};
 use crate::disturbance::Disturbance;
-use crate::plant::{rotation, Aircraft, FullPlant, Inputs, TrimError};
+use crate::env::{Draw, EnvSample, Environment, Outcome};
+use crate::plant::{rotation, Aircraft, FullPlant, TrimError};
 use crate::trajectory::{CsvTrajectory, Helix, HelixWide, Step, Tnl, Trajectory};
 
 /// Which plant a scenario flies (docs/model.md §1 or §2).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum PlantKind {
     /// The 12-state 6-DoF plant; consumes δt and the surfaces.
     Full,
@@ -54,7 +54,7 @@ pub struct Scenario {
     pub step: Option<StepChange>,
     /// True when `initial` is a trim, whose air-relative velocity must be kept
     /// when wind is added.
-    trimmed: bool,
+    pub(crate) trimmed: bool,
 }
 
 impl fmt::Debug for Scenario {
@@ -380,7 +380,7 @@ pub struct Sample {
 }
 
 /// Things a correct controller never does.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
 pub struct Defects {
     /// Steps whose command was beyond a limit (by more than [`LIMIT_EPS`]).
     pub limit_violations: usize,
@@ -448,12 +448,6 @@ pub const MIN_ALTITUDE: f64 = -100.0;
 /// Body speed beyond which a flight is abandoned [m/s].
 pub const MAX_SPEED: f64 = 500.0;
 
-#[allow(clippy::large_enum_variant)] // one per flight, never moved in the loop
-enum Model {
-    Full(FullPlant),
-    Design(DesignPlant),
-}
-
 /// Flies `controller` (reset first) on `scenario`; see [`fly_with_progress`].
 pub fn fly(
     controller: &mut dyn Controller,
@@ -469,146 +463,79 @@ pub fn fly(
 /// by RK4 with the command and the disturbance held. Stops early when the
 /// state becomes non-finite or absurd. `progress` is called every simulated
 /// second.
+///
+/// This is [`crate::env::fly_in`] in [`Environment::ideal`] (controller at
+/// the plant's rate, exact sensors and actuators, the spec's own plant, no
+/// ground), keeping every sample.
 pub fn fly_with_progress(
     controller: &mut dyn Controller,
     scenario: &Scenario,
     limits: &ActuatorLimits,
     mut progress: Option<&mut dyn FnMut(&Progress)>,
 ) -> Flight {
-    controller.reset();
-    let model = match scenario.plant {
-        PlantKind::Full => {
-            Model::Full(FullPlant::new(scenario.aircraft).with_wind(scenario.wind_ned))
-        }
-        PlantKind::Design => Model::Design(DesignPlant::new(&scenario.aircraft)),
-    };
     let dt = scenario.dt;
-    let n = scenario.steps();
     let per_second = ((1.0 / dt).round() as usize).max(1);
-    let on_grid = (dt - 0.001).abs() < 1e-15;
-    let mass = scenario.aircraft.mass;
-    let ranges = limits.ranges();
-    let mut flight = Flight {
+    let mut samples = Vec::with_capacity(scenario.steps() + 1);
+    let mut record = |s: &EnvSample| {
+        samples.push(Sample {
+            t: s.t,
+            x: s.x,
+            state: s.measured,
+            reference: s.reference,
+            command: s.command,
+        });
+        if let Some(p) = progress.as_deref_mut() {
+            if s.k % per_second == 0 && s.k > 0 {
+                p(&Progress {
+                    t: s.t,
+                    duration: scenario.duration,
+                    e_tr: s.e_tr,
+                });
+            }
+        }
+    };
+    let env = Environment::ideal();
+    let draw = Draw::nominal(&scenario.aircraft);
+    let result = crate::env::fly_held(
+        controller,
+        scenario,
+        limits,
+        &env,
+        &draw,
+        1,
+        Some(&mut record),
+    );
+    let (defects, diverged) = match result {
+        Ok(summary) => {
+            let diverged = match summary.outcome {
+                Outcome::Diverged { time, reason } => Some(Divergence { time, reason }),
+                _ => None,
+            };
+            (summary.defects, diverged)
+        }
+        // The ideal environment has nothing that can fail; say so if it did.
+        Err(e) => (
+            Defects::default(),
+            Some(Divergence {
+                time: 0.0,
+                reason: e.to_string(),
+            }),
+        ),
+    };
+    Flight {
         scenario: scenario.name.clone(),
         plant: scenario.plant,
         dt,
         duration: scenario.duration,
         limits: *limits,
         step: scenario.step,
-        samples: Vec::with_capacity(n + 1),
-        defects: Defects::default(),
-        diverged: None,
-    };
-    let mut x = scenario.initial;
-    for k in 0..=n {
-        let t = k as f64 * dt;
-        let state = match &model {
-            Model::Full(p) => p.measure(&x),
-            Model::Design(p) => p.measure(&x),
-        };
-        let reference = scenario.trajectory.reference(t);
-        let command = controller.step(&state, &reference, dt);
-        let e_tr = distance(&[x[0], x[1], x[2]], &reference.position);
-
-        let values = [
-            command.thrust,
-            command.delta_a,
-            command.delta_e,
-            command.delta_r,
-        ];
-        let finite = values.iter().all(|v| v.is_finite())
-            && (scenario.plant == PlantKind::Design || command.delta_t.is_finite());
-        if !finite {
-            note_non_finite(&mut flight.defects, t);
-        } else {
-            let mut bad = Actuator::ALL
-                .iter()
-                .zip(values.iter().zip(&ranges))
-                .find(|(_, (v, r))| !within(**v, r[0], r[1]))
-                .map(|(a, _)| a.name());
-            if scenario.plant == PlantKind::Full
-                && bad.is_none()
-                && !within(command.delta_t, 0.0, 1.0)
-            {
-                bad = Some("delta_t");
-            }
-            if let Some(name) = bad {
-                flight.defects.limit_violations += 1;
-                flight
-                    .defects
-                    .first_limit_violation
-                    .get_or_insert((t, name));
-            }
-        }
-        flight.samples.push(Sample {
-            t,
-            x,
-            state,
-            reference,
-            command,
-        });
-        if let Some(p) = progress.as_deref_mut() {
-            if k % per_second == 0 && k > 0 {
-                p(&Progress {
-                    t,
-                    duration: scenario.duration,
-                    e_tr,
-                });
-            }
-        }
-        if !finite {
-            flight.diverged = Some(Divergence {
-                time: t,
-                reason: "non-finite command".into(),
-            });
-            break;
-        }
-        if k == n {
-            break;
-        }
-
-        let a = match &scenario.disturbance {
-            Some(d) if on_grid => d.at_step(k),
-            Some(d) => d.at_time(t),
-            None => [0.0; 3],
-        };
-        let force = [mass * a[0], mass * a[1], mass * a[2]];
-        x = match &model {
-            Model::Full(p) => {
-                let u = Inputs {
-                    delta_e: command.delta_e,
-                    delta_a: command.delta_a,
-                    delta_r: command.delta_r,
-                    delta_t: command.delta_t,
-                };
-                p.step(&x, &u, &force, dt)
-            }
-            Model::Design(p) => {
-                let u = DesignInputs {
-                    thrust: command.thrust,
-                    delta_a: command.delta_a,
-                    delta_e: command.delta_e,
-                    delta_r: command.delta_r,
-                };
-                p.step(&x, &u, &force, dt)
-            }
-        };
-        let t_next = t + dt;
-        if let Some(reason) = absurd(&x, &scenario.trajectory.reference(t_next), scenario.plant) {
-            if reason.starts_with("non-finite") {
-                note_non_finite(&mut flight.defects, t_next);
-            }
-            flight.diverged = Some(Divergence {
-                time: t_next,
-                reason,
-            });
-            break;
-        }
+        samples,
+        defects,
+        diverged,
     }
-    flight
 }
 
-fn note_non_finite(d: &mut Defects, t: f64) {
+pub(crate) fn note_non_finite(d: &mut Defects, t: f64) {
     d.non_finite += 1;
     d.first_non_finite.get_or_insert(t);
 }
@@ -618,7 +545,7 @@ fn distance(a: &[f64; 3], b: &[f64; 3]) -> f64 {
 }
 
 /// Why the state is beyond saving, if it is.
-fn absurd(x: &[f64; 12], r: &Reference, plant: PlantKind) -> Option<String> {
+pub(crate) fn absurd(x: &[f64; 12], r: &Reference, plant: PlantKind) -> Option<String> {
     if !x.iter().all(|v| v.is_finite()) {
         return Some("non-finite state".into());
     }

@@ -1,0 +1,220 @@
+//! Infeasible draws: can the true aircraft fly the reference at all, in the
+//! draw's mean wind? A point-mass test before the flight.
+//!
+//! At every `sample` seconds of the reference (position p_d, velocity v_d,
+//! acceleration a_d, NED) the aircraft must produce the force
+//! `F = m (a_d − g e_down)` with the air velocity `v_a = v_d − w` (w the
+//! steady wind). Split `F` along `v̂ = v_a/|v_a|` (`F∥`) and across it
+//! (`|F⊥|`). With β = 0, angle of attack α, thrust `T` along the body x
+//! axis and the trimmed lift and drag curves of the true plant
+//! (docs/model.md §1: `C_L(α) = C_L0 + C_Lα α + C_Lδe δe(α)`, `C_D` alike,
+//! `δe(α) = −(C_m0 + C_mα α)/C_mδe` the pitch-trim elevator, q̄ = ½ρVa²):
+//!
+//! ```text
+//! along v̂:   T cos α − q̄ S C_D(α) = F∥    ⇒   T(α) = (F∥ + q̄ S C_D(α)) / cos α
+//! across v̂:  q̄ S C_L(α) + T(α) sin α = |F⊥|   (the bank points it where needed)
+//! ```
+//!
+//! The sample is flyable when some α in the envelope `[α_min, α_max]`
+//! (searched on a 0.1° grid) has `T(α)` within `[T_min, T_max]` — the spec's
+//! thrust limits, capped by the true propeller's full-throttle thrust at
+//! that airspeed — and the across-force range of those α contains `|F⊥|`.
+//! This covers both examples of the issue: a tailwind that pushes the needed
+//! airspeed below the stall-limited minimum (`|F⊥|` out of reach at α_max),
+//! and a headwind or climb that needs more than full throttle.
+//!
+//! Reference transients are not steady flight (the catapult release of
+//! `tnl` at 15 m/s is below the level-flight minimum by design; phase
+//! joins step the acceleration), so a draw is **infeasible** only when the
+//! unflyable samples last `sustain` seconds in a row (default 3 s).
+use crate::plant::Aircraft;
+use crate::scenario::{ActuatorLimits, Scenario};
+
+/// The test's parameters.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Feasibility {
+    /// Angle-of-attack envelope `[α_min, α_max]` [rad] (the spec's envelope).
+    pub alpha: [f64; 2],
+    /// Reference sampling period [s].
+    pub sample: f64,
+    /// Shortest unflyable stretch that makes a draw infeasible [s].
+    pub sustain: f64,
+}
+
+impl Feasibility {
+    /// The Aerosonde specs' envelope (−10° … 16°), 0.1 s samples, 3 s.
+    pub fn aerosonde() -> Feasibility {
+        Feasibility {
+            alpha: [(-10f64).to_radians(), 16f64.to_radians()],
+            sample: 0.1,
+            sustain: 3.0,
+        }
+    }
+}
+
+/// Why a draw cannot be flown.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Infeasible {
+    /// Start of the unflyable stretch and its length [s].
+    pub from: f64,
+    pub length: f64,
+    pub reason: String,
+}
+
+/// Why one reference sample is unflyable, if it is.
+fn sample_unflyable(
+    a: &Aircraft,
+    v_air: [f64; 3],
+    acc: [f64; 3],
+    limits: &ActuatorLimits,
+    alpha: [f64; 2],
+) -> Option<String> {
+    let va = (v_air[0] * v_air[0] + v_air[1] * v_air[1] + v_air[2] * v_air[2]).sqrt();
+    if !(va > 1.0) {
+        return Some(format!("airspeed {va:.1} m/s"));
+    }
+    let vh = v_air.map(|c| c / va);
+    let f = [a.mass * acc[0], a.mass * acc[1], a.mass * (acc[2] - a.g)];
+    let f_par = f[0] * vh[0] + f[1] * vh[1] + f[2] * vh[2];
+    let f_perp = {
+        let p = [
+            f[0] - f_par * vh[0],
+            f[1] - f_par * vh[1],
+            f[2] - f_par * vh[2],
+        ];
+        (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt()
+    };
+    let qs = 0.5 * a.rho * va * va * a.s;
+    let t_max = limits.thrust_max.min(a.thrust(1.0, va));
+    let t_min = limits.thrust_min.max(a.thrust(0.0, va));
+    let steps = ((alpha[1] - alpha[0]) / 0.1f64.to_radians())
+        .ceil()
+        .max(1.0) as usize;
+    let (mut n_lo, mut n_hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for i in 0..=steps {
+        let al = alpha[0] + (alpha[1] - alpha[0]) * i as f64 / steps as f64;
+        let de = -(a.c_m0 + a.c_m_alpha * al) / a.c_m_delta_e;
+        let cl = a.c_l0 + a.c_l_alpha * al + a.c_l_delta_e * de;
+        let cd = a.c_d0 + a.c_d_alpha * al + a.c_d_delta_e * de;
+        let t = (f_par + qs * cd) / al.cos();
+        if t < t_min || t > t_max {
+            continue;
+        }
+        let n = qs * cl + t * al.sin();
+        n_lo = n_lo.min(n);
+        n_hi = n_hi.max(n);
+    }
+    if n_lo > n_hi {
+        return Some(format!(
+            "needs {:.0} N along the path at Va {va:.1} m/s: beyond the thrust range \
+             {t_min:.0} … {t_max:.0} N at every α in the envelope",
+            f_par
+        ));
+    }
+    if f_perp > n_hi {
+        return Some(format!(
+            "needs {f_perp:.0} N of lift at Va {va:.1} m/s, at most {n_hi:.0} N within \
+             α ≤ {:.1}° (below the stall-limited airspeed)",
+            alpha[1].to_degrees()
+        ));
+    }
+    if f_perp < n_lo {
+        return Some(format!(
+            "needs {f_perp:.0} N of lift at Va {va:.1} m/s, at least {n_lo:.0} N within \
+             α ≥ {:.1}° at the thrust that holds the speed",
+            alpha[0].to_degrees()
+        ));
+    }
+    None
+}
+
+/// Runs the test for `truth` on `scenario` in the steady `wind_ned`.
+/// `Ok` on the design plant (no air, nothing to test).
+pub fn check(
+    scenario: &Scenario,
+    truth: &Aircraft,
+    wind_ned: [f64; 3],
+    limits: &ActuatorLimits,
+    test: &Feasibility,
+) -> Result<(), Infeasible> {
+    if scenario.plant != crate::scenario::PlantKind::Full {
+        return Ok(());
+    }
+    let n = (scenario.duration / test.sample).floor().max(0.0) as usize;
+    let mut run: Option<(f64, String)> = None;
+    for k in 0..=n {
+        let t = k as f64 * test.sample;
+        let r = scenario.trajectory.reference(t);
+        let v_air = [0, 1, 2].map(|i| r.velocity[i] - wind_ned[i]);
+        match sample_unflyable(truth, v_air, r.acceleration, limits, test.alpha) {
+            Some(why) => {
+                let (from, first) = run.get_or_insert((t, why));
+                let length = t - *from;
+                if length >= test.sustain - 1e-9 {
+                    return Err(Infeasible {
+                        from: *from,
+                        length,
+                        reason: format!("from t = {:.1} s for {length:.1} s: {first}", *from),
+                    });
+                }
+            }
+            None => run = None,
+        }
+    }
+    Ok(())
+}
+
+/// The longest unflyable stretch [s] of `scenario` (for tuning and tests).
+pub fn longest_unflyable(
+    scenario: &Scenario,
+    truth: &Aircraft,
+    wind_ned: [f64; 3],
+    limits: &ActuatorLimits,
+    test: &Feasibility,
+) -> f64 {
+    let mut t = *test;
+    t.sustain = f64::INFINITY;
+    let n = (scenario.duration / test.sample).floor().max(0.0) as usize;
+    let (mut best, mut from) = (0.0_f64, None);
+    for k in 0..=n {
+        let time = k as f64 * test.sample;
+        let r = scenario.trajectory.reference(time);
+        let v_air = [0, 1, 2].map(|i| r.velocity[i] - wind_ned[i]);
+        if sample_unflyable(truth, v_air, r.acceleration, limits, t.alpha).is_some() {
+            let f = *from.get_or_insert(time);
+            best = best.max(time - f + test.sample);
+        } else {
+            from = None;
+        }
+    }
+    best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::PlantKind;
+
+    #[test]
+    fn nominal_scenarios_are_feasible_and_a_tailwind_is_not() {
+        let a = Aircraft::aerosonde();
+        let lim = ActuatorLimits::thesis();
+        let test = Feasibility::aerosonde();
+        let tnl = Scenario::tnl(a, PlantKind::Full);
+        let hw = Scenario::helix_wide(a).unwrap();
+        for s in [&tnl, &hw] {
+            let longest = longest_unflyable(s, &a, [0.0; 3], &lim, &test);
+            eprintln!("{}: longest unflyable stretch {longest:.1} s", s.name);
+            assert_eq!(check(s, &a, [0.0; 3], &lim, &test), Ok(()), "{}", s.name);
+        }
+        // A 6 m/s tailwind on tnl's 45° glide: 14 m/s of air, below the stall limit.
+        let (s45, c45) = std::f64::consts::FRAC_PI_4.sin_cos();
+        let e = check(&tnl, &a, [6.0 * c45, 6.0 * s45, 0.0], &lim, &test).unwrap_err();
+        assert!(e.reason.contains("stall"), "{e:?}");
+        // A 3 m/s headwind is fine.
+        assert!(check(&tnl, &a, [-3.0 * c45, -3.0 * s45, 0.0], &lim, &test).is_ok());
+        // The design plant is never tested.
+        let h = Scenario::helix(a);
+        assert!(check(&h, &a, [9.0, 0.0, 0.0], &lim, &test).is_ok());
+    }
+}

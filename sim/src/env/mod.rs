@@ -1,0 +1,572 @@
+//! The real-world environment a flight happens in (issue 8): a mismatched
+//! plant, actuators, sensors, controller timing, wind, turbulence, gusts and
+//! the ground — plain data ([`Environment`]), one flight's random draw of it
+//! ([`Draw`]), and the flight loop that composes them ([`fly_in`]).
+//!
+//! [`Environment::ideal`] is today's world: the controller's own plant, exact
+//! actuators and sensors, the controller at 1 kHz, still air, no ground.
+//! With it [`fly_in`] reproduces [`crate::scenario::fly`] bit for bit (which
+//! is itself a thin call of it).
+//!
+//! Each model is documented in its module: [`perturb`] (mismatched plant),
+//! [`actuator`], [`sensor`], [`turbulence`] (Dryden and 1 − cos gusts),
+//! [`ground`] (crash and touchdown), [`feasible`] (infeasible draws),
+//! [`stream`] (streaming metrics), [`rng`] (the per-component random streams);
+//! docs/environment.md gathers them.
+use std::fmt;
+
+use crate::plant::Aircraft;
+use crate::scenario::{PlantKind, Scenario};
+
+pub mod actuator;
+pub mod feasible;
+mod fly;
+pub mod ground;
+pub mod perturb;
+pub mod rng;
+pub mod sensor;
+pub mod stream;
+pub mod turbulence;
+
+pub use actuator::{Actuators, SurfaceActuator};
+pub use feasible::{Feasibility, Infeasible};
+pub(crate) use fly::fly_held;
+pub use fly::{fly_in, EnvSample, FlightSummary, Outcome};
+pub use ground::{Ground, Landing, Touchdown};
+pub use perturb::{Perturbation, PlantFactors, Truth};
+pub use sensor::{GaussMarkov, SensorBiases, SensorGroup, Sensors};
+pub use stream::{FlightMetrics, MetricsStream};
+pub use turbulence::{Dryden, Gust};
+
+use rng::{stream_seed, Rng, Stream};
+
+/// The plant's rate [Hz] (docs/scenarios.md: 1 kHz).
+pub const PLANT_RATE_HZ: u32 = 1000;
+
+/// When the controller runs.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Timing {
+    /// Controller rate [Hz]; must divide the plant's 1 kHz. The controller
+    /// is called every `1000 / rate_hz` plant steps with `dt` = its period;
+    /// its command is held in between (zero-order hold), and so is the
+    /// measurement it saw.
+    pub rate_hz: u32,
+    /// One-sample delay: the command computed at one controller sample
+    /// reaches the actuators at the next one (one period later). Over the
+    /// first period the first command is applied (there is no earlier one).
+    pub delay: bool,
+}
+
+impl Timing {
+    pub const IDEAL: Timing = Timing {
+        rate_hz: PLANT_RATE_HZ,
+        delay: false,
+    };
+}
+
+/// Direction the mean wind blows *from*.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub enum WindDirection {
+    /// Uniform over all directions.
+    Any,
+    /// Within `±half_width` [rad] of a headwind on the scenario's runway
+    /// heading ([`Scenario::runway_heading`]); any direction in a scenario
+    /// without a runway.
+    Headwind { half_width: f64 },
+    /// Always from this direction, clockwise from north [rad].
+    From(f64),
+}
+
+/// Steady (mean) wind, drawn once per flight, horizontal.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Wind {
+    /// Speed range `[lo, hi]` [m/s], drawn uniformly.
+    pub speed: [f64; 2],
+    pub direction: WindDirection,
+}
+
+impl Wind {
+    pub const CALM: Wind = Wind {
+        speed: [0.0, 0.0],
+        direction: WindDirection::Any,
+    };
+}
+
+/// Everything about the world of a flight except the controller and the
+/// scenario. Plain data: the `environment NAME { … }` language is converted
+/// into it by the CLI.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Environment {
+    /// The aircraft flown.
+    pub truth: Truth,
+    pub actuators: Actuators,
+    pub sensors: Sensors,
+    pub timing: Timing,
+    pub wind: Wind,
+    /// Dryden turbulence (full plant only); `None`: none.
+    pub turbulence: Option<Dryden>,
+    /// Discrete 1 − cos gusts (full plant only).
+    pub gusts: Vec<Gust>,
+    /// The ground; `None`: none (today's world: flights may pass through it).
+    pub ground: Option<Ground>,
+    /// The infeasible-draw test; `None`: every draw is flown.
+    pub feasibility: Option<Feasibility>,
+    /// RMS e_tr at or below which a completed flight tracked [m].
+    pub tracking_threshold: f64,
+}
+
+/// Default tracking threshold [m].
+pub const TRACKING_THRESHOLD: f64 = 2.0;
+
+/// Why an environment cannot be flown.
+#[derive(Clone, Debug, PartialEq)]
+pub enum EnvError {
+    /// A value out of its domain: which field, its value, what it must be.
+    Invalid {
+        field: String,
+        value: f64,
+        must: &'static str,
+    },
+    /// The controller rate does not divide the plant rate.
+    ControllerRate { rate_hz: u32, plant_hz: f64 },
+    /// Wind, turbulence or gusts on the design plant, which has no air.
+    NoAir { scenario: String },
+    /// The truth aircraft has no 20 m/s trim for a trimmed start.
+    Trim(String),
+}
+
+impl fmt::Display for EnvError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            EnvError::Invalid { field, value, must } => {
+                write!(f, "environment: {field} = {value} must be {must}")
+            }
+            EnvError::ControllerRate { rate_hz, plant_hz } => write!(
+                f,
+                "environment: controller rate {rate_hz} Hz must divide the plant's {plant_hz} Hz \
+                 (e.g. 50, 100, 200, 250, 500, 1000)"
+            ),
+            EnvError::NoAir { scenario } => write!(
+                f,
+                "environment: wind, turbulence and gusts need the full plant; scenario \
+                 '{scenario}' flies the design plant, which has no air (docs/model.md §2)"
+            ),
+            EnvError::Trim(e) => write!(f, "environment: the drawn aircraft: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for EnvError {}
+
+fn check(
+    field: impl Into<String>,
+    value: f64,
+    ok: bool,
+    must: &'static str,
+) -> Result<(), EnvError> {
+    if ok {
+        Ok(())
+    } else {
+        Err(EnvError::Invalid {
+            field: field.into(),
+            value,
+            must,
+        })
+    }
+}
+
+fn finite_nonneg(field: &str, v: f64) -> Result<(), EnvError> {
+    check(field, v, v.is_finite() && v >= 0.0, "finite and ≥ 0")
+}
+
+/// Largest physically sensible magnitudes (beyond: surely a typo).
+const MAX_SPEED: f64 = 100.0; // m/s of wind, gust or noise
+const MAX_TIME: f64 = 1.0e6; // s
+
+impl Environment {
+    /// Today's world (see the module docs).
+    pub fn ideal() -> Environment {
+        Environment {
+            truth: Truth::Nominal,
+            actuators: Actuators::IDEAL,
+            sensors: Sensors::PERFECT,
+            timing: Timing::IDEAL,
+            wind: Wind::CALM,
+            turbulence: None,
+            gusts: Vec::new(),
+            ground: None,
+            feasibility: None,
+            tracking_threshold: TRACKING_THRESHOLD,
+        }
+    }
+
+    /// True when any model acts on the air (wind, turbulence, gusts).
+    pub fn has_air(&self) -> bool {
+        self.wind.speed[1] > 0.0 || self.turbulence.is_some() || !self.gusts.is_empty()
+    }
+
+    /// Checks every value (finite, in range, rate divides 1 kHz); never a
+    /// NaN flight from a bad environment.
+    pub fn validate(&self) -> Result<(), EnvError> {
+        match &self.truth {
+            Truth::Nominal | Truth::Fixed(_) => {}
+            Truth::Perturbed(p) => {
+                for (n, v) in [
+                    ("perturbation.aero", p.aero),
+                    ("perturbation.mass", p.mass),
+                    ("perturbation.inertia", p.inertia),
+                ] {
+                    check(
+                        n,
+                        v,
+                        v.is_finite() && (0.0..1.0).contains(&v),
+                        "a fraction in [0, 1)",
+                    )?;
+                }
+                check(
+                    "perturbation.aero_zero",
+                    p.aero_zero,
+                    p.aero_zero.is_finite() && (0.0..=10.0).contains(&p.aero_zero),
+                    "in [0, 10]",
+                )?;
+            }
+        }
+        let a = &self.actuators;
+        for (name, s) in [
+            ("aileron", &a.aileron),
+            ("elevator", &a.elevator),
+            ("rudder", &a.rudder),
+        ] {
+            check(
+                format!("actuators.{name}.tau"),
+                s.tau,
+                s.tau.is_finite() && (0.0..=MAX_TIME).contains(&s.tau),
+                "finite, ≥ 0 s",
+            )?;
+            check(
+                format!("actuators.{name}.rate_limit"),
+                s.rate_limit,
+                s.rate_limit > 0.0
+                    && !s.rate_limit.is_nan()
+                    && (s.rate_limit == f64::INFINITY || s.rate_limit < 1e9),
+                "> 0 rad/s (∞: none)",
+            )?;
+            if let Some([lo, hi]) = s.position_limit {
+                check(
+                    format!("actuators.{name}.position_limit.min"),
+                    lo,
+                    lo.is_finite()
+                        && hi.is_finite()
+                        && lo < hi
+                        && lo.abs() < 10.0
+                        && hi.abs() < 10.0,
+                    "finite, |·| < 10 rad, below the max",
+                )?;
+            }
+        }
+        check(
+            "actuators.motor_tau",
+            a.motor_tau,
+            a.motor_tau.is_finite() && (0.0..=MAX_TIME).contains(&a.motor_tau),
+            "finite, ≥ 0 s",
+        )?;
+        let sn = &self.sensors;
+        for (name, g) in [
+            "position",
+            "velocity",
+            "attitude",
+            "rates",
+            "airspeed",
+            "air_angles",
+        ]
+        .iter()
+        .zip(sn.groups())
+        {
+            check(
+                format!("sensors.{name}.noise"),
+                g.noise,
+                g.noise.is_finite() && (0.0..=MAX_SPEED).contains(&g.noise),
+                "finite, in [0, 100]",
+            )?;
+            let [lo, hi] = g.bias;
+            check(
+                format!("sensors.{name}.bias"),
+                lo,
+                lo.is_finite()
+                    && hi.is_finite()
+                    && lo <= hi
+                    && lo.abs() <= MAX_SPEED
+                    && hi.abs() <= MAX_SPEED,
+                "a finite range lo ≤ hi, |·| ≤ 100",
+            )?;
+        }
+        if let Some(d) = sn.position_drift {
+            check(
+                "sensors.position_drift.sigma",
+                d.sigma,
+                d.sigma.is_finite() && (0.0..=1000.0).contains(&d.sigma),
+                "finite, in [0, 1000] m",
+            )?;
+            check(
+                "sensors.position_drift.tau",
+                d.tau,
+                d.tau.is_finite() && d.tau > 0.0 && d.tau <= MAX_TIME,
+                "finite, > 0 s",
+            )?;
+        }
+        let r = self.timing.rate_hz;
+        if r == 0 || PLANT_RATE_HZ % r != 0 {
+            return Err(EnvError::ControllerRate {
+                rate_hz: r,
+                plant_hz: PLANT_RATE_HZ as f64,
+            });
+        }
+        let [lo, hi] = self.wind.speed;
+        check(
+            "wind.speed.min",
+            lo,
+            lo.is_finite() && lo >= 0.0 && lo <= hi,
+            "finite, ≥ 0, ≤ the max",
+        )?;
+        check(
+            "wind.speed.max",
+            hi,
+            hi.is_finite() && hi <= MAX_SPEED,
+            "finite, ≤ 100 m/s",
+        )?;
+        match self.wind.direction {
+            WindDirection::Any => {}
+            WindDirection::Headwind { half_width } => check(
+                "wind.direction.half_width",
+                half_width,
+                half_width.is_finite() && (0.0..=std::f64::consts::PI).contains(&half_width),
+                "in [0, π] rad",
+            )?,
+            WindDirection::From(d) => check(
+                "wind.direction.from",
+                d,
+                d.is_finite() && d.abs() <= 100.0,
+                "finite",
+            )?,
+        }
+        if let Some(d) = &self.turbulence {
+            for i in 0..3 {
+                check(
+                    format!("turbulence.length[{i}]"),
+                    d.length[i],
+                    d.length[i].is_finite() && d.length[i] > 0.0 && d.length[i] <= 1e5,
+                    "finite, in (0, 1e5] m",
+                )?;
+                check(
+                    format!("turbulence.sigma[{i}]"),
+                    d.sigma[i],
+                    d.sigma[i].is_finite() && (0.0..=MAX_SPEED).contains(&d.sigma[i]),
+                    "finite, in [0, 100] m/s",
+                )?;
+            }
+            check(
+                "turbulence.airspeed",
+                d.airspeed,
+                d.airspeed.is_finite() && d.airspeed > 0.0 && d.airspeed <= 1000.0,
+                "finite, > 0 m/s",
+            )?;
+        }
+        for (i, g) in self.gusts.iter().enumerate() {
+            check(
+                format!("gusts[{i}].start"),
+                g.start,
+                g.start.is_finite() && g.start.abs() <= MAX_TIME,
+                "finite",
+            )?;
+            check(
+                format!("gusts[{i}].duration"),
+                g.duration,
+                g.duration.is_finite() && g.duration > 0.0 && g.duration <= MAX_TIME,
+                "finite, > 0 s",
+            )?;
+            for v in g.amplitude {
+                check(
+                    format!("gusts[{i}].amplitude"),
+                    v,
+                    v.is_finite() && v.abs() <= MAX_SPEED,
+                    "finite, |·| ≤ 100 m/s",
+                )?;
+            }
+        }
+        if let Some(g) = &self.ground {
+            check(
+                "ground.altitude",
+                g.altitude,
+                g.altitude.is_finite() && g.altitude.abs() <= 1e5,
+                "finite",
+            )?;
+            check(
+                "ground.max_sink_rate",
+                g.max_sink_rate,
+                g.max_sink_rate > 0.0 && g.max_sink_rate <= MAX_SPEED,
+                "in (0, 100] m/s",
+            )?;
+            for (n, v) in [
+                ("ground.half_length", g.half_length),
+                ("ground.half_width", g.half_width),
+            ] {
+                check(n, v, v > 0.0 && v <= 1e5, "in (0, 1e5] m")?;
+            }
+            finite_nonneg("ground.flare_height", g.flare_height)?;
+        }
+        if let Some(f) = &self.feasibility {
+            check(
+                "feasibility.alpha.min",
+                f.alpha[0],
+                f.alpha[0].is_finite()
+                    && f.alpha[1].is_finite()
+                    && f.alpha[0] < f.alpha[1]
+                    && f.alpha[0] > -1.5
+                    && f.alpha[1] < 1.5,
+                "a range inside ±1.5 rad",
+            )?;
+            check(
+                "feasibility.sample",
+                f.sample,
+                f.sample.is_finite() && f.sample >= 0.001 && f.sample <= 10.0,
+                "in [0.001, 10] s",
+            )?;
+            check(
+                "feasibility.sustain",
+                f.sustain,
+                f.sustain.is_finite() && f.sustain >= 0.0,
+                "finite, ≥ 0 s",
+            )?;
+        }
+        let th = self.tracking_threshold;
+        check(
+            "tracking_threshold",
+            th,
+            th.is_finite() && th > 0.0,
+            "finite, > 0 m",
+        )?;
+        Ok(())
+    }
+
+    /// Plant steps per controller step, for `scenario`'s plant step.
+    pub fn hold_steps(&self, scenario: &Scenario) -> Result<usize, EnvError> {
+        let r = self.timing.rate_hz;
+        let plant_hz = 1.0 / scenario.dt;
+        let n = plant_hz / r as f64;
+        if r == 0 || !(n.is_finite() && n >= 1.0 && (n - n.round()).abs() < 1e-9) {
+            return Err(EnvError::ControllerRate {
+                rate_hz: r,
+                plant_hz,
+            });
+        }
+        Ok(n.round() as usize)
+    }
+}
+
+/// Everything random about one flight, a pure function of `(environment,
+/// base aircraft, scenario, seed, flight index)` ([`Draw::new`]).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Draw {
+    pub seed: u64,
+    pub index: u64,
+    /// The aircraft flown.
+    pub truth: Aircraft,
+    /// The perturbation factors, when the truth was drawn.
+    pub factors: Option<PlantFactors>,
+    /// The draw's steady wind in NED [m/s] (added to the scenario's own).
+    pub wind_ned: [f64; 3],
+    /// Its speed [m/s] and the direction it blows from (clockwise from north) [rad].
+    pub wind_speed: f64,
+    pub wind_from: f64,
+    pub biases: SensorBiases,
+    /// Seeds of the streams drawn during the flight.
+    pub turbulence_seed: u64,
+    pub noise_seed: u64,
+    pub drift_seed: u64,
+}
+
+impl Draw {
+    /// Draw number `index` of a campaign seeded `seed`: each component from
+    /// its own stream ([`rng::stream_seed`]).
+    pub fn new(
+        env: &Environment,
+        base: &Aircraft,
+        scenario: &Scenario,
+        seed: u64,
+        index: u64,
+    ) -> Draw {
+        let s = |c| stream_seed(seed, index, c);
+        let mut prng = Rng::new(s(Stream::Perturbation));
+        let (truth, factors) = match &env.truth {
+            Truth::Nominal => (*base, None),
+            Truth::Fixed(a) => (*a, None),
+            Truth::Perturbed(p) => {
+                let (a, f) = perturb::perturb(base, p, &mut prng);
+                (a, Some(f))
+            }
+        };
+        let mut wrng = Rng::new(s(Stream::Wind));
+        let speed = wrng.uniform(env.wind.speed[0], env.wind.speed[1]);
+        let u = wrng.unit();
+        let from = match (env.wind.direction, scenario.runway_heading()) {
+            (WindDirection::From(d), _) => d,
+            (WindDirection::Headwind { half_width }, Some(h)) => h + half_width * (2.0 * u - 1.0),
+            _ => std::f64::consts::TAU * u,
+        };
+        let wind_ned = if speed == 0.0 {
+            [0.0; 3]
+        } else {
+            [-speed * from.cos(), -speed * from.sin(), 0.0]
+        };
+        let biases = env.sensors.draw_biases(&mut Rng::new(s(Stream::Bias)));
+        Draw {
+            seed,
+            index,
+            truth,
+            factors,
+            wind_ned,
+            wind_speed: speed,
+            wind_from: from,
+            biases,
+            turbulence_seed: s(Stream::Turbulence),
+            noise_seed: s(Stream::Noise),
+            drift_seed: s(Stream::Drift),
+        }
+    }
+
+    /// The nominal draw of [`Environment::ideal`]: `base`, calm, no bias.
+    pub fn nominal(base: &Aircraft) -> Draw {
+        Draw {
+            seed: 0,
+            index: 0,
+            truth: *base,
+            factors: None,
+            wind_ned: [0.0; 3],
+            wind_speed: 0.0,
+            wind_from: 0.0,
+            biases: SensorBiases::default(),
+            turbulence_seed: 0,
+            noise_seed: 0,
+            drift_seed: 0,
+        }
+    }
+
+    /// The truth's 20 m/s wings-level trim α [rad], if it trims (for the
+    /// campaign's plots against the draw).
+    pub fn trim_alpha(&self) -> Option<f64> {
+        crate::plant::FullPlant::new(self.truth)
+            .trim(20.0)
+            .ok()
+            .map(|t| t.alpha)
+    }
+}
+
+/// Checks that `env` can fly on `scenario`'s plant.
+pub(crate) fn check_plant(env: &Environment, scenario: &Scenario) -> Result<(), EnvError> {
+    if scenario.plant == PlantKind::Design && env.has_air() {
+        return Err(EnvError::NoAir {
+            scenario: scenario.name.clone(),
+        });
+    }
+    Ok(())
+}
