@@ -70,7 +70,7 @@ fn sample_unflyable(
     alpha: [f64; 2],
 ) -> Option<String> {
     let va = (v_air[0] * v_air[0] + v_air[1] * v_air[1] + v_air[2] * v_air[2]).sqrt();
-    if !(va > 1.0) {
+    if va.is_nan() || va <= 1.0 {
         return Some(format!("airspeed {va:.1} m/s"));
     }
     let vh = v_air.map(|c| c / va);

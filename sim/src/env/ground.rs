@@ -173,13 +173,17 @@ impl Ground {
                 t.position[0], t.position[1]
             ));
         }
-        if !(t.sink_rate <= self.max_sink_rate) {
+        if t.sink_rate.is_nan() || t.sink_rate > self.max_sink_rate {
             return Some(format!(
                 "hit the ground at {:.2} m/s sink rate (touchdown limit {} m/s)",
                 t.sink_rate, self.max_sink_rate
             ));
         }
-        if !(t.along.abs() <= self.half_length && t.cross.abs() <= self.half_width) {
+        if t.along.is_nan()
+            || t.cross.is_nan()
+            || t.along.abs() > self.half_length
+            || t.cross.abs() > self.half_width
+        {
             return Some(format!(
                 "touched down off the runway: {:.1} m along, {:.1} m across the planned point \
                  (runway ±{} m × ±{} m)",

@@ -570,3 +570,5 @@ pub(crate) fn check_plant(env: &Environment, scenario: &Scenario) -> Result<(), 
     }
     Ok(())
 }
+#[cfg(test)]
+mod tests;

@@ -46,6 +46,7 @@ impl Perturbation {
 }
 
 /// Which aircraft a flight flies.
+#[allow(clippy::large_enum_variant)] // one per environment
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Truth {
     /// The controller's own plant, unperturbed (today's world).
