@@ -39,12 +39,17 @@ fn builder_writes_once_and_nothing_on_error() {
     let out2 = out.join("second");
     let err = Builder::new()
         .spec(root().join("specs/aerosonde_smc.fsmc"))
-        .spec(root().join("tests/ui/ui_invalid.fsmc"))
+        .spec(root().join("macros/tests/ui/ui_invalid.fsmc"))
         .out_dir(&out2)
         .emit_rerun_if_changed(false)
         .compile()
         .unwrap_err();
     assert!(err.to_string().contains("E010"), "{err}");
+    // What `fn main() -> Result<(), Box<dyn Error>>` prints for `?`: the
+    // rendered report itself, not an escaped `Spec { rendered: … }`.
+    let debug = format!("{err:?}");
+    assert_eq!(debug, err.to_string());
+    assert!(debug.starts_with("error[E002]") && debug.contains("\n  ┌─ "), "{debug}");
     assert!(!out2.exists());
     let _ = std::fs::remove_dir_all(&out);
 }
