@@ -37,7 +37,17 @@ fn shipped_specs_check_with_a_summary() {
     );
     assert!(stdout.contains("⇒ k < 0  ✓ k = -2 rad"), "{stdout}");
     assert!(stdout.contains("tanh(eps 1 m/s)"), "{stdout}");
-    // The FSMC's rule base is exactly sat: a warning, not an error.
+    // The FSMC's rule base is exactly sat, acknowledged with `allow W002`:
+    // the shipped specs check clean.
+    let stderr = text(&out.stderr);
+    assert!(stderr.is_empty(), "{stderr}");
+}
+
+#[test]
+fn lint_is_a_warning_not_an_error() {
+    // The same rule base without `allow W002`: a warning, exit 0.
+    let out = fsmc(&["check", "dsl/tests/golden/W002_fuzzy_is_sat.fsmc"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
     let stderr = text(&out.stderr);
     assert!(stderr.contains("warning[W002]"), "{stderr}");
     assert!(
