@@ -9,8 +9,12 @@
 //! registry here). Cargo runs `--offline` with a copy of this workspace's
 //! `Cargo.lock`, so dependency versions are the workspace's.
 //!
-//! Slow only the first time: all routes share one target directory under
-//! this workspace's target dir (`tests/outside-crate`), kept between runs.
+//! Slow only the first time (it compiles the generator's dependencies once
+//! more, outside the workspace: 1–3 min on 2 cores), so it is `#[ignore]`d in
+//! the default suite and run by `.ci/run` with
+//! `cargo test -p fsmc-tests --test outside_crate -- --ignored`. All routes
+//! share one target directory under this workspace's target dir
+//! (`tests/outside-crate`), kept between runs, so a warm run takes seconds.
 //! The crates themselves live under the system temp dir (not inside this
 //! workspace, which cargo would otherwise take as their workspace).
 use std::path::{Path, PathBuf};
@@ -138,6 +142,7 @@ fn crates_dir() -> PathBuf {
 }
 
 #[test]
+#[ignore = "builds the README's crates outside the workspace (minutes cold); .ci/run runs it with --ignored"]
 fn readme_routes_build_outside_the_workspace() {
     let files = readme_routes();
     let mut routes: Vec<String> = files.iter().map(|(r, ..)| r.clone()).collect();

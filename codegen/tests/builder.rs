@@ -49,7 +49,10 @@ fn builder_writes_once_and_nothing_on_error() {
     // rendered report itself, not an escaped `Spec { rendered: … }`.
     let debug = format!("{err:?}");
     assert_eq!(debug, err.to_string());
-    assert!(debug.starts_with("error[E002]") && debug.contains("\n  ┌─ "), "{debug}");
+    assert!(
+        debug.starts_with("error[E002]") && debug.contains("\n  ┌─ "),
+        "{debug}"
+    );
     assert!(!out2.exists());
     let _ = std::fs::remove_dir_all(&out);
 }
