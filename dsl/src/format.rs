@@ -319,7 +319,7 @@ fn setting(s: &Setting) -> String {
     format!("{} {}", s.key.name, value(&s.value))
 }
 
-fn value(v: &Value) -> String {
+pub(crate) fn value(v: &Value) -> String {
     match v {
         Value::Quantity(q) => quantity(q),
         Value::Range(r) => range(r),
@@ -341,7 +341,7 @@ fn value(v: &Value) -> String {
     }
 }
 
-fn quantity(q: &Quantity) -> String {
+pub(crate) fn quantity(q: &Quantity) -> String {
     match &q.unit {
         Some(u) => format!("{} {}", q.number.text, u.text),
         None => q.number.text.clone(),

@@ -4,6 +4,8 @@
 //!
 //! Names say what they test: `E020_…` must report E020, `W002_…` W002,
 //! `ok_…` nothing at all. So removing a check fails its golden twice over.
+//! Files whose name contains `_env` are environment files, loaded with
+//! `load_environment_bytes`; the others are controller specs.
 use std::path::{Path, PathBuf};
 
 use fsmc_dsl::SourceLoader;
@@ -34,6 +36,12 @@ fn cases() -> Vec<PathBuf> {
 fn run(path: &Path) -> (String, Vec<&'static str>, bool) {
     let name = path.file_name().unwrap().to_string_lossy().into_owned();
     let bytes = std::fs::read(path).unwrap();
+    if name.contains("_env") {
+        return match fsmc_dsl::load_environment_bytes(&name, &bytes) {
+            Ok(l) => (l.warnings.render(false), l.warnings.codes(), false),
+            Err(r) => (r.render(false), r.codes(), true),
+        };
+    }
     match fsmc_dsl::load_bytes(&name, &bytes, &DirLoader(golden_dir())) {
         Ok(l) => (l.warnings.render(false), l.warnings.codes(), false),
         Err(r) => (r.render(false), r.codes(), true),
@@ -63,7 +71,7 @@ fn golden_diagnostics() {
             if stem.starts_with('E') && !is_err {
                 failures.push(format!("{stem}: expected the spec to be rejected"));
             }
-        } else if stem == "many_errors" && codes.len() < 4 {
+        } else if stem.starts_with("many_errors") && codes.len() < 4 {
             failures.push(format!(
                 "{stem}: expected several errors at once, got {codes:?}"
             ));

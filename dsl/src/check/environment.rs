@@ -10,6 +10,7 @@ use super::{help_known, list, plain, suggest, Checker, Seen, PLANT_COEFFICIENTS}
 use crate::ast::*;
 use crate::diagnostics::Diag;
 use crate::environment::*;
+use crate::format::{quantity, value};
 use crate::model::{Interval, SourceInfo};
 use crate::units::Kind;
 
@@ -91,44 +92,33 @@ impl Checker<'_> {
         source: SourceInfo,
     ) -> Option<Environment> {
         let blocks = self.env_blocks(e);
-        let get = |n: &str| blocks.get(n).copied();
         let mut env = Environment::ideal();
         env.name = e.name.name.clone();
         env.source = source;
-        let tracking = get("tracking").map(|b| self.tracking(b));
-        let plant = get("plant").map(|b| self.perturbation(b));
-        let wind = get("wind").map(|b| self.wind(b));
-        let sensors = get("sensors").map(|b| self.sensors(b));
-        let actuators = get("actuators").map(|b| self.actuators(b));
-        let controller = get("controller").map(|b| self.controller_timing(b));
-        let ground = get("ground").map(|b| self.ground(b));
-        if let Some(t) = tracking {
-            env.tracking = t?;
+        let mut ok = true;
+        // File order, so diagnostics come out in the order of the file.
+        for b in blocks {
+            ok &= match b.name.name.as_str() {
+                "tracking" => self.tracking(b).map(|t| env.tracking = t),
+                "plant" => self.perturbation(b).map(|p| env.plant = p),
+                "wind" => self.wind(b).map(|w| env.wind = w),
+                "sensors" => self.sensors(b).map(|s| env.sensors = s),
+                "actuators" => self.actuators(b).map(|a| env.actuators = a),
+                "controller" => self.controller_timing(b).map(|c| env.controller = c),
+                _ => self.ground(b).map(|g| env.ground = Some(g)),
+            }
+            .is_some();
         }
-        if let Some(p) = plant {
-            env.plant = p?;
-        }
-        if let Some(w) = wind {
-            env.wind = w?;
-        }
-        if let Some(s) = sensors {
-            env.sensors = s?;
-        }
-        if let Some(a) = actuators {
-            env.actuators = a?;
-        }
-        if let Some(c) = controller {
-            env.controller = c?;
-        }
-        if let Some(g) = ground {
-            env.ground = Some(g?);
+        if !ok {
+            return None;
         }
         (!self.r.has_errors()).then_some(env)
     }
 
-    /// E010 (unknown block), E011 (a block twice).
-    fn env_blocks<'a>(&mut self, e: &'a EnvironmentAst) -> HashMap<&'a str, &'a EnvBlock> {
+    /// E010 (unknown block), E011 (a block twice); the known blocks, first of each, in file order.
+    fn env_blocks<'a>(&mut self, e: &'a EnvironmentAst) -> Vec<&'a EnvBlock> {
         let mut seen: HashMap<&str, &EnvBlock> = HashMap::new();
+        let mut order = Vec::new();
         for b in &e.blocks {
             if !self.check_known(&b.name, BLOCKS, "environment block", "environment blocks") {
                 continue;
@@ -142,9 +132,10 @@ impl Checker<'_> {
                 );
             } else {
                 seen.insert(b.name.name.as_str(), b);
+                order.push(b);
             }
         }
-        seen
+        order
     }
 
     /// Splits a block's items: E010 for unknown names, E019 for a group
@@ -170,12 +161,7 @@ impl Checker<'_> {
                                 .at(s.key.span, "expected `{ … }` after this name")
                                 .help(format!("write `{} {{ … }}`", s.key.name)),
                         );
-                    } else if self.check_known(
-                        &s.key,
-                        &all,
-                        &format!("setting of `{block}`"),
-                        &format!("the settings of `{block}`"),
-                    ) {
+                    } else if self.check_env_name(&s.key, &all, block) {
                         known_settings.push(s);
                     }
                 }
@@ -186,12 +172,7 @@ impl Checker<'_> {
                                 .at(g.name.span, "expected a value, not `{ … }`")
                                 .help(format!("write `{} value`", g.name.name)),
                         );
-                    } else if self.check_known(
-                        &g.name,
-                        &all,
-                        &format!("group of `{block}`"),
-                        &format!("the settings of `{block}`"),
-                    ) {
+                    } else if self.check_env_name(&g.name, &all, block) {
                         if let Some(first) = known_groups.iter().find(|f| {
                             f.name.name == g.name.name && !repeatable.contains(&f.name.name.as_str())
                         }) {
@@ -215,14 +196,25 @@ impl Checker<'_> {
         }
     }
 
+    /// E010: a setting or group name the block knows, with "did you mean".
+    fn check_env_name(&mut self, key: &Ident, known: &[&str], block: &str) -> bool {
+        if known.contains(&key.name.as_str()) {
+            return true;
+        }
+        self.emit(
+            Diag::error("E010", format!("unknown setting `{}` in `{block}`", key.name))
+                .at(key.span, format!("not a setting of `{block}`"))
+                .help(help_known(&key.name, known, &format!("the settings of `{block}`"))),
+        );
+        false
+    }
+
     /// The settings of a group: E010 unknown, E011 duplicate.
     fn group_settings<'a>(&mut self, g: &'a Group, known: &[&str]) -> Seen<'a> {
-        let what = format!("setting of `{}`", g.name.name);
-        let plural = format!("the settings of `{}`", g.name.name);
         let ok: Vec<&Setting> = g
             .settings
             .iter()
-            .filter(|s| self.check_known(&s.key, known, &what, &plural))
+            .filter(|s| self.check_env_name(&s.key, known, &g.name.name))
             .collect();
         self.check_duplicate_settings(&ok, "setting")
     }
@@ -230,7 +222,7 @@ impl Checker<'_> {
     /// A number of `f`'s kind within its bound (E066).
     fn bounded(&mut self, s: &Setting, f: Field) -> Option<f64> {
         let v = self.expect_number(s, f.kind)?;
-        self.check_magnitude(v, f.max, f.shown, s.value.span(), &s.key.name)
+        self.check_magnitude(v, f.max, f.shown, s.value.span(), &s.key.name, &value(&s.value))
             .then_some(v)
     }
 
@@ -252,8 +244,8 @@ impl Checker<'_> {
         if !self.check_interval_order(iv, span, &s.key.name) {
             return None;
         }
-        let a = self.check_magnitude(iv.min, f.max, f.shown, span, &s.key.name);
-        let b = a && self.check_magnitude(iv.max, f.max, f.shown, span, &s.key.name);
+        let a = self.check_magnitude(iv.min, f.max, f.shown, span, &s.key.name, &value(&s.value));
+        let b = a && self.check_magnitude(iv.max, f.max, f.shown, span, &s.key.name, &value(&s.value));
         b.then_some(iv)
     }
 
@@ -278,14 +270,15 @@ impl Checker<'_> {
     }
 
     /// E066: absurd magnitudes (1e300 m of noise) are refused, with the bound.
-    fn check_magnitude(&mut self, v: f64, max: f64, shown: &str, span: Span, what: &str) -> bool {
+    /// `written` is the value as in the file (`100 deg`).
+    fn check_magnitude(&mut self, v: f64, max: f64, shown: &str, span: Span, what: &str, written: &str) -> bool {
         if v.abs() <= max {
             return true;
         }
         self.emit(
             Diag::error(
                 "E066",
-                format!("`{what}` is out of range: {} (SI), the limit is {shown}", plain(v)),
+                format!("`{what} {written}` is out of range: the limit is {shown}"),
             )
             .at(span, format!("beyond {shown}"))
             .help(format!(
@@ -317,6 +310,7 @@ impl Checker<'_> {
             TRACKING_MAX_RMS.shown,
             s.value.span(),
             "max_rms",
+            &value(&s.value),
         );
         ok.then_some(Tracking { max_rms: v })
     }
@@ -475,7 +469,7 @@ impl Checker<'_> {
         let steady = match f.settings.get("steady") {
             None => Some(Interval::new(0.0, 0.0)),
             Some(s) => self.bounded_interval(s, STEADY).and_then(|iv| {
-                self.check_wind_geometry(iv.min, false, s.value.span(), "steady wind speed")
+                self.check_wind_geometry(iv.min, false, s.value.span(), "steady")
                     .then_some(iv)
             }),
         };
@@ -649,10 +643,10 @@ impl Checker<'_> {
             };
             let good = if sigma {
                 me.check_sigma(v, q.span, k)
-                    && me.check_magnitude(v, DRYDEN_SIGMA, "20 m/s", q.span, k)
+                    && me.check_magnitude(v, DRYDEN_SIGMA, "20 m/s", q.span, k, &quantity(q))
             } else {
                 me.check_wind_geometry(v, true, q.span, k)
-                    && me.check_magnitude(v, DRYDEN_L, "10000 m", q.span, k)
+                    && me.check_magnitude(v, DRYDEN_L, "10000 m", q.span, k, &quantity(q))
             };
             ok &= good;
             v
@@ -831,7 +825,7 @@ impl Checker<'_> {
     fn noise(&mut self, s: &Setting, f: Field) -> Option<f64> {
         let v = self.expect_number(s, f.kind)?;
         let ok = self.check_sigma(v, s.value.span(), f.name)
-            && self.check_magnitude(v, f.max, f.shown, s.value.span(), f.name);
+            && self.check_magnitude(v, f.max, f.shown, s.value.span(), f.name, &value(&s.value));
         ok.then_some(v)
     }
 
@@ -859,9 +853,9 @@ impl Checker<'_> {
         let tau = self.quantity(tq, Kind::Time, "`tau`");
         let (sigma, tau) = (sigma?, tau?);
         let a = self.check_sigma(sigma, sq.span, "sigma")
-            & self.check_magnitude(sigma, f.max, f.shown, sq.span, "sigma");
+            & self.check_magnitude(sigma, f.max, f.shown, sq.span, "sigma", &quantity(sq));
         let b = self.check_time_constant(tau, true, tq.span, "tau")
-            && self.check_magnitude(tau, GM_TAU, "86400 s", tq.span, "tau");
+            && self.check_magnitude(tau, GM_TAU, "86400 s", tq.span, "tau", &quantity(tq));
         (a && b).then_some(GaussMarkov { sigma, tau })
     }
 
@@ -973,14 +967,14 @@ impl Checker<'_> {
     fn lag(&mut self, s: &Setting) -> Option<f64> {
         let v = self.expect_number(s, LAG.kind)?;
         let ok = self.check_time_constant(v, false, s.value.span(), "lag")
-            && self.check_magnitude(v, LAG.max, LAG.shown, s.value.span(), "lag");
+            && self.check_magnitude(v, LAG.max, LAG.shown, s.value.span(), "lag", &value(&s.value));
         ok.then_some(v)
     }
 
     fn rate_limit(&mut self, s: &Setting, f: Field) -> Option<f64> {
         let v = self.expect_number(s, f.kind)?;
         let ok = self.check_rate_limit(v, s.value.span())
-            && self.check_magnitude(v, f.max, f.shown, s.value.span(), "rate");
+            && self.check_magnitude(v, f.max, f.shown, s.value.span(), "rate", &value(&s.value));
         ok.then_some(v)
     }
 
@@ -1011,6 +1005,7 @@ impl Checker<'_> {
                 SURFACE_LIMIT.shown,
                 s.value.span(),
                 "limit",
+                &value(&s.value),
             );
         ok.then_some(iv.max)
     }
@@ -1054,20 +1049,16 @@ impl Checker<'_> {
         } else if v < MIN_RATE_HZ {
             "is below 1 Hz".to_string()
         } else {
-            format!("does not divide 1000 Hz (1000 / {} = {})", plain(v), plain(steps))
+            format!(
+                "does not divide 1000 Hz (1000 / {} = {:.4} plant steps)",
+                plain(v),
+                steps
+            )
         };
-        let near: Vec<String> = [1000.0, 500.0, 250.0, 200.0, 125.0, 100.0, 50.0, 40.0, 20.0, 10.0]
-            .iter()
-            .filter(|r| (MIN_RATE_HZ..=PLANT_RATE_HZ).contains(&v) || **r >= 100.0)
-            .map(|r| format!("{r}"))
-            .collect();
         self.emit(
             Diag::error("E064", format!("controller rate {} Hz {why}", plain(v)))
                 .at(span, "not a divisor of 1000 Hz")
-                .help(format!(
-                    "the controller holds its command over a whole number of 1 ms plant steps; rates such as {} Hz",
-                    near.join(", ")
-                )),
+                .help("the controller holds its command over a whole number of 1 ms plant steps: 1000, 500, 250, 200, 125, 100, 50, 40, 25, 20, 10 Hz, …"),
         );
         None
     }
