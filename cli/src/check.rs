@@ -12,7 +12,7 @@ use fsmc_runtime::Channel;
 
 #[derive(clap::Args)]
 pub struct CheckArgs {
-    /// Spec files to check.
+    /// Spec files to check (controller specs, plant files or environment files).
     #[arg(required = true)]
     pub specs: Vec<PathBuf>,
     /// Print only diagnostics, no summary.
@@ -39,6 +39,24 @@ fn color() -> bool {
 pub fn run_check(args: CheckArgs) -> ExitCode {
     let mut code = 0u8;
     for path in &args.specs {
+        // An environment file (`--env FILE`) is checked on its own.
+        if std::fs::read_to_string(path).is_ok_and(|t| fsmc_dsl::is_environment_file(&t)) {
+            match fsmc_dsl::load_environment_file(path) {
+                Ok(loaded) => {
+                    if !args.quiet {
+                        crate::out!("{}", loaded.environment.summary());
+                    }
+                    if !loaded.warnings.is_empty() {
+                        eprint!("{}", loaded.warnings.render(color()));
+                    }
+                }
+                Err(report) => {
+                    eprint!("{}", report.render(color()));
+                    code = code.max(if report.is_io() { 2 } else { 1 });
+                }
+            }
+            continue;
+        }
         // A plant file (as included by specs) is checked on its own.
         if std::fs::read_to_string(path).is_ok_and(|t| fsmc_dsl::is_plant_file(&t)) {
             match fsmc_dsl::load_plant_file(path) {

@@ -126,3 +126,36 @@ fn plant_files_check_on_their_own() {
     assert_eq!(out.status.code(), Some(1));
     assert!(text(&out.stderr).contains("error[E051]"));
 }
+
+#[test]
+fn environment_files_check_on_their_own() {
+    let out = fsmc(&[
+        "check",
+        "specs/env/ideal.fsmc",
+        "specs/env/realistic.fsmc",
+        "specs/env/severe.fsmc",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    assert!(
+        stdout.contains("specs/env/realistic.fsmc: environment realistic ✓"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("controller: 100 Hz (every 10 plant steps), delay 1 sample(s)"),
+        "{stdout}"
+    );
+    let out = fsmc(&["check", "dsl/tests/golden/many_errors_env.fsmc"]);
+    assert_eq!(out.status.code(), Some(1));
+    let stderr = text(&out.stderr);
+    assert!(
+        stderr.contains("error[E064]") && stderr.contains("error[E060]"),
+        "{stderr}"
+    );
+    assert_eq!(
+        fsmc(&["fmt", "--check", "specs/env/severe.fsmc"])
+            .status
+            .code(),
+        Some(0)
+    );
+}

@@ -326,3 +326,174 @@ fn expensive_rule_bases_stay_fast() {
     );
     assert!(exercise(text.as_bytes()));
 }
+
+// ------------------------------------------------------------ environments
+
+fn env_file(name: &str) -> String {
+    std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../specs/env")
+            .join(name),
+    )
+    .unwrap()
+}
+
+/// [`exercise`] for environment files: never panics, rejects quickly, and a
+/// loaded environment holds only finite values.
+fn exercise_env(bytes: &[u8]) -> bool {
+    let t = Instant::now();
+    let loaded = fsmc_dsl::load_environment_bytes("specs/env/fuzz.fsmc", bytes);
+    match &loaded {
+        Err(r) => {
+            assert!(!r.is_empty(), "an error report must say something");
+            let _ = r.render(false);
+        }
+        Ok(l) => {
+            let text = format!("{:?}", l.environment);
+            assert!(
+                !text.contains("NaN") && !text.contains("inf"),
+                "non-finite value in a checked environment: {text}"
+            );
+            let _ = l.environment.summary();
+        }
+    }
+    if let Ok(text) = std::str::from_utf8(bytes) {
+        if let Ok(formatted) = fsmc_dsl::format_str("fuzz.fsmc", text) {
+            let again = fsmc_dsl::format_str("fuzz.fsmc", &formatted);
+            assert_eq!(
+                again.as_deref().ok(),
+                Some(formatted.as_str()),
+                "input:\n{text}"
+            );
+        }
+    }
+    assert!(t.elapsed() < GUARD, "took {:?}", t.elapsed());
+    loaded.is_ok()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, failure_persistence: None, ..ProptestConfig::default() })]
+
+    #[test]
+    fn mutated_environments(which in 0usize..3, edits in proptest::collection::vec((any::<prop::sample::Index>(), any::<u8>(), 0u8..3), 1..8)) {
+        let names = ["ideal.fsmc", "realistic.fsmc", "severe.fsmc"];
+        let mut bytes = env_file(names[which]).into_bytes();
+        for (at, b, op) in edits {
+            if bytes.is_empty() { break; }
+            let i = at.index(bytes.len());
+            match op {
+                0 => bytes[i] = b,
+                1 => { bytes.remove(i); }
+                _ => bytes.insert(i, b),
+            }
+        }
+        exercise_env(&bytes);
+    }
+
+    #[test]
+    fn truncated_environments(cut in 0usize..1500, which in 0usize..3) {
+        let names = ["ideal.fsmc", "realistic.fsmc", "severe.fsmc"];
+        let text = env_file(names[which]);
+        let mut cut = cut.min(text.len());
+        while !text.is_char_boundary(cut) { cut -= 1; }
+        exercise_env(&text.as_bytes()[..cut]);
+    }
+
+    #[test]
+    fn environment_numbers_replaced(i in 0usize..40, text in "(-?[0-9]{1,5}(\\.[0-9]{1,3})?(e-?[0-9]{1,4})?|nan|inf|-inf|1/0|0/0|1e300|-1e300)") {
+        // Any literal in place of the i-th number of severe.fsmc: accepted
+        // only within bounds, and never a non-finite value.
+        let src = env_file("severe.fsmc");
+        let mut count = 0;
+        let mut out = String::new();
+        let mut rest = src.as_str();
+        while let Some(pos) = rest.find(|c: char| c.is_ascii_digit()) {
+            let end = rest[pos..].find(|c: char| !(c.is_ascii_digit() || c == '.')).map(|e| pos + e).unwrap_or(rest.len());
+            out.push_str(&rest[..pos]);
+            out.push_str(if count == i { &text } else { &rest[pos..end] });
+            count += 1;
+            rest = &rest[end..];
+        }
+        out.push_str(rest);
+        exercise_env(out.as_bytes());
+    }
+
+    #[test]
+    fn random_environment_tokens(words in proptest::collection::vec(prop_oneof![
+        Just("environment"), Just("e"), Just("{"), Just("}"), Just("("), Just(")"), Just(","), Just(".."),
+        Just("±"), Just("1"), Just("-0.5"), Just("1e300"), Just("1e999"), Just("Hz"), Just("%"), Just("sample"),
+        Just("m/s"), Just("deg"), Just("s"), Just("wind"), Just("steady"), Just("gust"), Just("start"),
+        Just("sensors"), Just("position"), Just("bias"), Just("drift"), Just("gauss_markov"), Just("sigma"),
+        Just("tau"), Just("actuators"), Just("surfaces"), Just("lag"), Just("rate"), Just("controller"),
+        Just("delay"), Just("plant"), Just("additive"), Just("C_L_q"), Just("turbulence"), Just("dryden"),
+        Just("light"), Just("direction"), Just("headwind"), Just("// c\n"),
+    ], 0..200)) {
+        exercise_env(words.join(" ").as_bytes());
+    }
+}
+
+#[test]
+fn absurd_environment_values_are_rejected() {
+    let base = env_file("realistic.fsmc");
+    for (from, to) in [
+        ("position 0.5 m", "position -0.5 m"),  // σ < 0
+        ("position 0.5 m", "position 1e300 m"), // absurd
+        ("rate 5 rad/s", "rate 0 rad/s"),       // rate ≤ 0
+        ("rate 5 rad/s", "rate -5 rad/s"),
+        ("lag 0.02 s", "lag -0.02 s"),   // τ < 0
+        ("rate 200 Hz", "rate 300 Hz"),  // does not divide 1 kHz
+        ("rate 200 Hz", "rate 2000 Hz"), // exceeds it
+        ("rate 200 Hz", "rate 1e-300 Hz"),
+        ("delay 0 samples", "delay 0.5 samples"),
+        ("delay 0 samples", "delay 1e300 samples"),
+        ("mass ±10 %", "mass ±100 %"), // −100 % mass
+        ("mass ±10 %", "mass -100 .. 0 %"),
+        ("steady 0 .. 3 m/s", "steady 0 .. 1e300 m/s"),
+        ("max_rms 2 m", "max_rms 0 m"),
+        ("max_rms 2 m", "max_rms nan"),
+        ("position 0.5 m", "position inf"),
+        ("position 0.5 m", "position 1e400 m"),
+    ] {
+        let text = base.replacen(from, to, 1);
+        assert_ne!(text, base, "{from}");
+        assert!(!exercise_env(text.as_bytes()), "accepted {to}");
+    }
+    for name in ["ideal.fsmc", "realistic.fsmc", "severe.fsmc"] {
+        assert!(exercise_env(env_file(name).as_bytes()), "{name}");
+    }
+}
+
+#[test]
+fn huge_environment_files_are_rejected_quickly() {
+    let mut s = String::from("environment big {\n");
+    while s.len() < 10_000_000 {
+        s.push_str("    wind { steady 0 .. 3 m/s }\n");
+    }
+    s.push_str("}\n");
+    assert_eq!(
+        fsmc_dsl::load_environment_str("big.fsmc", &s)
+            .unwrap_err()
+            .codes(),
+        ["E007"]
+    );
+    // Just under the limit: parsed and checked, duplicates capped, still fast.
+    let mut s = String::from("environment big {\n");
+    let line = "    wind { steady 0 .. 3 m/s }\n";
+    while s.len() + line.len() + 2 < fsmc_dsl::MAX_FILE_BYTES {
+        s.push_str(line);
+    }
+    s.push_str("}\n");
+    let t = Instant::now();
+    let r = fsmc_dsl::load_environment_str("big.fsmc", &s).unwrap_err();
+    assert!(t.elapsed() < GUARD, "took {:?}", t.elapsed());
+    assert!(r.codes().iter().all(|c| *c == "E011"));
+    assert!(r.len() <= fsmc_dsl::diagnostics::MAX_DIAGNOSTICS);
+    rejects(format!("environment e {}", "{".repeat(100_000)).as_bytes());
+    assert!(!exercise_env(
+        format!(
+            "environment e {{ wind {{ turbulence dryden{} }} }}",
+            "(".repeat(100_000)
+        )
+        .as_bytes()
+    ));
+}

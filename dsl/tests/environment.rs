@@ -76,10 +76,17 @@ fn realistic_holds_issue_8s_values() {
     );
     assert_eq!(e.wind.turbulence, Turbulence::Dryden(Dryden::LIGHT));
     assert_eq!(
-        (Dryden::LIGHT.sigma_u, Dryden::LIGHT.sigma_v, Dryden::LIGHT.sigma_w),
+        (
+            Dryden::LIGHT.sigma_u,
+            Dryden::LIGHT.sigma_v,
+            Dryden::LIGHT.sigma_w
+        ),
         (1.06, 1.06, 0.7)
     );
-    assert_eq!((Dryden::LIGHT.l_u, Dryden::LIGHT.l_v, Dryden::LIGHT.l_w), (200.0, 200.0, 50.0));
+    assert_eq!(
+        (Dryden::LIGHT.l_u, Dryden::LIGHT.l_v, Dryden::LIGHT.l_w),
+        (200.0, 200.0, 50.0)
+    );
     assert!(e.wind.gusts.is_empty());
     assert_issue_sensors(&e);
     let surface = SurfaceActuator {
@@ -88,8 +95,17 @@ fn realistic_holds_issue_8s_values() {
         limit: None,
     };
     let a = e.actuators;
-    assert_eq!((a.aileron, a.elevator, a.rudder), (surface, surface, surface));
-    assert_eq!(a.thrust, ThrustActuator { lag: 0.1, rate: None });
+    assert_eq!(
+        (a.aileron, a.elevator, a.rudder),
+        (surface, surface, surface)
+    );
+    assert_eq!(
+        a.thrust,
+        ThrustActuator {
+            lag: 0.1,
+            rate: None
+        }
+    );
     assert_eq!(
         e.controller,
         ControllerTiming {
@@ -113,7 +129,11 @@ fn severe_is_realistic_with_issue_8s_changes() {
     assert_eq!(e.wind.direction, r.wind.direction);
     assert_eq!(e.wind.turbulence, Turbulence::Dryden(Dryden::MODERATE));
     assert_eq!(
-        (Dryden::MODERATE.sigma_u, Dryden::MODERATE.sigma_v, Dryden::MODERATE.sigma_w),
+        (
+            Dryden::MODERATE.sigma_u,
+            Dryden::MODERATE.sigma_v,
+            Dryden::MODERATE.sigma_w
+        ),
         (2.12, 2.12, 1.4)
     );
     let surface = SurfaceActuator {
@@ -122,7 +142,10 @@ fn severe_is_realistic_with_issue_8s_changes() {
         limit: None,
     };
     let a = e.actuators;
-    assert_eq!((a.aileron, a.elevator, a.rudder), (surface, surface, surface));
+    assert_eq!(
+        (a.aileron, a.elevator, a.rudder),
+        (surface, surface, surface)
+    );
     assert_eq!(a.thrust, r.actuators.thrust);
     assert_eq!(
         e.controller,
@@ -158,23 +181,55 @@ fn every_form_is_read_in_si() {
         ]
     );
     assert_eq!(e.wind.steady, Interval::new(2.0, 2.0));
-    assert_eq!(e.wind.direction, WindDirection::From { azimuth: 270.0 * PI / 180.0 });
-    let Turbulence::Dryden(d) = e.wind.turbulence else { panic!() };
+    assert_eq!(
+        e.wind.direction,
+        WindDirection::From {
+            azimuth: 270.0 * PI / 180.0
+        }
+    );
+    let Turbulence::Dryden(d) = e.wind.turbulence else {
+        panic!()
+    };
     assert_eq!(d.preset, None);
     assert_eq!((d.sigma_w, d.l_u, d.l_w), (0.5, 300.0, 50.0));
     assert_eq!(
         e.wind.gusts,
         [
-            Gust { start: 30.0, length: 2.0, amplitude: [0.0, 3.0, 0.0] },
-            Gust { start: 60.0, length: 3.0, amplitude: [-2.0, 0.0, 1.0] },
+            Gust {
+                start: 30.0,
+                length: 2.0,
+                amplitude: [0.0, 3.0, 0.0]
+            },
+            Gust {
+                start: 60.0,
+                length: 3.0,
+                amplitude: [-2.0, 0.0, 1.0]
+            },
         ]
     );
     let s = e.sensors;
-    assert_eq!((s.noise.position, s.noise.rates, s.noise.velocity), (0.5, 0.02, 0.0));
+    assert_eq!(
+        (s.noise.position, s.noise.rates, s.noise.velocity),
+        (0.5, 0.02, 0.0)
+    );
     assert!(sym(s.bias.position, 1.0));
-    assert!(close(s.bias.attitude.min, 0.2 * PI / 180.0) && s.bias.attitude.min == s.bias.attitude.max);
-    assert_eq!(s.drift.position, Some(GaussMarkov { sigma: 2.0, tau: 60.0 }));
-    assert_eq!(s.drift.velocity, Some(GaussMarkov { sigma: 0.1, tau: 30.0 }));
+    assert!(
+        close(s.bias.attitude.min, 0.2 * PI / 180.0) && s.bias.attitude.min == s.bias.attitude.max
+    );
+    assert_eq!(
+        s.drift.position,
+        Some(GaussMarkov {
+            sigma: 2.0,
+            tau: 60.0
+        })
+    );
+    assert_eq!(
+        s.drift.velocity,
+        Some(GaussMarkov {
+            sigma: 0.1,
+            tau: 30.0
+        })
+    );
     assert_eq!(s.drift.attitude, None);
     let a = e.actuators;
     assert!(close(a.aileron.lag, 0.03) && close(a.aileron.rate.unwrap(), 300.0 * PI / 180.0));
@@ -184,8 +239,17 @@ fn every_form_is_read_in_si() {
     assert!(close(a.elevator.limit.unwrap(), 20.0 * PI / 180.0));
     assert_eq!(a.rudder.lag, 0.0);
     assert_eq!(a.rudder.rate, a.aileron.rate);
-    assert_eq!(a.thrust, ThrustActuator { lag: 0.1, rate: Some(500.0) });
-    assert_eq!((e.controller.steps_per_sample, e.controller.delay_samples), (4, 2));
+    assert_eq!(
+        a.thrust,
+        ThrustActuator {
+            lag: 0.1,
+            rate: Some(500.0)
+        }
+    );
+    assert_eq!(
+        (e.controller.steps_per_sample, e.controller.delay_samples),
+        (4, 2)
+    );
     assert_eq!(e.ground, Some(Ground { altitude: -1.5 }));
 }
 
@@ -215,10 +279,17 @@ fn shipped_environments_are_canonical_and_format_keeps_their_meaning() {
         let text = std::fs::read_to_string(&path).unwrap();
         let formatted = fsmc_dsl::format_file(&path).unwrap();
         if path.starts_with(env_dir()) {
-            assert_eq!(formatted, text, "{} is not in canonical form", path.display());
+            assert_eq!(
+                formatted,
+                text,
+                "{} is not in canonical form",
+                path.display()
+            );
         }
         assert_eq!(fsmc_dsl::format_str("x", &formatted).unwrap(), formatted);
-        let a = fsmc_dsl::load_environment_str("x", &text).unwrap().environment;
+        let a = fsmc_dsl::load_environment_str("x", &text)
+            .unwrap()
+            .environment;
         let mut b = fsmc_dsl::load_environment_str("x", &formatted)
             .unwrap_or_else(|r| panic!("{r}\n{formatted}"))
             .environment;
@@ -255,7 +326,9 @@ fn source_hash_identifies_the_text() {
     assert_eq!(a.source.hash.len(), 64);
     assert_ne!(a.source.hash, b.source.hash);
     let text = std::fs::read_to_string(env_dir().join("realistic.fsmc")).unwrap();
-    let c = fsmc_dsl::load_environment_str("elsewhere.fsmc", &text).unwrap().environment;
+    let c = fsmc_dsl::load_environment_str("elsewhere.fsmc", &text)
+        .unwrap()
+        .environment;
     assert_eq!(c.source.hash, a.source.hash);
 }
 

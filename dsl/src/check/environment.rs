@@ -168,13 +168,17 @@ impl Checker<'_> {
                 PlantItem::Group(g) => {
                     if settings.contains(&g.name.name.as_str()) {
                         self.emit(
-                            Diag::error("E019", format!("`{}` is a setting, not a group", g.name.name))
-                                .at(g.name.span, "expected a value, not `{ … }`")
-                                .help(format!("write `{} value`", g.name.name)),
+                            Diag::error(
+                                "E019",
+                                format!("`{}` is a setting, not a group", g.name.name),
+                            )
+                            .at(g.name.span, "expected a value, not `{ … }`")
+                            .help(format!("write `{} value`", g.name.name)),
                         );
                     } else if self.check_env_name(&g.name, &all, block) {
                         if let Some(first) = known_groups.iter().find(|f| {
-                            f.name.name == g.name.name && !repeatable.contains(&f.name.name.as_str())
+                            f.name.name == g.name.name
+                                && !repeatable.contains(&f.name.name.as_str())
                         }) {
                             self.emit(
                                 Diag::error("E011", format!("duplicate group `{}`", g.name.name))
@@ -202,9 +206,16 @@ impl Checker<'_> {
             return true;
         }
         self.emit(
-            Diag::error("E010", format!("unknown setting `{}` in `{block}`", key.name))
-                .at(key.span, format!("not a setting of `{block}`"))
-                .help(help_known(&key.name, known, &format!("the settings of `{block}`"))),
+            Diag::error(
+                "E010",
+                format!("unknown setting `{}` in `{block}`", key.name),
+            )
+            .at(key.span, format!("not a setting of `{block}`"))
+            .help(help_known(
+                &key.name,
+                known,
+                &format!("the settings of `{block}`"),
+            )),
         );
         false
     }
@@ -222,8 +233,15 @@ impl Checker<'_> {
     /// A number of `f`'s kind within its bound (E066).
     fn bounded(&mut self, s: &Setting, f: Field) -> Option<f64> {
         let v = self.expect_number(s, f.kind)?;
-        self.check_magnitude(v, f.max, f.shown, s.value.span(), &s.key.name, &value(&s.value))
-            .then_some(v)
+        self.check_magnitude(
+            v,
+            f.max,
+            f.shown,
+            s.value.span(),
+            &s.key.name,
+            &value(&s.value),
+        )
+        .then_some(v)
     }
 
     /// A number or a range of `f`'s kind (a number `a` means `a .. a`),
@@ -245,7 +263,8 @@ impl Checker<'_> {
             return None;
         }
         let a = self.check_magnitude(iv.min, f.max, f.shown, span, &s.key.name, &value(&s.value));
-        let b = a && self.check_magnitude(iv.max, f.max, f.shown, span, &s.key.name, &value(&s.value));
+        let b =
+            a && self.check_magnitude(iv.max, f.max, f.shown, span, &s.key.name, &value(&s.value));
         b.then_some(iv)
     }
 
@@ -271,7 +290,15 @@ impl Checker<'_> {
 
     /// E066: absurd magnitudes (1e300 m of noise) are refused, with the bound.
     /// `written` is the value as in the file (`100 deg`).
-    fn check_magnitude(&mut self, v: f64, max: f64, shown: &str, span: Span, what: &str, written: &str) -> bool {
+    fn check_magnitude(
+        &mut self,
+        v: f64,
+        max: f64,
+        shown: &str,
+        span: Span,
+        what: &str,
+        written: &str,
+    ) -> bool {
         if v.abs() <= max {
             return true;
         }
@@ -448,9 +475,12 @@ impl Checker<'_> {
             }
         };
         self.emit(
-            Diag::error("E068", format!("unknown coefficient `{}` in `additive`", key.name))
-                .at(key.span, "not an aerodynamic coefficient of the plant")
-                .help(help),
+            Diag::error(
+                "E068",
+                format!("unknown coefficient `{}` in `additive`", key.name),
+            )
+            .at(key.span, "not an aerodynamic coefficient of the plant")
+            .help(help),
         );
         false
     }
@@ -505,9 +535,12 @@ impl Checker<'_> {
         };
         let Some(&kind) = DIRECTIONS.iter().find(|k| **k == c.name.name) else {
             self.emit(
-                Diag::error("E014", format!("unknown value `{}` for `direction`", c.name.name))
-                    .at(c.name.span, "not a known value")
-                    .help(help_known(&c.name.name, DIRECTIONS, "the values")),
+                Diag::error(
+                    "E014",
+                    format!("unknown value `{}` for `direction`", c.name.name),
+                )
+                .at(c.name.span, "not a known value")
+                .help(help_known(&c.name.name, DIRECTIONS, "the values")),
             );
             return None;
         };
@@ -518,11 +551,22 @@ impl Checker<'_> {
             }
             return Some(WindDirection::Any);
         }
-        let key = if kind == "headwind" { "half_width" } else { "azimuth" };
+        let key = if kind == "headwind" {
+            "half_width"
+        } else {
+            "azimuth"
+        };
         let [arg] = c.args.as_deref().unwrap_or(&[]) else {
             self.bad_args(
                 c,
-                &format!("`{kind}` takes one angle: `{kind}({})`", if kind == "headwind" { "45 deg" } else { "270 deg" }),
+                &format!(
+                    "`{kind}` takes one angle: `{kind}({})`",
+                    if kind == "headwind" {
+                        "45 deg"
+                    } else {
+                        "270 deg"
+                    }
+                ),
             );
             return None;
         };
@@ -574,9 +618,12 @@ impl Checker<'_> {
         };
         if !TURBULENCE.contains(&c.name.name.as_str()) {
             self.emit(
-                Diag::error("E014", format!("unknown value `{}` for `turbulence`", c.name.name))
-                    .at(c.name.span, "not a known value")
-                    .help(help_known(&c.name.name, TURBULENCE, "the values")),
+                Diag::error(
+                    "E014",
+                    format!("unknown value `{}` for `turbulence`", c.name.name),
+                )
+                .at(c.name.span, "not a known value")
+                .help(help_known(&c.name.name, TURBULENCE, "the values")),
             );
             return None;
         }
@@ -686,9 +733,12 @@ impl Checker<'_> {
             };
             let Some(&key) = keys.iter().find(|x| **x == k.name) else {
                 self.emit(
-                    Diag::error("E019", format!("unknown argument `{}` of `{}`", k.name, c.name.name))
-                        .at(k.span, "not an argument")
-                        .help(help_known(&k.name, keys, "the arguments")),
+                    Diag::error(
+                        "E019",
+                        format!("unknown argument `{}` of `{}`", k.name, c.name.name),
+                    )
+                    .at(k.span, "not an argument")
+                    .help(help_known(&k.name, keys, "the arguments")),
                 );
                 ok = false;
                 continue;
@@ -720,7 +770,9 @@ impl Checker<'_> {
             self.emit(
                 Diag::error("E018", format!("`gust` is missing {}", list(&missing)))
                     .at(g.name.span, "incomplete gust")
-                    .help("write `gust { start 30 s  length 2 s  v 3 m/s }` (u, v, w default to 0)"),
+                    .help(
+                        "write `gust { start 30 s  length 2 s  v 3 m/s }` (u, v, w default to 0)",
+                    ),
             );
         }
         let mut ok = missing.is_empty();
@@ -759,13 +811,16 @@ impl Checker<'_> {
         }
         let need = if positive { "positive" } else { "non-negative" };
         self.emit(
-            Diag::error("E069", format!("`{what}` must be {need}, found {}", plain(v)))
-                .at(span, format!("not {need}"))
-                .help(if positive {
-                    "a length scale or a gust duration is > 0"
-                } else {
-                    "a wind speed or a gust onset is ≥ 0 (the direction says where the wind comes from)"
-                }),
+            Diag::error(
+                "E069",
+                format!("`{what}` must be {need}, found {}", plain(v)),
+            )
+            .at(span, format!("not {need}"))
+            .help(if positive {
+                "a length scale or a gust duration is > 0"
+            } else {
+                "a wind speed or a gust onset is ≥ 0 (the direction says where the wind comes from)"
+            }),
         );
         false
     }
@@ -839,7 +894,11 @@ impl Checker<'_> {
             self.emit(
                 Diag::error("E014", format!("unknown drift model `{}`", c.name.name))
                     .at(c.name.span, "not a drift model")
-                    .help(help_known(&c.name.name, &["gauss_markov"], "the drift models")),
+                    .help(help_known(
+                        &c.name.name,
+                        &["gauss_markov"],
+                        "the drift models",
+                    )),
             );
             return None;
         }
@@ -868,7 +927,10 @@ impl Checker<'_> {
         self.emit(
             Diag::error(
                 "E062",
-                format!("time constant `{what}` must be {need}, found {} s", plain(v)),
+                format!(
+                    "time constant `{what}` must be {need}, found {} s",
+                    plain(v)
+                ),
             )
             .at(span, format!("τ must be {need}"))
             .help(if positive {
@@ -967,7 +1029,14 @@ impl Checker<'_> {
     fn lag(&mut self, s: &Setting) -> Option<f64> {
         let v = self.expect_number(s, LAG.kind)?;
         let ok = self.check_time_constant(v, false, s.value.span(), "lag")
-            && self.check_magnitude(v, LAG.max, LAG.shown, s.value.span(), "lag", &value(&s.value));
+            && self.check_magnitude(
+                v,
+                LAG.max,
+                LAG.shown,
+                s.value.span(),
+                "lag",
+                &value(&s.value),
+            );
         ok.then_some(v)
     }
 
@@ -1016,9 +1085,10 @@ impl Checker<'_> {
         let f = self.env_fields("controller", &b.items, &["rate", "delay"], &[], &[]);
         let rate = match f.settings.get("rate") {
             None => Some((PLANT_RATE_HZ, 1)),
-            Some(s) => self
-                .expect_number(s, Kind::SampleRate)
-                .and_then(|v| self.check_controller_rate(v, s.value.span()).map(|k| (v, k))),
+            Some(s) => self.expect_number(s, Kind::SampleRate).and_then(|v| {
+                self.check_controller_rate(v, s.value.span())
+                    .map(|k| (v, k))
+            }),
         };
         let delay = match f.settings.get("delay") {
             None => Some(0),
