@@ -220,11 +220,19 @@ pub struct LoadedEnvironment {
     pub warnings: Report,
 }
 
-/// True when `text` parses as an environment file: one `environment name { … }` and nothing else.
+/// True when `text` parses and declares an environment and no controller
+/// (so `fsmc check` reports a malformed environment file as one, E003).
 pub fn is_environment_file(text: &str) -> bool {
     text.len() <= MAX_FILE_BYTES
-        && parser::parse(0, text)
-            .is_ok_and(|f| matches!(f.items.as_slice(), [ast::Item::Environment(_)]))
+        && parser::parse(0, text).is_ok_and(|f| {
+            f.items
+                .iter()
+                .any(|i| matches!(i, ast::Item::Environment(_)))
+                && !f
+                    .items
+                    .iter()
+                    .any(|i| matches!(i, ast::Item::Controller(_)))
+        })
 }
 
 /// Loads and checks an environment file (`fsmc sim --env FILE`). An

@@ -587,7 +587,7 @@ impl Checker<'_> {
         let (ok, want) = if kind == "headwind" {
             (v > 0.0 && v <= PI, "0 deg < half-width ≤ 180 deg")
         } else {
-            (0.0 <= v && v < 2.0 * PI, "0 deg ≤ azimuth < 360 deg")
+            ((0.0..2.0 * PI).contains(&v), "0 deg ≤ azimuth < 360 deg")
         };
         if ok {
             return true;
