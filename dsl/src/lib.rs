@@ -1,4 +1,5 @@
 //! `fsmc-dsl`: the `.fsmc` language — grammar, parser, checker, diagnostics,
+//! environment files ([`environment::Environment`], [`load_environment_file`]),
 //! and the checked [`Model`](model::Model).
 //!
 //! ```no_run

@@ -4,7 +4,7 @@
 //!
 //! Names say what they test: `E020_…` must report E020, `W002_…` W002,
 //! `ok_…` nothing at all. So removing a check fails its golden twice over.
-//! Files whose name contains `_env` are environment files, loaded with
+//! Files whose stem contains `_env_` or ends in `_env` are environment files, loaded with
 //! `load_environment_bytes`; the others are controller specs.
 use std::path::{Path, PathBuf};
 
@@ -36,7 +36,8 @@ fn cases() -> Vec<PathBuf> {
 fn run(path: &Path) -> (String, Vec<&'static str>, bool) {
     let name = path.file_name().unwrap().to_string_lossy().into_owned();
     let bytes = std::fs::read(path).unwrap();
-    if name.contains("_env") {
+    let stem = name.trim_end_matches(".fsmc");
+    if stem.contains("_env_") || stem.ends_with("_env") {
         return match fsmc_dsl::load_environment_bytes(&name, &bytes) {
             Ok(l) => (l.warnings.render(false), l.warnings.codes(), false),
             Err(r) => (r.render(false), r.codes(), true),
