@@ -343,3 +343,37 @@ fn summary_fits_one_screen() {
     assert!(s.contains("100 Hz (every 10 plant steps), delay 1"), "{s}");
     assert!(s.contains("Dryden moderate"), "{s}");
 }
+
+#[test]
+fn controller_rates_divide_the_plant_rate_exactly() {
+    let timing = |rate: &str| {
+        fsmc_dsl::load_environment_str(
+            "e",
+            &format!("environment e {{ controller {{ rate {rate} }} }}"),
+        )
+        .map(|l| l.environment.controller)
+        .map_err(|r| r.codes())
+    };
+    for (rate, steps) in [
+        ("1000 Hz", 1),
+        ("250", 4),
+        ("8 Hz", 125),
+        ("1000/3 Hz", 3),
+        ("1 Hz", 1000),
+    ] {
+        let t = timing(rate).unwrap();
+        assert_eq!(t.steps_per_sample, steps, "{rate}");
+        assert_eq!(
+            t.rate_hz * t.steps_per_sample as f64,
+            PLANT_RATE_HZ,
+            "{rate}"
+        );
+        assert_eq!(t.period(), steps as f64 / 1000.0);
+    }
+    for rate in [
+        "300 Hz", "3 Hz", "0.5 Hz", "1001 Hz", "0 Hz", "-200 Hz", "1e300 Hz",
+    ] {
+        assert_eq!(timing(rate).unwrap_err(), ["E064"], "{rate}");
+    }
+    assert_eq!(timing("200 rad/s").unwrap_err(), ["E020"]);
+}

@@ -1085,10 +1085,11 @@ impl Checker<'_> {
         let f = self.env_fields("controller", &b.items, &["rate", "delay"], &[], &[]);
         let rate = match f.settings.get("rate") {
             None => Some((PLANT_RATE_HZ, 1)),
-            Some(s) => self.expect_number(s, Kind::SampleRate).and_then(|v| {
-                self.check_controller_rate(v, s.value.span())
-                    .map(|k| (v, k))
-            }),
+            // 1000 / k exactly, so rate × period is 1 whatever was written (`1000/3 Hz`).
+            Some(s) => self
+                .expect_number(s, Kind::SampleRate)
+                .and_then(|v| self.check_controller_rate(v, s.value.span()))
+                .map(|k| (PLANT_RATE_HZ / k as f64, k)),
         };
         let delay = match f.settings.get("delay") {
             None => Some(0),
