@@ -235,11 +235,7 @@ impl Fmt<'_> {
                 self.block(b.span, &b.name.name, items);
                 continue;
             }
-            self.line(
-                b.span.start,
-                b.name.span.end,
-                format!("{} {{", b.name.name),
-            );
+            self.line(b.span.start, b.name.span.end, format!("{} {{", b.name.name));
             self.indent += 1;
             for item in &b.items {
                 match item {
@@ -319,7 +315,7 @@ fn setting(s: &Setting) -> String {
     format!("{} {}", s.key.name, value(&s.value))
 }
 
-fn value(v: &Value) -> String {
+pub(crate) fn value(v: &Value) -> String {
     match v {
         Value::Quantity(q) => quantity(q),
         Value::Range(r) => range(r),
@@ -341,7 +337,7 @@ fn value(v: &Value) -> String {
     }
 }
 
-fn quantity(q: &Quantity) -> String {
+pub(crate) fn quantity(q: &Quantity) -> String {
     match &q.unit {
         Some(u) => format!("{} {}", q.number.text, u.text),
         None => q.number.text.clone(),

@@ -10,6 +10,7 @@ use super::{help_known, list, plain, suggest, Checker, Seen, PLANT_COEFFICIENTS}
 use crate::ast::*;
 use crate::diagnostics::Diag;
 use crate::environment::*;
+use crate::format::{quantity, value};
 use crate::model::{Interval, SourceInfo};
 use crate::units::Kind;
 
@@ -91,44 +92,33 @@ impl Checker<'_> {
         source: SourceInfo,
     ) -> Option<Environment> {
         let blocks = self.env_blocks(e);
-        let get = |n: &str| blocks.get(n).copied();
         let mut env = Environment::ideal();
         env.name = e.name.name.clone();
         env.source = source;
-        let tracking = get("tracking").map(|b| self.tracking(b));
-        let plant = get("plant").map(|b| self.perturbation(b));
-        let wind = get("wind").map(|b| self.wind(b));
-        let sensors = get("sensors").map(|b| self.sensors(b));
-        let actuators = get("actuators").map(|b| self.actuators(b));
-        let controller = get("controller").map(|b| self.controller_timing(b));
-        let ground = get("ground").map(|b| self.ground(b));
-        if let Some(t) = tracking {
-            env.tracking = t?;
+        let mut ok = true;
+        // File order, so diagnostics come out in the order of the file.
+        for b in blocks {
+            ok &= match b.name.name.as_str() {
+                "tracking" => self.tracking(b).map(|t| env.tracking = t),
+                "plant" => self.perturbation(b).map(|p| env.plant = p),
+                "wind" => self.wind(b).map(|w| env.wind = w),
+                "sensors" => self.sensors(b).map(|s| env.sensors = s),
+                "actuators" => self.actuators(b).map(|a| env.actuators = a),
+                "controller" => self.controller_timing(b).map(|c| env.controller = c),
+                _ => self.ground(b).map(|g| env.ground = Some(g)),
+            }
+            .is_some();
         }
-        if let Some(p) = plant {
-            env.plant = p?;
-        }
-        if let Some(w) = wind {
-            env.wind = w?;
-        }
-        if let Some(s) = sensors {
-            env.sensors = s?;
-        }
-        if let Some(a) = actuators {
-            env.actuators = a?;
-        }
-        if let Some(c) = controller {
-            env.controller = c?;
-        }
-        if let Some(g) = ground {
-            env.ground = Some(g?);
+        if !ok {
+            return None;
         }
         (!self.r.has_errors()).then_some(env)
     }
 
-    /// E010 (unknown block), E011 (a block twice).
-    fn env_blocks<'a>(&mut self, e: &'a EnvironmentAst) -> HashMap<&'a str, &'a EnvBlock> {
+    /// E010 (unknown block), E011 (a block twice); the known blocks, first of each, in file order.
+    fn env_blocks<'a>(&mut self, e: &'a EnvironmentAst) -> Vec<&'a EnvBlock> {
         let mut seen: HashMap<&str, &EnvBlock> = HashMap::new();
+        let mut order = Vec::new();
         for b in &e.blocks {
             if !self.check_known(&b.name, BLOCKS, "environment block", "environment blocks") {
                 continue;
@@ -142,9 +132,10 @@ impl Checker<'_> {
                 );
             } else {
                 seen.insert(b.name.name.as_str(), b);
+                order.push(b);
             }
         }
-        seen
+        order
     }
 
     /// Splits a block's items: E010 for unknown names, E019 for a group
@@ -170,30 +161,24 @@ impl Checker<'_> {
                                 .at(s.key.span, "expected `{ … }` after this name")
                                 .help(format!("write `{} {{ … }}`", s.key.name)),
                         );
-                    } else if self.check_known(
-                        &s.key,
-                        &all,
-                        &format!("setting of `{block}`"),
-                        &format!("the settings of `{block}`"),
-                    ) {
+                    } else if self.check_env_name(&s.key, &all, block) {
                         known_settings.push(s);
                     }
                 }
                 PlantItem::Group(g) => {
                     if settings.contains(&g.name.name.as_str()) {
                         self.emit(
-                            Diag::error("E019", format!("`{}` is a setting, not a group", g.name.name))
-                                .at(g.name.span, "expected a value, not `{ … }`")
-                                .help(format!("write `{} value`", g.name.name)),
+                            Diag::error(
+                                "E019",
+                                format!("`{}` is a setting, not a group", g.name.name),
+                            )
+                            .at(g.name.span, "expected a value, not `{ … }`")
+                            .help(format!("write `{} value`", g.name.name)),
                         );
-                    } else if self.check_known(
-                        &g.name,
-                        &all,
-                        &format!("group of `{block}`"),
-                        &format!("the settings of `{block}`"),
-                    ) {
+                    } else if self.check_env_name(&g.name, &all, block) {
                         if let Some(first) = known_groups.iter().find(|f| {
-                            f.name.name == g.name.name && !repeatable.contains(&f.name.name.as_str())
+                            f.name.name == g.name.name
+                                && !repeatable.contains(&f.name.name.as_str())
                         }) {
                             self.emit(
                                 Diag::error("E011", format!("duplicate group `{}`", g.name.name))
@@ -215,14 +200,32 @@ impl Checker<'_> {
         }
     }
 
+    /// E010: a setting or group name the block knows, with "did you mean".
+    fn check_env_name(&mut self, key: &Ident, known: &[&str], block: &str) -> bool {
+        if known.contains(&key.name.as_str()) {
+            return true;
+        }
+        self.emit(
+            Diag::error(
+                "E010",
+                format!("unknown setting `{}` in `{block}`", key.name),
+            )
+            .at(key.span, format!("not a setting of `{block}`"))
+            .help(help_known(
+                &key.name,
+                known,
+                &format!("the settings of `{block}`"),
+            )),
+        );
+        false
+    }
+
     /// The settings of a group: E010 unknown, E011 duplicate.
     fn group_settings<'a>(&mut self, g: &'a Group, known: &[&str]) -> Seen<'a> {
-        let what = format!("setting of `{}`", g.name.name);
-        let plural = format!("the settings of `{}`", g.name.name);
         let ok: Vec<&Setting> = g
             .settings
             .iter()
-            .filter(|s| self.check_known(&s.key, known, &what, &plural))
+            .filter(|s| self.check_env_name(&s.key, known, &g.name.name))
             .collect();
         self.check_duplicate_settings(&ok, "setting")
     }
@@ -230,8 +233,15 @@ impl Checker<'_> {
     /// A number of `f`'s kind within its bound (E066).
     fn bounded(&mut self, s: &Setting, f: Field) -> Option<f64> {
         let v = self.expect_number(s, f.kind)?;
-        self.check_magnitude(v, f.max, f.shown, s.value.span(), &s.key.name)
-            .then_some(v)
+        self.check_magnitude(
+            v,
+            f.max,
+            f.shown,
+            s.value.span(),
+            &s.key.name,
+            &value(&s.value),
+        )
+        .then_some(v)
     }
 
     /// A number or a range of `f`'s kind (a number `a` means `a .. a`),
@@ -252,8 +262,9 @@ impl Checker<'_> {
         if !self.check_interval_order(iv, span, &s.key.name) {
             return None;
         }
-        let a = self.check_magnitude(iv.min, f.max, f.shown, span, &s.key.name);
-        let b = a && self.check_magnitude(iv.max, f.max, f.shown, span, &s.key.name);
+        let a = self.check_magnitude(iv.min, f.max, f.shown, span, &s.key.name, &value(&s.value));
+        let b =
+            a && self.check_magnitude(iv.max, f.max, f.shown, span, &s.key.name, &value(&s.value));
         b.then_some(iv)
     }
 
@@ -278,14 +289,23 @@ impl Checker<'_> {
     }
 
     /// E066: absurd magnitudes (1e300 m of noise) are refused, with the bound.
-    fn check_magnitude(&mut self, v: f64, max: f64, shown: &str, span: Span, what: &str) -> bool {
+    /// `written` is the value as in the file (`100 deg`).
+    fn check_magnitude(
+        &mut self,
+        v: f64,
+        max: f64,
+        shown: &str,
+        span: Span,
+        what: &str,
+        written: &str,
+    ) -> bool {
         if v.abs() <= max {
             return true;
         }
         self.emit(
             Diag::error(
                 "E066",
-                format!("`{what}` is out of range: {} (SI), the limit is {shown}", plain(v)),
+                format!("`{what} {written}` is out of range: the limit is {shown}"),
             )
             .at(span, format!("beyond {shown}"))
             .help(format!(
@@ -317,6 +337,7 @@ impl Checker<'_> {
             TRACKING_MAX_RMS.shown,
             s.value.span(),
             "max_rms",
+            &value(&s.value),
         );
         ok.then_some(Tracking { max_rms: v })
     }
@@ -454,9 +475,12 @@ impl Checker<'_> {
             }
         };
         self.emit(
-            Diag::error("E068", format!("unknown coefficient `{}` in `additive`", key.name))
-                .at(key.span, "not an aerodynamic coefficient of the plant")
-                .help(help),
+            Diag::error(
+                "E068",
+                format!("unknown coefficient `{}` in `additive`", key.name),
+            )
+            .at(key.span, "not an aerodynamic coefficient of the plant")
+            .help(help),
         );
         false
     }
@@ -475,7 +499,7 @@ impl Checker<'_> {
         let steady = match f.settings.get("steady") {
             None => Some(Interval::new(0.0, 0.0)),
             Some(s) => self.bounded_interval(s, STEADY).and_then(|iv| {
-                self.check_wind_geometry(iv.min, false, s.value.span(), "steady wind speed")
+                self.check_wind_geometry(iv.min, false, s.value.span(), "steady")
                     .then_some(iv)
             }),
         };
@@ -511,9 +535,12 @@ impl Checker<'_> {
         };
         let Some(&kind) = DIRECTIONS.iter().find(|k| **k == c.name.name) else {
             self.emit(
-                Diag::error("E014", format!("unknown value `{}` for `direction`", c.name.name))
-                    .at(c.name.span, "not a known value")
-                    .help(help_known(&c.name.name, DIRECTIONS, "the values")),
+                Diag::error(
+                    "E014",
+                    format!("unknown value `{}` for `direction`", c.name.name),
+                )
+                .at(c.name.span, "not a known value")
+                .help(help_known(&c.name.name, DIRECTIONS, "the values")),
             );
             return None;
         };
@@ -524,11 +551,22 @@ impl Checker<'_> {
             }
             return Some(WindDirection::Any);
         }
-        let key = if kind == "headwind" { "half_width" } else { "azimuth" };
+        let key = if kind == "headwind" {
+            "half_width"
+        } else {
+            "azimuth"
+        };
         let [arg] = c.args.as_deref().unwrap_or(&[]) else {
             self.bad_args(
                 c,
-                &format!("`{kind}` takes one angle: `{kind}({})`", if kind == "headwind" { "45 deg" } else { "270 deg" }),
+                &format!(
+                    "`{kind}` takes one angle: `{kind}({})`",
+                    if kind == "headwind" {
+                        "45 deg"
+                    } else {
+                        "270 deg"
+                    }
+                ),
             );
             return None;
         };
@@ -549,7 +587,7 @@ impl Checker<'_> {
         let (ok, want) = if kind == "headwind" {
             (v > 0.0 && v <= PI, "0 deg < half-width ≤ 180 deg")
         } else {
-            (0.0 <= v && v < 2.0 * PI, "0 deg ≤ azimuth < 360 deg")
+            ((0.0..2.0 * PI).contains(&v), "0 deg ≤ azimuth < 360 deg")
         };
         if ok {
             return true;
@@ -580,9 +618,12 @@ impl Checker<'_> {
         };
         if !TURBULENCE.contains(&c.name.name.as_str()) {
             self.emit(
-                Diag::error("E014", format!("unknown value `{}` for `turbulence`", c.name.name))
-                    .at(c.name.span, "not a known value")
-                    .help(help_known(&c.name.name, TURBULENCE, "the values")),
+                Diag::error(
+                    "E014",
+                    format!("unknown value `{}` for `turbulence`", c.name.name),
+                )
+                .at(c.name.span, "not a known value")
+                .help(help_known(&c.name.name, TURBULENCE, "the values")),
             );
             return None;
         }
@@ -649,10 +690,10 @@ impl Checker<'_> {
             };
             let good = if sigma {
                 me.check_sigma(v, q.span, k)
-                    && me.check_magnitude(v, DRYDEN_SIGMA, "20 m/s", q.span, k)
+                    && me.check_magnitude(v, DRYDEN_SIGMA, "20 m/s", q.span, k, &quantity(q))
             } else {
                 me.check_wind_geometry(v, true, q.span, k)
-                    && me.check_magnitude(v, DRYDEN_L, "10000 m", q.span, k)
+                    && me.check_magnitude(v, DRYDEN_L, "10000 m", q.span, k, &quantity(q))
             };
             ok &= good;
             v
@@ -692,9 +733,12 @@ impl Checker<'_> {
             };
             let Some(&key) = keys.iter().find(|x| **x == k.name) else {
                 self.emit(
-                    Diag::error("E019", format!("unknown argument `{}` of `{}`", k.name, c.name.name))
-                        .at(k.span, "not an argument")
-                        .help(help_known(&k.name, keys, "the arguments")),
+                    Diag::error(
+                        "E019",
+                        format!("unknown argument `{}` of `{}`", k.name, c.name.name),
+                    )
+                    .at(k.span, "not an argument")
+                    .help(help_known(&k.name, keys, "the arguments")),
                 );
                 ok = false;
                 continue;
@@ -726,7 +770,9 @@ impl Checker<'_> {
             self.emit(
                 Diag::error("E018", format!("`gust` is missing {}", list(&missing)))
                     .at(g.name.span, "incomplete gust")
-                    .help("write `gust { start 30 s  length 2 s  v 3 m/s }` (u, v, w default to 0)"),
+                    .help(
+                        "write `gust { start 30 s  length 2 s  v 3 m/s }` (u, v, w default to 0)",
+                    ),
             );
         }
         let mut ok = missing.is_empty();
@@ -765,13 +811,16 @@ impl Checker<'_> {
         }
         let need = if positive { "positive" } else { "non-negative" };
         self.emit(
-            Diag::error("E069", format!("`{what}` must be {need}, found {}", plain(v)))
-                .at(span, format!("not {need}"))
-                .help(if positive {
-                    "a length scale or a gust duration is > 0"
-                } else {
-                    "a wind speed or a gust onset is ≥ 0 (the direction says where the wind comes from)"
-                }),
+            Diag::error(
+                "E069",
+                format!("`{what}` must be {need}, found {}", plain(v)),
+            )
+            .at(span, format!("not {need}"))
+            .help(if positive {
+                "a length scale or a gust duration is > 0"
+            } else {
+                "a wind speed or a gust onset is ≥ 0 (the direction says where the wind comes from)"
+            }),
         );
         false
     }
@@ -831,7 +880,7 @@ impl Checker<'_> {
     fn noise(&mut self, s: &Setting, f: Field) -> Option<f64> {
         let v = self.expect_number(s, f.kind)?;
         let ok = self.check_sigma(v, s.value.span(), f.name)
-            && self.check_magnitude(v, f.max, f.shown, s.value.span(), f.name);
+            && self.check_magnitude(v, f.max, f.shown, s.value.span(), f.name, &value(&s.value));
         ok.then_some(v)
     }
 
@@ -845,7 +894,11 @@ impl Checker<'_> {
             self.emit(
                 Diag::error("E014", format!("unknown drift model `{}`", c.name.name))
                     .at(c.name.span, "not a drift model")
-                    .help(help_known(&c.name.name, &["gauss_markov"], "the drift models")),
+                    .help(help_known(
+                        &c.name.name,
+                        &["gauss_markov"],
+                        "the drift models",
+                    )),
             );
             return None;
         }
@@ -859,9 +912,9 @@ impl Checker<'_> {
         let tau = self.quantity(tq, Kind::Time, "`tau`");
         let (sigma, tau) = (sigma?, tau?);
         let a = self.check_sigma(sigma, sq.span, "sigma")
-            & self.check_magnitude(sigma, f.max, f.shown, sq.span, "sigma");
+            & self.check_magnitude(sigma, f.max, f.shown, sq.span, "sigma", &quantity(sq));
         let b = self.check_time_constant(tau, true, tq.span, "tau")
-            && self.check_magnitude(tau, GM_TAU, "86400 s", tq.span, "tau");
+            && self.check_magnitude(tau, GM_TAU, "86400 s", tq.span, "tau", &quantity(tq));
         (a && b).then_some(GaussMarkov { sigma, tau })
     }
 
@@ -874,7 +927,10 @@ impl Checker<'_> {
         self.emit(
             Diag::error(
                 "E062",
-                format!("time constant `{what}` must be {need}, found {} s", plain(v)),
+                format!(
+                    "time constant `{what}` must be {need}, found {} s",
+                    plain(v)
+                ),
             )
             .at(span, format!("τ must be {need}"))
             .help(if positive {
@@ -973,14 +1029,21 @@ impl Checker<'_> {
     fn lag(&mut self, s: &Setting) -> Option<f64> {
         let v = self.expect_number(s, LAG.kind)?;
         let ok = self.check_time_constant(v, false, s.value.span(), "lag")
-            && self.check_magnitude(v, LAG.max, LAG.shown, s.value.span(), "lag");
+            && self.check_magnitude(
+                v,
+                LAG.max,
+                LAG.shown,
+                s.value.span(),
+                "lag",
+                &value(&s.value),
+            );
         ok.then_some(v)
     }
 
     fn rate_limit(&mut self, s: &Setting, f: Field) -> Option<f64> {
         let v = self.expect_number(s, f.kind)?;
         let ok = self.check_rate_limit(v, s.value.span())
-            && self.check_magnitude(v, f.max, f.shown, s.value.span(), "rate");
+            && self.check_magnitude(v, f.max, f.shown, s.value.span(), "rate", &value(&s.value));
         ok.then_some(v)
     }
 
@@ -1011,6 +1074,7 @@ impl Checker<'_> {
                 SURFACE_LIMIT.shown,
                 s.value.span(),
                 "limit",
+                &value(&s.value),
             );
         ok.then_some(iv.max)
     }
@@ -1021,9 +1085,11 @@ impl Checker<'_> {
         let f = self.env_fields("controller", &b.items, &["rate", "delay"], &[], &[]);
         let rate = match f.settings.get("rate") {
             None => Some((PLANT_RATE_HZ, 1)),
+            // 1000 / k exactly, so rate × period is 1 whatever was written (`1000/3 Hz`).
             Some(s) => self
                 .expect_number(s, Kind::SampleRate)
-                .and_then(|v| self.check_controller_rate(v, s.value.span()).map(|k| (v, k))),
+                .and_then(|v| self.check_controller_rate(v, s.value.span()))
+                .map(|k| (PLANT_RATE_HZ / k as f64, k)),
         };
         let delay = match f.settings.get("delay") {
             None => Some(0),
@@ -1054,20 +1120,16 @@ impl Checker<'_> {
         } else if v < MIN_RATE_HZ {
             "is below 1 Hz".to_string()
         } else {
-            format!("does not divide 1000 Hz (1000 / {} = {})", plain(v), plain(steps))
+            format!(
+                "does not divide 1000 Hz (1000 / {} = {:.4} plant steps)",
+                plain(v),
+                steps
+            )
         };
-        let near: Vec<String> = [1000.0, 500.0, 250.0, 200.0, 125.0, 100.0, 50.0, 40.0, 20.0, 10.0]
-            .iter()
-            .filter(|r| (MIN_RATE_HZ..=PLANT_RATE_HZ).contains(&v) || **r >= 100.0)
-            .map(|r| format!("{r}"))
-            .collect();
         self.emit(
             Diag::error("E064", format!("controller rate {} Hz {why}", plain(v)))
                 .at(span, "not a divisor of 1000 Hz")
-                .help(format!(
-                    "the controller holds its command over a whole number of 1 ms plant steps; rates such as {} Hz",
-                    near.join(", ")
-                )),
+                .help("the controller holds its command over a whole number of 1 ms plant steps: 1000, 500, 250, 200, 125, 100, 50, 40, 25, 20, 10 Hz, …"),
         );
         None
     }
