@@ -1,0 +1,137 @@
+//! Flights per second and memory of the streaming flight loop (`fly_in`, no
+//! samples kept) on tnl and helix-wide with a shipped spec through the
+//! interpreter, in the ideal and a realistic environment, on one thread.
+//!
+//! ```text
+//! cargo run --release -p fsmc-sim --example env_speed [-- SPEC.fsmc [FLIGHTS]]
+//! ```
+//!
+//! Prints flights/s, simulated-seconds per wall-second, the outcome counts,
+//! and the process's peak resident memory (VmHWM, Linux) before and after.
+use std::f64::consts::FRAC_PI_4;
+use std::time::Instant;
+
+use fsmc_codegen::Interpreted;
+use fsmc_sim::env::*;
+use fsmc_sim::scenario::{ActuatorLimits, PlantKind, Scenario};
+use fsmc_sim::Aircraft;
+
+fn peak_rss_kb() -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;
+    line.split_whitespace().nth(1)?.parse().ok()
+}
+
+/// The issue's "realistic" environment (docs/environment.md).
+fn realistic() -> Environment {
+    Environment {
+        truth: Truth::Perturbed(Perturbation {
+            aero: 0.2,
+            aero_zero: 0.0,
+            mass: 0.1,
+            inertia: 0.1,
+        }),
+        actuators: Actuators::uniform(0.02, 5.0, 0.1),
+        sensors: Sensors {
+            position: SensorGroup::noise(0.5),
+            velocity: SensorGroup::noise(0.2),
+            attitude: SensorGroup::noise(0.5f64.to_radians()),
+            rates: SensorGroup::noise(1f64.to_radians()),
+            airspeed: SensorGroup::noise(0.2),
+            air_angles: SensorGroup::noise(0.5f64.to_radians()),
+            position_drift: None,
+        },
+        timing: Timing {
+            rate_hz: 200,
+            delay: false,
+        },
+        wind: Wind {
+            speed: [0.0, 3.0],
+            direction: WindDirection::Headwind {
+                half_width: FRAC_PI_4,
+            },
+        },
+        turbulence: Some(Dryden::LIGHT),
+        gusts: vec![],
+        ground: Some(Ground::RUNWAY),
+        feasibility: Some(Feasibility::aerosonde()),
+        tracking_threshold: 2.0,
+    }
+}
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let spec = args.next().unwrap_or_else(|| {
+        format!(
+            "{}/../specs/aerosonde_fsmc.fsmc",
+            env!("CARGO_MANIFEST_DIR")
+        )
+    });
+    let flights: u64 = match args.next().map(|s| s.parse()) {
+        None => 20,
+        Some(Ok(n)) if n > 0 => n,
+        Some(_) => {
+            eprintln!("FLIGHTS must be a positive integer");
+            std::process::exit(2);
+        }
+    };
+    let model = match fsmc_dsl::load_file(std::path::Path::new(&spec)) {
+        Ok(l) => l.model,
+        Err(e) => {
+            eprint!("{}", e.render(false));
+            std::process::exit(1);
+        }
+    };
+    let mut c = match Interpreted::new(&model) {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("{spec}: {e}");
+            std::process::exit(1);
+        }
+    };
+    let a = Aircraft::aerosonde();
+    let lim = ActuatorLimits::thesis();
+    println!("spec {spec}, {flights} flights per cell, one thread");
+    println!("peak RSS at start: {:?} kB", peak_rss_kb());
+    for (env_name, env) in [("ideal", Environment::ideal()), ("realistic", realistic())] {
+        for sc in [
+            Scenario::tnl(a, PlantKind::Full),
+            Scenario::helix_wide(a).expect("helix-wide trims"),
+        ] {
+            let started = Instant::now();
+            let (mut simulated, mut counts) = (0.0, [0usize; 4]);
+            let mut tracked = 0;
+            for i in 0..flights {
+                let d = Draw::new(&env, &a, &sc, 1, i);
+                let s = match fly_in(&mut c, &sc, &lim, &env, &d, None) {
+                    Ok(s) => s,
+                    Err(e) => {
+                        eprintln!("{e}");
+                        std::process::exit(1);
+                    }
+                };
+                simulated += s.metrics.metrics.flown;
+                tracked += s.tracked as usize;
+                counts[match s.outcome {
+                    Outcome::Completed => 0,
+                    Outcome::Crashed { .. } => 1,
+                    Outcome::Diverged { .. } => 2,
+                    Outcome::Infeasible(_) => 3,
+                }] += 1;
+            }
+            let wall = started.elapsed().as_secs_f64();
+            println!(
+                "{env_name:9} {:10}: {:6.2} flights/s, {:6.0} simulated s per s; \
+                 tracked {tracked}, completed {}, crashed {}, diverged {}, infeasible {}",
+                sc.name,
+                flights as f64 / wall,
+                simulated / wall,
+                counts[0],
+                counts[1],
+                counts[2],
+                counts[3],
+            );
+        }
+    }
+    println!("peak RSS at end: {:?} kB", peak_rss_kb());
+}
