@@ -8,7 +8,7 @@
 //! nothing of how a flight is flown: the caller passes a closure from a
 //! [`Job`] to a [`FlightRecord`] (the `fsmc` CLI flies interpreted specs;
 //! `fsmc tune` can fly candidate gains the same way). [`record_of`] turns a
-//! flown [`fsmc_sim::Flight`] into a record.
+//! [`fsmc_sim::FlightSummary`] of `fsmc_sim::fly_in` into a record.
 //!
 //! Determinism: a record depends only on the job (the runner must make its
 //! draw a pure function of the seed and the draw index), records are sorted
@@ -20,5 +20,7 @@ pub mod record;
 pub mod shard;
 
 pub use aggregate::{report, PerActuator, Percentiles, Report, SpecReport, Stats, TouchdownStats};
-pub use record::{reason_kind, record_of, DrawInfo, FlightRecord, Touchdown, Verdict};
+pub use record::{
+    factor_names, reason_kind, record_of, DrawInfo, FlightRecord, Touchdown, Verdict,
+};
 pub use shard::{merge, run, CampaignError, Header, Job, Shard, ShardResult, SpecId};

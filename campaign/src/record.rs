@@ -3,8 +3,8 @@
 use serde::{Deserialize, Serialize};
 
 use fsmc_sim::{
-    metrics::Metrics,
-    scenario::{Actuator, Flight},
+    env::{perturb::AERO_NAMES, Outcome, PlantFactors},
+    FlightSummary, PlantKind,
 };
 
 /// How a flight ended, in order of precedence.
@@ -110,6 +110,33 @@ pub struct FlightRecord {
 }
 
 impl FlightRecord {
+    /// A draw that could not be flown at all (e.g. its aircraft has no trim).
+    pub fn infeasible(
+        (spec, scenario, draw): (u32, u32, u64),
+        reason: &str,
+        detail: &str,
+    ) -> FlightRecord {
+        FlightRecord {
+            spec,
+            scenario,
+            draw,
+            verdict: Verdict::Infeasible,
+            reason: Some(reason.to_string()),
+            detail: Some(detail.to_string()),
+            flown_s: 0.0,
+            rms_m: None,
+            max_e_tr_m: None,
+            chattering_command: [0.0; 4],
+            chattering_position: [0.0; 4],
+            saturation_fraction: [0.0; 4],
+            rate_limited_fraction: [0.0; 4],
+            touchdown: None,
+            limit_violations: 0,
+            held_steps: 0,
+            draw_info: DrawInfo::default(),
+        }
+    }
+
     pub fn defective(&self) -> bool {
         self.limit_violations > 0 || self.held_steps > 0
     }
@@ -131,11 +158,19 @@ fn zero_if_nan(v: f64) -> f64 {
 /// sign ("position error 1234 m > 1000 m" → "position error"): reasons are
 /// counted by kind, their numbers stay in `detail`.
 pub fn reason_kind(message: &str) -> String {
-    let words: Vec<&str> = message
+    let mut words: Vec<&str> = message
         .split([' ', ','])
         .filter(|w| !w.is_empty())
         .take_while(|w| w.chars().all(|c| c.is_alphabetic() || c == '-' || c == '_'))
         .collect();
+    while words.len() > 1
+        && matches!(
+            words.last(),
+            Some(&("at" | "of" | "by" | "to" | "from" | "with" | "in" | "for" | "is" | "than"))
+        )
+    {
+        words.pop();
+    }
     if words.is_empty() {
         message.to_string()
     } else {
@@ -143,30 +178,56 @@ pub fn reason_kind(message: &str) -> String {
     }
 }
 
-/// The record of a flight flown by today's [`fsmc_sim::scenario::fly`]: the
-/// plant is the spec's own and the surfaces follow their commands exactly, so
-/// the position chattering equals the command chattering and nothing is rate
-/// limited. A completed flight is tracked when its RMS e_tr ≤ `threshold_m`.
+/// The record of a flight flown by [`fsmc_sim::fly_in`]: its outcome,
+/// streaming metrics, touchdown and draw. `held_steps` counts the controller
+/// samples at which it held its last command (the caller observes them).
 pub fn record_of(
     (spec, scenario, draw): (u32, u32, u64),
-    flight: &Flight,
-    metrics: &Metrics,
-    threshold_m: f64,
-    draw_info: DrawInfo,
+    summary: &FlightSummary,
+    held_steps: u64,
+    factor_names: &[String],
 ) -> FlightRecord {
-    let rms = finite(metrics.rms);
-    let (verdict, reason, detail) = match &flight.diverged {
-        Some(d) => (
-            Verdict::Diverged,
-            Some(reason_kind(&d.reason)),
-            Some(format!("{} at t = {:.3} s", d.reason, d.time)),
+    let m = &summary.metrics.metrics;
+    let rms = finite(m.rms);
+    let (verdict, reason, detail) = match &summary.outcome {
+        Outcome::Completed if summary.tracked && rms.is_some() => (Verdict::Tracked, None, None),
+        Outcome::Completed => (Verdict::Untracked, None, None),
+        Outcome::Crashed {
+            time,
+            position,
+            reason,
+        } => (
+            Verdict::Crashed,
+            Some(reason_kind(reason)),
+            Some(format!(
+                "{reason} at t = {time:.3} s, north {:.1} m, east {:.1} m",
+                position[0], position[1]
+            )),
         ),
-        None if rms.is_some_and(|r| r <= threshold_m) => (Verdict::Tracked, None, None),
-        None => (Verdict::Untracked, None, None),
+        Outcome::Diverged { time, reason } => (
+            Verdict::Diverged,
+            Some(reason_kind(reason)),
+            Some(format!("{reason} at t = {time:.3} s")),
+        ),
+        Outcome::Infeasible(i) => (
+            Verdict::Infeasible,
+            Some(reason_kind(&i.reason)),
+            Some(format!(
+                "{} for {:.1} s from t = {:.1} s",
+                i.reason, i.length, i.from
+            )),
+        ),
     };
     let per = |f: &dyn Fn(usize) -> f64| [0, 1, 2, 3].map(|i| zero_if_nan(f(i)));
-    let chattering = per(&|i| metrics.actuators[i].chattering_index);
-    debug_assert_eq!(Actuator::ALL.len(), 4);
+    let d = &summary.draw;
+    let touchdown = summary
+        .touchdown
+        .filter(|t| t.contact && t.along.is_finite() && t.cross.is_finite())
+        .map(|t| Touchdown {
+            along_m: t.along,
+            cross_m: t.cross,
+            sink_m_s: t.sink_rate,
+        });
     FlightRecord {
         spec,
         scenario,
@@ -174,17 +235,54 @@ pub fn record_of(
         verdict,
         reason,
         detail,
-        flown_s: metrics.flown,
+        flown_s: m.flown,
         rms_m: rms,
-        max_e_tr_m: finite(metrics.max_e_tr),
-        chattering_command: chattering,
-        chattering_position: chattering,
-        saturation_fraction: per(&|i| metrics.actuators[i].saturation_fraction),
-        rate_limited_fraction: [0.0; 4],
-        touchdown: None,
-        limit_violations: flight.defects.limit_violations as u64,
-        held_steps: flight.samples.iter().filter(|s| s.command.held).count() as u64,
-        draw_info,
+        max_e_tr_m: finite(m.max_e_tr),
+        chattering_command: per(&|i| m.actuators[i].chattering_index),
+        chattering_position: per(&|i| summary.metrics.positions[i].chattering_index),
+        saturation_fraction: per(&|i| m.actuators[i].saturation_fraction),
+        rate_limited_fraction: per(&|i| summary.metrics.rate_limited_fraction[i]),
+        touchdown,
+        limit_violations: m.limit_violations as u64,
+        held_steps,
+        draw_info: DrawInfo {
+            wind_ned: d.wind_ned,
+            trim_alpha_rad: if summary.plant == PlantKind::Full {
+                d.trim_alpha()
+            } else {
+                None
+            },
+            factors: factors_of(d.factors.as_ref(), factor_names),
+        },
+    }
+}
+
+/// The perturbation factors a campaign lists per flight, by name: `mass`,
+/// `jx`, `jy`, `jz`, `jxz`, and one per aerodynamic coefficient.
+pub fn factor_names() -> Vec<String> {
+    let mut names: Vec<String> = ["mass", "jx", "jy", "jz", "jxz"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    names.extend(AERO_NAMES.iter().map(|s| s.to_string()));
+    names
+}
+
+/// The draw's factors in [`factor_names`] order (1 for an unperturbed draw);
+/// an aerodynamic coefficient drawn additively shows its factor (1).
+fn factors_of(f: Option<&PlantFactors>, names: &[String]) -> Vec<f64> {
+    if names.is_empty() {
+        return Vec::new();
+    }
+    match f {
+        None => vec![1.0; names.len()],
+        Some(f) => {
+            let mut v = vec![f.mass];
+            v.extend(f.inertia);
+            v.extend(f.aero);
+            v.truncate(names.len());
+            v
+        }
     }
 }
 
@@ -202,5 +300,6 @@ mod tests {
         assert_eq!(reason_kind("body rate > 100 rad/s"), "body rate");
         assert_eq!(reason_kind("non-finite state"), "non-finite state");
         assert_eq!(reason_kind("42"), "42");
+        assert_eq!(reason_kind("hit the ground at 12 m/s"), "hit the ground");
     }
 }

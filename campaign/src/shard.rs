@@ -37,6 +37,9 @@ pub struct Header {
     /// Flights per (spec, scenario): draw indices `0..flights`.
     pub flights: u64,
     pub scenarios: Vec<String>,
+    /// Flights stop after this many seconds of each scenario (quick checks);
+    /// `None`: the whole scenario.
+    pub duration_s: Option<f64>,
     /// A completed flight is tracked when its RMS e_tr ≤ this [m].
     pub threshold_m: f64,
     /// Names of [`crate::DrawInfo::factors`].
@@ -301,6 +304,12 @@ fn difference(a: &Header, b: &Header) -> Option<String> {
             "scenarios {} vs {}",
             a.scenarios.join(","),
             b.scenarios.join(",")
+        ));
+    }
+    if a.duration_s.map(f64::to_bits) != b.duration_s.map(f64::to_bits) {
+        return Some(format!(
+            "flight duration {:?} s vs {:?} s",
+            a.duration_s, b.duration_s
         ));
     }
     if a.threshold_m.to_bits() != b.threshold_m.to_bits() {

@@ -21,6 +21,7 @@ fn header(seed: u64, flights: u64) -> Header {
         seed,
         flights,
         scenarios: vec!["tnl".into(), "helix-wide".into()],
+        duration_s: None,
         threshold_m: 2.0,
         factor_names: vec!["mass".into()],
     }

@@ -12,19 +12,19 @@ use std::{
 };
 
 use fsmc_campaign::{
-    merge, record_of, report, run, shard::sha256_hex, shard::FORMAT, DrawInfo, FlightRecord,
+    factor_names, merge, record_of, report, run, shard::sha256_hex, shard::FORMAT, FlightRecord,
     Header, Job, PerActuator, Report, Shard, ShardResult, SpecId, Stats,
 };
 use fsmc_codegen::Interpreted;
-use fsmc_dsl::{environment::Environment, model::Model};
+use fsmc_dsl::model::Model;
 use fsmc_sim::{
-    metrics::Metrics,
-    scenario::{fly, ActuatorLimits, Flight, PlantKind, Scenario},
-    FullPlant,
+    env::{fly_in, Draw, EnvSample, Truth},
+    scenario::{ActuatorLimits, Scenario},
 };
 
 use crate::{
-    campaign_plot,
+    campaign_plot::{self, WorstPath},
+    environment::sim_environment,
     sim::{aircraft_of, limits_of, Failure},
 };
 
@@ -68,6 +68,10 @@ pub struct RunArgs {
     /// Fly only shard K of N (1 ≤ K ≤ N): the K-th slice of the draw indices.
     #[arg(long, value_name = "K/N")]
     pub shard: Option<String>,
+    /// Fly only the first S seconds of each scenario (quick checks; part of
+    /// the campaign's identity).
+    #[arg(long, value_name = "S", hide = true)]
+    pub duration: Option<f64>,
     /// Print one JSON object (keys in the README) instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -88,6 +92,7 @@ impl RunArgs {
             scenario: scenarios.into(),
             threads: Some(1),
             shard: None,
+            duration: None,
             json: false,
             out: None,
         }
@@ -113,6 +118,8 @@ struct Flyer {
     path: PathBuf,
     controller: Interpreted,
     limits: ActuatorLimits,
+    /// The environment as the flight loop flies it for this spec.
+    env: fsmc_sim::Environment,
     /// One per campaign scenario, in the header's order.
     scenarios: Vec<Scenario>,
 }
@@ -122,7 +129,6 @@ pub struct Prepared {
     pub header: Header,
     pub shard: Shard,
     pub threads: usize,
-    environment: Environment,
     env_path: PathBuf,
     flyers: Vec<Flyer>,
 }
@@ -148,6 +154,9 @@ fn label_of(path: &Path, model: &Model) -> String {
 pub fn prepare(args: &RunArgs) -> Result<Prepared, Failure> {
     if args.flights == 0 {
         return Err(usage("--flights must be at least 1"));
+    }
+    if args.duration.is_some_and(|d| !(d.is_finite() && d > 0.0)) {
+        return Err(usage("--duration must be a positive number of seconds"));
     }
     if args.threads == Some(0) {
         return Err(usage("--threads must be at least 1"));
@@ -186,15 +195,6 @@ pub fn prepare(args: &RunArgs) -> Result<Prepared, Failure> {
     let environment = fsmc_dsl::load_environment_file(&env_path)
         .map_err(spec_failure)?
         .environment;
-    if !environment.is_ideal() {
-        return Err(usage(format!(
-            "{}: environment '{}' perturbs the flight, and this build of fsmc flies only the \
-             ideal world (the environment models are not in it yet); use an environment \
-             equivalent to specs/env/ideal.fsmc",
-            env_path.display(),
-            environment.name
-        )));
-    }
     let mut flyers = Vec::new();
     let mut specs = Vec::new();
     for path in &args.specs {
@@ -204,11 +204,18 @@ pub fn prepare(args: &RunArgs) -> Result<Prepared, Failure> {
             io: false,
         })?;
         let aircraft = aircraft_of(&model.plant);
-        let scenarios = names
+        let mut scenarios = names
             .iter()
             .map(|n| Scenario::by_name(n, None, aircraft))
             .collect::<Result<Vec<_>, _>>()
             .map_err(|e| Failure::Data(format!("{}: {e}", path.display())))?;
+        if let Some(d) = args.duration {
+            for s in &mut scenarios {
+                s.duration = s.duration.min(d);
+            }
+        }
+        let env = sim_environment(&environment, &model, None)
+            .map_err(|e| usage(format!("{}: {e}", env_path.display())))?;
         specs.push(SpecId {
             label: label_of(path, &model),
             sha256: model.source.hash.clone(),
@@ -216,6 +223,7 @@ pub fn prepare(args: &RunArgs) -> Result<Prepared, Failure> {
         flyers.push(Flyer {
             path: path.clone(),
             limits: limits_of(&model),
+            env,
             controller,
             scenarios,
         });
@@ -238,62 +246,75 @@ pub fn prepare(args: &RunArgs) -> Result<Prepared, Failure> {
         seed: args.seed,
         flights: args.flights,
         scenarios: names,
+        duration_s: args.duration,
         threshold_m: environment.tracking.max_rms,
-        factor_names: Vec::new(),
+        factor_names: if flyers
+            .iter()
+            .any(|f| matches!(f.env.truth, Truth::Perturbed(_)))
+        {
+            factor_names()
+        } else {
+            Vec::new()
+        },
     };
     Ok(Prepared {
         header,
         shard,
         threads,
-        environment,
         env_path,
         flyers,
     })
 }
 
-/// What the draw changed in the flight: nothing yet beyond the scenario
-/// (the ideal world); the trim α is the flown plant's.
-fn draw_info(scenario: &Scenario) -> DrawInfo {
-    let trim_alpha_rad = match scenario.plant {
-        PlantKind::Full => FullPlant::new(scenario.aircraft)
-            .trim(20.0)
-            .ok()
-            .map(|t| t.alpha),
-        PlantKind::Design => None,
-    };
-    DrawInfo {
-        wind_ned: scenario.wind_ned,
-        trim_alpha_rad,
-        factors: Vec::new(),
-    }
-}
-
 impl Prepared {
-    /// The environment flown.
-    pub fn environment(&self) -> &Environment {
-        &self.environment
-    }
-
-    /// Flies one job with every sample kept (for the worst flight's path).
-    fn fly_full(&self, job: Job) -> (Flight, FlightRecord) {
+    /// Flies one job; `path` collects the flown and reference positions
+    /// at 100 Hz (for the worst flight's plot).
+    fn fly_observed(&self, job: Job, mut path: Option<&mut WorstPath>) -> FlightRecord {
         let f = &self.flyers[job.spec];
         let scenario = &f.scenarios[job.scenario];
-        let mut controller = f.controller.clone();
-        let flight = fly(&mut controller, scenario, &f.limits);
-        let metrics = Metrics::of(&flight);
-        let record = record_of(
-            (job.spec as u32, job.scenario as u32, job.draw),
-            &flight,
-            &metrics,
-            self.header.threshold_m,
-            draw_info(scenario),
+        let draw = Draw::new(
+            &f.env,
+            &scenario.aircraft,
+            scenario,
+            self.header.seed,
+            job.draw,
         );
-        (flight, record)
+        let mut controller = f.controller.clone();
+        let mut held = 0u64;
+        let mut observer = |s: &EnvSample| {
+            if s.controller_ran && s.command.held {
+                held += 1;
+            }
+            if let Some(p) = path.as_deref_mut() {
+                if s.k % 10 == 0 {
+                    p.flown.push([s.x[0], s.x[1], -s.x[2]]);
+                    let r = s.reference.position;
+                    p.reference.push([r[0], r[1], -r[2]]);
+                }
+            }
+        };
+        let key = (job.spec as u32, job.scenario as u32, job.draw);
+        let flown = fly_in(
+            &mut controller,
+            scenario,
+            &f.limits,
+            &f.env,
+            &draw,
+            Some(&mut observer),
+        );
+        match flown {
+            Ok(summary) => record_of(key, &summary, held, &self.header.factor_names),
+            // The environment was validated for every spec before the
+            // campaign; what fails here is the draw (its aircraft has no trim).
+            Err(e) => {
+                FlightRecord::infeasible(key, "no trim of the drawn aircraft", &e.to_string())
+            }
+        }
     }
 
     /// Flies one job: the one place that knows how a campaign flight is flown.
     fn fly_job(&self, job: Job) -> FlightRecord {
-        self.fly_full(job).1
+        self.fly_observed(job, None)
     }
 
     /// Flies this shard; a progress bar on stderr when `progress`.
@@ -310,7 +331,10 @@ impl Prepared {
                 return;
             }
             *last = Some(now);
-            eprint!("\r{}", progress_line(done, total, started.elapsed().as_secs_f64()));
+            eprint!(
+                "\r{}",
+                progress_line(done, total, started.elapsed().as_secs_f64())
+            );
             if done == total {
                 eprintln!();
             }
@@ -351,7 +375,10 @@ pub fn progress_line(done: usize, total: usize, elapsed: f64) -> String {
     } else if done == total {
         "done".to_string()
     } else {
-        format!("ETA {}", clock(elapsed / done as f64 * (total - done) as f64))
+        format!(
+            "ETA {}",
+            clock(elapsed / done as f64 * (total - done) as f64)
+        )
     };
     format!(
         "  [{}{}] {done:>w$}/{total} flights {:>3.0} %  {}, {eta}   ",
@@ -491,13 +518,19 @@ pub fn table(r: &Report) -> String {
             }
             row("touchdowns", &|s| td(s, &|t| t.count.to_string()));
             row("touchdown along mean ± σ [m]", &|s| {
-                td(s, &|t| format!("{:.1} ± {:.1}", t.along_mean_m, t.along_std_m))
+                td(s, &|t| {
+                    format!("{:.1} ± {:.1}", t.along_mean_m, t.along_std_m)
+                })
             });
             row("touchdown cross mean ± σ [m]", &|s| {
-                td(s, &|t| format!("{:.2} ± {:.2}", t.cross_mean_m, t.cross_std_m))
+                td(s, &|t| {
+                    format!("{:.2} ± {:.2}", t.cross_mean_m, t.cross_std_m)
+                })
             });
             row("sink rate mean / max [m/s]", &|s| {
-                td(s, &|t| format!("{:.2} / {:.2}", t.sink_mean_m_s, t.sink_max_m_s))
+                td(s, &|t| {
+                    format!("{:.2} / {:.2}", t.sink_mean_m_s, t.sink_max_m_s)
+                })
             });
         }
         let notes: Vec<String> = r
@@ -686,7 +719,7 @@ pub fn write_outputs(
     dir: &Path,
     result: &ShardResult,
     report: &Report,
-    worst_path: Option<(&FlightRecord, &Flight)>,
+    worst_path: Option<(&FlightRecord, &WorstPath)>,
 ) -> Result<Vec<PathBuf>, Failure> {
     std::fs::create_dir_all(dir)
         .map_err(|e| usage(format!("cannot create {}: {e}", dir.display())))?;
@@ -722,19 +755,16 @@ pub fn run_campaign(args: &RunArgs, progress: bool) -> Result<(ShardResult, Repo
     let report = report(&result.campaign, &result.records);
     if let Some(dir) = &args.out {
         let worst = worst(&result.records).map(|w| {
-            let (flight, _) = prepared.fly_full(Job {
+            let mut path = WorstPath::default();
+            let job = Job {
                 spec: w.spec as usize,
                 scenario: w.scenario as usize,
                 draw: w.draw,
-            });
-            (w.clone(), flight)
+            };
+            prepared.fly_observed(job, Some(&mut path));
+            (w.clone(), path)
         });
-        write_outputs(
-            dir,
-            &result,
-            &report,
-            worst.as_ref().map(|(r, f)| (r, f)),
-        )?;
+        write_outputs(dir, &result, &report, worst.as_ref().map(|(r, f)| (r, f)))?;
     }
     Ok((result, report))
 }

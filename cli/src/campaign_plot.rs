@@ -8,7 +8,6 @@ use std::{
 };
 
 use fsmc_campaign::{FlightRecord, ShardResult, Verdict};
-use fsmc_sim::scenario::Flight;
 use plotters::{coord::Shift, prelude::*};
 
 use crate::plot::{self, boxed, register_font, COLORS, FAMILY};
@@ -119,7 +118,9 @@ where
                 .draw_series(LineSeries::new(points, c.stroke_width(2)))
                 .map_err(boxed)?
                 .label(s.label.as_str())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2))
+                });
         }
         chart
             .configure_series_labels()
@@ -143,7 +144,13 @@ fn five(sorted: &[f64]) -> Option<[f64; 5]> {
         let rank = ((p * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len());
         sorted[rank - 1]
     };
-    Some([sorted[0], q(0.25), q(0.5), q(0.75), sorted[sorted.len() - 1]])
+    Some([
+        sorted[0],
+        q(0.25),
+        q(0.5),
+        q(0.75),
+        sorted[sorted.len() - 1],
+    ])
 }
 
 /// One box plot panel: an actuator, a box per (spec, commands|positions).
@@ -211,8 +218,14 @@ where
                     PathElement::new(vec![(x - w, med), (x + w, med)], c.stroke_width(3)),
                     PathElement::new(vec![(x, q3), (x, hi)], c.stroke_width(1)),
                     PathElement::new(vec![(x, q1), (x, lo)], c.stroke_width(1)),
-                    PathElement::new(vec![(x - w / 2.0, hi), (x + w / 2.0, hi)], c.stroke_width(1)),
-                    PathElement::new(vec![(x - w / 2.0, lo), (x + w / 2.0, lo)], c.stroke_width(1)),
+                    PathElement::new(
+                        vec![(x - w / 2.0, hi), (x + w / 2.0, hi)],
+                        c.stroke_width(1),
+                    ),
+                    PathElement::new(
+                        vec![(x - w / 2.0, lo), (x + w / 2.0, lo)],
+                        c.stroke_width(1),
+                    ),
                 ])
                 .map_err(boxed)?;
         }
@@ -279,6 +292,13 @@ where
     Ok(())
 }
 
+/// The worst flight's flown path and reference, (north, east, h) at 100 Hz.
+#[derive(Clone, Debug, Default)]
+pub struct WorstPath {
+    pub flown: Vec<[f64; 3]>,
+    pub reference: Vec<[f64; 3]>,
+}
+
 const ACTUATORS: [&str; 4] = ["thrust", "aileron", "elevator", "rudder"];
 
 /// Writes every campaign plot into `dir` (`<name><suffix>.png/.svg`); the
@@ -287,7 +307,7 @@ pub fn write_all(
     dir: &Path,
     suffix: &str,
     result: &ShardResult,
-    worst: Option<(&FlightRecord, &Flight)>,
+    worst: Option<(&FlightRecord, &WorstPath)>,
 ) -> Result<Vec<PathBuf>> {
     register_font();
     let h = &result.campaign;
@@ -308,12 +328,12 @@ pub fn write_all(
                 .iter()
                 .enumerate()
                 .map(|(i, s)| {
-                    let mut v: Vec<f64> = of(i, j)
-                        .filter(completed)
-                        .filter_map(|r| r.rms_m)
-                        .collect();
+                    let mut v: Vec<f64> =
+                        of(i, j).filter(completed).filter_map(|r| r.rms_m).collect();
                     v.sort_by(f64::total_cmp);
-                    let feasible = of(i, j).filter(|r| r.verdict != Verdict::Infeasible).count();
+                    let feasible = of(i, j)
+                        .filter(|r| r.verdict != Verdict::Infeasible)
+                        .count();
                     SpecSeries {
                         label: s.label.clone(),
                         data: (v, feasible),
@@ -404,8 +424,7 @@ pub fn write_all(
         )
     ));
 
-    if let Some((record, flight)) = worst {
-        let trace: Vec<_> = flight.trace_100hz().collect();
+    if let Some((record, path)) = worst {
         let figure = plot::PathFigure {
             title: format!(
                 "worst flight: {} on {}, draw {} — {}{}",
@@ -417,17 +436,8 @@ pub fn write_all(
                     .rms_m
                     .map_or(String::new(), |r| format!(", RMS {r:.2} m"))
             ),
-            flown: trace
-                .iter()
-                .map(|s| [s.x[0], s.x[1], -s.x[2]])
-                .collect(),
-            reference: trace
-                .iter()
-                .map(|s| {
-                    let p = s.reference.position;
-                    [p[0], p[1], -p[2]]
-                })
-                .collect(),
+            flown: path.flown.clone(),
+            reference: path.reference.clone(),
         };
         let stem = dir.join(format!("worst_path{suffix}"));
         plot::write_path(&stem, &figure)?;

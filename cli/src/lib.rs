@@ -4,6 +4,7 @@
 pub mod campaign;
 pub mod campaign_plot;
 pub mod check;
+pub mod environment;
 pub mod gen;
 pub mod plant;
 pub mod plot;

@@ -333,7 +333,11 @@ impl Environment {
             pct(p.inertia)
         );
         for a in &p.additive {
-            let _ = write!(s, ", {} + [{}, {}]", a.coefficient, a.range.min, a.range.max);
+            let _ = write!(
+                s,
+                ", {} + [{}, {}]",
+                a.coefficient, a.range.min, a.range.max
+            );
         }
         s.push('\n');
         let w = &self.wind;
@@ -390,12 +394,32 @@ impl Environment {
             n.alpha_beta.to_degrees()
         );
         let groups = [
-            ("position", self.sensors.bias.position, self.sensors.drift.position),
-            ("velocity", self.sensors.bias.velocity, self.sensors.drift.velocity),
-            ("attitude", self.sensors.bias.attitude, self.sensors.drift.attitude),
+            (
+                "position",
+                self.sensors.bias.position,
+                self.sensors.drift.position,
+            ),
+            (
+                "velocity",
+                self.sensors.bias.velocity,
+                self.sensors.drift.velocity,
+            ),
+            (
+                "attitude",
+                self.sensors.bias.attitude,
+                self.sensors.drift.attitude,
+            ),
             ("rates", self.sensors.bias.rates, self.sensors.drift.rates),
-            ("airspeed", self.sensors.bias.airspeed, self.sensors.drift.airspeed),
-            ("alpha_beta", self.sensors.bias.alpha_beta, self.sensors.drift.alpha_beta),
+            (
+                "airspeed",
+                self.sensors.bias.airspeed,
+                self.sensors.drift.airspeed,
+            ),
+            (
+                "alpha_beta",
+                self.sensors.bias.alpha_beta,
+                self.sensors.drift.alpha_beta,
+            ),
         ];
         for (name, bias, drift) in groups {
             if bias.min != 0.0 || bias.max != 0.0 {
@@ -442,11 +466,18 @@ impl Environment {
         let _ = writeln!(
             s,
             "  ground: {}",
-            self.ground
-                .map_or("none".to_string(), |g| format!("crash below {} m", g.altitude))
+            self.ground.map_or("none".to_string(), |g| format!(
+                "crash below {} m",
+                g.altitude
+            ))
         );
         if !self.source.hash.is_empty() {
-            let _ = writeln!(s, "  source: {} (sha256 {})", self.source.path, &self.source.hash[..16]);
+            let _ = writeln!(
+                s,
+                "  source: {} (sha256 {})",
+                self.source.path,
+                &self.source.hash[..16]
+            );
         }
         s
     }

@@ -235,11 +235,7 @@ impl Fmt<'_> {
                 self.block(b.span, &b.name.name, items);
                 continue;
             }
-            self.line(
-                b.span.start,
-                b.name.span.end,
-                format!("{} {{", b.name.name),
-            );
+            self.line(b.span.start, b.name.span.end, format!("{} {{", b.name.name));
             self.indent += 1;
             for item in &b.items {
                 match item {

@@ -506,9 +506,7 @@ fn rule_name(r: Rule) -> &'static str {
         | Rule::group
         | Rule::setting
         | Rule::term
-        | Rule::rule => {
-            "a name"
-        }
+        | Rule::rule => "a name",
         Rule::call | Rule::arg => "a value",
         Rule::EOI => "end of file",
         // Comments may appear anywhere; listing them helps no one.

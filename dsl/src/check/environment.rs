@@ -182,9 +182,12 @@ impl Checker<'_> {
                 PlantItem::Group(g) => {
                     if settings.contains(&g.name.name.as_str()) {
                         self.emit(
-                            Diag::error("E019", format!("`{}` is a setting, not a group", g.name.name))
-                                .at(g.name.span, "expected a value, not `{ … }`")
-                                .help(format!("write `{} value`", g.name.name)),
+                            Diag::error(
+                                "E019",
+                                format!("`{}` is a setting, not a group", g.name.name),
+                            )
+                            .at(g.name.span, "expected a value, not `{ … }`")
+                            .help(format!("write `{} value`", g.name.name)),
                         );
                     } else if self.check_known(
                         &g.name,
@@ -193,7 +196,8 @@ impl Checker<'_> {
                         &format!("the settings of `{block}`"),
                     ) {
                         if let Some(first) = known_groups.iter().find(|f| {
-                            f.name.name == g.name.name && !repeatable.contains(&f.name.name.as_str())
+                            f.name.name == g.name.name
+                                && !repeatable.contains(&f.name.name.as_str())
                         }) {
                             self.emit(
                                 Diag::error("E011", format!("duplicate group `{}`", g.name.name))
@@ -454,9 +458,12 @@ impl Checker<'_> {
             }
         };
         self.emit(
-            Diag::error("E068", format!("unknown coefficient `{}` in `additive`", key.name))
-                .at(key.span, "not an aerodynamic coefficient of the plant")
-                .help(help),
+            Diag::error(
+                "E068",
+                format!("unknown coefficient `{}` in `additive`", key.name),
+            )
+            .at(key.span, "not an aerodynamic coefficient of the plant")
+            .help(help),
         );
         false
     }
@@ -511,9 +518,12 @@ impl Checker<'_> {
         };
         let Some(&kind) = DIRECTIONS.iter().find(|k| **k == c.name.name) else {
             self.emit(
-                Diag::error("E014", format!("unknown value `{}` for `direction`", c.name.name))
-                    .at(c.name.span, "not a known value")
-                    .help(help_known(&c.name.name, DIRECTIONS, "the values")),
+                Diag::error(
+                    "E014",
+                    format!("unknown value `{}` for `direction`", c.name.name),
+                )
+                .at(c.name.span, "not a known value")
+                .help(help_known(&c.name.name, DIRECTIONS, "the values")),
             );
             return None;
         };
@@ -524,11 +534,22 @@ impl Checker<'_> {
             }
             return Some(WindDirection::Any);
         }
-        let key = if kind == "headwind" { "half_width" } else { "azimuth" };
+        let key = if kind == "headwind" {
+            "half_width"
+        } else {
+            "azimuth"
+        };
         let [arg] = c.args.as_deref().unwrap_or(&[]) else {
             self.bad_args(
                 c,
-                &format!("`{kind}` takes one angle: `{kind}({})`", if kind == "headwind" { "45 deg" } else { "270 deg" }),
+                &format!(
+                    "`{kind}` takes one angle: `{kind}({})`",
+                    if kind == "headwind" {
+                        "45 deg"
+                    } else {
+                        "270 deg"
+                    }
+                ),
             );
             return None;
         };
@@ -580,9 +601,12 @@ impl Checker<'_> {
         };
         if !TURBULENCE.contains(&c.name.name.as_str()) {
             self.emit(
-                Diag::error("E014", format!("unknown value `{}` for `turbulence`", c.name.name))
-                    .at(c.name.span, "not a known value")
-                    .help(help_known(&c.name.name, TURBULENCE, "the values")),
+                Diag::error(
+                    "E014",
+                    format!("unknown value `{}` for `turbulence`", c.name.name),
+                )
+                .at(c.name.span, "not a known value")
+                .help(help_known(&c.name.name, TURBULENCE, "the values")),
             );
             return None;
         }
@@ -692,9 +716,12 @@ impl Checker<'_> {
             };
             let Some(&key) = keys.iter().find(|x| **x == k.name) else {
                 self.emit(
-                    Diag::error("E019", format!("unknown argument `{}` of `{}`", k.name, c.name.name))
-                        .at(k.span, "not an argument")
-                        .help(help_known(&k.name, keys, "the arguments")),
+                    Diag::error(
+                        "E019",
+                        format!("unknown argument `{}` of `{}`", k.name, c.name.name),
+                    )
+                    .at(k.span, "not an argument")
+                    .help(help_known(&k.name, keys, "the arguments")),
                 );
                 ok = false;
                 continue;
@@ -726,7 +753,9 @@ impl Checker<'_> {
             self.emit(
                 Diag::error("E018", format!("`gust` is missing {}", list(&missing)))
                     .at(g.name.span, "incomplete gust")
-                    .help("write `gust { start 30 s  length 2 s  v 3 m/s }` (u, v, w default to 0)"),
+                    .help(
+                        "write `gust { start 30 s  length 2 s  v 3 m/s }` (u, v, w default to 0)",
+                    ),
             );
         }
         let mut ok = missing.is_empty();
@@ -765,13 +794,16 @@ impl Checker<'_> {
         }
         let need = if positive { "positive" } else { "non-negative" };
         self.emit(
-            Diag::error("E069", format!("`{what}` must be {need}, found {}", plain(v)))
-                .at(span, format!("not {need}"))
-                .help(if positive {
-                    "a length scale or a gust duration is > 0"
-                } else {
-                    "a wind speed or a gust onset is ≥ 0 (the direction says where the wind comes from)"
-                }),
+            Diag::error(
+                "E069",
+                format!("`{what}` must be {need}, found {}", plain(v)),
+            )
+            .at(span, format!("not {need}"))
+            .help(if positive {
+                "a length scale or a gust duration is > 0"
+            } else {
+                "a wind speed or a gust onset is ≥ 0 (the direction says where the wind comes from)"
+            }),
         );
         false
     }
@@ -845,7 +877,11 @@ impl Checker<'_> {
             self.emit(
                 Diag::error("E014", format!("unknown drift model `{}`", c.name.name))
                     .at(c.name.span, "not a drift model")
-                    .help(help_known(&c.name.name, &["gauss_markov"], "the drift models")),
+                    .help(help_known(
+                        &c.name.name,
+                        &["gauss_markov"],
+                        "the drift models",
+                    )),
             );
             return None;
         }
@@ -874,7 +910,10 @@ impl Checker<'_> {
         self.emit(
             Diag::error(
                 "E062",
-                format!("time constant `{what}` must be {need}, found {} s", plain(v)),
+                format!(
+                    "time constant `{what}` must be {need}, found {} s",
+                    plain(v)
+                ),
             )
             .at(span, format!("τ must be {need}"))
             .help(if positive {
@@ -1021,9 +1060,10 @@ impl Checker<'_> {
         let f = self.env_fields("controller", &b.items, &["rate", "delay"], &[], &[]);
         let rate = match f.settings.get("rate") {
             None => Some((PLANT_RATE_HZ, 1)),
-            Some(s) => self
-                .expect_number(s, Kind::SampleRate)
-                .and_then(|v| self.check_controller_rate(v, s.value.span()).map(|k| (v, k))),
+            Some(s) => self.expect_number(s, Kind::SampleRate).and_then(|v| {
+                self.check_controller_rate(v, s.value.span())
+                    .map(|k| (v, k))
+            }),
         };
         let delay = match f.settings.get("delay") {
             None => Some(0),
@@ -1054,13 +1094,19 @@ impl Checker<'_> {
         } else if v < MIN_RATE_HZ {
             "is below 1 Hz".to_string()
         } else {
-            format!("does not divide 1000 Hz (1000 / {} = {})", plain(v), plain(steps))
+            format!(
+                "does not divide 1000 Hz (1000 / {} = {})",
+                plain(v),
+                plain(steps)
+            )
         };
-        let near: Vec<String> = [1000.0, 500.0, 250.0, 200.0, 125.0, 100.0, 50.0, 40.0, 20.0, 10.0]
-            .iter()
-            .filter(|r| (MIN_RATE_HZ..=PLANT_RATE_HZ).contains(&v) || **r >= 100.0)
-            .map(|r| format!("{r}"))
-            .collect();
+        let near: Vec<String> = [
+            1000.0, 500.0, 250.0, 200.0, 125.0, 100.0, 50.0, 40.0, 20.0, 10.0,
+        ]
+        .iter()
+        .filter(|r| (MIN_RATE_HZ..=PLANT_RATE_HZ).contains(&v) || **r >= 100.0)
+        .map(|r| format!("{r}"))
+        .collect();
         self.emit(
             Diag::error("E064", format!("controller rate {} Hz {why}", plain(v)))
                 .at(span, "not a divisor of 1000 Hz")
