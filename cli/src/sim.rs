@@ -118,6 +118,7 @@ impl Run {
 }
 
 /// Why a run could not start.
+#[derive(Debug)]
 pub enum Failure {
     /// Invalid spec: diagnostics to print, exit 1 (or 2 when `io`).
     Spec { rendered: String, io: bool },
