@@ -220,9 +220,10 @@ pub fn record_of(
     };
     let per = |f: &dyn Fn(usize) -> f64| [0, 1, 2, 3].map(|i| zero_if_nan(f(i)));
     let d = &summary.draw;
+    // Landings only: a crash's ground contact is not a touchdown.
     let touchdown = summary
         .touchdown
-        .filter(|t| t.contact && t.along.is_finite() && t.cross.is_finite())
+        .filter(|t| verdict.completed() && t.contact && t.along.is_finite() && t.cross.is_finite())
         .map(|t| Touchdown {
             along_m: t.along,
             cross_m: t.cross,

@@ -55,6 +55,17 @@ pub struct FlightOptions {
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
+    /// Fly in this environment (`environment NAME { … }`, e.g.
+    /// specs/env/realistic.fsmc): one draw of it, chosen by --draw and --seed.
+    #[arg(long, value_name = "FILE")]
+    pub env: Option<PathBuf>,
+    /// Draw index of the environment (as in a campaign's per-flight CSV).
+    #[arg(long, value_name = "K")]
+    pub draw: Option<u64>,
+    /// Fly this plant file's aircraft instead of the spec's own plant (a
+    /// mismatched plant); the controller still uses the spec's.
+    #[arg(long, value_name = "PLANT.fsmc")]
+    pub truth: Option<PathBuf>,
 }
 
 impl FlightOptions {
@@ -70,6 +81,9 @@ impl FlightOptions {
             wind: None,
             out: None,
             json: false,
+            env: None,
+            draw: None,
+            truth: None,
         }
     }
 }
@@ -296,11 +310,16 @@ pub fn fly_spec(spec: &Path, o: &FlightOptions) -> Result<Run, Failure> {
             );
         }
     };
-    let flight = fly_with_progress(&mut controller, &scenario, &limits, Some(&mut progress));
+    let (flight, metrics) = if o.env.is_some() || o.truth.is_some() || o.draw.is_some() {
+        fly_in_environment(&mut controller, &scenario, &model, o)?
+    } else {
+        let flight = fly_with_progress(&mut controller, &scenario, &limits, Some(&mut progress));
+        let metrics = Metrics::of(&flight);
+        (flight, metrics)
+    };
     if shown {
         eprintln!();
     }
-    let metrics = Metrics::of(&flight);
     let held_steps = flight.samples.iter().filter(|s| s.command.held).count();
     Ok(Run {
         spec: spec.to_path_buf(),
@@ -309,6 +328,118 @@ pub fn fly_spec(spec: &Path, o: &FlightOptions) -> Result<Run, Failure> {
         metrics,
         held_steps,
     })
+}
+
+/// Flies one draw of `--env` (and/or the `--truth` aircraft) with
+/// `fsmc_sim::fly_in`, keeping every 1 kHz sample for the trace and plots:
+/// the state is the true one, the command the one in force. A crash or an
+/// infeasible draw ends the flight as a divergence with its reason.
+fn fly_in_environment(
+    controller: &mut Interpreted,
+    scenario: &Scenario,
+    model: &Model,
+    o: &FlightOptions,
+) -> Result<(Flight, Metrics), Failure> {
+    use fsmc_sim::env::{fly_in, Draw, Outcome};
+    use fsmc_sim::scenario::{Divergence, Sample};
+    let env_file = match &o.env {
+        Some(path) => Some(
+            fsmc_dsl::load_environment_file(path)
+                .map_err(|r| Failure::Spec {
+                    rendered: r.render(std::io::stderr().is_terminal()),
+                    io: r.is_io(),
+                })?
+                .environment,
+        ),
+        None if o.draw.is_some() => {
+            return Err(Failure::Usage("--draw needs --env FILE".into()));
+        }
+        None => None,
+    };
+    let truth = match &o.truth {
+        Some(path) => Some(aircraft_of(
+            &fsmc_dsl::load_plant_file(path)
+                .map_err(|r| Failure::Spec {
+                    rendered: r.render(std::io::stderr().is_terminal()),
+                    io: r.is_io(),
+                })?
+                .plant,
+        )),
+        None => None,
+    };
+    let env_file = env_file.unwrap_or_else(fsmc_dsl::environment::Environment::ideal);
+    let env = crate::environment::sim_environment(&env_file, model, truth)
+        .map_err(|e| Failure::Usage(format!("--env: {e}")))?;
+    let draw = Draw::new(
+        &env,
+        &scenario.aircraft,
+        scenario,
+        o.seed,
+        o.draw.unwrap_or(0),
+    );
+    let limits = limits_of(model);
+    let mut samples = Vec::with_capacity(scenario.steps() + 1);
+    let mut observe = |s: &fsmc_sim::env::EnvSample| {
+        samples.push(Sample {
+            t: s.t,
+            x: s.x,
+            state: s.measured,
+            reference: s.reference,
+            command: s.command,
+        })
+    };
+    let summary = fly_in(
+        controller,
+        scenario,
+        &limits,
+        &env,
+        &draw,
+        Some(&mut observe),
+    )
+    .map_err(|e| Failure::Usage(format!("--env: {e}")))?;
+    let diverged = match &summary.outcome {
+        Outcome::Completed => None,
+        Outcome::Crashed {
+            time,
+            position,
+            reason,
+        } => Some(Divergence {
+            time: *time,
+            reason: format!(
+                "crashed: {reason} (north {:.1} m, east {:.1} m)",
+                position[0], position[1]
+            ),
+        }),
+        Outcome::Diverged { time, reason } => Some(Divergence {
+            time: *time,
+            reason: reason.clone(),
+        }),
+        Outcome::Infeasible(i) => Some(Divergence {
+            time: i.from,
+            reason: format!("infeasible draw: {} for {:.1} s", i.reason, i.length),
+        }),
+    };
+    if let Some(t) = summary
+        .touchdown
+        .filter(|t| t.contact && t.along.is_finite())
+    {
+        eprintln!(
+            "touchdown at t = {:.2} s: along {:+.1} m, cross {:+.2} m, sink {:.2} m/s",
+            t.time, t.along, t.cross, t.sink_rate
+        );
+    }
+    let flight = Flight {
+        scenario: scenario.name.clone(),
+        plant: scenario.plant,
+        dt: scenario.dt,
+        duration: scenario.duration,
+        limits,
+        step: scenario.step,
+        samples,
+        defects: summary.defects.clone(),
+        diverged,
+    };
+    Ok((flight, summary.metrics.metrics.clone()))
 }
 
 fn write_outputs(dir: &Path, runs: &[Run]) -> Result<(), Failure> {
