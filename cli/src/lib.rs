@@ -7,6 +7,7 @@ pub mod plant;
 pub mod plot;
 pub mod report;
 pub mod sim;
+pub mod snapshot;
 
 /// Standard output that never panics: a closed pipe (`fsmc … | head`) ends
 /// the process quietly, any other write error exits 2 with a message.

@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use fsmc::{check, gen, plant, sim};
+use fsmc::{check, gen, plant, sim, snapshot};
 
 #[derive(Parser)]
 #[command(
@@ -34,6 +34,8 @@ enum Command {
     Sim(sim::SimArgs),
     /// Fly several specs on the same scenario and print them side by side.
     Compare(sim::CompareArgs),
+    /// Snapshot of a spec for review: generated code (version, hash redacted) and behaviour.
+    Snapshot(snapshot::SnapshotArgs),
 }
 
 fn main() -> ExitCode {
@@ -45,5 +47,6 @@ fn main() -> ExitCode {
         Command::Plant(c) => plant::run(c),
         Command::Sim(a) => sim::run_sim(a),
         Command::Compare(a) => sim::run_compare(a),
+        Command::Snapshot(a) => snapshot::run(a),
     }
 }

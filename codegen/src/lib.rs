@@ -6,7 +6,8 @@
 //! ```
 //! The control law (`docs/model.md` §3) lives in [`lower`] only; both backends
 //! execute its [`Program`] operation for operation, so generated code and the
-//! interpreter agree bit for bit.
+//! interpreter agree bit for bit. [`snapshot`] pins a controller's code and
+//! behaviour for snapshot tests of users' own specs.
 use std::fmt;
 use std::path::{Path, PathBuf};
 
@@ -17,6 +18,7 @@ pub mod fixture;
 pub mod interp;
 pub mod ir;
 pub mod lower;
+pub mod snapshot;
 
 pub use builder::Builder;
 pub use interp::Interpreted;
