@@ -72,6 +72,14 @@ pub const TRIM_ALTITUDE: f64 = 100.0;
 /// the canonical cases have the same bits everywhere.
 pub const TRIM_DIGITS: usize = 9;
 
+/// Loads and checks the spec `rel` of a crate whose manifest directory is
+/// `manifest_dir` (pass `env!("CARGO_MANIFEST_DIR")`), the way
+/// `fsmc_macros::controller!(rel)` does: files read under it, named relative
+/// to it.
+pub fn load_spec(manifest_dir: &std::path::Path, rel: &str) -> Result<Model, SnapshotError> {
+    Ok(fsmc_codegen::load_spec_at(manifest_dir, rel)?)
+}
+
 /// The generated code of `model` as a snapshot: [`snap::code`] with the
 /// default options (version and hash redacted, spec named by its path).
 pub fn code(model: &Model) -> Result<String, SnapshotError> {

@@ -149,9 +149,10 @@ fn replace_word(line: &str, word: &str, by: &str) -> String {
         let before = rest[..i].chars().next_back();
         let mut after = rest[i + word.len()..].chars();
         let next = after.next();
-        let alone = !before.is_some_and(|c| c.is_ascii_alphanumeric() || c == '.')
-            && !next.is_some_and(|c| c.is_ascii_alphanumeric())
-            && !(next == Some('.') && after.next().is_some_and(|c| c.is_ascii_digit()));
+        let joined_before = before.is_some_and(|c| c.is_ascii_alphanumeric() || c == '.');
+        let joined_after = next.is_some_and(|c| c.is_ascii_alphanumeric())
+            || (next == Some('.') && after.next().is_some_and(|c| c.is_ascii_digit()));
+        let alone = !joined_before && !joined_after;
         out.push_str(&rest[..i]);
         out.push_str(if alone { by } else { word });
         rest = &rest[i + word.len()..];
