@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use fsmc::{campaign, check, gen, plant, sim};
+use fsmc::{campaign, check, gen, plant, sim, snapshot};
 
 #[derive(Parser)]
 #[command(
@@ -37,6 +37,8 @@ enum Command {
     /// Monte-Carlo flights of specs in an environment (paired, parallel,
     /// shardable); `campaign merge DIR...` combines shards.
     Campaign(campaign::CampaignArgs),
+    /// Snapshot of a spec for review: generated code (version, hash redacted) and behaviour.
+    Snapshot(snapshot::SnapshotArgs),
 }
 
 fn main() -> ExitCode {
@@ -49,5 +51,6 @@ fn main() -> ExitCode {
         Command::Sim(a) => sim::run_sim(a),
         Command::Compare(a) => sim::run_compare(a),
         Command::Campaign(a) => campaign::run_cli(a),
+        Command::Snapshot(a) => snapshot::run(a),
     }
 }
