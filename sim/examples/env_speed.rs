@@ -112,6 +112,9 @@ fn main() {
                 };
                 simulated += s.metrics.metrics.flown;
                 tracked += s.tracked as usize;
+                if let Outcome::Infeasible(why) = &s.outcome {
+                    println!("  draw {i} infeasible: {}", why.reason);
+                }
                 counts[match s.outcome {
                     Outcome::Completed => 0,
                     Outcome::Crashed { .. } => 1,
@@ -132,6 +135,50 @@ fn main() {
                 counts[3],
             );
         }
+    }
+    // The loop's own cost: a controller that holds the trim (and costs nothing).
+    struct Hold(fsmc_runtime::Command);
+    impl fsmc_runtime::Controller for Hold {
+        fn step(
+            &mut self,
+            _s: &fsmc_runtime::State,
+            _r: &fsmc_runtime::Reference,
+            _dt: f64,
+        ) -> fsmc_runtime::Command {
+            self.0
+        }
+        fn reset(&mut self) {}
+    }
+    let trim = fsmc_sim::FullPlant::new(a).trim(20.0).expect("trims");
+    let mut hold = Hold(fsmc_runtime::Command {
+        thrust: trim.thrust,
+        delta_e: trim.delta_e,
+        delta_t: trim.delta_t,
+        ..Default::default()
+    });
+    let sc = {
+        let mut s = Scenario::helix_wide(a).expect("helix-wide trims");
+        s.duration = 20.0;
+        s
+    };
+    let mut no_ground = realistic();
+    no_ground.ground = None;
+    no_ground.feasibility = None;
+    for (env_name, env) in [("ideal", Environment::ideal()), ("realistic", no_ground)] {
+        let started = Instant::now();
+        let mut simulated = 0.0;
+        for i in 0..flights {
+            let d = Draw::new(&env, &a, &sc, 1, i);
+            simulated += fly_in(&mut hold, &sc, &lim, &env, &d, None)
+                .map(|s| s.metrics.metrics.flown)
+                .unwrap_or(0.0);
+        }
+        let wall = started.elapsed().as_secs_f64();
+        println!(
+            "{env_name:9} trim hold, 20 s straight: {:6.0} simulated s per s ({:.2} µs per plant step)",
+            simulated / wall,
+            1e3 / (simulated / wall)
+        );
     }
     println!("peak RSS at end: {:?} kB", peak_rss_kb());
 }

@@ -89,10 +89,10 @@ pub struct Touchdown {
     /// Place (north, east) [m].
     pub position: [f64; 2],
     /// Along- and cross-track error from the planned point [m] (along
-    /// positive beyond it, cross positive right of the course); `NaN` in a
+    /// positive beyond it, cross positive right of the course); `None` in a
     /// scenario that does not land.
-    pub along: f64,
-    pub cross: f64,
+    pub along: Option<f64>,
+    pub cross: Option<f64>,
     /// Sink rate (down positive) [m/s].
     pub sink_rate: f64,
     /// Ground speed [m/s].
@@ -150,9 +150,9 @@ impl Ground {
             Some(l) => {
                 let (s, c) = l.course.sin_cos();
                 let d = [position[0] - l.point[0], position[1] - l.point[1]];
-                (d[0] * c + d[1] * s, -d[0] * s + d[1] * c)
+                (Some(d[0] * c + d[1] * s), Some(-d[0] * s + d[1] * c))
             }
-            None => (f64::NAN, f64::NAN),
+            None => (None, None),
         };
         Touchdown {
             time,
@@ -179,15 +179,16 @@ impl Ground {
                 t.sink_rate, self.max_sink_rate
             ));
         }
-        if t.along.is_nan()
-            || t.cross.is_nan()
-            || t.along.abs() > self.half_length
-            || t.cross.abs() > self.half_width
+        let (along, cross) = (t.along.unwrap_or(f64::NAN), t.cross.unwrap_or(f64::NAN));
+        if along.is_nan()
+            || cross.is_nan()
+            || along.abs() > self.half_length
+            || cross.abs() > self.half_width
         {
             return Some(format!(
                 "touched down off the runway: {:.1} m along, {:.1} m across the planned point \
                  (runway ±{} m × ±{} m)",
-                t.along, t.cross, self.half_length, self.half_width
+                along, cross, self.half_length, self.half_width
             ));
         }
         None
@@ -230,7 +231,7 @@ mod tests {
             .contact(1.0, &x0, 1.001, &x1, [20.0, 0.0, 0.5], Some(&l))
             .unwrap();
         assert!((td.time - 1.0005).abs() < 1e-12);
-        assert!((td.along + 0.99).abs() < 1e-9 && td.cross.abs() < 1e-12);
+        assert!((td.along.unwrap() + 0.99).abs() < 1e-9 && td.cross.unwrap().abs() < 1e-12);
         assert!(g.crash_reason(&td, Some(&l)).is_none());
         assert!(g.crash_reason(&td, None).is_some());
         let hard = g

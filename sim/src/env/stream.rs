@@ -27,7 +27,7 @@ struct Series {
     sum_sq: f64,
     max_abs: f64,
     saturated: usize,
-    window: VecDeque<f64>,
+    window: SignWindow,
     window_len: usize,
     last_sign: f64,
     changes: usize,
@@ -46,7 +46,7 @@ impl Series {
             sum_sq: 0.0,
             max_abs: 0.0,
             saturated: 0,
-            window: VecDeque::with_capacity(window_len + 1),
+            window: SignWindow::new(window_len),
             window_len,
             last_sign: 0.0,
             changes: 0,
@@ -69,14 +69,7 @@ impl Series {
             self.saturated += 1;
         }
         if self.window_len > 0 {
-            if self.window.len() == self.window_len {
-                self.window.pop_front();
-            }
-            self.window.push_back(u);
-            let mean = self.window.iter().sum::<f64>() / self.window.len() as f64;
-            let r = u - mean;
-            if r.abs() > self.eps {
-                let s = r.signum();
+            if let Some(s) = self.window.push(u, self.eps) {
                 if self.last_sign != 0.0 && s != self.last_sign {
                     self.changes += 1;
                 }
@@ -112,6 +105,91 @@ impl Series {
             max_abs: self.max_abs,
             limit_abs: self.lo.abs().max(self.hi.abs()),
         }
+    }
+}
+
+/// The trailing window of the sign-change rate. The batch definition sums
+/// the window oldest first at every sample; that sum is needed only when it
+/// decides something, so a running sum (recomputed exactly once per window
+/// length) answers with a rigorous error bound, and the exact ordered sum is
+/// taken only when the bound cannot decide: same result, bit for bit, at
+/// about one addition per sample instead of fifty.
+#[derive(Clone, Debug)]
+struct SignWindow {
+    buf: Vec<f64>,
+    head: usize,
+    len: usize,
+    running: f64,
+    since_exact: usize,
+    /// Largest |u| ever pushed (a bound on every value in the window).
+    abs_max: f64,
+}
+
+impl SignWindow {
+    fn new(cap: usize) -> SignWindow {
+        SignWindow {
+            buf: vec![0.0; cap.max(1)],
+            head: 0,
+            len: 0,
+            running: 0.0,
+            since_exact: 0,
+            abs_max: 0.0,
+        }
+    }
+
+    /// The window's sum in the batch order (oldest first).
+    fn exact_sum(&self) -> f64 {
+        let cap = self.buf.len();
+        if self.len < cap {
+            self.buf[..self.len].iter().sum::<f64>()
+        } else {
+            self.buf[self.head..]
+                .iter()
+                .chain(&self.buf[..self.head])
+                .sum::<f64>()
+        }
+    }
+
+    /// Pushes `u`; the sign of `u − mean(window)` when it lies outside the
+    /// deadband `eps`, else `None` (as [`crate::metrics::sign_change_rate`]).
+    #[inline]
+    fn push(&mut self, u: f64, eps: f64) -> Option<f64> {
+        let cap = self.buf.len();
+        if self.len == cap {
+            self.running -= self.buf[self.head];
+        } else {
+            self.len += 1;
+        }
+        self.buf[self.head] = u;
+        self.head = (self.head + 1) % cap;
+        self.running += u;
+        self.abs_max = self.abs_max.max(u.abs());
+        self.since_exact += 1;
+        if self.since_exact >= cap {
+            self.running = self.exact_sum();
+            self.since_exact = 0;
+        }
+        let n = self.len as f64;
+        // |running − exact| ≤ (the ≤ 2·cap roundings since the last exact
+        // sum, each ≤ ε (cap + 1) max|u|) + (the exact sum's own ≤ cap
+        // roundings) < 8 cap² ε max|u|; then the division and subtraction.
+        let c = cap as f64;
+        let m = self.running / n;
+        let r = u - m;
+        let err = 8.0 * c * c * f64::EPSILON * self.abs_max / n
+            + 4.0 * f64::EPSILON * (u.abs() + m.abs())
+            + f64::MIN_POSITIVE;
+        if err.is_finite() && r.is_finite() {
+            let a = r.abs();
+            if a - eps > err {
+                return Some(r.signum());
+            }
+            if eps - a > err {
+                return None;
+            }
+        }
+        let r = u - self.exact_sum() / n;
+        (r.abs() > eps || r.is_nan()).then(|| r.signum())
     }
 }
 
@@ -319,6 +397,66 @@ impl MetricsStream {
                     c as f64 / n
                 }
             }),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::env::rng::Rng;
+    use crate::metrics::sign_change_rate;
+
+    fn streamed_changes(u: &[f64], window: usize, eps: f64) -> usize {
+        let mut s = Series::new([-1.0, 1.0], window);
+        s.eps = eps;
+        for &v in u {
+            s.push(v);
+        }
+        s.changes
+    }
+
+    /// The fast sign window decides exactly as the batch definition, on
+    /// sequences built to sit on the deadband's edge, constant, chattering,
+    /// large and tiny, and with non-finite values.
+    #[test]
+    fn sign_window_equals_batch() {
+        let mut rng = Rng::new(3);
+        let mut cases: Vec<Vec<f64>> = vec![
+            vec![0.3; 500],
+            (0..500)
+                .map(|k| if k % 2 == 0 { 0.5 } else { -0.5 })
+                .collect(),
+            (0..500).map(|k| 1e-9 * (k % 7) as f64).collect(),
+            (0..500)
+                .map(|k| 0.1 + 1e-9 * ((k * 37) % 11) as f64 / 5.0)
+                .collect(),
+            (0..2000).map(|_| 270.0 * rng.unit()).collect(),
+            (0..2000)
+                .map(|k| 1e6 * (k as f64 * 0.01).sin() + rng.gauss())
+                .collect(),
+            (0..500)
+                .map(|k| if k == 200 { f64::NAN } else { (k as f64).cos() })
+                .collect(),
+            (0..500)
+                .map(|k| if k == 100 { f64::INFINITY } else { 0.2 })
+                .collect(),
+        ];
+        // Values whose residual lands within a few ulps of the deadband.
+        let eps = 1e-9;
+        cases.push(
+            (0..1000)
+                .map(|k| 0.7 + if k % 3 == 0 { eps * 1.5 } else { 0.0 })
+                .collect(),
+        );
+        for (i, u) in cases.iter().enumerate() {
+            for window in [1, 2, 50] {
+                for e in [1e-9, 1e-12, 0.01] {
+                    let batch = sign_change_rate(u, window, 1.0, e);
+                    let stream = streamed_changes(u, window, e) as f64;
+                    assert_eq!(batch, stream, "case {i}, window {window}, eps {e}");
+                }
+            }
         }
     }
 }
