@@ -59,7 +59,9 @@ fn fsmc_tnl_ideal_and_touchdown() {
     let td = s.touchdown.expect("tnl reports its touchdown");
     eprintln!("{:?}\n{td:?}", s.outcome);
     assert_eq!(s.outcome, Outcome::Completed, "{td:?}");
-    assert!(td.along.unwrap().abs() < 150.0 && td.cross.unwrap().abs() < 15.0 && td.sink_rate < 2.0);
+    assert!(
+        td.along.unwrap().abs() < 150.0 && td.cross.unwrap().abs() < 15.0 && td.sink_rate < 2.0
+    );
     assert!(td.time > 80.0);
 }
 
