@@ -8,7 +8,6 @@
 //!
 //! Prints flights/s, simulated-seconds per wall-second, the outcome counts,
 //! and the process's peak resident memory (VmHWM, Linux) before and after.
-use std::f64::consts::FRAC_PI_4;
 use std::time::Instant;
 
 use fsmc_codegen::Interpreted;
@@ -24,39 +23,7 @@ fn peak_rss_kb() -> Option<u64> {
 
 /// The "realistic" environment (docs/environment.md).
 fn realistic() -> Environment {
-    Environment {
-        truth: Truth::Perturbed(Perturbation {
-            aero: 0.2,
-            aero_zero: 0.0,
-            mass: 0.1,
-            inertia: 0.1,
-        }),
-        actuators: Actuators::uniform(0.02, 5.0, 0.1),
-        sensors: Sensors {
-            position: SensorGroup::noise(0.5),
-            velocity: SensorGroup::noise(0.2),
-            attitude: SensorGroup::noise(0.5f64.to_radians()),
-            rates: SensorGroup::noise(1f64.to_radians()),
-            airspeed: SensorGroup::noise(0.2),
-            air_angles: SensorGroup::noise(0.5f64.to_radians()),
-            position_drift: None,
-        },
-        timing: Timing {
-            rate_hz: 200,
-            delay: false,
-        },
-        wind: Wind {
-            speed: [0.0, 3.0],
-            direction: WindDirection::Headwind {
-                half_width: FRAC_PI_4,
-            },
-        },
-        turbulence: Some(Dryden::LIGHT),
-        gusts: vec![],
-        ground: Some(Ground::RUNWAY),
-        feasibility: Some(Feasibility::aerosonde()),
-        tracking_threshold: 2.0,
-    }
+    Environment::realistic()
 }
 
 fn main() {

@@ -1,8 +1,6 @@
 //! Shipped specs (through the interpreter) in environments: the ideal world
 //! reproduces `fly`, tnl's touchdown is reported, and a realistic draw flies
 //! to a verdict.
-use std::f64::consts::FRAC_PI_4;
-
 use fsmc_codegen::Interpreted;
 use fsmc_sim::env::*;
 use fsmc_sim::scenario::{fly, ActuatorLimits, PlantKind, Scenario};
@@ -71,39 +69,7 @@ fn fsmc_tnl_ideal_and_touchdown() {
 fn realistic_draw_flies_to_a_verdict() {
     let a = Aircraft::aerosonde();
     let lim = ActuatorLimits::thesis();
-    let env = Environment {
-        truth: Truth::Perturbed(Perturbation {
-            aero: 0.2,
-            aero_zero: 0.0,
-            mass: 0.1,
-            inertia: 0.1,
-        }),
-        actuators: Actuators::uniform(0.02, 5.0, 0.1),
-        sensors: Sensors {
-            position: SensorGroup::noise(0.5),
-            velocity: SensorGroup::noise(0.2),
-            attitude: SensorGroup::noise(0.5f64.to_radians()),
-            rates: SensorGroup::noise(1f64.to_radians()),
-            airspeed: SensorGroup::noise(0.2),
-            air_angles: SensorGroup::noise(0.5f64.to_radians()),
-            position_drift: None,
-        },
-        timing: Timing {
-            rate_hz: 200,
-            delay: false,
-        },
-        wind: Wind {
-            speed: [0.0, 3.0],
-            direction: WindDirection::Headwind {
-                half_width: FRAC_PI_4,
-            },
-        },
-        turbulence: Some(Dryden::LIGHT),
-        gusts: vec![],
-        ground: Some(Ground::RUNWAY),
-        feasibility: Some(Feasibility::aerosonde()),
-        tracking_threshold: 2.0,
-    };
+    let env = Environment::realistic();
     let sc = Scenario::tnl(a, PlantKind::Full);
     let d = Draw::new(&env, &a, &sc, 1, 0);
     let mut c = controller("aerosonde_fsmc");

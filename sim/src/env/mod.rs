@@ -200,6 +200,65 @@ impl Environment {
         }
     }
 
+    /// The issue's **realistic** world: aero coefficients ±20 %, mass and
+    /// inertia ±10 %; steady wind 0–3 m/s (tnl: within ±45° of a headwind)
+    /// plus Dryden light; sensors σ 0.5 m position, 0.2 m/s velocity, 0.5°
+    /// attitude, 1°/s rates, 0.2 m/s Va, 0.5° α/β; surfaces τ = 0.02 s and
+    /// 5 rad/s, motor τ = 0.1 s; controller 200 Hz; the runway; the
+    /// feasibility test with the Aerosonde specs' α envelope (a caller with
+    /// a spec sets its own). The shipped `realistic` environment file is
+    /// meant to convert to exactly this.
+    pub fn realistic() -> Environment {
+        Environment {
+            truth: Truth::Perturbed(Perturbation {
+                aero: 0.2,
+                aero_zero: 0.0,
+                mass: 0.1,
+                inertia: 0.1,
+            }),
+            actuators: Actuators::uniform(0.02, 5.0, 0.1),
+            sensors: Sensors {
+                position: SensorGroup::noise(0.5),
+                velocity: SensorGroup::noise(0.2),
+                attitude: SensorGroup::noise(0.5f64.to_radians()),
+                rates: SensorGroup::noise(1f64.to_radians()),
+                airspeed: SensorGroup::noise(0.2),
+                air_angles: SensorGroup::noise(0.5f64.to_radians()),
+                position_drift: None,
+            },
+            timing: Timing {
+                rate_hz: 200,
+                delay: false,
+            },
+            wind: Wind {
+                speed: [0.0, 3.0],
+                direction: WindDirection::Headwind {
+                    half_width: std::f64::consts::FRAC_PI_4,
+                },
+            },
+            turbulence: Some(Dryden::LIGHT),
+            gusts: Vec::new(),
+            ground: Some(Ground::RUNWAY),
+            feasibility: Some(Feasibility::aerosonde()),
+            tracking_threshold: TRACKING_THRESHOLD,
+        }
+    }
+
+    /// The issue's **severe** world: [`Environment::realistic`] with steady
+    /// wind 0–5 m/s, Dryden moderate, surfaces τ = 0.05 s and 3 rad/s, and
+    /// the controller at 100 Hz with a one-sample delay.
+    pub fn severe() -> Environment {
+        let mut e = Environment::realistic();
+        e.wind.speed = [0.0, 5.0];
+        e.turbulence = Some(Dryden::MODERATE);
+        e.actuators = Actuators::uniform(0.05, 3.0, 0.1);
+        e.timing = Timing {
+            rate_hz: 100,
+            delay: true,
+        };
+        e
+    }
+
     /// True when any model acts on the air (wind, turbulence, gusts).
     pub fn has_air(&self) -> bool {
         self.wind.speed[1] > 0.0 || self.turbulence.is_some() || !self.gusts.is_empty()

@@ -429,39 +429,11 @@ fn controller_rate_hold_and_delay() {
 }
 
 fn realistic() -> Environment {
-    Environment {
-        truth: Truth::Perturbed(Perturbation {
-            aero: 0.2,
-            aero_zero: 0.0,
-            mass: 0.1,
-            inertia: 0.1,
-        }),
-        actuators: Actuators::uniform(0.02, 5.0, 0.1),
-        sensors: Sensors {
-            position: SensorGroup::noise(0.5),
-            velocity: SensorGroup::noise(0.2),
-            attitude: SensorGroup::noise(0.5f64.to_radians()),
-            rates: SensorGroup::noise(1f64.to_radians()),
-            airspeed: SensorGroup::noise(0.2),
-            air_angles: SensorGroup::noise(0.5f64.to_radians()),
-            position_drift: None,
-        },
-        timing: Timing {
-            rate_hz: 200,
-            delay: false,
-        },
-        wind: Wind {
-            speed: [0.0, 3.0],
-            direction: WindDirection::Headwind {
-                half_width: std::f64::consts::FRAC_PI_4,
-            },
-        },
-        turbulence: Some(Dryden::LIGHT),
-        gusts: vec![],
-        ground: Some(Ground::RUNWAY),
-        feasibility: Some(Feasibility::aerosonde()),
-        tracking_threshold: 2.0,
-    }
+    let e = Environment::realistic();
+    e.validate().unwrap();
+    Environment::severe().validate().unwrap();
+    assert_eq!(Environment::severe().timing.rate_hz, 100);
+    e
 }
 
 /// Same seed and index: the same draw and the same flight. Other indices
