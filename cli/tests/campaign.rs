@@ -247,3 +247,60 @@ fn bad_arguments_exit_2_with_a_message() {
     let out = fsmc(&["campaign", "merge", "/nonexistent-dir"]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn a_campaign_flight_is_flown_again_by_its_fly_again_command() {
+    let dir = tmp("again");
+    let mut a = args(2);
+    a.duration = None;
+    a.scenario = "helix-wide".into();
+    a.out = Some(dir.clone());
+    let (result, _) = run_campaign(&a, false).unwrap();
+    let record = result
+        .records
+        .iter()
+        .find(|r| r.spec == 0 && r.draw == 1)
+        .unwrap();
+    let csv = std::fs::read_to_string(dir.join("flights.csv")).unwrap();
+    let row = csv
+        .lines()
+        .find(|l| l.starts_with("5,1,aerosonde_fsmc,"))
+        .unwrap();
+    let command = row.rsplit(',').next().unwrap();
+    let words: Vec<&str> = command.split(' ').collect();
+    assert_eq!(words[..2], ["fsmc", "sim"], "{command}");
+    let mut argv = words[1..].to_vec();
+    argv.push("--json");
+    let out = fsmc(&argv);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout)
+        .unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&out.stderr)));
+    assert_eq!(v["rms_m"].as_f64(), record.rms_m, "{command}");
+    assert_eq!(v["flown_s"].as_f64(), Some(record.flown_s));
+    assert_eq!(
+        out.status.code(),
+        Some(if record.verdict.completed() { 0 } else { 1 })
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+
+    // The ideal environment is today's flight; --draw needs --env.
+    let plain = fsmc(&[
+        "sim",
+        "specs/aerosonde_fsmc.fsmc",
+        "--scenario",
+        "step",
+        "--json",
+    ]);
+    let ideal = fsmc(&[
+        "sim",
+        "specs/aerosonde_fsmc.fsmc",
+        "--scenario",
+        "step",
+        "--env",
+        "specs/env/ideal.fsmc",
+        "--json",
+    ]);
+    assert_eq!(plain.stdout, ideal.stdout);
+    let out = fsmc(&["sim", "specs/aerosonde_fsmc.fsmc", "--draw", "3"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--draw needs --env"));
+}
