@@ -154,27 +154,43 @@ fn zero_if_nan(v: f64) -> f64 {
     }
 }
 
-/// The leading words of a reason, up to the first word with a digit or a
-/// sign ("position error 1234 m > 1000 m" → "position error"): reasons are
-/// counted by kind, their numbers stay in `detail`.
+/// The kind of a reason, for counting (its numbers stay in `detail`): the
+/// leading words up to the first word with a digit or a sign ("position
+/// error 1234 m > 1000 m" → "position error"; else those after the first
+/// colon), with a parenthesised phrase without digits if there is one
+/// ("… (below the stall-limited airspeed)").
 pub fn reason_kind(message: &str) -> String {
-    let mut words: Vec<&str> = message
-        .split([' ', ','])
-        .filter(|w| !w.is_empty())
-        .take_while(|w| w.chars().all(|c| c.is_alphabetic() || c == '-' || c == '_'))
-        .collect();
-    while words.len() > 1
-        && matches!(
+    let leading = |text: &str| {
+        let mut words: Vec<&str> = text
+            .split([' ', ','])
+            .filter(|w| !w.is_empty())
+            .take_while(|w| w.chars().all(|c| c.is_alphabetic() || c == '-' || c == '_'))
+            .collect();
+        while matches!(
             words.last(),
-            Some(&("at" | "of" | "by" | "to" | "from" | "with" | "in" | "for" | "is" | "than"))
-        )
-    {
-        words.pop();
-    }
-    if words.is_empty() {
-        message.to_string()
-    } else {
+            Some(
+                &("at" | "of" | "by" | "to" | "from" | "with" | "in" | "for" | "is" | "than" | "t")
+            )
+        ) {
+            words.pop();
+        }
         words.join(" ")
+    };
+    let kind = leading(message);
+    let phrase = message
+        .split('(')
+        .skip(1)
+        .filter_map(|s| s.split_once(')').map(|(inner, _)| inner.trim()))
+        .filter(|inner| !inner.is_empty() && !inner.chars().any(|c| c.is_ascii_digit()))
+        .last();
+    match (kind.is_empty(), phrase) {
+        (false, Some(p)) => format!("{kind} ({p})"),
+        (true, Some(p)) => p.to_string(),
+        (false, None) => kind,
+        (true, None) => match message.split_once(':') {
+            Some((_, rest)) if !leading(rest).is_empty() => leading(rest),
+            _ => message.to_string(),
+        },
     }
 }
 
@@ -212,10 +228,7 @@ pub fn record_of(
         Outcome::Infeasible(i) => (
             Verdict::Infeasible,
             Some(reason_kind(&i.reason)),
-            Some(format!(
-                "{} for {:.1} s from t = {:.1} s",
-                i.reason, i.length, i.from
-            )),
+            Some(i.reason.clone()),
         ),
     };
     let per = |f: &dyn Fn(usize) -> f64| [0, 1, 2, 3].map(|i| zero_if_nan(f(i)));
@@ -302,5 +315,17 @@ mod tests {
         assert_eq!(reason_kind("non-finite state"), "non-finite state");
         assert_eq!(reason_kind("42"), "42");
         assert_eq!(reason_kind("hit the ground at 12 m/s"), "hit the ground");
+        assert_eq!(
+            reason_kind("from t = 0.0 s for 3.0 s: needs 124 N of lift (below the stall-limited airspeed) for 3 s"),
+            "below the stall-limited airspeed"
+        );
+        assert_eq!(
+            reason_kind("from t = 0.0 s: thrust beyond 270 N"),
+            "thrust beyond"
+        );
+        assert_eq!(
+            reason_kind("hit the ground at (1.0, 2.0) m (this scenario does not land)"),
+            "hit the ground (this scenario does not land)"
+        );
     }
 }
