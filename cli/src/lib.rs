@@ -1,12 +1,16 @@
 //! The `fsmc` command as a library: each module is one subcommand group, so
 //! integration tests (the closed-loop bounds, the README's results table)
 //! exercise exactly what the binary runs.
+pub mod campaign;
+pub mod campaign_plot;
 pub mod check;
+pub mod environment;
 pub mod gen;
 pub mod plant;
 pub mod plot;
 pub mod report;
 pub mod sim;
+pub mod snapshot;
 pub mod tune;
 
 /// Standard output that never panics: a closed pipe (`fsmc … | head`) ends

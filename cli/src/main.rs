@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use fsmc::{check, gen, plant, sim, tune};
+use fsmc::{campaign, check, gen, plant, sim, snapshot, tune};
 
 #[derive(Parser)]
 #[command(
@@ -34,6 +34,11 @@ enum Command {
     Sim(sim::SimArgs),
     /// Fly several specs on the same scenario and print them side by side.
     Compare(sim::CompareArgs),
+    /// Monte-Carlo flights of specs in an environment (paired, parallel,
+    /// shardable); `campaign merge DIR...` combines shards.
+    Campaign(campaign::CampaignArgs),
+    /// Snapshot of a spec for review: generated code (version, hash redacted) and behaviour.
+    Snapshot(snapshot::SnapshotArgs),
     /// Search a spec's slopes, gains and widths for the best objective (CMA-ES).
     Tune(tune::TuneArgs),
 }
@@ -47,6 +52,8 @@ fn main() -> ExitCode {
         Command::Plant(c) => plant::run(c),
         Command::Sim(a) => sim::run_sim(a),
         Command::Compare(a) => sim::run_compare(a),
+        Command::Campaign(a) => campaign::run_cli(a),
+        Command::Snapshot(a) => snapshot::run(a),
         Command::Tune(a) => tune::run(a),
     }
 }

@@ -37,7 +37,17 @@ fn shipped_specs_check_with_a_summary() {
     );
     assert!(stdout.contains("⇒ k < 0  ✓ k = -2 rad"), "{stdout}");
     assert!(stdout.contains("tanh(eps 1 m/s)"), "{stdout}");
-    // The FSMC's rule base is exactly sat: a warning, not an error.
+    // The FSMC's rule base is exactly sat, acknowledged with `allow W002`:
+    // the shipped specs check clean.
+    let stderr = text(&out.stderr);
+    assert!(stderr.is_empty(), "{stderr}");
+}
+
+#[test]
+fn lint_is_a_warning_not_an_error() {
+    // The same rule base without `allow W002`: a warning, exit 0.
+    let out = fsmc(&["check", "dsl/tests/golden/W002_fuzzy_is_sat.fsmc"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
     let stderr = text(&out.stderr);
     assert!(stderr.contains("warning[W002]"), "{stderr}");
     assert!(
@@ -125,4 +135,37 @@ fn plant_files_check_on_their_own() {
     ]);
     assert_eq!(out.status.code(), Some(1));
     assert!(text(&out.stderr).contains("error[E051]"));
+}
+
+#[test]
+fn environment_files_check_on_their_own() {
+    let out = fsmc(&[
+        "check",
+        "specs/env/ideal.fsmc",
+        "specs/env/realistic.fsmc",
+        "specs/env/severe.fsmc",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    assert!(
+        stdout.contains("specs/env/realistic.fsmc: environment realistic ✓"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("controller: 100 Hz (every 10 plant steps), delay 1 sample(s)"),
+        "{stdout}"
+    );
+    let out = fsmc(&["check", "dsl/tests/golden/many_errors_env.fsmc"]);
+    assert_eq!(out.status.code(), Some(1));
+    let stderr = text(&out.stderr);
+    assert!(
+        stderr.contains("error[E064]") && stderr.contains("error[E060]"),
+        "{stderr}"
+    );
+    assert_eq!(
+        fsmc(&["fmt", "--check", "specs/env/severe.fsmc"])
+            .status
+            .code(),
+        Some(0)
+    );
 }

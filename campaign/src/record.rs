@@ -1,0 +1,331 @@
+//! One small record per flight: the verdict, the scalar metrics and the draw
+//! that was flown — never per-step samples.
+use serde::{Deserialize, Serialize};
+
+use fsmc_sim::{
+    env::{perturb::AERO_NAMES, Outcome, PlantFactors},
+    FlightSummary, PlantKind,
+};
+
+/// How a flight ended, in order of precedence.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Verdict {
+    /// Flown to the end with RMS e_tr ≤ the campaign's threshold.
+    Tracked,
+    /// Flown to the end, RMS e_tr above the threshold.
+    Untracked,
+    /// Hit the ground (the flight ends there).
+    Crashed,
+    /// Stopped early: non-finite or absurd state (docs/scenarios.md).
+    Diverged,
+    /// The draw makes the reference physically unflyable; not flown to a
+    /// verdict and counted apart, never among failures or successes.
+    Infeasible,
+}
+
+impl Verdict {
+    pub fn name(self) -> &'static str {
+        match self {
+            Verdict::Tracked => "tracked",
+            Verdict::Untracked => "untracked",
+            Verdict::Crashed => "crashed",
+            Verdict::Diverged => "diverged",
+            Verdict::Infeasible => "infeasible",
+        }
+    }
+
+    /// Flown to the scheduled end (tracked or not).
+    pub fn completed(self) -> bool {
+        matches!(self, Verdict::Tracked | Verdict::Untracked)
+    }
+}
+
+/// The draw a flight flew: what the per-flight CSV and the scatter plots show.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct DrawInfo {
+    /// Mean wind, NED [m/s].
+    pub wind_ned: [f64; 3],
+    /// Trim angle of attack of the flown (true) plant at 20 m/s [rad]; `None`
+    /// when it has no trim.
+    pub trim_alpha_rad: Option<f64>,
+    /// Perturbation factors, named by [`crate::Header::factor_names`].
+    pub factors: Vec<f64>,
+}
+
+impl DrawInfo {
+    /// Horizontal-and-vertical mean wind speed [m/s].
+    pub fn wind_speed(&self) -> f64 {
+        let w = self.wind_ned;
+        (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt()
+    }
+}
+
+/// Where and how a `tnl` flight met the runway.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Touchdown {
+    /// Along-track position error at contact [m] (positive: long).
+    pub along_m: f64,
+    /// Cross-track position error at contact [m].
+    pub cross_m: f64,
+    /// Sink rate at contact [m/s].
+    pub sink_m_s: f64,
+}
+
+/// One flight of a campaign.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FlightRecord {
+    /// Index into [`crate::Header::specs`].
+    pub spec: u32,
+    /// Index into [`crate::Header::scenarios`].
+    pub scenario: u32,
+    /// Draw (flight) index: the same draw for every spec.
+    pub draw: u64,
+    pub verdict: Verdict,
+    /// Short reason for crashed, diverged and infeasible flights, counted
+    /// apart in the report (e.g. "altitude", "stall-limited airspeed").
+    pub reason: Option<String>,
+    /// The full message (with its numbers).
+    pub detail: Option<String>,
+    /// Simulated time flown [s].
+    pub flown_s: f64,
+    /// RMS e_tr over the flown part [m] (`None`: not finite or not flown).
+    pub rms_m: Option<f64>,
+    pub max_e_tr_m: Option<f64>,
+    /// Chattering index [1/s] of the commands, [`Actuator::ALL`] order.
+    pub chattering_command: [f64; 4],
+    /// Chattering index [1/s] of the actuator positions (what the plant saw).
+    pub chattering_position: [f64; 4],
+    /// Fraction of steps with the command at a limit.
+    pub saturation_fraction: [f64; 4],
+    /// Fraction of steps with the actuator moving at its rate limit.
+    pub rate_limited_fraction: [f64; 4],
+    pub touchdown: Option<Touchdown>,
+    /// Steps whose command was beyond a limit, and steps at which the
+    /// controller held its last command (an input it refused): a flight with
+    /// either is counted `defective` in the report, whatever its verdict.
+    pub limit_violations: u64,
+    pub held_steps: u64,
+    pub draw_info: DrawInfo,
+}
+
+impl FlightRecord {
+    /// A draw that could not be flown at all (e.g. its aircraft has no trim).
+    pub fn infeasible(
+        (spec, scenario, draw): (u32, u32, u64),
+        reason: &str,
+        detail: &str,
+    ) -> FlightRecord {
+        FlightRecord {
+            spec,
+            scenario,
+            draw,
+            verdict: Verdict::Infeasible,
+            reason: Some(reason.to_string()),
+            detail: Some(detail.to_string()),
+            flown_s: 0.0,
+            rms_m: None,
+            max_e_tr_m: None,
+            chattering_command: [0.0; 4],
+            chattering_position: [0.0; 4],
+            saturation_fraction: [0.0; 4],
+            rate_limited_fraction: [0.0; 4],
+            touchdown: None,
+            limit_violations: 0,
+            held_steps: 0,
+            draw_info: DrawInfo::default(),
+        }
+    }
+
+    pub fn defective(&self) -> bool {
+        self.limit_violations > 0 || self.held_steps > 0
+    }
+}
+
+fn finite(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
+}
+
+fn zero_if_nan(v: f64) -> f64 {
+    if v.is_finite() {
+        v
+    } else {
+        0.0
+    }
+}
+
+/// The kind of a reason, for counting (its numbers stay in `detail`): the
+/// leading words up to the first word with a digit or a sign ("position
+/// error 1234 m > 1000 m" → "position error"; else those after the first
+/// colon), with a parenthesised phrase without digits if there is one
+/// ("… (below the stall-limited airspeed)").
+pub fn reason_kind(message: &str) -> String {
+    let leading = |text: &str| {
+        let mut words: Vec<&str> = text
+            .split([' ', ','])
+            .filter(|w| !w.is_empty())
+            .take_while(|w| w.chars().all(|c| c.is_alphabetic() || c == '-' || c == '_'))
+            .collect();
+        while matches!(
+            words.last(),
+            Some(
+                &("at" | "of" | "by" | "to" | "from" | "with" | "in" | "for" | "is" | "than" | "t")
+            )
+        ) {
+            words.pop();
+        }
+        words.join(" ")
+    };
+    let kind = leading(message);
+    let phrase = message
+        .split('(')
+        .skip(1)
+        .filter_map(|s| s.split_once(')').map(|(inner, _)| inner.trim()))
+        .filter(|inner| !inner.is_empty() && !inner.chars().any(|c| c.is_ascii_digit()))
+        .last();
+    match (kind.is_empty(), phrase) {
+        (false, Some(p)) => format!("{kind} ({p})"),
+        (true, Some(p)) => p.to_string(),
+        (false, None) => kind,
+        (true, None) => match message.split_once(':') {
+            Some((_, rest)) if !leading(rest).is_empty() => leading(rest),
+            _ => message.to_string(),
+        },
+    }
+}
+
+/// The record of a flight flown by [`fsmc_sim::fly_in`]: its outcome,
+/// streaming metrics, touchdown and draw. `held_steps` counts the controller
+/// samples at which it held its last command (the caller observes them).
+pub fn record_of(
+    (spec, scenario, draw): (u32, u32, u64),
+    summary: &FlightSummary,
+    held_steps: u64,
+    factor_names: &[String],
+) -> FlightRecord {
+    let m = &summary.metrics.metrics;
+    let rms = finite(m.rms);
+    let (verdict, reason, detail) = match &summary.outcome {
+        Outcome::Completed if summary.tracked && rms.is_some() => (Verdict::Tracked, None, None),
+        Outcome::Completed => (Verdict::Untracked, None, None),
+        Outcome::Crashed {
+            time,
+            position,
+            reason,
+        } => (
+            Verdict::Crashed,
+            Some(reason_kind(reason)),
+            Some(format!(
+                "{reason} at t = {time:.3} s, north {:.1} m, east {:.1} m",
+                position[0], position[1]
+            )),
+        ),
+        Outcome::Diverged { time, reason } => (
+            Verdict::Diverged,
+            Some(reason_kind(reason)),
+            Some(format!("{reason} at t = {time:.3} s")),
+        ),
+        Outcome::Infeasible(i) => (
+            Verdict::Infeasible,
+            Some(reason_kind(&i.reason)),
+            Some(i.reason.clone()),
+        ),
+    };
+    let per = |f: &dyn Fn(usize) -> f64| [0, 1, 2, 3].map(|i| zero_if_nan(f(i)));
+    let d = &summary.draw;
+    // Landings only: a crash's ground contact is not a touchdown.
+    let touchdown = summary
+        .touchdown
+        .filter(|t| verdict.completed() && t.contact && t.along.is_finite() && t.cross.is_finite())
+        .map(|t| Touchdown {
+            along_m: t.along,
+            cross_m: t.cross,
+            sink_m_s: t.sink_rate,
+        });
+    FlightRecord {
+        spec,
+        scenario,
+        draw,
+        verdict,
+        reason,
+        detail,
+        flown_s: m.flown,
+        rms_m: rms,
+        max_e_tr_m: finite(m.max_e_tr),
+        chattering_command: per(&|i| m.actuators[i].chattering_index),
+        chattering_position: per(&|i| summary.metrics.positions[i].chattering_index),
+        saturation_fraction: per(&|i| m.actuators[i].saturation_fraction),
+        rate_limited_fraction: per(&|i| summary.metrics.rate_limited_fraction[i]),
+        touchdown,
+        limit_violations: m.limit_violations as u64,
+        held_steps,
+        draw_info: DrawInfo {
+            wind_ned: d.wind_ned,
+            trim_alpha_rad: if summary.plant == PlantKind::Full {
+                d.trim_alpha()
+            } else {
+                None
+            },
+            factors: factors_of(d.factors.as_ref(), factor_names),
+        },
+    }
+}
+
+/// The perturbation factors a campaign lists per flight, by name: `mass`,
+/// `jx`, `jy`, `jz`, `jxz`, and one per aerodynamic coefficient.
+pub fn factor_names() -> Vec<String> {
+    let mut names: Vec<String> = ["mass", "jx", "jy", "jz", "jxz"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    names.extend(AERO_NAMES.iter().map(|s| s.to_string()));
+    names
+}
+
+/// The draw's factors in [`factor_names`] order (1 for an unperturbed draw);
+/// an aerodynamic coefficient drawn additively shows its factor (1).
+fn factors_of(f: Option<&PlantFactors>, names: &[String]) -> Vec<f64> {
+    if names.is_empty() {
+        return Vec::new();
+    }
+    match f {
+        None => vec![1.0; names.len()],
+        Some(f) => {
+            let mut v = vec![f.mass];
+            v.extend(f.inertia);
+            v.extend(f.aero);
+            v.truncate(names.len());
+            v
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reasons_are_counted_by_kind() {
+        assert_eq!(
+            reason_kind("position error 1234 m > 1000 m"),
+            "position error"
+        );
+        assert_eq!(reason_kind("altitude -120 m, far below ground"), "altitude");
+        assert_eq!(reason_kind("body rate > 100 rad/s"), "body rate");
+        assert_eq!(reason_kind("non-finite state"), "non-finite state");
+        assert_eq!(reason_kind("42"), "42");
+        assert_eq!(reason_kind("hit the ground at 12 m/s"), "hit the ground");
+        assert_eq!(
+            reason_kind("from t = 0.0 s for 3.0 s: needs 124 N of lift (below the stall-limited airspeed) for 3 s"),
+            "below the stall-limited airspeed"
+        );
+        assert_eq!(
+            reason_kind("from t = 0.0 s: thrust beyond 270 N"),
+            "thrust beyond"
+        );
+        assert_eq!(
+            reason_kind("hit the ground at (1.0, 2.0) m (this scenario does not land)"),
+            "hit the ground (this scenario does not land)"
+        );
+    }
+}
