@@ -236,11 +236,16 @@ pub fn record_of(
     // Landings only: a crash's ground contact is not a touchdown.
     let touchdown = summary
         .touchdown
-        .filter(|t| verdict.completed() && t.contact && t.along.is_finite() && t.cross.is_finite())
-        .map(|t| Touchdown {
-            along_m: t.along,
-            cross_m: t.cross,
-            sink_m_s: t.sink_rate,
+        .filter(|t| verdict.completed() && t.contact)
+        .and_then(|t| match (t.along, t.cross) {
+            (Some(along), Some(cross)) if along.is_finite() && cross.is_finite() => {
+                Some(Touchdown {
+                    along_m: along,
+                    cross_m: cross,
+                    sink_m_s: t.sink_rate,
+                })
+            }
+            _ => None,
         });
     FlightRecord {
         spec,
