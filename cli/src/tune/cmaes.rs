@@ -62,7 +62,8 @@ impl Cmaes {
         let d_sigma = 1.0 + 2.0 * (((mu_eff - 1.0) / (nf + 1.0)).sqrt() - 1.0).max(0.0) + c_sigma;
         let c_c = (4.0 + mu_eff / nf) / (nf + 4.0 + 2.0 * mu_eff / nf);
         let c_1 = 2.0 / ((nf + 1.3).powi(2) + mu_eff);
-        let c_mu = (1.0 - c_1).min(2.0 * (mu_eff - 2.0 + 1.0 / mu_eff) / ((nf + 2.0).powi(2) + mu_eff));
+        let c_mu =
+            (1.0 - c_1).min(2.0 * (mu_eff - 2.0 + 1.0 / mu_eff) / ((nf + 2.0).powi(2) + mu_eff));
         let chi_n = nf.sqrt() * (1.0 - 1.0 / (4.0 * nf) + 1.0 / (21.0 * nf * nf));
         let mut mean = DVector::from_vec(mean);
         if mean.is_empty() {
@@ -210,7 +211,12 @@ impl Cmaes {
 mod tests {
     use super::*;
 
-    fn run(f: impl Fn(&[f64]) -> f64, x0: Vec<f64>, generations: usize, seed: u64) -> (f64, Vec<f64>) {
+    fn run(
+        f: impl Fn(&[f64]) -> f64,
+        x0: Vec<f64>,
+        generations: usize,
+        seed: u64,
+    ) -> (f64, Vec<f64>) {
         let mut es = Cmaes::new(x0, 0.5, -10.0, 10.0, seed);
         let mut best = (f64::INFINITY, vec![]);
         for _ in 0..generations {
@@ -239,7 +245,10 @@ mod tests {
             (0..n)
                 .map(|i| {
                     let r: f64 = (0..n)
-                        .map(|j| ((i * 7 + j * 3) % 5) as f64 * 0.2 - 0.4 + if i == j { 1.0 } else { 0.0 })
+                        .map(|j| {
+                            ((i * 7 + j * 3) % 5) as f64 * 0.2 - 0.4
+                                + if i == j { 1.0 } else { 0.0 }
+                        })
                         .zip(x)
                         .map(|(r, xj)| r * (xj - 1.0))
                         .sum();
@@ -282,6 +291,9 @@ mod tests {
         }
         let mean = s / n as f64;
         let var = s2 / n as f64 - mean * mean;
-        assert!(mean.abs() < 0.01 && (var - 1.0).abs() < 0.01, "{mean} {var}");
+        assert!(
+            mean.abs() < 0.01 && (var - 1.0).abs() < 0.01,
+            "{mean} {var}"
+        );
     }
 }

@@ -101,7 +101,11 @@ pub fn parse_budget(text: &str) -> Result<Duration, String> {
         "ms" => 1e-3,
         "m" | "min" => 60.0,
         "h" => 3600.0,
-        u => return Err(format!("--budget `{text}`: unknown unit `{u}` (use ms, s, m or h)")),
+        u => {
+            return Err(format!(
+                "--budget `{text}`: unknown unit `{u}` (use ms, s, m or h)"
+            ))
+        }
     };
     let secs = v * scale;
     if !(secs.is_finite() && secs > 0.0) {
@@ -141,14 +145,20 @@ pub fn tune(args: &TuneArgs) -> Result<Outcome, (String, u8)> {
         return Err(usage("--threads must be at least 1".into()));
     }
     if !(args.max_rms.is_finite() && args.max_rms > 0.0) {
-        return Err(usage("--max-rms must be a positive number of metres".into()));
+        return Err(usage(
+            "--max-rms must be a positive number of metres".into(),
+        ));
     }
     if args.env.is_some() && (args.flights == 0 || args.validation_flights == 0) {
-        return Err(usage("--flights and --validation-flights must be at least 1".into()));
+        return Err(usage(
+            "--flights and --validation-flights must be at least 1".into(),
+        ));
     }
     if let Some(d) = args.max_duration {
         if !(d.is_finite() && d > 0.0) {
-            return Err(usage("--max-duration must be a positive number of seconds".into()));
+            return Err(usage(
+                "--max-duration must be a positive number of seconds".into(),
+            ));
         }
     }
     for s in &args.scenario {
@@ -178,7 +188,9 @@ pub fn tune(args: &TuneArgs) -> Result<Outcome, (String, u8)> {
     }
     let out = args.out.clone().unwrap_or_else(|| default_out(&args.spec));
     if out == args.spec {
-        return Err(usage("--out is the input spec; write the tuned spec elsewhere".into()));
+        return Err(usage(
+            "--out is the input spec; write the tuned spec elsewhere".into(),
+        ));
     }
     let threads = args.threads.unwrap_or_else(|| {
         std::thread::available_parallelism()
@@ -248,8 +260,15 @@ pub fn tune(args: &TuneArgs) -> Result<Outcome, (String, u8)> {
         es.tell(&xs, &costs);
         if improved {
             let values = values_of(&params, &best.1);
-            write_spec(&args.spec, &out, &text, &params, &values, &header(args, &start, &best.0, es.generation()))
-                .map_err(|e| (e, 2))?;
+            write_spec(
+                &args.spec,
+                &out,
+                &text,
+                &params,
+                &values,
+                &header(args, &start, &best.0, es.generation()),
+            )
+            .map_err(|e| (e, 2))?;
         }
         let line = format!(
             "generation {:>4}  evaluations {:>6}  best {:.5} (start {:.5})  sigma {:.3}  {:.0}/{:.0} s",
@@ -272,7 +291,8 @@ pub fn tune(args: &TuneArgs) -> Result<Outcome, (String, u8)> {
     }
     let values = values_of(&params, &best.1);
     let head = header(args, &start, &best.0, es.generation());
-    let written = write_spec(&args.spec, &out, &text, &params, &values, &head).map_err(|e| (e, 2))?;
+    let written =
+        write_spec(&args.spec, &out, &text, &params, &values, &head).map_err(|e| (e, 2))?;
     let validation = objective.campaign.as_ref().map(|_| {
         let seed = holdout_seed(args.seed);
         let tuned_text = params::rewrite(&text, &params, &values);
@@ -357,7 +377,8 @@ fn write_spec(
     };
     let full = format!("{head}\n{rest}");
     if !to_dir.as_os_str().is_empty() {
-        std::fs::create_dir_all(to_dir).map_err(|e| format!("cannot create {}: {e}", to_dir.display()))?;
+        std::fs::create_dir_all(to_dir)
+            .map_err(|e| format!("cannot create {}: {e}", to_dir.display()))?;
     }
     let tmp = out.with_extension("fsmc.tmp");
     std::fs::write(&tmp, &full)
@@ -379,7 +400,9 @@ fn repoint_include(text: &str, from_dir: &Path, to_dir: &Path) -> String {
         return text.to_string();
     };
     for item in &file.items {
-        let fsmc_dsl::ast::Item::Controller(c) = item else { continue };
+        let fsmc_dsl::ast::Item::Controller(c) = item else {
+            continue;
+        };
         for s in &c.sections {
             if let fsmc_dsl::ast::Section::PlantInclude(inc) = s {
                 let span = &text[inc.span.start..inc.span.end];
@@ -387,12 +410,7 @@ fn repoint_include(text: &str, from_dir: &Path, to_dir: &Path) -> String {
                 if let Some(at) = span.find(&quoted) {
                     let new = objective::moved_include(&inc.path, from_dir, to_dir);
                     let abs = inc.span.start + at;
-                    return format!(
-                        "{}\"{}\"{}",
-                        &text[..abs],
-                        new,
-                        &text[abs + quoted.len()..]
-                    );
+                    return format!("{}\"{}\"{}", &text[..abs], new, &text[abs + quoted.len()..]);
                 }
             }
         }
@@ -478,13 +496,21 @@ pub fn report(o: &Outcome) -> String {
     ));
     s.push_str(&format!(
         "objective {:.5} -> {:.5}   (mean over scenarios of RMS/threshold + {} x sum CI + sum saturated; \
-         diverged >= 100; defects +{})\n",
+         diverged >= 100; defects +{}{})\n",
         o.start.cost,
         o.best.cost,
         objective::CHATTER_WEIGHT,
-        objective::DEFECT_COST
+        objective::DEFECT_COST,
+        if o.start.campaign.is_some() {
+            "; plus campaign 10 x (1 - tracked fraction) + p95 RMS/threshold"
+        } else {
+            ""
+        }
     ));
-    s.push_str(&format!("{:<32} {:>12} {:>12}\n", "parameter", "start", "tuned"));
+    s.push_str(&format!(
+        "{:<32} {:>12} {:>12}\n",
+        "parameter", "start", "tuned"
+    ));
     for (p, v) in o.params.iter().zip(&o.best_values) {
         s.push_str(&format!(
             "{:<32} {:>12} {:>12}\n",
@@ -516,18 +542,21 @@ pub fn report(o: &Outcome) -> String {
             status(b)
         ));
     }
-    let campaign_line = |what: &str, e: &Evaluation| match &e.campaign {
+    let campaign_line = |what: &str, e: &Evaluation| {
+        match &e.campaign {
         Some(c) => format!(
-            "{what:<22} tracked {:>5.1} % ({}/{}), crashed {}, diverged {}, infeasible {}, p95 RMS {}\n",
+            "{what:<22} tracked {:>5.1} % ({}/{}), not tracked {}, crashed {}, diverged {}, infeasible {}, p95 RMS {}\n",
             100.0 * c.tracked_fraction,
             c.tracked,
             c.flights,
+            c.flights.saturating_sub(c.tracked + c.crashed + c.diverged + c.infeasible),
             c.crashed,
             c.diverged,
             c.infeasible,
             c.p95_rms_m.map(|v| format!("{v:.3} m")).unwrap_or_else(|| "failed".into())
         ),
         None => String::new(),
+    }
     };
     if o.start.campaign.is_some() {
         s.push_str("search campaign (the draws every candidate flew):\n");
@@ -547,7 +576,10 @@ pub fn run(args: TuneArgs) -> ExitCode {
     match tune(&args) {
         Ok(o) => {
             if args.json {
-                crate::outln!("{}", serde_json::to_string_pretty(&outcome_json(&o, &args)).unwrap_or_default());
+                crate::outln!(
+                    "{}",
+                    serde_json::to_string_pretty(&outcome_json(&o, &args)).unwrap_or_default()
+                );
             } else {
                 crate::out!("{}", report(&o));
             }

@@ -194,8 +194,8 @@ impl Objective {
             .overall;
         let fraction = s.tracked_fraction.unwrap_or(0.0);
         let p95 = s.rms_m.p95;
-        let cost = 10.0 * (1.0 - fraction)
-            + p95.map(|v| (v / self.threshold).min(10.0)).unwrap_or(10.0);
+        let cost =
+            10.0 * (1.0 - fraction) + p95.map(|v| (v / self.threshold).min(10.0)).unwrap_or(10.0);
         Ok(CampaignScore {
             flights: s.flights,
             tracked: s.tracked,
@@ -361,7 +361,10 @@ mod tests {
             moved_include("p.fsmc", &root.join("specs"), &root.join("out/deep")),
             "../../specs/p.fsmc"
         );
-        assert_eq!(moved_include("p.fsmc", &root.join("specs"), &root.join("specs")), "p.fsmc");
+        assert_eq!(
+            moved_include("p.fsmc", &root.join("specs"), &root.join("specs")),
+            "p.fsmc"
+        );
         std::fs::remove_dir_all(&root).ok();
     }
 }

@@ -128,7 +128,11 @@ pub fn select(all: &[Param], list: Option<&str>) -> Result<Vec<Param>, String> {
     let Some(list) = list else {
         return Ok(all.to_vec());
     };
-    let selectors: Vec<&str> = list.split(',').map(str::trim).filter(|s| !s.is_empty()).collect();
+    let selectors: Vec<&str> = list
+        .split(',')
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .collect();
     if selectors.is_empty() {
         return Err("--params is empty".into());
     }
@@ -255,7 +259,14 @@ mod tests {
         let names: Vec<&str> = s.iter().map(|p| p.name.as_str()).collect();
         assert_eq!(
             names,
-            ["x.slope", "roll.slope", "roll.gain", "roll.sat", "yaw.gain", "yaw.eps"]
+            [
+                "x.slope",
+                "roll.slope",
+                "roll.gain",
+                "roll.sat",
+                "yaw.gain",
+                "yaw.eps"
+            ]
         );
         let e = select(&p, Some("slope,bogus")).unwrap_err();
         assert!(e.contains("`bogus`") && e.contains("x.slope"), "{e}");
