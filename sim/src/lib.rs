@@ -7,6 +7,8 @@
 pub mod csv;
 pub mod design;
 pub mod disturbance;
+pub mod feasibility;
+pub mod fmt;
 pub mod metrics;
 pub mod plant;
 pub mod replay;

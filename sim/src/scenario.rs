@@ -230,14 +230,16 @@ impl Scenario {
         let duration = trajectory.duration();
         if duration.is_nan() || duration < 2.0 * DT {
             return Err(ScenarioError::BadTrajectory(format!(
-                "duration {duration} s is shorter than two control steps ({} s)",
+                "duration {} s is shorter than two control steps ({} s)",
+                crate::fmt::num(duration),
                 2.0 * DT
             )));
         }
         if duration > MAX_DURATION {
             return Err(ScenarioError::BadTrajectory(format!(
-                "duration {duration} s is longer than the {MAX_DURATION} s a flight may last \
-                 (every 1 kHz step is kept for the metrics)"
+                "duration {} s is longer than the {MAX_DURATION} s a flight may last \
+                 (every 1 kHz step is kept for the metrics)",
+                crate::fmt::num(duration)
             )));
         }
         let r0 = trajectory.reference(0.0);

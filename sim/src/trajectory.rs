@@ -437,6 +437,42 @@ pub struct CsvTrajectory {
     t0: f64,
     duration: f64,
     axes: [Piecewise; 3],
+    /// Knot times relative to `t0` and their file lines.
+    knots: Vec<crate::feasibility::Knot>,
+}
+
+/// Largest |north|, |east| a trajectory may hold [m] (1000 km: 600 s at
+/// 80 m/s is 48 km).
+pub const MAX_HORIZONTAL: f64 = 1e6;
+/// Altitude range a trajectory may hold [m]: from the depth at which a flight
+/// is abandoned to 100 km (the plant's air density is constant).
+pub const H_RANGE: (f64, f64) = (-100.0, 1e5);
+/// Largest |velocity| component [m/s] and |acceleration| component [m/s²].
+pub const MAX_SPEED: f64 = 1e3;
+pub const MAX_ACCELERATION: f64 = 1e3;
+
+/// Checks every value of `column` against `[lo, hi]`, naming the row.
+fn require_range(
+    table: &crate::csv::Table,
+    column: &str,
+    values: &[f64],
+    (lo, hi): (f64, f64),
+    unit: &str,
+) -> Result<(), crate::csv::CsvError> {
+    use crate::fmt::num;
+    match values.iter().position(|v| !(lo..=hi).contains(v)) {
+        Some(i) => Err(crate::csv::CsvError::at(
+            table.line(i),
+            column,
+            format!(
+                "{} {unit} is beyond any physical range for this plant ({} .. {} {unit})",
+                num(values[i]),
+                num(lo),
+                num(hi)
+            ),
+        )),
+        None => Ok(()),
+    }
 }
 
 impl CsvTrajectory {
@@ -479,6 +515,20 @@ impl CsvTrajectory {
         if t.len() < 2 {
             return Err(CsvError::general("a trajectory needs at least 2 rows"));
         }
+        let h = MAX_HORIZONTAL;
+        require_range(&table, "north", &pos[0], (-h, h), "m")?;
+        require_range(&table, "east", &pos[1], (-h, h), "m")?;
+        require_range(&table, "h", &pos[2], H_RANGE, "m")?;
+        for (group, names, bound, unit) in [
+            (&vel, ["vn", "ve", "vh"], MAX_SPEED, "m/s"),
+            (&acc, ["an", "ae", "ah"], MAX_ACCELERATION, "m/s²"),
+        ] {
+            if let Some(g) = group {
+                for (v, name) in g.iter().zip(names) {
+                    require_range(&table, name, v, (-bound, bound), unit)?;
+                }
+            }
+        }
         let axes = [0, 1, 2].map(|i| match (&vel, &acc) {
             (None, _) => Piecewise::natural_spline(&t, &pos[i]),
             (Some(v), Some(a)) => Piecewise::quintic_hermite(&t, &pos[i], &v[i], &a[i]),
@@ -488,11 +538,26 @@ impl CsvTrajectory {
                 Piecewise::quintic_hermite(&t, &pos[i], &v[i], &a)
             }
         });
+        let knots = t
+            .iter()
+            .enumerate()
+            .map(|(i, &tk)| crate::feasibility::Knot {
+                t: tk - t[0],
+                line: table.line(i),
+            })
+            .collect();
         Ok(CsvTrajectory {
             t0: t[0],
             duration: t[t.len() - 1] - t[0],
             axes,
+            knots,
         })
+    }
+
+    /// The file's rows as knots (time from the start, file line), for
+    /// messages that name a row.
+    pub fn knots(&self) -> &[crate::feasibility::Knot] {
+        &self.knots
     }
 
     /// Reads and parses a file.
