@@ -9,6 +9,9 @@ use fsmc_sim::{
 };
 use serde_json::{json, Value};
 
+use fsmc_sim::fmt::num as num_sig;
+use plotters::style::RGBColor;
+
 use crate::{plot, sim::Run};
 
 /// Names of the actuators in JSON and tables, in `Actuator::ALL` order.
@@ -48,7 +51,40 @@ pub fn verdict(run: &Run) -> String {
             run.held_steps
         );
     }
-    "ok".into()
+    let window = if f.step.is_some() {
+        " once settled"
+    } else {
+        ""
+    };
+    match run.tracking_rms() {
+        None => format!(
+            "not tracked: the step never settled (2 %; RMS e_tr {} m)",
+            num_sig(run.metrics.rms)
+        ),
+        Some(rms) if rms <= run.max_rms => format!(
+            "tracked: RMS e_tr{window} {} m ≤ {} m",
+            num_sig(rms),
+            num_sig(run.max_rms)
+        ),
+        Some(rms) => format!(
+            "not tracked: RMS e_tr{window} {} m > {} m (--max-rms)",
+            num_sig(rms),
+            num_sig(run.max_rms)
+        ),
+    }
+}
+
+/// The one-word status of the table: tracked, NOT TRACKED, DIVERGED, DEFECT.
+pub fn status(run: &Run) -> &'static str {
+    if run.flight.diverged.is_some() {
+        "DIVERGED"
+    } else if !run.flew_clean() {
+        "DEFECT"
+    } else if run.tracked() {
+        "tracked"
+    } else {
+        "NOT TRACKED"
+    }
 }
 
 fn settling(m: &Metrics) -> Value {
@@ -89,6 +125,8 @@ pub fn run_json(run: &Run, first: Option<&Run>) -> Value {
         "samples": m.samples,
         "completed": m.completed,
         "ok": run.ok(),
+        "tracked": run.tracked(),
+        "max_rms_m": run.max_rms,
         "verdict": verdict(run),
         "mste_m2": m.mste,
         "rms_m": m.rms,
@@ -155,18 +193,7 @@ pub fn table(runs: &[Run]) -> String {
     };
     let each = |g: &dyn Fn(&Run) -> String| runs.iter().map(g).collect::<Vec<_>>();
     row("", each(&|r| r.label()));
-    row(
-        "status",
-        each(&|r| {
-            if r.ok() {
-                "ok".into()
-            } else if r.flight.diverged.is_some() {
-                "DIVERGED".into()
-            } else {
-                "DEFECT".into()
-            }
-        }),
-    );
+    row("status", each(&|r| status(r).into()));
     row("flown [s]", each(&|r| num(r.metrics.flown, 2)));
     row("RMS e_tr [m]", each(&|r| num(r.metrics.rms, 4)));
     row("MSTE [m²]", each(&|r| num(r.metrics.mste, 5)));
@@ -265,149 +292,294 @@ pub fn trace_csv(run: &Run) -> String {
     out
 }
 
-/// Writes trace.csv, metrics.json and the four figures into `dir`.
+/// Writes trace.csv, metrics.json and the figures of one run into `dir`.
 pub fn write_run(dir: &Path, run: &Run) -> Result<(), Box<dyn std::error::Error>> {
     std::fs::write(dir.join("trace.csv"), trace_csv(run))?;
     std::fs::write(
         dir.join("metrics.json"),
         serde_json::to_string_pretty(&run_json(run, None))? + "\n",
     )?;
-    let trace: Vec<_> = run.flight.trace_100hz().collect();
-    let t: Vec<f64> = trace.iter().map(|s| s.t).collect();
-    let title = |what: &str| {
-        format!(
-            "{} — {} ({} plant): {what}",
-            run.label(),
-            run.flight.scenario,
-            plant_name(run.flight.plant)
-        )
+    write_figures(dir, &[run], &[run.label()])
+}
+
+/// Writes the figures of every run overlaid into `dir` (`compare --out`).
+pub fn write_overlay(
+    dir: &Path,
+    runs: &[Run],
+    labels: &[String],
+) -> Result<(), Box<dyn std::error::Error>> {
+    let runs: Vec<&Run> = runs.iter().collect();
+    write_figures(dir, &runs, labels)
+}
+
+/// The environment of a flight, for titles.
+pub fn environment(run: &Run) -> String {
+    run.environment.clone()
+}
+
+/// path, position, attitude, actuators and airdata figures of `runs` (one
+/// run: its own figures; several: overlaid, one colour each).
+fn write_figures(
+    dir: &Path,
+    runs: &[&Run],
+    labels: &[String],
+) -> Result<(), Box<dyn std::error::Error>> {
+    let Some(first) = runs.first() else {
+        return Ok(());
     };
-    let col = |f: &dyn Fn(&fsmc_sim::scenario::Sample) -> f64| {
-        trace.iter().map(|s| f(s)).collect::<Vec<f64>>()
+    let single = runs.len() == 1;
+    let f = &first.flight;
+    let what = format!("{}, {} plant", f.scenario, plant_name(f.plant));
+    let title = |figure: &str| {
+        if single {
+            format!("{} — {what}: {figure}", labels[0])
+        } else {
+            format!("{} — {what}: {figure}", labels.join(" vs "))
+        }
     };
-    let pair = |label: &str, unit: &str, flown: Vec<f64>, reference: Vec<f64>| plot::Panel {
-        title: label.into(),
-        y_label: unit.into(),
-        series: vec![
-            plot::Series {
-                label: "flown".into(),
-                y: flown,
-                dashed: false,
-            },
-            plot::Series {
-                label: "reference".into(),
-                y: reference,
-                dashed: true,
-            },
-        ],
+    let subtitle = if single {
+        format!("{} · {}", verdict(first), environment(first))
+    } else {
+        let each: Vec<String> = runs
+            .iter()
+            .zip(labels)
+            .map(|(r, l)| format!("{l}: {} (RMS {} m)", status(r), num_sig(r.metrics.rms)))
+            .collect();
+        format!("{} · {}", each.join(" · "), environment(first))
+    };
+    let traces: Vec<Vec<&fsmc_sim::scenario::Sample>> = runs
+        .iter()
+        .map(|r| r.flight.trace_100hz().collect())
+        .collect();
+    let times: Vec<Vec<f64>> = traces
+        .iter()
+        .map(|tr| tr.iter().map(|s| s.t).collect())
+        .collect();
+    let pen = |i: usize| plot::Pen::flown(i);
+    let mut legend = vec![plot::Entry {
+        label: "reference".into(),
+        pen: plot::Pen::reference(),
+    }];
+    for (i, l) in labels.iter().enumerate() {
+        legend.push(plot::Entry {
+            label: if single { "flown".into() } else { l.clone() },
+            pen: pen(i),
+        });
+    }
+    let entries = || {
+        legend
+            .iter()
+            .map(|e| plot::Entry {
+                label: e.label.clone(),
+                pen: e.pen,
+            })
+            .collect::<Vec<_>>()
+    };
+    type Get<'a> = &'a dyn Fn(&fsmc_sim::scenario::Sample) -> f64;
+    let col = |i: usize, g: Get| traces[i].iter().map(|s| g(s)).collect::<Vec<f64>>();
+    // A panel: the first run's reference (the path is the same for all)
+    // dashed, then every run's flown line on top.
+    let tracked = |y_label: &str, flown: Get, reference: Option<Get>| plot::Panel {
+        y_label: y_label.into(),
+        series: reference
+            .map(|r| plot::Series {
+                x: times[0].clone(),
+                y: col(0, r),
+                pen: plot::Pen::reference(),
+            })
+            .into_iter()
+            .chain((0..runs.len()).map(|i| plot::Series {
+                x: times[i].clone(),
+                y: col(i, flown),
+                pen: pen(i),
+            }))
+            .collect(),
         limits: vec![],
     };
+    // A panel whose reference is each run's own (attitude references differ
+    // per controller): thin dashes in the run's colour.
+    let own_reference = |y_label: &str, flown: Get, reference: Get| plot::Panel {
+        y_label: y_label.into(),
+        series: (0..runs.len())
+            .map(|i| plot::Series {
+                x: times[i].clone(),
+                y: col(i, reference),
+                pen: plot::Pen {
+                    width: 1,
+                    dashed: true,
+                    ..pen(i)
+                },
+            })
+            .chain((0..runs.len()).map(|i| plot::Series {
+                x: times[i].clone(),
+                y: col(i, flown),
+                pen: pen(i),
+            }))
+            .collect(),
+        limits: vec![],
+    };
+    let figure = |name: &str, panels: Vec<plot::Panel>, legend: Vec<plot::Entry>| {
+        plot::write_figure(
+            &dir.join(name),
+            &plot::Figure {
+                title: title(match name {
+                    "position" => "position tracking",
+                    "attitude" => "attitude tracking",
+                    "actuators" => "actuator commands and limits",
+                    _ => "air data and envelope",
+                }),
+                subtitle: subtitle.clone(),
+                x_label: "time t [s]".into(),
+                legend,
+                panels,
+            },
+        )
+    };
+
+    // Path: top view and altitude profile.
+    let neh = |s: &fsmc_sim::scenario::Sample| [s.x[0], s.x[1], -s.x[2]];
+    let ref_neh = |s: &fsmc_sim::scenario::Sample| {
+        let p = s.reference.position;
+        [p[0], p[1], -p[2]]
+    };
+    let mut tracks = vec![plot::Track {
+        points: traces[0].iter().map(|s| ref_neh(s)).collect(),
+        pen: plot::Pen::reference(),
+    }];
+    for (i, tr) in traces.iter().enumerate() {
+        tracks.push(plot::Track {
+            points: tr.iter().map(|s| neh(s)).collect(),
+            pen: pen(i),
+        });
+    }
     plot::write_path(
         &dir.join("path"),
         &plot::PathFigure {
-            title: title("3-D path"),
-            flown: trace.iter().map(|s| [s.x[0], s.x[1], -s.x[2]]).collect(),
-            reference: trace
-                .iter()
-                .map(|s| {
-                    [
-                        s.reference.position[0],
-                        s.reference.position[1],
-                        -s.reference.position[2],
-                    ]
-                })
-                .collect(),
+            title: title("flight path"),
+            subtitle: subtitle.clone(),
+            legend: entries(),
+            tracks,
         },
     )?;
-    let e_tr = col(&|s| fsmc_sim::metrics::e_tr(&[s.x[0], s.x[1], s.x[2]], &s.reference.position));
-    plot::write_figure(
-        &dir.join("position"),
-        &plot::Figure {
-            title: title("position tracking"),
-            t: t.clone(),
-            panels: vec![
-                pair(
-                    "north",
-                    "m",
-                    col(&|s| s.x[0]),
-                    col(&|s| s.reference.position[0]),
-                ),
-                pair(
-                    "east",
-                    "m",
-                    col(&|s| s.x[1]),
-                    col(&|s| s.reference.position[1]),
-                ),
-                pair(
-                    "altitude h",
-                    "m",
-                    col(&|s| -s.x[2]),
-                    col(&|s| -s.reference.position[2]),
-                ),
-                plot::Panel {
-                    title: "tracking error e_tr".into(),
-                    y_label: "m".into(),
-                    series: vec![plot::Series {
-                        label: "e_tr".into(),
-                        y: e_tr,
-                        dashed: false,
-                    }],
-                    limits: vec![],
-                },
-            ],
-        },
+
+    let e_tr = |s: &fsmc_sim::scenario::Sample| {
+        fsmc_sim::metrics::e_tr(&[s.x[0], s.x[1], s.x[2]], &s.reference.position)
+    };
+    figure(
+        "position",
+        vec![
+            tracked("north [m]", &|s| s.x[0], Some(&|s| s.reference.position[0])),
+            tracked("east [m]", &|s| s.x[1], Some(&|s| s.reference.position[1])),
+            tracked(
+                "altitude h [m]",
+                &|s| -s.x[2],
+                Some(&|s| -s.reference.position[2]),
+            ),
+            tracked("tracking error e_tr [m]", &e_tr, None),
+        ],
+        entries(),
     )?;
     let deg = 180.0 / std::f64::consts::PI;
-    plot::write_figure(
-        &dir.join("attitude"),
-        &plot::Figure {
-            title: title("attitude tracking"),
-            t: t.clone(),
-            panels: vec![
-                pair(
-                    "roll φ",
-                    "deg",
-                    col(&|s| s.x[6] * deg),
-                    col(&|s| s.command.attitude_reference[0] * deg),
-                ),
-                pair(
-                    "pitch θ",
-                    "deg",
-                    col(&|s| s.x[7] * deg),
-                    col(&|s| s.command.attitude_reference[1] * deg),
-                ),
-                pair(
-                    "yaw ψ",
-                    "deg",
-                    col(&|s| s.x[8] * deg),
-                    col(&|s| s.command.attitude_reference[2] * deg),
-                ),
-            ],
-        },
+    let mut attitude_legend = entries();
+    attitude_legend[0].label = "attitude reference (each controller's own)".into();
+    figure(
+        "attitude",
+        vec![
+            own_reference("roll φ [deg]", &|s| s.x[6] * deg, &|s| {
+                s.command.attitude_reference[0] * deg
+            }),
+            own_reference("pitch θ [deg]", &|s| s.x[7] * deg, &|s| {
+                s.command.attitude_reference[1] * deg
+            }),
+            own_reference("yaw ψ [deg]", &|s| s.x[8] * deg, &|s| {
+                s.command.attitude_reference[2] * deg
+            }),
+        ],
+        attitude_legend,
     )?;
-    let limits = run.flight.limits.ranges();
-    let actuator = |i: usize, label: &str, unit: &str| plot::Panel {
-        title: label.into(),
-        y_label: unit.into(),
-        series: vec![plot::Series {
-            label: label.into(),
-            y: col(&|s| Actuator::ALL[i].of(&s.command)),
-            dashed: false,
-        }],
-        limits: limits[i].to_vec(),
+    let limits = first.flight.limits.ranges();
+    let command = |y_label: &str, g: Get, lim: Vec<f64>| plot::Panel {
+        y_label: y_label.into(),
+        series: (0..runs.len())
+            .map(|i| plot::Series {
+                x: times[i].clone(),
+                y: col(i, g),
+                pen: plot::Pen { width: 1, ..pen(i) },
+            })
+            .collect(),
+        limits: lim,
     };
-    plot::write_figure(
-        &dir.join("actuators"),
-        &plot::Figure {
-            title: title("actuator commands and limits"),
-            t,
-            panels: vec![
-                actuator(0, "thrust U1", "N"),
-                actuator(1, "aileron δa", "rad"),
-                actuator(2, "elevator δe", "rad"),
-                actuator(3, "rudder δr", "rad"),
-            ],
+    let mut actuator_legend: Vec<plot::Entry> = entries().into_iter().skip(1).collect();
+    actuator_legend.push(plot::Entry {
+        label: "limit".into(),
+        pen: plot::Pen {
+            color: RGBColor(150, 150, 150),
+            width: 1,
+            dashed: true,
         },
-    )?;
+    });
+    let mut panels = vec![command(
+        "thrust U1 [N]",
+        &|s| Actuator::Thrust.of(&s.command),
+        limits[0].to_vec(),
+    )];
+    if f.plant == PlantKind::Full {
+        panels.push(command(
+            "throttle δt [-]",
+            &|s| s.command.delta_t,
+            vec![0.0, 1.0],
+        ));
+    }
+    panels.extend([
+        command(
+            "aileron δa [rad]",
+            &|s| s.command.delta_a,
+            limits[1].to_vec(),
+        ),
+        command(
+            "elevator δe [rad]",
+            &|s| s.command.delta_e,
+            limits[2].to_vec(),
+        ),
+        command(
+            "rudder δr [rad]",
+            &|s| s.command.delta_r,
+            limits[3].to_vec(),
+        ),
+    ]);
+    figure("actuators", panels, actuator_legend)?;
+    if f.plant == PlantKind::Full {
+        let env = &first.model.plant.envelope;
+        let mut air_legend: Vec<plot::Entry> = entries().into_iter().skip(1).collect();
+        air_legend.push(plot::Entry {
+            label: "envelope".into(),
+            pen: plot::Pen {
+                color: RGBColor(150, 150, 150),
+                width: 1,
+                dashed: true,
+            },
+        });
+        let air = |y_label: &str, g: Get, lim: Vec<f64>| plot::Panel {
+            limits: lim,
+            ..tracked(y_label, g, None)
+        };
+        figure(
+            "airdata",
+            vec![
+                air(
+                    "airspeed Va [m/s]",
+                    &|s| s.state.va,
+                    vec![env.airspeed.min, env.airspeed.max],
+                ),
+                air(
+                    "angle of attack α [deg]",
+                    &|s| s.state.alpha * deg,
+                    vec![env.alpha.min * deg, env.alpha.max * deg],
+                ),
+                air("sideslip β [deg]", &|s| s.state.beta * deg, vec![]),
+            ],
+            air_legend,
+        )?;
+    }
     Ok(())
 }

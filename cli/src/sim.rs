@@ -10,6 +10,8 @@ use std::{
 use fsmc_codegen::Interpreted;
 use fsmc_dsl::model::{Model, Plant};
 use fsmc_sim::{
+    feasibility::{self, FlightLimits, Knot},
+    fmt::num,
     metrics::Metrics,
     scenario::{fly_with_progress, ActuatorLimits, Flight, PlantKind, Progress, Scenario},
     trajectory::CsvTrajectory,
@@ -27,28 +29,72 @@ pub enum PlantArg {
     Design,
 }
 
+/// The built-in scenarios of docs/scenarios.md.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum ScenarioArg {
+    /// Thesis 5.2.1 helix, design plant, from rest (docs/scenarios.md).
+    Helix,
+    /// The flyable helix: radius 150 m, 20 m/s, climb 1 m/s, 60 s (full plant).
+    HelixWide,
+    /// Take-off → cruise → banked turn → landing, 84.5 s (full plant by default).
+    Tnl,
+    /// A 10 m east / 10 m up step of the line at t = 5 s (full plant by default).
+    Step,
+}
+
+impl ScenarioArg {
+    /// The name `--scenario` takes and flights report.
+    pub fn name(self) -> &'static str {
+        match self {
+            ScenarioArg::Helix => "helix",
+            ScenarioArg::HelixWide => "helix-wide",
+            ScenarioArg::Tnl => "tnl",
+            ScenarioArg::Step => "step",
+        }
+    }
+
+    /// The scenario called `name`, if built in.
+    pub fn from_name(name: &str) -> Option<ScenarioArg> {
+        <ScenarioArg as clap::ValueEnum>::from_str(name, false).ok()
+    }
+}
+
+/// Default of `--max-rms`: the RMS e_tr [m] up to which a flight counts as
+/// tracked (about a wing chord's worth of the Aerosonde's 2.9 m span; the
+/// shipped FSMC stays under 0.5 m, a drifting sign-SMC is at 5.8 m).
+pub const DEFAULT_MAX_RMS: f64 = 2.0;
+
 /// Options shared by `sim` and `compare`.
 #[derive(clap::Args, Clone, Debug)]
 pub struct FlightOptions {
-    /// Built-in scenario: helix, helix-wide, tnl, step.
-    #[arg(long, default_value = "tnl")]
-    pub scenario: String,
+    /// Built-in scenario (docs/scenarios.md).
+    #[arg(long, value_enum, default_value_t = ScenarioArg::Tnl, conflicts_with = "trajectory")]
+    pub scenario: ScenarioArg,
     /// Plant (default: the scenario's own — design for helix, full otherwise).
     #[arg(long, value_enum)]
     pub plant: Option<PlantArg>,
     /// Add the seeded random acceleration of docs/scenarios.md (10 ≤ t < 20 s).
     #[arg(long)]
     pub disturbance: bool,
-    /// Seed of the disturbance.
-    #[arg(long, default_value_t = 7)]
+    /// Seed of the disturbance (needs --disturbance).
+    #[arg(long, default_value_t = 7, requires = "disturbance")]
     pub seed: u64,
     /// Fly a user trajectory CSV (`t,north,east,h[,vn,ve,vh,an,ae,ah]`) on the
     /// full plant instead of a built-in scenario.
     #[arg(long, value_name = "FILE.csv")]
     pub trajectory: Option<PathBuf>,
+    /// Fly a --trajectory even when the feasibility check finds a point the
+    /// plant cannot fly (it then only warns).
+    #[arg(long, requires = "trajectory")]
+    pub fly_infeasible: bool,
     /// Steady wind `n,e,d` [m/s] (full plant).
     #[arg(long, value_name = "N,E,D")]
     pub wind: Option<String>,
+    /// A flight is "tracked" when its RMS e_tr is at most this [m] (for a
+    /// step scenario: once settled, the transient left out); otherwise
+    /// "not tracked", exit 1.
+    #[arg(long, value_name = "M", default_value_t = DEFAULT_MAX_RMS)]
+    pub max_rms: f64,
     /// Write the 100 Hz trace CSV, metrics JSON and plots (PNG + SVG) here.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -60,14 +106,25 @@ pub struct FlightOptions {
 impl FlightOptions {
     /// A built-in scenario on `plant` with the command line's defaults (no
     /// disturbance, seed 7, no wind, no output files) — for library callers.
+    ///
+    /// # Panics
+    /// When `scenario` is not a built-in name ([`Scenario::NAMES`]).
     pub fn new(scenario: &str, plant: PlantArg) -> Self {
+        let Some(scenario) = ScenarioArg::from_name(scenario) else {
+            panic!(
+                "unknown scenario '{scenario}' (known: {})",
+                Scenario::NAMES.join(", ")
+            )
+        };
         FlightOptions {
-            scenario: scenario.into(),
+            scenario,
             plant: Some(plant),
             disturbance: false,
             seed: 7,
             trajectory: None,
+            fly_infeasible: false,
             wind: None,
+            max_rms: DEFAULT_MAX_RMS,
             out: None,
             json: false,
         }
@@ -99,6 +156,10 @@ pub struct Run {
     pub metrics: Metrics,
     /// Steps at which the controller held its last good command.
     pub held_steps: usize,
+    /// The tracking threshold of the verdict [m] (`--max-rms`).
+    pub max_rms: f64,
+    /// Wind and disturbance, in words (plot titles).
+    pub environment: String,
 }
 
 impl Run {
@@ -110,10 +171,39 @@ impl Run {
             .unwrap_or_else(|| self.model.name.clone())
     }
 
-    /// A flight is good when it completed with no defect and the controller
-    /// never had to hold its command (a held step flew no control law).
-    pub fn ok(&self) -> bool {
+    /// Completed with no defect, and the controller never had to hold its
+    /// command (a held step flew no control law).
+    pub fn flew_clean(&self) -> bool {
         self.flight.completed() && self.flight.defects.is_clean() && self.held_steps == 0
+    }
+
+    /// The RMS e_tr [m] the verdict compares with `max_rms`: over the whole
+    /// flight, or for a scenario with a reference step over the flight
+    /// without its transient (from the step until settled, 2 %). `None` when
+    /// the step never settles.
+    pub fn tracking_rms(&self) -> Option<f64> {
+        let Some(step) = self.flight.step else {
+            return Some(self.metrics.rms);
+        };
+        let settled = step.time + self.metrics.settling_time?;
+        let e: Vec<f64> = self
+            .flight
+            .samples
+            .iter()
+            .filter(|s| s.t < step.time || s.t >= settled)
+            .map(|s| fsmc_sim::metrics::e_tr(&[s.x[0], s.x[1], s.x[2]], &s.reference.position))
+            .collect();
+        Some(fsmc_sim::metrics::mste(&e).sqrt())
+    }
+
+    /// RMS e_tr within `max_rms` (see [`Run::tracking_rms`]).
+    pub fn tracked(&self) -> bool {
+        self.tracking_rms().is_some_and(|r| r <= self.max_rms)
+    }
+
+    /// A flight is good when it flew clean and tracked.
+    pub fn ok(&self) -> bool {
+        self.flew_clean() && self.tracked()
     }
 }
 
@@ -220,6 +310,16 @@ fn parse_wind(text: &str) -> Result<[f64; 3], Failure> {
 
 /// Builds the scenario the options describe, for a spec's airframe.
 pub fn scenario_of(o: &FlightOptions, aircraft: Aircraft) -> Result<Scenario, Failure> {
+    scenario_and_knots(o, aircraft).map(|(s, _)| s)
+}
+
+/// [`scenario_of`] and, for a `--trajectory`, the file's knots (for
+/// messages that name a row).
+fn scenario_and_knots(
+    o: &FlightOptions,
+    aircraft: Aircraft,
+) -> Result<(Scenario, Vec<Knot>), Failure> {
+    let mut knots = Vec::new();
     let plant = o.plant.map(|p| match p {
         PlantArg::Full => PlantKind::Full,
         PlantArg::Design => PlantKind::Design,
@@ -234,6 +334,7 @@ pub fn scenario_of(o: &FlightOptions, aircraft: Aircraft) -> Result<Scenario, Fa
             .map_err(|e| Failure::Usage(format!("cannot read {}: {e}", path.display())))?;
         let trajectory = CsvTrajectory::parse(&text)
             .map_err(|e| Failure::Data(format!("{}: {e}", path.display())))?;
+        knots = trajectory.knots().to_vec();
         let name = path
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
@@ -241,7 +342,7 @@ pub fn scenario_of(o: &FlightOptions, aircraft: Aircraft) -> Result<Scenario, Fa
         Scenario::from_trajectory(&name, aircraft, trajectory)
             .map_err(|e| Failure::Data(format!("{}: {e}", path.display())))?
     } else {
-        Scenario::by_name(&o.scenario, plant, aircraft)
+        Scenario::by_name(o.scenario.name(), plant, aircraft)
             .map_err(|e| Failure::Usage(e.to_string()))?
     };
     if o.disturbance {
@@ -254,7 +355,69 @@ pub fn scenario_of(o: &FlightOptions, aircraft: Aircraft) -> Result<Scenario, Fa
         }
         scenario = scenario.with_wind(wind);
     }
-    Ok(scenario)
+    Ok((scenario, knots))
+}
+
+/// The feasibility check of a user trajectory (docs/scenarios.md): the first
+/// point the spec's airframe cannot fly within its α envelope and thrust
+/// limit, as an error (or a warning with `--fly-infeasible`).
+fn check_feasible(
+    spec: &Path,
+    o: &FlightOptions,
+    model: &Model,
+    scenario: &Scenario,
+    knots: &[Knot],
+) -> Result<(), Failure> {
+    let Some(path) = &o.trajectory else {
+        return Ok(());
+    };
+    let aircraft = aircraft_of(&model.plant);
+    let alpha_max = model.plant.envelope.alpha.max;
+    let Some(limits) = FlightLimits::of(&aircraft, alpha_max, model.limits.thrust.max) else {
+        return Err(Failure::Data(format!(
+            "{}: the airframe of {} has no level trim within α ≤ {} deg and thrust ≤ {} N",
+            path.display(),
+            spec.display(),
+            num(alpha_max.to_degrees()),
+            num(model.limits.thrust.max)
+        )));
+    };
+    let trajectory = scenario.trajectory.as_ref();
+    match feasibility::check(&aircraft, &limits, trajectory, scenario.wind_ned, knots) {
+        Ok(()) => Ok(()),
+        Err(e) => {
+            let msg = format!(
+                "{}: {e}; the plant flies level between {} and {} m/s (α ≤ {} deg, thrust ≤ {} N)",
+                path.display(),
+                num(limits.v_min),
+                num(limits.v_max),
+                num(alpha_max.to_degrees()),
+                num(limits.thrust_max)
+            );
+            if o.fly_infeasible {
+                eprintln!("warning: {msg}; flying it anyway (--fly-infeasible)");
+                Ok(())
+            } else {
+                Err(Failure::Data(format!(
+                    "{msg} (--fly-infeasible flies it anyway)"
+                )))
+            }
+        }
+    }
+}
+
+/// The wind and disturbance of a scenario, in words.
+pub fn environment_of(s: &Scenario) -> String {
+    let wind = if s.wind_ned == [0.0; 3] {
+        "no wind".to_string()
+    } else {
+        let [n, e, d] = s.wind_ned.map(num);
+        format!("wind (n, e, d) = ({n}, {e}, {d}) m/s")
+    };
+    match &s.disturbance {
+        Some(d) => format!("{wind}, random disturbance 10–20 s (seed {})", d.seed),
+        None => format!("{wind}, no disturbance"),
+    }
 }
 
 /// Loads a spec and flies it; prints a progress line on stderr (terminal
@@ -270,7 +433,14 @@ pub fn fly_spec(spec: &Path, o: &FlightOptions) -> Result<Run, Failure> {
         rendered: format!("error: {}: {e}\n", spec.display()),
         io: false,
     })?;
-    let scenario = scenario_of(o, aircraft_of(&model.plant))?;
+    if !(o.max_rms.is_finite() && o.max_rms > 0.0) {
+        return Err(Failure::Usage(format!(
+            "--max-rms {} must be a positive number of metres",
+            num(o.max_rms)
+        )));
+    }
+    let (scenario, knots) = scenario_and_knots(o, aircraft_of(&model.plant))?;
+    check_feasible(spec, o, &model, &scenario, &knots)?;
     if scenario.plant == PlantKind::Design
         && model.options.allocation == fsmc_dsl::model::Allocation::Lift
     {
@@ -307,21 +477,46 @@ pub fn fly_spec(spec: &Path, o: &FlightOptions) -> Result<Run, Failure> {
         flight,
         metrics,
         held_steps,
+        max_rms: o.max_rms,
+        environment: environment_of(&scenario),
     })
+}
+
+/// Sub-folder names of `compare --out`: each run's label, made distinct
+/// (`x`, `x-2`, …) when two specs share a file stem (`compare A A`).
+pub fn folder_names(runs: &[Run]) -> Vec<String> {
+    let mut names: Vec<String> = Vec::with_capacity(runs.len());
+    for run in runs {
+        let label = run.label();
+        let mut name = label.clone();
+        let mut k = 1;
+        while names.contains(&name) {
+            k += 1;
+            name = format!("{label}-{k}");
+        }
+        names.push(name);
+    }
+    names
 }
 
 fn write_outputs(dir: &Path, runs: &[Run]) -> Result<(), Failure> {
     let io = |e: std::io::Error| Failure::Usage(format!("cannot write to {}: {e}", dir.display()));
     std::fs::create_dir_all(dir).map_err(io)?;
-    for run in runs {
+    let names = folder_names(runs);
+    for (run, name) in runs.iter().zip(&names) {
         let sub = if runs.len() == 1 {
             dir.to_path_buf()
         } else {
-            dir.join(run.label())
+            dir.join(name)
         };
         std::fs::create_dir_all(&sub).map_err(io)?;
         report::write_run(&sub, run)
             .map_err(|e| Failure::Usage(format!("{}: {e}", sub.display())))?;
+    }
+    if runs.len() > 1 {
+        // One set of figures with every spec overlaid (the thesis's Figs. 5.x).
+        report::write_overlay(dir, runs, &names)
+            .map_err(|e| Failure::Usage(format!("{}: {e}", dir.display())))?;
     }
     Ok(())
 }

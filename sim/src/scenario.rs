@@ -626,14 +626,23 @@ fn absurd(x: &[f64; 12], r: &Reference, plant: PlantKind) -> Option<String> {
     }
     let e = distance(&[x[0], x[1], x[2]], &r.position);
     if e > MAX_POSITION_ERROR {
-        return Some(format!("position error {e:.0} m > {MAX_POSITION_ERROR} m"));
+        return Some(format!(
+            "position error {} m > {MAX_POSITION_ERROR} m",
+            crate::fmt::num_sig(e, 6)
+        ));
     }
     if -x[2] < MIN_ALTITUDE {
-        return Some(format!("altitude {:.0} m, far below ground", -x[2]));
+        return Some(format!(
+            "altitude {} m, far below ground",
+            crate::fmt::num_sig(-x[2], 6)
+        ));
     }
     let speed = (x[3] * x[3] + x[4] * x[4] + x[5] * x[5]).sqrt();
     if speed > MAX_SPEED {
-        return Some(format!("speed {speed:.0} m/s > {MAX_SPEED} m/s"));
+        return Some(format!(
+            "speed {} m/s > {MAX_SPEED} m/s",
+            crate::fmt::num_sig(speed, 6)
+        ));
     }
     if plant == PlantKind::Full && x[9..].iter().any(|w| w.abs() > 100.0) {
         return Some("body rate > 100 rad/s".into());
