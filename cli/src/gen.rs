@@ -10,8 +10,8 @@ pub struct GenArgs {
     /// Spec file.
     pub spec: PathBuf,
     /// Output file (stdout when absent); written only when its content changes.
-    #[arg(short, long)]
-    pub output: Option<PathBuf>,
+    #[arg(long, short = 'o', visible_alias = "output", value_name = "FILE")]
+    pub out: Option<PathBuf>,
 }
 
 pub fn run(args: GenArgs) -> ExitCode {
@@ -19,7 +19,7 @@ pub fn run(args: GenArgs) -> ExitCode {
         Ok(g) => g,
         Err(e) => return fail(&e),
     };
-    match &args.output {
+    match &args.out {
         Some(path) => match fsmc_codegen::builder::write_if_changed(path, &generated.code) {
             Ok(_) => ExitCode::SUCCESS,
             Err(e) => fail(&e),
@@ -32,7 +32,7 @@ pub fn run(args: GenArgs) -> ExitCode {
             {
                 Ok(()) => ExitCode::SUCCESS,
                 Err(e) => {
-                    eprintln!("fsmc gen: cannot write to stdout: {e}");
+                    eprintln!("error: cannot write to stdout: {e}");
                     ExitCode::from(2)
                 }
             }
@@ -41,9 +41,21 @@ pub fn run(args: GenArgs) -> ExitCode {
 }
 
 fn fail(e: &Error) -> ExitCode {
-    eprintln!("{e}");
+    match e {
+        // Rendered diagnostics carry their own `error[E…]` headers.
+        Error::Spec { .. } => eprint!("{}", with_newline(&e.to_string())),
+        _ => eprintln!("error: {e}"),
+    }
     match e {
         Error::Spec { io: true, .. } | Error::Io { .. } => ExitCode::from(2),
         Error::Spec { .. } | Error::Lower(_) => ExitCode::from(1),
+    }
+}
+
+fn with_newline(s: &str) -> String {
+    if s.ends_with('\n') {
+        s.to_string()
+    } else {
+        format!("{s}\n")
     }
 }

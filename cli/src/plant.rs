@@ -2,10 +2,12 @@
 //!
 //! Exit codes: 0 success, 1 bad data (unusable input file, no trim),
 //! 2 usage or I/O error.
+use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use fsmc_sim::csv::CsvErrorKind;
+use fsmc_sim::fmt::num;
 use fsmc_sim::replay::{parse_inputs, parse_vector, replay, write_output};
 use fsmc_sim::{Aircraft, FullPlant};
 
@@ -16,6 +18,10 @@ pub enum PlantCommand {
         /// Airspeed [m/s].
         #[arg(long, default_value_t = 20.0)]
         airspeed: f64,
+        /// Plant file to trim (default: the built-in Aerosonde of Table 3.2),
+        /// e.g. specs/aerosonde_plant.fsmc.
+        #[arg(long, value_name = "FILE.fsmc")]
+        plant_file: Option<PathBuf>,
     },
     /// Replay recorded inputs open loop through the full plant (Table 3.2).
     Replay {
@@ -39,7 +45,10 @@ pub enum PlantCommand {
 
 pub fn run(cmd: PlantCommand) -> ExitCode {
     match cmd {
-        PlantCommand::Trim { airspeed } => trim(airspeed),
+        PlantCommand::Trim {
+            airspeed,
+            plant_file,
+        } => trim(airspeed, plant_file.as_deref()),
         PlantCommand::Replay {
             initial,
             inputs,
@@ -50,14 +59,40 @@ pub fn run(cmd: PlantCommand) -> ExitCode {
     }
 }
 
-fn trim(airspeed: f64) -> ExitCode {
-    let plant = FullPlant::new(Aircraft::aerosonde());
+/// Surface limit of the trim warning [rad]: thesis Table 4.2 (a plant file
+/// has no limits; they belong to the controller spec).
+const SURFACE_LIMIT: f64 = 0.92;
+
+fn trim(airspeed: f64, plant_file: Option<&std::path::Path>) -> ExitCode {
+    // The α envelope of the warning: the plant file's, or the shipped 16°.
+    let (aircraft, source, alpha_max) = match plant_file {
+        None => (
+            Aircraft::aerosonde(),
+            "Table 3.2, g = 9.81".to_string(),
+            16f64.to_radians(),
+        ),
+        Some(path) => match fsmc_dsl::load_plant_file(path) {
+            Ok(loaded) => {
+                eprint!(
+                    "{}",
+                    loaded.warnings.render(std::io::stderr().is_terminal())
+                );
+                (
+                    crate::sim::aircraft_of(&loaded.plant),
+                    format!("{}, g = {}", path.display(), num(loaded.plant.gravity)),
+                    loaded.plant.envelope.alpha.max,
+                )
+            }
+            Err(report) => {
+                eprint!("{}", report.render(std::io::stderr().is_terminal()));
+                return ExitCode::from(if report.is_io() { 2 } else { 1 });
+            }
+        },
+    };
+    let plant = FullPlant::new(aircraft);
     match plant.trim(airspeed) {
         Ok(t) => {
-            crate::outln!(
-                "wings-level trim at Va = {} m/s (Table 3.2, g = 9.81)",
-                t.va
-            );
+            crate::outln!("wings-level trim at Va = {} m/s ({source})", num(t.va));
             crate::outln!(
                 "  alpha   = {:.9} rad ({:.4} deg)",
                 t.alpha,
@@ -72,6 +107,21 @@ fn trim(airspeed: f64) -> ExitCode {
                 "  residual (max |state derivative| but position) = {:.1e}",
                 t.residual
             );
+            if t.delta_e.abs() > SURFACE_LIMIT {
+                eprintln!(
+                    "warning: the trim needs δe = {} rad, beyond the ±{SURFACE_LIMIT} rad elevator \
+                     limit (Table 4.2): no controller within its limits holds this airspeed",
+                    num(t.delta_e)
+                );
+            }
+            if t.alpha > alpha_max {
+                eprintln!(
+                    "warning: α = {} deg is beyond the envelope's {} deg: the linear lift \
+                     model has no stall, a real wing would",
+                    num(t.alpha.to_degrees()),
+                    num(alpha_max.to_degrees())
+                );
+            }
             ExitCode::SUCCESS
         }
         Err(e) => {

@@ -340,12 +340,7 @@ fn write_figures(
     let subtitle = if single {
         format!("{} · {}", verdict(first), environment(first))
     } else {
-        let each: Vec<String> = runs
-            .iter()
-            .zip(labels)
-            .map(|(r, l)| format!("{l}: {} (RMS {} m)", status(r), num_sig(r.metrics.rms)))
-            .collect();
-        format!("{} · {}", each.join(" · "), environment(first))
+        environment(first)
     };
     let traces: Vec<Vec<&fsmc_sim::scenario::Sample>> = runs
         .iter()
@@ -362,7 +357,16 @@ fn write_figures(
     }];
     for (i, l) in labels.iter().enumerate() {
         legend.push(plot::Entry {
-            label: if single { "flown".into() } else { l.clone() },
+            label: if single {
+                "flown".into()
+            } else {
+                // The verdict of each run in its legend entry.
+                format!(
+                    "{l} ({}, RMS {} m)",
+                    status(runs[i]),
+                    num_sig(runs[i].metrics.rms)
+                )
+            },
             pen: pen(i),
         });
     }
@@ -388,7 +392,7 @@ fn write_figures(
                 pen: plot::Pen::reference(),
             })
             .into_iter()
-            .chain((0..runs.len()).map(|i| plot::Series {
+            .chain((0..runs.len()).rev().map(|i| plot::Series {
                 x: times[i].clone(),
                 y: col(i, flown),
                 pen: pen(i),
@@ -410,7 +414,7 @@ fn write_figures(
                     ..pen(i)
                 },
             })
-            .chain((0..runs.len()).map(|i| plot::Series {
+            .chain((0..runs.len()).rev().map(|i| plot::Series {
                 x: times[i].clone(),
                 y: col(i, flown),
                 pen: pen(i),
@@ -446,7 +450,8 @@ fn write_figures(
         points: traces[0].iter().map(|s| ref_neh(s)).collect(),
         pen: plot::Pen::reference(),
     }];
-    for (i, tr) in traces.iter().enumerate() {
+    // The first spec last, so it lies on top.
+    for (i, tr) in traces.iter().enumerate().rev() {
         tracks.push(plot::Track {
             points: tr.iter().map(|s| neh(s)).collect(),
             pen: pen(i),
@@ -501,6 +506,7 @@ fn write_figures(
     let command = |y_label: &str, g: Get, lim: Vec<f64>| plot::Panel {
         y_label: y_label.into(),
         series: (0..runs.len())
+            .rev()
             .map(|i| plot::Series {
                 x: times[i].clone(),
                 y: col(i, g),
@@ -510,6 +516,9 @@ fn write_figures(
         limits: lim,
     };
     let mut actuator_legend: Vec<plot::Entry> = entries().into_iter().skip(1).collect();
+    if single {
+        actuator_legend[0].label = "commanded".into();
+    }
     actuator_legend.push(plot::Entry {
         label: "limit".into(),
         pen: plot::Pen {

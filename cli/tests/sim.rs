@@ -185,8 +185,8 @@ fn bad_input_is_a_clear_error_not_a_panic() {
         assert_eq!(out.status.code(), Some(1), "{file}: {stderr}");
         assert!(stderr.starts_with("error: "), "{file}: {stderr}");
     }
-    // A trajectory beyond the controller's input bounds: every step is held,
-    // which is a failed flight, not a good one.
+    // A trajectory beyond any physical range (it used to fly with every step
+    // held): rejected before flying, naming the row, in readable numbers.
     let far = write(
         "far.csv",
         "t,north,east,h\n0,0,0,1e300\n5,100,0,1e300\n10,200,0,1e300\n",
@@ -194,7 +194,10 @@ fn bad_input_is_a_clear_error_not_a_panic() {
     let out = fsmc(&["sim", "specs/aerosonde_fsmc.fsmc", "--trajectory", &far]);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{stderr}");
-    assert!(stderr.contains("held its command"), "{stderr}");
+    assert!(
+        stderr.contains("row 2") && stderr.contains("'h'") && stderr.contains("1e300"),
+        "{stderr}"
+    );
     // An invalid spec: diagnostics and exit 1.
     let bad = dir.join("bad.fsmc");
     std::fs::write(&bad, "controller X { surface x { slope -1 } }").unwrap();

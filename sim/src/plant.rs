@@ -837,9 +837,19 @@ pub enum TrimError {
 impl std::fmt::Display for TrimError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            TrimError::BadAirspeed(v) => write!(f, "airspeed {v} m/s is not positive and finite"),
-            TrimError::NoConvergence(v) => write!(f, "trim at {v} m/s did not converge"),
-            TrimError::NoThrottle(v) => write!(f, "no throttle in [0, 1] trims at {v} m/s"),
+            TrimError::BadAirspeed(v) => write!(
+                f,
+                "airspeed {} m/s is not positive and finite",
+                crate::fmt::num(*v)
+            ),
+            TrimError::NoConvergence(v) => {
+                write!(f, "trim at {} m/s did not converge", crate::fmt::num(*v))
+            }
+            TrimError::NoThrottle(v) => write!(
+                f,
+                "no throttle in [0, 1] trims at {} m/s",
+                crate::fmt::num(*v)
+            ),
         }
     }
 }
