@@ -241,7 +241,8 @@ fn check_point(
         r.velocity[2] - wind[2],
     ];
     let v = (va[0] * va[0] + va[1] * va[1] + va[2] * va[2]).sqrt();
-    if !(v >= lim.v_min) {
+    // NaN (a non-finite reference) fails here too.
+    if v.is_nan() || v < lim.v_min {
         return Some((Limit::MinAirspeed, v, lim.v_min, "m/s", v));
     }
     if v > lim.v_max {

@@ -60,6 +60,6 @@ mod tests {
         assert_eq!(num(999_999.0), "999999");
         assert_eq!(num(f64::NAN), "NaN");
         assert!(num(f64::MAX).len() < 12);
-        assert_eq!(num_sig(3.14159, 2), "3.1");
+        assert_eq!(num_sig(1.23456, 2), "1.2");
     }
 }
