@@ -155,7 +155,7 @@ fn run_replay(
         Err(e) => return usage(e),
     };
     if !(dt.is_finite() && dt > 0.0) {
-        return usage(format!("--dt {dt} must be positive"));
+        return usage(format!("--dt {} must be positive", num(dt)));
     }
     let text = match std::fs::read_to_string(inputs) {
         Ok(t) => t,
@@ -176,10 +176,11 @@ fn run_replay(
         .position(|w| ((w[1] - w[0]) - dt).abs() > 1e-9 * dt.max(1.0))
     {
         eprintln!(
-            "warning: rows {} and {} are {} s apart, not --dt {dt} s; every row is stepped by --dt",
+            "warning: rows {} and {} are {} s apart, not --dt {} s; every row is stepped by --dt",
             k + 2,
             k + 3,
-            trace.t[k + 1] - trace.t[k]
+            num(trace.t[k + 1] - trace.t[k]),
+            num(dt)
         );
     }
     let plant = FullPlant::new(Aircraft::aerosonde()).with_wind(wind);
@@ -192,7 +193,7 @@ fn run_replay(
         eprintln!(
             "error: the state became non-finite at row {} (t = {}): inputs out of range?",
             k + 2,
-            trace.t[k]
+            num(trace.t[k])
         );
         return ExitCode::from(1);
     }

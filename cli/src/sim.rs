@@ -304,8 +304,18 @@ pub fn limits_of(m: &Model) -> ActuatorLimits {
     }
 }
 
+/// Largest wind component `--wind` takes [m/s] (a hurricane is ~70 m/s).
+pub const MAX_WIND: f64 = 100.0;
+
 fn parse_wind(text: &str) -> Result<[f64; 3], Failure> {
-    fsmc_sim::replay::parse_vector::<3>(text, "--wind").map_err(Failure::Usage)
+    let wind = fsmc_sim::replay::parse_vector::<3>(text, "--wind").map_err(Failure::Usage)?;
+    if let Some(w) = wind.iter().find(|w| w.abs() > MAX_WIND) {
+        return Err(Failure::Usage(format!(
+            "--wind: {} m/s is beyond any physical wind (at most {MAX_WIND} m/s a component)",
+            num(*w)
+        )));
+    }
+    Ok(wind)
 }
 
 /// Builds the scenario the options describe, for a spec's airframe.
@@ -383,27 +393,60 @@ fn check_feasible(
         )));
     };
     let trajectory = scenario.trajectory.as_ref();
-    match feasibility::check(&aircraft, &limits, trajectory, scenario.wind_ned, knots) {
-        Ok(()) => Ok(()),
-        Err(e) => {
-            let msg = format!(
-                "{}: {e}; the plant flies level between {} and {} m/s (α ≤ {} deg, thrust ≤ {} N)",
+    if let Err(e) = feasibility::check(&aircraft, &limits, trajectory, scenario.wind_ned, knots) {
+        let msg = format!(
+            "{}: {e}; the plant flies level between {} and {} m/s (α ≤ {} deg, thrust ≤ {} N)",
+            path.display(),
+            num(limits.v_min),
+            num(limits.v_max),
+            num(alpha_max.to_degrees()),
+            num(limits.thrust_max)
+        );
+        if !o.fly_infeasible {
+            return Err(Failure::Data(format!(
+                "{msg} (--fly-infeasible flies it anyway)"
+            )));
+        }
+        eprintln!("warning: {msg}; flying it anyway (--fly-infeasible)");
+    }
+    // Feasible for the plant but outside the airspeed the controller is
+    // designed for: it clamps the measured Va into its envelope
+    // (docs/model.md §3.0), so say so.
+    let envelope = model.plant.envelope.airspeed;
+    let ((v_lo, t_lo), (v_hi, t_hi)) =
+        feasibility::airspeed_extremes(trajectory, scenario.wind_ned);
+    for (v, t, beyond) in [
+        (v_lo, t_lo, v_lo < envelope.min),
+        (v_hi, t_hi, v_hi > envelope.max),
+    ] {
+        if beyond {
+            eprintln!(
+                "warning: {}: the path's airspeed reaches {} m/s at t = {} s, outside the \
+                 spec's airspeed envelope {} .. {} m/s (the controller clamps Va into it, \
+                 docs/model.md §3.0)",
                 path.display(),
-                num(limits.v_min),
-                num(limits.v_max),
-                num(alpha_max.to_degrees()),
-                num(limits.thrust_max)
+                num(v),
+                num(t),
+                num(envelope.min),
+                num(envelope.max)
             );
-            if o.fly_infeasible {
-                eprintln!("warning: {msg}; flying it anyway (--fly-infeasible)");
-                Ok(())
-            } else {
-                Err(Failure::Data(format!(
-                    "{msg} (--fly-infeasible flies it anyway)"
-                )))
-            }
         }
     }
+    // Scenario::from_trajectory starts every user path in the 20 m/s trim.
+    let v0 = trajectory.reference(0.0).velocity;
+    let va0 = ((v0[0] - scenario.wind_ned[0]).powi(2)
+        + (v0[1] - scenario.wind_ned[1]).powi(2)
+        + (v0[2] - scenario.wind_ned[2]).powi(2))
+    .sqrt();
+    if (va0 - 20.0).abs() > 2.0 {
+        eprintln!(
+            "warning: {}: the path starts at an airspeed of {} m/s, the flight in the 20 m/s \
+             trim: expect a transient at the start",
+            path.display(),
+            num(va0)
+        );
+    }
+    Ok(())
 }
 
 /// The wind and disturbance of a scenario, in words.

@@ -112,6 +112,22 @@ fn infeasible_trajectories_are_named_before_flying() {
         }
         assert!(out.stdout.is_empty(), "{name}: flew anyway");
     }
+    // Feasible for the plant, but beyond the spec's airspeed envelope and
+    // away from the 20 m/s start: warnings, then the verdict.
+    let fast = write(
+        &dir,
+        "forty.csv",
+        "t,north,east,h\n0,0,0,100\n5,200,0,100\n10,400,0,100\n",
+    );
+    let out = fsmc(&["sim", "specs/aerosonde_fsmc.fsmc", "--trajectory", &fast]);
+    let err = stderr(&out);
+    assert!(
+        err.contains("outside the spec's airspeed envelope 12 .. 30 m/s"),
+        "{err}"
+    );
+    assert!(err.contains("starts at an airspeed of 40 m/s"), "{err}");
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("not tracked"), "{err}");
     // --fly-infeasible downgrades it to a warning (and the flight is then
     // judged by its verdict).
     let slow = dir.join("slow.csv");

@@ -214,6 +214,33 @@ pub fn check(
     Ok(())
 }
 
+/// Lowest and highest airspeed along the path, each with its time [s]
+/// (sampled like [`check`]).
+pub fn airspeed_extremes(
+    trajectory: &dyn Trajectory,
+    wind_ned: [f64; 3],
+) -> ((f64, f64), (f64, f64)) {
+    let duration = trajectory.duration();
+    let n = (duration / CHECK_STEP).ceil().clamp(0.0, 1e7) as usize;
+    let mut lo = (f64::INFINITY, 0.0);
+    let mut hi = (f64::NEG_INFINITY, 0.0);
+    for i in 0..=n {
+        let t = (i as f64 * CHECK_STEP).min(duration);
+        let v = trajectory.reference(t).velocity;
+        let va = ((v[0] - wind_ned[0]).powi(2)
+            + (v[1] - wind_ned[1]).powi(2)
+            + (v[2] - wind_ned[2]).powi(2))
+        .sqrt();
+        if va < lo.0 {
+            lo = (va, t);
+        }
+        if va > hi.0 {
+            hi = (va, t);
+        }
+    }
+    (lo, hi)
+}
+
 fn rows_at(knots: &[Knot], t: f64) -> Option<(usize, usize)> {
     let i = knots.partition_point(|k| k.t <= t);
     match (i.checked_sub(1).map(|j| knots[j]), knots.get(i)) {

@@ -28,7 +28,7 @@ pub fn parse_inputs(text: &str) -> Result<InputTrace, CsvError> {
         return Err(CsvError::at(
             table.line(i),
             "delta_t",
-            format!("throttle {} is outside [0, 1]", dt[i]),
+            format!("throttle {} is outside [0, 1]", crate::fmt::num(dt[i])),
         ));
     }
     let inputs = (0..t.len())
