@@ -365,37 +365,52 @@ where
         center(15).color(&RGBColor(60, 60, 60)),
     ))
     .map_err(boxed)?;
-    // Legend: one row, centred, each entry a line sample and its label.
+    // Legend: centred rows (wrapped to the width), each entry a line
+    // sample and its label; the 14 px monospace glyphs are 8.4 px wide.
     let label_style = TextStyle::from((FAMILY, 14).into_font());
     let widths: Vec<i32> = legend
         .iter()
-        .map(|e| 36 + 9 * e.label.chars().count() as i32 + 24)
+        .map(|e| 36 + (8.4 * e.label.chars().count() as f64).ceil() as i32 + 28)
         .collect();
-    let total: i32 = widths.iter().sum();
-    let mut x = (w as i32 - total) / 2;
-    let y = 66;
-    for (e, wd) in legend.iter().zip(widths) {
-        let style = e.pen.color.stroke_width(e.pen.width.max(2));
-        if e.pen.dashed {
-            root.draw(&PathElement::new(vec![(x, y), (x + 8, y)], style))
-                .map_err(boxed)?;
-            root.draw(&PathElement::new(vec![(x + 13, y), (x + 21, y)], style))
-                .map_err(boxed)?;
-            root.draw(&PathElement::new(vec![(x + 26, y), (x + 30, y)], style))
-                .map_err(boxed)?;
+    let mut rows: Vec<Vec<usize>> = vec![vec![]];
+    let mut used = 0;
+    for (i, &wd) in widths.iter().enumerate() {
+        let row = rows.last_mut().expect("at least one row");
+        if !row.is_empty() && used + wd > w as i32 - 40 {
+            rows.push(vec![i]);
+            used = wd;
         } else {
-            root.draw(&PathElement::new(vec![(x, y), (x + 30, y)], style))
-                .map_err(boxed)?;
+            row.push(i);
+            used += wd;
         }
-        root.draw(&Text::new(
-            e.label.clone(),
-            (x + 36, y - 8),
-            label_style.clone(),
-        ))
-        .map_err(boxed)?;
-        x += wd;
     }
-    Ok(root.margin(84, 0, 0, 0))
+    for (r, row) in rows.iter().enumerate() {
+        let total: i32 = row.iter().map(|&i| widths[i]).sum();
+        let mut x = (w as i32 - total) / 2;
+        let y = 66 + 22 * r as i32;
+        for &i in row {
+            let e = &legend[i];
+            let style = e.pen.color.stroke_width(e.pen.width.max(2));
+            if e.pen.dashed {
+                for (a, b) in [(0, 8), (13, 21), (26, 30)] {
+                    root.draw(&PathElement::new(vec![(x + a, y), (x + b, y)], style))
+                        .map_err(boxed)?;
+                }
+            } else {
+                root.draw(&PathElement::new(vec![(x, y), (x + 30, y)], style))
+                    .map_err(boxed)?;
+            }
+            root.draw(&Text::new(
+                e.label.clone(),
+                (x + 36, y - 8),
+                label_style.clone(),
+            ))
+            .map_err(boxed)?;
+            x += widths[i];
+        }
+    }
+    let top = 84 + 22 * (rows.len() as u32 - 1);
+    Ok(root.margin(top, 0, 0, 0))
 }
 
 fn draw_series<DB: DrawingBackend, X, Y>(

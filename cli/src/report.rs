@@ -486,7 +486,11 @@ fn write_figures(
     )?;
     let deg = 180.0 / std::f64::consts::PI;
     let mut attitude_legend = entries();
-    attitude_legend[0].label = "attitude reference (each controller's own)".into();
+    attitude_legend[0].label = if single {
+        "attitude reference".into()
+    } else {
+        "attitude reference (each run's own, in its colour)".into()
+    };
     figure(
         "attitude",
         vec![
