@@ -269,7 +269,16 @@ impl DrawingBackend for Crisp<'_> {
 /// Tick labels: as many decimals as the tick spacing needs, no "-0".
 pub fn tick_label(v: f64, span: f64) -> String {
     let step = nice_step(span / 6.0);
-    let decimals = (-step.log10().floor()).max(0.0) as usize;
+    // The decimals the spacing needs, or more when the tick itself needs
+    // them (plotters may space ticks finer than the estimate).
+    let tol = 1e-5 * span.abs().max(f64::MIN_POSITIVE);
+    let own = (0..9)
+        .find(|&d| {
+            let p = 10f64.powi(d);
+            ((v * p).round() / p - v).abs() < tol
+        })
+        .unwrap_or(9) as usize;
+    let decimals = ((-step.log10().floor()).max(0.0) as usize).max(own);
     let s = format!("{v:.decimals$}");
     if s.trim_start_matches('-')
         .chars()
