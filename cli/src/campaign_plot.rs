@@ -436,8 +436,28 @@ pub fn write_all(
                     .rms_m
                     .map_or(String::new(), |r| format!(", RMS {r:.2} m"))
             ),
-            flown: path.flown.clone(),
-            reference: path.reference.clone(),
+            subtitle: "top view and altitude profile of the flight with the largest RMS e_tr".into(),
+            legend: vec![
+                plot::Entry {
+                    label: "flown".into(),
+                    pen: plot::Pen::flown(0),
+                },
+                plot::Entry {
+                    label: "reference".into(),
+                    pen: plot::Pen::reference(),
+                },
+            ],
+            // The reference first, so the flown path lies on top.
+            tracks: vec![
+                plot::Track {
+                    points: path.reference.clone(),
+                    pen: plot::Pen::reference(),
+                },
+                plot::Track {
+                    points: path.flown.clone(),
+                    pen: plot::Pen::flown(0),
+                },
+            ],
         };
         let stem = dir.join(format!("worst_path{suffix}"));
         plot::write_path(&stem, &figure)?;

@@ -8,6 +8,8 @@ pub mod csv;
 pub mod design;
 pub mod disturbance;
 pub mod env;
+pub mod feasibility;
+pub mod fmt;
 pub mod metrics;
 pub mod plant;
 pub mod replay;
