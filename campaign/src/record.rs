@@ -236,11 +236,16 @@ pub fn record_of(
     // Landings only: a crash's ground contact is not a touchdown.
     let touchdown = summary
         .touchdown
-        .filter(|t| verdict.completed() && t.contact && t.along.is_finite() && t.cross.is_finite())
-        .map(|t| Touchdown {
-            along_m: t.along,
-            cross_m: t.cross,
-            sink_m_s: t.sink_rate,
+        .filter(|t| verdict.completed() && t.contact)
+        .and_then(|t| match (t.along, t.cross) {
+            (Some(along_m), Some(cross_m)) if along_m.is_finite() && cross_m.is_finite() => {
+                Some(Touchdown {
+                    along_m,
+                    cross_m,
+                    sink_m_s: t.sink_rate,
+                })
+            }
+            _ => None,
         });
     FlightRecord {
         spec,

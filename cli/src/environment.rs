@@ -219,6 +219,9 @@ mod tests {
             }
         );
         assert_eq!(s.turbulence.unwrap().sigma, Dryden::MODERATE.sigma);
+        // The files say what the flight loop's definitions of the worlds say.
+        assert_eq!(format!("{r:?}"), format!("{:?}", Environment::realistic()));
+        assert_eq!(format!("{s:?}"), format!("{:?}", Environment::severe()));
         // A fixed truth aircraft and a perturbation do not go together.
         assert!(sim_environment(&load("realistic.fsmc"), &m, Some(Aircraft::aerosonde())).is_err());
     }

@@ -419,14 +419,13 @@ fn fly_in_environment(
             reason: format!("infeasible draw: {} for {:.1} s", i.reason, i.length),
         }),
     };
-    if let Some(t) = summary
-        .touchdown
-        .filter(|t| t.contact && t.along.is_finite())
-    {
-        eprintln!(
-            "touchdown at t = {:.2} s: along {:+.1} m, cross {:+.2} m, sink {:.2} m/s",
-            t.time, t.along, t.cross, t.sink_rate
-        );
+    if let Some(t) = summary.touchdown.filter(|t| t.contact) {
+        if let (Some(along), Some(cross)) = (t.along, t.cross) {
+            eprintln!(
+                "touchdown at t = {:.2} s: along {along:+.1} m, cross {cross:+.2} m, sink {:.2} m/s",
+                t.time, t.sink_rate
+            );
+        }
     }
     let flight = Flight {
         scenario: scenario.name.clone(),
