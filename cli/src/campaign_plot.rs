@@ -50,6 +50,18 @@ fn lin_range(values: impl Iterator<Item = f64>) -> Range<f64> {
     (lo - pad)..(hi + pad)
 }
 
+/// A tick label: at most 3 decimals, no trailing zeros (log axes give
+/// values like 0.30000000000000004).
+fn tick(v: &f64) -> String {
+    let t = format!("{v:.3}");
+    let t = t.trim_end_matches('0').trim_end_matches('.');
+    if t.is_empty() || t == "-" {
+        "0".into()
+    } else {
+        t.to_string()
+    }
+}
+
 /// Draws with `$draw` into `<stem>.png` and `<stem>.svg`; the two paths.
 macro_rules! write_both {
     ($stem:expr, $size:expr, $draw:ident, $($arg:expr),*) => {{
@@ -99,6 +111,7 @@ where
         chart
             .configure_mesh()
             .x_desc("RMS e_tr [m]")
+            .x_label_formatter(&tick)
             .y_desc("fraction of flights")
             .label_style((FAMILY, 12))
             .draw()
@@ -166,7 +179,7 @@ where
     root.fill(&WHITE).map_err(boxed)?;
     let root = root
         .titled(
-            "chattering index per completed flight [1/s] (box: quartiles, whiskers: min–max)",
+            "chattering index per feasible flight, over its flown part [1/s] (box: quartiles, whiskers: min–max)",
             (FAMILY, 18),
         )
         .map_err(boxed)?;
@@ -195,6 +208,7 @@ where
                 }
             })
             .y_desc("chattering index [1/s]")
+            .y_label_formatter(&tick)
             .label_style((FAMILY, 11))
             .draw()
             .map_err(boxed)?;
@@ -265,6 +279,8 @@ where
             .configure_mesh()
             .x_desc(x_desc)
             .y_desc("RMS e_tr [m]")
+            .x_label_formatter(&tick)
+            .y_label_formatter(&tick)
             .label_style((FAMILY, 12))
             .draw()
             .map_err(boxed)?;
@@ -358,7 +374,7 @@ pub fn write_all(
                         result
                             .records
                             .iter()
-                            .filter(|r| r.spec as usize == i && r.verdict.completed())
+                            .filter(|r| r.spec as usize == i && r.verdict != Verdict::Infeasible)
                             .map(|r| {
                                 if pos {
                                     r.chattering_position[a]
