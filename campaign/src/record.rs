@@ -238,10 +238,10 @@ pub fn record_of(
         .touchdown
         .filter(|t| verdict.completed() && t.contact)
         .and_then(|t| match (t.along, t.cross) {
-            (Some(along), Some(cross)) if along.is_finite() && cross.is_finite() => {
+            (Some(along_m), Some(cross_m)) if along_m.is_finite() && cross_m.is_finite() => {
                 Some(Touchdown {
-                    along_m: along,
-                    cross_m: cross,
+                    along_m,
+                    cross_m,
                     sink_m_s: t.sink_rate,
                 })
             }

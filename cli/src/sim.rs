@@ -637,8 +637,8 @@ fn fly_in_environment(
     if let Some(t) = summary.touchdown.filter(|t| t.contact) {
         if let (Some(along), Some(cross)) = (t.along, t.cross) {
             eprintln!(
-                "touchdown at t = {:.2} s: along {:+.1} m, cross {:+.2} m, sink {:.2} m/s",
-                t.time, along, cross, t.sink_rate
+                "touchdown at t = {:.2} s: along {along:+.1} m, cross {cross:+.2} m, sink {:.2} m/s",
+                t.time, t.sink_rate
             );
         }
     }
