@@ -1,55 +1,50 @@
-//! Runs `N` generated FSMC steps on varied inputs, for instruction counting
-//! (`valgrind --tool=callgrind`), which is repeatable on a noisy machine:
+//! Runs `N` control steps of one controller on the bench's 1024 varied inputs,
+//! for instruction counting (`valgrind --tool=callgrind`), which is repeatable
+//! on a noisy machine. `SPEC` is `lift` (specs/aerosonde_fsmc.fsmc) or `thesis`
+//! (specs/aerosonde_fsmc_thesis.fsmc); `VARIANT` is `generated` (today's
+//! generated/ file) or `baseline` (the frozen copy in codegen/benches/baseline/):
 //!
 //! ```sh
 //! cargo build --release -p fsmc-codegen --example step_instructions
-//! valgrind --tool=callgrind target/release/examples/step_instructions 0
-//! valgrind --tool=callgrind target/release/examples/step_instructions 100000
+//! valgrind --tool=callgrind target/release/examples/step_instructions lift generated 0
+//! valgrind --tool=callgrind target/release/examples/step_instructions lift generated 100000
 //! ```
-//! (instructions per step = difference of the two totals / 100000).
+//! (instructions per step = difference of the two totals / 100000; the inputs
+//! are built in both runs, so the difference is the steps and their loop only).
 use std::hint::black_box;
 
-use fsmc_runtime::{Reference, State};
+use fsmc_runtime::Controller;
 
-mod generated {
+#[path = "../benches/baseline/mod.rs"]
+mod baseline;
+
+mod lift {
     include!("../../generated/aerosonde_fsmc.rs");
+}
+mod thesis {
+    include!("../../generated/aerosonde_fsmc_thesis.rs");
 }
 
 fn main() {
-    let n: usize = std::env::args()
-        .nth(1)
-        .and_then(|a| a.parse().ok())
-        .unwrap_or(100_000);
-    let mut c = generated::AerosondeFsmc::new();
+    let mut args = std::env::args().skip(1);
+    let spec = args.next().unwrap_or_else(|| "lift".into());
+    let variant = args.next().unwrap_or_else(|| "generated".into());
+    let n: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(100_000);
+    let mut c: Box<dyn Controller> = match (spec.as_str(), variant.as_str()) {
+        ("lift", "generated") => Box::new(lift::AerosondeFsmc::new()),
+        ("lift", "baseline") => Box::new(baseline::lift::AerosondeFsmc::new()),
+        ("thesis", "generated") => Box::new(thesis::AerosondeFsmcThesis::new()),
+        ("thesis", "baseline") => Box::new(baseline::thesis::AerosondeFsmcThesis::new()),
+        _ => {
+            eprintln!("usage: step_instructions lift|thesis generated|baseline N");
+            std::process::exit(2);
+        }
+    };
+    let inputs = baseline::inputs();
     let mut acc = 0.0;
     for k in 0..n {
-        let t = k as f64 * 0.001;
-        let x = State {
-            pn: 20.0 * t,
-            pe: 5.0 * (0.3 * t).sin(),
-            pd: -100.0 - 0.5 * t,
-            u: 19.7 + 0.1 * (3.0 * t).sin(),
-            v: 0.3,
-            w: 3.4,
-            phi: 0.3,
-            theta: 0.17,
-            psi: 0.1 * t,
-            p: 0.05,
-            q: -0.02,
-            r: 0.1,
-            va: 20.0,
-            alpha: 0.17,
-            beta: 0.01,
-        };
-        let r = Reference {
-            position: [20.0 * t + 2.0, 0.0, -100.5],
-            velocity: [20.0, 0.5, -0.5],
-            acceleration: [0.0, 1.0, 0.0],
-            roll: 0.0,
-        };
-        acc += c
-            .step(black_box(&x), black_box(&r), black_box(0.001))
-            .thrust;
+        let (x, r) = &inputs[k & 1023];
+        acc += c.step(black_box(x), black_box(r), black_box(0.01)).thrust;
     }
     println!("{acc}");
 }

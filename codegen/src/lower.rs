@@ -557,7 +557,9 @@ impl<'m> Lw<'m> {
             .collect();
 
         // -- air data and attitude --------------------------------------------
-        self.comment("Airspeed clamped into the envelope before any gain uses it (docs/model.md §3.0)");
+        self.comment(
+            "Airspeed clamped into the envelope before any gain uses it (docs/model.md §3.0)",
+        );
         let va_in = self.st(S::Va);
         let va = self.clamp(va_in, va_min, va_max);
         let va = self.name(va, "va");
