@@ -11,6 +11,7 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 
 pub mod builder;
+pub mod closed_form;
 pub mod emit;
 #[doc(hidden)]
 pub mod fixture;

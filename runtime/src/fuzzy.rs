@@ -30,6 +30,18 @@ pub fn membership(x: f64, t: &[f64; 3]) -> f64 {
 /// rule fires.
 #[inline]
 pub fn center_of_average(x: f64, input: &[[f64; 3]], peaks: &[f64]) -> f64 {
+    let (num, den) = center_of_average_parts(x, input, peaks);
+    if den > 0.0 {
+        num / den
+    } else {
+        0.0
+    }
+}
+
+/// Numerator `Σ c_i μ_i` and denominator `Σ μ_i` of [`center_of_average`]
+/// (the closed form is fitted to them).
+#[inline]
+pub fn center_of_average_parts(x: f64, input: &[[f64; 3]], peaks: &[f64]) -> (f64, f64) {
     let mut num = 0.0;
     let mut den = 0.0;
     for (t, c) in input.iter().zip(peaks) {
@@ -39,11 +51,7 @@ pub fn center_of_average(x: f64, input: &[[f64; 3]], peaks: &[f64]) -> f64 {
             den += mu;
         }
     }
-    if den > 0.0 {
-        num / den
-    } else {
-        0.0
-    }
+    (num, den)
 }
 
 /// Centre of average of a *complementary* partition (term i spans
@@ -133,6 +141,23 @@ fn piece_eval(p: Piece, t: &[f64; 3], h: f64, y: f64) -> (f64, f64) {
 /// its breakpoints (the knots of every clipped triangle and the crossings of
 /// their pieces), with no sampling. Zero when the aggregate has no area.
 pub fn centroid(x: f64, input: &[[f64; 3]], consequents: &[[f64; 3]], lo: f64, hi: f64) -> f64 {
+    let (area, moment) = centroid_parts(x, input, consequents, lo, hi);
+    if area > 0.0 {
+        moment / area
+    } else {
+        0.0
+    }
+}
+
+/// Area `∫ μ dy` and moment `∫ y μ dy` of the aggregate of [`centroid`] (the
+/// closed form is fitted to them).
+pub fn centroid_parts(
+    x: f64,
+    input: &[[f64; 3]],
+    consequents: &[[f64; 3]],
+    lo: f64,
+    hi: f64,
+) -> (f64, f64) {
     // The rules and their firing strengths, visited lazily (no buffer).
     let fired = || {
         input
@@ -216,10 +241,65 @@ pub fn centroid(x: f64, input: &[[f64; 3]], consequents: &[[f64; 3]], lo: f64, h
         }
         pos = next;
     }
-    if area > 0.0 {
-        moment / area
+    (area, moment)
+}
+
+/// Header length of a [`closed_form`] table.
+pub const CLOSED_FORM_HEADER: usize = 4;
+/// Coefficients per piece of a [`closed_form`] table: `P(t) = p0 + p1 t +
+/// p2 t² + p3 t³`, `Q(t) = q0 + q1 t + q2 t²`.
+pub const CLOSED_FORM_COEFFS: usize = 7;
+
+/// A one-input rule base in closed form (issue 13): with the rule base fixed,
+/// F(x) is piecewise rational between breakpoints `x_0 < … < x_n` —
+/// `P/Q` of degree 1/1 for centre of average (`Σ c_i μ_i / Σ μ_i` with every
+/// μ_i linear), 3/2 for the centroid of the max of clipped triangles (area
+/// quadratic and moment cubic in the firing strengths, which are linear in
+/// x). fsmc builds the table when it lowers the spec
+/// (`fsmc_codegen::closed_form`) and tests it against [`center_of_average`] /
+/// [`centroid`], the exact sweeps, which stay the reference.
+///
+/// `table` layout (one flat slice so generated code hands over one `const`):
+/// `[n, g, x_0, g/(x_n − x_0)]`, then the `n + 1` knots, then F at each knot
+/// (exactly as the reference computes it — F may jump at a shoulder), then a
+/// uniform grid of `g` cells over `[x_0, x_n]` holding the first piece each
+/// cell meets, then `n + 1` pieces of [`CLOSED_FORM_COEFFS`] coefficients in
+/// `t = x − x_k` (the last one is the constant F(x_n)). The grid makes the
+/// search a multiply, a load and a step or two of a bounded scan.
+///
+/// Callers clamp `x` to `[x_0, x_n]` first, as for the other kernels. A
+/// malformed table returns 0; it never panics.
+#[inline]
+pub fn closed_form(x: f64, table: &[f64]) -> f64 {
+    let h = CLOSED_FORM_HEADER;
+    if table.len() < h {
+        return 0.0;
+    }
+    let (n, g) = (table[0] as usize, table[1] as usize);
+    let knots_at = h;
+    let values_at = knots_at + n + 1;
+    let grid_at = values_at + n + 1;
+    let coeffs_at = grid_at + g;
+    let len = coeffs_at + (n + 1) * CLOSED_FORM_COEFFS;
+    if g == 0 || table.len() < len {
+        return 0.0;
+    }
+    let knots = &table[knots_at..values_at];
+    // `as usize` saturates: below x_0 (and NaN) is cell 0.
+    let cell = (((x - table[2]) * table[3]) as usize).min(g - 1);
+    let mut k = (table[grid_at + cell] as usize).min(n);
+    while k < n && x >= knots[k + 1] {
+        k += 1;
+    }
+    let c = &table[coeffs_at + k * CLOSED_FORM_COEFFS..coeffs_at + (k + 1) * CLOSED_FORM_COEFFS];
+    let t = x - knots[k];
+    let p = c[0] + t * (c[1] + t * (c[2] + t * c[3]));
+    let q = c[4] + t * (c[5] + t * c[6]);
+    let v = p / q;
+    if x == knots[k] {
+        table[values_at + k]
     } else {
-        0.0
+        v
     }
 }
 
