@@ -81,6 +81,21 @@ pub fn output_scale(d: Defuzz<'_>) -> f64 {
     }
 }
 
+/// How finely the reference itself resolves F, relative to the output
+/// magnitude: a membership `(x − a)/(b − a)` rounds `x − a` at `ε·|x|`, so on
+/// an edge of width `w` the sweep is only good to about `ε·|x|/w`. The closed
+/// form is held to 1e-13 of the output (1e-12 in the tests), or to this
+/// resolution (×16) where an input edge is so narrow that it is coarser.
+pub fn reference_resolution(input: &[[f64; 3]], x0: f64, xn: f64) -> f64 {
+    let reach = x0.abs().max(xn.abs()).max(xn - x0);
+    let narrowest = input
+        .iter()
+        .flat_map(|&[a, b, c]| [b - a, c - b])
+        .filter(|&w| w > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    f64::EPSILON * reach / narrowest
+}
+
 /// Builds the closed-form table of the rule base with input terms `input`
 /// on the input universe `[x0, xn]`; `None` when the rule base is outside
 /// what the closed form covers (non-finite data, too many pieces, a piece
@@ -134,31 +149,30 @@ pub fn build(input: &[[f64; 3]], x0: f64, xn: f64, d: Defuzz<'_>) -> Option<Vec<
             let (u, v) = (w[0], w[1]);
             let mid = 0.5 * (u + v);
             // The firing strengths on (u, v) as lines α x + β.
-            let lines: Vec<(f64, f64)> = input
-                .iter()
-                .filter_map(|t| strength_line(t, mid))
-                .collect();
+            let lines: Vec<(f64, f64)> =
+                input.iter().filter_map(|t| strength_line(t, mid)).collect();
+            let mut here = Vec::new();
             for &(a, b) in &lines {
                 if a != 0.0 {
-                    extra.extend(heights.iter().map(|h| (h - b) / a));
+                    here.extend(heights.iter().map(|h| (h - b) / a));
                 }
             }
             for (i, &(a1, b1)) in lines.iter().enumerate() {
                 for &(a2, b2) in &lines[i + 1..] {
                     if a1 != a2 {
-                        extra.push((b2 - b1) / (a1 - a2));
+                        here.push((b2 - b1) / (a1 - a2));
                     }
                 }
             }
-            extra.retain(|&x| x > u && x < v);
+            extra.extend(here.into_iter().filter(|&x| x > u && x < v));
         }
         knots.extend(extra);
         sort_dedup(&mut knots, span);
     }
-    let scale = output_scale(d);
+    let tol = output_scale(d) * (FIT_TOLERANCE).max(16.0 * reference_resolution(input, x0, xn));
     let mut pieces: Vec<(f64, [f64; CLOSED_FORM_COEFFS])> = Vec::new();
     for w in knots.windows(2) {
-        fit_split(input, d, w[0], w[1], deg_p, deg_q, scale, 0, &mut pieces)?;
+        fit_split(input, d, w[0], w[1], deg_p, deg_q, tol, 0, &mut pieces)?;
         if pieces.len() > MAX_PIECES {
             return None;
         }
@@ -243,11 +257,11 @@ fn fit_split(
     v: f64,
     deg_p: usize,
     deg_q: usize,
-    scale: f64,
+    tol: f64,
     depth: u32,
     out: &mut Vec<(f64, [f64; CLOSED_FORM_COEFFS])>,
 ) -> Option<()> {
-    if let Some(c) = fit(input, d, u, v, deg_p, deg_q, scale) {
+    if let Some(c) = fit(input, d, u, v, deg_p, deg_q, tol) {
         out.push((u, c));
         return Some(());
     }
@@ -255,8 +269,8 @@ fn fit_split(
         return None;
     }
     let m = 0.5 * (u + v);
-    fit_split(input, d, u, m, deg_p, deg_q, scale, depth + 1, out)?;
-    fit_split(input, d, m, v, deg_p, deg_q, scale, depth + 1, out)
+    fit_split(input, d, u, m, deg_p, deg_q, tol, depth + 1, out)?;
+    fit_split(input, d, m, v, deg_p, deg_q, tol, depth + 1, out)
 }
 
 /// Interpolates numerator and denominator on [u, v] at Chebyshev nodes, in
@@ -268,12 +282,14 @@ fn fit(
     v: f64,
     deg_p: usize,
     deg_q: usize,
-    scale: f64,
+    tol: f64,
 ) -> Option<[f64; CLOSED_FORM_COEFFS]> {
     let w = v - u;
     let nodes = |n: usize| -> Vec<f64> {
         (0..n)
-            .map(|i| 0.5 - 0.5 * (core::f64::consts::PI * (2 * i + 1) as f64 / (2 * n) as f64).cos())
+            .map(|i| {
+                0.5 - 0.5 * (core::f64::consts::PI * (2 * i + 1) as f64 / (2 * n) as f64).cos()
+            })
             .collect()
     };
     let at = |s: f64| parts(u + s * w, input, d);
@@ -308,7 +324,7 @@ fn fit(
         let x = u + s.min(1.0 - 1e-6) * w;
         let got = eval_piece(&c, x - u);
         let want = reference(x, input, d);
-        if !((got - want).abs() <= FIT_TOLERANCE * scale) {
+        if !((got - want).abs() <= tol) {
             return None;
         }
     }
@@ -385,7 +401,9 @@ fn encode(
         // of a point a little below the cell's nominal start.
         let start = x0 + j as f64 / cell_scale;
         let start = start - 8.0 * f64::EPSILON * (x0.abs() + start.abs() + span);
-        let k = knots[..n].partition_point(|&k| k <= start).saturating_sub(1);
+        let k = knots[..n]
+            .partition_point(|&k| k <= start)
+            .saturating_sub(1);
         t.push(k as f64);
     }
     for p in pieces {

@@ -1,0 +1,115 @@
+//! The closed form of a rule base against the runtime's exact sweeps, which
+//! stay the reference (issue 13): random valid one-input rule bases with
+//! triangular terms, both defuzzifiers, error ≤ 1e-12 of the output magnitude
+//! (`max |y|` over the output universe / the consequent peaks: F is a
+//! weighted mean of such values, and the sweep itself rounds at that scale) —
+//! or the sweep's own resolution where a random input edge is so narrow that
+//! the sweep is coarser than that (`reference_resolution`).
+use fsmc_codegen::closed_form::{build, output_scale, reference, reference_resolution, Defuzz};
+use fsmc_runtime::fuzzy::closed_form;
+use proptest::prelude::*;
+
+/// A valid rule base: input terms whose supports cover [-1, 1] (so some rule
+/// fires everywhere), arbitrary consequents inside the output universe.
+#[derive(Debug, Clone)]
+struct RuleBase {
+    input: Vec<[f64; 3]>,
+    consequents: Vec<[f64; 3]>,
+    lo: f64,
+    hi: f64,
+}
+
+/// `a ≤ b ≤ c` with `a < c` (the spec checker's E030); possibly a shoulder,
+/// possibly reaching past the universe.
+fn triangle_in(lo: f64, hi: f64) -> impl Strategy<Value = [f64; 3]> {
+    (0.0..=1.0f64, 0.02..1.0f64, 0.02..1.0f64, 0u8..4).prop_map(move |(p, l, r, shoulder)| {
+        let b = lo + p * (hi - lo);
+        let half = 0.5 * (hi - lo);
+        let a = if shoulder == 1 { b } else { b - l * half };
+        let c = if shoulder == 2 { b } else { b + r * half };
+        [a, b, c]
+    })
+}
+
+fn rule_base() -> impl Strategy<Value = RuleBase> {
+    (2usize..=9, -3.0..-0.1f64, 0.1..3.0f64).prop_flat_map(|(n, lo, hi)| {
+        (
+            prop::collection::vec((0.0..1.0f64, 0.05..1.0f64, 0.05..1.0f64), n),
+            prop::collection::vec(triangle_in(lo, hi), n),
+            Just(lo),
+            Just(hi),
+        )
+            .prop_map(|(raw, consequents, lo, hi)| {
+                // Sorted peaks from -1 to 1; each term reaches past its
+                // neighbours' peaks by a random fraction, so the supports cover.
+                let n = raw.len();
+                let mut peaks: Vec<f64> = raw.iter().map(|r| -1.0 + 2.0 * r.0).collect();
+                peaks.sort_by(|a, b| a.total_cmp(b));
+                peaks[0] = -1.0;
+                peaks[n - 1] = 1.0;
+                let input = (0..n)
+                    .map(|i| {
+                        let b = peaks[i];
+                        let a = if i == 0 {
+                            -1.0 - raw[i].1
+                        } else {
+                            b - (b - peaks[i - 1]) * (1.0 + raw[i].1)
+                        };
+                        let c = if i == n - 1 {
+                            1.0 + raw[i].2
+                        } else {
+                            b + (peaks[i + 1] - b) * (1.0 + raw[i].2)
+                        };
+                        [a, b, c]
+                    })
+                    .collect();
+                RuleBase {
+                    input,
+                    consequents,
+                    lo,
+                    hi,
+                }
+            })
+    })
+}
+
+fn check(rb: &RuleBase, d: Defuzz<'_>, xs: &[f64]) -> Result<(), TestCaseError> {
+    let table = build(&rb.input, -1.0, 1.0, d);
+    prop_assert!(table.is_some(), "no closed form for {rb:?}");
+    let table = table.unwrap();
+    // 1e-12 of the output magnitude, or the sweep's own resolution (x64)
+    // where an input edge is so narrow that the sweep rounds coarser.
+    let tol = output_scale(d) * 1e-12f64.max(64.0 * reference_resolution(&rb.input, -1.0, 1.0));
+    let n = table[0] as usize;
+    let knots = &table[4..4 + n + 1];
+    for &x in xs.iter().chain(knots) {
+        let got = closed_form(x, &table);
+        let want = reference(x, &rb.input, d);
+        prop_assert!(
+            (got - want).abs() <= tol,
+            "x = {x}: closed form {got}, sweep {want} ({d:?})"
+        );
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(96))]
+
+    #[test]
+    fn center_of_average_closed_form_matches_sweep(
+        rb in rule_base(),
+        xs in prop::collection::vec(-1.0..=1.0f64, 200),
+    ) {
+        let peaks: Vec<f64> = rb.consequents.iter().map(|t| t[1]).collect();
+        check(&rb, Defuzz::CenterOfAverage { peaks: &peaks }, &xs)?;
+    }
+
+    #[test]
+    fn centroid_closed_form_matches_sweep(
+        rb in rule_base(),
+        xs in prop::collection::vec(-1.0..=1.0f64, 200),
+    ) {
+        check(&rb, Defuzz::Centroid { consequents: &rb.consequents, lo: rb.lo, hi: rb.hi }, &xs)?;
+    }
+}
