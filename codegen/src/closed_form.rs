@@ -187,7 +187,7 @@ fn sort_dedup(v: &mut Vec<f64>, span: f64) {
     let mut out: Vec<f64> = Vec::with_capacity(v.len());
     let last = *v.last().expect("x0 and xn are present");
     for &x in v.iter() {
-        if out.last().is_none_or(|&p| x - p > 1e-12 * span) {
+        if !matches!(out.last(), Some(&p) if x - p <= 1e-12 * span) {
             out.push(x);
         }
     }
@@ -385,27 +385,50 @@ fn encode(
     let mut knots: Vec<f64> = pieces.iter().map(|p| p.0).collect();
     knots.push(xn);
     let span = xn - x0;
-    let min_width = knots
-        .windows(2)
-        .map(|w| w[1] - w[0])
-        .fold(f64::INFINITY, f64::min);
-    // About one knot per cell, within [16, 4 n + 16] cells.
-    let g = ((span / min_width).ceil() as usize).clamp(16, 4 * n + 16);
+    // Enough cells that few knots share one: about two cells per knot,
+    // more when knots crowd, at most 64 n + 64.
+    let mut g = 2 * n + 2;
+    let cell_of = |x: f64, g: usize| (((x - x0) * (g as f64 / span)) as usize).min(g - 1);
+    let crowd = |g: usize| {
+        let mut count = vec![0usize; g];
+        for &k in &knots[1..n] {
+            count[cell_of(k, g)] += 1;
+        }
+        count.into_iter().max().unwrap_or(0)
+    };
+    while crowd(g) > 1 && g < 64 * n + 64 {
+        g *= 2;
+    }
     let cell_scale = g as f64 / span;
-    let mut t = Vec::with_capacity(CLOSED_FORM_HEADER + 2 * (n + 1) + g + (n + 1) * 7);
-    t.extend([n as f64, g as f64, x0, cell_scale]);
-    t.extend(&knots);
-    t.extend(knots.iter().map(|&x| reference(x, input, d)));
+    let mut grid = Vec::with_capacity(g);
     for j in 0..g {
         // The first piece any x that maps to cell j can fall in: the piece
         // of a point a little below the cell's nominal start.
         let start = x0 + j as f64 / cell_scale;
         let start = start - 8.0 * f64::EPSILON * (x0.abs() + start.abs() + span);
-        let k = knots[..n]
-            .partition_point(|&k| k <= start)
-            .saturating_sub(1);
-        t.push(k as f64);
+        grid.push(
+            knots[..n]
+                .partition_point(|&k| k <= start)
+                .saturating_sub(1),
+        );
     }
+    // Steps of the scan: the most knots between a cell's first piece and
+    // the last x of the cell, plus one for rounding at the cell edge.
+    let m = (0..g)
+        .map(|j| {
+            let end = x0 + (j + 1) as f64 / cell_scale;
+            let end = end + 8.0 * f64::EPSILON * (x0.abs() + end.abs() + span);
+            knots[..=n].partition_point(|&k| k <= end).saturating_sub(1) - grid[j]
+        })
+        .max()
+        .unwrap_or(0)
+        + 1;
+    let mut t = Vec::with_capacity(CLOSED_FORM_HEADER + 2 * (n + 1) + m + g + (n + 1) * 8);
+    t.extend([n as f64, g as f64, x0, cell_scale, m as f64]);
+    t.extend(&knots);
+    t.extend(std::iter::repeat(f64::MAX).take(m));
+    t.extend(knots.iter().map(|&x| reference(x, input, d)));
+    t.extend(grid.iter().map(|&k| k as f64));
     for p in pieces {
         t.extend(p.1);
     }

@@ -81,7 +81,7 @@ fn check(rb: &RuleBase, d: Defuzz<'_>, xs: &[f64]) -> Result<(), TestCaseError> 
     // where an input edge is so narrow that the sweep rounds coarser.
     let tol = output_scale(d) * 1e-12f64.max(64.0 * reference_resolution(&rb.input, -1.0, 1.0));
     let n = table[0] as usize;
-    let knots = &table[4..4 + n + 1];
+    let knots = &table[5..5 + n + 1];
     for &x in xs.iter().chain(knots) {
         let got = closed_form(x, &table);
         let want = reference(x, &rb.input, d);

@@ -245,10 +245,11 @@ pub fn centroid_parts(
 }
 
 /// Header length of a [`closed_form`] table.
-pub const CLOSED_FORM_HEADER: usize = 4;
+pub const CLOSED_FORM_HEADER: usize = 5;
 /// Coefficients per piece of a [`closed_form`] table: `P(t) = p0 + p1 t +
-/// p2 t² + p3 t³`, `Q(t) = q0 + q1 t + q2 t²`.
-pub const CLOSED_FORM_COEFFS: usize = 7;
+/// p2 t² + p3 t³`, `Q(t) = q0 + q1 t + q2 t²`, and one unused slot so a piece
+/// is one 64-byte line.
+pub const CLOSED_FORM_COEFFS: usize = 8;
 
 /// A one-input rule base in closed form (issue 13): with the rule base fixed,
 /// F(x) is piecewise rational between breakpoints `x_0 < … < x_n` —
@@ -260,12 +261,13 @@ pub const CLOSED_FORM_COEFFS: usize = 7;
 /// [`centroid`], the exact sweeps, which stay the reference.
 ///
 /// `table` layout (one flat slice so generated code hands over one `const`):
-/// `[n, g, x_0, g/(x_n − x_0)]`, then the `n + 1` knots, then F at each knot
-/// (exactly as the reference computes it — F may jump at a shoulder), then a
-/// uniform grid of `g` cells over `[x_0, x_n]` holding the first piece each
-/// cell meets, then `n + 1` pieces of [`CLOSED_FORM_COEFFS`] coefficients in
-/// `t = x − x_k` (the last one is the constant F(x_n)). The grid makes the
-/// search a multiply, a load and a step or two of a bounded scan.
+/// `[n, g, x_0, g/(x_n − x_0), m]`, then the `n + 1` knots and `m` padding
+/// `f64::MAX`, then F at each knot (exactly as the reference computes it — F may
+/// jump at a shoulder), then a uniform grid of `g` cells over `[x_0, x_n]`
+/// holding the first piece each cell meets, then `n + 1` pieces of
+/// [`CLOSED_FORM_COEFFS`] coefficients in `t = x − x_k` (the last one is the
+/// constant F(x_n)). No cell meets more than `m` knots, so the search is a
+/// multiply, a load and `m` branch-free compare-and-adds.
 ///
 /// Callers clamp `x` to `[x_0, x_n]` first, as for the other kernels. A
 /// malformed table returns 0; it never panics.
@@ -275,23 +277,25 @@ pub fn closed_form(x: f64, table: &[f64]) -> f64 {
     if table.len() < h {
         return 0.0;
     }
-    let (n, g) = (table[0] as usize, table[1] as usize);
+    let (n, g, m) = (table[0] as usize, table[1] as usize, table[4] as usize);
     let knots_at = h;
-    let values_at = knots_at + n + 1;
+    let values_at = knots_at + n + 1 + m;
     let grid_at = values_at + n + 1;
     let coeffs_at = grid_at + g;
     let len = coeffs_at + (n + 1) * CLOSED_FORM_COEFFS;
-    if g == 0 || table.len() < len {
+    if g == 0 || table.len() != len {
         return 0.0;
     }
     let knots = &table[knots_at..values_at];
     // `as usize` saturates: below x_0 (and NaN) is cell 0.
     let cell = (((x - table[2]) * table[3]) as usize).min(g - 1);
     let mut k = (table[grid_at + cell] as usize).min(n);
-    while k < n && x >= knots[k + 1] {
-        k += 1;
+    for _ in 0..m {
+        // k ≤ n + m − 1 here, so k + 1 is a knot or padding.
+        k += (x >= knots[k + 1]) as usize;
     }
-    let c = &table[coeffs_at + k * CLOSED_FORM_COEFFS..coeffs_at + (k + 1) * CLOSED_FORM_COEFFS];
+    let k = k.min(n);
+    let c = &table[coeffs_at + k * CLOSED_FORM_COEFFS..][..CLOSED_FORM_COEFFS];
     let t = x - knots[k];
     let p = c[0] + t * (c[1] + t * (c[2] + t * c[3]));
     let q = c[4] + t * (c[5] + t * c[6]);

@@ -1,0 +1,235 @@
+//! One fuzzy evaluation of the thesis's seven-term rule base (Table 4.1, one
+//! input, triangles, identity rules): fsmc's closed form (issue 13) and its
+//! exact sweeps, side by side with fuzzylite when it is installed
+//! (`apt-get install -y libfuzzylite-dev`), in one run; prints the ratios.
+//!
+//! `CARGO_TARGET_DIR=… cargo bench -p fsmc-fuzzylite-bench --bench fuzzy -- --warm-up-time 1 --measurement-time 3`
+use std::hint::black_box;
+use std::time::Instant;
+
+use criterion::{criterion_group, Criterion};
+use fsmc_codegen::closed_form::{build, Defuzz};
+use fsmc_fuzzylite_bench::{Fuzzylite, Kind};
+use fsmc_runtime::fuzzy;
+
+/// Seven evenly spaced triangles on [-1, 1] (thesis Table 4.1).
+fn seven() -> Vec<[f64; 3]> {
+    (0..7)
+        .map(|i| {
+            let b = -1.0 + i as f64 / 3.0;
+            [b - 1.0 / 3.0, b, b + 1.0 / 3.0]
+        })
+        .collect()
+}
+
+/// 1024 inputs spread over the universe (no two neighbours in one piece).
+fn inputs() -> Vec<f64> {
+    (0..1024)
+        .map(|k| -1.0 + 2.0 * ((k as f64 * 0.618_033_988_749_894_9) % 1.0))
+        .collect()
+}
+
+struct Case {
+    name: &'static str,
+    eval: Box<dyn FnMut(f64) -> f64>,
+}
+
+fn cases() -> Vec<Case> {
+    let t = seven();
+    let peaks: Vec<f64> = t.iter().map(|t| t[1]).collect();
+    let coa = build(&t, -1.0, 1.0, Defuzz::CenterOfAverage { peaks: &peaks }).expect("builds");
+    let cen = build(
+        &t,
+        -1.0,
+        1.0,
+        Defuzz::Centroid {
+            consequents: &t,
+            lo: -1.0,
+            hi: 1.0,
+        },
+    )
+    .expect("builds");
+    let mut v: Vec<Case> = Vec::new();
+    v.push(Case {
+        name: "fsmc closed form, centre of average",
+        eval: Box::new(move |x| fuzzy::closed_form(x, &coa)),
+    });
+    v.push(Case {
+        name: "fsmc closed form, centroid (exact)",
+        eval: Box::new(move |x| fuzzy::closed_form(x, &cen)),
+    });
+    let (t1, p1) = (t.clone(), peaks.clone());
+    v.push(Case {
+        name: "fsmc sweep, centre of average",
+        eval: Box::new(move |x| fuzzy::center_of_average(x, &t1, &p1)),
+    });
+    let t2 = t.clone();
+    v.push(Case {
+        name: "fsmc sweep, centroid (exact)",
+        eval: Box::new(move |x| fuzzy::centroid(x, &t2, &t2, -1.0, 1.0)),
+    });
+    let u = (-1.0, 1.0);
+    if let Some(mut f) = Fuzzylite::new(Kind::WeightedAverage, &t, &t, u, u) {
+        v.push(Case {
+            name: "fuzzylite, weighted average (TSK)",
+            eval: Box::new(move |x| f.eval(x)),
+        });
+    }
+    if let Some(mut f) = Fuzzylite::new(Kind::Centroid { resolution: 1000 }, &t, &t, u, u) {
+        v.push(Case {
+            name: "fuzzylite, Mamdani centroid (1000 samples)",
+            eval: Box::new(move |x| f.eval(x)),
+        });
+    }
+    v
+}
+
+fn bench(c: &mut Criterion) {
+    let xs = inputs();
+    let t = seven();
+    let peaks: Vec<f64> = t.iter().map(|t| t[1]).collect();
+    let coa = build(&t, -1.0, 1.0, Defuzz::CenterOfAverage { peaks: &peaks }).expect("builds");
+    let cen = build(
+        &t,
+        -1.0,
+        1.0,
+        Defuzz::Centroid {
+            consequents: &t,
+            lo: -1.0,
+            hi: 1.0,
+        },
+    )
+    .expect("builds");
+    println!(
+        "closed form tables: centre of average {} pieces, centroid {} pieces",
+        coa[0], cen[0]
+    );
+    let mut g = c.benchmark_group("fuzzy_eval_7_terms");
+    let mut k = 0usize;
+    g.bench_function("fsmc closed form, centre of average", |b| {
+        b.iter(|| {
+            k += 1;
+            fuzzy::closed_form(black_box(xs[k & 1023]), black_box(&coa))
+        })
+    });
+    g.bench_function("fsmc closed form, centroid (exact)", |b| {
+        b.iter(|| {
+            k += 1;
+            fuzzy::closed_form(black_box(xs[k & 1023]), black_box(&cen))
+        })
+    });
+    g.bench_function("fsmc sweep, centre of average", |b| {
+        b.iter(|| {
+            k += 1;
+            fuzzy::center_of_average(black_box(xs[k & 1023]), black_box(&t), &peaks)
+        })
+    });
+    g.bench_function("fsmc sweep, centroid (exact)", |b| {
+        b.iter(|| {
+            k += 1;
+            fuzzy::centroid(black_box(xs[k & 1023]), black_box(&t), &t, -1.0, 1.0)
+        })
+    });
+    let u = (-1.0, 1.0);
+    if let Some(mut f) = Fuzzylite::new(Kind::WeightedAverage, &t, &t, u, u) {
+        g.bench_function("fuzzylite, weighted average (TSK)", |b| {
+            b.iter(|| {
+                k += 1;
+                f.eval(black_box(xs[k & 1023]))
+            })
+        });
+    }
+    if let Some(mut f) = Fuzzylite::new(Kind::Centroid { resolution: 1000 }, &t, &t, u, u) {
+        g.bench_function("fuzzylite, Mamdani centroid (1000 samples)", |b| {
+            b.iter(|| {
+                k += 1;
+                f.eval(black_box(xs[k & 1023]))
+            })
+        });
+    }
+    g.finish();
+}
+
+/// Medians of alternating rounds, so machine load hits every case alike.
+fn ratio_summary() {
+    if !Fuzzylite::AVAILABLE {
+        println!("fuzzylite not found, skipped (apt-get install -y libfuzzylite-dev)");
+    }
+    let xs = inputs();
+    let mut cases = cases();
+    // Agreement first: the closed form against the sweeps and fuzzylite.
+    let mut worst = vec![0.0f64; cases.len()];
+    for &x in &xs {
+        let v: Vec<f64> = cases.iter_mut().map(|c| (c.eval)(x)).collect();
+        for (i, vi) in v.iter().enumerate() {
+            let reference = if cases[i].name.contains("centroid") {
+                v[3]
+            } else {
+                v[2]
+            };
+            worst[i] = worst[i].max((vi - reference).abs());
+        }
+    }
+    let rounds = 31;
+    let mut ns: Vec<Vec<f64>> = vec![Vec::new(); cases.len()];
+    for _ in 0..rounds {
+        for (i, c) in cases.iter_mut().enumerate() {
+            let n = if c.name.contains("Mamdani") {
+                2_000
+            } else {
+                50_000
+            };
+            let t = Instant::now();
+            for k in 0..n {
+                black_box((c.eval)(black_box(xs[k & 1023])));
+            }
+            ns[i].push(t.elapsed().as_nanos() as f64 / n as f64);
+        }
+    }
+    let med: Vec<f64> = ns
+        .iter_mut()
+        .map(|s| {
+            s.sort_by(|a, b| a.total_cmp(b));
+            s[s.len() / 2]
+        })
+        .collect();
+    println!("fuzzy evaluation, 7 terms, medians of {rounds} alternating rounds:");
+    for (i, c) in cases.iter().enumerate() {
+        println!(
+            "  {:<44} {:>9.1} ns   max |F - exact sweep| = {:.1e}",
+            c.name, med[i], worst[i]
+        );
+    }
+    let find = |s: &str| cases.iter().position(|c| c.name == s);
+    let pairs = [
+        (
+            "fsmc closed form, centre of average",
+            "fsmc sweep, centre of average",
+        ),
+        (
+            "fsmc closed form, centroid (exact)",
+            "fsmc sweep, centroid (exact)",
+        ),
+        (
+            "fsmc closed form, centre of average",
+            "fuzzylite, weighted average (TSK)",
+        ),
+        (
+            "fsmc closed form, centroid (exact)",
+            "fuzzylite, Mamdani centroid (1000 samples)",
+        ),
+    ];
+    for (fast, slow) in pairs {
+        if let (Some(a), Some(b)) = (find(fast), find(slow)) {
+            println!("  {fast} is {:.0}x faster than {slow}", med[b] / med[a]);
+        }
+    }
+}
+
+criterion_group!(benches, bench);
+
+fn main() {
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+    ratio_summary();
+}
