@@ -1,117 +1,130 @@
-//! One full control step of the shipped FSMC (specs/aerosonde_fsmc.fsmc):
-//! generated code (generated/aerosonde_fsmc.rs, kept fresh by
-//! tests/codegen_fresh.rs) against the interpreter, in the same run.
+//! One full control step of the two shipped FSMC specs
+//! (specs/aerosonde_fsmc.fsmc "lift", specs/aerosonde_fsmc_thesis.fsmc
+//! "thesis"): the frozen baseline (codegen/benches/baseline/, today's code
+//! before issue 13), today's generated code (generated/, kept fresh by
+//! tests/codegen_fresh.rs) and the interpreter, on the same inputs, in the
+//! same run.
 //!
-//! `CARGO_TARGET_DIR=… cargo bench -p fsmc-codegen --bench step`
+//! `CARGO_TARGET_DIR=… cargo bench -p fsmc-codegen --bench step -- --warm-up-time 1 --measurement-time 3`
 use std::hint::black_box;
 use std::path::Path;
-use std::time::Instant;
 
 use criterion::{criterion_group, Criterion};
 use fsmc_codegen::Interpreted;
 use fsmc_runtime::{Controller, Reference, State};
 
-mod generated {
+mod baseline;
+
+mod lift {
     include!("../../generated/aerosonde_fsmc.rs");
 }
+mod thesis {
+    include!("../../generated/aerosonde_fsmc_thesis.rs");
+}
 
-/// A 20 m/s banked, climbing turn sampled at 100 Hz: 1024 varied inputs.
-fn inputs() -> Vec<(State, Reference)> {
-    (0..1024)
-        .map(|k| {
-            let t = k as f64 * 0.01;
-            let psi = 0.1 * t;
-            let x = State {
-                pn: 20.0 * t,
-                pe: 5.0 * (0.3 * t).sin(),
-                pd: -100.0 - 0.5 * t,
-                u: 19.7 + 0.1 * (3.0 * t).sin(),
-                v: 0.3 * (2.0 * t).cos(),
-                w: 3.4,
-                phi: 0.3 + 0.05 * (5.0 * t).sin(),
-                theta: 0.17 + 0.02 * (4.0 * t).cos(),
-                psi,
-                p: 0.05 * (5.0 * t).cos(),
-                q: -0.02,
-                r: 0.1,
-                va: 20.0 + 0.2 * (t).sin(),
-                alpha: 0.17,
-                beta: 0.01,
-            };
-            let r = Reference {
-                position: [20.0 * t + 2.0, 0.0, -100.5],
-                velocity: [20.0, 0.5, -0.5],
-                acceleration: [0.0, 1.0, 0.0],
-                roll: 0.0,
-            };
-            (x, r)
-        })
-        .collect()
+const SPECS: [(&str, &str); 2] = [
+    ("lift", "specs/aerosonde_fsmc.fsmc"),
+    ("thesis", "specs/aerosonde_fsmc_thesis.fsmc"),
+];
+
+/// (name, controller) for one spec: baseline, generated, interpreted.
+fn controllers(spec: &str, path: &str) -> Vec<(String, Box<dyn Controller>)> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let model = fsmc_codegen::load_spec_at(&root, path).expect("spec loads");
+    let (b, g): (Box<dyn Controller>, Box<dyn Controller>) = if spec == "lift" {
+        (
+            Box::new(baseline::lift::AerosondeFsmc::new()),
+            Box::new(lift::AerosondeFsmc::new()),
+        )
+    } else {
+        (
+            Box::new(baseline::thesis::AerosondeFsmcThesis::new()),
+            Box::new(thesis::AerosondeFsmcThesis::new()),
+        )
+    };
+    vec![
+        (format!("{spec}/baseline"), b),
+        (format!("{spec}/generated"), g),
+        (
+            format!("{spec}/interpreted"),
+            Box::new(Interpreted::new(&model).expect("lowers")),
+        ),
+    ]
+}
+
+fn step_of(c: &mut dyn Controller, inputs: &[(State, Reference)], k: usize) {
+    let (x, r) = &inputs[k & 1023];
+    black_box(c.step(black_box(x), black_box(r), black_box(0.01)));
 }
 
 fn bench(c: &mut Criterion) {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    let model = fsmc_codegen::load_spec_at(&root, "specs/aerosonde_fsmc.fsmc").expect("spec loads");
-    let inputs = inputs();
+    let inputs = baseline::inputs();
     let mut g = c.benchmark_group("fsmc_step");
-    let mut gen = generated::AerosondeFsmc::new();
-    let mut k = 0usize;
-    g.bench_function("generated", |b| {
-        b.iter(|| {
-            let (x, r) = &inputs[k & 1023];
-            k += 1;
-            black_box(gen.step(black_box(x), black_box(r), black_box(0.01)))
-        })
-    });
-    let mut interp = Interpreted::new(&model).expect("lowers");
-    let mut k = 0usize;
-    g.bench_function("interpreted", |b| {
-        b.iter(|| {
-            let (x, r) = &inputs[k & 1023];
-            k += 1;
-            black_box(interp.step(black_box(x), black_box(r), black_box(0.01)))
-        })
-    });
+    for (spec, path) in SPECS {
+        for (name, mut ctl) in controllers(spec, path) {
+            let mut k = 0usize;
+            g.bench_function(name, |b| {
+                b.iter(|| {
+                    k += 1;
+                    step_of(ctl.as_mut(), &inputs, k)
+                })
+            });
+        }
+    }
     g.finish();
 }
 
-/// Median ns per step of `f` over `rounds` interleaved rounds of `n` steps.
-fn per_step_ns(samples: &mut [f64]) -> f64 {
+fn median(samples: &mut [f64]) -> f64 {
     samples.sort_by(|a, b| a.total_cmp(b));
     samples[samples.len() / 2]
 }
 
-/// The side-by-side figure the issue asks for: generated and interpreted
-/// timed in alternating rounds of the same run, so machine load hits both
-/// alike; prints both medians and their ratio.
+/// The side-by-side figures: baseline, generated and interpreted timed in
+/// alternating rounds of the same run (thread CPU time), so machine load hits all alike;
+/// prints the medians and their ratios.
 fn ratio_summary() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    let model = fsmc_codegen::load_spec_at(&root, "specs/aerosonde_fsmc.fsmc").expect("spec loads");
-    let inputs = inputs();
-    let mut gen = generated::AerosondeFsmc::new();
-    let mut interp = Interpreted::new(&model).expect("lowers");
-    let (rounds, n_gen, n_int) = (41, 20_000usize, 2_000usize);
-    let (mut g_ns, mut i_ns) = (Vec::new(), Vec::new());
-    for _ in 0..rounds {
-        let t = Instant::now();
-        for k in 0..n_gen {
-            let (x, r) = &inputs[k & 1023];
-            black_box(gen.step(black_box(x), black_box(r), black_box(0.01)));
+    let inputs = baseline::inputs();
+    for (spec, path) in SPECS {
+        let mut ctls = controllers(spec, path);
+        let rounds = 41;
+        let mut ns = vec![Vec::new(); ctls.len()];
+        for _ in 0..rounds {
+            for (i, (name, c)) in ctls.iter_mut().enumerate() {
+                let n = if name.ends_with("interpreted") {
+                    2_000
+                } else {
+                    10_000
+                };
+                let t = thread_cpu_ns();
+                for k in 0..n {
+                    step_of(c.as_mut(), &inputs, k);
+                }
+                ns[i].push((thread_cpu_ns() - t) / n as f64);
+            }
         }
-        g_ns.push(t.elapsed().as_nanos() as f64 / n_gen as f64);
-        let t = Instant::now();
-        for k in 0..n_int {
-            let (x, r) = &inputs[k & 1023];
-            black_box(interp.step(black_box(x), black_box(r), black_box(0.01)));
-        }
-        i_ns.push(t.elapsed().as_nanos() as f64 / n_int as f64);
+        let m: Vec<f64> = ns.iter_mut().map(|s| median(s)).collect();
+        println!(
+            "fsmc_step {spec} ({rounds} alternating rounds, thread CPU time): baseline {:.1} ns, generated {:.1} ns \
+             ({:+.1} % vs baseline), interpreted {:.1} ns ({:.2}x generated)",
+            m[0],
+            m[1],
+            100.0 * (m[1] / m[0] - 1.0),
+            m[2],
+            m[2] / m[1]
+        );
     }
-    let (g, i) = (per_step_ns(&mut g_ns), per_step_ns(&mut i_ns));
-    println!(
-        "fsmc_step side by side ({rounds} alternating rounds): generated {g:.1} ns, \
-         interpreted {i:.1} ns, generated is {:.1}x faster",
-        i / g
-    );
+}
+
+/// CPU time of this thread [ns]: on a shared, oversubscribed machine the
+/// wall clock also counts the time other processes ran.
+fn thread_cpu_ns() -> f64 {
+    let mut t = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: clock_gettime writes one timespec, which `t` is.
+    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) };
+    t.tv_sec as f64 * 1e9 + t.tv_nsec as f64
 }
 
 criterion_group!(benches, bench);

@@ -2,7 +2,8 @@
 //! for instruction counting (`valgrind --tool=callgrind`), which is repeatable
 //! on a noisy machine. `SPEC` is `lift` (specs/aerosonde_fsmc.fsmc) or `thesis`
 //! (specs/aerosonde_fsmc_thesis.fsmc); `VARIANT` is `generated` (today's
-//! generated/ file) or `baseline` (the frozen copy in codegen/benches/baseline/):
+//! generated/ file), `baseline` (the frozen copy in codegen/benches/baseline/)
+//! or `interpreted` (`fsmc_codegen::Interpreted` on the spec):
 //!
 //! ```sh
 //! cargo build --release -p fsmc-codegen --example step_instructions
@@ -35,8 +36,18 @@ fn main() {
         ("lift", "baseline") => Box::new(baseline::lift::AerosondeFsmc::new()),
         ("thesis", "generated") => Box::new(thesis::AerosondeFsmcThesis::new()),
         ("thesis", "baseline") => Box::new(baseline::thesis::AerosondeFsmcThesis::new()),
+        ("lift" | "thesis", "interpreted") => {
+            let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+            let path = if spec == "lift" {
+                "specs/aerosonde_fsmc.fsmc"
+            } else {
+                "specs/aerosonde_fsmc_thesis.fsmc"
+            };
+            let model = fsmc_codegen::load_spec_at(&root, path).expect("spec loads");
+            Box::new(fsmc_codegen::Interpreted::new(&model).expect("lowers"))
+        }
         _ => {
-            eprintln!("usage: step_instructions lift|thesis generated|baseline N");
+            eprintln!("usage: step_instructions lift|thesis generated|baseline|interpreted N");
             std::process::exit(2);
         }
     };

@@ -59,14 +59,20 @@ pub fn abs(x: f64) -> f64 {
 }
 
 /// Clamp `x` into `[lo, hi]`; NaN maps to `lo` so a clamp never lets NaN out.
+///
+/// Two independent selects (a max, then a min), which compile to branch-free
+/// code, instead of a chain of two branches. For `lo < hi` this is the
+/// nested form `if x >= hi { hi } else if x >= lo { x } else { lo }` bit for
+/// bit on every input, NaN, ±0 and ±∞ included (tested below): NaN fails
+/// `x >= lo` and becomes `lo`, which is below `hi`; `x ≥ hi` passes the first
+/// select unchanged and becomes `hi`.
 #[inline]
 pub fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
-    if x >= hi {
+    let y = if x >= lo { x } else { lo };
+    if y >= hi {
         hi
-    } else if x >= lo {
-        x
     } else {
-        lo
+        y
     }
 }
 
@@ -127,6 +133,50 @@ mod tests {
         assert_eq!(clamp(2.0, -1.0, 1.0), 1.0);
         assert_eq!(clamp(-2.0, -1.0, 1.0), -1.0);
         assert_eq!(clamp(0.5, -1.0, 1.0), 0.5);
+    }
+
+    #[test]
+    fn clamp_is_the_nested_form_bit_for_bit() {
+        fn nested(x: f64, lo: f64, hi: f64) -> f64 {
+            if x >= hi {
+                hi
+            } else if x >= lo {
+                x
+            } else {
+                lo
+            }
+        }
+        let special = [
+            f64::NAN,
+            -f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            0.92,
+            -0.92,
+            270.0,
+            1e-300,
+            -1e-300,
+            f64::MAX,
+            f64::MIN,
+            f64::MIN_POSITIVE,
+            12.0,
+            30.0,
+        ];
+        for &lo in &special {
+            for &hi in &special {
+                if !(lo < hi) {
+                    continue;
+                }
+                for &x in &special {
+                    let (a, b) = (clamp(x, lo, hi), nested(x, lo, hi));
+                    assert_eq!(a.to_bits(), b.to_bits(), "clamp({x}, {lo}, {hi})");
+                }
+            }
+        }
     }
 
     #[test]

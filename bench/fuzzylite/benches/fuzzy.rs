@@ -5,7 +5,6 @@
 //!
 //! `CARGO_TARGET_DIR=… cargo bench -p fsmc-fuzzylite-bench --bench fuzzy -- --warm-up-time 1 --measurement-time 3`
 use std::hint::black_box;
-use std::time::Instant;
 
 use criterion::{criterion_group, Criterion};
 use fsmc_codegen::closed_form::{build, Defuzz};
@@ -150,7 +149,7 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-/// Medians of alternating rounds, so machine load hits every case alike.
+/// Medians of alternating rounds, thread CPU time, so machine load hits every case alike.
 fn ratio_summary() {
     if !Fuzzylite::AVAILABLE {
         println!("fuzzylite not found, skipped (apt-get install -y libfuzzylite-dev)");
@@ -179,11 +178,11 @@ fn ratio_summary() {
             } else {
                 50_000
             };
-            let t = Instant::now();
+            let t = thread_cpu_ns();
             for k in 0..n {
                 black_box((c.eval)(black_box(xs[k & 1023])));
             }
-            ns[i].push(t.elapsed().as_nanos() as f64 / n as f64);
+            ns[i].push((thread_cpu_ns() - t) / n as f64);
         }
     }
     let med: Vec<f64> = ns
@@ -193,7 +192,7 @@ fn ratio_summary() {
             s[s.len() / 2]
         })
         .collect();
-    println!("fuzzy evaluation, 7 terms, medians of {rounds} alternating rounds:");
+    println!("fuzzy evaluation, 7 terms, medians of {rounds} alternating rounds, thread CPU time:");
     for (i, c) in cases.iter().enumerate() {
         println!(
             "  {:<44} {:>9.1} ns   max |F - exact sweep| = {:.1e}",
@@ -224,6 +223,18 @@ fn ratio_summary() {
             println!("  {fast} is {:.0}x faster than {slow}", med[b] / med[a]);
         }
     }
+}
+
+/// CPU time of this thread [ns]: on a shared, oversubscribed machine the
+/// wall clock also counts the time other processes ran.
+fn thread_cpu_ns() -> f64 {
+    let mut t = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: clock_gettime writes one timespec, which `t` is.
+    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) };
+    t.tv_sec as f64 * 1e9 + t.tv_nsec as f64
 }
 
 criterion_group!(benches, bench);
