@@ -8,8 +8,10 @@
 //! * inputs are copied into the file in one straight block, memory loads in
 //!   a prologue, stores and outputs in an epilogue (the IR puts every store
 //!   after every load, and registers are SSA, so deferring them is exact);
-//! * a multiply whose only use is the add or subtract right after it is
-//!   fused into one operation (still two roundings, as in generated code).
+//! * an operation whose only use is the instruction right after it is fused
+//!   with it where that pays (two arithmetic operations, still rounded one
+//!   by one as in generated code; `|x| <= bound` and `&&` of the input
+//!   validation; `is_finite` and `&&` of the hold).
 //!
 //! It calls the same `fsmc_runtime` kernels, in the same order, with the
 //! same operands as generated code, so the two agree bit for bit. A step
@@ -58,14 +60,32 @@ enum Code {
     Ge(V, V, V),
     And(V, V, V),
     Or(V, V, V),
-    /// `d = a * b + c`.
-    MulAdd(V, V, V, V),
-    /// `d = a * b - c`.
-    MulSub(V, V, V, V),
-    /// `d = c + a * b`.
-    AddMul(V, V, V, V),
-    /// `d = c - a * b`.
-    SubMul(V, V, V, V),
+    // Two arithmetic operations, the first used only by the second:
+    // `XyL`: d = (a x b) y c, `XyR`: d = c y (a x b), both rounded as written.
+    AddaddL(V, V, V, V),
+    AddaddR(V, V, V, V),
+    AddsubL(V, V, V, V),
+    AddsubR(V, V, V, V),
+    AddmulL(V, V, V, V),
+    AddmulR(V, V, V, V),
+    SubaddL(V, V, V, V),
+    SubaddR(V, V, V, V),
+    SubsubL(V, V, V, V),
+    SubsubR(V, V, V, V),
+    SubmulL(V, V, V, V),
+    SubmulR(V, V, V, V),
+    MuladdL(V, V, V, V),
+    MuladdR(V, V, V, V),
+    MulsubL(V, V, V, V),
+    MulsubR(V, V, V, V),
+    MulmulL(V, V, V, V),
+    MulmulR(V, V, V, V),
+    /// `d = |a| <= c`.
+    AbsLe(V, V, V),
+    /// `d = e && |a| <= c`.
+    AbsLeAnd(V, V, V, V),
+    /// `d = e && a.is_finite()`.
+    FiniteAnd(V, V, V),
     Clamp(V, V, V, V),
     /// `d = if c != 0 { a } else { b }`.
     Select(V, V, V, V),
@@ -136,6 +156,140 @@ fn output_index(f: OutputField) -> u8 {
         OutputField::AttitudeReference(k) => 11 + (k % 3),
         OutputField::Held => 14,
     }
+}
+
+/// The fused code for instruction `op` (defining `d`) that consumes `prev`,
+/// whose destination `md` has no other use; `None` when there is none.
+fn fuse(prev: Code, md: V, d: V, op: &Op, val: &impl Fn(Operand) -> V) -> Option<Code> {
+    use Code as C;
+    match *op {
+        Op::Bin(op2 @ (BinOp::Add | BinOp::Sub | BinOp::Mul), x, y) => {
+            let (x, y) = (val(x), val(y));
+            let (a, b, o1) = match prev {
+                C::Add(_, a, b) => (a, b, 0),
+                C::Sub(_, a, b) => (a, b, 1),
+                C::Mul(_, a, b) => (a, b, 2),
+                _ => return None,
+            };
+            let o2 = match op2 {
+                BinOp::Add => 0,
+                BinOp::Sub => 1,
+                _ => 2,
+            };
+            let (left, c) = if x == md && y != md {
+                (true, y)
+            } else if y == md && x != md {
+                (false, x)
+            } else {
+                return None;
+            };
+            Some(match (o1, o2, left) {
+                (0, 0, true) => C::AddaddL(d, a, b, c),
+                (0, 0, false) => C::AddaddR(d, a, b, c),
+                (0, 1, true) => C::AddsubL(d, a, b, c),
+                (0, 1, false) => C::AddsubR(d, a, b, c),
+                (0, 2, true) => C::AddmulL(d, a, b, c),
+                (0, 2, false) => C::AddmulR(d, a, b, c),
+                (1, 0, true) => C::SubaddL(d, a, b, c),
+                (1, 0, false) => C::SubaddR(d, a, b, c),
+                (1, 1, true) => C::SubsubL(d, a, b, c),
+                (1, 1, false) => C::SubsubR(d, a, b, c),
+                (1, 2, true) => C::SubmulL(d, a, b, c),
+                (1, 2, false) => C::SubmulR(d, a, b, c),
+                (2, 0, true) => C::MuladdL(d, a, b, c),
+                (2, 0, false) => C::MuladdR(d, a, b, c),
+                (2, 1, true) => C::MulsubL(d, a, b, c),
+                (2, 1, false) => C::MulsubR(d, a, b, c),
+                (2, 2, true) => C::MulmulL(d, a, b, c),
+                (2, 2, false) => C::MulmulR(d, a, b, c),
+                _ => return None,
+            })
+        }
+        Op::Bin(BinOp::Le, x, y) => match prev {
+            C::Abs(_, a) if val(x) == md && val(y) != md => Some(C::AbsLe(d, a, val(y))),
+            _ => None,
+        },
+        Op::Bin(BinOp::And, x, y) => {
+            let (x, y) = (val(x), val(y));
+            let e = if x == md && y != md {
+                y
+            } else if y == md && x != md {
+                x
+            } else {
+                return None;
+            };
+            match prev {
+                C::AbsLe(_, a, c) => Some(C::AbsLeAnd(d, a, c, e)),
+                C::IsFinite(_, a) => Some(C::FiniteAnd(d, a, e)),
+                _ => None,
+            }
+        }
+        _ => None,
+    }
+}
+
+impl Code {
+    /// Every value-file index the code reads or writes.
+    fn indices(&self) -> Vec<V> {
+        use Code as C;
+        match *self {
+            C::Neg(d, a)
+            | C::Abs(d, a)
+            | C::Sqrt(d, a)
+            | C::Sin(d, a)
+            | C::Cos(d, a)
+            | C::Asin(d, a)
+            | C::Tanh(d, a)
+            | C::Exp(d, a)
+            | C::Sign(d, a)
+            | C::WrapPi(d, a)
+            | C::IsFinite(d, a)
+            | C::Not(d, a)
+            | C::Fuzzy(d, a, _) => vec![d, a],
+            C::Add(d, a, b)
+            | C::Sub(d, a, b)
+            | C::Mul(d, a, b)
+            | C::Div(d, a, b)
+            | C::Atan2(d, a, b)
+            | C::Min(d, a, b)
+            | C::Max(d, a, b)
+            | C::Lt(d, a, b)
+            | C::Le(d, a, b)
+            | C::Ge(d, a, b)
+            | C::And(d, a, b)
+            | C::Or(d, a, b)
+            | C::AbsLe(d, a, b)
+            | C::FiniteAnd(d, a, b)
+            | C::SinCos(d, a, b) => vec![d, a, b],
+            C::AddaddL(d, a, b, c)
+            | C::AddaddR(d, a, b, c)
+            | C::AddsubL(d, a, b, c)
+            | C::AddsubR(d, a, b, c)
+            | C::AddmulL(d, a, b, c)
+            | C::AddmulR(d, a, b, c)
+            | C::SubaddL(d, a, b, c)
+            | C::SubaddR(d, a, b, c)
+            | C::SubsubL(d, a, b, c)
+            | C::SubsubR(d, a, b, c)
+            | C::SubmulL(d, a, b, c)
+            | C::SubmulR(d, a, b, c)
+            | C::MuladdL(d, a, b, c)
+            | C::MuladdR(d, a, b, c)
+            | C::MulsubL(d, a, b, c)
+            | C::MulsubR(d, a, b, c)
+            | C::MulmulL(d, a, b, c)
+            | C::MulmulR(d, a, b, c)
+            | C::AbsLeAnd(d, a, b, c)
+            | C::Clamp(d, a, b, c)
+            | C::Select(d, a, b, c) => vec![d, a, b, c],
+        }
+    }
+}
+
+/// Every fuzzy code names an existing kernel.
+fn kernel_indices_ok(code: &[Code], n: usize) -> bool {
+    code.iter()
+        .all(|c| !matches!(*c, Code::Fuzzy(_, _, k) if k as usize >= n))
 }
 
 impl Interpreted {
@@ -218,32 +372,21 @@ impl Interpreted {
         let mut code: Vec<Code> = Vec::with_capacity(n);
         let mut kernels = Vec::new();
         let (mut loads, mut stores, mut outputs) = (Vec::new(), Vec::new(), Vec::new());
-        // The multiply defined by the previous instruction, if it is still
-        // the last code emitted and has exactly one use.
-        let mut last_mul: Option<(usize, V, V, V)> = None;
+        // The code emitted for the previous instruction, when its register
+        // has exactly one use: the current instruction may absorb it.
+        let mut last: Option<(usize, V)> = None;
         for (i, inst) in program.insts.iter().enumerate() {
             let d = reg[i];
-            let mut fused = false;
-            if let (Op::Bin(op @ (BinOp::Add | BinOp::Sub), a, b), Some((m, md, ma, mb))) =
-                (inst.op, last_mul)
-            {
-                let (va, vb) = (val(a), val(b));
-                let fuse = match op {
-                    BinOp::Add if va == md && vb != md => Some(Code::MulAdd(d, ma, mb, vb)),
-                    BinOp::Add if vb == md && va != md => Some(Code::AddMul(d, ma, mb, va)),
-                    BinOp::Sub if va == md && vb != md => Some(Code::MulSub(d, ma, mb, vb)),
-                    BinOp::Sub if vb == md && va != md => Some(Code::SubMul(d, ma, mb, va)),
-                    _ => None,
-                };
-                if let Some(f) = fuse {
+            if let Some((m, md)) = last.take() {
+                if let Some(f) = fuse(code[m], md, d, &inst.op, &val) {
                     code[m] = f;
-                    fused = true;
+                    if uses[i] == 1 {
+                        last = Some((m, d));
+                    }
+                    continue;
                 }
             }
-            last_mul = None;
-            if fused {
-                continue;
-            }
+            let single = uses[i] == 1;
             let c = match inst.op {
                 Op::Input(_) | Op::CosOf(_) => continue,
                 Op::Load(SlotId(s)) => {
@@ -280,12 +423,7 @@ impl Interpreted {
                     match op {
                         BinOp::Add => Code::Add(d, a, b),
                         BinOp::Sub => Code::Sub(d, a, b),
-                        BinOp::Mul => {
-                            if uses[i] == 1 {
-                                last_mul = Some((code.len(), d, a, b));
-                            }
-                            Code::Mul(d, a, b)
-                        }
+                        BinOp::Mul => Code::Mul(d, a, b),
                         BinOp::Div => Code::Div(d, a, b),
                         BinOp::Atan2 => Code::Atan2(d, a, b),
                         BinOp::Min => Code::Min(d, a, b),
@@ -331,9 +469,28 @@ impl Interpreted {
                     Code::Fuzzy(d, val(a), (kernels.len() - 1) as u32)
                 }
             };
+            if single {
+                last = Some((code.len(), d));
+            }
             code.push(c);
         }
-        let memory = program.memory.iter().map(|s| s.init).collect();
+        let memory: Vec<f64> = program.memory.iter().map(|s| s.init).collect();
+        // The invariant `run` relies on to index without checks: every
+        // index is inside the value file (which never changes length),
+        // memory, or the command.
+        let n_vals = vals.len() as V;
+        assert!(code.iter().all(|c| c.indices().iter().all(|&i| i < n_vals)));
+        assert!(kernel_indices_ok(&code, kernels.len()));
+        assert!(loads
+            .iter()
+            .all(|&(d, s)| d < n_vals && (s as usize) < memory.len()));
+        assert!(stores
+            .iter()
+            .all(|&(s, a)| a < n_vals && (s as usize) < memory.len()));
+        assert!(outputs
+            .iter()
+            .all(|&(f, a)| a < n_vals && (f as usize) < OUTPUTS));
+        assert!(inputs_at + INPUTS <= vals.len());
         Interpreted {
             program,
             vals,
@@ -392,67 +549,80 @@ impl Interpreted {
         for &(d, s) in &self.loads {
             v[d as usize] = self.memory[s as usize];
         }
+        let p = v.as_mut_ptr();
+        // SAFETY: `from_program` asserted that every index in `code` is
+        // below `vals.len()`, and `vals` never changes length afterwards.
+        macro_rules! r {
+            ($i:expr) => {
+                unsafe { *p.add($i as usize) }
+            };
+        }
+        macro_rules! w {
+            ($d:expr, $x:expr) => {{
+                let x = $x;
+                unsafe { *p.add($d as usize) = x }
+            }};
+        }
         let b = |t: bool| if t { 1.0 } else { 0.0 };
         for &c in &self.code {
             match c {
-                Code::Neg(d, a) => v[d as usize] = -v[a as usize],
-                Code::Abs(d, a) => v[d as usize] = math::abs(v[a as usize]),
-                Code::Sqrt(d, a) => v[d as usize] = math::sqrt(v[a as usize]),
-                Code::Sin(d, a) => v[d as usize] = math::sin(v[a as usize]),
-                Code::Cos(d, a) => v[d as usize] = math::cos(v[a as usize]),
-                Code::Asin(d, a) => v[d as usize] = math::asin(v[a as usize]),
-                Code::Tanh(d, a) => v[d as usize] = math::tanh(v[a as usize]),
-                Code::Exp(d, a) => v[d as usize] = math::exp(v[a as usize]),
-                Code::Sign(d, a) => v[d as usize] = math::sign(v[a as usize]),
-                Code::WrapPi(d, a) => v[d as usize] = math::wrap_pi(v[a as usize]),
-                Code::IsFinite(d, a) => v[d as usize] = b(v[a as usize].is_finite()),
-                Code::Not(d, a) => v[d as usize] = b(v[a as usize] == 0.0),
-                Code::Add(d, a, c) => v[d as usize] = v[a as usize] + v[c as usize],
-                Code::Sub(d, a, c) => v[d as usize] = v[a as usize] - v[c as usize],
-                Code::Mul(d, a, c) => v[d as usize] = v[a as usize] * v[c as usize],
-                Code::Div(d, a, c) => v[d as usize] = v[a as usize] / v[c as usize],
-                Code::Atan2(d, a, c) => v[d as usize] = math::atan2(v[a as usize], v[c as usize]),
-                Code::Min(d, a, c) => v[d as usize] = math::min(v[a as usize], v[c as usize]),
-                Code::Max(d, a, c) => v[d as usize] = math::max(v[a as usize], v[c as usize]),
-                Code::Lt(d, a, c) => v[d as usize] = b(v[a as usize] < v[c as usize]),
-                Code::Le(d, a, c) => v[d as usize] = b(v[a as usize] <= v[c as usize]),
-                Code::Ge(d, a, c) => v[d as usize] = b(v[a as usize] >= v[c as usize]),
-                Code::And(d, a, c) => {
-                    v[d as usize] = b(v[a as usize] != 0.0 && v[c as usize] != 0.0)
+                Code::Neg(d, a) => w!(d, -r!(a)),
+                Code::Abs(d, a) => w!(d, math::abs(r!(a))),
+                Code::Sqrt(d, a) => w!(d, math::sqrt(r!(a))),
+                Code::Sin(d, a) => w!(d, math::sin(r!(a))),
+                Code::Cos(d, a) => w!(d, math::cos(r!(a))),
+                Code::Asin(d, a) => w!(d, math::asin(r!(a))),
+                Code::Tanh(d, a) => w!(d, math::tanh(r!(a))),
+                Code::Exp(d, a) => w!(d, math::exp(r!(a))),
+                Code::Sign(d, a) => w!(d, math::sign(r!(a))),
+                Code::WrapPi(d, a) => w!(d, math::wrap_pi(r!(a))),
+                Code::IsFinite(d, a) => w!(d, b(r!(a).is_finite())),
+                Code::Not(d, a) => w!(d, b(r!(a) == 0.0)),
+                Code::Add(d, a, c) => w!(d, r!(a) + r!(c)),
+                Code::Sub(d, a, c) => w!(d, r!(a) - r!(c)),
+                Code::Mul(d, a, c) => w!(d, r!(a) * r!(c)),
+                Code::Div(d, a, c) => w!(d, r!(a) / r!(c)),
+                Code::Atan2(d, a, c) => w!(d, math::atan2(r!(a), r!(c))),
+                Code::Min(d, a, c) => w!(d, math::min(r!(a), r!(c))),
+                Code::Max(d, a, c) => w!(d, math::max(r!(a), r!(c))),
+                Code::Lt(d, a, c) => w!(d, b(r!(a) < r!(c))),
+                Code::Le(d, a, c) => w!(d, b(r!(a) <= r!(c))),
+                Code::Ge(d, a, c) => w!(d, b(r!(a) >= r!(c))),
+                Code::And(d, a, c) => w!(d, b((r!(a) != 0.0) & (r!(c) != 0.0))),
+                Code::Or(d, a, c) => w!(d, b((r!(a) != 0.0) | (r!(c) != 0.0))),
+                Code::AddaddL(d, a, m, c) => w!(d, (r!(a) + r!(m)) + r!(c)),
+                Code::AddaddR(d, a, m, c) => w!(d, r!(c) + (r!(a) + r!(m))),
+                Code::AddsubL(d, a, m, c) => w!(d, (r!(a) + r!(m)) - r!(c)),
+                Code::AddsubR(d, a, m, c) => w!(d, r!(c) - (r!(a) + r!(m))),
+                Code::AddmulL(d, a, m, c) => w!(d, (r!(a) + r!(m)) * r!(c)),
+                Code::AddmulR(d, a, m, c) => w!(d, r!(c) * (r!(a) + r!(m))),
+                Code::SubaddL(d, a, m, c) => w!(d, (r!(a) - r!(m)) + r!(c)),
+                Code::SubaddR(d, a, m, c) => w!(d, r!(c) + (r!(a) - r!(m))),
+                Code::SubsubL(d, a, m, c) => w!(d, (r!(a) - r!(m)) - r!(c)),
+                Code::SubsubR(d, a, m, c) => w!(d, r!(c) - (r!(a) - r!(m))),
+                Code::SubmulL(d, a, m, c) => w!(d, (r!(a) - r!(m)) * r!(c)),
+                Code::SubmulR(d, a, m, c) => w!(d, r!(c) * (r!(a) - r!(m))),
+                Code::MuladdL(d, a, m, c) => w!(d, (r!(a) * r!(m)) + r!(c)),
+                Code::MuladdR(d, a, m, c) => w!(d, r!(c) + (r!(a) * r!(m))),
+                Code::MulsubL(d, a, m, c) => w!(d, (r!(a) * r!(m)) - r!(c)),
+                Code::MulsubR(d, a, m, c) => w!(d, r!(c) - (r!(a) * r!(m))),
+                Code::MulmulL(d, a, m, c) => w!(d, (r!(a) * r!(m)) * r!(c)),
+                Code::MulmulR(d, a, m, c) => w!(d, r!(c) * (r!(a) * r!(m))),
+                Code::AbsLe(d, a, c) => w!(d, b(math::abs(r!(a)) <= r!(c))),
+                Code::AbsLeAnd(d, a, c, e) => {
+                    w!(d, b((r!(e) != 0.0) & (math::abs(r!(a)) <= r!(c))))
                 }
-                Code::Or(d, a, c) => {
-                    v[d as usize] = b(v[a as usize] != 0.0 || v[c as usize] != 0.0)
-                }
-                Code::MulAdd(d, a, m, c) => {
-                    v[d as usize] = v[a as usize] * v[m as usize] + v[c as usize]
-                }
-                Code::MulSub(d, a, m, c) => {
-                    v[d as usize] = v[a as usize] * v[m as usize] - v[c as usize]
-                }
-                Code::AddMul(d, a, m, c) => {
-                    v[d as usize] = v[c as usize] + v[a as usize] * v[m as usize]
-                }
-                Code::SubMul(d, a, m, c) => {
-                    v[d as usize] = v[c as usize] - v[a as usize] * v[m as usize]
-                }
-                Code::Clamp(d, a, lo, hi) => {
-                    v[d as usize] = math::clamp(v[a as usize], v[lo as usize], v[hi as usize])
-                }
-                Code::Select(d, c, a, e) => {
-                    v[d as usize] = if v[c as usize] != 0.0 {
-                        v[a as usize]
-                    } else {
-                        v[e as usize]
-                    }
-                }
+                Code::FiniteAnd(d, a, e) => w!(d, b((r!(e) != 0.0) & r!(a).is_finite())),
+                Code::Clamp(d, a, lo, hi) => w!(d, math::clamp(r!(a), r!(lo), r!(hi))),
+                Code::Select(d, c, a, e) => w!(d, if r!(c) != 0.0 { r!(a) } else { r!(e) }),
                 Code::SinCos(d, dc, a) => {
-                    let (s, c) = math::sin_cos(v[a as usize]);
-                    v[d as usize] = s;
-                    v[dc as usize] = c;
+                    let (s, c) = math::sin_cos(r!(a));
+                    w!(d, s);
+                    w!(dc, c);
                 }
                 Code::Fuzzy(d, a, k) => {
-                    let a = v[a as usize];
-                    v[d as usize] = match &self.kernels[k as usize] {
+                    let a = r!(a);
+                    let f = match &self.kernels[k as usize] {
                         Kernel::Table {
                             knots,
                             values,
@@ -468,6 +638,7 @@ impl Interpreted {
                             hi,
                         } => fuzzy::centroid(a, input, consequents, *lo, *hi),
                     };
+                    w!(d, f);
                 }
             }
         }
