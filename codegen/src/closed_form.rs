@@ -101,7 +101,7 @@ pub fn reference_resolution(input: &[[f64; 3]], x0: f64, xn: f64) -> f64 {
 /// what the closed form covers (non-finite data, too many pieces, a piece
 /// that does not verify) — the caller then keeps the exact sweep.
 pub fn build(input: &[[f64; 3]], x0: f64, xn: f64, d: Defuzz<'_>) -> Option<Vec<f64>> {
-    if input.is_empty() || !(x0 < xn) || !x0.is_finite() || !xn.is_finite() {
+    if input.is_empty() || x0 >= xn || !x0.is_finite() || !xn.is_finite() {
         return None;
     }
     let all_finite = |v: &[[f64; 3]]| v.iter().flatten().all(|x| x.is_finite());
@@ -122,7 +122,7 @@ pub fn build(input: &[[f64; 3]], x0: f64, xn: f64, d: Defuzz<'_>) -> Option<Vec<
         } => {
             if consequents.len() != input.len()
                 || !all_finite(consequents)
-                || !(lo < hi)
+                || lo >= hi
                 || !lo.is_finite()
                 || !hi.is_finite()
             {
@@ -324,7 +324,8 @@ fn fit(
         let x = u + s.min(1.0 - 1e-6) * w;
         let got = eval_piece(&c, x - u);
         let want = reference(x, input, d);
-        if !((got - want).abs() <= tol) {
+        let close = (got - want).abs() <= tol;
+        if !close {
             return None;
         }
     }
@@ -355,10 +356,11 @@ fn interpolate(s: &[f64], y: &[f64]) -> Option<Vec<f64>> {
         if a[col][col] == 0.0 {
             return None;
         }
-        for r in col + 1..n {
-            let f = a[r][col] / a[col][col];
-            for k in col..=n {
-                a[r][k] -= f * a[col][k];
+        let pivot_row = a[col].clone();
+        for row in a.iter_mut().skip(col + 1) {
+            let f = row[col] / pivot_row[col];
+            for (x, p) in row.iter_mut().zip(&pivot_row).skip(col) {
+                *x -= f * p;
             }
         }
     }

@@ -168,7 +168,7 @@ mod tests {
         ];
         for &lo in &special {
             for &hi in &special {
-                if !(lo < hi) {
+                if lo.partial_cmp(&hi) != Some(core::cmp::Ordering::Less) {
                     continue;
                 }
                 for &x in &special {
