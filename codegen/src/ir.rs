@@ -300,6 +300,60 @@ impl Op {
         v.into_iter().flatten()
     }
 
+    /// The same operation with every register and constant it names passed
+    /// through `f`: its operands, the register of a [`Op::CosOf`] (as
+    /// `Operand::Reg`, and `f` must return a register for it) and the
+    /// universe constants of a [`Fuzzy::Centroid`] (as `Operand::Const`, and
+    /// `f` must return a constant). Renumbering passes use this, so a new
+    /// operand kind is handled in one place.
+    pub fn map_operands(self, mut f: impl FnMut(Operand) -> Operand) -> Op {
+        let reg = |r: Reg, f: &mut dyn FnMut(Operand) -> Operand| match f(Operand::Reg(r)) {
+            Operand::Reg(r) => r,
+            o => panic!("map_operands: register {r:?} mapped to {o:?}"),
+        };
+        let konst = |c: ConstId, f: &mut dyn FnMut(Operand) -> Operand| match f(Operand::Const(c)) {
+            Operand::Const(c) => c,
+            o => panic!("map_operands: constant {c:?} mapped to {o:?}"),
+        };
+        match self {
+            Op::Input(_) | Op::Load(_) => self,
+            Op::Un(u, a) => Op::Un(u, f(a)),
+            Op::Bin(b, x, y) => {
+                let x = f(x);
+                Op::Bin(b, x, f(y))
+            }
+            Op::Clamp(a, b, c) => {
+                let (a, b) = (f(a), f(b));
+                Op::Clamp(a, b, f(c))
+            }
+            Op::Select(a, b, c) => {
+                let (a, b) = (f(a), f(b));
+                Op::Select(a, b, f(c))
+            }
+            Op::Fuzzy(call, a) => {
+                let call = match call {
+                    Fuzzy::Centroid {
+                        input,
+                        consequents,
+                        lo,
+                        hi,
+                    } => Fuzzy::Centroid {
+                        input,
+                        consequents,
+                        lo: konst(lo, &mut f),
+                        hi: konst(hi, &mut f),
+                    },
+                    other => other,
+                };
+                Op::Fuzzy(call, f(a))
+            }
+            Op::SinCos(a) => Op::SinCos(f(a)),
+            Op::CosOf(r) => Op::CosOf(reg(r, &mut f)),
+            Op::Store(s, a) => Op::Store(s, f(a)),
+            Op::Output(o, a) => Op::Output(o, f(a)),
+        }
+    }
+
     /// Stores and outputs: kept even though nothing reads them.
     pub fn is_effect(&self) -> bool {
         matches!(self, Op::Store(..) | Op::Output(..))

@@ -104,6 +104,13 @@ impl Plant {
         }
     }
 
+    /// The design gains divided by their airspeed power: gφ1/Va, gφ2/Va²,
+    /// gθ1/Va, gθ2/Va², gθ3/Va², gψ1/Va, gψ2/Va² (the constants the code
+    /// generator folds; `design_gains(1.0)`, exact since ×1 is exact).
+    pub fn design_gain_coefficients(&self) -> DesignGains {
+        self.design_gains(1.0)
+    }
+
     /// The input gain g of a channel at airspeed `va` (docs/model.md §3.1):
     /// 1/m for positions, gφ2, gθ3, gψ2 for the angles.
     pub fn input_gain(&self, channel: fsmc_runtime::Channel, va: f64) -> f64 {

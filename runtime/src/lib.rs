@@ -57,6 +57,12 @@ impl Channel {
         }
     }
 
+    /// True for the outer-loop position channels x, y, z (NED); false for
+    /// the attitude channels roll, pitch, yaw.
+    pub const fn is_position(self) -> bool {
+        matches!(self, Channel::X | Channel::Y | Channel::Z)
+    }
+
     /// Inverse of [`Channel::name`].
     pub fn from_name(name: &str) -> Option<Channel> {
         Channel::ALL.into_iter().find(|c| c.name() == name)

@@ -1,0 +1,129 @@
+//! Reference filters (docs/model.md §3.5): critically damped,
+//! `ẍ = ω²(u − x) − 2ω ẋ`, advanced over dt by the exact solution with the
+//! raw reference held over the step. Without filters the raw references are
+//! tracked with zero derivatives.
+use fsmc_dsl::model::ReferenceDerivatives;
+
+use super::allocation::Allocated;
+use super::builder::{Lw, V, ZERO};
+use super::inner::ANGLE_NAMES;
+use super::kinematics::Kinematics;
+use super::memory::CommandMemory;
+use crate::ir::*;
+
+/// The filter memory: angle and rate of each filter, φ θ ψ.
+pub struct FilterMemory {
+    state: Option<[(SlotId, SlotId); 3]>,
+}
+
+/// One attitude reference and its derivatives (0 without filters).
+#[derive(Clone, Copy)]
+pub struct Tracked {
+    pub value: V,
+    pub rate: V,
+    pub accel: V,
+}
+
+/// φ_d, θ_d, ψ_d as the inner loop tracks them.
+pub struct AttitudeReference {
+    pub angle: [Tracked; 3],
+}
+
+pub fn declare(lw: &mut Lw) -> FilterMemory {
+    let state = match lw.m.options.reference_derivatives {
+        ReferenceDerivatives::Zero => None,
+        ReferenceDerivatives::Filter { .. } => Some(ANGLE_NAMES.map(|a| {
+            let x = lw.declare(
+                &format!("filter_{a}"),
+                Ty::F64,
+                0.0,
+                "Reference filter state: angle [rad] (docs/model.md §3.5).",
+            );
+            let v = lw.declare(
+                &format!("filter_{a}_rate"),
+                Ty::F64,
+                0.0,
+                "Reference filter state: rate [rad/s].",
+            );
+            (x, v)
+        })),
+    };
+    FilterMemory { state }
+}
+
+pub fn lower(
+    lw: &mut Lw,
+    mem: &FilterMemory,
+    kin: &Kinematics,
+    alloc: &Allocated,
+    cmd: &CommandMemory,
+) -> AttitudeReference {
+    let raw = alloc.raw;
+    let (ReferenceDerivatives::Filter { omega }, Some(state)) =
+        (lw.m.options.reference_derivatives, mem.state)
+    else {
+        return AttitudeReference {
+            angle: raw.map(|value| Tracked {
+                value,
+                rate: ZERO,
+                accel: ZERO,
+            }),
+        };
+    };
+    lw.comment("Critically damped reference filters, exact over dt (docs/model.md §3.5): x1 = u + (e0 + k dt) E, v1 = (v0 − ω k dt) E");
+    let k_om = lw.k(
+        "OMEGA",
+        omega,
+        "Reference-filter natural frequency ω [rad/s].",
+    );
+    let k_nom = lw.k("NEG_OMEGA", -omega, "−ω [rad/s].");
+    let k_om2 = lw.k("OMEGA_SQ", omega * omega, "ω² [1/s²].");
+    let k_2om = lw.k("TWO_OMEGA", 2.0 * omega, "2ω [1/s].");
+    let dt = kin.dt;
+    let x = lw.mul(k_nom, dt);
+    let e = lw.un(UnOp::Exp, x);
+    let e = lw.name(e, "filter_decay");
+    let started = lw.prev(cmd.started);
+    let mut angle = [Tracked {
+        value: ZERO,
+        rate: ZERO,
+        accel: ZERO,
+    }; 3];
+    for i in 0..3 {
+        let an = ANGLE_NAMES[i];
+        let u = raw[i];
+        let (sx, sv) = state[i];
+        let (px, pv) = (lw.prev(sx), lw.prev(sv));
+        let x0 = lw.select(started, px, u);
+        let x0 = lw.name(x0, &format!("{an}_f0"));
+        let v0 = lw.select(started, pv, ZERO);
+        let v0 = lw.name(v0, &format!("{an}_f0_rate"));
+        let e0 = lw.sub(x0, u);
+        let e0 = lw.name(e0, &format!("{an}_f0_err"));
+        let oe = lw.mul(k_om, e0);
+        let kk = lw.add(v0, oe);
+        let kdt = lw.mul(kk, dt);
+        let kdt = lw.name(kdt, &format!("{an}_k_dt"));
+        let s = lw.add(e0, kdt);
+        let s = lw.mul(s, e);
+        let x1 = lw.add(u, s);
+        let x1 = lw.name(x1, &format!("{an}_d"));
+        let okd = lw.mul(k_om, kdt);
+        let vv = lw.sub(v0, okd);
+        let v1 = lw.mul(vv, e);
+        let v1 = lw.name(v1, &format!("{an}_d_dot"));
+        let d = lw.sub(u, x1);
+        let a1 = lw.mul(k_om2, d);
+        let a2 = lw.mul(k_2om, v1);
+        let acc = lw.sub(a1, a2);
+        let acc = lw.name(acc, &format!("{an}_d_ddot"));
+        lw.remember(sx, x1);
+        lw.remember(sv, v1);
+        angle[i] = Tracked {
+            value: x1,
+            rate: v1,
+            accel: acc,
+        };
+    }
+    AttitudeReference { angle }
+}

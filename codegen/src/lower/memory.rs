@@ -1,0 +1,190 @@
+//! Controller memory and the hold logic: the last good command (the step's
+//! effects). A stage declares the slots it needs ([`Lw::declare`]); [`load`]
+//! reads every declared slot once, after input validation; [`hold`] decides
+//! whether this step is good and stores every declared slot — its new value
+//! when good, its old one when held.
+use fsmc_runtime::Channel;
+
+use super::builder::{Lw, V};
+use super::filters::AttitudeReference;
+use super::inner::{self, InnerLoop};
+use super::kinematics::Kinematics;
+use super::outer::OuterLoop;
+use super::saturation::Saturated;
+use crate::ir::*;
+
+/// The memory [`hold`] owns: the "started" flag and the last good command.
+pub struct CommandMemory {
+    pub started: SlotId,
+    pub thrust: SlotId,
+    /// δa, δe, δr.
+    pub surfaces: [SlotId; 3],
+    pub throttle: SlotId,
+    /// The six sliding-surface values, in [`Channel`] order.
+    pub s: [SlotId; 6],
+    /// φ_d, θ_d, ψ_d.
+    pub attitude: [SlotId; 3],
+}
+
+/// Declares the command memory. Before the first good step the last good
+/// command is thrust and surfaces clamped from 0 into their limits, throttle
+/// 0 (motor off), surfaces and attitude reference 0.
+pub fn declare(lw: &mut Lw) -> CommandMemory {
+    let lim = lw.m.limits;
+    let zero_in = |i: fsmc_dsl::model::Interval| fsmc_runtime::math::clamp(0.0, i.min, i.max);
+    let started = lw.declare("started", Ty::Bool, 0.0, "True after the first good step.");
+    let thrust = lw.declare(
+        "thrust",
+        Ty::F64,
+        zero_in(lim.thrust),
+        "Last good thrust U1 [N].",
+    );
+    let da = lw.declare(
+        "delta_a",
+        Ty::F64,
+        zero_in(lim.aileron),
+        "Last good aileron δa [rad].",
+    );
+    let de = lw.declare(
+        "delta_e",
+        Ty::F64,
+        zero_in(lim.elevator),
+        "Last good elevator δe [rad].",
+    );
+    let dr = lw.declare(
+        "delta_r",
+        Ty::F64,
+        zero_in(lim.rudder),
+        "Last good rudder δr [rad].",
+    );
+    let throttle = lw.declare("delta_t", Ty::F64, 0.0, "Last good throttle δt.");
+    let s = Channel::ALL.map(|c| {
+        lw.declare(
+            &format!("s_{}", c.name()),
+            Ty::F64,
+            0.0,
+            "Last good sliding-surface value (logging).",
+        )
+    });
+    let attitude = ["phi_d", "theta_d", "psi_d"].map(|n| {
+        lw.declare(
+            n,
+            Ty::F64,
+            0.0,
+            "Last good attitude reference tracked by the inner loop [rad].",
+        )
+    });
+    CommandMemory {
+        started,
+        thrust,
+        surfaces: [da, de, dr],
+        throttle,
+        s,
+        attitude,
+    }
+}
+
+/// Reads every declared slot, in declaration order.
+pub fn load(lw: &mut Lw) {
+    lw.comment("Controller memory at the start of the step");
+    for i in 0..lw.cells.len() {
+        let slot = lw.cells[i].slot;
+        let v = lw.load(slot);
+        lw.cells[i].prev = Some(v);
+    }
+}
+
+/// Hold logic: the step is good when its input was and every raw result is
+/// finite; then every declared slot takes its new value, else its old one.
+/// Emits the stores and the command.
+pub fn hold(
+    lw: &mut Lw,
+    mem: &CommandMemory,
+    kin: &Kinematics,
+    outer: &OuterLoop,
+    refs: &AttitudeReference,
+    inner: &InnerLoop,
+    sat: &Saturated,
+) {
+    lw.comment("Hold the last good command when the input or any raw result is unusable");
+    let mut checks = vec![
+        sat.thrust_raw,
+        inner.raw[0],
+        inner.raw[1],
+        inner.raw[2],
+        sat.throttle_raw,
+    ];
+    checks.extend_from_slice(&outer.s);
+    checks.extend_from_slice(&inner.s);
+    checks.extend(refs.angle.iter().map(|r| r.value));
+    let mut ok = kin.input_ok;
+    for x in checks {
+        let f = lw.un(UnOp::IsFinite, x);
+        ok = lw.and(ok, f);
+    }
+    let ok = lw.name(ok, "good");
+
+    lw.remember_output(
+        mem.thrust,
+        sat.thrust,
+        OutputField::Thrust,
+        "out_thrust".into(),
+    );
+    let fields = [
+        OutputField::DeltaA,
+        OutputField::DeltaE,
+        OutputField::DeltaR,
+    ];
+    for (i, field) in fields.into_iter().enumerate() {
+        let name = format!("out_{}", inner::ACTUATOR_NAMES[i]);
+        lw.remember_output(mem.surfaces[i], sat.surfaces[i], field, name);
+    }
+    lw.remember_output(
+        mem.throttle,
+        sat.throttle,
+        OutputField::DeltaT,
+        "out_delta_t".into(),
+    );
+    let s_all = [
+        outer.s[0], outer.s[1], outer.s[2], inner.s[0], inner.s[1], inner.s[2],
+    ];
+    for (i, c) in Channel::ALL.iter().enumerate() {
+        let name = format!("out_s_{}", c.name());
+        lw.remember_output(mem.s[i], s_all[i], OutputField::Surface(*c), name);
+    }
+    for i in 0..3 {
+        let name = format!("out_{}_d", inner::ANGLE_NAMES[i]);
+        let field = OutputField::AttitudeReference(i as u8);
+        lw.remember_output(mem.attitude[i], refs.angle[i].value, field, name);
+    }
+
+    let mut stores: Vec<(SlotId, V)> = Vec::new();
+    let mut outputs: Vec<(OutputField, V)> = Vec::new();
+    let cells = lw.cells.clone();
+    for cell in cells.iter().filter(|c| c.slot != mem.started) {
+        let (Some(prev), Some(next)) = (cell.prev, cell.next) else {
+            let name = lw.prog.slot(cell.slot).name.clone();
+            lw.internal(format!("memory slot {name} declared but never remembered"));
+            continue;
+        };
+        let x = lw.select(ok, next, prev);
+        if let Some((field, name)) = &cell.output {
+            let x = lw.name(x, name);
+            outputs.push((*field, x));
+        }
+        stores.push((cell.slot, x));
+    }
+    let started = lw.prev(mem.started);
+    let st = lw.bin(BinOp::Or, ok, started);
+    stores.push((mem.started, st));
+    let held = lw.un(UnOp::Not, ok);
+    outputs.push((OutputField::Held, held));
+
+    lw.comment("Remember this step (memory untouched when held)");
+    for (s, v) in stores {
+        lw.store(s, v);
+    }
+    for (f, v) in outputs {
+        lw.output(f, v);
+    }
+}
