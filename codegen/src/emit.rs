@@ -620,6 +620,10 @@ impl<'p> Emitter<'p> {
                         let (i, p) = (self.table(input), self.table(peaks));
                         quote!(fuzzy::center_of_average(#x, #i, #p))
                     }
+                    Fuzzy::ClosedForm { table } => {
+                        let t = self.table(table);
+                        quote!(fuzzy::closed_form(#x, #t))
+                    }
                     Fuzzy::Centroid {
                         input,
                         consequents,

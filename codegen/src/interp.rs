@@ -107,6 +107,7 @@ enum Kernel {
         input: Vec<[f64; 3]>,
         peaks: Vec<f64>,
     },
+    ClosedForm(Vec<f64>),
     Centroid {
         input: Vec<[f64; 3]>,
         consequents: Vec<[f64; 3]>,
@@ -453,6 +454,7 @@ impl Interpreted {
                             input: triangles(input),
                             peaks: numbers(peaks),
                         },
+                        Fuzzy::ClosedForm { table } => Kernel::ClosedForm(numbers(table)),
                         Fuzzy::Centroid {
                             input,
                             consequents,
@@ -631,6 +633,7 @@ impl Interpreted {
                         Kernel::CenterOfAverage { input, peaks } => {
                             fuzzy::center_of_average(a, input, peaks)
                         }
+                        Kernel::ClosedForm(table) => fuzzy::closed_form(a, table),
                         Kernel::Centroid {
                             input,
                             consequents,

@@ -255,6 +255,10 @@ pub enum Fuzzy {
     },
     /// `center_of_average(x, input, peaks)`.
     CenterOfAverage { input: TableId, peaks: TableId },
+    /// `closed_form(x, table)`: the rule base as the exact piecewise-rational
+    /// function of its input, built when the spec is lowered
+    /// ([`crate::closed_form`]); the sweeps below stay its reference.
+    ClosedForm { table: TableId },
     /// `centroid(x, input, consequents, lo, hi)`.
     Centroid {
         input: TableId,

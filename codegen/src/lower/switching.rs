@@ -7,6 +7,7 @@ use fsmc_runtime::Channel;
 
 use super::builder::{Lw, ONE, V};
 use super::LowerError;
+use crate::closed_form::{self, Defuzz};
 use crate::ir::*;
 
 impl Lw<'_> {
@@ -87,9 +88,49 @@ impl Lw<'_> {
                 [t.a, t.b, t.c]
             })
             .collect();
+        let (in_lo, in_hi) = (rb.input.range.min, rb.input.range.max);
+        let peaks: Vec<f64> = cons.iter().map(|t| t[1]).collect();
+        // Any rule base but the complementary centre of average (already
+        // piecewise linear) is lowered to its closed form when it has one.
+        let closed = match rb.defuzzifier {
+            Defuzzifier::CenterOfAverage if !complementary(&input, in_lo, in_hi) => {
+                closed_form::build(
+                    &input,
+                    in_lo,
+                    in_hi,
+                    Defuzz::CenterOfAverage { peaks: &peaks },
+                )
+            }
+            Defuzzifier::Centroid => closed_form::build(
+                &input,
+                in_lo,
+                in_hi,
+                Defuzz::Centroid {
+                    consequents: &cons,
+                    lo: rb.output.range.min,
+                    hi: rb.output.range.max,
+                },
+            ),
+            Defuzzifier::CenterOfAverage => None,
+        };
+        if let Some(data) = closed {
+            let what = match rb.defuzzifier {
+                Defuzzifier::CenterOfAverage => "centre of average, P/Q of degree 1/1",
+                Defuzzifier::Centroid => "centroid, P/Q of degree 3/2",
+            };
+            let table = self.table(
+                &format!("{rbn}_CLOSED_FORM"),
+                &format!(
+                    "Rule base `{}` in closed form ({what} between breakpoints; layout in \
+                     fsmc_runtime::fuzzy::closed_form), built from the exact sweep at lowering.",
+                    rb.name
+                ),
+                TableData::Numbers(data),
+            );
+            return Ok(Fuzzy::ClosedForm { table });
+        }
         Ok(match rb.defuzzifier {
             Defuzzifier::CenterOfAverage => {
-                let peaks: Vec<f64> = cons.iter().map(|t| t[1]).collect();
                 if complementary(&input, rb.input.range.min, rb.input.range.max) {
                     let knots: Vec<f64> = input.iter().map(|t| t[1]).collect();
                     let slopes: Vec<f64> = (0..knots.len() - 1)
