@@ -113,3 +113,30 @@ proptest! {
         check(&rb, Defuzz::Centroid { consequents: &rb.consequents, lo: rb.lo, hi: rb.hi }, &xs)?;
     }
 }
+
+/// A centroid rule base lowers to its closed form, and
+/// no centroid sweep is left in the step.
+#[test]
+fn centroid_rule_base_lowers_to_its_closed_form() {
+    use fsmc_codegen::fixture;
+    use fsmc_codegen::ir::{Fuzzy, Op};
+    use fsmc_dsl::model::{Allocation, Defuzzifier, SwitchingLaw};
+    let law = SwitchingLaw::Fuzzy {
+        rule_base: fixture::seven(Defuzzifier::Centroid),
+        scale: 1.0,
+    };
+    let m = fixture::variant(Allocation::Thesis, false, law);
+    let p = fsmc_codegen::lower(&m).expect("lowers");
+    let closed = p
+        .insts
+        .iter()
+        .filter(|i| matches!(i.op, Op::Fuzzy(Fuzzy::ClosedForm { .. }, _)))
+        .count();
+    let sweeps = p
+        .insts
+        .iter()
+        .filter(|i| matches!(i.op, Op::Fuzzy(Fuzzy::Centroid { .. }, _)))
+        .count();
+    assert!(closed >= 1, "no closed form in the lowered program");
+    assert_eq!(sweeps, 0, "a centroid sweep is left in the step");
+}
