@@ -207,6 +207,12 @@ impl<'m> Law<'m> {
             let (_, x) = slot.unwrap_or_else(|| panic!("unknown memory slot {n}"));
             **x = v;
         }
+        if !names.iter().any(|n| n == "filter_phi") {
+            // The filter's angle is the attitude reference the controller keeps.
+            for i in 0..3 {
+                self.filt[i].0 = self.att[i];
+            }
+        }
     }
 
     fn last(&self, held: bool) -> Command {

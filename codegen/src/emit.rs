@@ -77,9 +77,40 @@ pub fn file(prog: &Program, header: &Header) -> String {
     out.push_str(&format!("// spec: {}\n", header.spec_path));
     out.push_str(&format!("// sha256: {}\n", header.hash));
     out.push_str(&format!("// fsmc: {FSMC_VERSION}\n"));
+    out.push_str(&format!(
+        "// options: {}\n",
+        describe_options(&prog.options)
+    ));
     out.push_str("// Depends only on fsmc_runtime; no_std, no allocation.\n\n");
     out.push_str(&rewrite_markers(&body));
     out
+}
+
+/// The spec's `options { … }` in spec syntax, one line.
+pub fn describe_options(o: &fsmc_dsl::model::Options) -> String {
+    use fsmc_dsl::model::{Allocation, ReferenceDerivatives, RollReference};
+    let allocation = match o.allocation {
+        Allocation::Thesis => "thesis",
+        Allocation::Lift => "lift",
+    };
+    let compensate = match (o.compensate.position, o.compensate.attitude) {
+        (false, false) => "none",
+        (true, true) => "model",
+        (true, false) => "model(position)",
+        (false, true) => "model(attitude)",
+    };
+    let derivatives = match o.reference_derivatives {
+        ReferenceDerivatives::Zero => "zero".to_string(),
+        ReferenceDerivatives::Filter { omega } => format!("filter(omega {omega} rad/s)"),
+    };
+    let roll = match o.roll_reference {
+        RollReference::Zero => "zero",
+        RollReference::Trajectory => "trajectory",
+        RollReference::CoordinatedTurn => "coordinated_turn",
+    };
+    format!(
+        "allocation {allocation}, compensate {compensate}, reference_derivatives {derivatives}, roll_reference {roll}"
+    )
 }
 
 /// Rewrites every (possibly line-wrapped) marker statement into a `//` line.
@@ -252,6 +283,38 @@ impl<'p> Emitter<'p> {
         quote!(#m!(#text);)
     }
 
+    /// Constants and tables as associated consts (readable and testable from
+    /// outside; two controllers in one module cannot clash).
+    fn assoc_consts(&self) -> TokenStream {
+        let mut out = TokenStream::new();
+        for c in &self.prog.consts {
+            let n = format_ident!("{}", c.name);
+            let v = f64_literal(c.value);
+            let d = format!(" {}", c.doc);
+            out.extend(quote!(#[doc = #d] pub const #n: f64 = #v;));
+        }
+        for t in &self.prog.tables {
+            let n = format_ident!("{}", t.name);
+            let d = format!(" {}", t.doc);
+            match &t.data {
+                TableData::Numbers(v) => {
+                    let len = proc_macro2::Literal::usize_unsuffixed(v.len());
+                    let items = v.iter().map(|x| f64_literal(*x));
+                    out.extend(quote!(#[doc = #d] pub const #n: [f64; #len] = [#(#items),*];));
+                }
+                TableData::Triangles(v) => {
+                    let len = proc_macro2::Literal::usize_unsuffixed(v.len());
+                    let items = v.iter().map(|[a, b, c]| {
+                        let (a, b, c) = (f64_literal(*a), f64_literal(*b), f64_literal(*c));
+                        quote!([#a, #b, #c])
+                    });
+                    out.extend(quote!(#[doc = #d] pub const #n: [[f64; 3]; #len] = [#(#items),*];));
+                }
+            }
+        }
+        out
+    }
+
     fn controller(&mut self) -> TokenStream {
         let rt = self.runtime.clone();
         let name = format_ident!("{}", self.prog.name);
@@ -280,14 +343,18 @@ impl<'p> Emitter<'p> {
             quote!(#f: #v,)
         });
         let body = self.step_body();
+        let consts = self.assoc_consts();
         quote! {
             #[doc = #doc]
-            #[derive(Clone, Copy, Debug, PartialEq)]
+            #[derive(Clone, Debug, PartialEq)]
             pub struct #name {
                 #(#fields)*
             }
 
             impl #name {
+                #consts
+
+
                 /// A controller at rest: no filter state, the initial hold command.
                 pub const fn new() -> Self {
                     Self { #(#inits)* }
@@ -295,7 +362,7 @@ impl<'p> Emitter<'p> {
 
                 /// One control step: measured state and reference in, saturated
                 /// actuator command out. Allocation-free; finite for every input.
-                #[allow(clippy::all, unused_parens)]
+                #[allow(unused_parens)]
                 pub fn step(
                     &mut self,
                     x: &#rt::State,
@@ -346,38 +413,6 @@ impl<'p> Emitter<'p> {
             out.extend(quote!(
                 use #rt::math;
             ));
-        }
-        out.extend(
-            self.comment(
-                "Constants folded from the plant coefficients and the spec (exact literals)",
-            ),
-        );
-        for c in &self.prog.consts {
-            let n = format_ident!("{}", c.name);
-            let v = f64_literal(c.value);
-            if !c.doc.is_empty() {
-                out.extend(self.comment(&c.doc));
-            }
-            out.extend(quote!(const #n: f64 = #v;));
-        }
-        for t in &self.prog.tables {
-            let n = format_ident!("{}", t.name);
-            out.extend(self.comment(&t.doc));
-            match &t.data {
-                TableData::Numbers(v) => {
-                    let len = proc_macro2::Literal::usize_unsuffixed(v.len());
-                    let items = v.iter().map(|x| f64_literal(*x));
-                    out.extend(quote!(const #n: [f64; #len] = [#(#items),*];));
-                }
-                TableData::Triangles(v) => {
-                    let len = proc_macro2::Literal::usize_unsuffixed(v.len());
-                    let items = v.iter().map(|[a, b, c]| {
-                        let (a, b, c) = (f64_literal(*a), f64_literal(*b), f64_literal(*c));
-                        quote!([#a, #b, #c])
-                    });
-                    out.extend(quote!(const #n: [[f64; 3]; #len] = [#(#items),*];));
-                }
-            }
         }
         let mut pending: Option<String> = None;
         let mut outputs: Vec<(OutputField, TokenStream)> = Vec::new();
@@ -489,7 +524,7 @@ impl<'p> Emitter<'p> {
             }
             Operand::Const(id) => {
                 let n = format_ident!("{}", self.prog.constant(id).name);
-                (quote!(#n), Prec::Atom)
+                (quote!(Self::#n), Prec::Atom)
             }
             Operand::Lit(v) => {
                 let p = if v.is_sign_negative() {
@@ -518,7 +553,7 @@ impl<'p> Emitter<'p> {
 
     fn table(&self, id: TableId) -> TokenStream {
         let n = format_ident!("{}", self.prog.table(id).name);
-        quote!(&#n)
+        quote!(&Self::#n)
     }
 
     fn expr_of(&self, i: usize) -> (TokenStream, Prec) {
@@ -648,7 +683,7 @@ impl<'p> Emitter<'p> {
                         let (i, c) = (self.table(input), self.table(consequents));
                         let lo = format_ident!("{}", self.prog.constant(lo).name);
                         let hi = format_ident!("{}", self.prog.constant(hi).name);
-                        quote!(fuzzy::centroid(#x, #i, #c, #lo, #hi))
+                        quote!(fuzzy::centroid(#x, #i, #c, Self::#lo, Self::#hi))
                     }
                 };
                 (t, Prec::Atom)

@@ -6,7 +6,7 @@
 //! operations in this order and call the same `fsmc_runtime` kernels, so they
 //! agree bit for bit.
 
-use fsmc_dsl::model::SourceInfo;
+use fsmc_dsl::model::{Options, SourceInfo};
 use fsmc_runtime::Channel;
 
 /// A register: the value defined by instruction `Reg.0`.
@@ -382,6 +382,8 @@ pub struct Program {
     /// Rust type name of the controller.
     pub name: String,
     pub source: SourceInfo,
+    /// The spec's options that shaped the law (named in the file header).
+    pub options: Options,
     pub consts: Vec<Const>,
     pub tables: Vec<Table>,
     pub memory: Vec<Slot>,

@@ -51,6 +51,7 @@ impl<'m> Lw<'m> {
             prog: Program {
                 name: m.name.clone(),
                 source: m.source.clone(),
+                options: m.options,
                 consts: Vec::new(),
                 tables: Vec::new(),
                 memory: Vec::new(),

@@ -11,9 +11,11 @@ use super::kinematics::Kinematics;
 use super::memory::CommandMemory;
 use crate::ir::*;
 
-/// The filter memory: angle and rate of each filter, φ θ ψ.
+/// The filter memory: the rate of each filter, φ θ ψ. Its angle is the
+/// attitude reference the hold logic keeps anyway
+/// ([`CommandMemory::attitude`]), so it is not stored twice.
 pub struct FilterMemory {
-    state: Option<[(SlotId, SlotId); 3]>,
+    rate: Option<[SlotId; 3]>,
 }
 
 /// One attitude reference and its derivatives (0 without filters).
@@ -30,25 +32,18 @@ pub struct AttitudeReference {
 }
 
 pub fn declare(lw: &mut Lw) -> FilterMemory {
-    let state = match lw.m.options.reference_derivatives {
+    let rate = match lw.m.options.reference_derivatives {
         ReferenceDerivatives::Zero => None,
         ReferenceDerivatives::Filter { .. } => Some(ANGLE_NAMES.map(|a| {
-            let x = lw.declare(
-                &format!("filter_{a}"),
-                Ty::F64,
-                0.0,
-                "Reference filter state: angle [rad] (docs/model.md §3.5).",
-            );
-            let v = lw.declare(
+            lw.declare(
                 &format!("filter_{a}_rate"),
                 Ty::F64,
                 0.0,
-                "Reference filter state: rate [rad/s].",
-            );
-            (x, v)
+                "Reference filter state: rate [rad/s] (docs/model.md §3.5); the angle is the attitude reference.",
+            )
         })),
     };
-    FilterMemory { state }
+    FilterMemory { rate }
 }
 
 pub fn lower(
@@ -59,8 +54,8 @@ pub fn lower(
     cmd: &CommandMemory,
 ) -> AttitudeReference {
     let raw = alloc.raw;
-    let (ReferenceDerivatives::Filter { omega }, Some(state)) =
-        (lw.m.options.reference_derivatives, mem.state)
+    let (ReferenceDerivatives::Filter { omega }, Some(rate)) =
+        (lw.m.options.reference_derivatives, mem.rate)
     else {
         return AttitudeReference {
             angle: raw.map(|value| Tracked {
@@ -92,8 +87,7 @@ pub fn lower(
     for i in 0..3 {
         let an = ANGLE_NAMES[i];
         let u = raw[i];
-        let (sx, sv) = state[i];
-        let (px, pv) = (lw.prev(sx), lw.prev(sv));
+        let (px, pv) = (lw.prev(cmd.attitude[i]), lw.prev(rate[i]));
         let x0 = lw.select(started, px, u);
         let x0 = lw.name(x0, &format!("{an}_f0"));
         let v0 = lw.select(started, pv, ZERO);
@@ -117,8 +111,7 @@ pub fn lower(
         let a2 = lw.mul(k_2om, v1);
         let acc = lw.sub(a1, a2);
         let acc = lw.name(acc, &format!("{an}_d_ddot"));
-        lw.remember(sx, x1);
-        lw.remember(sv, v1);
+        lw.remember(rate[i], v1);
         angle[i] = Tracked {
             value: x1,
             rate: v1,

@@ -170,8 +170,6 @@ fn control_law(lw: &mut Lw) -> Result<(), LowerError> {
     let kin = kinematics::lower(lw, input_ok);
     let outer = outer::lower(lw, &kin, &mem)?;
     let allocated = allocation::lower(lw, &alloc, &kin, &outer, &mem)?;
-    // Fixes THRUST_MIN/MAX's place in the constant list (after the allocation's).
-    lw.thrust_limits();
     let refs = filters::lower(lw, &filter, &kin, &allocated, &mem);
     let inner = inner::lower(lw, &kin, &refs, &mem)?;
     let sat = saturation::lower(lw, &kin, &allocated, &inner);

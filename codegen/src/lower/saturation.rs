@@ -17,9 +17,13 @@ pub struct Saturated {
 
 pub fn lower(lw: &mut Lw, kin: &Kinematics, alloc: &Allocated, inner: &InnerLoop) -> Saturated {
     lw.comment("Saturation after the law (docs/model.md §3.6, Table 4.2)");
-    let (tmin, tmax) = lw.thrust_limits();
-    let thrust = lw.clamp(alloc.thrust_raw, tmin, tmax);
-    let thrust = lw.name(thrust, "thrust");
+    let thrust = if alloc.saturated {
+        alloc.thrust_raw
+    } else {
+        let (tmin, tmax) = lw.thrust_limits();
+        let x = lw.clamp(alloc.thrust_raw, tmin, tmax);
+        lw.name(x, "thrust")
+    };
     let mut surfaces = [ZERO; 3];
     for (i, ch) in CHANNELS.iter().enumerate() {
         let lim = (ch.limits)(&lw.m.limits);

@@ -88,6 +88,7 @@ impl AllocationLaw for Lift {
         Ok(Allocated {
             thrust_raw: u1,
             raw: [phi_d, th, psi_d],
+            saturated: true,
         })
     }
 }

@@ -27,6 +27,8 @@ pub struct Allocated {
     pub thrust_raw: V,
     /// φ_d, θ_d, ψ_d before the reference filters [rad]; ψ_d continuous.
     pub raw: Vec3,
+    /// U1 is already within the thrust limits (saturation need not clamp it again).
+    pub saturated: bool,
 }
 
 /// One allocation law.

@@ -50,6 +50,7 @@ impl AllocationLaw for Thesis {
         Ok(Allocated {
             thrust_raw: u1,
             raw: [phi_d, th, psi_d],
+            saturated: false,
         })
     }
 }

@@ -62,7 +62,7 @@ pub const CHANNELS: [AttitudeChannel; 3] = [
         input_gain: Gain {
             name: "INV_G_PHI2_OVER_VA2",
             reg: "inv_g_phi2",
-            doc: "Va²/g2 of the channel's input gain.",
+            doc: "Va²/gφ2 = 1/(½ ρ S b C_pδa), the roll input gain inverted.",
             value: |g| g.g_phi2,
         },
         law: "Roll law (aileron): δa = (φ̈_d − cφ ėφ − gφ1 φ̇ − d̂φ) / gφ2 − kφ σ(sφ), docs/model.md §3.5, eq. 4.38",
@@ -88,7 +88,7 @@ pub const CHANNELS: [AttitudeChannel; 3] = [
         input_gain: Gain {
             name: "INV_G_THETA3_OVER_VA2",
             reg: "inv_g_theta3",
-            doc: "Va²/g2 of the channel's input gain.",
+            doc: "Va²/gθ3 = 2 Jy/(ρ c S C_mδe), the pitch input gain inverted.",
             value: |g| g.g_theta3,
         },
         law: "Pitch law (elevator): δe = (θ̈_d − cθ ėθ − gθ1 θ̇ − gθ2 θ − d̂θ) / gθ3 − kθ σ(sθ), docs/model.md §3.5, eq. 4.42",
@@ -109,7 +109,7 @@ pub const CHANNELS: [AttitudeChannel; 3] = [
         input_gain: Gain {
             name: "INV_G_PSI2_OVER_VA2",
             reg: "inv_g_psi2",
-            doc: "Va²/g2 of the channel's input gain.",
+            doc: "Va²/gψ2 = 1/(½ ρ S b C_rδr), the yaw input gain inverted.",
             value: |g| g.g_psi2,
         },
         law: "Yaw law (rudder): δr = (ψ̈_d − cψ ėψ − gψ1 ψ̇ − d̂ψ) / gψ2 − kψ σ(sψ), docs/model.md §3.5, eq. 4.46",
