@@ -114,6 +114,21 @@ fn step_full_plant_with_and_without_disturbance() {
     }
 }
 
+// ---- the second airframe ----------------------------------------------------
+
+/// The Ultra Stick 25e spec (tuned by `fsmc tune` from the Aerosonde's gains):
+/// issue target ≤ 1 m on both full-plant scenarios, no limit violated.
+#[test]
+fn ultrastick_full_plant() {
+    for (scenario, measured) in [("tnl", 0.0063), ("helix-wide", 0.0072)] {
+        let run = fly("ultrastick_fsmc", scenario, PlantArg::Full, false);
+        assert_clean(&run);
+        assert_rms_at_most(&run, 1.0);
+        // Regression bound: about 1.3x what the tuner left.
+        assert_rms_at_most(&run, 1.3 * measured + 1e-3);
+    }
+}
+
 // ---- thesis-architecture specs ----------------------------------------------
 
 /// The design plant cannot hold θ > 69° nor yaw faster than 0.64 rad/s within
