@@ -28,6 +28,9 @@ mod smc_thesis {
 mod smc_tanh_thesis {
     fsmc_macros::controller!("../specs/aerosonde_smc_tanh_thesis.fsmc");
 }
+mod ultrastick {
+    fsmc_macros::controller!("../specs/ultrastick_fsmc.fsmc");
+}
 /// Test-only: model compensation, trajectory roll, raw references, centroid, sat.
 mod compensated {
     fsmc_macros::controller!("ui/specs/compensated.fsmc");
@@ -52,6 +55,9 @@ fn specs() -> Vec<(&'static str, Make)> {
         }),
         ("aerosonde_smc_thesis", || {
             Box::new(smc_thesis::AerosondeSmcThesis::new())
+        }),
+        ("ultrastick_fsmc", || {
+            Box::new(ultrastick::UltrastickFsmc::new())
         }),
     ];
     // Fail when a spec is shipped without being covered here.

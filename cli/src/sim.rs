@@ -66,6 +66,7 @@ pub const DEFAULT_MAX_RMS: f64 = 2.0;
 
 /// Options shared by `sim` and `compare`.
 #[derive(clap::Args, Clone, Debug)]
+#[command(group = clap::ArgGroup::new("seeded").args(["disturbance", "env"]).multiple(true))]
 pub struct FlightOptions {
     /// Built-in scenario (docs/scenarios.md).
     #[arg(long, value_enum, default_value_t = ScenarioArg::Tnl, conflicts_with = "trajectory")]
@@ -76,8 +77,9 @@ pub struct FlightOptions {
     /// Add the seeded random acceleration of docs/scenarios.md (10 ≤ t < 20 s).
     #[arg(long)]
     pub disturbance: bool,
-    /// Seed of the disturbance (needs --disturbance).
-    #[arg(long, default_value_t = 7, requires = "disturbance")]
+    /// Seed of the disturbance and of the environment's draws (needs
+    /// --disturbance or --env).
+    #[arg(long, default_value_t = 7, requires = "seeded")]
     pub seed: u64,
     /// Fly a user trajectory CSV (`t,north,east,h[,vn,ve,vh,an,ae,ah]`) on the
     /// full plant instead of a built-in scenario.
