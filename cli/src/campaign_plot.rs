@@ -452,7 +452,8 @@ pub fn write_all(
                     .rms_m
                     .map_or(String::new(), |r| format!(", RMS {r:.2} m"))
             ),
-            subtitle: "top view and altitude profile of the flight with the largest RMS e_tr".into(),
+            subtitle: "top view and altitude profile of the flight with the largest RMS e_tr"
+                .into(),
             legend: vec![
                 plot::Entry {
                     label: "flown".into(),

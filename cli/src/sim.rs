@@ -697,12 +697,26 @@ fn write_outputs(dir: &Path, runs: &[Run]) -> Result<(), Failure> {
     Ok(())
 }
 
-fn finish(runs: &[Run]) -> ExitCode {
+/// The exit code of `sim` (`compare == false`): 1 unless the flight is
+/// tracked and clean. For `compare` a spec that flies cleanly but does not
+/// track is a result of the comparison (a baseline such as the sign-SMC is
+/// there to be worse), reported on stderr and in the table's status row;
+/// only a flight that fails — diverges, crashes, leaves a limit, holds its
+/// command — makes it exit 1.
+fn finish(runs: &[Run], compare: bool) -> ExitCode {
     let mut code = ExitCode::SUCCESS;
     for run in runs {
         if !run.ok() {
-            eprintln!("{}: {}", run.spec.display(), report::verdict(run));
-            code = ExitCode::from(1);
+            let fails = !compare || !run.flew_clean();
+            eprintln!(
+                "{}{}: {}",
+                if fails { "" } else { "note: " },
+                run.spec.display(),
+                report::verdict(run)
+            );
+            if fails {
+                code = ExitCode::from(1);
+            }
         }
     }
     code
@@ -724,7 +738,7 @@ pub fn run_sim(args: SimArgs) -> ExitCode {
     } else {
         crate::out!("{}", report::table(&runs));
     }
-    finish(&runs)
+    finish(&runs, false)
 }
 
 pub fn run_compare(args: CompareArgs) -> ExitCode {
@@ -745,5 +759,5 @@ pub fn run_compare(args: CompareArgs) -> ExitCode {
     } else {
         crate::out!("{}", report::table(&runs));
     }
-    finish(&runs)
+    finish(&runs, true)
 }

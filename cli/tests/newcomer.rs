@@ -330,3 +330,30 @@ fn plant_trim_warns_beyond_limits_and_takes_a_plant_file() {
     let not_plant = fsmc(&["plant", "trim", "--plant-file", "specs/aerosonde_fsmc.fsmc"]);
     assert_eq!(not_plant.status.code(), Some(1), "{}", stderr(&not_plant));
 }
+
+/// `compare` exists to show a baseline that tracks worse: a clean flight that
+/// does not track is reported (table, stderr note), not a failed command;
+/// the same flight alone through `sim` is.
+#[test]
+fn compare_reports_a_clean_but_untracked_baseline_without_failing() {
+    let args = |cmd: &'static str| {
+        let mut v = vec![cmd, "specs/aerosonde_fsmc.fsmc"];
+        if cmd == "compare" {
+            v.push("specs/aerosonde_fsmc.fsmc");
+        }
+        v.extend([
+            "--trajectory",
+            "cli/tests/data/s_turn.csv",
+            "--max-rms",
+            "0.001",
+        ]);
+        v
+    };
+    let compare = fsmc(&args("compare"));
+    let err = stderr(&compare);
+    assert_eq!(compare.status.code(), Some(0), "{err}");
+    assert!(err.contains("note: ") && err.contains("not tracked"), "{err}");
+    assert!(String::from_utf8_lossy(&compare.stdout).contains("NOT TRACKED"));
+    let sim = fsmc(&args("sim"));
+    assert_eq!(sim.status.code(), Some(1), "{}", stderr(&sim));
+}
