@@ -12,7 +12,7 @@ pub fn repo_root() -> PathBuf {
 
 /// The shipped controller specs: `specs/*.fsmc` files that declare a
 /// `controller` (plant files are shared includes), as `(stem, "specs/<stem>.fsmc")`,
-/// sorted by name. Hidden files (`.sweep-*` scratch variants of tools/sweep.py)
+/// sorted by name. Hidden files (scratch variants, e.g. `fsmc tune`'s candidates)
 /// are not shipped specs.
 pub fn controller_specs() -> Vec<(String, String)> {
     let dir = repo_root().join("specs");
