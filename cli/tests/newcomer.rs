@@ -352,7 +352,10 @@ fn compare_reports_a_clean_but_untracked_baseline_without_failing() {
     let compare = fsmc(&args("compare"));
     let err = stderr(&compare);
     assert_eq!(compare.status.code(), Some(0), "{err}");
-    assert!(err.contains("note: ") && err.contains("not tracked"), "{err}");
+    assert!(
+        err.contains("note: ") && err.contains("not tracked"),
+        "{err}"
+    );
     assert!(String::from_utf8_lossy(&compare.stdout).contains("NOT TRACKED"));
     let sim = fsmc(&args("sim"));
     assert_eq!(sim.status.code(), Some(1), "{}", stderr(&sim));
