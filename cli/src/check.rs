@@ -204,7 +204,11 @@ pub fn summary(m: &Model) -> String {
     let _ = writeln!(
         s,
         "  limits: thrust {} … {} N, aileron ±{}, elevator ±{}, rudder ±{} rad",
-        l.thrust.min, l.thrust.max, l.aileron.max, l.elevator.max, l.rudder.max
+        num(l.thrust.min),
+        num(l.thrust.max),
+        num(l.aileron.max),
+        num(l.elevator.max),
+        num(l.rudder.max)
     );
     let _ = writeln!(s, "  channel  law                              slope  reachability (g at {va0} … {va1} m/s) and gain");
     for ch in Channel::ALL {
@@ -237,4 +241,10 @@ pub fn summary(m: &Model) -> String {
         &m.source.hash[..16]
     );
     s
+}
+
+/// A limit as written in the summary: 6 significant digits (limits written in
+/// degrees would otherwise print with 16).
+fn num(v: f64) -> String {
+    fsmc_sim::fmt::num_sig(v, 6)
 }
