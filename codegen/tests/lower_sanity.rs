@@ -13,25 +13,48 @@ fn trim20() -> State {
     }
 }
 
+/// Wings level on a straight, level line at the trim: the lateral channels
+/// have nothing to correct, so aileron and rudder are zero; thrust is
+/// positive and within its limits, the throttle in [0, 1], the elevator
+/// within its limits; nothing is held. A longitudinal term leaking into the
+/// lateral channels fails it (the signs of every law are checked against
+/// docs/model.md by `tests/law_reference.rs`).
 #[test]
 fn trim_gives_sane_command() {
-    let mut c = Interpreted::new(&fixture::aerosonde_fsmc()).unwrap();
+    let model = fixture::aerosonde_fsmc();
+    let mut c = Interpreted::new(&model).unwrap();
     let x = trim20();
     let r = Reference {
         position: [0.0, 0.0, -100.0],
         velocity: [20.0, 0.0, 0.0],
         ..Reference::default()
     };
+    let l = &model.limits;
     for k in 0..3 {
         let cmd = c.step(&x, &r, 0.01);
-        println!("{k}: {cmd:?}");
-        assert!(!cmd.held);
+        assert!(!cmd.held, "step {k}: held");
+        assert!(
+            cmd.delta_a.abs() < 1e-9,
+            "step {k}: aileron {}",
+            cmd.delta_a
+        );
+        assert!(cmd.delta_r.abs() < 1e-9, "step {k}: rudder {}", cmd.delta_r);
+        assert!(
+            cmd.thrust > 0.0 && cmd.thrust <= l.thrust.max,
+            "step {k}: thrust {}",
+            cmd.thrust
+        );
+        assert!(
+            (0.0..=1.0).contains(&cmd.delta_t),
+            "step {k}: throttle {}",
+            cmd.delta_t
+        );
+        assert!(
+            (l.elevator.min..=l.elevator.max).contains(&cmd.delta_e),
+            "step {k}: elevator {}",
+            cmd.delta_e
+        );
     }
-    println!(
-        "{} insts, {} consts",
-        c.program().insts.len(),
-        c.program().consts.len()
-    );
 }
 
 /// A spec that checks but folds to an overflow is refused by name, not
