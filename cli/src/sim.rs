@@ -558,7 +558,7 @@ fn fly_in_environment(
     o: &FlightOptions,
 ) -> Result<(Flight, Metrics), Failure> {
     use fsmc_sim::env::{fly_in, Draw, Outcome};
-    use fsmc_sim::scenario::{Divergence, Sample};
+    use fsmc_sim::scenario::Divergence;
     let env_file = match &o.env {
         Some(path) => Some(
             fsmc_dsl::load_environment_file(path)
@@ -596,15 +596,7 @@ fn fly_in_environment(
     );
     let limits = limits_of(model);
     let mut samples = Vec::with_capacity(scenario.steps() + 1);
-    let mut observe = |s: &fsmc_sim::env::EnvSample| {
-        samples.push(Sample {
-            t: s.t,
-            x: s.x,
-            state: s.measured,
-            reference: s.reference,
-            command: s.command,
-        })
-    };
+    let mut observe = |s: &fsmc_sim::env::EnvSample| samples.push(s.sample());
     let summary = fly_in(
         controller,
         scenario,

@@ -479,13 +479,7 @@ pub fn fly_with_progress(
     let per_second = ((1.0 / dt).round() as usize).max(1);
     let mut samples = Vec::with_capacity(scenario.steps() + 1);
     let mut record = |s: &EnvSample| {
-        samples.push(Sample {
-            t: s.t,
-            x: s.x,
-            state: s.measured,
-            reference: s.reference,
-            command: s.command,
-        });
+        samples.push(s.sample());
         if let Some(p) = progress.as_deref_mut() {
             if s.k % per_second == 0 && s.k > 0 {
                 p(&Progress {

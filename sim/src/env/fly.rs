@@ -14,7 +14,7 @@ use super::{check_plant, Draw, EnvError, Environment};
 use crate::design::{DesignInputs, DesignPlant};
 use crate::plant::{rotation, FullPlant, Inputs};
 use crate::scenario::{
-    absurd, note_non_finite, within, Actuator, ActuatorLimits, Defects, PlantKind, Scenario,
+    absurd, note_non_finite, within, Actuator, ActuatorLimits, Defects, PlantKind, Sample, Scenario,
 };
 
 /// One 1 kHz step as the observer sees it (e.g. for a 100 Hz trace).
@@ -40,6 +40,20 @@ pub struct EnvSample {
     pub e_tr: f64,
     /// True when the controller ran at this step.
     pub controller_ran: bool,
+}
+
+impl EnvSample {
+    /// This step as a flight's recorded [`Sample`]: the true plant state,
+    /// the measurement the controller last received, the command in force.
+    pub fn sample(&self) -> Sample {
+        Sample {
+            t: self.t,
+            x: self.x,
+            state: self.measured,
+            reference: self.reference,
+            command: self.command,
+        }
+    }
 }
 
 /// How a flight ended.
