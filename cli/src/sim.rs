@@ -235,6 +235,15 @@ pub enum Failure {
 }
 
 impl Failure {
+    /// The failure as one message (a spec's rendered diagnostics, or the text),
+    /// for callers that report it themselves.
+    pub fn message(self) -> String {
+        match self {
+            Failure::Spec { rendered, .. } => rendered,
+            Failure::Usage(msg) | Failure::Data(msg) => msg,
+        }
+    }
+
     pub fn exit(self) -> ExitCode {
         match self {
             Failure::Spec { rendered, io } => {

@@ -116,17 +116,18 @@ impl Objective {
     /// [`evaluate`](Self::evaluate) of a checked model.
     pub fn evaluate_model(&self, model: &Model) -> Evaluation {
         let limits = limits_of(model);
+        // Lowered once; each scenario flies a fresh copy (`fly` resets it).
+        let controller = match Interpreted::new(model) {
+            Ok(c) => c,
+            Err(e) => return invalid(e.to_string()),
+        };
         let mut scores = Vec::with_capacity(self.scenarios.len());
         for name in &self.scenarios {
             let scenario = match self.scenario(model, name) {
                 Ok(s) => s,
                 Err(e) => return invalid(e),
             };
-            let mut controller = match Interpreted::new(model) {
-                Ok(c) => c,
-                Err(e) => return invalid(e.to_string()),
-            };
-            scores.push(self.score(&mut controller, &scenario, &limits));
+            scores.push(self.score(&mut controller.clone(), &scenario, &limits));
         }
         let cost = scores.iter().map(|s| s.cost).sum::<f64>() / scores.len().max(1) as f64;
         Evaluation {
@@ -183,10 +184,7 @@ impl Objective {
         args.duration = self.max_duration;
         let result = crate::campaign::run_campaign(&args, false);
         std::fs::remove_file(&tmp).ok();
-        let (_, report) = result.map_err(|f| match f {
-            crate::sim::Failure::Usage(m) | crate::sim::Failure::Data(m) => m,
-            crate::sim::Failure::Spec { rendered, .. } => rendered,
-        })?;
+        let (_, report) = result.map_err(crate::sim::Failure::message)?;
         let s = &report
             .specs
             .first()
@@ -211,10 +209,8 @@ impl Objective {
 
     fn scenario(&self, model: &Model, name: &str) -> Result<Scenario, String> {
         let options = FlightOptions::new(name, PlantArg::Full);
-        let mut s = scenario_of(&options, aircraft_of(&model.plant)).map_err(|f| match f {
-            crate::sim::Failure::Usage(m) | crate::sim::Failure::Data(m) => m,
-            crate::sim::Failure::Spec { rendered, .. } => rendered,
-        })?;
+        let mut s = scenario_of(&options, aircraft_of(&model.plant))
+            .map_err(crate::sim::Failure::message)?;
         if let Some(d) = self.max_duration {
             s.duration = s.duration.min(d);
         }
