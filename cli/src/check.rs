@@ -5,9 +5,7 @@
 use std::io::IsTerminal;
 use std::{path::PathBuf, process::ExitCode};
 
-use fsmc_dsl::model::{
-    Allocation, Model, Plant, ReferenceDerivatives, RollReference, SwitchingLaw,
-};
+use fsmc_dsl::model::{Model, Plant, SwitchingLaw};
 use fsmc_runtime::Channel;
 
 #[derive(clap::Args)]
@@ -176,29 +174,10 @@ pub fn summary(m: &Model) -> String {
         p.envelope.alpha.min.to_degrees(),
         p.envelope.alpha.max.to_degrees()
     );
-    let o = &m.options;
-    let alloc = match o.allocation {
-        Allocation::Thesis => "thesis",
-        Allocation::Lift => "lift",
-    };
-    let comp = match (o.compensate.position, o.compensate.attitude) {
-        (false, false) => "none",
-        (true, true) => "model",
-        (true, false) => "model(position)",
-        (false, true) => "model(attitude)",
-    };
-    let refd = match o.reference_derivatives {
-        ReferenceDerivatives::Zero => "zero".to_string(),
-        ReferenceDerivatives::Filter { omega } => format!("filter(omega {omega} rad/s)"),
-    };
-    let roll = match o.roll_reference {
-        RollReference::Zero => "zero",
-        RollReference::Trajectory => "trajectory",
-        RollReference::CoordinatedTurn => "coordinated_turn",
-    };
     let _ = writeln!(
         s,
-        "  options: allocation {alloc}, compensate {comp}, reference_derivatives {refd}, roll_reference {roll}"
+        "  options: {}",
+        fsmc_codegen::emit::describe_options(&m.options)
     );
     let l = &m.limits;
     let _ = writeln!(
@@ -210,6 +189,19 @@ pub fn summary(m: &Model) -> String {
         num(l.elevator.max),
         num(l.rudder.max)
     );
+    let r = &m.rate_limits;
+    if r.any() {
+        let parts: Vec<String> = [
+            ("thrust", r.thrust, "N/s"),
+            ("aileron", r.aileron, "rad/s"),
+            ("elevator", r.elevator, "rad/s"),
+            ("rudder", r.rudder, "rad/s"),
+        ]
+        .iter()
+        .filter_map(|(n, v, u)| v.map(|v| format!("{n} {} {u}", num(v))))
+        .collect();
+        let _ = writeln!(s, "  rate limits: {}", parts.join(", "));
+    }
     let _ = writeln!(s, "  channel  law                              slope  reachability (g at {va0} … {va1} m/s) and gain");
     for ch in Channel::ALL {
         let surf = m.surface(ch);
@@ -233,6 +225,18 @@ pub fn summary(m: &Model) -> String {
             surf.slope,
             surf.gain
         );
+        let unit = if ch.is_position() { "m/s" } else { "rad/s" };
+        if let Some(i) = surf.integral {
+            let _ = writeln!(
+                s,
+                "           integral c_i = {} 1/s², |c_i ∫e| ≤ {} {unit}",
+                num(i.gain),
+                num(i.limit)
+            );
+        }
+        if let Some(w) = surf.switch_filter {
+            let _ = writeln!(s, "           switch filter ω = {} rad/s", num(w));
+        }
     }
     let _ = writeln!(
         s,

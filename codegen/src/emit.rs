@@ -108,8 +108,12 @@ pub fn describe_options(o: &fsmc_dsl::model::Options) -> String {
         RollReference::Trajectory => "trajectory",
         RollReference::CoordinatedTurn => "coordinated_turn",
     };
+    let path = match o.flight_path {
+        fsmc_dsl::model::FlightPath::Ground => "",
+        fsmc_dsl::model::FlightPath::Air => ", flight_path air",
+    };
     format!(
-        "allocation {allocation}, compensate {compensate}, reference_derivatives {derivatives}, roll_reference {roll}"
+        "allocation {allocation}, compensate {compensate}, reference_derivatives {derivatives}, roll_reference {roll}{path}"
     )
 }
 

@@ -106,6 +106,8 @@ pub fn aerosonde_fsmc() -> Model {
             rule_base: rb.clone(),
             scale,
         },
+        integral: None,
+        switch_filter: None,
     };
     Model {
         name: "AerosondeFsmc".into(),
@@ -138,7 +140,9 @@ pub fn aerosonde_fsmc() -> Model {
             },
             reference_derivatives: ReferenceDerivatives::Filter { omega: 30.0 },
             roll_reference: RollReference::CoordinatedTurn,
+            flight_path: Default::default(),
         },
+        rate_limits: Default::default(),
     }
 }
 

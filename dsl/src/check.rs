@@ -97,18 +97,37 @@ pub const MAX_RULE_BASES: usize = 16;
 /// Most terms a universe may have (E035).
 pub const MAX_TERMS: usize = 21;
 
-const SECTIONS: &[&str] = &["plant", "rulebase", "limits", "surface", "options"];
-const SURFACE_SETTINGS: &[&str] = &["slope", "gain", "switch"];
+const SECTIONS: &[&str] = &[
+    "plant",
+    "rulebase",
+    "limits",
+    "rate_limits",
+    "surface",
+    "options",
+];
+const SURFACE_SETTINGS: &[&str] = &[
+    "slope",
+    "gain",
+    "switch",
+    "integral",
+    "integral_limit",
+    "switch_filter",
+];
+/// The settings every surface must have.
+const SURFACE_REQUIRED: &[&str] = &["slope", "gain", "switch"];
 const SWITCH_LAWS: &[&str] = &["sign", "sat", "tanh", "fuzzy"];
 const RULEBASE_SETTINGS: &[&str] = &["defuzzify", "allow"];
 /// Lints a rule base may acknowledge with `allow W…` (like Rust's `#[allow]`).
 const RULEBASE_LINTS: &[&str] = &["W002"];
+/// Lints a plant block may acknowledge with `allow W…`.
+const PLANT_LINTS: &[&str] = &["W005"];
 const DEFUZZIFIERS: &[&str] = &["center_of_average", "centroid"];
 const OPTIONS: &[&str] = &[
     "allocation",
     "compensate",
     "reference_derivatives",
     "roll_reference",
+    "flight_path",
 ];
 
 /// The closest candidate to a misspelt name, if any is close.
@@ -559,6 +578,17 @@ impl<'r> Checker<'r> {
                 }
             }
         }
+        // `allow W005` directly in the plant block acknowledges the envelope lint.
+        let mut allow_w005 = false;
+        entries.retain(|(g, s)| {
+            if g.is_empty() && s.key.name == "allow" {
+                if self.check_keyword(s, PLANT_LINTS) == Some("W005") {
+                    allow_w005 = true;
+                }
+                return false;
+            }
+            true
+        });
         let known: Vec<(&str, &Setting)> = entries
             .into_iter()
             .filter(|(g, s)| self.check_coefficient_name(g, s))
@@ -593,7 +623,7 @@ impl<'r> Checker<'r> {
                 set_aero(&mut aero, name, v(name));
             }
         }
-        Some(model::Plant {
+        let plant = model::Plant {
             name: p.name.name.clone(),
             mass: v("mass"),
             gravity: v("gravity"),
@@ -615,7 +645,70 @@ impl<'r> Checker<'r> {
                 airspeed: ranges["airspeed"].0,
                 alpha: ranges["alpha"].0,
             },
-        })
+        };
+        self.check_envelope_feasible(&plant, ranges["airspeed"].1, allow_w005)
+            .then_some(plant)
+    }
+
+    /// E057 / W005, envelope feasibility (docs/model.md §3.4): level flight on
+    /// the wing alone at airspeed V needs `C_L,trim(α) = 2 m g / (ρ S V²)`
+    /// with α inside the α envelope, so the slowest level flight is
+    /// `V_min = √(2 m g / (ρ S C_L,trim(α_max)))`. An envelope no airspeed of
+    /// which flies level is an error; a lower bound below V_min is a warning,
+    /// because the lower bound is also where the controller clamps the
+    /// measured airspeed, and brief flight below V_min is real (a catapult
+    /// release, where the lift allocation tilts thrust to carry the rest).
+    fn check_envelope_feasible(&mut self, p: &model::Plant, span: Span, allow_w005: bool) -> bool {
+        let (v_lo, v_hi) = (p.envelope.airspeed.min, p.envelope.airspeed.max);
+        let a_max = p.envelope.alpha.max;
+        let cl_max = p.trimmed_lift(a_max);
+        let v_min = p.min_level_airspeed();
+        let deg = a_max.to_degrees();
+        match v_min {
+            Some(v) if v <= v_hi => {
+                if v > v_lo && !allow_w005 {
+                    let need = p
+                        .trimmed_alpha(v_lo)
+                        .map(|a| format!("α = {:.1}°", a.to_degrees()));
+                    self.emit(
+                        Diag::warning(
+                            "W005",
+                            format!(
+                                "the wing cannot hold level flight at the envelope's lowest airspeed {} m/s: it needs {} m/s (α ≤ {deg:.1}°)",
+                                plain(v_lo),
+                                fixed2(v)
+                            ),
+                        )
+                        .at(span, format!("level flight needs airspeed ≥ {} m/s", fixed2(v)))
+                        .note(format!(
+                            "trimmed C_L at α_max = {:.4}; at {} m/s level flight needs {}",
+                            cl_max,
+                            plain(v_lo),
+                            need.unwrap_or_else(|| "more lift than any α gives".into())
+                        ))
+                        .help(format!(
+                            "raise the envelope to `airspeed {} .. {} m/s`, or write `allow W005` in the plant block if flight below it (thrust-assisted, e.g. a catapult release) is intended",
+                            v.ceil(),
+                            plain(v_hi)
+                        )),
+                    );
+                }
+                true
+            }
+            _ => {
+                let why = match v_min {
+                    Some(v) => format!("level flight needs {} m/s, above the envelope's {} m/s", fixed2(v), plain(v_hi)),
+                    None => format!("the trimmed lift coefficient at α_max = {deg:.1}° is {cl_max:.4}, not positive"),
+                };
+                self.emit(
+                    Diag::error("E057", "no airspeed of the envelope flies level")
+                        .at(span, "unflyable envelope")
+                        .note(why)
+                        .help("check the lift and pitching-moment coefficients (C_L_*, C_m_*), the mass, the wing area and the α envelope"),
+                );
+                false
+            }
+        }
     }
 
     /// E010: a coefficient must exist, and in the group where it is written.
@@ -875,6 +968,50 @@ impl<'r> Checker<'r> {
             aileron: *got.get("aileron")?,
             elevator: *got.get("elevator")?,
             rudder: *got.get("rudder")?,
+        })
+    }
+
+    /// `rate_limits { aileron 5 rad/s … thrust 500 N/s }`: optional, each entry
+    /// optional and positive (E056). The controller never commands a change
+    /// faster than the limit (docs/model.md §3.6).
+    fn rate_limits(&mut self, c: &Controller) -> Option<model::RateLimits> {
+        let Some(b) = self.single_block(c, "rate_limits") else {
+            return Some(model::RateLimits::default());
+        };
+        let names = ["thrust", "aileron", "elevator", "rudder"];
+        let known: Vec<&Setting> = b
+            .settings
+            .iter()
+            .filter(|s| self.check_known(&s.key, &names, "rate limit", "rate limits"))
+            .collect();
+        let seen = self.check_duplicate_settings(&known, "rate limit");
+        let mut ok = true;
+        let mut got = [None; 4];
+        for (i, name) in names.iter().enumerate() {
+            let Some(s) = seen.get(name) else { continue };
+            let kind = if i == 0 {
+                Kind::ForceRate
+            } else {
+                Kind::AngularRate
+            };
+            match self.expect_number(s, kind) {
+                Some(v) if v > 0.0 => got[i] = Some(v),
+                Some(v) => {
+                    ok = false;
+                    self.emit(
+                        Diag::error("E056", format!("rate limit of `{name}` must be positive, found {v}"))
+                            .at(s.value.span(), "not positive")
+                            .help("a rate limit is how fast the actuator can move; leave the entry out for no limit"),
+                    );
+                }
+                None => ok = false,
+            }
+        }
+        ok.then_some(model::RateLimits {
+            thrust: got[0],
+            aileron: got[1],
+            elevator: got[2],
+            rudder: got[3],
         })
     }
 
@@ -1509,7 +1646,7 @@ impl<'r> Checker<'r> {
             })
             .collect();
         let seen = self.check_duplicate_settings(&known, "setting");
-        let missing: Vec<&str> = SURFACE_SETTINGS
+        let missing: Vec<&str> = SURFACE_REQUIRED
             .iter()
             .copied()
             .filter(|n| !seen.contains_key(n))
@@ -1544,12 +1681,86 @@ impl<'r> Checker<'r> {
         let law = seen
             .get("switch")
             .and_then(|s| self.switching_law(s, rate_kind, rule_bases));
+        let integral = self.integral(ch, &seen, rate_kind, name_span);
+        let switch_filter = match seen.get("switch_filter") {
+            Some(s) => {
+                let w = self.expect_number(s, Kind::Frequency);
+                match w {
+                    Some(w) if self.check_law_parameter("switch_filter", w, s.value.span()) => {
+                        Some(Some(w))
+                    }
+                    _ => None,
+                }
+            }
+            None => Some(None),
+        };
         Some(model::Surface {
             channel: ch,
             slope: slope?,
             gain: gain?,
             law: law?,
+            integral: integral?,
+            switch_filter: switch_filter?,
         })
+    }
+
+    /// `integral c_i` and `integral_limit B` (docs/model.md §3.1): both or
+    /// neither (E018), c_i > 0 and B > 0 (E055). `Some(None)` = no integral.
+    fn integral(
+        &mut self,
+        ch: Channel,
+        seen: &Seen<'_>,
+        rate_kind: Kind,
+        name_span: Span,
+    ) -> Option<Option<model::Integral>> {
+        let (gain, limit) = (seen.get("integral"), seen.get("integral_limit"));
+        if gain.is_none() && limit.is_none() {
+            return Some(None);
+        }
+        let unit = if rate_kind == Kind::Speed {
+            "m/s"
+        } else {
+            "rad/s"
+        };
+        let (Some(gs), Some(ls)) = (gain, limit) else {
+            let (have, lacks, span) = match (gain, limit) {
+                (Some(g), None) => ("integral", "integral_limit", g.key.span),
+                (None, Some(l)) => ("integral_limit", "integral", l.key.span),
+                _ => ("integral", "integral_limit", name_span),
+            };
+            self.emit(
+                Diag::error(
+                    "E018",
+                    format!("surface `{}` has `{have}` but no `{lacks}`", ch.name()),
+                )
+                .at(span, format!("needs `{lacks}`"))
+                .help(format!(
+                    "an integral surface needs both: `integral 0.5  integral_limit 1 {unit}` (c_i in 1/s², the bound on |c_i ∫e| in {unit})"
+                )),
+            );
+            return None;
+        };
+        let g = self.expect_number(gs, Kind::FrequencySquared);
+        let l = self.expect_number(ls, rate_kind);
+        let mut ok = true;
+        for (v, s, what) in [(g, gs, "integral"), (l, ls, "integral_limit")] {
+            if let Some(v) = v {
+                if v <= 0.0 {
+                    ok = false;
+                    self.emit(
+                        Diag::error("E055", format!("`{what}` of surface `{}` must be positive, found {v}", ch.name()))
+                            .at(s.value.span(), "not positive")
+                            .help(if what == "integral" {
+                                "s = ė + c e + c_i ∫e: on s = 0 the error decays only for c_i > 0 (and c² > 4 c_i for no overshoot)".to_string()
+                            } else {
+                                format!("the bound on |c_i ∫e| is a positive {unit}; drop both settings for no integral")
+                            }),
+                    );
+                }
+            }
+        }
+        let (g, l) = (g?, l?);
+        ok.then_some(Some(model::Integral { gain: g, limit: l }))
     }
 
     /// E041: the surface slope c must be positive (s = ė + c·e Hurwitz).
@@ -1829,6 +2040,17 @@ impl<'r> Checker<'r> {
             model::Allocation::Lift => model::RollReference::CoordinatedTurn,
             model::Allocation::Thesis => model::RollReference::Zero,
         };
+        let flight_path = match seen.get("flight_path") {
+            Some(s) => match self.check_keyword(s, &["ground", "air"]) {
+                Some("air") => model::FlightPath::Air,
+                Some(_) => model::FlightPath::Ground,
+                None => {
+                    ok = false;
+                    model::FlightPath::Ground
+                }
+            },
+            None => model::FlightPath::Ground,
+        };
         let roll_reference = match seen.get("roll_reference") {
             Some(s) => match self.check_keyword(s, &["zero", "trajectory", "coordinated_turn"]) {
                 Some("zero") => model::RollReference::Zero,
@@ -1841,6 +2063,19 @@ impl<'r> Checker<'r> {
             },
             None => default_roll,
         };
+        if let (model::FlightPath::Air, model::Allocation::Thesis, Some(fp)) =
+            (flight_path, allocation, seen.get("flight_path"))
+        {
+            ok = false;
+            let mut d = Diag::error("E054", "conflicting options: allocation and flight path").at(
+                fp.value.span(),
+                "only the lift allocation splits along a flight path",
+            );
+            if let Some(a) = seen.get("allocation") {
+                d = d.also(a.value.span(), "allocation chosen here");
+            }
+            self.emit(d.help("use `allocation lift`, or drop `flight_path`"));
+        }
         if ok {
             ok = self.check_option_conflicts(allocation, roll_reference, &seen);
             self.check_ignored_compensation(allocation, compensate, &seen);
@@ -1850,6 +2085,7 @@ impl<'r> Checker<'r> {
             compensate,
             reference_derivatives,
             roll_reference,
+            flight_path,
         })
     }
 
@@ -2015,6 +2251,7 @@ impl<'r> Checker<'r> {
         let rule_bases = self.rule_bases(c);
         let surfaces = self.surfaces(c, &rule_bases, plant.as_ref());
         let options = self.options(c);
+        let rate_limits = self.rate_limits(c);
         if let Some(surfaces) = &surfaces {
             for (name, rb, span) in &rule_bases {
                 let used = surfaces.iter().any(|s| {
@@ -2036,6 +2273,7 @@ impl<'r> Checker<'r> {
                 .collect::<Option<Vec<_>>>()?,
             surfaces: surfaces?,
             options: options?,
+            rate_limits: rate_limits?,
         };
         (!self.r.has_errors()).then_some(model)
     }

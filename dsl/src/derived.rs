@@ -124,3 +124,41 @@ impl Plant {
         }
     }
 }
+
+/// The trimmed lift curve and level flight (docs/model.md §3.4).
+impl Plant {
+    /// `C_L,trim(α) = C_L0 + C_Lα α + C_Lδe δe_bal(α)` with the elevator that
+    /// balances pitch, `δe_bal(α) = −(C_m0 + C_mα α) / C_mδe` (a linear
+    /// function of α; `C_mδe = 0` means no trim, and the plain curve).
+    pub fn trimmed_lift(&self, alpha: f64) -> f64 {
+        let a = &self.aero;
+        let de = if a.c_m_delta_e != 0.0 {
+            -(a.c_m_0 + a.c_m_alpha * alpha) / a.c_m_delta_e
+        } else {
+            0.0
+        };
+        a.c_l_0 + a.c_l_alpha * alpha + a.c_l_delta_e * de
+    }
+
+    /// The slowest level flight on the wing alone within the α envelope,
+    /// `√(2 m g / (ρ S C_L,trim(α_max)))` [m/s]; `None` when the wing gives
+    /// no positive lift at α_max.
+    pub fn min_level_airspeed(&self) -> Option<f64> {
+        let cl = self.trimmed_lift(self.envelope.alpha.max);
+        let v2 = 2.0 * self.mass * self.gravity / (self.rho * self.wing_area * cl);
+        (cl > 0.0 && v2.is_finite()).then(|| v2.sqrt())
+    }
+
+    /// The α of level flight on the wing alone at airspeed `va` on the
+    /// trimmed lift curve (possibly beyond the α envelope); `None` for a
+    /// flat curve.
+    pub fn trimmed_alpha(&self, va: f64) -> Option<f64> {
+        let (c0, c1) = (
+            self.trimmed_lift(0.0),
+            self.trimmed_lift(1.0) - self.trimmed_lift(0.0),
+        );
+        let need = 2.0 * self.mass * self.gravity / (self.rho * self.wing_area * va * va);
+        let alpha = (need - c0) / c1;
+        (c1 != 0.0 && alpha.is_finite()).then_some(alpha)
+    }
+}

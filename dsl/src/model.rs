@@ -49,6 +49,8 @@ pub struct Model {
     /// The six surfaces, indexed by `Channel as usize` (x, y, z, roll, pitch, yaw).
     pub surfaces: [Surface; 6],
     pub options: Options,
+    /// Actuator rate limits the controller respects (`rate_limits { … }`).
+    pub rate_limits: RateLimits,
 }
 
 impl Model {
@@ -145,7 +147,33 @@ pub struct Limits {
     pub rudder: Interval,
 }
 
-/// One sliding surface `s = ė + c·e` and its reaching law `u = u_eq − k·σ(s)`.
+/// How fast each actuator may be commanded to move (`rate_limits { … }`):
+/// the controller never asks for more than `rate · dt` per step
+/// (docs/model.md §3.6). `None` = no limit.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct RateLimits {
+    /// Thrust U1 [N/s].
+    pub thrust: Option<f64>,
+    /// Aileron δa [rad/s].
+    pub aileron: Option<f64>,
+    /// Elevator δe [rad/s].
+    pub elevator: Option<f64>,
+    /// Rudder δr [rad/s].
+    pub rudder: Option<f64>,
+}
+
+impl RateLimits {
+    /// δa, δe, δr.
+    pub fn surfaces(&self) -> [Option<f64>; 3] {
+        [self.aileron, self.elevator, self.rudder]
+    }
+    pub fn any(&self) -> bool {
+        self.thrust.is_some() || self.surfaces().iter().any(Option::is_some)
+    }
+}
+
+/// One sliding surface `s = ė + c·e (+ c_i ∫e)` and its reaching law
+/// `u = u_eq − k·σ(s)`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Surface {
     pub channel: Channel,
@@ -154,6 +182,21 @@ pub struct Surface {
     /// Switching gain k (N for positions, rad for angles); sign fixed by `g·k > 0`.
     pub gain: f64,
     pub law: SwitchingLaw,
+    /// Integral action `c_i ∫e` in the surface (docs/model.md §3.1), if any.
+    pub integral: Option<Integral>,
+    /// Low-pass corner ω [rad/s] of the surface value the switching term
+    /// sees, σ(s_f) (docs/model.md §3.1); `None` = σ sees s itself.
+    pub switch_filter: Option<f64>,
+}
+
+/// The integral term of a surface `s = ė + c e + c_i I`, `İ = e`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Integral {
+    /// c_i > 0 [1/s²].
+    pub gain: f64,
+    /// Bound on the integral's share of s: `|c_i I| ≤ limit` (m/s for
+    /// positions, rad/s for angles).
+    pub limit: f64,
 }
 
 /// The switching function σ of docs/model.md §3.1.
@@ -214,6 +257,20 @@ pub struct Options {
     pub compensate: Compensation,
     pub reference_derivatives: ReferenceDerivatives,
     pub roll_reference: RollReference,
+    pub flight_path: FlightPath,
+}
+
+/// Which velocity the lift allocation splits the force demand along
+/// (docs/model.md §3.4).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum FlightPath {
+    /// The ground velocity `R (u, v, w)`: in wind the body points along the
+    /// ground track and flies with sideslip.
+    #[default]
+    Ground,
+    /// The air-relative velocity `R Va (cα cβ, sβ, sα cβ)` from the measured
+    /// air data: in a crosswind the aircraft crabs.
+    Air,
 }
 
 /// How the outer loop's force demand becomes thrust and attitude references.

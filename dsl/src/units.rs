@@ -120,6 +120,8 @@ pub enum Kind {
     Samples,
     /// A thrust rate limit (N/s).
     ForceRate,
+    /// 1/s², the integral gain of a surface.
+    FrequencySquared,
 }
 
 impl Kind {
@@ -142,6 +144,7 @@ impl Kind {
             Kind::SampleRate => HERTZ,
             Kind::Samples => SAMPLE,
             Kind::ForceRate => Dim([1, 1, -3, 0, 0, 0]),
+            Kind::FrequencySquared => Dim([0, 0, -2, 0, 0, 0]),
         }
     }
 
@@ -165,6 +168,7 @@ impl Kind {
             Kind::SampleRate => "a sampling rate (Hz)",
             Kind::Samples => "a number of samples (sample)",
             Kind::ForceRate => "a force rate (N/s)",
+            Kind::FrequencySquared => "a squared frequency (1/s2)",
         }
     }
 
@@ -199,6 +203,7 @@ pub fn describe_dim(d: Dim) -> String {
         Kind::SampleRate,
         Kind::Samples,
         Kind::ForceRate,
+        Kind::FrequencySquared,
     ] {
         if k.dim() == d {
             return match k {

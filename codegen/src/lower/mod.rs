@@ -33,7 +33,8 @@
 //! | force → thrust and attitude references (§3.3, §3.4) | `allocation` | `allocation::Allocated` |
 //! | reference filters (§3.5) | `filters` | `filters::AttitudeReference` |
 //! | Euler rates, design gains, d̂φθψ, attitude laws (§3.5) | `inner` | `inner::InnerLoop` |
-//! | saturation and throttle (§3.6) | `saturation` | `saturation::Saturated` |
+//! | saturation, rate limits and throttle (§3.6) | `saturation` | `saturation::Saturated` |
+//! | integral and switch-filter memory of the surfaces (§3.1) | `surface` | — (memory) |
 //! | hold logic and memory (the step's effects) | `memory` | — |
 //!
 //! Memory is declared by the stage that owns it (`builder::Lw::declare`),
@@ -73,6 +74,7 @@ mod kinematics;
 mod memory;
 mod outer;
 mod saturation;
+mod surface;
 mod switching;
 
 pub use switching::complementary;
@@ -164,15 +166,21 @@ fn control_law(lw: &mut Lw) -> Result<(), LowerError> {
     let mem = memory::declare(lw);
     let alloc = allocation::declare(lw);
     let filter = filters::declare(lw);
+    let mut surf = surface::declare(lw);
     lw.declare_shared();
     let input_ok = kinematics::input_ok(lw);
     memory::load(lw);
     let kin = kinematics::lower(lw, input_ok);
-    let outer = outer::lower(lw, &kin, &mem)?;
+    let outer = outer::lower(lw, &kin, &mem, &mut surf)?;
     let allocated = allocation::lower(lw, &alloc, &kin, &outer, &mem)?;
     let refs = filters::lower(lw, &filter, &kin, &allocated, &mem);
-    let inner = inner::lower(lw, &kin, &refs, &mem)?;
-    let sat = saturation::lower(lw, &kin, &allocated, &inner);
+    let inner = inner::lower(lw, &kin, &refs, &mem, &mut surf)?;
+    let sat = saturation::lower(lw, &kin, &allocated, &inner, &mem);
+    let mut clipped = [None; 6];
+    for i in 0..3 {
+        clipped[3 + i] = Some((sat.surfaces_raw[i], sat.surfaces[i]));
+    }
+    surf.advance(lw, kin.dt, &clipped);
     memory::hold(lw, &mem, &kin, &outer, &refs, &inner, &sat);
     Ok(())
 }

@@ -6,6 +6,7 @@ use fsmc_dsl::model::Allocation;
 use super::builder::{Lw, Vec3, V, ZERO};
 use super::kinematics::{Kinematics, POSITION_CHANNELS};
 use super::memory::CommandMemory;
+use super::surface::SurfaceState;
 use super::switching::axis_word;
 use super::LowerError;
 use crate::ir::*;
@@ -18,7 +19,12 @@ pub struct OuterLoop {
     pub force: Vec3,
 }
 
-pub fn lower(lw: &mut Lw, kin: &Kinematics, mem: &CommandMemory) -> Result<OuterLoop, LowerError> {
+pub fn lower(
+    lw: &mut Lw,
+    kin: &Kinematics,
+    mem: &CommandMemory,
+    surf: &mut SurfaceState,
+) -> Result<OuterLoop, LowerError> {
     let pos_fields = [StateField::Pn, StateField::Pe, StateField::Pd];
     let mut s = [ZERO; 3];
     let mut edot = [ZERO; 3];
@@ -35,10 +41,7 @@ pub fn lower(lw: &mut Lw, kin: &Kinematics, mem: &CommandMemory) -> Result<Outer
         let vd = lw.reference(RefField::Velocity(i as u8));
         let ed = lw.sub(kin.vel[i], vd);
         let ed = lw.name(ed, &format!("e_{n}_dot"));
-        let slope = lw.slope(c);
-        let ce = lw.mul(slope, e);
-        let si = lw.add(ed, ce);
-        s[i] = lw.name(si, &format!("s_{n}"));
+        s[i] = surf.value(lw, c, e, ed);
         edot[i] = ed;
     }
 
@@ -61,6 +64,10 @@ pub fn lower(lw: &mut Lw, kin: &Kinematics, mem: &CommandMemory) -> Result<Outer
         let slope = lw.slope(c);
         let ce = lw.mul(slope, edot[i]);
         let acc = lw.sub(ad, ce);
+        let acc = match surf.feedforward(lw, c) {
+            Some(x) => lw.sub(acc, x),
+            None => acc,
+        };
         let mass = lw.mass();
         let ueq = lw.mul(mass, acc);
         let ueq = match dhat {
@@ -68,8 +75,8 @@ pub fn lower(lw: &mut Lw, kin: &Kinematics, mem: &CommandMemory) -> Result<Outer
             None => ueq,
         };
         let ueq = lw.name(ueq, &format!("u_{n}_eq"));
-        let m = lw.m;
-        let sw = lw.switching(m.surface(c), s[i])?;
+        let started = lw.prev(mem.started);
+        let sw = surf.switching(lw, c, s[i], kin.dt, started)?;
         let k = lw.gain(c);
         let ks = lw.mul(k, sw);
         let ui = lw.sub(ueq, ks);

@@ -2,7 +2,7 @@
 //! specific force f = U/m − g_e is split along the velocity; the wing's lift
 //! supplies the normal part, the thrust the tangential part, and the roll
 //! reference follows the lift direction.
-use fsmc_dsl::model::RollReference;
+use fsmc_dsl::model::{FlightPath, RollReference};
 
 use super::{continuous_heading, Allocated, AllocationLaw, Context};
 use crate::ir::*;
@@ -110,18 +110,23 @@ impl Lift {
             };
             f[i] = lw.name(a, fnames[i]);
         }
-        let vel = cx.kin.vel;
-        let vn = lw.norm3(vel);
-        let vmin = lw.k(
-            "SPEED_FLOOR",
-            1.0e-6,
-            "Guards v̂ = v/|v| against |v| = 0 [m/s].",
-        );
-        let vn = lw.bin(BinOp::Max, vn, vmin);
-        let vn = lw.name(vn, "speed");
-        let inv_vn = lw.div(ONE, vn);
-        let inv_vn = lw.name(inv_vn, "inv_speed");
-        let vh = lw.scale3(vel, inv_vn, ["v_hat_n", "v_hat_e", "v_hat_d"]);
+        let vh = match lw.m.options.flight_path {
+            FlightPath::Ground => {
+                let vel = cx.kin.vel;
+                let vn = lw.norm3(vel);
+                let vmin = lw.k(
+                    "SPEED_FLOOR",
+                    1.0e-6,
+                    "Guards v̂ = v/|v| against |v| = 0 [m/s].",
+                );
+                let vn = lw.bin(BinOp::Max, vn, vmin);
+                let vn = lw.name(vn, "speed");
+                let inv_vn = lw.div(ONE, vn);
+                let inv_vn = lw.name(inv_vn, "inv_speed");
+                lw.scale3(vel, inv_vn, ["v_hat_n", "v_hat_e", "v_hat_d"])
+            }
+            FlightPath::Air => air_path(lw, cx),
+        };
         let ft = lw.dot3(f, vh);
         let ft = lw.name(ft, "f_t");
         let mut fnv = [ZERO; 3];
@@ -160,6 +165,19 @@ impl Lift {
             w_hat: wv,
         }
     }
+}
+
+/// `flight_path air`: v̂ = R (cα cβ, sβ, sα cβ), the direction of the
+/// air-relative velocity from the measured α, β and attitude (a unit vector
+/// by construction). In a crosswind the wing's lift and the body then point
+/// with the air, and the aircraft crabs (docs/model.md §3.4).
+fn air_path(lw: &mut Lw, cx: &Context) -> Vec3 {
+    lw.comment("Flight path relative to the air: v̂ = R (cα cβ, sβ, sα cβ) (docs/model.md §3.4)");
+    let (sa, ca) = lw.sincos(cx.kin.alpha, "alpha");
+    let (sb, cb) = lw.sincos(cx.kin.beta, "beta");
+    let u = lw.mul(ca, cb);
+    let w = lw.mul(sa, cb);
+    lw.mat_vec3(&cx.kin.rot, [u, sb, w], ["v_hat_n", "v_hat_e", "v_hat_d"])
 }
 
 /// The joint thrust / angle-of-attack solve on the trimmed lift curve: three

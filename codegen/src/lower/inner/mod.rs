@@ -9,6 +9,7 @@ use super::builder::{Lw, Vec3, V, ZERO};
 use super::filters::AttitudeReference;
 use super::kinematics::Kinematics;
 use super::memory::CommandMemory;
+use super::surface::SurfaceState;
 use super::LowerError;
 use crate::ir::*;
 
@@ -148,6 +149,7 @@ pub fn lower(
     kin: &Kinematics,
     refs: &AttitudeReference,
     mem: &CommandMemory,
+    surf: &mut SurfaceState,
 ) -> Result<InnerLoop, LowerError> {
     let rates = euler_rates(lw, kin);
     let gains = gains(lw, kin);
@@ -158,8 +160,16 @@ pub fn lower(
     };
     let mut s = [ZERO; 3];
     let mut raw = [ZERO; 3];
+    let started = lw.prev(mem.started);
     for (i, ch) in CHANNELS.iter().enumerate() {
-        (s[i], raw[i]) = law(lw, i, ch, kin, refs, &rates, &gains, dhat[i])?;
+        let cx = LawContext {
+            kin,
+            refs,
+            rates: &rates,
+            gains: &gains,
+            started,
+        };
+        (s[i], raw[i]) = law(lw, i, ch, &cx, dhat[i], surf)?;
     }
     Ok(InnerLoop { s, raw })
 }
@@ -222,21 +232,27 @@ fn gains(lw: &mut Lw, kin: &Kinematics) -> Gains {
     g
 }
 
-/// One attitude law: surface s = ė + c e and
-/// u = (ẍ_d − c ė − g1 ẋ − g_s x − d̂) / g2 − k σ(s).
-#[allow(clippy::too_many_arguments)]
+/// What every attitude law reads.
+struct LawContext<'a> {
+    kin: &'a Kinematics,
+    refs: &'a AttitudeReference,
+    rates: &'a EulerRates,
+    gains: &'a Gains,
+    started: V,
+}
+
+/// One attitude law: surface s = ė + c e (+ c_i ∫e) and
+/// u = (ẍ_d − c ė − c_i e − g1 ẋ − g_s x − d̂) / g2 − k σ(s).
 fn law(
     lw: &mut Lw,
     i: usize,
     ch: &AttitudeChannel,
-    kin: &Kinematics,
-    refs: &AttitudeReference,
-    rates: &EulerRates,
-    gains: &Gains,
+    cx: &LawContext,
     dhat: V,
+    surf: &mut SurfaceState,
 ) -> Result<(V, V), LowerError> {
+    let (kin, refs, rates, gains) = (cx.kin, cx.refs, cx.rates, cx.gains);
     let c = ch.channel;
-    let n = c.name();
     let an = ANGLE_NAMES[i];
     let r = refs.angle[i];
     let wrap = if ch.wrap {
@@ -257,18 +273,19 @@ fn law(
         let x = lw.sub(rates.dot[i], r.rate);
         lw.name(x, &format!("e_{an}_dot"))
     };
-    let slope = lw.slope(c);
-    let ce = lw.mul(slope, e);
-    let s = lw.add(ed, ce);
-    let s = lw.name(s, &format!("s_{n}"));
+    let s = surf.value(lw, c, e, ed);
 
     lw.comment(ch.law);
+    let slope = lw.slope(c);
     let ced = lw.mul(slope, ed);
     let mut num = if r.accel == ZERO {
         lw.neg(ced)
     } else {
         lw.sub(r.accel, ced)
     };
+    if let Some(x) = surf.feedforward(lw, c) {
+        num = lw.sub(num, x);
+    }
     let x = lw.mul(gains.rate[i], rates.dot[i]);
     num = lw.sub(num, x);
     if ch.stiffness.is_some() {
@@ -280,8 +297,7 @@ fn law(
     }
     let ueq = lw.mul(num, gains.inv_input[i]);
     let ueq = lw.name(ueq, &format!("{}_eq", ACTUATOR_NAMES[i]));
-    let m = lw.m;
-    let sw = lw.switching(m.surface(c), s)?;
+    let sw = surf.switching(lw, c, s, kin.dt, cx.started)?;
     let k = lw.gain(c);
     let ks = lw.mul(k, sw);
     let u = lw.sub(ueq, ks);

@@ -1,0 +1,243 @@
+//! What a sliding surface adds beyond `s = ė + c e` (docs/model.md §3.1):
+//! integral action `s = ė + c e + c_i I` with `İ = e`, bounded and with
+//! anti-windup, and the switch filter, a first-order low-pass of the value
+//! the switching term sees, `σ(s_f)`.
+//!
+//! Both are memory, so they are declared before the step ([`declare`]), read
+//! by the position and attitude laws ([`SurfaceState::value`],
+//! [`SurfaceState::switching`]) and advanced after saturation
+//! ([`SurfaceState::advance`]), when the step knows what it commanded.
+use fsmc_dsl::model::SwitchingLaw;
+use fsmc_runtime::Channel;
+
+use super::builder::{Lw, V, ZERO};
+use super::LowerError;
+use crate::ir::*;
+
+/// The memory of the six surfaces, in [`Channel`] order.
+pub struct SurfaceState {
+    /// I = ∫e of the surfaces with integral action.
+    integral: [Option<SlotId>; 6],
+    /// s_f of the surfaces with a switch filter.
+    filtered: [Option<SlotId>; 6],
+    /// e of this step, per channel, for [`SurfaceState::advance`].
+    error: [V; 6],
+    /// True when σ is inside its boundary layer (integration allowed).
+    inside: [Option<V>; 6],
+    /// exp(−ω dt) per distinct ω, computed once per step.
+    decay: Vec<(u64, V)>,
+}
+
+pub fn declare(lw: &mut Lw) -> SurfaceState {
+    let mut integral = [None; 6];
+    let mut filtered = [None; 6];
+    for c in Channel::ALL {
+        let n = c.name();
+        let surf = lw.m.surface(c);
+        let unit = if c.is_position() { "m s" } else { "rad s" };
+        if surf.integral.is_some() {
+            integral[c as usize] = Some(lw.declare(
+                &format!("integral_{n}"),
+                Ty::F64,
+                0.0,
+                &format!("Integral of the {n} error ∫e [{unit}] (docs/model.md §3.1)."),
+            ));
+        }
+        if surf.switch_filter.is_some() {
+            filtered[c as usize] = Some(lw.declare(
+                &format!("s_{n}_filtered"),
+                Ty::F64,
+                0.0,
+                "Switch-filter state: the low-passed surface value σ sees (docs/model.md §3.1).",
+            ));
+        }
+    }
+    SurfaceState {
+        integral,
+        filtered,
+        error: [ZERO; 6],
+        inside: [None; 6],
+        decay: Vec::new(),
+    }
+}
+
+impl SurfaceState {
+    /// s = ė + c e (+ c_i I₀ with the integral at the start of the step).
+    pub fn value(&mut self, lw: &mut Lw, c: Channel, e: V, edot: V) -> V {
+        self.error[c as usize] = e;
+        let slope = lw.slope(c);
+        let ce = lw.mul(slope, e);
+        let s = lw.add(edot, ce);
+        let s = match (self.integral[c as usize], lw.m.surface(c).integral) {
+            (Some(slot), Some(_)) => {
+                let ci = integral_gain(lw, c);
+                let i0 = lw.prev(slot);
+                let x = lw.mul(ci, i0);
+                lw.add(s, x)
+            }
+            _ => s,
+        };
+        lw.name(s, &format!("s_{}", c.name()))
+    }
+
+    /// The integral's share of the equivalent control's ṡ: `c_i e` (the law
+    /// subtracts it where it subtracts `c ė`), or `None`.
+    pub fn feedforward(&self, lw: &mut Lw, c: Channel) -> Option<V> {
+        lw.m.surface(c).integral?;
+        let ci = integral_gain(lw, c);
+        let x = lw.mul(ci, self.error[c as usize]);
+        Some(lw.name(x, &format!("ci_e_{}", c.name())))
+    }
+
+    /// σ of the (switch-filtered) surface value; also notes whether it lies
+    /// inside the boundary layer, where the integral may run.
+    pub fn switching(
+        &mut self,
+        lw: &mut Lw,
+        c: Channel,
+        s: V,
+        dt: V,
+        started: V,
+    ) -> Result<V, LowerError> {
+        let n = c.name();
+        let surf = lw.m.surface(c);
+        let seen = match (self.filtered[c as usize], surf.switch_filter) {
+            (Some(slot), Some(omega)) => {
+                lw.comment(&format!(
+                    "Switch filter: σ sees s_f, s_f1 = s + (s_f0 − s) exp(−ω dt), docs/model.md §3.1 (ω = {omega} rad/s)"
+                ));
+                let e = self.decay(lw, c, omega, dt);
+                let prev = lw.prev(slot);
+                let f0 = lw.select(started, prev, s);
+                let d = lw.sub(f0, s);
+                let d = lw.mul(d, e);
+                let f1 = lw.add(s, d);
+                let f1 = lw.name(f1, &format!("s_{n}_filtered"));
+                lw.remember(slot, f1);
+                f1
+            }
+            _ => s,
+        };
+        if surf.integral.is_some() {
+            self.inside[c as usize] = inside_boundary_layer(lw, c, seen);
+        }
+        let m = lw.m;
+        lw.switching(m.surface(c), seen)
+    }
+
+    fn decay(&mut self, lw: &mut Lw, c: Channel, omega: f64, dt: V) -> V {
+        if let Some(&(_, e)) = self.decay.iter().find(|(w, _)| *w == omega.to_bits()) {
+            return e;
+        }
+        let k = lw.k(
+            &format!("NEG_SWITCH_FILTER_OMEGA_{}", c.name().to_uppercase()),
+            -omega,
+            "−ω of the switch filter [rad/s].",
+        );
+        let x = lw.mul(k, dt);
+        let e = lw.un(UnOp::Exp, x);
+        let e = lw.name(e, &format!("switch_filter_decay_{}", c.name()));
+        self.decay.push((omega.to_bits(), e));
+        e
+    }
+
+    /// I₁ = clamp(I₀ + e dt, ±limit/c_i) while σ is inside its boundary
+    /// layer and the channel's command was not clipped in the direction the
+    /// integral pushes; else I₀ (conditional integration, docs/model.md
+    /// §3.1). `clipped[c]` = (raw command, command sent) of an attitude
+    /// channel's actuator; position channels have none (their command is a
+    /// force the allocation splits).
+    pub fn advance(&self, lw: &mut Lw, dt: V, clipped: &[Option<(V, V)>; 6]) {
+        for c in Channel::ALL {
+            let (Some(slot), Some(int)) = (self.integral[c as usize], lw.m.surface(c).integral)
+            else {
+                continue;
+            };
+            let n = c.name();
+            let up = n.to_uppercase();
+            lw.comment(&format!(
+                "Integral of the {n} error, bounded, held while σ is outside its boundary layer or the command is clipped the way it pushes (docs/model.md §3.1)"
+            ));
+            let e = self.error[c as usize];
+            let i0 = lw.prev(slot);
+            let x = lw.mul(e, dt);
+            let x = lw.add(i0, x);
+            let bound = int.limit / int.gain;
+            let lo = lw.k(
+                &format!("INTEGRAL_MIN_{up}"),
+                -bound,
+                "−limit/c_i: the bound on ∫e.",
+            );
+            let hi = lw.k(
+                &format!("INTEGRAL_MAX_{up}"),
+                bound,
+                "limit/c_i: the bound on ∫e.",
+            );
+            let i1 = lw.clamp(x, lo, hi);
+            let mut run = self.inside[c as usize];
+            if let Some((raw, sent)) = clipped[c as usize] {
+                // Growing I moves the command by −k σ'(s) c_i e dt: windup when
+                // that is the direction the command was clipped in,
+                // sign(−k e) = sign(raw − sent).
+                let d = lw.sub(raw, sent);
+                let ed = lw.mul(e, d);
+                let k = lw.m.surface(c).gain;
+                let windup = if k > 0.0 {
+                    lw.bin(BinOp::Lt, ed, ZERO)
+                } else {
+                    lw.bin(BinOp::Lt, ZERO, ed)
+                };
+                let free = lw.un(UnOp::Not, windup);
+                run = Some(match run {
+                    Some(r) => lw.and(r, free),
+                    None => free,
+                });
+            }
+            let i1 = match run {
+                Some(r) => lw.select(r, i1, i0),
+                None => i1,
+            };
+            let i1 = lw.name(i1, &format!("integral_{n}_next"));
+            lw.remember(slot, i1);
+        }
+    }
+}
+
+/// c_i [1/s²].
+fn integral_gain(lw: &mut Lw, c: Channel) -> V {
+    let ci = lw.m.surface(c).integral.map_or(0.0, |i| i.gain);
+    lw.k(
+        &format!("INTEGRAL_GAIN_{}", c.name().to_uppercase()),
+        ci,
+        "Integral gain c_i of s = ė + c e + c_i ∫e [1/s²].",
+    )
+}
+
+/// |s| inside the switching law's boundary layer: |s/Φ| < 1 (sat), |s/ε| < 1
+/// (tanh), s/s_max strictly inside the fuzzy input universe; `sign` has no
+/// layer (`None`: always).
+fn inside_boundary_layer(lw: &mut Lw, c: Channel, s: V) -> Option<V> {
+    let up = c.name().to_uppercase();
+    let (width, lo, hi) = match &lw.m.surface(c).law {
+        SwitchingLaw::Sign => return None,
+        SwitchingLaw::Sat { width } => (*width, -1.0, 1.0),
+        SwitchingLaw::Tanh { eps } => (*eps, -1.0, 1.0),
+        SwitchingLaw::Fuzzy { rule_base, scale } => {
+            (*scale, rule_base.input.range.min, rule_base.input.range.max)
+        }
+    };
+    let lo = lw.k(
+        &format!("BOUNDARY_LAYER_MIN_{up}"),
+        lo * width,
+        "Lower edge of the boundary layer, in units of s.",
+    );
+    let hi = lw.k(
+        &format!("BOUNDARY_LAYER_MAX_{up}"),
+        hi * width,
+        "Upper edge of the boundary layer, in units of s.",
+    );
+    let a = lw.bin(BinOp::Lt, lo, s);
+    let b = lw.bin(BinOp::Lt, s, hi);
+    let x = lw.and(a, b);
+    Some(lw.name(x, &format!("inside_layer_{}", c.name())))
+}
