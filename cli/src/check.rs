@@ -234,8 +234,8 @@ pub fn summary(m: &Model) -> String {
                 num(i.limit)
             );
         }
-        if let Some(w) = surf.switch_filter {
-            let _ = writeln!(s, "           switch filter ω = {} rad/s", num(w));
+        if let Some(w) = surf.input_filter {
+            let _ = writeln!(s, "           input filter ω = {} rad/s", num(w));
         }
     }
     let _ = writeln!(

@@ -107,7 +107,7 @@ pub fn aerosonde_fsmc() -> Model {
             scale,
         },
         integral: None,
-        switch_filter: None,
+        input_filter: None,
     };
     Model {
         name: "AerosondeFsmc".into(),

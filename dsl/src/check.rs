@@ -111,7 +111,7 @@ const SURFACE_SETTINGS: &[&str] = &[
     "switch",
     "integral",
     "integral_limit",
-    "switch_filter",
+    "input_filter",
 ];
 /// The settings every surface must have.
 const SURFACE_REQUIRED: &[&str] = &["slope", "gain", "switch"];
@@ -1682,11 +1682,11 @@ impl<'r> Checker<'r> {
             .get("switch")
             .and_then(|s| self.switching_law(s, rate_kind, rule_bases));
         let integral = self.integral(ch, &seen, rate_kind, name_span);
-        let switch_filter = match seen.get("switch_filter") {
+        let input_filter = match seen.get("input_filter") {
             Some(s) => {
                 let w = self.expect_number(s, Kind::Frequency);
                 match w {
-                    Some(w) if self.check_law_parameter("switch_filter", w, s.value.span()) => {
+                    Some(w) if self.check_law_parameter("input_filter", w, s.value.span()) => {
                         Some(Some(w))
                     }
                     _ => None,
@@ -1700,7 +1700,7 @@ impl<'r> Checker<'r> {
             gain: gain?,
             law: law?,
             integral: integral?,
-            switch_filter: switch_filter?,
+            input_filter: input_filter?,
         })
     }
 

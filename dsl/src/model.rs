@@ -184,9 +184,9 @@ pub struct Surface {
     pub law: SwitchingLaw,
     /// Integral action `c_i ∫e` in the surface (docs/model.md §3.1), if any.
     pub integral: Option<Integral>,
-    /// Low-pass corner ω [rad/s] of the surface value the switching term
-    /// sees, σ(s_f) (docs/model.md §3.1); `None` = σ sees s itself.
-    pub switch_filter: Option<f64>,
+    /// Low-pass corner ω [rad/s] of the surface's inputs e and ė
+    /// (docs/model.md §3.1); `None` = the measurements as they come.
+    pub input_filter: Option<f64>,
 }
 
 /// The integral term of a surface `s = ė + c e + c_i I`, `İ = e`.

@@ -41,6 +41,8 @@ pub fn lower(
         let vd = lw.reference(RefField::Velocity(i as u8));
         let ed = lw.sub(kin.vel[i], vd);
         let ed = lw.name(ed, &format!("e_{n}_dot"));
+        let started = lw.prev(mem.started);
+        let (e, ed) = surf.inputs(lw, c, (e, ed), false, kin.dt, started);
         s[i] = surf.value(lw, c, e, ed);
         edot[i] = ed;
     }
@@ -75,8 +77,7 @@ pub fn lower(
             None => ueq,
         };
         let ueq = lw.name(ueq, &format!("u_{n}_eq"));
-        let started = lw.prev(mem.started);
-        let sw = surf.switching(lw, c, s[i], kin.dt, started)?;
+        let sw = surf.switching(lw, c, s[i])?;
         let k = lw.gain(c);
         let ks = lw.mul(k, sw);
         let ui = lw.sub(ueq, ks);

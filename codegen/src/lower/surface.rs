@@ -1,12 +1,14 @@
 //! What a sliding surface adds beyond `s = ė + c e` (docs/model.md §3.1):
 //! integral action `s = ė + c e + c_i I` with `İ = e`, bounded and with
-//! anti-windup, and the switch filter, a first-order low-pass of the value
-//! the switching term sees, `σ(s_f)`.
+//! anti-windup, and the input filter, a first-order low-pass of the
+//! surface's inputs e and ė, so sensor noise reaches neither s nor the
+//! equivalent control at full bandwidth.
 //!
-//! Both are memory, so they are declared before the step ([`declare`]), read
-//! by the position and attitude laws ([`SurfaceState::value`],
-//! [`SurfaceState::switching`]) and advanced after saturation
-//! ([`SurfaceState::advance`]), when the step knows what it commanded.
+//! Both are memory, so they are declared before the step ([`declare`]), used
+//! by the position and attitude laws ([`SurfaceState::inputs`],
+//! [`SurfaceState::value`], [`SurfaceState::switching`]) and, for the
+//! integral, advanced after saturation ([`SurfaceState::advance`]), when the
+//! step knows what it commanded.
 use fsmc_dsl::model::SwitchingLaw;
 use fsmc_runtime::Channel;
 
@@ -18,8 +20,8 @@ use crate::ir::*;
 pub struct SurfaceState {
     /// I = ∫e of the surfaces with integral action.
     integral: [Option<SlotId>; 6],
-    /// s_f of the surfaces with a switch filter.
-    filtered: [Option<SlotId>; 6],
+    /// Filtered e and ė of the surfaces with an input filter.
+    filtered: [Option<[SlotId; 2]>; 6],
     /// e of this step, per channel, for [`SurfaceState::advance`].
     error: [V; 6],
     /// True when σ is inside its boundary layer (integration allowed).
@@ -43,13 +45,21 @@ pub fn declare(lw: &mut Lw) -> SurfaceState {
                 &format!("Integral of the {n} error ∫e [{unit}] (docs/model.md §3.1)."),
             ));
         }
-        if surf.switch_filter.is_some() {
-            filtered[c as usize] = Some(lw.declare(
-                &format!("s_{n}_filtered"),
+        if surf.input_filter.is_some() {
+            let du = if c.is_position() { "m/s" } else { "rad/s" };
+            let e = lw.declare(
+                &format!("e_{n}_filtered"),
                 Ty::F64,
                 0.0,
-                "Switch-filter state: the low-passed surface value σ sees (docs/model.md §3.1).",
-            ));
+                &format!("Input filter: the low-passed {n} error [{}] (docs/model.md §3.1).", &unit[..unit.len() - 2]),
+            );
+            let ed = lw.declare(
+                &format!("e_{n}_dot_filtered"),
+                Ty::F64,
+                0.0,
+                &format!("Input filter: the low-passed {n} error rate [{du}] (docs/model.md §3.1)."),
+            );
+            filtered[c as usize] = Some([e, ed]);
         }
     }
     SurfaceState {
@@ -89,40 +99,52 @@ impl SurfaceState {
         Some(lw.name(x, &format!("ci_e_{}", c.name())))
     }
 
-    /// σ of the (switch-filtered) surface value; also notes whether it lies
-    /// inside the boundary layer, where the integral may run.
-    pub fn switching(
+    /// The surface inputs as the law uses them: e and ė, or with an input
+    /// filter `x_f1 = x + (x_f0 − x) exp(−ω dt)` of each (the error of a
+    /// wrapped channel is filtered as `e + wrap(e_f0 − e) E`, so it never
+    /// averages across ±π). Starts at the first good step's inputs.
+    pub fn inputs(
         &mut self,
         lw: &mut Lw,
         c: Channel,
-        s: V,
+        (e, edot): (V, V),
+        wrap: bool,
         dt: V,
         started: V,
-    ) -> Result<V, LowerError> {
-        let n = c.name();
-        let surf = lw.m.surface(c);
-        let seen = match (self.filtered[c as usize], surf.switch_filter) {
-            (Some(slot), Some(omega)) => {
-                lw.comment(&format!(
-                    "Switch filter: σ sees s_f, s_f1 = s + (s_f0 − s) exp(−ω dt), docs/model.md §3.1 (ω = {omega} rad/s)"
-                ));
-                let e = self.decay(lw, c, omega, dt);
-                let prev = lw.prev(slot);
-                let f0 = lw.select(started, prev, s);
-                let d = lw.sub(f0, s);
-                let d = lw.mul(d, e);
-                let f1 = lw.add(s, d);
-                let f1 = lw.name(f1, &format!("s_{n}_filtered"));
-                lw.remember(slot, f1);
-                f1
-            }
-            _ => s,
+    ) -> (V, V) {
+        let (Some(slots), Some(omega)) = (self.filtered[c as usize], lw.m.surface(c).input_filter)
+        else {
+            return (e, edot);
         };
+        let n = c.name();
+        lw.comment(&format!(
+            "Input filter of the {n} surface: x_f1 = x + (x_f0 − x) exp(−ω dt) for e and ė, docs/model.md §3.1"
+        ));
+        let decay = self.decay(lw, c, omega, dt);
+        let mut out = [e, edot];
+        for (j, x) in [e, edot].into_iter().enumerate() {
+            let prev = lw.prev(slots[j]);
+            let x0 = lw.select(started, prev, x);
+            let d = lw.sub(x0, x);
+            let d = if wrap && j == 0 { lw.un(UnOp::WrapPi, d) } else { d };
+            let d = lw.mul(d, decay);
+            let x1 = lw.add(x, d);
+            let x1 = lw.name(x1, &["e_{}_filtered", "e_{}_dot_filtered"][j].replace("{}", n));
+            lw.remember(slots[j], x1);
+            out[j] = x1;
+        }
+        (out[0], out[1])
+    }
+
+    /// σ of the surface value; also notes whether it lies inside the
+    /// boundary layer, where the integral may run.
+    pub fn switching(&mut self, lw: &mut Lw, c: Channel, s: V) -> Result<V, LowerError> {
+        let surf = lw.m.surface(c);
         if surf.integral.is_some() {
-            self.inside[c as usize] = inside_boundary_layer(lw, c, seen);
+            self.inside[c as usize] = inside_boundary_layer(lw, c, s);
         }
         let m = lw.m;
-        lw.switching(m.surface(c), seen)
+        lw.switching(m.surface(c), s)
     }
 
     fn decay(&mut self, lw: &mut Lw, c: Channel, omega: f64, dt: V) -> V {
@@ -130,13 +152,13 @@ impl SurfaceState {
             return e;
         }
         let k = lw.k(
-            &format!("NEG_SWITCH_FILTER_OMEGA_{}", c.name().to_uppercase()),
+            &format!("NEG_INPUT_FILTER_OMEGA_{}", c.name().to_uppercase()),
             -omega,
-            "−ω of the switch filter [rad/s].",
+            "−ω of the surface's input filter [rad/s].",
         );
         let x = lw.mul(k, dt);
         let e = lw.un(UnOp::Exp, x);
-        let e = lw.name(e, &format!("switch_filter_decay_{}", c.name()));
+        let e = lw.name(e, &format!("input_filter_decay_{}", c.name()));
         self.decay.push((omega.to_bits(), e));
         e
     }

@@ -273,6 +273,23 @@ fn law(
         let x = lw.sub(rates.dot[i], r.rate);
         lw.name(x, &format!("e_{an}_dot"))
     };
+    let (e, ed) = surf.inputs(lw, c, (e, ed), ch.wrap, kin.dt, cx.started);
+    // The law's Euler rate and angle are the filtered ones when filtered.
+    let (rate, angle) = if lw.m.surface(c).input_filter.is_some() {
+        let rate = if r.rate == ZERO {
+            ed
+        } else {
+            lw.add(ed, r.rate)
+        };
+        let angle = if ch.stiffness.is_some() {
+            lw.add(e, r.value)
+        } else {
+            ZERO
+        };
+        (rate, angle)
+    } else {
+        (rates.dot[i], kin.angle[i])
+    };
     let s = surf.value(lw, c, e, ed);
 
     lw.comment(ch.law);
@@ -286,10 +303,10 @@ fn law(
     if let Some(x) = surf.feedforward(lw, c) {
         num = lw.sub(num, x);
     }
-    let x = lw.mul(gains.rate[i], rates.dot[i]);
+    let x = lw.mul(gains.rate[i], rate);
     num = lw.sub(num, x);
     if ch.stiffness.is_some() {
-        let x = lw.mul(gains.stiffness[i], kin.angle[i]);
+        let x = lw.mul(gains.stiffness[i], angle);
         num = lw.sub(num, x);
     }
     if dhat != ZERO {
@@ -297,7 +314,7 @@ fn law(
     }
     let ueq = lw.mul(num, gains.inv_input[i]);
     let ueq = lw.name(ueq, &format!("{}_eq", ACTUATOR_NAMES[i]));
-    let sw = surf.switching(lw, c, s, kin.dt, cx.started)?;
+    let sw = surf.switching(lw, c, s)?;
     let k = lw.gain(c);
     let ks = lw.mul(k, sw);
     let u = lw.sub(ueq, ks);
