@@ -32,6 +32,10 @@ struct Law<'m> {
     lift_dir: [f64; 3],
     /// Filter (angle, rate) of φ_d, θ_d, ψ_d.
     filt: [(f64, f64); 3],
+    /// ∫e of each surface (§3.1, integral surfaces).
+    integral: [f64; 6],
+    /// Input-filter state (e, ė) of each surface (§3.1).
+    inputs: [(f64, f64); 6],
 }
 
 fn clamp(x: f64, i: Interval) -> f64 {
@@ -151,6 +155,8 @@ impl<'m> Law<'m> {
             psi_raw: 0.0,
             lift_dir: [0.0, 0.0, -1.0],
             filt: [(0.0, 0.0); 3],
+            integral: [0.0; 6],
+            inputs: [(0.0, 0.0); 6],
         }
     }
 
@@ -184,7 +190,41 @@ impl<'m> Law<'m> {
             v.push((format!("filter_{n}"), x));
             v.push((format!("filter_{n}_rate"), r));
         }
+        for ((c, i), (e, ed)) in Channel::ALL
+            .into_iter()
+            .zip(self.integral.iter_mut())
+            .zip(self.inputs.iter_mut())
+        {
+            let n = c.name();
+            v.push((format!("integral_{n}"), i));
+            v.push((format!("e_{n}_filtered"), e));
+            v.push((format!("e_{n}_dot_filtered"), ed));
+        }
         v
+    }
+
+    /// §3.1 input filter: x₁ = x + (x₀ − x) e^(−ω dt) for e and ė, the
+    /// error's difference wrapped on a wrapped channel; the first good step
+    /// starts at its inputs.
+    fn filter_inputs(&self, i: usize, e: f64, ed: f64, dt: f64, wrapped: bool) -> (f64, f64) {
+        let Some(w) = self.m.surfaces[i].input_filter else {
+            return (e, ed);
+        };
+        let (e0, ed0) = if self.started {
+            self.inputs[i]
+        } else {
+            (e, ed)
+        };
+        let decay = (-w * dt).exp();
+        let de = if wrapped { wrap(e0 - e) } else { e0 - e };
+        (e + de * decay, ed + (ed0 - ed) * decay)
+    }
+
+    /// c_i ∫e of surface i at the start of the step (0 without integral).
+    fn integral_term(&self, i: usize) -> f64 {
+        self.m.surfaces[i]
+            .integral
+            .map_or(0.0, |int| int.gain * self.integral[i])
     }
 
     /// Takes the interpreter's memory, so every step is compared from the
@@ -258,10 +298,21 @@ impl<'m> Law<'m> {
         let posn = [x.pn, x.pe, x.pd];
         let mut s = [0.0; 6];
         let mut edot = [0.0; 3];
+        let mut err = [0.0; 6];
+        let mut erate = [0.0; 6];
         for i in 0..3 {
             let c = m.surfaces[i].slope;
-            edot[i] = vel[i] - r.velocity[i];
-            s[i] = edot[i] + c * (posn[i] - r.position[i]);
+            let (e, ed) = self.filter_inputs(
+                i,
+                posn[i] - r.position[i],
+                vel[i] - r.velocity[i],
+                dt,
+                false,
+            );
+            err[i] = e;
+            erate[i] = ed;
+            edot[i] = ed;
+            s[i] = ed + c * e + self.integral_term(i);
         }
         let dhat = if o.compensate.position && !lift {
             // §2: aerodynamic force in NED, previous surfaces.
@@ -289,7 +340,8 @@ impl<'m> Law<'m> {
         let mut force = [0.0; 3];
         for i in 0..3 {
             let sf = &m.surfaces[i];
-            force[i] = p.mass * (r.acceleration[i] - sf.slope * edot[i])
+            let ci_e = sf.integral.map_or(0.0, |int| int.gain * err[i]);
+            force[i] = p.mass * (r.acceleration[i] - sf.slope * edot[i] - ci_e)
                 - dhat[i]
                 - sf.gain * sigma(&sf.law, s[i]);
         }
@@ -319,8 +371,18 @@ impl<'m> Law<'m> {
                 force[1] / p.mass,
                 force[2] / p.mass - p.gravity,
             ];
-            let speed = dot(vel, vel).sqrt().max(1e-6);
-            let vh = vel.map(|v| v / speed);
+            let vh = match o.flight_path {
+                FlightPath::Ground => {
+                    let speed = dot(vel, vel).sqrt().max(1e-6);
+                    vel.map(|v| v / speed)
+                }
+                // §3.4, flight_path air: the air-relative velocity's direction.
+                FlightPath::Air => {
+                    let (sa, ca) = x.alpha.sin_cos();
+                    let (sb, cb) = x.beta.sin_cos();
+                    rot.map(|row| dot(row, [ca * cb, sb, sa * cb]))
+                }
+            };
             let ft = dot(f, vh);
             let fnv = [f[0] - ft * vh[0], f[1] - ft * vh[1], f[2] - ft * vh[2]];
             let fnn = dot(fnv, fnv).sqrt();
@@ -446,20 +508,63 @@ impl<'m> Law<'m> {
             let e = angles[i] - rd;
             let e = if i == 2 { wrap(e) } else { e };
             let ed = rates[i] - rdd;
-            s[3 + i] = ed + sf.slope * e;
-            let stiff = if i == 1 { g_th2 * x.theta } else { 0.0 };
-            raw_cmd[i] = (-sf.slope * ed - g_rate[i] * rates[i] - stiff - dh[i] + rddd) / g_in[i]
+            let (e, ed) = self.filter_inputs(3 + i, e, ed, dt, i == 2);
+            // With an input filter the law's rate and angle are the filtered ones.
+            let (rate, angle) = if sf.input_filter.is_some() {
+                (ed + rdd, e + rd)
+            } else {
+                (rates[i], angles[i])
+            };
+            err[3 + i] = e;
+            erate[3 + i] = ed;
+            s[3 + i] = ed + sf.slope * e + self.integral_term(3 + i);
+            let stiff = if i == 1 { g_th2 * angle } else { 0.0 };
+            let ci_e = sf.integral.map_or(0.0, |int| int.gain * e);
+            raw_cmd[i] = (-sf.slope * ed - ci_e - g_rate[i] * rate - stiff - dh[i] + rddd)
+                / g_in[i]
                 - sf.gain * sigma(&sf.law, s[3 + i]);
         }
 
         // §3.6: limits and throttle.
         let l = m.limits;
-        let thrust = clamp(u1_raw, l.thrust);
+        // Commanded-rate limits: at most rate·dt from the last good command,
+        // not before the first good step.
+        let rate_limit = |x: f64, prev: f64, rate: Option<f64>| match rate {
+            Some(rt) if self.started => x.clamp(prev - rt * dt, prev + rt * dt),
+            _ => x,
+        };
+        let rl = m.rate_limits;
+        let thrust = rate_limit(clamp(u1_raw, l.thrust), self.cmd[0], rl.thrust);
         let surf = [
-            clamp(raw_cmd[0], l.aileron),
-            clamp(raw_cmd[1], l.elevator),
-            clamp(raw_cmd[2], l.rudder),
+            rate_limit(clamp(raw_cmd[0], l.aileron), da0, rl.aileron),
+            rate_limit(clamp(raw_cmd[1], l.elevator), de0, rl.elevator),
+            rate_limit(clamp(raw_cmd[2], l.rudder), dr0, rl.rudder),
         ];
+        // §3.1 integrals: run inside the boundary layer, bounded, and not
+        // while an attitude command is clipped the way the integral pushes.
+        let mut integral = self.integral;
+        for i in 0..6 {
+            let sf = &m.surfaces[i];
+            let Some(int) = sf.integral else { continue };
+            let layer = match &sf.law {
+                SwitchingLaw::Sign => None,
+                SwitchingLaw::Sat { width } => Some((-width, *width)),
+                SwitchingLaw::Tanh { eps } => Some((-eps, *eps)),
+                SwitchingLaw::Fuzzy { rule_base, scale } => Some((
+                    rule_base.input.range.min * scale,
+                    rule_base.input.range.max * scale,
+                )),
+            };
+            let inside = layer.is_none_or(|(lo, hi)| lo < s[i] && s[i] < hi);
+            let windup = i >= 3 && {
+                let d = raw_cmd[i - 3] - surf[i - 3];
+                -sf.gain * err[i] * d > 0.0
+            };
+            if inside && !windup {
+                let bound = int.limit / int.gain;
+                integral[i] = (self.integral[i] + err[i] * dt).clamp(-bound, bound);
+            }
+        }
         let dt_raw = (2.0 * thrust / (p.rho * p.s_prop * p.c_prop) + va * va).sqrt() / p.k_motor;
         let throttle = dt_raw.clamp(0.0, 1.0);
 
@@ -480,6 +585,12 @@ impl<'m> Law<'m> {
             self.lift_dir = w;
         }
         self.filt = new_filt;
+        self.integral = integral;
+        for (i, sf) in m.surfaces.iter().enumerate() {
+            if sf.input_filter.is_some() {
+                self.inputs[i] = (err[i], erate[i]);
+            }
+        }
         self.last(false)
     }
 }
@@ -594,8 +705,8 @@ fn interpreter_is_the_law_of_model_md_section_3() {
         RollReference::CoordinatedTurn,
     ];
     let mut rng = StdRng::seed_from_u64(0x5eed_0011);
-    let (mut combos, mut compared, mut inside, mut surface_cmds) = (0, 0usize, 0usize, 0usize);
-    let mut worst = (0.0f64, String::new());
+    let mut combos = 0;
+    let mut stats = Stats::default();
     for wide in [false, true] {
         for alloc in [Allocation::Thesis, Allocation::Lift] {
             for (cp, ca) in compensations {
@@ -614,6 +725,7 @@ fn interpreter_is_the_law_of_model_md_section_3() {
                                 },
                                 reference_derivatives: rd,
                                 roll_reference: rr,
+                                flight_path: FlightPath::Ground,
                             };
                             for s in m.surfaces.iter_mut() {
                                 s.law = laws(&seven, s.channel.is_position())[li].1.clone();
@@ -629,69 +741,7 @@ fn interpreter_is_the_law_of_model_md_section_3() {
                                 laws(&seven, true)[li].0
                             );
                             combos += 1;
-                            let weight = m.plant.mass * m.plant.gravity;
-                            let mut interp = Interpreted::new(&m).expect("lowers");
-                            let mut law = Law::new(&m);
-                            let mut x = random_state(&mut rng);
-                            for k in 0..60 {
-                                if k % 20 == 0 {
-                                    x = random_state(&mut rng);
-                                }
-                                let r = random_reference(&mut rng, &x);
-                                let dt = if k == 30 { f64::NAN } else { 0.01 };
-                                law.sync(&interp);
-                                let got = interp.step(&x, &r, dt);
-                                let want = law.step(&x, &r, dt);
-                                // The memory the step leaves behind, slot by slot.
-                                let names: Vec<String> = interp
-                                    .program()
-                                    .memory
-                                    .iter()
-                                    .map(|s| s.name.clone())
-                                    .collect();
-                                let after = interp.memory().to_vec();
-                                let mine = law.slots();
-                                for (n, a) in names.iter().zip(after) {
-                                    let b = match mine.iter().find(|(s, _)| s == n) {
-                                        Some((_, v)) => **v,
-                                        None => continue, // `started`, compared through `held`
-                                    };
-                                    let unit = if n == "thrust" { weight } else { 1.0 };
-                                    let err = (a - b).abs() / a.abs().max(b.abs()).max(unit);
-                                    assert!(
-                                        err <= 1e-12,
-                                        "{name} step {k}: memory {n} interpreter {a:e} vs model.md {b:e}"
-                                    );
-                                }
-                                assert_eq!(got.held, want.held, "{name} step {k}: held");
-                                for ((f, a), (_, b)) in fields(&got).into_iter().zip(fields(&want))
-                                {
-                                    // Thrust is a difference of forces of the order of
-                                    // the weight: that is its scale.
-                                    let unit = if f == "thrust" { weight } else { 1.0 };
-                                    let err = (a - b).abs() / a.abs().max(b.abs()).max(unit);
-                                    assert!(
-                                        err <= 1e-12,
-                                        "{name} step {k}: {f} interpreter {a:e} vs model.md {b:e}"
-                                    );
-                                    if err > worst.0 {
-                                        worst = (err, format!("{name} {f}"));
-                                    }
-                                    compared += 1;
-                                }
-                                let l = m.limits;
-                                for (v, i) in [
-                                    (got.delta_a, l.aileron),
-                                    (got.delta_e, l.elevator),
-                                    (got.delta_r, l.rudder),
-                                ] {
-                                    surface_cmds += 1;
-                                    inside += usize::from(i.min < v && v < i.max);
-                                }
-                                x.pn += x.u * 0.01;
-                                x.phi += x.p * 0.01;
-                                x.psi += x.r * 0.01;
-                            }
+                            stats.fly(&m, &name, &mut rng);
                         }
                     }
                 }
@@ -700,13 +750,191 @@ fn interpreter_is_the_law_of_model_md_section_3() {
     }
     // limits × compensation × derivatives × (2 thesis + 3 lift roll references) × laws
     assert_eq!(combos, 2 * 4 * 2 * 5 * 7, "every option combination ran");
-    // The comparison must see the law, not only its saturation.
-    assert!(
-        inside * 3 > surface_cmds,
-        "only {inside} of {surface_cmds} surface commands unsaturated"
-    );
-    eprintln!(
-        "{combos} combinations, {compared} values compared, {inside}/{surface_cmds} surface commands unsaturated, worst relative difference {:e} ({})",
-        worst.0, worst.1
-    );
+    stats.report(combos);
+}
+
+/// What a comparison saw, over every combination.
+#[derive(Default)]
+struct Stats {
+    compared: usize,
+    inside: usize,
+    surface_cmds: usize,
+    worst: (f64, String),
+}
+
+impl Stats {
+    /// Flies the interpreter and the reference on one random state
+    /// sequence (60 steps, one bad dt) and compares every command field and
+    /// every memory slot after every step.
+    fn fly(&mut self, m: &Model, name: &str, rng: &mut StdRng) {
+        let (compared, inside, surface_cmds, worst) = (
+            &mut self.compared,
+            &mut self.inside,
+            &mut self.surface_cmds,
+            &mut self.worst,
+        );
+        let weight = m.plant.mass * m.plant.gravity;
+        let mut interp = Interpreted::new(&m).expect("lowers");
+        let mut law = Law::new(&m);
+        let mut x = random_state(rng);
+        for k in 0..60 {
+            if k % 20 == 0 {
+                x = random_state(rng);
+            }
+            let r = random_reference(rng, &x);
+            let dt = if k == 30 { f64::NAN } else { 0.01 };
+            law.sync(&interp);
+            let got = interp.step(&x, &r, dt);
+            let want = law.step(&x, &r, dt);
+            // The memory the step leaves behind, slot by slot.
+            let names: Vec<String> = interp
+                .program()
+                .memory
+                .iter()
+                .map(|s| s.name.clone())
+                .collect();
+            let after = interp.memory().to_vec();
+            let mine = law.slots();
+            for (n, a) in names.iter().zip(after) {
+                let b = match mine.iter().find(|(s, _)| s == n) {
+                    Some((_, v)) => **v,
+                    None => continue, // `started`, compared through `held`
+                };
+                let unit = if n == "thrust" { weight } else { 1.0 };
+                let err = (a - b).abs() / a.abs().max(b.abs()).max(unit);
+                assert!(
+                    err <= 1e-12,
+                    "{name} step {k}: memory {n} interpreter {a:e} vs model.md {b:e}"
+                );
+            }
+            assert_eq!(got.held, want.held, "{name} step {k}: held");
+            for ((f, a), (_, b)) in fields(&got).into_iter().zip(fields(&want)) {
+                // Thrust is a difference of forces of the order of
+                // the weight: that is its scale.
+                let unit = if f == "thrust" { weight } else { 1.0 };
+                let err = (a - b).abs() / a.abs().max(b.abs()).max(unit);
+                assert!(
+                    err <= 1e-12,
+                    "{name} step {k}: {f} interpreter {a:e} vs model.md {b:e}"
+                );
+                if err > worst.0 {
+                    *worst = (err, format!("{name} {f}"));
+                }
+                *compared += 1;
+            }
+            let l = m.limits;
+            for (v, i) in [
+                (got.delta_a, l.aileron),
+                (got.delta_e, l.elevator),
+                (got.delta_r, l.rudder),
+            ] {
+                *surface_cmds += 1;
+                *inside += usize::from(i.min < v && v < i.max);
+            }
+            x.pn += x.u * 0.01;
+            x.phi += x.p * 0.01;
+            x.psi += x.r * 0.01;
+        }
+    }
+
+    fn report(&self, combos: usize) {
+        // The comparison must see the law, not only its saturation.
+        assert!(
+            self.inside * 3 > self.surface_cmds,
+            "only {} of {} surface commands unsaturated",
+            self.inside,
+            self.surface_cmds
+        );
+        eprintln!(
+            "{combos} combinations, {} values compared, {}/{} surface commands unsaturated, worst relative difference {:e} ({})",
+            self.compared, self.inside, self.surface_cmds, self.worst.0, self.worst.1
+        );
+    }
+}
+
+/// The surface and actuator features of docs/model.md §3.1, §3.4, §3.6 —
+/// integral surfaces, input filters, commanded-rate limits, the air-relative
+/// flight path — alone and together, against the same reference, with every
+/// switching law, both allocations (air only with lift) and both kinds of
+/// reference derivatives.
+#[test]
+fn surface_and_actuator_features_are_the_law() {
+    let root = repo_root();
+    let base = fsmc_codegen::load_spec_at(&root, "specs/aerosonde_fsmc.fsmc").expect("spec");
+    let SwitchingLaw::Fuzzy {
+        rule_base: seven, ..
+    } = base.surfaces[0].law.clone()
+    else {
+        panic!("aerosonde_fsmc switches with the rule base `seven`")
+    };
+    let features = [
+        "integral",
+        "input_filter",
+        "integral+filter",
+        "rate_limits",
+        "air",
+        "all",
+    ];
+    let mut rng = StdRng::seed_from_u64(0x5eed_0012);
+    let mut stats = Stats::default();
+    let mut combos = 0;
+    for feature in features {
+        for alloc in [Allocation::Thesis, Allocation::Lift] {
+            let air = feature == "air" || feature == "all";
+            if air && alloc == Allocation::Thesis {
+                continue;
+            }
+            for rd in [
+                ReferenceDerivatives::Zero,
+                ReferenceDerivatives::Filter { omega: 30.0 },
+            ] {
+                for li in 0..laws(&seven, true).len() {
+                    let mut m = base.clone();
+                    m.options.allocation = alloc;
+                    m.options.roll_reference = match alloc {
+                        Allocation::Thesis => RollReference::Trajectory,
+                        Allocation::Lift => RollReference::CoordinatedTurn,
+                    };
+                    m.options.reference_derivatives = rd;
+                    if air {
+                        m.options.flight_path = FlightPath::Air;
+                    }
+                    let integral = feature.contains("integral") || feature == "all";
+                    let filter = feature.contains("filter") || feature == "all";
+                    for s in m.surfaces.iter_mut() {
+                        s.law = laws(&seven, s.channel.is_position())[li].1.clone();
+                        let scale = if s.channel.is_position() { 1.0 } else { 0.3 };
+                        if integral {
+                            // Limits small enough that the bound is reached.
+                            s.integral = Some(Integral {
+                                gain: 2.0 * scale,
+                                limit: 0.05 * scale,
+                            });
+                        }
+                        if filter {
+                            s.input_filter = Some(if s.channel.is_position() { 8.0 } else { 40.0 });
+                        }
+                    }
+                    if feature == "rate_limits" || feature == "all" {
+                        m.rate_limits = RateLimits {
+                            thrust: Some(500.0),
+                            aileron: Some(3.0),
+                            elevator: Some(4.0),
+                            rudder: Some(5.0),
+                        };
+                    }
+                    // Saturation would hide the law: wide limits (the rate limits still clip).
+                    m.limits.aileron = Interval::new(-50.0, 50.0);
+                    m.limits.elevator = Interval::new(-50.0, 50.0);
+                    m.limits.rudder = Interval::new(-50.0, 50.0);
+                    let name = format!("{feature} {alloc:?} {rd:?} {}", laws(&seven, true)[li].0);
+                    combos += 1;
+                    stats.fly(&m, &name, &mut rng);
+                }
+            }
+        }
+    }
+    // (4 features × 2 allocations + 2 lift-only) × 2 derivatives × laws
+    assert_eq!(combos, (4 * 2 + 2) * 2 * 7, "every feature combination ran");
+    stats.report(combos);
 }

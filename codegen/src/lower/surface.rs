@@ -51,13 +51,18 @@ pub fn declare(lw: &mut Lw) -> SurfaceState {
                 &format!("e_{n}_filtered"),
                 Ty::F64,
                 0.0,
-                &format!("Input filter: the low-passed {n} error [{}] (docs/model.md §3.1).", &unit[..unit.len() - 2]),
+                &format!(
+                    "Input filter: the low-passed {n} error [{}] (docs/model.md §3.1).",
+                    &unit[..unit.len() - 2]
+                ),
             );
             let ed = lw.declare(
                 &format!("e_{n}_dot_filtered"),
                 Ty::F64,
                 0.0,
-                &format!("Input filter: the low-passed {n} error rate [{du}] (docs/model.md §3.1)."),
+                &format!(
+                    "Input filter: the low-passed {n} error rate [{du}] (docs/model.md §3.1)."
+                ),
             );
             filtered[c as usize] = Some([e, ed]);
         }
@@ -126,10 +131,17 @@ impl SurfaceState {
             let prev = lw.prev(slots[j]);
             let x0 = lw.select(started, prev, x);
             let d = lw.sub(x0, x);
-            let d = if wrap && j == 0 { lw.un(UnOp::WrapPi, d) } else { d };
+            let d = if wrap && j == 0 {
+                lw.un(UnOp::WrapPi, d)
+            } else {
+                d
+            };
             let d = lw.mul(d, decay);
             let x1 = lw.add(x, d);
-            let x1 = lw.name(x1, &["e_{}_filtered", "e_{}_dot_filtered"][j].replace("{}", n));
+            let x1 = lw.name(
+                x1,
+                &["e_{}_filtered", "e_{}_dot_filtered"][j].replace("{}", n),
+            );
             lw.remember(slots[j], x1);
             out[j] = x1;
         }
