@@ -36,6 +36,11 @@ mod compensated {
     fsmc_macros::controller!("ui/specs/compensated.fsmc");
 }
 
+/// Test-only: integral surfaces, input filters and rate limits on the thesis allocation.
+mod features {
+    fsmc_macros::controller!("ui/specs/features.fsmc");
+}
+
 type Make = fn() -> Box<dyn Controller>;
 
 /// Every shipped controller spec (by stem) and the test-only variants (by
@@ -70,6 +75,9 @@ fn specs() -> Vec<(&'static str, Make)> {
     let mut list = shipped_list;
     list.push(("tests/ui/specs/compensated.fsmc", || {
         Box::new(compensated::CompensatedVariant::new())
+    }));
+    list.push(("tests/ui/specs/features.fsmc", || {
+        Box::new(features::FeaturesVariant::new())
     }));
     list
 }
