@@ -175,3 +175,179 @@ fn thesis_allocation_diverges_on_the_full_plant() {
     );
     assert!(!run.ok());
 }
+
+// ---------------------------------------------------------------------------
+// The surface and actuator features, each effect isolated (issue: controllers
+// that survive the real world). `tests/ui/specs/survive.fsmc` is the
+// controller; a test switches one feature off by editing its text.
+
+/// `tests/ui/specs/survive.fsmc` with `edits` applied, written to a temp file
+/// whose plant include is absolute.
+fn survive_variant(tag: &str, edits: &[(&str, &str)]) -> std::path::PathBuf {
+    let root = repo_root();
+    let mut text =
+        std::fs::read_to_string(root.join("tests/ui/specs/survive.fsmc")).expect("survive spec");
+    let plant = root.join("specs/aerosonde_plant.fsmc");
+    text = text.replace(
+        "\"../../../specs/aerosonde_plant.fsmc\"",
+        &format!("\"{}\"", plant.display()),
+    );
+    for (from, to) in edits {
+        assert!(text.contains(from), "survive.fsmc has no `{from}`");
+        text = text.replace(from, to);
+    }
+    let dir = std::env::temp_dir().join(format!("fsmc-survive-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(format!("{tag}.fsmc"));
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn fly_with(spec: &std::path::Path, options: &FlightOptions) -> Run {
+    match fly_spec(spec, options) {
+        Ok(run) => run,
+        Err(e) => panic!("{} could not be flown: {}", spec.display(), e.message()),
+    }
+}
+
+/// Mean of `f` over the samples from `t0` on.
+fn mean_from(run: &Run, t0: f64, f: impl Fn(&fsmc_sim::scenario::Sample) -> f64) -> f64 {
+    let v: Vec<f64> = run
+        .flight
+        .samples
+        .iter()
+        .filter(|s| s.t >= t0)
+        .map(f)
+        .collect();
+    v.iter().sum::<f64>() / v.len() as f64
+}
+
+#[test]
+fn air_relative_flight_path_crabs_into_a_crosswind() {
+    // A straight line north at 20 m/s with 4 m/s of wind blowing east: the
+    // air-relative allocation points the body into the wind (crab angle
+    // atan2(−4, 20) = −11.3°) with no sideslip; the ground-relative one
+    // points it along the ground track and flies sideslipping.
+    let w = 4.0f64;
+    let options = FlightOptions {
+        wind: Some(format!("0,{w},0")),
+        ..FlightOptions::new("step", PlantArg::Full)
+    };
+    let air = fly_with(&survive_variant("air", &[]), &options);
+    let ground = fly_with(
+        &survive_variant("ground", &[("flight_path air", "flight_path ground")]),
+        &options,
+    );
+    for run in [&air, &ground] {
+        assert!(run.flight.completed(), "{:?}", run.flight.diverged);
+    }
+    // Settled: the last 10 s of the 30 s line.
+    let heading = mean_from(&air, 20.0, |s| s.state.psi);
+    let beta = mean_from(&air, 20.0, |s| s.state.beta);
+    let vg = mean_from(&air, 20.0, |s| s.reference.velocity[0]);
+    let crab = (-w).atan2(vg);
+    assert!(
+        (heading - crab).abs() <= 1f64.to_radians(),
+        "heading {:.2}° vs crab {:.2}°",
+        heading.to_degrees(),
+        crab.to_degrees()
+    );
+    assert!(
+        beta.abs() <= 1f64.to_radians(),
+        "sideslip {:.2}°",
+        beta.to_degrees()
+    );
+    let beta_ground = mean_from(&ground, 20.0, |s| s.state.beta);
+    assert!(
+        beta_ground.abs() >= 2f64.to_radians(),
+        "the ground-relative allocation should sideslip: β {:.2}°",
+        beta_ground.to_degrees()
+    );
+}
+
+#[test]
+fn integral_surfaces_remove_the_steady_error_of_a_mismatched_plant() {
+    // The flown aircraft has 29 % less zero-α lift and twice the nose-down
+    // zero-α moment of the spec's: without integral action the boundary
+    // layer leaves a steady altitude and pitch error.
+    let root = repo_root();
+    let plant = std::fs::read_to_string(root.join("specs/aerosonde_plant.fsmc")).unwrap();
+    assert!(plant.contains("C_L_0 0.28") && plant.contains("C_m_0 -0.02338"));
+    let truth = plant
+        .replace("C_L_0 0.28", "C_L_0 0.2")
+        .replace("C_m_0 -0.02338", "C_m_0 -0.05");
+    let dir = std::env::temp_dir().join(format!("fsmc-survive-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let truth_path = dir.join("truth.fsmc");
+    std::fs::write(&truth_path, truth).unwrap();
+    let options = FlightOptions {
+        truth: Some(truth_path),
+        ..FlightOptions::new("step", PlantArg::Full)
+    };
+    let with = fly_with(&survive_variant("integral", &[]), &options);
+    let without = fly_with(
+        &survive_variant(
+            "no_integral",
+            &[
+                ("  integral 0.1  integral_limit 0.5 m/s", ""),
+                ("  integral 1  integral_limit 0.5 rad/s", ""),
+            ],
+        ),
+        &options,
+    );
+    let ez = |r: &Run| mean_from(r, 20.0, |s| s.state.pd - s.reference.position[2]).abs();
+    let eth =
+        |r: &Run| mean_from(r, 20.0, |s| s.state.theta - s.command.attitude_reference[1]).abs();
+    // Measured: altitude 0.11 m vs 1.12 m, pitch 0.0007 vs 0.047 rad.
+    assert!(
+        ez(&without) > 0.5,
+        "no steady error to remove: {:.3} m",
+        ez(&without)
+    );
+    assert!(
+        ez(&with) <= 0.3 * ez(&without),
+        "altitude {:.3} vs {:.3} m",
+        ez(&with),
+        ez(&without)
+    );
+    assert!(
+        eth(&with) <= 0.1 * eth(&without),
+        "pitch {:.4} vs {:.4} rad",
+        eth(&with),
+        eth(&without)
+    );
+}
+
+#[test]
+fn commands_never_move_faster_than_the_spec_rate_limits() {
+    // In the realistic world (noise, turbulence, a mismatched aircraft) the
+    // command may change by at most rate · dt per controller step.
+    let root = repo_root();
+    let options = FlightOptions {
+        env: Some(root.join("specs/env/realistic.fsmc")),
+        draw: Some(3),
+        seed: 1,
+        ..FlightOptions::new("helix-wide", PlantArg::Full)
+    };
+    let run = fly_with(&survive_variant("rates", &[]), &options);
+    let dt_c = 1.0 / 200.0;
+    let bound = 5.0 * dt_c * (1.0 + 1e-12);
+    let mut worst = 0.0f64;
+    let mut moved = 0usize;
+    for pair in run.flight.samples.windows(2) {
+        let (a, b) = (&pair[0].command, &pair[1].command);
+        for d in [
+            b.delta_a - a.delta_a,
+            b.delta_e - a.delta_e,
+            b.delta_r - a.delta_r,
+        ] {
+            worst = worst.max(d.abs());
+            moved += usize::from(d != 0.0);
+        }
+    }
+    assert!(moved > 1000, "the commands hardly moved ({moved} changes)");
+    assert!(
+        worst <= bound,
+        "a surface command moved {worst:e} rad in one step, limit {bound:e}"
+    );
+}
