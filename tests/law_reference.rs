@@ -36,6 +36,8 @@ struct Law<'m> {
     integral: [f64; 6],
     /// Input-filter state (e, ė) of each surface (§3.1).
     inputs: [(f64, f64); 6],
+    /// Allocation-filter state: U1, φ_d, θ_d, ψ_d (§3.5).
+    smoothed: [f64; 4],
 }
 
 fn clamp(x: f64, i: Interval) -> f64 {
@@ -157,6 +159,7 @@ impl<'m> Law<'m> {
             filt: [(0.0, 0.0); 3],
             integral: [0.0; 6],
             inputs: [(0.0, 0.0); 6],
+            smoothed: [0.0; 4],
         }
     }
 
@@ -199,6 +202,12 @@ impl<'m> Law<'m> {
             v.push((format!("integral_{n}"), i));
             v.push((format!("e_{n}_filtered"), e));
             v.push((format!("e_{n}_dot_filtered"), ed));
+        }
+        for (n, x) in ["thrust", "phi_d", "theta_d", "psi_d"]
+            .into_iter()
+            .zip(self.smoothed.iter_mut())
+        {
+            v.push((format!("allocation_filter_{n}"), x));
         }
         v
     }
@@ -423,6 +432,26 @@ impl<'m> Law<'m> {
             (u1, [phi_d, theta_d, psi_d], Some(w))
         };
 
+        // §3.5: the allocation filter, a first-order low-pass of U1 and the raw
+        // references (the unsmoothed ψ_d stays the heading memory).
+        let heading_raw = raw[2];
+        let (u1_raw, raw, smoothed) = match o.allocation_filter {
+            Some(w) => {
+                let decay = (-w * dt).exp();
+                let now = [u1_raw, raw[0], raw[1], raw[2]];
+                let x1: [f64; 4] = std::array::from_fn(|j| {
+                    let x0 = if self.started {
+                        self.smoothed[j]
+                    } else {
+                        now[j]
+                    };
+                    now[j] + (x0 - now[j]) * decay
+                });
+                (x1[0], [x1[1], x1[2], x1[3]], x1)
+            }
+            None => (u1_raw, raw, self.smoothed),
+        };
+
         // §3.5: reference filters, exact over dt (or raw, zero derivatives).
         let mut refs = raw.map(|v| (v, 0.0, 0.0));
         let mut new_filt = self.filt;
@@ -580,7 +609,8 @@ impl<'m> Law<'m> {
         self.cmd = [thrust, surf[0], surf[1], surf[2], throttle];
         self.s = s;
         self.att = refs.map(|r| r.0);
-        self.psi_raw = raw[2];
+        self.psi_raw = heading_raw;
+        self.smoothed = smoothed;
         if let Some(w) = new_dir {
             self.lift_dir = w;
         }
@@ -726,6 +756,7 @@ fn interpreter_is_the_law_of_model_md_section_3() {
                                 reference_derivatives: rd,
                                 roll_reference: rr,
                                 flight_path: FlightPath::Ground,
+                                allocation_filter: None,
                             };
                             for s in m.surfaces.iter_mut() {
                                 s.law = laws(&seven, s.channel.is_position())[li].1.clone();
@@ -852,9 +883,9 @@ impl Stats {
     }
 }
 
-/// The surface and actuator features of docs/model.md §3.1, §3.4, §3.6 —
-/// integral surfaces, input filters, commanded-rate limits, the air-relative
-/// flight path — alone and together, against the same reference, with every
+/// The surface and actuator features of docs/model.md §3.1, §3.4 to §3.6 —
+/// integral surfaces, input filters, commanded-rate limits, the allocation
+/// filter, the air-relative flight path — alone and together, against the same reference, with every
 /// switching law, both allocations (air only with lift) and both kinds of
 /// reference derivatives.
 #[test]
@@ -872,6 +903,7 @@ fn surface_and_actuator_features_are_the_law() {
         "input_filter",
         "integral+filter",
         "rate_limits",
+        "allocation_filter",
         "air",
         "all",
     ];
@@ -915,6 +947,9 @@ fn surface_and_actuator_features_are_the_law() {
                             s.input_filter = Some(if s.channel.is_position() { 8.0 } else { 40.0 });
                         }
                     }
+                    if feature == "allocation_filter" || feature == "all" {
+                        m.options.allocation_filter = Some(12.0);
+                    }
                     if feature == "rate_limits" || feature == "all" {
                         m.rate_limits = RateLimits {
                             thrust: Some(500.0),
@@ -934,7 +969,7 @@ fn surface_and_actuator_features_are_the_law() {
             }
         }
     }
-    // (4 features × 2 allocations + 2 lift-only) × 2 derivatives × laws
-    assert_eq!(combos, (4 * 2 + 2) * 2 * 7, "every feature combination ran");
+    // (5 features × 2 allocations + 2 lift-only) × 2 derivatives × laws
+    assert_eq!(combos, (5 * 2 + 2) * 2 * 7, "every feature combination ran");
     stats.report(combos);
 }

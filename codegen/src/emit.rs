@@ -112,8 +112,12 @@ pub fn describe_options(o: &fsmc_dsl::model::Options) -> String {
         fsmc_dsl::model::FlightPath::Ground => "",
         fsmc_dsl::model::FlightPath::Air => ", flight_path air",
     };
+    let smoothing = match o.allocation_filter {
+        Some(w) => format!(", allocation_filter {w} rad/s"),
+        None => String::new(),
+    };
     format!(
-        "allocation {allocation}, compensate {compensate}, reference_derivatives {derivatives}, roll_reference {roll}{path}"
+        "allocation {allocation}, compensate {compensate}, reference_derivatives {derivatives}, roll_reference {roll}{path}{smoothing}"
     )
 }
 

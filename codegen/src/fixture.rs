@@ -141,6 +141,7 @@ pub fn aerosonde_fsmc() -> Model {
             reference_derivatives: ReferenceDerivatives::Filter { omega: 30.0 },
             roll_reference: RollReference::CoordinatedTurn,
             flight_path: Default::default(),
+            allocation_filter: None,
         },
         rate_limits: Default::default(),
     }

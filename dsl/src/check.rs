@@ -128,6 +128,7 @@ const OPTIONS: &[&str] = &[
     "reference_derivatives",
     "roll_reference",
     "flight_path",
+    "allocation_filter",
 ];
 
 /// The closest candidate to a misspelt name, if any is close.
@@ -2051,6 +2052,18 @@ impl<'r> Checker<'r> {
             },
             None => model::FlightPath::Ground,
         };
+        let allocation_filter = match seen.get("allocation_filter") {
+            Some(s) => match self.expect_number(s, Kind::Frequency) {
+                Some(w) if self.check_law_parameter("allocation_filter", w, s.value.span()) => {
+                    Some(w)
+                }
+                _ => {
+                    ok = false;
+                    None
+                }
+            },
+            None => None,
+        };
         let roll_reference = match seen.get("roll_reference") {
             Some(s) => match self.check_keyword(s, &["zero", "trajectory", "coordinated_turn"]) {
                 Some("zero") => model::RollReference::Zero,
@@ -2086,6 +2099,7 @@ impl<'r> Checker<'r> {
             reference_derivatives,
             roll_reference,
             flight_path,
+            allocation_filter,
         })
     }
 

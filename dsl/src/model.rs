@@ -258,6 +258,9 @@ pub struct Options {
     pub reference_derivatives: ReferenceDerivatives,
     pub roll_reference: RollReference,
     pub flight_path: FlightPath,
+    /// Low-pass corner ω [rad/s] of the allocation's outputs (thrust and raw
+    /// attitude references), docs/model.md §3.5; `None` = unfiltered.
+    pub allocation_filter: Option<f64>,
 }
 
 /// Which velocity the lift allocation splits the force demand along

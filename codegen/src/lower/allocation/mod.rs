@@ -41,6 +41,8 @@ pub trait AllocationLaw {
 pub struct AllocationMemory {
     psi_d_raw: SlotId,
     law: Box<dyn AllocationLaw>,
+    /// `allocation_filter`: the smoothed U1, φ_d, θ_d, ψ_d.
+    smoothed: Option<[SlotId; 4]>,
 }
 
 /// Declares the heading memory and the chosen law's.
@@ -55,7 +57,21 @@ pub fn declare(lw: &mut Lw) -> AllocationMemory {
         Allocation::Thesis => Box::new(thesis::Thesis),
         Allocation::Lift => Box::new(lift::Lift::declare(lw)),
     };
-    AllocationMemory { psi_d_raw, law }
+    let smoothed = lw.m.options.allocation_filter.map(|_| {
+        ["thrust", "phi_d", "theta_d", "psi_d"].map(|n| {
+            lw.declare(
+                &format!("allocation_filter_{n}"),
+                Ty::F64,
+                0.0,
+                "Allocation filter state: the low-passed allocation output (docs/model.md §3.5).",
+            )
+        })
+    });
+    AllocationMemory {
+        psi_d_raw,
+        law,
+        smoothed,
+    }
 }
 
 pub fn lower(
@@ -74,9 +90,49 @@ pub fn lower(
         outer,
         psi_prev,
     };
-    let out = mem.law.lower(lw, &cx)?;
+    let mut out = mem.law.lower(lw, &cx)?;
     lw.remember(mem.psi_d_raw, out.raw[2]);
+    if let (Some(slots), Some(omega)) = (mem.smoothed, lw.m.options.allocation_filter) {
+        smooth(lw, &mut out, slots, omega, kin.dt, started);
+    }
     Ok(out)
+}
+
+/// `allocation_filter ω`: U1 and the raw φ_d, θ_d, ψ_d through a first-order
+/// low-pass, `x₁ = x + (x₀ − x) e^(−ω dt)`, starting at the first good step's
+/// values (docs/model.md §3.5). Noise that reaches the allocation through the
+/// attitude, the air data or the force demand then reaches the thrust and the
+/// reference filters' acceleration rolled off. A convex combination of values
+/// within the thrust limits stays within them.
+fn smooth(lw: &mut Lw, out: &mut Allocated, slots: [SlotId; 4], omega: f64, dt: V, started: V) {
+    lw.comment("Allocation filter: U1, φ_d, θ_d, ψ_d low-passed, x1 = x + (x0 − x) exp(−ω dt) (docs/model.md §3.5)");
+    let k = lw.k(
+        "NEG_ALLOCATION_FILTER_OMEGA",
+        -omega,
+        "−ω of the allocation filter [rad/s].",
+    );
+    let x = lw.mul(k, dt);
+    let decay = lw.un(UnOp::Exp, x);
+    let decay = lw.name(decay, "allocation_filter_decay");
+    let values = [out.thrust_raw, out.raw[0], out.raw[1], out.raw[2]];
+    let names = [
+        "thrust_smoothed",
+        "phi_d_smoothed",
+        "theta_d_smoothed",
+        "psi_d_smoothed",
+    ];
+    let mut smoothed = values;
+    for j in 0..4 {
+        let prev = lw.prev(slots[j]);
+        let x0 = lw.select(started, prev, values[j]);
+        let d = lw.sub(x0, values[j]);
+        let d = lw.mul(d, decay);
+        let x1 = lw.add(values[j], d);
+        smoothed[j] = lw.name(x1, names[j]);
+        lw.remember(slots[j], smoothed[j]);
+    }
+    out.thrust_raw = smoothed[0];
+    out.raw = [smoothed[1], smoothed[2], smoothed[3]];
 }
 
 /// ψ_d made continuous: `ψ_prev + wrap_pi(ψ_raw − ψ_prev)` (no float→int
