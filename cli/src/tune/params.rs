@@ -4,7 +4,8 @@
 //! hand: in every `surface` block, each numeric setting (`slope`, `gain`, and
 //! any later one such as an integral slope) and each numeric argument of its
 //! switching law (`scale`, `eps`, `width`); in `options`, each numeric
-//! argument of a setting's call (`filter(omega …)`). The plant, limits and
+//! argument of a setting's call (`filter(omega …)`) and each plain numeric
+//! setting (`allocation_filter 10 rad/s` → `options.allocation_filter`). The plant, limits and
 //! rule bases are the problem, not the design, and are never touched.
 //!
 //! The search runs on magnitudes: a parameter's value is `sign · |v₀| · eᶻ`
@@ -85,8 +86,11 @@ fn surface_params(b: &Block, out: &mut Vec<Param>) {
 
 fn option_params(b: &Block, out: &mut Vec<Param>) {
     for s in &b.settings {
-        if let Value::Call(call) = &s.value {
-            call_params(&s.key.name, &s.key.name, call, out);
+        match &s.value {
+            Value::Call(call) => call_params(&s.key.name, &s.key.name, call, out),
+            // A plain number (`allocation_filter 10 rad/s`) is tuned as `options.<key>`.
+            Value::Quantity(q) => out.push(param("options", &s.key.name, &q.number)),
+            Value::Range(_) => {}
         }
     }
 }
@@ -210,8 +214,8 @@ mod tests {
     // position loop
     surface x { slope 0.8  gain 40 N  switch fuzzy(seven, scale 1 m/s) }
     surface roll { slope 10  gain -2 rad  switch sat(0.5) }
-    surface yaw { slope 0  gain -2 rad  switch tanh(eps 0.5 rad/s) }
-    options { allocation lift  reference_derivatives filter(omega 30 rad/s) }
+    surface yaw { slope 0  gain -2 rad  switch tanh(eps 0.5 rad/s)  integral 0.5  integral_limit 1 rad/s  input_filter 40 rad/s }
+    options { allocation lift  reference_derivatives filter(omega 30 rad/s)  allocation_filter 10 rad/s }
 }
 ";
 
@@ -230,7 +234,11 @@ mod tests {
                 "roll.sat",
                 "yaw.gain",
                 "yaw.eps",
-                "reference_derivatives.omega"
+                "yaw.integral",
+                "yaw.integral_limit",
+                "yaw.input_filter",
+                "reference_derivatives.omega",
+                "options.allocation_filter"
             ]
         );
         assert_eq!(p[4].value, -2.0);
@@ -265,7 +273,10 @@ mod tests {
                 "roll.gain",
                 "roll.sat",
                 "yaw.gain",
-                "yaw.eps"
+                "yaw.eps",
+                "yaw.integral",
+                "yaw.integral_limit",
+                "yaw.input_filter"
             ]
         );
         let e = select(&p, Some("slope,bogus")).unwrap_err();
