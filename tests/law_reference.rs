@@ -38,6 +38,8 @@ struct Law<'m> {
     inputs: [(f64, f64); 6],
     /// Allocation-filter state: U1, φ_d, θ_d, ψ_d (§3.5).
     smoothed: [f64; 4],
+    /// Airspeed-filter state (§3.0).
+    va_filtered: f64,
 }
 
 fn clamp(x: f64, i: Interval) -> f64 {
@@ -160,6 +162,7 @@ impl<'m> Law<'m> {
             integral: [0.0; 6],
             inputs: [(0.0, 0.0); 6],
             smoothed: [0.0; 4],
+            va_filtered: 0.0,
         }
     }
 
@@ -209,6 +212,7 @@ impl<'m> Law<'m> {
         {
             v.push((format!("allocation_filter_{n}"), x));
         }
+        v.push(("va_filtered".into(), &mut self.va_filtered));
         v
     }
 
@@ -288,8 +292,15 @@ impl<'m> Law<'m> {
         let lift = o.allocation == Allocation::Lift;
         let [_, da0, de0, dr0, dt0] = self.cmd;
 
-        // §3.0: Va clamped into the envelope.
-        let va = clamp(x.va, p.envelope.airspeed);
+        // §3.0: Va (low-passed with an airspeed filter) clamped into the envelope.
+        let va_in = match o.airspeed_filter {
+            Some(w) => {
+                let v0 = if self.started { self.va_filtered } else { x.va };
+                x.va + (v0 - x.va) * (-w * dt).exp()
+            }
+            None => x.va,
+        };
+        let va = clamp(va_in, p.envelope.airspeed);
         let qbar = 0.5 * p.rho * va * va;
         let (sf, cf) = x.phi.sin_cos();
         let (st, ct) = x.theta.sin_cos();
@@ -455,8 +466,9 @@ impl<'m> Law<'m> {
         // §3.5: reference filters, exact over dt (or raw, zero derivatives).
         let mut refs = raw.map(|v| (v, 0.0, 0.0));
         let mut new_filt = self.filt;
-        if let ReferenceDerivatives::Filter { omega: w } = o.reference_derivatives {
+        if let ReferenceDerivatives::Filter { omega } = o.reference_derivatives {
             for i in 0..3 {
+                let w = omega[i];
                 let u = raw[i];
                 let (x0, v0) = if self.started { self.filt[i] } else { (u, 0.0) };
                 let e0 = x0 - u;
@@ -611,6 +623,9 @@ impl<'m> Law<'m> {
         self.att = refs.map(|r| r.0);
         self.psi_raw = heading_raw;
         self.smoothed = smoothed;
+        if o.airspeed_filter.is_some() {
+            self.va_filtered = va_in;
+        }
         if let Some(w) = new_dir {
             self.lift_dir = w;
         }
@@ -727,7 +742,7 @@ fn interpreter_is_the_law_of_model_md_section_3() {
     let compensations = [(false, false), (true, true), (true, false), (false, true)];
     let derivatives = [
         ReferenceDerivatives::Zero,
-        ReferenceDerivatives::Filter { omega: 30.0 },
+        ReferenceDerivatives::Filter { omega: [30.0; 3] },
     ];
     let rolls = [
         RollReference::Zero,
@@ -757,6 +772,7 @@ fn interpreter_is_the_law_of_model_md_section_3() {
                                 roll_reference: rr,
                                 flight_path: FlightPath::Ground,
                                 allocation_filter: None,
+                                airspeed_filter: None,
                             };
                             for s in m.surfaces.iter_mut() {
                                 s.law = laws(&seven, s.channel.is_position())[li].1.clone();
@@ -918,7 +934,7 @@ fn surface_and_actuator_features_are_the_law() {
             }
             for rd in [
                 ReferenceDerivatives::Zero,
-                ReferenceDerivatives::Filter { omega: 30.0 },
+                ReferenceDerivatives::Filter { omega: [30.0; 3] },
             ] {
                 for li in 0..laws(&seven, true).len() {
                     let mut m = base.clone();
@@ -949,6 +965,7 @@ fn surface_and_actuator_features_are_the_law() {
                     }
                     if feature == "allocation_filter" || feature == "all" {
                         m.options.allocation_filter = Some(12.0);
+                        m.options.airspeed_filter = Some(4.0);
                     }
                     if feature == "rate_limits" || feature == "all" {
                         m.rate_limits = RateLimits {

@@ -101,7 +101,15 @@ pub fn describe_options(o: &fsmc_dsl::model::Options) -> String {
     };
     let derivatives = match o.reference_derivatives {
         ReferenceDerivatives::Zero => "zero".to_string(),
-        ReferenceDerivatives::Filter { omega } => format!("filter(omega {omega} rad/s)"),
+        ReferenceDerivatives::Filter { omega: [r, p, y] } => {
+            let mut t = format!("filter(omega {r} rad/s");
+            for (name, w) in [("pitch", p), ("yaw", y)] {
+                if w != r {
+                    t.push_str(&format!(", {name} {w} rad/s"));
+                }
+            }
+            t + ")"
+        }
     };
     let roll = match o.roll_reference {
         RollReference::Zero => "zero",
@@ -116,8 +124,12 @@ pub fn describe_options(o: &fsmc_dsl::model::Options) -> String {
         Some(w) => format!(", allocation_filter {w} rad/s"),
         None => String::new(),
     };
+    let airspeed = match o.airspeed_filter {
+        Some(w) => format!(", airspeed_filter {w} rad/s"),
+        None => String::new(),
+    };
     format!(
-        "allocation {allocation}, compensate {compensate}, reference_derivatives {derivatives}, roll_reference {roll}{path}{smoothing}"
+        "allocation {allocation}, compensate {compensate}, reference_derivatives {derivatives}, roll_reference {roll}{path}{smoothing}{airspeed}"
     )
 }
 

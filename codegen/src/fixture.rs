@@ -138,10 +138,11 @@ pub fn aerosonde_fsmc() -> Model {
                 position: false,
                 attitude: false,
             },
-            reference_derivatives: ReferenceDerivatives::Filter { omega: 30.0 },
+            reference_derivatives: ReferenceDerivatives::Filter { omega: [30.0; 3] },
             roll_reference: RollReference::CoordinatedTurn,
             flight_path: Default::default(),
             allocation_filter: None,
+            airspeed_filter: None,
         },
         rate_limits: Default::default(),
     }

@@ -67,7 +67,7 @@ fn overflowing_constants_are_refused() {
     };
     let mut m = fixture::aerosonde_fsmc();
     m.options.reference_derivatives =
-        fsmc_dsl::model::ReferenceDerivatives::Filter { omega: 1e300 };
+        fsmc_dsl::model::ReferenceDerivatives::Filter { omega: [1e300; 3] };
     let e = refused(&m);
     assert!(e.contains("OMEGA_SQ") && e.contains("is not finite"), "{e}");
     let mut m = fixture::aerosonde_fsmc();

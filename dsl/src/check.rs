@@ -129,6 +129,7 @@ const OPTIONS: &[&str] = &[
     "roll_reference",
     "flight_path",
     "allocation_filter",
+    "airspeed_filter",
 ];
 
 /// The closest candidate to a misspelt name, if any is close.
@@ -2064,6 +2065,18 @@ impl<'r> Checker<'r> {
             },
             None => None,
         };
+        let airspeed_filter = match seen.get("airspeed_filter") {
+            Some(s) => match self.expect_number(s, Kind::Frequency) {
+                Some(w) if self.check_law_parameter("airspeed_filter", w, s.value.span()) => {
+                    Some(w)
+                }
+                _ => {
+                    ok = false;
+                    None
+                }
+            },
+            None => None,
+        };
         let roll_reference = match seen.get("roll_reference") {
             Some(s) => match self.check_keyword(s, &["zero", "trajectory", "coordinated_turn"]) {
                 Some("zero") => model::RollReference::Zero,
@@ -2100,6 +2113,7 @@ impl<'r> Checker<'r> {
             roll_reference,
             flight_path,
             allocation_filter,
+            airspeed_filter,
         })
     }
 
@@ -2168,11 +2182,47 @@ impl<'r> Checker<'r> {
         };
         match (c.name.name.as_str(), c.args.as_deref()) {
             ("zero", None) => Some(model::ReferenceDerivatives::Zero),
-            ("filter", Some([arg])) => {
-                let q = self.law_arg(c, arg, "omega")?;
+            ("filter", Some(args)) if !args.is_empty() => {
+                // `filter(omega W)` for all three angles, then optional
+                // `roll W`, `pitch W`, `yaw W` overrides.
+                let q = self.law_arg(c, &args[0], "omega")?;
                 let w = self.quantity(q, Kind::Frequency, "`omega`")?;
-                self.check_law_parameter("omega", w, q.span)
-                    .then_some(model::ReferenceDerivatives::Filter { omega: w })
+                if !self.check_law_parameter("omega", w, q.span) {
+                    return None;
+                }
+                let mut omega = [w; 3];
+                let mut ok = true;
+                let mut seen_angle = [false; 3];
+                for a in &args[1..] {
+                    let (Some(k), Some(q)) = (&a.key, &a.value) else {
+                        self.bad_args(c, "write `filter(omega 30 rad/s)` or `filter(omega 30 rad/s, yaw 5 rad/s)`");
+                        return None;
+                    };
+                    let Some(i) = ["roll", "pitch", "yaw"].iter().position(|n| *n == k.name) else {
+                        self.emit(
+                            Diag::error(
+                                "E014",
+                                format!("unknown angle `{}` in `filter(…)`", k.name),
+                            )
+                            .at(k.span, "not an attitude angle")
+                            .help(help_known(
+                                &k.name,
+                                &["roll", "pitch", "yaw"],
+                                "the angles",
+                            )),
+                        );
+                        return None;
+                    };
+                    if std::mem::replace(&mut seen_angle[i], true) {
+                        self.bad_args(c, &format!("`{}` is given twice", k.name));
+                        return None;
+                    }
+                    match self.quantity(q, Kind::Frequency, &format!("`{}`", k.name)) {
+                        Some(v) if self.check_law_parameter(&k.name, v, q.span) => omega[i] = v,
+                        _ => ok = false,
+                    }
+                }
+                ok.then_some(model::ReferenceDerivatives::Filter { omega })
             }
             ("filter", _) => {
                 self.bad_args(c, "write `filter(omega 30 rad/s)`");

@@ -261,6 +261,9 @@ pub struct Options {
     /// Low-pass corner ω [rad/s] of the allocation's outputs (thrust and raw
     /// attitude references), docs/model.md §3.5; `None` = unfiltered.
     pub allocation_filter: Option<f64>,
+    /// Low-pass corner ω [rad/s] of the measured airspeed before the
+    /// controller uses it (docs/model.md §3.0); `None` = as measured.
+    pub airspeed_filter: Option<f64>,
 }
 
 /// Which velocity the lift allocation splits the force demand along
@@ -299,8 +302,9 @@ pub struct Compensation {
 pub enum ReferenceDerivatives {
     /// Raw references, zero derivatives.
     Zero,
-    /// Critically damped second-order filter with natural frequency `omega` [rad/s].
-    Filter { omega: f64 },
+    /// Critically damped second-order filters with natural frequencies
+    /// `omega` [rad/s] for φ_d, θ_d, ψ_d (`filter(omega 15 rad/s, yaw 3 rad/s)`).
+    Filter { omega: [f64; 3] },
 }
 
 /// Where φ_d comes from.

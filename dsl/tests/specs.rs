@@ -54,7 +54,7 @@ fn fsmc_spec_means_what_it_says() {
     );
     assert_eq!(
         m.options.reference_derivatives,
-        ReferenceDerivatives::Filter { omega: 30.0 }
+        ReferenceDerivatives::Filter { omega: [30.0; 3] }
     );
     let roll = m.surface(Channel::Roll);
     assert_eq!((roll.slope, roll.gain), (10.0, 2.0));

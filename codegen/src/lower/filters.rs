@@ -66,18 +66,42 @@ pub fn lower(
         };
     };
     lw.comment("Critically damped reference filters, exact over dt (docs/model.md §3.5): x1 = u + (e0 + k dt) E, v1 = (v0 − ω k dt) E");
-    let k_om = lw.k(
-        "OMEGA",
-        omega,
-        "Reference-filter natural frequency ω [rad/s].",
-    );
-    let k_nom = lw.k("NEG_OMEGA", -omega, "−ω [rad/s].");
-    let k_om2 = lw.k("OMEGA_SQ", omega * omega, "ω² [1/s²].");
-    let k_2om = lw.k("TWO_OMEGA", 2.0 * omega, "2ω [1/s].");
     let dt = kin.dt;
-    let x = lw.mul(k_nom, dt);
-    let e = lw.un(UnOp::Exp, x);
-    let e = lw.name(e, "filter_decay");
+    // Constants and exp(−ω dt) once per distinct ω; an angle whose ω differs
+    // from φ's gets its own, suffixed with its name.
+    let mut per_omega: Vec<(u64, [V; 4], V)> = Vec::new();
+    let mut params = [[ZERO; 4]; 3];
+    let mut decay = [ZERO; 3];
+    for i in 0..3 {
+        let w = omega[i];
+        if let Some((_, k, e)) = per_omega.iter().find(|(b, _, _)| *b == w.to_bits()) {
+            (params[i], decay[i]) = (*k, *e);
+            continue;
+        }
+        let (sfx, reg) = if per_omega.is_empty() {
+            (String::new(), "filter_decay".to_string())
+        } else {
+            let a = ANGLE_NAMES[i];
+            (
+                format!("_{}", a.to_uppercase()),
+                format!("filter_decay_{a}"),
+            )
+        };
+        let k_om = lw.k(
+            &format!("OMEGA{sfx}"),
+            w,
+            "Reference-filter natural frequency ω [rad/s].",
+        );
+        let k_nom = lw.k(&format!("NEG_OMEGA{sfx}"), -w, "−ω [rad/s].");
+        let k_om2 = lw.k(&format!("OMEGA_SQ{sfx}"), w * w, "ω² [1/s²].");
+        let k_2om = lw.k(&format!("TWO_OMEGA{sfx}"), 2.0 * w, "2ω [1/s].");
+        let x = lw.mul(k_nom, dt);
+        let e = lw.un(UnOp::Exp, x);
+        let e = lw.name(e, &reg);
+        let k = [k_om, k_nom, k_om2, k_2om];
+        per_omega.push((w.to_bits(), k, e));
+        (params[i], decay[i]) = (k, e);
+    }
     let started = lw.prev(cmd.started);
     let mut angle = [Tracked {
         value: ZERO,
@@ -85,6 +109,8 @@ pub fn lower(
         accel: ZERO,
     }; 3];
     for i in 0..3 {
+        let [k_om, _, k_om2, k_2om] = params[i];
+        let e = decay[i];
         let an = ANGLE_NAMES[i];
         let u = raw[i];
         let (px, pv) = (lw.prev(cmd.attitude[i]), lw.prev(rate[i]));

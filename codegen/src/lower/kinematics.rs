@@ -87,12 +87,54 @@ pub fn input_ok(lw: &mut Lw) -> V {
     lw.name(ok_in, "input_ok")
 }
 
+/// The airspeed filter's memory (`airspeed_filter ω`), if any.
+pub struct AirspeedMemory {
+    filtered: Option<SlotId>,
+}
+
+pub fn declare(lw: &mut Lw) -> AirspeedMemory {
+    let filtered = lw.m.options.airspeed_filter.map(|_| {
+        lw.declare(
+            "va_filtered",
+            Ty::F64,
+            0.0,
+            "Airspeed filter state: the low-passed measured airspeed [m/s] (docs/model.md §3.0).",
+        )
+    });
+    AirspeedMemory { filtered }
+}
+
 /// Air data, attitude and the NED velocity.
-pub fn lower(lw: &mut Lw, input_ok: V) -> Kinematics {
+pub fn lower(lw: &mut Lw, input_ok: V, mem: &AirspeedMemory, started: SlotId) -> Kinematics {
     use StateField as S;
+    let va_in = lw.st(S::Va);
+    let dt = lw.input(Input::Dt);
+    let va_in = match (mem.filtered, lw.m.options.airspeed_filter) {
+        (Some(slot), Some(omega)) => {
+            lw.comment(
+                "Airspeed filter: Va_f1 = Va + (Va_f0 − Va) exp(−ω dt) (docs/model.md §3.0)",
+            );
+            let k = lw.k(
+                "NEG_AIRSPEED_FILTER_OMEGA",
+                -omega,
+                "−ω of the airspeed filter [rad/s].",
+            );
+            let x = lw.mul(k, dt);
+            let e = lw.un(UnOp::Exp, x);
+            let started = lw.prev(started);
+            let prev = lw.prev(slot);
+            let v0 = lw.select(started, prev, va_in);
+            let d = lw.sub(v0, va_in);
+            let d = lw.mul(d, e);
+            let v1 = lw.add(va_in, d);
+            let v1 = lw.name(v1, "va_filtered");
+            lw.remember(slot, v1);
+            v1
+        }
+        _ => va_in,
+    };
     lw.comment("Airspeed clamped into the envelope before any gain uses it (docs/model.md §3.0)");
     let (va_min, va_max) = lw.airspeed_envelope();
-    let va_in = lw.st(S::Va);
     let va = lw.clamp(va_in, va_min, va_max);
     let va = lw.name(va, "va");
     let va2 = lw.mul(va, va);
@@ -113,7 +155,7 @@ pub fn lower(lw: &mut Lw, input_ok: V) -> Kinematics {
     let vel = lw.mat_vec3(&rot, body, ["v_n", "v_e", "v_d"]);
     Kinematics {
         input_ok,
-        dt: lw.input(Input::Dt),
+        dt,
         va,
         va2,
         inv_va,

@@ -167,10 +167,11 @@ fn control_law(lw: &mut Lw) -> Result<(), LowerError> {
     let alloc = allocation::declare(lw);
     let filter = filters::declare(lw);
     let mut surf = surface::declare(lw);
+    let airspeed = kinematics::declare(lw);
     lw.declare_shared();
     let input_ok = kinematics::input_ok(lw);
     memory::load(lw);
-    let kin = kinematics::lower(lw, input_ok);
+    let kin = kinematics::lower(lw, input_ok, &airspeed, mem.started);
     let outer = outer::lower(lw, &kin, &mem, &mut surf)?;
     let allocated = allocation::lower(lw, &alloc, &kin, &outer, &mem)?;
     let refs = filters::lower(lw, &filter, &kin, &allocated, &mem);
