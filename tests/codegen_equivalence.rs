@@ -252,8 +252,9 @@ impl Controller for Twin {
 
 #[test]
 fn closed_loop_flight_is_bit_identical() {
+    use fsmc_runtime::Limits;
     use fsmc_sim::plant::Aircraft;
-    use fsmc_sim::scenario::{fly, ActuatorLimits, Scenario};
+    use fsmc_sim::scenario::{fly, Scenario};
     for (stem, make) in specs() {
         let m = model(stem);
         let mut twin = Twin {
@@ -263,7 +264,7 @@ fn closed_loop_flight_is_bit_identical() {
             first_diff: None,
         };
         let scenario = Scenario::by_name("tnl", None, Aircraft::aerosonde()).unwrap();
-        let flight = fly(&mut twin, &scenario, &ActuatorLimits::thesis());
+        let flight = fly(&mut twin, &scenario, &Limits::thesis());
         assert!(twin.steps > 1000, "{stem}: only {} steps flown", twin.steps);
         assert!(twin.first_diff.is_none(), "{stem}: {:?}", twin.first_diff);
         eprintln!(

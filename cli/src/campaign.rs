@@ -17,15 +17,16 @@ use fsmc_campaign::{
 };
 use fsmc_codegen::Interpreted;
 use fsmc_dsl::model::Model;
+use fsmc_runtime::{Actuator, Limits};
 use fsmc_sim::{
     env::{fly_in, Draw, EnvSample, Truth},
-    scenario::{ActuatorLimits, Scenario},
+    scenario::Scenario,
 };
 
 use crate::{
     campaign_plot::{self, WorstPath},
     environment::sim_environment,
-    sim::{aircraft_of, limits_of, Failure},
+    sim::{aircraft_of, Failure},
 };
 
 #[derive(clap::Args)]
@@ -117,7 +118,7 @@ pub struct MergeArgs {
 struct Flyer {
     path: PathBuf,
     controller: Interpreted,
-    limits: ActuatorLimits,
+    limits: Limits,
     /// The environment as the flight loop flies it for this spec.
     env: fsmc_sim::Environment,
     /// One per campaign scenario, in the header's order.
@@ -222,7 +223,7 @@ pub fn prepare(args: &RunArgs) -> Result<Prepared, Failure> {
         });
         flyers.push(Flyer {
             path: path.clone(),
-            limits: limits_of(&model),
+            limits: model.limits,
             env,
             controller,
             scenarios,
@@ -422,8 +423,6 @@ fn reasons(m: &std::collections::BTreeMap<String, u64>) -> String {
         .join(", ")
 }
 
-const ACTUATORS: [&str; 4] = ["thrust", "aileron", "elevator", "rudder"];
-
 /// The campaign table: one column per spec, a section per scenario and one
 /// over all scenarios.
 pub fn table(r: &Report) -> String {
@@ -492,22 +491,23 @@ pub fn table(r: &Report) -> String {
         row("RMS e_tr p95 [m]", &|s| opt(s.rms_m.p95, 3));
         row("RMS e_tr max [m]", &|s| opt(s.rms_m.max, 3));
         row("max e_tr, completed [m]", &|s| opt(s.max_e_tr_m, 3));
-        for (i, a) in ACTUATORS.iter().enumerate() {
+        let names = Actuator::ALL.map(Actuator::name);
+        for (i, a) in names.iter().enumerate() {
             row(&format!("chattering cmd {a} [1/s]"), &|s| {
                 per(s.chattering_command, i, 4)
             });
         }
-        for (i, a) in ACTUATORS.iter().enumerate() {
+        for (i, a) in names.iter().enumerate() {
             row(&format!("chattering pos {a} [1/s]"), &|s| {
                 per(s.chattering_position, i, 4)
             });
         }
-        for (i, a) in ACTUATORS.iter().enumerate() {
+        for (i, a) in names.iter().enumerate() {
             row(&format!("saturated {a}"), &|s| {
                 per(s.saturation_fraction, i, 4)
             });
         }
-        for (i, a) in ACTUATORS.iter().enumerate() {
+        for (i, a) in names.iter().enumerate() {
             row(&format!("rate-limited {a}"), &|s| {
                 per(s.rate_limited_fraction, i, 4)
             });
@@ -610,7 +610,7 @@ pub fn flights_csv(result: &ShardResult, out: &mut dyn std::io::Write) -> std::i
         "saturated",
         "rate_limited",
     ] {
-        cols.extend(ACTUATORS.iter().map(|a| format!("{group}_{a}")));
+        cols.extend(Actuator::ALL.map(|a| format!("{group}_{}", a.name())));
     }
     cols.extend(
         [

@@ -8,6 +8,7 @@ use std::{
 };
 
 use fsmc_campaign::{FlightRecord, ShardResult, Verdict};
+use fsmc_runtime::Actuator;
 use plotters::{coord::Shift, prelude::*};
 
 use crate::plot::{self, boxed, register_font, COLORS, FAMILY};
@@ -315,8 +316,6 @@ pub struct WorstPath {
     pub reference: Vec<[f64; 3]>,
 }
 
-const ACTUATORS: [&str; 4] = ["thrust", "aileron", "elevator", "rudder"];
-
 /// Writes every campaign plot into `dir` (`<name><suffix>.png/.svg`); the
 /// worst flight's path when it was flown again with its samples.
 pub fn write_all(
@@ -364,7 +363,7 @@ pub fn write_all(
 
     let boxes: Vec<BoxPanel> = (0..4)
         .map(|a| BoxPanel {
-            title: ACTUATORS[a].into(),
+            title: Actuator::ALL[a].name().into(),
             boxes: h
                 .specs
                 .iter()

@@ -3,9 +3,10 @@
 //! stable), the 100 Hz trace CSV and the plots.
 use std::{fmt::Write as _, path::Path};
 
+use fsmc_runtime::Actuator;
 use fsmc_sim::{
     metrics::{tip, Metrics},
-    scenario::{Actuator, PlantKind},
+    scenario::PlantKind,
 };
 use serde_json::{json, Value};
 
@@ -13,9 +14,6 @@ use fsmc_sim::fmt::num as num_sig;
 use plotters::style::RGBColor;
 
 use crate::{plot, sim::Run};
-
-/// Names of the actuators in JSON and tables, in `Actuator::ALL` order.
-const ACTUATORS: [&str; 4] = ["thrust", "aileron", "elevator", "rudder"];
 
 fn plant_name(p: PlantKind) -> &'static str {
     match p {
@@ -102,9 +100,9 @@ pub fn run_json(run: &Run, first: Option<&Run>) -> Value {
     let m = &run.metrics;
     let f = &run.flight;
     let mut actuators = serde_json::Map::new();
-    for (name, a) in ACTUATORS.iter().zip(&m.actuators) {
+    for (act, a) in Actuator::ALL.iter().zip(&m.actuators) {
         actuators.insert(
-            (*name).into(),
+            act.name().into(),
             json!({
                 "chattering_index": a.chattering_index,
                 "sign_changes_per_s": a.sign_changes_per_s,
@@ -216,12 +214,8 @@ pub fn table(runs: &[Run]) -> String {
         "steady-state error [m]",
         each(&|r| num(r.metrics.steady_state_error, 4)),
     );
-    for (i, name) in ACTUATORS.iter().enumerate() {
-        let unit = if Actuator::ALL[i] == Actuator::Thrust {
-            "N"
-        } else {
-            "rad"
-        };
+    for (i, act) in Actuator::ALL.iter().enumerate() {
+        let (name, unit) = (act.name(), act.unit());
         row(
             &format!("{name}: chattering index [1/s]"),
             each(&|r| num(r.metrics.actuators[i].chattering_index, 4)),
@@ -506,7 +500,8 @@ fn write_figures(
         ],
         attitude_legend,
     )?;
-    let limits = first.flight.limits.ranges();
+    let limits = first.flight.limits;
+    let limit = |a: Actuator| vec![limits.of(a).min, limits.of(a).max];
     let command = |y_label: &str, g: Get, lim: Vec<f64>| plot::Panel {
         y_label: y_label.into(),
         series: (0..runs.len())
@@ -534,7 +529,7 @@ fn write_figures(
     let mut panels = vec![command(
         "thrust U1 [N]",
         &|s| Actuator::Thrust.of(&s.command),
-        limits[0].to_vec(),
+        limit(Actuator::Thrust),
     )];
     if f.plant == PlantKind::Full {
         panels.push(command(
@@ -547,17 +542,17 @@ fn write_figures(
         command(
             "aileron δa [rad]",
             &|s| s.command.delta_a,
-            limits[1].to_vec(),
+            limit(Actuator::Aileron),
         ),
         command(
             "elevator δe [rad]",
             &|s| s.command.delta_e,
-            limits[2].to_vec(),
+            limit(Actuator::Elevator),
         ),
         command(
             "rudder δr [rad]",
             &|s| s.command.delta_r,
-            limits[3].to_vec(),
+            limit(Actuator::Rudder),
         ),
     ]);
     figure("actuators", panels, actuator_legend)?;

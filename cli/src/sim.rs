@@ -13,7 +13,7 @@ use fsmc_sim::{
     feasibility::{self, FlightLimits, Knot},
     fmt::num,
     metrics::Metrics,
-    scenario::{fly_with_progress, ActuatorLimits, Flight, PlantKind, Progress, Scenario},
+    scenario::{fly_with_progress, Flight, PlantKind, Progress, Scenario},
     trajectory::CsvTrajectory,
     Aircraft,
 };
@@ -263,70 +263,27 @@ impl Failure {
 }
 
 /// The reference plant's parameters from a spec's plant block, so a spec for
-/// another airframe is flown on that airframe (the equations stay the sim's own).
+/// another airframe is flown on that airframe (the equations stay the sim's
+/// own). The two share their names and [`fsmc_runtime::Aero`]; the plant's
+/// name and envelope are the controller's alone.
 pub fn aircraft_of(p: &Plant) -> Aircraft {
-    let a = &p.aero;
     Aircraft {
         mass: p.mass,
+        gravity: p.gravity,
         jx: p.jx,
         jy: p.jy,
         jz: p.jz,
         jxz: p.jxz,
-        s: p.wing_area,
-        b: p.span,
-        c: p.chord,
-        s_prop: p.s_prop,
+        wing_area: p.wing_area,
+        span: p.span,
+        chord: p.chord,
         rho: p.rho,
+        s_prop: p.s_prop,
+        c_prop: p.c_prop,
         k_motor: p.k_motor,
         k_tp: p.k_tp,
         k_omega: p.k_omega,
-        c_prop: p.c_prop,
-        g: p.gravity,
-        c_l0: a.c_l_0,
-        c_l_alpha: a.c_l_alpha,
-        c_l_q: a.c_l_q,
-        c_l_delta_e: a.c_l_delta_e,
-        c_d0: a.c_d_0,
-        c_d_alpha: a.c_d_alpha,
-        c_d_q: a.c_d_q,
-        c_d_delta_e: a.c_d_delta_e,
-        c_m0: a.c_m_0,
-        c_m_alpha: a.c_m_alpha,
-        c_m_q: a.c_m_q,
-        c_m_delta_e: a.c_m_delta_e,
-        c_y0: a.c_y_0,
-        c_y_beta: a.c_y_beta,
-        c_y_p: a.c_y_p,
-        c_y_r: a.c_y_r,
-        c_y_delta_a: a.c_y_delta_a,
-        c_y_delta_r: a.c_y_delta_r,
-        c_ell0: a.c_ell_0,
-        c_ell_beta: a.c_ell_beta,
-        c_ell_p: a.c_ell_p,
-        c_ell_r: a.c_ell_r,
-        c_ell_delta_a: a.c_ell_delta_a,
-        c_ell_delta_r: a.c_ell_delta_r,
-        c_n0: a.c_n_0,
-        c_n_beta: a.c_n_beta,
-        c_n_p: a.c_n_p,
-        c_n_r: a.c_n_r,
-        c_n_delta_a: a.c_n_delta_a,
-        c_n_delta_r: a.c_n_delta_r,
-    }
-}
-
-/// The spec's actuator limits, for the runner's defect check and the metrics.
-pub fn limits_of(m: &Model) -> ActuatorLimits {
-    let l = &m.limits;
-    ActuatorLimits {
-        thrust_min: l.thrust.min,
-        thrust_max: l.thrust.max,
-        aileron_min: l.aileron.min,
-        aileron_max: l.aileron.max,
-        elevator_min: l.elevator.min,
-        elevator_max: l.elevator.max,
-        rudder_min: l.rudder.min,
-        rudder_max: l.rudder.max,
+        aero: p.aero,
     }
 }
 
@@ -520,7 +477,7 @@ pub fn fly_spec(spec: &Path, o: &FlightOptions) -> Result<Run, Failure> {
             spec.display()
         );
     }
-    let limits = limits_of(&model);
+    let limits = model.limits;
     let started = Instant::now();
     let show = std::io::stderr().is_terminal();
     let label = spec.display().to_string();
@@ -603,7 +560,7 @@ fn fly_in_environment(
         o.seed,
         o.draw.unwrap_or(0),
     );
-    let limits = limits_of(model);
+    let limits = model.limits;
     let mut samples = Vec::with_capacity(scenario.steps() + 1);
     let mut observe = |s: &fsmc_sim::env::EnvSample| samples.push(s.sample());
     let summary = fly_in(

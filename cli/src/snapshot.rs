@@ -15,14 +15,14 @@ use std::{fmt::Write as _, path::PathBuf, process::ExitCode};
 use fsmc_codegen::snapshot::{self as snap, Behaviour, CodeOptions, OperatingPoint};
 use fsmc_codegen::Interpreted;
 use fsmc_dsl::model::Model;
-use fsmc_runtime::Controller;
+use fsmc_runtime::{Actuator, Controller};
 use fsmc_sim::{
     metrics,
-    scenario::{fly, Actuator, Scenario},
+    scenario::{fly, Scenario},
     FullPlant, PlantKind,
 };
 
-use crate::sim::{aircraft_of, limits_of};
+use crate::sim::aircraft_of;
 
 #[derive(clap::Args)]
 pub struct SnapshotArgs {
@@ -136,7 +136,7 @@ pub fn closed_loop(
     controller: &mut dyn Controller,
 ) -> Result<String, SnapshotError> {
     let aircraft = aircraft_of(&model.plant);
-    let limits = limits_of(model);
+    let limits = model.limits;
     let mut t = String::from("closed loop (full plant, 1 kHz, 6 significant digits)\n");
     for ex in EXCERPTS {
         let mut scenario = Scenario::by_name(ex.scenario, Some(PlantKind::Full), aircraft)
@@ -172,14 +172,14 @@ pub fn closed_loop(
         );
         for a in Actuator::ALL {
             let u: Vec<f64> = flight.samples.iter().map(|s| a.of(&s.command)).collect();
-            let unit = if a == Actuator::Thrust { "N" } else { "rad" };
+            let unit = a.unit();
             row(
-                &format!("{}: RMS", a.name()),
+                &format!("{}: RMS", a.field()),
                 snap::readable(metrics::rms(&u)),
                 unit,
             );
             row(
-                &format!("{}: peak |u|", a.name()),
+                &format!("{}: peak |u|", a.field()),
                 snap::readable(metrics::max_abs(&u)),
                 unit,
             );

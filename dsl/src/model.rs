@@ -9,21 +9,9 @@
 
 use fsmc_runtime::Channel;
 
-/// A closed interval `[min, max]` in SI units (default `[0, 0]`).
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
-pub struct Interval {
-    pub min: f64,
-    pub max: f64,
-}
-
-impl Interval {
-    pub const fn new(min: f64, max: f64) -> Self {
-        Interval { min, max }
-    }
-    pub fn contains(&self, x: f64) -> bool {
-        self.min <= x && x <= self.max
-    }
-}
+/// The fixed-wing vocabulary is the runtime's (the simulator and the CLI use
+/// the same types).
+pub use fsmc_runtime::{Actuator, Aero, Interval, Limits};
 
 /// Where the model came from, for the `@generated` header.
 #[derive(Clone, Debug, PartialEq, Default)]
@@ -87,42 +75,6 @@ pub struct Plant {
     pub envelope: Envelope,
 }
 
-/// Linear aerodynamic coefficients (docs/model.md §1). Dimensionless, per rad.
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
-pub struct Aero {
-    pub c_l_0: f64,
-    pub c_l_alpha: f64,
-    pub c_l_q: f64,
-    pub c_l_delta_e: f64,
-    pub c_d_0: f64,
-    pub c_d_alpha: f64,
-    pub c_d_q: f64,
-    pub c_d_delta_e: f64,
-    pub c_m_0: f64,
-    pub c_m_alpha: f64,
-    pub c_m_q: f64,
-    pub c_m_delta_e: f64,
-    pub c_y_0: f64,
-    pub c_y_beta: f64,
-    pub c_y_p: f64,
-    pub c_y_r: f64,
-    pub c_y_delta_a: f64,
-    pub c_y_delta_r: f64,
-    /// Rolling moment C_ℓ (the thesis's lateral "C_l…" entries).
-    pub c_ell_0: f64,
-    pub c_ell_beta: f64,
-    pub c_ell_p: f64,
-    pub c_ell_r: f64,
-    pub c_ell_delta_a: f64,
-    pub c_ell_delta_r: f64,
-    pub c_n_0: f64,
-    pub c_n_beta: f64,
-    pub c_n_p: f64,
-    pub c_n_r: f64,
-    pub c_n_delta_a: f64,
-    pub c_n_delta_r: f64,
-}
-
 /// The flight envelope the controller is designed for.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Envelope {
@@ -130,19 +82,6 @@ pub struct Envelope {
     pub airspeed: Interval,
     /// Angle-of-attack range [rad] (allocation `lift` clamps α_d into it).
     pub alpha: Interval,
-}
-
-/// Actuator limits (thesis Table 4.2).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Limits {
-    /// Thrust U1 [N].
-    pub thrust: Interval,
-    /// Aileron δa [rad].
-    pub aileron: Interval,
-    /// Elevator δe [rad].
-    pub elevator: Interval,
-    /// Rudder δr [rad].
-    pub rudder: Interval,
 }
 
 /// One sliding surface `s = ė + c·e` and its reaching law `u = u_eq − k·σ(s)`.

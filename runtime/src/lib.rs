@@ -7,6 +7,8 @@
 //!   in NED, and the roll reference.
 //! * [`Command`] — what it outputs: thrust and throttle, the three surface
 //!   deflections, and the six sliding-surface values for logging.
+//! * [`Actuator`], [`Limits`], [`Interval`], [`Aero`] — the fixed-wing
+//!   vocabulary the front end, the simulator and the CLI share.
 //! * [`Controller`] — the one trait every controller implements, so a
 //!   simulator can fly generated and interpreted controllers alike.
 //! * [`math`] — the scalar kernels (over `libm`, never the platform libm) that
@@ -67,6 +69,159 @@ impl Channel {
     pub fn from_name(name: &str) -> Option<Channel> {
         Channel::ALL.into_iter().find(|c| c.name() == name)
     }
+}
+
+/// A closed interval `[min, max]` in SI units (default `[0, 0]`).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Interval {
+    pub min: f64,
+    pub max: f64,
+}
+
+impl Interval {
+    pub const fn new(min: f64, max: f64) -> Self {
+        Interval { min, max }
+    }
+    pub fn contains(&self, x: f64) -> bool {
+        self.min <= x && x <= self.max
+    }
+}
+
+/// The four actuators a controller commands, in this order everywhere
+/// (a spec's `limits { … }`, metrics, reports, plots).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Actuator {
+    /// Thrust U1 [N].
+    Thrust,
+    /// Aileron δa [rad].
+    Aileron,
+    /// Elevator δe [rad].
+    Elevator,
+    /// Rudder δr [rad].
+    Rudder,
+}
+
+impl Actuator {
+    /// All four in [`Limits`] order.
+    pub const ALL: [Actuator; 4] = [
+        Actuator::Thrust,
+        Actuator::Aileron,
+        Actuator::Elevator,
+        Actuator::Rudder,
+    ];
+
+    /// The name in specs (`limits { aileron ±0.92 rad }`), JSON and tables.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Actuator::Thrust => "thrust",
+            Actuator::Aileron => "aileron",
+            Actuator::Elevator => "elevator",
+            Actuator::Rudder => "rudder",
+        }
+    }
+
+    /// The [`Command`] field (`delta_a`), as in CSV columns and defect reports.
+    pub const fn field(self) -> &'static str {
+        match self {
+            Actuator::Thrust => "thrust",
+            Actuator::Aileron => "delta_a",
+            Actuator::Elevator => "delta_e",
+            Actuator::Rudder => "delta_r",
+        }
+    }
+
+    /// SI unit of the command.
+    pub const fn unit(self) -> &'static str {
+        match self {
+            Actuator::Thrust => "N",
+            _ => "rad",
+        }
+    }
+
+    /// This actuator's value in a command.
+    pub const fn of(self, c: &Command) -> f64 {
+        match self {
+            Actuator::Thrust => c.thrust,
+            Actuator::Aileron => c.delta_a,
+            Actuator::Elevator => c.delta_e,
+            Actuator::Rudder => c.delta_r,
+        }
+    }
+}
+
+/// Actuator limits (thesis Table 4.2 in the shipped specs), one interval per
+/// [`Actuator`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Limits {
+    /// Thrust U1 [N].
+    pub thrust: Interval,
+    /// Aileron δa [rad].
+    pub aileron: Interval,
+    /// Elevator δe [rad].
+    pub elevator: Interval,
+    /// Rudder δr [rad].
+    pub rudder: Interval,
+}
+
+impl Limits {
+    /// Table 4.2: 0 ≤ U1 ≤ 270 N, |δa|, |δe|, |δr| ≤ 0.92 rad.
+    pub const fn thesis() -> Limits {
+        Limits {
+            thrust: Interval::new(0.0, 270.0),
+            aileron: Interval::new(-0.92, 0.92),
+            elevator: Interval::new(-0.92, 0.92),
+            rudder: Interval::new(-0.92, 0.92),
+        }
+    }
+
+    /// The limits of one actuator.
+    pub const fn of(&self, a: Actuator) -> Interval {
+        match a {
+            Actuator::Thrust => self.thrust,
+            Actuator::Aileron => self.aileron,
+            Actuator::Elevator => self.elevator,
+            Actuator::Rudder => self.rudder,
+        }
+    }
+}
+
+/// Linear aerodynamic coefficients of a fixed-wing airframe (docs/model.md §1),
+/// dimensionless, per rad. One set of names for the spec's plant block and the
+/// reference simulator's aircraft (each keeps its own equations).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Aero {
+    pub c_l_0: f64,
+    pub c_l_alpha: f64,
+    pub c_l_q: f64,
+    pub c_l_delta_e: f64,
+    pub c_d_0: f64,
+    pub c_d_alpha: f64,
+    pub c_d_q: f64,
+    pub c_d_delta_e: f64,
+    pub c_m_0: f64,
+    pub c_m_alpha: f64,
+    pub c_m_q: f64,
+    pub c_m_delta_e: f64,
+    pub c_y_0: f64,
+    pub c_y_beta: f64,
+    pub c_y_p: f64,
+    pub c_y_r: f64,
+    pub c_y_delta_a: f64,
+    pub c_y_delta_r: f64,
+    /// Rolling moment C_ℓ (the thesis's lateral "C_l…" entries).
+    pub c_ell_0: f64,
+    pub c_ell_beta: f64,
+    pub c_ell_p: f64,
+    pub c_ell_r: f64,
+    pub c_ell_delta_a: f64,
+    pub c_ell_delta_r: f64,
+    pub c_n_0: f64,
+    pub c_n_beta: f64,
+    pub c_n_p: f64,
+    pub c_n_r: f64,
+    pub c_n_delta_a: f64,
+    pub c_n_delta_r: f64,
 }
 
 /// Measured aircraft state: the 12 states of `docs/model.md` §0 and the air data

@@ -121,10 +121,10 @@ mod baseline {
                 aircraft: a,
                 pre: Precomputed {
                     inv_m: 1.0 / a.mass,
-                    g: a.g,
-                    half_rho_s: 0.5 * a.rho * a.s,
-                    half_c: 0.5 * a.c,
-                    half_b: 0.5 * a.b,
+                    g: a.gravity,
+                    half_rho_s: 0.5 * a.rho * a.wing_area,
+                    half_c: 0.5 * a.chord,
+                    half_b: 0.5 * a.span,
                     inv_jy: 1.0 / a.jy,
                     gm: a.gammas(),
                     k_prop: 0.5 * a.rho * a.s_prop * a.c_prop,
@@ -193,27 +193,36 @@ mod baseline {
             let rb = k.half_b * inv_va * rr;
             let de = u.delta_e;
             let (da, dr) = (u.delta_a, u.delta_r);
-            let cl = a.c_l0 + a.c_l_alpha * alpha + a.c_l_q * qc + a.c_l_delta_e * de;
-            let cd = a.c_d0 + a.c_d_alpha * alpha + a.c_d_q * qc + a.c_d_delta_e * de;
-            let cm = a.c_m0 + a.c_m_alpha * alpha + a.c_m_q * qc + a.c_m_delta_e * de;
-            let cy = a.c_y0
-                + a.c_y_beta * beta
-                + a.c_y_p * pb
-                + a.c_y_r * rb
-                + a.c_y_delta_a * da
-                + a.c_y_delta_r * dr;
-            let cell = a.c_ell0
-                + a.c_ell_beta * beta
-                + a.c_ell_p * pb
-                + a.c_ell_r * rb
-                + a.c_ell_delta_a * da
-                + a.c_ell_delta_r * dr;
-            let cn = a.c_n0
-                + a.c_n_beta * beta
-                + a.c_n_p * pb
-                + a.c_n_r * rb
-                + a.c_n_delta_a * da
-                + a.c_n_delta_r * dr;
+            let cl = a.aero.c_l_0
+                + a.aero.c_l_alpha * alpha
+                + a.aero.c_l_q * qc
+                + a.aero.c_l_delta_e * de;
+            let cd = a.aero.c_d_0
+                + a.aero.c_d_alpha * alpha
+                + a.aero.c_d_q * qc
+                + a.aero.c_d_delta_e * de;
+            let cm = a.aero.c_m_0
+                + a.aero.c_m_alpha * alpha
+                + a.aero.c_m_q * qc
+                + a.aero.c_m_delta_e * de;
+            let cy = a.aero.c_y_0
+                + a.aero.c_y_beta * beta
+                + a.aero.c_y_p * pb
+                + a.aero.c_y_r * rb
+                + a.aero.c_y_delta_a * da
+                + a.aero.c_y_delta_r * dr;
+            let cell = a.aero.c_ell_0
+                + a.aero.c_ell_beta * beta
+                + a.aero.c_ell_p * pb
+                + a.aero.c_ell_r * rb
+                + a.aero.c_ell_delta_a * da
+                + a.aero.c_ell_delta_r * dr;
+            let cn = a.aero.c_n_0
+                + a.aero.c_n_beta * beta
+                + a.aero.c_n_p * pb
+                + a.aero.c_n_r * rb
+                + a.aero.c_n_delta_a * da
+                + a.aero.c_n_delta_r * dr;
             let qs = k.half_rho_s * va2;
             let dt2 = u.delta_t * u.delta_t;
             let thrust = k.k_prop * (k.k_motor2 * dt2 - va2);
@@ -226,9 +235,9 @@ mod baseline {
             let fx = -mg * st + qs * (-ca * cd + sa * cl) + thrust + fe.x;
             let fy = mg * ct * sf + qs * cy + fe.y;
             let fz = mg * ct * cf + qs * (-sa * cd - ca * cl) + fe.z;
-            let l = qs * a.b * cell - k.k_torque * dt2;
-            let ma = qs * a.c * cm;
-            let n = qs * a.b * cn;
+            let l = qs * a.span * cell - k.k_torque * dt2;
+            let ma = qs * a.chord * cm;
+            let n = qs * a.span * cn;
             let pos = rot * vb;
             let inv_ct = 1.0 / ct;
             let tt = st * inv_ct;

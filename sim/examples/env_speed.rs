@@ -11,8 +11,9 @@
 use std::time::Instant;
 
 use fsmc_codegen::Interpreted;
+use fsmc_runtime::Limits;
 use fsmc_sim::env::*;
-use fsmc_sim::scenario::{ActuatorLimits, PlantKind, Scenario};
+use fsmc_sim::scenario::{PlantKind, Scenario};
 use fsmc_sim::Aircraft;
 
 fn peak_rss_kb() -> Option<u64> {
@@ -57,7 +58,7 @@ fn main() {
         }
     };
     let a = Aircraft::aerosonde();
-    let lim = ActuatorLimits::thesis();
+    let lim = Limits::thesis();
     println!("spec {spec}, {flights} flights per cell, one thread");
     println!("peak RSS at start: {:?} kB", peak_rss_kb());
     for (env_name, env) in [("ideal", Environment::ideal()), ("realistic", realistic())] {

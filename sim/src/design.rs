@@ -28,17 +28,17 @@ impl DesignGains {
     /// `C_p• = Γ3 C_ℓ• + Γ4 C_n•`, `C_r• = Γ4 C_ℓ• + Γ8 C_n•`.
     pub fn at(a: &Aircraft, va: f64) -> DesignGains {
         let gm = a.gammas();
-        let c_pp = gm.g3 * a.c_ell_p + gm.g4 * a.c_n_p;
-        let c_p_da = gm.g3 * a.c_ell_delta_a + gm.g4 * a.c_n_delta_a;
-        let c_rr = gm.g4 * a.c_ell_r + gm.g8 * a.c_n_r;
-        let c_r_dr = gm.g4 * a.c_ell_delta_r + gm.g8 * a.c_n_delta_r;
-        let (rho, s, b, c) = (a.rho, a.s, a.b, a.c);
+        let c_pp = gm.g3 * a.aero.c_ell_p + gm.g4 * a.aero.c_n_p;
+        let c_p_da = gm.g3 * a.aero.c_ell_delta_a + gm.g4 * a.aero.c_n_delta_a;
+        let c_rr = gm.g4 * a.aero.c_ell_r + gm.g8 * a.aero.c_n_r;
+        let c_r_dr = gm.g4 * a.aero.c_ell_delta_r + gm.g8 * a.aero.c_n_delta_r;
+        let (rho, s, b, c) = (a.rho, a.wing_area, a.span, a.chord);
         DesignGains {
             g_phi1: 0.25 * rho * va * s * b * b * c_pp,
             g_phi2: 0.5 * rho * va * va * s * b * c_p_da,
-            g_theta1: rho * va * c * c * s * a.c_m_q / (4.0 * a.jy),
-            g_theta2: rho * va * va * c * s * a.c_m_alpha / (2.0 * a.jy),
-            g_theta3: rho * va * va * c * s * a.c_m_delta_e / (2.0 * a.jy),
+            g_theta1: rho * va * c * c * s * a.aero.c_m_q / (4.0 * a.jy),
+            g_theta2: rho * va * va * c * s * a.aero.c_m_alpha / (2.0 * a.jy),
+            g_theta3: rho * va * va * c * s * a.aero.c_m_delta_e / (2.0 * a.jy),
             g_psi1: 0.25 * rho * va * s * b * b * c_rr,
             g_psi2: 0.5 * rho * va * va * s * b * c_r_dr,
         }
@@ -67,7 +67,7 @@ impl DesignPlant {
     pub fn new(a: &Aircraft) -> DesignPlant {
         DesignPlant {
             mass: a.mass,
-            g: a.g,
+            g: a.gravity,
             gains: DesignGains::at(a, NOMINAL_AIRSPEED),
         }
     }
@@ -183,7 +183,7 @@ mod tests {
         x[7] = std::f64::consts::FRAC_PI_2;
         let de = -plant.gains.g_theta2 * x[7] / plant.gains.g_theta3;
         let u = DesignInputs {
-            thrust: a.mass * a.g,
+            thrust: a.mass * a.gravity,
             delta_e: de,
             ..Default::default()
         };

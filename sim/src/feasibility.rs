@@ -41,9 +41,9 @@ pub struct FlightLimits {
 
 /// Trimmed (`C_m = 0`, q = 0) elevator, lift and drag coefficients at α.
 fn trimmed(a: &Aircraft, alpha: f64) -> (f64, f64, f64) {
-    let de = -(a.c_m0 + a.c_m_alpha * alpha) / a.c_m_delta_e;
-    let cl = a.c_l0 + a.c_l_alpha * alpha + a.c_l_delta_e * de;
-    let cd = a.c_d0 + a.c_d_alpha * alpha + a.c_d_delta_e * de;
+    let de = -(a.aero.c_m_0 + a.aero.c_m_alpha * alpha) / a.aero.c_m_delta_e;
+    let cl = a.aero.c_l_0 + a.aero.c_l_alpha * alpha + a.aero.c_l_delta_e * de;
+    let cd = a.aero.c_d_0 + a.aero.c_d_alpha * alpha + a.aero.c_d_delta_e * de;
     (de, cl, cd)
 }
 
@@ -57,7 +57,7 @@ impl FlightLimits {
         if !(c_l_max > 0.0 && alpha_max.is_finite()) {
             return None;
         }
-        let v_min = (2.0 * a.mass * a.g / (a.rho * a.s * c_l_max)).sqrt();
+        let v_min = (2.0 * a.mass * a.gravity / (a.rho * a.wing_area * c_l_max)).sqrt();
         // Fastest level trim within both throttle ≤ 1 and the thrust limit:
         // bisection on "trims" from the stall speed up.
         let plant = FullPlant::new(*a);
@@ -280,7 +280,7 @@ fn check_point(
     let f = [
         r.acceleration[0],
         r.acceleration[1],
-        r.acceleration[2] - a.g,
+        r.acceleration[2] - a.gravity,
     ];
     let along = f[0] * dir[0] + f[1] * dir[1] + f[2] * dir[2];
     let across = [
@@ -289,9 +289,9 @@ fn check_point(
         f[2] - along * dir[2],
     ];
     let lift = a.mass * (across[0].powi(2) + across[1].powi(2) + across[2].powi(2)).sqrt();
-    let qs = 0.5 * a.rho * v * v * a.s;
-    let n = lift / (a.mass * a.g);
-    let n_max = qs * lim.c_l_max / (a.mass * a.g);
+    let qs = 0.5 * a.rho * v * v * a.wing_area;
+    let n = lift / (a.mass * a.gravity);
+    let n_max = qs * lim.c_l_max / (a.mass * a.gravity);
     if n > n_max {
         return Some((Limit::LoadFactor, n, n_max, "g", v));
     }
@@ -303,7 +303,7 @@ fn check_point(
     let drag = qs * cd;
     let thrust_max = a.thrust(1.0, v).min(lim.thrust_max);
     let thrust_min = a.thrust(0.0, v);
-    let weight = a.mass * a.g;
+    let weight = a.mass * a.gravity;
     // Climb angle γ (positive up) and the acceleration along the path.
     let sin_gamma = -dir[2];
     let gamma = sin_gamma.clamp(-1.0, 1.0).asin();
@@ -329,11 +329,11 @@ fn check_point(
     // Thrust the path needs: drag plus mass times the specific force along.
     let needed = drag + a.mass * along;
     if needed > thrust_max {
-        let bound = (thrust_max - drag) / a.mass - a.g * sin_gamma;
+        let bound = (thrust_max - drag) / a.mass - a.gravity * sin_gamma;
         return Some((Limit::Acceleration, a_t, bound, "m/s²", v));
     }
     if needed < thrust_min {
-        let bound = (thrust_min - drag) / a.mass - a.g * sin_gamma;
+        let bound = (thrust_min - drag) / a.mass - a.gravity * sin_gamma;
         return Some((Limit::Deceleration, a_t, bound, "m/s²", v));
     }
     None

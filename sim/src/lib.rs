@@ -22,5 +22,5 @@ pub use disturbance::Disturbance;
 pub use env::{fly_in, Draw, Environment, FlightSummary, Outcome};
 pub use metrics::Metrics;
 pub use plant::{Aircraft, FullPlant, Gammas, Inputs, Trim};
-pub use scenario::{fly, ActuatorLimits, Flight, PlantKind, Scenario};
+pub use scenario::{fly, Flight, PlantKind, Scenario};
 pub use trajectory::Trajectory;

@@ -1,6 +1,7 @@
 //! The metrics of docs/scenarios.md (eq. 5.4–5.6 plus chattering), over every
 //! 1 kHz step of a [`Flight`]. Each is a pure function of plain slices.
-use crate::scenario::{Actuator, Flight, StepChange};
+use crate::scenario::{Flight, StepChange};
+use fsmc_runtime::Actuator;
 
 /// `e_tr = |p − p_d|` (eq. 5.4).
 pub fn e_tr(p: &[f64; 3], p_d: &[f64; 3]) -> f64 {
@@ -187,12 +188,11 @@ impl Metrics {
             }
             worst
         });
-        let ranges = flight.limits.ranges();
         let window = ((SIGN_WINDOW / flight.dt).round() as usize).max(1);
         let actuators = [0, 1, 2, 3].map(|i| {
             let a = Actuator::ALL[i];
             let u: Vec<f64> = s.iter().map(|x| a.of(&x.command)).collect();
-            let [lo, hi] = ranges[i];
+            let (lo, hi) = (flight.limits.of(a).min, flight.limits.of(a).max);
             let range = hi - lo;
             ActuatorMetrics {
                 chattering_index: chattering_index(&u, flown, range),
@@ -282,8 +282,9 @@ mod tests {
 #[cfg(test)]
 mod flight_tests {
     use super::*;
-    use crate::scenario::{fly, ActuatorLimits, PlantKind, Scenario};
+    use crate::scenario::{fly, PlantKind, Scenario};
     use crate::{Aircraft, FullPlant};
+    use fsmc_runtime::Limits;
     use fsmc_runtime::{Command, Controller, Reference, State};
 
     struct Hold(Command);
@@ -307,7 +308,7 @@ mod flight_tests {
             ..Default::default()
         };
         let sc = Scenario::step(a, PlantKind::Full).unwrap();
-        let f = fly(&mut Hold(cmd), &sc, &ActuatorLimits::thesis());
+        let f = fly(&mut Hold(cmd), &sc, &Limits::thesis());
         let m = Metrics::of(&f);
         let off = 200f64.sqrt();
         assert_eq!(m.samples, 30_001);

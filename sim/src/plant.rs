@@ -3,6 +3,7 @@
 //!
 //! Independent of the controller and of `fsmc-dsl` by design: the plant is
 //! the yardstick, so it shares no equations or code with what it measures.
+pub use fsmc_runtime::Aero;
 use nalgebra::Matrix3;
 #[cfg(test)]
 use nalgebra::Vector3;
@@ -10,110 +11,90 @@ use nalgebra::Vector3;
 use crate::rk4::rk4_step;
 
 /// Airframe, propulsion and environment parameters (docs/model.md §1, thesis
-/// Table 3.2). Public fields so a spec's plant block can override any of them.
+/// Table 3.2), named as in a spec's plant block (`fsmc_dsl::model::Plant`, the
+/// same [`Aero`]), so a spec's plant becomes an aircraft field by field.
 /// `c_ell_*` are the rolling-moment coefficients (the table's lateral "C_l…").
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Aircraft {
+    /// Mass m [kg].
     pub mass: f64,
+    /// Gravity [m/s²] (docs/model.md §0: 9.81).
+    pub gravity: f64,
+    /// Inertia [kg m²].
     pub jx: f64,
     pub jy: f64,
     pub jz: f64,
     pub jxz: f64,
     /// Wing area S [m²].
-    pub s: f64,
+    pub wing_area: f64,
     /// Span b [m].
-    pub b: f64,
+    pub span: f64,
     /// Mean chord c [m].
-    pub c: f64,
-    pub s_prop: f64,
+    pub chord: f64,
+    /// Air density ρ [kg/m³].
     pub rho: f64,
+    /// Propeller disc area S_prop [m²], C_prop, k_motor [m/s], k_Tp, k_Ω.
+    pub s_prop: f64,
+    pub c_prop: f64,
     pub k_motor: f64,
     pub k_tp: f64,
     pub k_omega: f64,
-    pub c_prop: f64,
-    /// Gravity [m/s²] (docs/model.md §0: 9.81).
-    pub g: f64,
-    pub c_l0: f64,
-    pub c_l_alpha: f64,
-    pub c_l_q: f64,
-    pub c_l_delta_e: f64,
-    pub c_d0: f64,
-    pub c_d_alpha: f64,
-    pub c_d_q: f64,
-    pub c_d_delta_e: f64,
-    pub c_m0: f64,
-    pub c_m_alpha: f64,
-    pub c_m_q: f64,
-    pub c_m_delta_e: f64,
-    pub c_y0: f64,
-    pub c_y_beta: f64,
-    pub c_y_p: f64,
-    pub c_y_r: f64,
-    pub c_y_delta_a: f64,
-    pub c_y_delta_r: f64,
-    pub c_ell0: f64,
-    pub c_ell_beta: f64,
-    pub c_ell_p: f64,
-    pub c_ell_r: f64,
-    pub c_ell_delta_a: f64,
-    pub c_ell_delta_r: f64,
-    pub c_n0: f64,
-    pub c_n_beta: f64,
-    pub c_n_p: f64,
-    pub c_n_r: f64,
-    pub c_n_delta_a: f64,
-    pub c_n_delta_r: f64,
+    pub aero: Aero,
 }
 
 impl Aircraft {
-    /// The Aerosonde of thesis Table 3.2, g = 9.81 m/s².
+    /// The Aerosonde of thesis Table 3.2, g = 9.81 m/s²: the simulator's own
+    /// copy, so the yardstick does not read the controller's files
+    /// (`specs/aerosonde_plant.fsmc` is checked equal to it by the CLI's tests).
     pub const fn aerosonde() -> Aircraft {
         Aircraft {
             mass: 13.5,
+            gravity: 9.81,
             jx: 0.8244,
             jy: 1.135,
             jz: 1.759,
             jxz: 0.1204,
-            s: 0.55,
-            b: 2.8956,
-            c: 0.18994,
-            s_prop: 0.2027,
+            wing_area: 0.55,
+            span: 2.8956,
+            chord: 0.18994,
             rho: 1.2682,
+            s_prop: 0.2027,
+            c_prop: 1.0,
             k_motor: 80.0,
             k_tp: 0.0,
             k_omega: 0.0,
-            c_prop: 1.0,
-            g: 9.81,
-            c_l0: 0.28,
-            c_l_alpha: 3.45,
-            c_l_q: 0.0,
-            c_l_delta_e: -0.36,
-            c_d0: 0.03,
-            c_d_alpha: 0.3,
-            c_d_q: 0.0,
-            c_d_delta_e: 0.0,
-            c_m0: -0.02338,
-            c_m_alpha: -0.38,
-            c_m_q: -3.6,
-            c_m_delta_e: -0.5,
-            c_y0: 0.0,
-            c_y_beta: -0.98,
-            c_y_p: 0.0,
-            c_y_r: 0.0,
-            c_y_delta_a: 0.0,
-            c_y_delta_r: -0.17,
-            c_ell0: 0.0,
-            c_ell_beta: -0.12,
-            c_ell_p: -0.26,
-            c_ell_r: 0.14,
-            c_ell_delta_a: 0.08,
-            c_ell_delta_r: 0.105,
-            c_n0: 0.0,
-            c_n_beta: 0.25,
-            c_n_p: 0.022,
-            c_n_r: -0.35,
-            c_n_delta_a: 0.06,
-            c_n_delta_r: -0.032,
+            aero: Aero {
+                c_l_0: 0.28,
+                c_l_alpha: 3.45,
+                c_l_q: 0.0,
+                c_l_delta_e: -0.36,
+                c_d_0: 0.03,
+                c_d_alpha: 0.3,
+                c_d_q: 0.0,
+                c_d_delta_e: 0.0,
+                c_m_0: -0.02338,
+                c_m_alpha: -0.38,
+                c_m_q: -3.6,
+                c_m_delta_e: -0.5,
+                c_y_0: 0.0,
+                c_y_beta: -0.98,
+                c_y_p: 0.0,
+                c_y_r: 0.0,
+                c_y_delta_a: 0.0,
+                c_y_delta_r: -0.17,
+                c_ell_0: 0.0,
+                c_ell_beta: -0.12,
+                c_ell_p: -0.26,
+                c_ell_r: 0.14,
+                c_ell_delta_a: 0.08,
+                c_ell_delta_r: 0.105,
+                c_n_0: 0.0,
+                c_n_beta: 0.25,
+                c_n_p: 0.022,
+                c_n_r: -0.35,
+                c_n_delta_a: 0.06,
+                c_n_delta_r: -0.032,
+            },
         }
     }
 
@@ -312,26 +293,26 @@ struct Precomputed {
 impl Precomputed {
     fn new(a: &Aircraft) -> Precomputed {
         let gm = a.gammas();
-        let (half_c, half_b) = (0.5 * a.c, 0.5 * a.b);
-        let qs = 0.5 * a.rho * a.s;
+        let (half_c, half_b) = (0.5 * a.chord, 0.5 * a.span);
+        let qs = 0.5 * a.rho * a.wing_area;
         let qs_m = qs / a.mass;
-        let qsb = qs * a.b;
+        let qsb = qs * a.span;
         let lat = |ell: f64, n: f64, g_ell: f64, g_n: f64| g_ell * ell + g_n * n;
         let ell = [
-            a.c_ell0,
-            a.c_ell_beta,
-            a.c_ell_p,
-            a.c_ell_r,
-            a.c_ell_delta_a,
-            a.c_ell_delta_r,
+            a.aero.c_ell_0,
+            a.aero.c_ell_beta,
+            a.aero.c_ell_p,
+            a.aero.c_ell_r,
+            a.aero.c_ell_delta_a,
+            a.aero.c_ell_delta_r,
         ];
         let n = [
-            a.c_n0,
-            a.c_n_beta,
-            a.c_n_p,
-            a.c_n_r,
-            a.c_n_delta_a,
-            a.c_n_delta_r,
+            a.aero.c_n_0,
+            a.aero.c_n_beta,
+            a.aero.c_n_p,
+            a.aero.c_n_r,
+            a.aero.c_n_delta_a,
+            a.aero.c_n_delta_r,
         ];
         let combined = |g_ell: f64, g_n: f64| {
             let mut c = [0.0; 6];
@@ -343,26 +324,49 @@ impl Precomputed {
         let prop = 0.5 * a.rho * a.s_prop * a.c_prop / a.mass;
         let torque = a.k_tp * a.k_omega * a.k_omega;
         Precomputed {
-            g: a.g,
+            g: a.gravity,
             inv_m: 1.0 / a.mass,
-            lift: Folded::lon(qs_m, half_c, [a.c_l0, a.c_l_alpha, a.c_l_q, a.c_l_delta_e]),
-            drag: Folded::lon(qs_m, half_c, [a.c_d0, a.c_d_alpha, a.c_d_q, a.c_d_delta_e]),
+            lift: Folded::lon(
+                qs_m,
+                half_c,
+                [
+                    a.aero.c_l_0,
+                    a.aero.c_l_alpha,
+                    a.aero.c_l_q,
+                    a.aero.c_l_delta_e,
+                ],
+            ),
+            drag: Folded::lon(
+                qs_m,
+                half_c,
+                [
+                    a.aero.c_d_0,
+                    a.aero.c_d_alpha,
+                    a.aero.c_d_q,
+                    a.aero.c_d_delta_e,
+                ],
+            ),
             side: Folded::lat(
                 qs_m,
                 half_b,
                 [
-                    a.c_y0,
-                    a.c_y_beta,
-                    a.c_y_p,
-                    a.c_y_r,
-                    a.c_y_delta_a,
-                    a.c_y_delta_r,
+                    a.aero.c_y_0,
+                    a.aero.c_y_beta,
+                    a.aero.c_y_p,
+                    a.aero.c_y_r,
+                    a.aero.c_y_delta_a,
+                    a.aero.c_y_delta_r,
                 ],
             ),
             pitch: Folded::lon(
-                qs * a.c / a.jy,
+                qs * a.chord / a.jy,
                 half_c,
-                [a.c_m0, a.c_m_alpha, a.c_m_q, a.c_m_delta_e],
+                [
+                    a.aero.c_m_0,
+                    a.aero.c_m_alpha,
+                    a.aero.c_m_q,
+                    a.aero.c_m_delta_e,
+                ],
             ),
             roll: Folded::lat(qsb, half_b, combined(gm.g3, gm.g4)),
             yaw: Folded::lat(qsb, half_b, combined(gm.g4, gm.g8)),
@@ -624,14 +628,14 @@ impl FullPlant {
         if !(va.is_finite() && va > 0.0) {
             return Err(TrimError::BadAirspeed(va));
         }
-        let qs = 0.5 * a.rho * a.s * va * va;
+        let qs = 0.5 * a.rho * a.wing_area * va * va;
         // δe from pitch balance C_m = 0 (q = 0).
-        let de = |al: f64| -(a.c_m0 + a.c_m_alpha * al) / a.c_m_delta_e;
+        let de = |al: f64| -(a.aero.c_m_0 + a.aero.c_m_alpha * al) / a.aero.c_m_delta_e;
         // Fz = 0 with θ = α (γ = 0), as a function of α alone.
         let fz = |al: f64| {
-            let cl = a.c_l0 + a.c_l_alpha * al + a.c_l_delta_e * de(al);
-            let cd = a.c_d0 + a.c_d_alpha * al + a.c_d_delta_e * de(al);
-            a.mass * a.g * al.cos() + qs * (-al.sin() * cd - al.cos() * cl)
+            let cl = a.aero.c_l_0 + a.aero.c_l_alpha * al + a.aero.c_l_delta_e * de(al);
+            let cd = a.aero.c_d_0 + a.aero.c_d_alpha * al + a.aero.c_d_delta_e * de(al);
+            a.mass * a.gravity * al.cos() + qs * (-al.sin() * cd - al.cos() * cl)
         };
         let mut al = 0.1;
         let mut converged = false;
@@ -653,9 +657,9 @@ impl FullPlant {
             return Err(TrimError::NoConvergence(va));
         }
         let delta_e = de(al);
-        let cl = a.c_l0 + a.c_l_alpha * al + a.c_l_delta_e * delta_e;
-        let cd = a.c_d0 + a.c_d_alpha * al + a.c_d_delta_e * delta_e;
-        let thrust = a.mass * a.g * al.sin() - qs * (-al.cos() * cd + al.sin() * cl);
+        let cl = a.aero.c_l_0 + a.aero.c_l_alpha * al + a.aero.c_l_delta_e * delta_e;
+        let cd = a.aero.c_d_0 + a.aero.c_d_alpha * al + a.aero.c_d_delta_e * delta_e;
+        let thrust = a.mass * a.gravity * al.sin() - qs * (-al.cos() * cd + al.sin() * cl);
         let delta_t = a
             .throttle_for(thrust, va)
             .filter(|dt| *dt <= 1.0)
@@ -985,9 +989,10 @@ mod tests {
         let t = 5.0;
         let r = rotation(0.0, theta, 0.4);
         let v0 = r * Vector3::new(u0, 0.0, w0);
-        let pos =
-            Vector3::new(0.0, 0.0, -100.0) + v0 * t + Vector3::new(0.0, 0.0, 0.5 * a.g * t * t);
-        let vel = v0 + Vector3::new(0.0, 0.0, a.g * t);
+        let pos = Vector3::new(0.0, 0.0, -100.0)
+            + v0 * t
+            + Vector3::new(0.0, 0.0, 0.5 * a.gravity * t * t);
+        let vel = v0 + Vector3::new(0.0, 0.0, a.gravity * t);
         let vb = r.transpose() * vel;
         for i in 0..3 {
             assert!(close(x[i], pos[i], 1e-9), "pos {i}");
@@ -1001,7 +1006,7 @@ mod tests {
     fn extra_force_is_ned() {
         let mut a = Aircraft::aerosonde();
         a.rho = 0.0;
-        a.g = 0.0;
+        a.gravity = 0.0;
         let plant = FullPlant::new(a);
         let x = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.5, -0.3, 1.0, 0.0, 0.0, 0.0];
         let f = [13.5, -27.0, 6.75];
@@ -1100,51 +1105,51 @@ mod folded_tests {
         let (va, al, be) = air_data_of(vrel.x, vrel.y, vrel.z);
         let (p, q, rr) = (x[9], x[10], x[11]);
         let (qc, pb, rb) = (
-            a.c / (2.0 * va) * q,
-            a.b / (2.0 * va) * p,
-            a.b / (2.0 * va) * rr,
+            a.chord / (2.0 * va) * q,
+            a.span / (2.0 * va) * p,
+            a.span / (2.0 * va) * rr,
         );
         let (de, da, dr) = (u.delta_e, u.delta_a, u.delta_r);
-        let cl = a.c_l0 + a.c_l_alpha * al + a.c_l_q * qc + a.c_l_delta_e * de;
-        let cd = a.c_d0 + a.c_d_alpha * al + a.c_d_q * qc + a.c_d_delta_e * de;
-        let cm = a.c_m0 + a.c_m_alpha * al + a.c_m_q * qc + a.c_m_delta_e * de;
+        let cl = a.aero.c_l_0 + a.aero.c_l_alpha * al + a.aero.c_l_q * qc + a.aero.c_l_delta_e * de;
+        let cd = a.aero.c_d_0 + a.aero.c_d_alpha * al + a.aero.c_d_q * qc + a.aero.c_d_delta_e * de;
+        let cm = a.aero.c_m_0 + a.aero.c_m_alpha * al + a.aero.c_m_q * qc + a.aero.c_m_delta_e * de;
         let lat = |c: [f64; 6]| c[0] + c[1] * be + c[2] * pb + c[3] * rb + c[4] * da + c[5] * dr;
         let cy = lat([
-            a.c_y0,
-            a.c_y_beta,
-            a.c_y_p,
-            a.c_y_r,
-            a.c_y_delta_a,
-            a.c_y_delta_r,
+            a.aero.c_y_0,
+            a.aero.c_y_beta,
+            a.aero.c_y_p,
+            a.aero.c_y_r,
+            a.aero.c_y_delta_a,
+            a.aero.c_y_delta_r,
         ]);
         let cell = lat([
-            a.c_ell0,
-            a.c_ell_beta,
-            a.c_ell_p,
-            a.c_ell_r,
-            a.c_ell_delta_a,
-            a.c_ell_delta_r,
+            a.aero.c_ell_0,
+            a.aero.c_ell_beta,
+            a.aero.c_ell_p,
+            a.aero.c_ell_r,
+            a.aero.c_ell_delta_a,
+            a.aero.c_ell_delta_r,
         ]);
         let cn = lat([
-            a.c_n0,
-            a.c_n_beta,
-            a.c_n_p,
-            a.c_n_r,
-            a.c_n_delta_a,
-            a.c_n_delta_r,
+            a.aero.c_n_0,
+            a.aero.c_n_beta,
+            a.aero.c_n_p,
+            a.aero.c_n_r,
+            a.aero.c_n_delta_a,
+            a.aero.c_n_delta_r,
         ]);
-        let qs = 0.5 * a.rho * va * va * a.s;
+        let qs = 0.5 * a.rho * va * va * a.wing_area;
         let (sa, ca) = al.sin_cos();
         let (st, ct) = x[7].sin_cos();
         let (sf, cf) = x[6].sin_cos();
-        let mg = a.mass * a.g;
+        let mg = a.mass * a.gravity;
         let fe = r.transpose() * Vector3::from(*f_ned);
         let fx = -mg * st + qs * (-ca * cd + sa * cl) + a.thrust(u.delta_t, va) + fe.x;
         let fy = mg * ct * sf + qs * cy + fe.y;
         let fz = mg * ct * cf + qs * (-sa * cd - ca * cl) + fe.z;
         let kt = a.k_tp * a.k_omega * u.delta_t;
-        let l = qs * a.b * cell - kt * a.k_omega * u.delta_t;
-        let (ma, n) = (qs * a.c * cm, qs * a.b * cn);
+        let l = qs * a.span * cell - kt * a.k_omega * u.delta_t;
+        let (ma, n) = (qs * a.chord * cm, qs * a.span * cn);
         let pos = r * vb;
         let m = a.mass;
         [
@@ -1167,15 +1172,15 @@ mod folded_tests {
     /// k_Tp… made non-zero) so a folding slip in any term shows.
     fn busy() -> Aircraft {
         let mut a = Aircraft::aerosonde();
-        a.c_l_q = 7.95;
-        a.c_d_q = 0.4;
-        a.c_d_delta_e = 0.05;
-        a.c_y0 = 0.01;
-        a.c_y_p = 0.07;
-        a.c_y_r = 0.11;
-        a.c_y_delta_a = 0.02;
-        a.c_ell0 = 0.003;
-        a.c_n0 = -0.002;
+        a.aero.c_l_q = 7.95;
+        a.aero.c_d_q = 0.4;
+        a.aero.c_d_delta_e = 0.05;
+        a.aero.c_y_0 = 0.01;
+        a.aero.c_y_p = 0.07;
+        a.aero.c_y_r = 0.11;
+        a.aero.c_y_delta_a = 0.02;
+        a.aero.c_ell_0 = 0.003;
+        a.aero.c_n_0 = -0.002;
         a.k_tp = 1e-4;
         a.k_omega = 30.0;
         a

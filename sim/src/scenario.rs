@@ -2,7 +2,7 @@
 use std::fmt;
 use std::sync::Arc;
 
-use fsmc_runtime::{Command, Controller, Reference, State};
+use fsmc_runtime::{Command, Controller, Limits, Reference, State};
 use nalgebra::Vector3;
 
 use crate::disturbance::Disturbance;
@@ -286,81 +286,6 @@ fn trim_state(a: &Aircraft, position: [f64; 3], psi: f64) -> Result<[f64; 12], S
     Ok(FullPlant::new(*a).trim(20.0)?.state_at(position, psi))
 }
 
-/// Actuator limits of the controller's spec (Table 4.2 for the thesis).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ActuatorLimits {
-    pub thrust_min: f64,
-    pub thrust_max: f64,
-    pub aileron_min: f64,
-    pub aileron_max: f64,
-    pub elevator_min: f64,
-    pub elevator_max: f64,
-    pub rudder_min: f64,
-    pub rudder_max: f64,
-}
-
-impl ActuatorLimits {
-    /// Table 4.2: 0 ≤ U1 ≤ 270 N, |δa|, |δe|, |δr| ≤ 0.92 rad.
-    pub const fn thesis() -> ActuatorLimits {
-        ActuatorLimits {
-            thrust_min: 0.0,
-            thrust_max: 270.0,
-            aileron_min: -0.92,
-            aileron_max: 0.92,
-            elevator_min: -0.92,
-            elevator_max: 0.92,
-            rudder_min: -0.92,
-            rudder_max: 0.92,
-        }
-    }
-
-    /// `[min, max]` of each actuator in [`Actuator::ALL`] order.
-    pub fn ranges(&self) -> [[f64; 2]; 4] {
-        [
-            [self.thrust_min, self.thrust_max],
-            [self.aileron_min, self.aileron_max],
-            [self.elevator_min, self.elevator_max],
-            [self.rudder_min, self.rudder_max],
-        ]
-    }
-}
-
-/// The four actuators of the metrics, in this order everywhere.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Actuator {
-    Thrust,
-    Aileron,
-    Elevator,
-    Rudder,
-}
-
-impl Actuator {
-    pub const ALL: [Actuator; 4] = [
-        Actuator::Thrust,
-        Actuator::Aileron,
-        Actuator::Elevator,
-        Actuator::Rudder,
-    ];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Actuator::Thrust => "thrust",
-            Actuator::Aileron => "delta_a",
-            Actuator::Elevator => "delta_e",
-            Actuator::Rudder => "delta_r",
-        }
-    }
-
-    pub fn of(self, c: &Command) -> f64 {
-        match self {
-            Actuator::Thrust => c.thrust,
-            Actuator::Aileron => c.delta_a,
-            Actuator::Elevator => c.delta_e,
-            Actuator::Rudder => c.delta_r,
-        }
-    }
-}
-
 /// Slack before a command counts as beyond a limit (relative to the limit).
 pub const LIMIT_EPS: f64 = 1e-9;
 
@@ -414,7 +339,7 @@ pub struct Flight {
     pub dt: f64,
     /// Scheduled duration [s] (the samples stop earlier if diverged).
     pub duration: f64,
-    pub limits: ActuatorLimits,
+    pub limits: Limits,
     pub step: Option<StepChange>,
     pub samples: Vec<Sample>,
     pub defects: Defects,
@@ -451,11 +376,7 @@ pub const MIN_ALTITUDE: f64 = -100.0;
 pub const MAX_SPEED: f64 = 500.0;
 
 /// Flies `controller` (reset first) on `scenario`; see [`fly_with_progress`].
-pub fn fly(
-    controller: &mut dyn Controller,
-    scenario: &Scenario,
-    limits: &ActuatorLimits,
-) -> Flight {
+pub fn fly(controller: &mut dyn Controller, scenario: &Scenario, limits: &Limits) -> Flight {
     fly_with_progress(controller, scenario, limits, None)
 }
 
@@ -472,7 +393,7 @@ pub fn fly(
 pub fn fly_with_progress(
     controller: &mut dyn Controller,
     scenario: &Scenario,
-    limits: &ActuatorLimits,
+    limits: &Limits,
     mut progress: Option<&mut dyn FnMut(&Progress)>,
 ) -> Flight {
     let dt = scenario.dt;
@@ -601,7 +522,7 @@ mod tests {
     fn trim_flies_the_first_seconds_of_step() {
         let sc = Scenario::step(Aircraft::aerosonde(), PlantKind::Full).unwrap();
         let mut c = Hold(trim_command(), 0);
-        let f = fly(&mut c, &sc, &ActuatorLimits::thesis());
+        let f = fly(&mut c, &sc, &Limits::thesis());
         assert!(
             f.completed() && f.defects.is_clean(),
             "{:?} {:?}",
@@ -628,8 +549,8 @@ mod tests {
         let sc = Scenario::step(Aircraft::aerosonde(), PlantKind::Full).unwrap();
         let mut cmd = trim_command();
         cmd.delta_a = 0.93;
-        let mut limits = ActuatorLimits::thesis();
-        limits.elevator_max = 0.92;
+        let mut limits = Limits::thesis();
+        limits.elevator.max = 0.92;
         let f = fly(&mut Hold(cmd, 0), &sc, &limits);
         assert_eq!(f.defects.first_limit_violation, Some((0.0, "delta_a")));
         assert!(f.defects.limit_violations > 0);
@@ -642,18 +563,14 @@ mod tests {
         let sc = Scenario::step(Aircraft::aerosonde(), PlantKind::Full).unwrap();
         let mut cmd = trim_command();
         cmd.delta_e = f64::NAN;
-        let f = fly(&mut Hold(cmd, 0), &sc, &ActuatorLimits::thesis());
+        let f = fly(&mut Hold(cmd, 0), &sc, &Limits::thesis());
         assert_eq!(f.defects.non_finite, 1);
         assert_eq!(f.samples.len(), 1);
         assert!(!f.completed());
         // Zero thrust on the design plant: free fall until the reference is 1 km away… or
         // the ground is far below: either way early.
         let sc = Scenario::step(Aircraft::aerosonde(), PlantKind::Design).unwrap();
-        let f = fly(
-            &mut Hold(Command::default(), 0),
-            &sc,
-            &ActuatorLimits::thesis(),
-        );
+        let f = fly(&mut Hold(Command::default(), 0), &sc, &Limits::thesis());
         let d = f.diverged.clone().unwrap();
         assert!(d.reason.contains("altitude"), "{d:?}");
         assert!(d.time < 5.0 && f.samples.len() < 5_000);
@@ -669,18 +586,13 @@ mod tests {
         sc.duration = 3.0;
         let g = crate::design::DesignGains::at(&a, 20.0);
         let cmd = Command {
-            thrust: a.mass * a.g,
+            thrust: a.mass * a.gravity,
             delta_e: -g.g_theta2 * sc.initial[7] / g.g_theta3,
             ..Default::default()
         };
         let mut ticks = Vec::new();
         let mut hook = |p: &Progress| ticks.push(p.t);
-        let f = fly_with_progress(
-            &mut Hold(cmd, 0),
-            &sc,
-            &ActuatorLimits::thesis(),
-            Some(&mut hook),
-        );
+        let f = fly_with_progress(&mut Hold(cmd, 0), &sc, &Limits::thesis(), Some(&mut hook));
         assert_eq!(ticks, vec![1.0, 2.0, 3.0]);
         let last = f.samples.last().unwrap();
         assert!(last.x[..3].iter().all(|v| v.abs() < 1e-9), "{:?}", last.x);
@@ -696,11 +608,11 @@ mod tests {
         sc.initial[7] = std::f64::consts::FRAC_PI_2;
         let g = crate::design::DesignGains::at(&a, 20.0);
         let cmd = Command {
-            thrust: a.mass * a.g,
+            thrust: a.mass * a.gravity,
             delta_e: -g.g_theta2 * sc.initial[7] / g.g_theta3,
             ..Default::default()
         };
-        let f = fly(&mut Hold(cmd, 0), &sc, &ActuatorLimits::thesis());
+        let f = fly(&mut Hold(cmd, 0), &sc, &Limits::thesis());
         let acc = Disturbance::new(7).levels()[0];
         let last = f.samples.last().unwrap();
         // Half a second of constant acceleration from rest: v = a t, p = a t²/2.

@@ -2,8 +2,9 @@
 //! reproduces `fly`, tnl's touchdown is reported, and a realistic draw flies
 //! to a verdict.
 use fsmc_codegen::Interpreted;
+use fsmc_runtime::Limits;
 use fsmc_sim::env::*;
-use fsmc_sim::scenario::{fly, ActuatorLimits, PlantKind, Scenario};
+use fsmc_sim::scenario::{fly, PlantKind, Scenario};
 use fsmc_sim::Aircraft;
 
 fn controller(stem: &str) -> Interpreted {
@@ -21,7 +22,7 @@ fn controller(stem: &str) -> Interpreted {
 #[test]
 fn fsmc_tnl_ideal_and_touchdown() {
     let a = Aircraft::aerosonde();
-    let lim = ActuatorLimits::thesis();
+    let lim = Limits::thesis();
     let sc = Scenario::tnl(a, PlantKind::Full);
     let mut c = controller("aerosonde_fsmc");
     let old = fly(&mut c, &sc, &lim);
@@ -68,7 +69,7 @@ fn fsmc_tnl_ideal_and_touchdown() {
 #[test]
 fn realistic_draw_flies_to_a_verdict() {
     let a = Aircraft::aerosonde();
-    let lim = ActuatorLimits::thesis();
+    let lim = Limits::thesis();
     let env = Environment::realistic();
     let sc = Scenario::tnl(a, PlantKind::Full);
     let d = Draw::new(&env, &a, &sc, 1, 0);

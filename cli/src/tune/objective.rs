@@ -23,12 +23,13 @@ use std::path::{Path, PathBuf};
 
 use fsmc_codegen::Interpreted;
 use fsmc_dsl::{model::Model, FsLoader};
+use fsmc_runtime::Limits;
 use fsmc_sim::{
     metrics::Metrics,
-    scenario::{fly, ActuatorLimits, Scenario},
+    scenario::{fly, Scenario},
 };
 
-use crate::sim::{aircraft_of, limits_of, scenario_of, FlightOptions, PlantArg};
+use crate::sim::{aircraft_of, scenario_of, FlightOptions, PlantArg};
 
 /// Cost of a candidate the checker rejects.
 pub const INVALID: f64 = 1.0e6;
@@ -115,7 +116,7 @@ impl Objective {
 
     /// [`evaluate`](Self::evaluate) of a checked model.
     pub fn evaluate_model(&self, model: &Model) -> Evaluation {
-        let limits = limits_of(model);
+        let limits = model.limits;
         // Lowered once; each scenario flies a fresh copy (`fly` resets it).
         let controller = match Interpreted::new(model) {
             Ok(c) => c,
@@ -221,7 +222,7 @@ impl Objective {
         &self,
         controller: &mut Interpreted,
         scenario: &Scenario,
-        limits: &ActuatorLimits,
+        limits: &Limits,
     ) -> ScenarioScore {
         let flight = fly(controller, scenario, limits);
         let m = Metrics::of(&flight);

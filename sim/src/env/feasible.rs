@@ -28,7 +28,8 @@
 //! joins step the acceleration), so a draw is **infeasible** only when the
 //! unflyable samples last `sustain` seconds in a row (default 3 s).
 use crate::plant::Aircraft;
-use crate::scenario::{ActuatorLimits, Scenario};
+use crate::scenario::Scenario;
+use fsmc_runtime::Limits;
 
 /// The test's parameters.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -66,7 +67,7 @@ fn sample_unflyable(
     a: &Aircraft,
     v_air: [f64; 3],
     acc: [f64; 3],
-    limits: &ActuatorLimits,
+    limits: &Limits,
     alpha: [f64; 2],
 ) -> Option<String> {
     let va = (v_air[0] * v_air[0] + v_air[1] * v_air[1] + v_air[2] * v_air[2]).sqrt();
@@ -74,7 +75,11 @@ fn sample_unflyable(
         return Some(format!("airspeed {va:.1} m/s"));
     }
     let vh = v_air.map(|c| c / va);
-    let f = [a.mass * acc[0], a.mass * acc[1], a.mass * (acc[2] - a.g)];
+    let f = [
+        a.mass * acc[0],
+        a.mass * acc[1],
+        a.mass * (acc[2] - a.gravity),
+    ];
     let f_par = f[0] * vh[0] + f[1] * vh[1] + f[2] * vh[2];
     let f_perp = {
         let p = [
@@ -84,18 +89,18 @@ fn sample_unflyable(
         ];
         (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt()
     };
-    let qs = 0.5 * a.rho * va * va * a.s;
-    let t_max = limits.thrust_max.min(a.thrust(1.0, va));
-    let t_min = limits.thrust_min.max(a.thrust(0.0, va));
+    let qs = 0.5 * a.rho * va * va * a.wing_area;
+    let t_max = limits.thrust.max.min(a.thrust(1.0, va));
+    let t_min = limits.thrust.min.max(a.thrust(0.0, va));
     let steps = ((alpha[1] - alpha[0]) / 0.1f64.to_radians())
         .ceil()
         .max(1.0) as usize;
     let (mut n_lo, mut n_hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for i in 0..=steps {
         let al = alpha[0] + (alpha[1] - alpha[0]) * i as f64 / steps as f64;
-        let de = -(a.c_m0 + a.c_m_alpha * al) / a.c_m_delta_e;
-        let cl = a.c_l0 + a.c_l_alpha * al + a.c_l_delta_e * de;
-        let cd = a.c_d0 + a.c_d_alpha * al + a.c_d_delta_e * de;
+        let de = -(a.aero.c_m_0 + a.aero.c_m_alpha * al) / a.aero.c_m_delta_e;
+        let cl = a.aero.c_l_0 + a.aero.c_l_alpha * al + a.aero.c_l_delta_e * de;
+        let cd = a.aero.c_d_0 + a.aero.c_d_alpha * al + a.aero.c_d_delta_e * de;
         let t = (f_par + qs * cd) / al.cos();
         if t < t_min || t > t_max {
             continue;
@@ -134,7 +139,7 @@ pub fn check(
     scenario: &Scenario,
     truth: &Aircraft,
     wind_ned: [f64; 3],
-    limits: &ActuatorLimits,
+    limits: &Limits,
     test: &Feasibility,
 ) -> Result<(), Infeasible> {
     if scenario.plant != crate::scenario::PlantKind::Full {
@@ -169,7 +174,7 @@ pub fn longest_unflyable(
     scenario: &Scenario,
     truth: &Aircraft,
     wind_ned: [f64; 3],
-    limits: &ActuatorLimits,
+    limits: &Limits,
     test: &Feasibility,
 ) -> f64 {
     let mut t = *test;
@@ -198,7 +203,7 @@ mod tests {
     #[test]
     fn nominal_scenarios_are_feasible_and_a_tailwind_is_not() {
         let a = Aircraft::aerosonde();
-        let lim = ActuatorLimits::thesis();
+        let lim = Limits::thesis();
         let test = Feasibility::aerosonde();
         let tnl = Scenario::tnl(a, PlantKind::Full);
         let hw = Scenario::helix_wide(a).unwrap();

@@ -13,9 +13,8 @@ use super::turbulence::DrydenState;
 use super::{check_plant, Draw, EnvError, Environment};
 use crate::design::{DesignInputs, DesignPlant};
 use crate::plant::{rotation, FullPlant, Inputs};
-use crate::scenario::{
-    absurd, note_non_finite, within, Actuator, ActuatorLimits, Defects, PlantKind, Sample, Scenario,
-};
+use crate::scenario::{absurd, note_non_finite, within, Defects, PlantKind, Sample, Scenario};
+use fsmc_runtime::{Actuator, Limits};
 
 /// One 1 kHz step as the observer sees it (e.g. for a 100 Hz trace).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -158,7 +157,7 @@ fn initial_state(scenario: &Scenario, draw: &Draw, wind: [f64; 3]) -> Result<[f6
 pub fn fly_in(
     controller: &mut dyn Controller,
     scenario: &Scenario,
-    limits: &ActuatorLimits,
+    limits: &Limits,
     env: &Environment,
     draw: &Draw,
     observer: Option<&mut dyn FnMut(&EnvSample)>,
@@ -172,7 +171,7 @@ pub fn fly_in(
 pub(crate) fn fly_held(
     controller: &mut dyn Controller,
     scenario: &Scenario,
-    limits: &ActuatorLimits,
+    limits: &Limits,
     env: &Environment,
     draw: &Draw,
     hold: usize,
@@ -230,7 +229,6 @@ pub(crate) fn fly_held(
     let n = scenario.steps();
     let on_grid = (dt - 0.001).abs() < 1e-15;
     let mass = draw.truth.mass;
-    let ranges = limits.ranges();
     let air = env.has_air();
     let mut measured = State::default();
     let mut applied = Command::default();
@@ -286,9 +284,9 @@ pub(crate) fn fly_held(
             ];
             let mut bad = Actuator::ALL
                 .iter()
-                .zip(values.iter().zip(&ranges))
-                .find(|(_, (v, r))| !within(**v, r[0], r[1]))
-                .map(|(a, _)| a.name());
+                .zip(&values)
+                .find(|(a, v)| !within(**v, limits.of(**a).min, limits.of(**a).max))
+                .map(|(a, _)| a.field());
             if scenario.plant == PlantKind::Full
                 && bad.is_none()
                 && !within(applied.delta_t, 0.0, 1.0)

@@ -94,36 +94,36 @@ pub const AERO_NAMES: [&str; 30] = [
 /// The aerodynamic coefficients of `a`, mutably, in [`AERO_NAMES`] order.
 pub fn aero_mut(a: &mut Aircraft) -> [&mut f64; 30] {
     [
-        &mut a.c_l0,
-        &mut a.c_l_alpha,
-        &mut a.c_l_q,
-        &mut a.c_l_delta_e,
-        &mut a.c_d0,
-        &mut a.c_d_alpha,
-        &mut a.c_d_q,
-        &mut a.c_d_delta_e,
-        &mut a.c_m0,
-        &mut a.c_m_alpha,
-        &mut a.c_m_q,
-        &mut a.c_m_delta_e,
-        &mut a.c_y0,
-        &mut a.c_y_beta,
-        &mut a.c_y_p,
-        &mut a.c_y_r,
-        &mut a.c_y_delta_a,
-        &mut a.c_y_delta_r,
-        &mut a.c_ell0,
-        &mut a.c_ell_beta,
-        &mut a.c_ell_p,
-        &mut a.c_ell_r,
-        &mut a.c_ell_delta_a,
-        &mut a.c_ell_delta_r,
-        &mut a.c_n0,
-        &mut a.c_n_beta,
-        &mut a.c_n_p,
-        &mut a.c_n_r,
-        &mut a.c_n_delta_a,
-        &mut a.c_n_delta_r,
+        &mut a.aero.c_l_0,
+        &mut a.aero.c_l_alpha,
+        &mut a.aero.c_l_q,
+        &mut a.aero.c_l_delta_e,
+        &mut a.aero.c_d_0,
+        &mut a.aero.c_d_alpha,
+        &mut a.aero.c_d_q,
+        &mut a.aero.c_d_delta_e,
+        &mut a.aero.c_m_0,
+        &mut a.aero.c_m_alpha,
+        &mut a.aero.c_m_q,
+        &mut a.aero.c_m_delta_e,
+        &mut a.aero.c_y_0,
+        &mut a.aero.c_y_beta,
+        &mut a.aero.c_y_p,
+        &mut a.aero.c_y_r,
+        &mut a.aero.c_y_delta_a,
+        &mut a.aero.c_y_delta_r,
+        &mut a.aero.c_ell_0,
+        &mut a.aero.c_ell_beta,
+        &mut a.aero.c_ell_p,
+        &mut a.aero.c_ell_r,
+        &mut a.aero.c_ell_delta_a,
+        &mut a.aero.c_ell_delta_r,
+        &mut a.aero.c_n_0,
+        &mut a.aero.c_n_beta,
+        &mut a.aero.c_n_p,
+        &mut a.aero.c_n_r,
+        &mut a.aero.c_n_delta_a,
+        &mut a.aero.c_n_delta_r,
     ]
 }
 
@@ -205,10 +205,10 @@ mod tests {
             assert!(f.inertia.iter().all(|k| (0.7..=1.3).contains(k)));
             assert!((a.mass - base.mass * f.mass).abs() < 1e-12);
             assert!(f.aero.iter().all(|k| (0.8..=1.2).contains(k)));
-            assert!((a.c_l_alpha / base.c_l_alpha - f.aero[1]).abs() < 1e-12);
+            assert!((a.aero.c_l_alpha / base.aero.c_l_alpha - f.aero[1]).abs() < 1e-12);
             // C_L_q is zero in the Aerosonde: an offset, no factor.
             assert_eq!(f.aero[2], 1.0);
-            assert!(a.c_l_q.abs() <= 0.01 && a.c_l_q == f.aero_offset[2]);
+            assert!(a.aero.c_l_q.abs() <= 0.01 && a.aero.c_l_q == f.aero_offset[2]);
         }
         let (a, _) = perturb(&base, &Perturbation::NONE, &mut rng);
         assert_eq!(a, base);

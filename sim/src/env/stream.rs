@@ -16,7 +16,8 @@ use std::collections::VecDeque;
 use fsmc_runtime::Command;
 
 use crate::metrics::{ActuatorMetrics, Metrics, SIGN_WINDOW, STEADY_WINDOW};
-use crate::scenario::{Actuator, ActuatorLimits, StepChange};
+use crate::scenario::StepChange;
+use fsmc_runtime::{Actuator, Limits};
 
 /// Running statistics of one actuator signal.
 #[derive(Clone, Debug)]
@@ -242,9 +243,9 @@ fn values(c: &Command) -> [f64; 4] {
 impl MetricsStream {
     /// For samples `dt` apart, a scenario's step (if any) and the
     /// controller's limits (the ranges of the chattering index).
-    pub fn new(dt: f64, step: Option<StepChange>, limits: &ActuatorLimits) -> MetricsStream {
+    pub fn new(dt: f64, step: Option<StepChange>, limits: &Limits) -> MetricsStream {
         let window = ((SIGN_WINDOW / dt).round() as usize).max(1);
-        let ranges = limits.ranges();
+        let ranges = Actuator::ALL.map(|a| [limits.of(a).min, limits.of(a).max]);
         let settle = step
             .map(|s| {
                 (0..3)

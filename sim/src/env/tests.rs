@@ -5,7 +5,8 @@ use fsmc_runtime::{Command, Controller, Reference, State};
 use super::*;
 use crate::metrics::Metrics;
 use crate::plant::{Aircraft, FullPlant};
-use crate::scenario::{fly, ActuatorLimits, Flight, PlantKind, Sample, Scenario};
+use crate::scenario::{fly, Flight, PlantKind, Sample, Scenario};
+use fsmc_runtime::Limits;
 
 /// A frozen copy of `scenario::fly_with_progress` before it became a call of
 /// `fly_in` (commit d56681d), verbatim: the yardstick of
@@ -14,7 +15,7 @@ mod baseline {
     use crate::design::{DesignInputs, DesignPlant};
     use crate::plant::{FullPlant, Inputs};
     use crate::scenario::*;
-    use fsmc_runtime::Controller;
+    use fsmc_runtime::{Actuator, Controller, Limits};
 
     #[allow(clippy::large_enum_variant)]
     enum Model {
@@ -29,7 +30,7 @@ mod baseline {
     pub fn fly(
         controller: &mut dyn Controller,
         scenario: &Scenario,
-        limits: &ActuatorLimits,
+        limits: &Limits,
         mut progress: Option<&mut dyn FnMut(&Progress)>,
     ) -> Flight {
         controller.reset();
@@ -44,7 +45,6 @@ mod baseline {
         let per_second = ((1.0 / dt).round() as usize).max(1);
         let on_grid = (dt - 0.001).abs() < 1e-15;
         let mass = scenario.aircraft.mass;
-        let ranges = limits.ranges();
         let mut flight = Flight {
             scenario: scenario.name.clone(),
             plant: scenario.plant,
@@ -80,9 +80,9 @@ mod baseline {
             } else {
                 let mut bad = Actuator::ALL
                     .iter()
-                    .zip(values.iter().zip(&ranges))
-                    .find(|(_, (v, r))| !within(**v, r[0], r[1]))
-                    .map(|(a, _)| a.name());
+                    .zip(&values)
+                    .find(|(a, v)| !within(**v, limits.of(**a).min, limits.of(**a).max))
+                    .map(|(a, _)| a.field());
                 if scenario.plant == PlantKind::Full
                     && bad.is_none()
                     && !within(command.delta_t, 0.0, 1.0)
@@ -251,7 +251,7 @@ fn short(mut s: Scenario, duration: f64) -> Scenario {
 #[test]
 fn ideal_reproduces_todays_fly_bit_for_bit() {
     let a = Aircraft::aerosonde();
-    let lim = ActuatorLimits::thesis();
+    let lim = Limits::thesis();
     let cases = [
         (
             "step",
@@ -305,7 +305,7 @@ fn ideal_reproduces_todays_fly_bit_for_bit() {
 #[test]
 fn streaming_metrics_equal_batch() {
     let a = Aircraft::aerosonde();
-    let lim = ActuatorLimits::thesis();
+    let lim = Limits::thesis();
     let sc = Scenario::step(a, PlantKind::Full).unwrap();
     let flight = fly(&mut Probe::new(), &sc, &lim);
     let batch = Metrics::of(&flight);
@@ -392,7 +392,7 @@ fn controller_rate_hold_and_delay() {
         let sum = fly_in(
             &mut c,
             &sc,
-            &ActuatorLimits::thesis(),
+            &Limits::thesis(),
             &env,
             &Draw::nominal(&a),
             Some(&mut obs),
@@ -416,7 +416,7 @@ fn controller_rate_hold_and_delay() {
     let e = fly_in(
         &mut Count(0),
         &sc,
-        &ActuatorLimits::thesis(),
+        &Limits::thesis(),
         &env,
         &Draw::nominal(&a),
         None,
@@ -442,7 +442,7 @@ fn realistic() -> Environment {
 #[test]
 fn deterministic_with_independent_streams() {
     let a = Aircraft::aerosonde();
-    let lim = ActuatorLimits::thesis();
+    let lim = Limits::thesis();
     let sc = short(Scenario::helix_wide(a).unwrap(), 3.0);
     let env = realistic();
     let d1 = Draw::new(&env, &a, &sc, 42, 3);
@@ -505,7 +505,7 @@ fn noise_reaches_the_controller_with_its_sigma() {
     fly_in(
         &mut Probe::new(),
         &sc,
-        &ActuatorLimits::thesis(),
+        &Limits::thesis(),
         &env,
         &d,
         Some(&mut obs),
@@ -544,7 +544,7 @@ fn rate_limit_never_exceeded_in_the_trace() {
     let sum = fly_in(
         &mut c,
         &sc,
-        &ActuatorLimits::thesis(),
+        &Limits::thesis(),
         &env,
         &Draw::nominal(&a),
         Some(&mut obs),
@@ -576,7 +576,7 @@ fn full_down_elevator_crashes() {
         fn reset(&mut self) {}
     }
     let a = Aircraft::aerosonde();
-    let lim = ActuatorLimits::thesis();
+    let lim = Limits::thesis();
     let trim = FullPlant::new(a).trim(20.0).unwrap();
     let dive = |de: f64| Command {
         thrust: trim.thrust,
@@ -651,7 +651,7 @@ fn full_down_elevator_crashes() {
 fn bad_environments_are_errors() {
     let a = Aircraft::aerosonde();
     let sc = short(Scenario::helix_wide(a).unwrap(), 0.1);
-    let lim = ActuatorLimits::thesis();
+    let lim = Limits::thesis();
     let fly_env = |env: &Environment, sc: &Scenario| {
         fly_in(&mut Probe::new(), sc, &lim, env, &Draw::nominal(&a), None)
     };
@@ -720,7 +720,7 @@ fn infeasible_draw_is_not_flown() {
     };
     let d = Draw::new(&env, &a, &sc, 1, 0);
     let mut c = Probe::new();
-    let s = fly_in(&mut c, &sc, &ActuatorLimits::thesis(), &env, &d, None).unwrap();
+    let s = fly_in(&mut c, &sc, &Limits::thesis(), &env, &d, None).unwrap();
     let Outcome::Infeasible(why) = &s.outcome else {
         panic!("{:?}", s.outcome)
     };
@@ -754,7 +754,7 @@ fn perturbed_truth_starts_in_its_own_trim() {
     fly_in(
         &mut Probe::new(),
         &sc,
-        &ActuatorLimits::thesis(),
+        &Limits::thesis(),
         &env,
         &d,
         Some(&mut obs),
