@@ -3,8 +3,16 @@
 //! implication min, aggregation max; the centroid integral by a quadrature
 //! that is exact for this integrand (Simpson on every interval between a
 //! superset of its breakpoints, found independently of the kernel).
-use fsmc_codegen::fixture;
 use fsmc_runtime::fuzzy;
+
+/// The thesis's seven-term rule base (Table 4.1), from the shipped spec.
+fn seven() -> fsmc_dsl::model::RuleBase {
+    let path = fsmc_tests::repo_root().join("specs/aerosonde_fsmc.fsmc");
+    let model = fsmc_dsl::load_file(&path)
+        .expect("the shipped spec loads")
+        .model;
+    model.rule_bases[0].clone()
+}
 
 type Tri = [f64; 3];
 
@@ -127,7 +135,7 @@ fn grid(input: &[Tri], lo: f64, hi: f64, n: usize) -> Vec<f64> {
 /// (thirds written exactly), overlapping non-complementary terms, and a
 /// rule base whose rules map several inputs onto the same output term.
 fn cases() -> Vec<(Vec<Tri>, Vec<Tri>, f64, f64)> {
-    let seven = fixture::seven(fsmc_dsl::model::Defuzzifier::Centroid);
+    let seven = seven();
     let t7 = tris(&seven.input);
     let uneven: Vec<Tri> = vec![
         [-2.0, -1.0, -1.0 / 3.0],
@@ -175,7 +183,7 @@ fn centroid_matches_the_definition() {
 fn centroid_agrees_with_a_dense_sampled_integral() {
     // Independent of any breakpoint logic: midpoint rule with 2·10⁶ cells
     // (error O(h²) at the kinks, so only ~1e-9 is meaningful here).
-    let seven = fixture::seven(fsmc_dsl::model::Defuzzifier::Centroid);
+    let seven = seven();
     let t = tris(&seven.input);
     for &x in &[-1.0, -0.8, -0.5, -0.1, 0.0, 0.123, 0.5, 0.9, 1.0] {
         let strengths: Vec<f64> = t.iter().map(|tr| mu(x, tr)).collect();
@@ -210,7 +218,7 @@ fn center_of_average_matches_the_definition() {
 
 #[test]
 fn piecewise_table_matches_center_of_average_on_complementary_partitions() {
-    let seven = fixture::seven(fsmc_dsl::model::Defuzzifier::CenterOfAverage);
+    let seven = seven();
     let t = tris(&seven.input);
     assert!(fsmc_codegen::lower::complementary(&t, -1.0, 1.0));
     // Non-identity consequents (a monotone odd map), still complementary input.
@@ -229,7 +237,7 @@ fn piecewise_table_matches_center_of_average_on_complementary_partitions() {
 #[test]
 fn evenly_spaced_identity_center_of_average_is_exactly_the_clamp() {
     // The path the lowering takes for the thesis rule base: the exact table.
-    let seven = fixture::seven(fsmc_dsl::model::Defuzzifier::CenterOfAverage);
+    let seven = seven();
     let t = tris(&seven.input);
     let knots: Vec<f64> = t.iter().map(|x| x[1]).collect();
     let slopes: Vec<f64> = (0..6)

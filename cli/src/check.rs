@@ -137,7 +137,7 @@ pub fn plant_summary(path: &str, p: &Plant) -> String {
     );
     for ch in Channel::ALL {
         let (g0, g1) = (p.input_gain(ch, va0), p.input_gain(ch, va1));
-        let unit = if (ch as usize) < 3 { "1/kg" } else { "1/s²" };
+        let unit = if ch.is_position() { "1/kg" } else { "1/s²" };
         let sign = if g0 > 0.0 { "k > 0" } else { "k < 0" };
         let _ = writeln!(
             s,
@@ -149,7 +149,7 @@ pub fn plant_summary(path: &str, p: &Plant) -> String {
 }
 
 fn law(l: &SwitchingLaw, ch: Channel) -> String {
-    let rate = if (ch as usize) < 3 { "m/s" } else { "rad/s" };
+    let rate = if ch.is_position() { "m/s" } else { "rad/s" };
     match l {
         SwitchingLaw::Sign => "sign".to_string(),
         SwitchingLaw::Sat { width } => format!("sat(width {width} {rate})"),
@@ -214,7 +214,7 @@ pub fn summary(m: &Model) -> String {
     for ch in Channel::ALL {
         let surf = m.surface(ch);
         let (g0, g1) = (p.input_gain(ch, va0), p.input_gain(ch, va1));
-        let (unit, gain_unit) = if (ch as usize) < 3 {
+        let (unit, gain_unit) = if ch.is_position() {
             ("1/kg", "N")
         } else {
             ("1/s²", "rad")

@@ -719,3 +719,20 @@ pub fn run_compare(args: CompareArgs) -> ExitCode {
     }
     finish(&runs, true)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Table 3.2 is typed in the plant file and, for the simulator that must
+    /// not read the controller's files, in `Aircraft::aerosonde()`: the two
+    /// agree to the bit, through the one bridge.
+    #[test]
+    fn shipped_plant_file_is_the_simulators_aerosonde() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../specs/aerosonde_plant.fsmc");
+        let plant = fsmc_dsl::load_plant_file(&path)
+            .unwrap_or_else(|r| panic!("{}", r.render(false)))
+            .plant;
+        assert_eq!(aircraft_of(&plant), Aircraft::aerosonde());
+    }
+}

@@ -14,8 +14,8 @@ use std::path::{Path, PathBuf};
 pub mod builder;
 pub mod closed_form;
 pub mod emit;
-#[doc(hidden)]
-pub mod fixture;
+#[cfg(test)]
+mod fixture;
 pub mod interp;
 pub mod ir;
 pub mod lower;

@@ -5,6 +5,8 @@
 //! weighted mean of such values, and the sweep itself rounds at that scale) —
 //! or the sweep's own resolution where a random input edge is so narrow that
 //! the sweep is coarser than that (`reference_resolution`).
+mod common;
+
 use fsmc_codegen::closed_form::{build, output_scale, reference, reference_resolution, Defuzz};
 use fsmc_runtime::fuzzy::closed_form;
 use proptest::prelude::*;
@@ -118,14 +120,19 @@ proptest! {
 /// no centroid sweep is left in the step.
 #[test]
 fn centroid_rule_base_lowers_to_its_closed_form() {
-    use fsmc_codegen::fixture;
     use fsmc_codegen::ir::{Fuzzy, Op};
-    use fsmc_dsl::model::{Allocation, Defuzzifier, SwitchingLaw};
-    let law = SwitchingLaw::Fuzzy {
-        rule_base: fixture::seven(Defuzzifier::Centroid),
-        scale: 1.0,
-    };
-    let m = fixture::variant(Allocation::Thesis, false, law);
+    use fsmc_dsl::model::{Allocation, Defuzzifier, RollReference, SwitchingLaw};
+    let mut m = common::aerosonde_fsmc();
+    let mut rule_base = m.rule_bases[0].clone();
+    rule_base.defuzzifier = Defuzzifier::Centroid;
+    m.options.allocation = Allocation::Thesis;
+    m.options.roll_reference = RollReference::Trajectory;
+    for s in &mut m.surfaces {
+        s.law = SwitchingLaw::Fuzzy {
+            rule_base: rule_base.clone(),
+            scale: 1.0,
+        };
+    }
     let p = fsmc_codegen::lower(&m).expect("lowers");
     let closed = p
         .insts

@@ -1,11 +1,13 @@
 //! The emitted file is valid Rust with the parts a reviewer expects: the
 //! `@generated` header with the options, one controller struct with `new`,
 //! `reset` and `step`, the `Controller` impl, and no leftover comment markers.
-use fsmc_codegen::{emit, fixture, lower};
+mod common;
+
+use fsmc_codegen::{emit, lower};
 
 #[test]
 fn emitted_file_parses_and_has_its_parts() {
-    let p = lower(&fixture::aerosonde_fsmc()).unwrap();
+    let p = lower(&common::aerosonde_fsmc()).unwrap();
     let f = emit::file(&p, &emit::Header::new(&p, "fixture"));
     assert!(!f.contains("__fsmc_comment"), "a comment marker survived");
     assert!(f.contains("@generated"), "no @generated header");

@@ -1,4 +1,6 @@
-use fsmc_codegen::{fixture, Interpreted};
+mod common;
+
+use fsmc_codegen::Interpreted;
 use fsmc_runtime::{Controller, Reference, State};
 
 fn trim20() -> State {
@@ -21,7 +23,7 @@ fn trim20() -> State {
 /// docs/model.md by `tests/law_reference.rs`).
 #[test]
 fn trim_gives_sane_command() {
-    let model = fixture::aerosonde_fsmc();
+    let model = common::aerosonde_fsmc();
     let mut c = Interpreted::new(&model).unwrap();
     let x = trim20();
     let r = Reference {
@@ -65,15 +67,15 @@ fn overflowing_constants_are_refused() {
         Ok(_) => panic!("lowered a model whose constants overflow"),
         Err(e) => e.to_string(),
     };
-    let mut m = fixture::aerosonde_fsmc();
+    let mut m = common::aerosonde_fsmc();
     m.options.reference_derivatives =
         fsmc_dsl::model::ReferenceDerivatives::Filter { omega: 1e300 };
     let e = refused(&m);
     assert!(e.contains("OMEGA_SQ") && e.contains("is not finite"), "{e}");
-    let mut m = fixture::aerosonde_fsmc();
+    let mut m = common::aerosonde_fsmc();
     m.plant.aero.c_ell_delta_a = 1e-320; // g_φ2 > 0 but 1/g_φ2 overflows
     m.plant.aero.c_n_delta_a = 0.0;
     let e = refused(&m);
     assert!(e.contains("INV_G_PHI2"), "{e}");
-    assert!(fsmc_codegen::lower(&fixture::aerosonde_fsmc()).is_ok());
+    assert!(fsmc_codegen::lower(&common::aerosonde_fsmc()).is_ok());
 }

@@ -1,9 +1,8 @@
-//! `derived.rs` against independently computed reference values (copied
-//! here), relative tolerance 1e-9; and the shipped plant file against
-//! Table 3.2 built by hand.
+//! `derived.rs` on the shipped plant file against independently computed
+//! reference values (copied here), relative tolerance 1e-9.
 use std::path::Path;
 
-use fsmc_dsl::model::{Aero, Envelope, Interval, Plant};
+use fsmc_dsl::model::Plant;
 use fsmc_runtime::Channel;
 
 const GAMMAS: [(&str, f64); 9] = [
@@ -71,61 +70,14 @@ const GAINS: [(f64, [f64; 7]); 3] = [
     ),
 ];
 
-/// Thesis Table 3.2, g = 9.81, built without the DSL.
+/// The shipped Aerosonde plant file (thesis Table 3.2, g = 9.81): the one
+/// place the table is typed. That it is the simulator's own aircraft is checked
+/// by the CLI (`aircraft_of`); here its derived values against the reference.
 fn table_3_2() -> Plant {
-    Plant {
-        name: "aerosonde".into(),
-        mass: 13.5,
-        gravity: 9.81,
-        jx: 0.8244,
-        jy: 1.135,
-        jz: 1.759,
-        jxz: 0.1204,
-        wing_area: 0.55,
-        span: 2.8956,
-        chord: 0.18994,
-        rho: 1.2682,
-        s_prop: 0.2027,
-        c_prop: 1.0,
-        k_motor: 80.0,
-        k_tp: 0.0,
-        k_omega: 0.0,
-        aero: Aero {
-            c_l_0: 0.28,
-            c_l_alpha: 3.45,
-            c_l_q: 0.0,
-            c_l_delta_e: -0.36,
-            c_d_0: 0.03,
-            c_d_alpha: 0.30,
-            c_d_q: 0.0,
-            c_d_delta_e: 0.0,
-            c_m_0: -0.02338,
-            c_m_alpha: -0.38,
-            c_m_q: -3.6,
-            c_m_delta_e: -0.5,
-            c_y_0: 0.0,
-            c_y_beta: -0.98,
-            c_y_p: 0.0,
-            c_y_r: 0.0,
-            c_y_delta_a: 0.0,
-            c_y_delta_r: -0.17,
-            c_ell_0: 0.0,
-            c_ell_beta: -0.12,
-            c_ell_p: -0.26,
-            c_ell_r: 0.14,
-            c_ell_delta_a: 0.08,
-            c_ell_delta_r: 0.105,
-            c_n_0: 0.0,
-            c_n_beta: 0.25,
-            c_n_p: 0.022,
-            c_n_r: -0.35,
-            c_n_delta_a: 0.06,
-            c_n_delta_r: -0.032,
-        },
-        envelope: Envelope {
-            airspeed: Interval::new(12.0, 30.0),
-            alpha: Interval::new(-10f64.to_radians(), 16f64.to_radians()),
-        },
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../specs/aerosonde_plant.fsmc");
+    match fsmc_dsl::load_plant_file(&path) {
+        Ok(p) => p.plant,
+        Err(r) => panic!("{}:\n{}", path.display(), r.render(false)),
     }
 }
 
@@ -195,17 +147,4 @@ fn design_gains_match_constants_json() {
         assert!(p.input_gain(Channel::Yaw, va) < 0.0);
         close("x input gain", p.input_gain(Channel::X, va), 1.0 / 13.5);
     }
-}
-
-#[test]
-fn shipped_plant_file_is_table_3_2() {
-    let spec = Path::new(env!("CARGO_MANIFEST_DIR")).join("../specs/aerosonde_fsmc.fsmc");
-    let model = fsmc_dsl::load_file(&spec).unwrap().model;
-    let mut want = table_3_2();
-    // deg → rad conversion in the file: the same product, so exact.
-    want.envelope.alpha = Interval::new(
-        -10.0 * std::f64::consts::PI / 180.0,
-        16.0 * std::f64::consts::PI / 180.0,
-    );
-    assert_eq!(model.plant, want);
 }

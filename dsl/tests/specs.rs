@@ -87,7 +87,7 @@ fn the_three_specs_differ_only_in_the_switching_law() {
         let mut m = load(name).model;
         for ch in Channel::ALL {
             let s = &mut m.surfaces[ch as usize];
-            let want = if (ch as usize) < 3 { &x_law } else { &att_law };
+            let want = if ch.is_position() { &x_law } else { &att_law };
             assert_eq!(&s.law, want, "{name} {ch:?}");
             s.law = f.surfaces[ch as usize].law.clone();
         }
