@@ -14,21 +14,68 @@ fn load(name: &str) -> fsmc_dsl::Loaded {
     }
 }
 
+/// Every shipped controller spec in `specs/` (files declaring a `controller`).
+fn shipped_controller_specs() -> Vec<String> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../specs");
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".fsmc") && !n.starts_with('.'))
+        .filter(|n| {
+            std::fs::read_to_string(dir.join(n))
+                .unwrap()
+                .lines()
+                .any(|l| l.trim_start().starts_with("controller "))
+        })
+        .collect();
+    names.sort();
+    names
+}
+
+/// Every shipped controller spec checks without a warning left over (those a
+/// spec keeps on purpose it allows by code), reads its plant file and hashes
+/// both; and each `allow Wnnn` is needed: without it the checker reports
+/// exactly that warning, so a checker that stopped warning fails here.
 #[test]
-fn shipped_specs_pass_every_check() {
-    for name in [
-        "aerosonde_fsmc.fsmc",
-        "aerosonde_smc.fsmc",
-        "aerosonde_smc_tanh.fsmc",
-    ] {
+fn shipped_specs_check_clean_and_every_allow_is_needed() {
+    let names = shipped_controller_specs();
+    assert!(names.len() >= 7, "{names:?}");
+    let mut allows = 0;
+    for name in &names {
         let l = load(name);
-        assert!(
-            !l.warnings.codes().iter().any(|c| c.starts_with('E')),
-            "{name}"
-        );
+        assert_eq!(l.warnings.codes(), Vec::<&str>::new(), "{name}");
         assert_eq!(l.model.source.files.len(), 2, "{name}: spec and plant file");
-        assert_eq!(l.model.source.hash.len(), 64);
+        let hash = &l.model.source.hash;
+        assert!(
+            hash.len() == 64 && hash.bytes().all(|b| b.is_ascii_hexdigit()),
+            "{name}: {hash}"
+        );
+        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../specs")
+            .join(name);
+        let text = std::fs::read_to_string(&path).unwrap();
+        for line in text
+            .lines()
+            .filter(|l| l.trim_start().starts_with("allow "))
+        {
+            let code = line.trim_start().trim_start_matches("allow ").trim();
+            let without = text.replacen(line, "", 1);
+            let l = fsmc_dsl::load_str(&path.to_string_lossy(), &without, &fsmc_dsl::FsLoader)
+                .unwrap_or_else(|r| panic!("{name} without `{line}`:\n{}", r.render(false)));
+            assert_eq!(
+                l.warnings.codes(),
+                [code],
+                "{name} without `{}`",
+                line.trim()
+            );
+            allows += 1;
+        }
     }
+    assert!(
+        allows >= 3,
+        "the FSMC specs allow W002: {allows} allows seen"
+    );
 }
 
 #[test]
