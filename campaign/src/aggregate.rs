@@ -50,7 +50,7 @@ impl Percentiles {
     }
 }
 
-/// One figure per actuator.
+/// One figure per actuator (JSON keys are [`fsmc_runtime::Actuator::name`]s).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct PerActuator {
     pub thrust: f64,
@@ -60,6 +60,17 @@ pub struct PerActuator {
 }
 
 impl PerActuator {
+    /// The figure of one actuator.
+    pub fn of(&self, a: fsmc_runtime::Actuator) -> f64 {
+        use fsmc_runtime::Actuator::*;
+        match a {
+            Thrust => self.thrust,
+            Aileron => self.aileron,
+            Elevator => self.elevator,
+            Rudder => self.rudder,
+        }
+    }
+
     fn from(v: [f64; 4]) -> PerActuator {
         PerActuator {
             thrust: v[0],

@@ -410,10 +410,7 @@ fn opt(v: Option<f64>, digits: usize) -> String {
 }
 
 fn per(v: Option<PerActuator>, i: usize, digits: usize) -> String {
-    opt(
-        v.map(|p| [p.thrust, p.aileron, p.elevator, p.rudder][i]),
-        digits,
-    )
+    opt(v.map(|p| p.of(Actuator::ALL[i])), digits)
 }
 
 fn reasons(m: &std::collections::BTreeMap<String, u64>) -> String {
