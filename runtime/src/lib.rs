@@ -368,3 +368,49 @@ impl<C: Controller + ?Sized> Controller for &mut C {
         (**self).reset()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Each actuator reads its own command field and its own limit, and the
+    /// names are the spec's (`limits { aileron … }`) and the command's
+    /// (`delta_a`, as in CSV columns and defect reports).
+    #[test]
+    fn actuators_read_their_own_field_and_limit() {
+        let c = Command {
+            thrust: 1.0,
+            delta_a: 2.0,
+            delta_e: 3.0,
+            delta_r: 4.0,
+            ..Command::default()
+        };
+        let l = Limits {
+            thrust: Interval::new(0.0, 10.0),
+            aileron: Interval::new(-1.0, 1.0),
+            elevator: Interval::new(-2.0, 2.0),
+            rudder: Interval::new(-3.0, 3.0),
+        };
+        assert_eq!(Actuator::ALL.map(|a| a.of(&c)), [1.0, 2.0, 3.0, 4.0]);
+        assert_eq!(Actuator::ALL.map(|a| l.of(a).max), [10.0, 1.0, 2.0, 3.0]);
+        assert_eq!(
+            Actuator::ALL.map(Actuator::name),
+            ["thrust", "aileron", "elevator", "rudder"]
+        );
+        assert_eq!(
+            Actuator::ALL.map(Actuator::field),
+            ["thrust", "delta_a", "delta_e", "delta_r"]
+        );
+        assert_eq!(
+            Actuator::ALL.map(Actuator::unit),
+            ["N", "rad", "rad", "rad"]
+        );
+        assert!(
+            Limits::thesis().rudder.contains(-0.92) && !Limits::thesis().thrust.contains(-1e-9)
+        );
+        assert_eq!(
+            Channel::ALL.map(Channel::is_position),
+            [true, true, true, false, false, false]
+        );
+    }
+}
