@@ -73,6 +73,13 @@ pub struct TuneArgs {
     /// Campaign flights per scenario for each candidate (with `--env`).
     #[arg(long, default_value_t = 20, value_name = "N")]
     pub flights: u64,
+    /// With `--env`: weight of the campaign's mean command chattering index
+    /// (summed over the four actuators, 1/s) in the objective. 0 (the
+    /// default) leaves chattering to the nominal flights' 0.001 weight; 1
+    /// makes a command that sweeps its range once a second cost as much as
+    /// losing a tenth of the flights.
+    #[arg(long, default_value_t = 0.0, value_name = "W")]
+    pub chattering_weight: f64,
     /// Held-out flights per scenario for the final validation (with `--env`):
     /// start and tuned spec on draws the search never saw.
     #[arg(long, default_value_t = 200, value_name = "N")]
@@ -132,6 +139,8 @@ pub struct Outcome {
     pub out: PathBuf,
     /// Start and tuned spec on the held-out campaign (with `--env`).
     pub validation: Option<(Evaluation, Evaluation)>,
+    /// `--chattering-weight` of the campaign part.
+    pub chattering_weight: f64,
 }
 
 /// Runs the tuner: every error is a message for stderr and an exit code.
@@ -153,6 +162,9 @@ pub fn tune(args: &TuneArgs) -> Result<Outcome, (String, u8)> {
         return Err(usage(
             "--flights and --validation-flights must be at least 1".into(),
         ));
+    }
+    if !(args.chattering_weight.is_finite() && args.chattering_weight >= 0.0) {
+        return Err(usage("--chattering-weight must be a number ≥ 0".into()));
     }
     if let Some(d) = args.max_duration {
         if !(d.is_finite() && d > 0.0) {
@@ -207,6 +219,7 @@ pub fn tune(args: &TuneArgs) -> Result<Outcome, (String, u8)> {
             flights: args.flights,
             seed: args.seed,
             threads,
+            chattering_weight: args.chattering_weight,
         }),
     };
     if let Some(env) = &args.env {
@@ -319,6 +332,7 @@ pub fn tune(args: &TuneArgs) -> Result<Outcome, (String, u8)> {
         text: written,
         out,
         validation,
+        chattering_weight: args.chattering_weight,
     })
 }
 
@@ -502,9 +516,13 @@ pub fn report(o: &Outcome) -> String {
         objective::CHATTER_WEIGHT,
         objective::DEFECT_COST,
         if o.start.campaign.is_some() {
-            "; plus campaign 10 x (1 - tracked fraction) + p95 RMS/threshold"
+            if o.chattering_weight > 0.0 {
+                format!("; plus campaign 10 x (1 - tracked fraction) + p95 RMS/threshold + {} x sum mean command CI", o.chattering_weight)
+            } else {
+                "; plus campaign 10 x (1 - tracked fraction) + p95 RMS/threshold".to_string()
+            }
         } else {
-            ""
+            String::new()
         }
     ));
     s.push_str(&format!(

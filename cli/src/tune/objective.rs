@@ -17,7 +17,8 @@
 //! Monte-Carlo campaign (the same N draws per scenario, seed `--seed`:
 //! common random numbers, so candidates differ only by their gains), which
 //! adds `10·(1 − tracked fraction) + p95 RMS/threshold` (a p95 that is a
-//! failed flight counts as 10). A candidate that does not pass the checker
+//! failed flight counts as 10), plus `--chattering-weight` times the sum of
+//! the campaign's mean command chattering indices. A candidate that does not pass the checker
 //! (a bound it enforces) costs [`INVALID`].
 use std::path::{Path, PathBuf};
 
@@ -58,6 +59,9 @@ pub struct CampaignObjective {
     pub environment: PathBuf,
     pub flights: u64,
     pub seed: u64,
+    /// Weight of the campaign's mean command chattering index (Σ over the
+    /// four actuators, 1/s).
+    pub chattering_weight: f64,
     pub threads: usize,
 }
 
@@ -193,8 +197,13 @@ impl Objective {
             .overall;
         let fraction = s.tracked_fraction.unwrap_or(0.0);
         let p95 = s.rms_m.p95;
-        let cost =
-            10.0 * (1.0 - fraction) + p95.map(|v| (v / self.threshold).min(10.0)).unwrap_or(10.0);
+        let chattering = s
+            .chattering_command
+            .map(|c| c.thrust + c.aileron + c.elevator + c.rudder)
+            .unwrap_or(0.0);
+        let cost = 10.0 * (1.0 - fraction)
+            + p95.map(|v| (v / self.threshold).min(10.0)).unwrap_or(10.0)
+            + c.chattering_weight * chattering;
         Ok(CampaignScore {
             flights: s.flights,
             tracked: s.tracked,
