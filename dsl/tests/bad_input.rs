@@ -2,7 +2,40 @@
 //! and truncations of the shipped specs, and explicit pathological cases.
 //! The time bound is a generous guard against hangs, not a benchmark.
 use std::path::Path;
-use std::time::{Duration, Instant};
+use std::time::Duration;
+
+/// CPU time of this thread: what the input costs, whatever else the machine
+/// is doing (a wall clock fails these guards on a loaded machine).
+#[derive(Clone, Copy)]
+struct CpuClock(Duration);
+
+impl CpuClock {
+    fn now() -> Self {
+        CpuClock(thread_cpu_time())
+    }
+    fn elapsed(&self) -> Duration {
+        thread_cpu_time().saturating_sub(self.0)
+    }
+}
+
+#[cfg(unix)]
+fn thread_cpu_time() -> Duration {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: clock_gettime writes one timespec through a valid pointer.
+    let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    assert_eq!(rc, 0, "clock_gettime(CLOCK_THREAD_CPUTIME_ID) failed");
+    Duration::new(ts.tv_sec as u64, ts.tv_nsec as u32)
+}
+
+#[cfg(not(unix))]
+fn thread_cpu_time() -> Duration {
+    use std::sync::OnceLock;
+    static START: OnceLock<std::time::Instant> = OnceLock::new();
+    START.get_or_init(std::time::Instant::now).elapsed()
+}
 
 use fsmc_dsl::SourceLoader;
 use proptest::prelude::*;
@@ -23,6 +56,7 @@ impl SourceLoader for SpecsLoader {
     }
 }
 
+/// The most CPU time any rejection may take.
 const GUARD: Duration = Duration::from_secs(1);
 
 /// `text` with the value after `key ` in `surface x { … }` replaced by
@@ -46,7 +80,7 @@ fn spec(name: &str) -> String {
 /// Loads and formats `bytes`; returns whether loading succeeded. Panics
 /// (the failure) only if a stage panics or exceeds the guard.
 fn exercise(bytes: &[u8]) -> bool {
-    let t = Instant::now();
+    let t = CpuClock::now();
     let loaded = fsmc_dsl::load_bytes("specs/fuzz.fsmc", bytes, &SpecsLoader);
     if let Err(r) = &loaded {
         assert!(!r.is_empty(), "an error report must say something");
@@ -169,7 +203,7 @@ proptest! {
 }
 
 fn codes(bytes: &[u8]) -> Vec<&'static str> {
-    let t = Instant::now();
+    let t = CpuClock::now();
     let r = fsmc_dsl::load_bytes("big.fsmc", bytes, &SpecsLoader).unwrap_err();
     assert!(t.elapsed() < GUARD, "took {:?}", t.elapsed());
     r.codes()
@@ -312,7 +346,7 @@ fn expensive_rule_bases_stay_fast() {
         "    rulebase seven {",
         &format!("{many}\n    rulebase seven {{"),
     );
-    let t = Instant::now();
+    let t = CpuClock::now();
     let r = fsmc_dsl::load_bytes("many.fsmc", text.as_bytes(), &SpecsLoader).unwrap_err();
     assert!(t.elapsed() < GUARD, "{i} rule bases took {:?}", t.elapsed());
     assert!(r.codes().contains(&"E036"));
@@ -341,7 +375,7 @@ fn env_file(name: &str) -> String {
 /// [`exercise`] for environment files: never panics, rejects quickly, and a
 /// loaded environment holds only finite values.
 fn exercise_env(bytes: &[u8]) -> bool {
-    let t = Instant::now();
+    let t = CpuClock::now();
     let loaded = fsmc_dsl::load_environment_bytes("specs/env/fuzz.fsmc", bytes);
     match &loaded {
         Err(r) => {
@@ -483,7 +517,7 @@ fn huge_environment_files_are_rejected_quickly() {
         s.push_str(line);
     }
     s.push_str("}\n");
-    let t = Instant::now();
+    let t = CpuClock::now();
     let r = fsmc_dsl::load_environment_str("big.fsmc", &s).unwrap_err();
     assert!(t.elapsed() < GUARD, "took {:?}", t.elapsed());
     assert!(r.codes().iter().all(|c| *c == "E011"));
