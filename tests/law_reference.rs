@@ -821,8 +821,8 @@ impl Stats {
             &mut self.worst,
         );
         let weight = m.plant.mass * m.plant.gravity;
-        let mut interp = Interpreted::new(&m).expect("lowers");
-        let mut law = Law::new(&m);
+        let mut interp = Interpreted::new(m).expect("lowers");
+        let mut law = Law::new(m);
         let mut x = random_state(rng);
         for k in 0..60 {
             if k % 20 == 0 {

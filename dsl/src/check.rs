@@ -1661,7 +1661,7 @@ impl<'r> Checker<'r> {
                     .help("a surface needs `slope c`, `gain k` and `switch sign|sat(w)|tanh(eps)|fuzzy(rulebase, scale s)`"),
             );
         }
-        let position = matches!(ch, Channel::X | Channel::Y | Channel::Z);
+        let position = ch.is_position();
         let (gain_kind, rate_kind) = if position {
             (Kind::Force, Kind::Speed)
         } else {
@@ -1790,7 +1790,7 @@ impl<'r> Checker<'r> {
     fn check_reachability(&mut self, p: &model::Plant, ch: Channel, k: f64, span: Span) -> bool {
         let (va0, va1) = (p.envelope.airspeed.min, p.envelope.airspeed.max);
         let (g0, g1) = (p.input_gain(ch, va0), p.input_gain(ch, va1));
-        let unit = if matches!(ch, Channel::X | Channel::Y | Channel::Z) {
+        let unit = if ch.is_position() {
             "1/kg"
         } else {
             "1/s²"
