@@ -351,3 +351,62 @@ fn commands_never_move_faster_than_the_spec_rate_limits() {
         "a surface command moved {worst:e} rad in one step, limit {bound:e}"
     );
 }
+
+/// The shipped specs in the `realistic` world on a small fixed set of
+/// paired draws (the README's 500-flight campaign, in seconds): the FSMC
+/// tracks them all without a crash, the sign-SMC with the same numbers does
+/// not, and the FSMC's command chattering, averaged over every flown
+/// flight, is at most 1/10 of the sign-SMC's on every actuator.
+#[test]
+fn realistic_campaign_on_fixed_draws() {
+    use fsmc::campaign::{run_campaign, RunArgs};
+    use fsmc_campaign::record::Verdict;
+    let root = repo_root();
+    let fsmc_spec = root.join("specs/aerosonde_fsmc.fsmc");
+    let smc_spec = root.join("specs/aerosonde_smc.fsmc");
+    let env = root.join("specs/env/realistic.fsmc");
+    let mut args = RunArgs::new(&[&fsmc_spec, &smc_spec], &env, DRAWS, "tnl,helix-wide");
+    args.seed = 1;
+    args.threads = Some(2);
+    let (result, report) = match run_campaign(&args, false) {
+        Ok(r) => r,
+        Err(e) => panic!("campaign: {}", e.message()),
+    };
+    let (fsmc, smc) = (&report.specs[0].overall, &report.specs[1].overall);
+    let feasible = fsmc.flights - fsmc.infeasible;
+    assert_eq!(fsmc.crashed + fsmc.diverged, 0, "FSMC lost flights: {fsmc:?}");
+    assert!(
+        fsmc.tracked >= FSMC_TRACKED_AT_LEAST,
+        "FSMC tracked {} of {feasible} (measured {FSMC_TRACKED_AT_LEAST})",
+        fsmc.tracked
+    );
+    assert!(smc.tracked < fsmc.tracked, "sign-SMC tracked {} ≥ FSMC {}", smc.tracked, fsmc.tracked);
+    let mean_ci = |spec: u32| {
+        let flown: Vec<_> = result
+            .records
+            .iter()
+            .filter(|r| r.spec == spec && r.verdict != Verdict::Infeasible)
+            .collect();
+        let mut ci = [0.0f64; 4];
+        for r in &flown {
+            for (c, x) in ci.iter_mut().zip(r.chattering_command) {
+                *c += x / flown.len() as f64;
+            }
+        }
+        ci
+    };
+    let (a, b) = (mean_ci(0), mean_ci(1));
+    for i in 0..4 {
+        assert!(
+            a[i] <= b[i] / 10.0,
+            "actuator {i}: FSMC command chattering {:.4} vs sign-SMC {:.4} 1/s",
+            a[i],
+            b[i]
+        );
+    }
+}
+
+/// Draws per scenario of [`realistic_campaign_on_fixed_draws`].
+const DRAWS: u64 = 8;
+/// What the shipped FSMC tracks of them (both scenarios together).
+const FSMC_TRACKED_AT_LEAST: u64 = 16;
