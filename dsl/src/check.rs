@@ -1790,11 +1790,7 @@ impl<'r> Checker<'r> {
     fn check_reachability(&mut self, p: &model::Plant, ch: Channel, k: f64, span: Span) -> bool {
         let (va0, va1) = (p.envelope.airspeed.min, p.envelope.airspeed.max);
         let (g0, g1) = (p.input_gain(ch, va0), p.input_gain(ch, va1));
-        let unit = if ch.is_position() {
-            "1/kg"
-        } else {
-            "1/s²"
-        };
+        let unit = if ch.is_position() { "1/kg" } else { "1/s²" };
         let range = format!(
             "g = {} … {} {unit} over airspeed {} … {} m/s",
             signed(g0),
