@@ -28,15 +28,24 @@ fn shipped_specs_check_with_a_summary() {
     }
     // Reachability rule per channel, with the envelope's ends.
     assert!(
-        stdout.contains("roll     fuzzy(seven, scale 0.5 rad/s)"),
+        stdout.contains("roll     fuzzy(seven, scale 2.085 rad/s)"),
         "{stdout}"
     );
     assert!(
-        stdout.contains("g = +14.9857 … +93.6609 1/s² ⇒ k > 0  ✓ k = 2 rad"),
+        stdout.contains("g = +14.9857 … +93.6609 1/s² ⇒ k > 0  ✓ k = 0.3173 rad"),
         "{stdout}"
     );
-    assert!(stdout.contains("⇒ k < 0  ✓ k = -2 rad"), "{stdout}");
-    assert!(stdout.contains("tanh(eps 1 m/s)"), "{stdout}");
+    assert!(stdout.contains("⇒ k < 0  ✓ k = -0.6287 rad"), "{stdout}");
+    assert!(stdout.contains("tanh(eps 1.458 m/s)"), "{stdout}");
+    // The surface and actuator features of the summary.
+    for line in [
+        "rate limits: aileron 5 rad/s, elevator 5 rad/s, rudder 5 rad/s",
+        "integral c_i = 13.18 1/s², |c_i ∫e| ≤ 1.845 rad/s",
+        "input filter ω = 8.499 rad/s",
+        "flight_path air, allocation_filter 7.801 rad/s",
+    ] {
+        assert!(stdout.contains(line), "no `{line}` in\n{stdout}");
+    }
     // The FSMC's rule base is exactly sat, acknowledged with `allow W002`:
     // the shipped specs check clean.
     let stderr = text(&out.stderr);

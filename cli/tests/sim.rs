@@ -27,7 +27,9 @@ fn sim_json_has_the_documented_keys() {
         "--disturbance",
         "--json",
     ]);
-    assert_eq!(out.status.code(), Some(0));
+    // The shipped FSMC does not settle the 14 m step within its 30 s (README,
+    // "Other cases"): not tracked, exit 1, and the JSON all the same.
+    assert_eq!(out.status.code(), Some(1));
     let v = json(&out);
     for key in [
         "spec",
@@ -66,7 +68,9 @@ fn sim_json_has_the_documented_keys() {
         }
     }
     assert_eq!(v["plant"], "full");
-    assert!(v["settling_time_s"].is_number(), "{}", v["settling_time_s"]);
+    // Never settled: `null`, and the flight is not ok.
+    assert_eq!(v["settling_time_s"], "not settled");
+    assert_eq!(v["ok"], false);
 }
 
 #[test]
@@ -79,7 +83,8 @@ fn compare_reports_tip_of_the_first_over_each() {
         "helix-wide",
         "--json",
     ]);
-    assert_eq!(out.status.code(), Some(0));
+    // The sign-SMC with the shipped numbers leaves the path (README): exit 1.
+    assert_eq!(out.status.code(), Some(1));
     let v = json(&out);
     let runs = v["runs"].as_array().unwrap();
     assert_eq!(runs.len(), 2);

@@ -7,10 +7,11 @@ use std::process::Output;
 mod common;
 use common::{fsmc, root};
 
-/// A copy of the shipped FSMC spec with position gains a tenth of the
+/// A copy of the perfect-world FSMC spec (cli/tests/data) with position gains a tenth of the
 /// shipped ones and roll/pitch slopes halved: it flies, but poorly.
 fn poor_spec(dir: &Path) -> PathBuf {
-    let text = std::fs::read_to_string(root().join("specs/aerosonde_fsmc.fsmc")).unwrap();
+    let text =
+        std::fs::read_to_string(root().join("cli/tests/data/perfect_world_fsmc.fsmc")).unwrap();
     let plant = root()
         .join("specs/aerosonde_plant.fsmc")
         .canonicalize()
