@@ -114,6 +114,8 @@ impl UltrastickFsmc {
     pub const ALPHA_MAX: f64 = 0.20943951023931956;
     /// 1/sin α_max.
     pub const INV_SIN_ALPHA_MAX: f64 = 4.809734344744131;
+    /// α_max − 1e-9 rad: from here on α_d counts as at α_max (stall-thrust rule).
+    pub const ALPHA_AT_MAX: f64 = 0.20943950923931956;
     /// C_L,trim(α_max).
     pub const C_L_TRIM_AT_ALPHA_MAX: f64 = 0.68653850056323;
     /// Thrust limit, lower [N] (Table 4.2).
@@ -381,7 +383,7 @@ impl UltrastickFsmc {
             + qbar_s * (Self::C_D_TRIM_0 + Self::C_D_TRIM_ALPHA * alpha_d_1))
             / c_alpha_d_1;
         let u1_1 = math::clamp(
-            if alpha_d_raw_1 >= Self::ALPHA_MAX {
+            if alpha_d_raw_1 >= Self::ALPHA_AT_MAX {
                 math::max(u1_drag_1, u1_stall)
             } else {
                 u1_drag_1
@@ -397,7 +399,7 @@ impl UltrastickFsmc {
             + qbar_s * (Self::C_D_TRIM_0 + Self::C_D_TRIM_ALPHA * alpha_d_2))
             / c_alpha_d_2;
         let u1_2 = math::clamp(
-            if alpha_d_raw_2 >= Self::ALPHA_MAX {
+            if alpha_d_raw_2 >= Self::ALPHA_AT_MAX {
                 math::max(u1_drag_2, u1_stall)
             } else {
                 u1_drag_2
@@ -413,7 +415,7 @@ impl UltrastickFsmc {
             + qbar_s * (Self::C_D_TRIM_0 + Self::C_D_TRIM_ALPHA * alpha_d_3))
             / c_alpha_d_3;
         let u1_3 = math::clamp(
-            if alpha_d_raw_3 >= Self::ALPHA_MAX {
+            if alpha_d_raw_3 >= Self::ALPHA_AT_MAX {
                 math::max(u1_drag_3, u1_stall)
             } else {
                 u1_drag_3

@@ -40,6 +40,11 @@ struct Law<'m> {
     smoothed: [f64; 4],
     /// Airspeed-filter state (§3.0).
     va_filtered: f64,
+    /// This step's lift solve had a raw α within 1e-12 rad of where the
+    /// stall-thrust rule of §3.4 switches (α_max − 1e-9): the law is
+    /// discontinuous there and the two implementations may take different
+    /// branches by rounding.
+    knife_edge: bool,
 }
 
 fn clamp(x: f64, i: Interval) -> f64 {
@@ -163,6 +168,7 @@ impl<'m> Law<'m> {
             inputs: [(0.0, 0.0); 6],
             smoothed: [0.0; 4],
             va_filtered: 0.0,
+            knife_edge: false,
         }
     }
 
@@ -282,6 +288,7 @@ impl<'m> Law<'m> {
     }
 
     fn step(&mut self, x: &State, r: &Reference, dt: f64) -> Command {
+        self.knife_edge = false;
         if !input_ok(x, r, dt) {
             return self.last(true);
         }
@@ -422,9 +429,16 @@ impl<'m> Law<'m> {
             for _ in 0..3 {
                 let wanted = (p.mass * fnn - u1 * al.sin()) / qs;
                 let raw_al = (wanted - cl_trim(0.0)) / slope;
+                // The stall-thrust rule switches at raw α = α_max; the stall
+                // thrust itself makes the next iterate land there, so rounding
+                // order alone can decide the branch (see `knife_edge`).
+                if (raw_al - (env.max - 1e-9)).abs() <= 1e-12 {
+                    self.knife_edge = true;
+                }
                 al = clamp(raw_al, env);
                 u1 = (p.mass * ft + qs * cd_trim(al)) / al.cos();
-                if raw_al >= env.max {
+                // "At α_max" with the law's 1e-9 rad tolerance (§3.4).
+                if raw_al >= env.max - 1e-9 {
                     u1 = u1.max((p.mass * fnn - qs * cl_trim(env.max)) / env.max.sin());
                 }
                 u1 = clamp(u1, m.limits.thrust);
@@ -606,7 +620,12 @@ impl<'m> Law<'m> {
                 integral[i] = (self.integral[i] + err[i] * dt).clamp(-bound, bound);
             }
         }
-        let dt_raw = (2.0 * thrust / (p.rho * p.s_prop * p.c_prop) + va * va).sqrt() / p.k_motor;
+        // A thrust below the propeller's drag at zero throttle (U1 < 0 far
+        // enough) asks for no throttle: the square root of max(·, 0).
+        let dt_raw = (2.0 * thrust / (p.rho * p.s_prop * p.c_prop) + va * va)
+            .max(0.0)
+            .sqrt()
+            / p.k_motor;
         let throttle = dt_raw.clamp(0.0, 1.0);
 
         let finite = [u1_raw, raw_cmd[0], raw_cmd[1], raw_cmd[2], dt_raw]
@@ -615,6 +634,9 @@ impl<'m> Law<'m> {
             .chain(&refs.map(|r| r.0))
             .all(|v| v.is_finite());
         if !finite {
+            eprintln!(
+                "DEBUG held: u1 {u1_raw} raw {raw_cmd:?} dt_raw {dt_raw} s {s:?} thrust {thrust}"
+            );
             return self.last(true);
         }
         self.started = true;
@@ -732,7 +754,7 @@ fn laws(seven: &RuleBase, position: bool) -> Vec<(&'static str, SwitchingLaw)> {
 #[test]
 fn interpreter_is_the_law_of_model_md_section_3() {
     let root = repo_root();
-    let base = fsmc_codegen::load_spec_at(&root, "specs/aerosonde_fsmc.fsmc").expect("spec");
+    let base = plain_base(&root);
     let SwitchingLaw::Fuzzy {
         rule_base: seven, ..
     } = base.surfaces[0].law.clone()
@@ -804,6 +826,9 @@ fn interpreter_is_the_law_of_model_md_section_3() {
 #[derive(Default)]
 struct Stats {
     compared: usize,
+    /// Steps skipped at the stall rule's discontinuity (`Law::knife_edge`).
+    knife_edges: usize,
+    steps: usize,
     inside: usize,
     surface_cmds: usize,
     worst: (f64, String),
@@ -833,6 +858,11 @@ impl Stats {
             law.sync(&interp);
             let got = interp.step(&x, &r, dt);
             let want = law.step(&x, &r, dt);
+            self.steps += 1;
+            if law.knife_edge {
+                self.knife_edges += 1;
+                continue;
+            }
             // The memory the step leaves behind, slot by slot.
             let names: Vec<String> = interp
                 .program()
@@ -885,6 +915,12 @@ impl Stats {
     }
 
     fn report(&self, combos: usize) {
+        assert!(
+            self.knife_edges * 100 < self.steps,
+            "{} of {} steps at the stall rule's discontinuity",
+            self.knife_edges,
+            self.steps
+        );
         // The comparison must see the law, not only its saturation.
         assert!(
             self.inside * 3 > self.surface_cmds,
@@ -893,8 +929,8 @@ impl Stats {
             self.surface_cmds
         );
         eprintln!(
-            "{combos} combinations, {} values compared, {}/{} surface commands unsaturated, worst relative difference {:e} ({})",
-            self.compared, self.inside, self.surface_cmds, self.worst.0, self.worst.1
+            "{combos} combinations, {} values compared, {}/{} surface commands unsaturated, {} of {} steps skipped at the stall rule's discontinuity, worst relative difference {:e} ({})",
+            self.compared, self.inside, self.surface_cmds, self.knife_edges, self.steps, self.worst.0, self.worst.1
         );
     }
 }
@@ -907,7 +943,7 @@ impl Stats {
 #[test]
 fn surface_and_actuator_features_are_the_law() {
     let root = repo_root();
-    let base = fsmc_codegen::load_spec_at(&root, "specs/aerosonde_fsmc.fsmc").expect("spec");
+    let base = plain_base(&root);
     let SwitchingLaw::Fuzzy {
         rule_base: seven, ..
     } = base.surfaces[0].law.clone()
@@ -989,4 +1025,21 @@ fn surface_and_actuator_features_are_the_law() {
     // (5 features × 2 allocations + 2 lift-only) × 2 derivatives × laws
     assert_eq!(combos, (5 * 2 + 2) * 2 * 7, "every feature combination ran");
     stats.report(combos);
+}
+
+/// The shipped FSMC spec (its plant, rule base, limits and numbers) with the
+/// surface and actuator features switched off, so each test adds exactly
+/// the features it names.
+fn plain_base(root: &std::path::Path) -> Model {
+    let mut m = fsmc_codegen::load_spec_at(root, "specs/aerosonde_fsmc.fsmc").expect("spec");
+    for s in m.surfaces.iter_mut() {
+        s.integral = None;
+        s.input_filter = None;
+    }
+    m.rate_limits = RateLimits::default();
+
+    m.options.flight_path = FlightPath::Ground;
+    m.options.allocation_filter = None;
+    m.options.airspeed_filter = None;
+    m
 }

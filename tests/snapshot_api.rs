@@ -103,10 +103,11 @@ fn canonical_cases_cover_every_region_and_the_hold_path() {
 }
 
 /// A rule base that is not the identity (uneven terms, centroid), and the
-/// sat law, which no shipped spec uses.
+/// sat law, which no shipped spec uses (edited into the perfect-world FSMC
+/// spec of `cli/tests/data`, whose one-line surfaces are easy to edit).
 #[test]
 fn coverage_follows_the_spec_rule_bases_and_laws() {
-    let text = spec_text("specs/aerosonde_fsmc.fsmc")
+    let text = spec_text("cli/tests/data/perfect_world_fsmc.fsmc")
         .replace(
             "rulebase seven {",
             "rulebase five {\n        input s in -2 .. 2 { NB tri(-3, -2, -0.5) NS tri(-2, -0.5, 0) ZE tri(-0.5, 0, 0.5) PS tri(0, 0.5, 2) PB tri(0.5, 2, 3) }\n        output u in -1 .. 1 { NB tri(-1.6, -1, -0.4) NS tri(-1, -0.4, 0) ZE tri(-0.4, 0, 0.4) PS tri(0, 0.4, 1) PB tri(0.4, 1, 1.6) }\n        rules { NB -> NB  NS -> NS  ZE -> ZE  PS -> PS  PB -> PB }\n        defuzzify centroid\n    }\n    rulebase seven {",

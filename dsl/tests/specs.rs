@@ -88,7 +88,20 @@ fn fsmc_spec_means_what_it_says() {
         m.plant.envelope.alpha.max,
         16.0 * std::f64::consts::PI / 180.0
     );
-    assert_eq!(m.limits.thrust, Interval::new(0.0, 270.0));
+    // Down to −40 N: the propeller's drag at zero throttle brakes the glide.
+    assert_eq!(m.limits.thrust, Interval::new(-40.0, 270.0));
+    assert_eq!(
+        m.rate_limits,
+        RateLimits {
+            thrust: None,
+            aileron: Some(5.0),
+            elevator: Some(5.0),
+            rudder: Some(5.0)
+        }
+    );
+    assert_eq!(m.options.flight_path, FlightPath::Air);
+    assert_eq!(m.options.allocation_filter, Some(7.801));
+    assert_eq!(m.options.airspeed_filter, Some(49.69));
     assert_eq!(m.limits.aileron, Interval::new(-0.92, 0.92));
     assert_eq!(m.options.allocation, Allocation::Lift);
     assert_eq!(m.options.roll_reference, RollReference::CoordinatedTurn);
@@ -101,13 +114,16 @@ fn fsmc_spec_means_what_it_says() {
     );
     assert_eq!(
         m.options.reference_derivatives,
-        ReferenceDerivatives::Filter { omega: [30.0; 3] }
+        ReferenceDerivatives::Filter {
+            omega: [6.581, 5.812, 1.294]
+        }
     );
     let roll = m.surface(Channel::Roll);
-    assert_eq!((roll.slope, roll.gain), (10.0, 2.0));
+    assert_eq!((roll.slope, roll.gain), (14.36, 0.3173));
+    assert_eq!((roll.integral, roll.input_filter), (None, Some(8.499)));
     match &roll.law {
         SwitchingLaw::Fuzzy { rule_base, scale } => {
-            assert_eq!(*scale, 0.5);
+            assert_eq!(*scale, 2.085);
             assert_eq!(rule_base.input.terms.len(), 7);
             assert_eq!(rule_base.rules, (0..7).collect::<Vec<_>>());
             assert_eq!(rule_base.input.terms[3].b, 0.0);
@@ -115,27 +131,40 @@ fn fsmc_spec_means_what_it_says() {
         }
         other => panic!("{other:?}"),
     }
-    assert_eq!(m.surface(Channel::Pitch).gain, -2.0);
-    assert_eq!(m.surface(Channel::X).gain, 40.0);
-    assert_eq!(m.surface(Channel::X).slope, 0.8);
+    let pitch = m.surface(Channel::Pitch);
+    assert_eq!(pitch.gain, -0.6287);
+    assert_eq!(
+        pitch.integral,
+        Some(Integral {
+            gain: 13.18,
+            limit: 1.845
+        })
+    );
+    assert_eq!(m.surface(Channel::X).gain, 38.94);
+    assert_eq!(m.surface(Channel::X).slope, 0.7794);
 }
 
 #[test]
 fn the_three_specs_differ_only_in_the_switching_law() {
     let f = load("aerosonde_fsmc.fsmc").model;
-    for (name, x_law, att_law) in [
-        ("aerosonde_smc.fsmc", SwitchingLaw::Sign, SwitchingLaw::Sign),
-        (
-            "aerosonde_smc_tanh.fsmc",
-            SwitchingLaw::Tanh { eps: 1.0 },
-            SwitchingLaw::Tanh { eps: 0.5 },
-        ),
+    // The sign law, or tanh with eps = the FSMC's fuzzy scale, per surface.
+    let scale = |ch: Channel| match &f.surfaces[ch as usize].law {
+        SwitchingLaw::Fuzzy { scale, .. } => *scale,
+        other => panic!("the FSMC's {ch:?} law is {other:?}"),
+    };
+    for (name, tanh) in [
+        ("aerosonde_smc.fsmc", false),
+        ("aerosonde_smc_tanh.fsmc", true),
     ] {
         let mut m = load(name).model;
         for ch in Channel::ALL {
             let s = &mut m.surfaces[ch as usize];
-            let want = if ch.is_position() { &x_law } else { &att_law };
-            assert_eq!(&s.law, want, "{name} {ch:?}");
+            let want = if tanh {
+                SwitchingLaw::Tanh { eps: scale(ch) }
+            } else {
+                SwitchingLaw::Sign
+            };
+            assert_eq!(s.law, want, "{name} {ch:?}");
             s.law = f.surfaces[ch as usize].law.clone();
         }
         m.name = f.name.clone();

@@ -180,6 +180,9 @@ fn air_path(lw: &mut Lw, cx: &Context) -> Vec3 {
     lw.mat_vec3(&cx.kin.rot, [u, sb, w], ["v_hat_n", "v_hat_e", "v_hat_d"])
 }
 
+/// How close to α_max [rad] a raw α_d counts as at α_max (docs/model.md §3.4).
+pub const STALL_RULE_TOLERANCE: f64 = 1e-9;
+
 /// The joint thrust / angle-of-attack solve on the trimmed lift curve: three
 /// fixed-point iterations from U1 = 0. Returns U1 and sin, cos of α_d.
 fn thrust_and_alpha(lw: &mut Lw, cx: &Context, sp: &Split) -> Result<(V, V, V), LowerError> {
@@ -228,6 +231,14 @@ fn thrust_and_alpha(lw: &mut Lw, cx: &Context, sp: &Split) -> Result<(V, V, V), 
         "Angle-of-attack envelope, upper end [rad].",
     );
     let k_samax = lw.k("INV_SIN_ALPHA_MAX", 1.0 / amax.sin(), "1/sin α_max.");
+    // The stall-thrust rule applies once α_d reaches α_max. The stall thrust
+    // itself puts the next iterate exactly on α_max, so the test allows 1e-9
+    // rad: the branch must not be decided by the last bit of rounding.
+    let k_at_max = lw.k(
+        "ALPHA_AT_MAX",
+        amax - STALL_RULE_TOLERANCE,
+        "α_max − 1e-9 rad: from here on α_d counts as at α_max (stall-thrust rule).",
+    );
     let k_clmax = lw.k(
         "C_L_TRIM_AT_ALPHA_MAX",
         cl_trim0 + cl_trima * amax,
@@ -272,7 +283,7 @@ fn thrust_and_alpha(lw: &mut Lw, cx: &Context, sp: &Split) -> Result<(V, V, V), 
         let num = lw.add(mft, dr);
         let x = lw.div(num, cos_a);
         let x = lw.name(x, &format!("u1_drag_{it}"));
-        let at_max = lw.bin(BinOp::Ge, araw, k_amax);
+        let at_max = lw.bin(BinOp::Ge, araw, k_at_max);
         let mx = lw.bin(BinOp::Max, x, u1_stall);
         let x = lw.select(at_max, mx, x);
         let x = lw.clamp(x, k_tmin, k_tmax);
