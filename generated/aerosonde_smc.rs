@@ -713,8 +713,8 @@ impl AerosondeSmc {
             Self::INTEGRAL_MAX_Z,
         );
         // Integral of the pitch error, bounded, held while σ is outside its boundary layer or the command is clipped the way it pushes (docs/model.md §3.1)
-        let integral_pitch_next = if !(0.0
-            < e_pitch_filtered * (delta_e_raw - delta_e_rate_limited))
+        let integral_pitch_next = if e_pitch_filtered
+            * (delta_e_raw - delta_e_rate_limited) <= 0.0
         {
             math::clamp(
                 prev_integral_pitch + e_pitch_filtered * dt,

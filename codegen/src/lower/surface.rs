@@ -216,12 +216,14 @@ impl SurfaceState {
                 let d = lw.sub(raw, sent);
                 let ed = lw.mul(e, d);
                 let k = lw.m.surface(c).gain;
-                let windup = if k > 0.0 {
-                    lw.bin(BinOp::Lt, ed, ZERO)
+                // Free to integrate when not: k > 0 winds up on e·d < 0, k < 0 on
+                // e·d > 0 (written as the complement, which also keeps a NaN
+                // frozen; such a step holds anyway).
+                let free = if k > 0.0 {
+                    lw.bin(BinOp::Ge, ed, ZERO)
                 } else {
-                    lw.bin(BinOp::Lt, ZERO, ed)
+                    lw.bin(BinOp::Le, ed, ZERO)
                 };
-                let free = lw.un(UnOp::Not, windup);
                 run = Some(match run {
                     Some(r) => lw.and(r, free),
                     None => free,
