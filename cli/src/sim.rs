@@ -661,11 +661,17 @@ fn write_outputs(dir: &Path, runs: &[Run]) -> Result<(), Failure> {
 /// there to be worse), reported on stderr and in the table's status row;
 /// only a flight that fails — diverges, crashes, leaves a limit, holds its
 /// command — makes it exit 1.
+/// The exit code of `sim` (its flight must be tracked and clean) and of
+/// `compare`: there the first spec must fly clean, and a baseline (every
+/// later spec) fails the command only with a defect of its own (a command
+/// beyond a limit, a held step); a baseline that does not track or leaves
+/// the path is a result of the comparison, noted on stderr.
 fn finish(runs: &[Run], compare: bool) -> ExitCode {
     let mut code = ExitCode::SUCCESS;
-    for run in runs {
+    for (i, run) in runs.iter().enumerate() {
         if !run.ok() {
-            let fails = !compare || !run.flew_clean();
+            let defect_free = run.flight.defects.is_clean() && run.held_steps == 0;
+            let fails = !compare || (i == 0 && !run.flew_clean()) || (i > 0 && !defect_free);
             eprintln!(
                 "{}{}: {}",
                 if fails { "" } else { "note: " },

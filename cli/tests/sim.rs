@@ -83,8 +83,10 @@ fn compare_reports_tip_of_the_first_over_each() {
         "helix-wide",
         "--json",
     ]);
-    // The sign-SMC with the shipped numbers leaves the path (README): exit 1.
-    assert_eq!(out.status.code(), Some(1));
+    // The sign-SMC with the shipped numbers leaves the path (README): a
+    // result of the comparison, noted on stderr; exit 0.
+    assert_eq!(out.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("note: specs/aerosonde_smc.fsmc"));
     let v = json(&out);
     let runs = v["runs"].as_array().unwrap();
     assert_eq!(runs.len(), 2);
