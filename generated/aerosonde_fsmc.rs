@@ -180,28 +180,28 @@ impl AerosondeFsmc {
     pub const NEG_ALLOCATION_FILTER_OMEGA: f64 = -7.801;
     /// Reference-filter natural frequency ω [rad/s].
     pub const OMEGA: f64 = 6.581;
-    /// −ω [rad/s].
-    pub const NEG_OMEGA: f64 = -6.581;
     /// ω² [1/s²].
     pub const OMEGA_SQ: f64 = 43.309561;
     /// 2ω [1/s].
     pub const TWO_OMEGA: f64 = 13.162;
+    /// −ω [rad/s].
+    pub const NEG_OMEGA: f64 = -6.581;
     /// Reference-filter natural frequency ω [rad/s].
     pub const OMEGA_THETA: f64 = 5.812;
-    /// −ω [rad/s].
-    pub const NEG_OMEGA_THETA: f64 = -5.812;
     /// ω² [1/s²].
     pub const OMEGA_SQ_THETA: f64 = 33.779344;
     /// 2ω [1/s].
     pub const TWO_OMEGA_THETA: f64 = 11.624;
+    /// −ω [rad/s].
+    pub const NEG_OMEGA_THETA: f64 = -5.812;
     /// Reference-filter natural frequency ω [rad/s].
     pub const OMEGA_PSI: f64 = 1.294;
-    /// −ω [rad/s].
-    pub const NEG_OMEGA_PSI: f64 = -1.294;
     /// ω² [1/s²].
     pub const OMEGA_SQ_PSI: f64 = 1.674436;
     /// 2ω [1/s].
     pub const TWO_OMEGA_PSI: f64 = 2.588;
+    /// −ω [rad/s].
+    pub const NEG_OMEGA_PSI: f64 = -1.294;
     /// gφ1/Va = ¼ ρ S b² C_pp.
     pub const G_PHI1_OVER_VA: f64 = -0.4630667428310104;
     /// gθ1/Va = ρ c² S C_mq/(4 Jy).
@@ -401,9 +401,10 @@ impl AerosondeFsmc {
         let prev_e_yaw_dot_filtered = self.e_yaw_dot_filtered;
         let prev_va_filtered = self.va_filtered;
         // Airspeed filter: Va_f1 = Va + (Va_f0 − Va) exp(−ω dt) (docs/model.md §3.0)
+        let airspeed_filter_decay = math::exp(Self::NEG_AIRSPEED_FILTER_OMEGA * dt);
         let va_filtered = x.va
             + ((if prev_started { prev_va_filtered } else { x.va }) - x.va)
-                * math::exp(Self::NEG_AIRSPEED_FILTER_OMEGA * dt);
+                * airspeed_filter_decay;
         // Airspeed clamped into the envelope before any gain uses it (docs/model.md §3.0)
         let va = math::clamp(va_filtered, Self::VA_MIN, Self::VA_MAX);
         let va2 = va * va;

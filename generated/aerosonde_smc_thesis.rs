@@ -82,12 +82,12 @@ impl AerosondeSmcThesis {
     pub const HEADING_HOLD_FORCE: f64 = 1.3243500000000001;
     /// Reference-filter natural frequency ω [rad/s].
     pub const OMEGA: f64 = 30.0;
-    /// −ω [rad/s].
-    pub const NEG_OMEGA: f64 = -30.0;
     /// ω² [1/s²].
     pub const OMEGA_SQ: f64 = 900.0;
     /// 2ω [1/s].
     pub const TWO_OMEGA: f64 = 60.0;
+    /// −ω [rad/s].
+    pub const NEG_OMEGA: f64 = -30.0;
     /// gφ1/Va = ¼ ρ S b² C_pp.
     pub const G_PHI1_OVER_VA: f64 = -0.4630667428310104;
     /// gθ1/Va = ρ c² S C_mq/(4 Jy).

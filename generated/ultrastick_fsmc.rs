@@ -128,12 +128,12 @@ impl UltrastickFsmc {
     pub const INV_HALF_RHO_S: f64 = 5.0976273940127115;
     /// Reference-filter natural frequency ω [rad/s].
     pub const OMEGA: f64 = 29.48;
-    /// −ω [rad/s].
-    pub const NEG_OMEGA: f64 = -29.48;
     /// ω² [1/s²].
     pub const OMEGA_SQ: f64 = 869.0704000000001;
     /// 2ω [1/s].
     pub const TWO_OMEGA: f64 = 58.96;
+    /// −ω [rad/s].
+    pub const NEG_OMEGA: f64 = -29.48;
     /// gφ1/Va = ¼ ρ S b² C_pp.
     pub const G_PHI1_OVER_VA: f64 = -1.416073028915418;
     /// gθ1/Va = ρ c² S C_mq/(4 Jy).

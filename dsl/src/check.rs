@@ -1684,26 +1684,27 @@ impl<'r> Checker<'r> {
             .get("switch")
             .and_then(|s| self.switching_law(s, rate_kind, rule_bases));
         let integral = self.integral(ch, &seen, rate_kind, name_span);
-        let input_filter = match seen.get("input_filter") {
-            Some(s) => {
-                let w = self.expect_number(s, Kind::Frequency);
-                match w {
-                    Some(w) if self.check_law_parameter("input_filter", w, s.value.span()) => {
-                        Some(Some(w))
-                    }
-                    _ => None,
-                }
-            }
-            None => Some(None),
-        };
+        let input_filter = self.filter_corner(&seen, "input_filter");
         Some(model::Surface {
             channel: ch,
             slope: slope?,
             gain: gain?,
             law: law?,
             integral: integral?,
-            input_filter: input_filter?,
+            input_filter: input_filter.ok()?,
         })
+    }
+
+    /// An optional filter corner `key ω` (rad/s or 1/s), positive (E053):
+    /// `Ok(None)` when absent, `Err(())` when written but invalid (reported).
+    fn filter_corner(&mut self, seen: &Seen<'_>, key: &str) -> Result<Option<f64>, ()> {
+        let Some(s) = seen.get(key) else {
+            return Ok(None);
+        };
+        match self.expect_number(s, Kind::Frequency) {
+            Some(w) if self.check_law_parameter(key, w, s.value.span()) => Ok(Some(w)),
+            _ => Err(()),
+        }
     }
 
     /// `integral c_i` and `integral_limit B` (docs/model.md §3.1): both or
@@ -2049,30 +2050,13 @@ impl<'r> Checker<'r> {
             },
             None => model::FlightPath::Ground,
         };
-        let allocation_filter = match seen.get("allocation_filter") {
-            Some(s) => match self.expect_number(s, Kind::Frequency) {
-                Some(w) if self.check_law_parameter("allocation_filter", w, s.value.span()) => {
-                    Some(w)
-                }
-                _ => {
+        let [allocation_filter, airspeed_filter] =
+            ["allocation_filter", "airspeed_filter"].map(|key| {
+                self.filter_corner(&seen, key).unwrap_or_else(|()| {
                     ok = false;
                     None
-                }
-            },
-            None => None,
-        };
-        let airspeed_filter = match seen.get("airspeed_filter") {
-            Some(s) => match self.expect_number(s, Kind::Frequency) {
-                Some(w) if self.check_law_parameter("airspeed_filter", w, s.value.span()) => {
-                    Some(w)
-                }
-                _ => {
-                    ok = false;
-                    None
-                }
-            },
-            None => None,
-        };
+                })
+            });
         let roll_reference = match seen.get("roll_reference") {
             Some(s) => match self.check_keyword(s, &["zero", "trajectory", "coordinated_turn"]) {
                 Some("zero") => model::RollReference::Zero,

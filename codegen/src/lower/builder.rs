@@ -278,6 +278,40 @@ impl<'m> Lw<'m> {
     pub fn sqrt(&mut self, a: V) -> V {
         self.un(UnOp::Sqrt, a)
     }
+    /// `e^(−ω dt)`, the decay over this step of a filter with corner ω: the
+    /// constant `const_name` = −ω (documented by `doc`), the register `reg`.
+    pub fn decay(&mut self, const_name: &str, omega: f64, doc: &str, dt: V, reg: &str) -> V {
+        let k = self.k(const_name, -omega, doc);
+        let x = self.mul(k, dt);
+        let e = self.un(UnOp::Exp, x);
+        self.name(e, reg)
+    }
+
+    /// One step of a first-order low-pass, exact for an input held over the
+    /// step: `x₁ = x + (x₀ − x)·decay`, x₀ the slot's last value, or x itself
+    /// before the first good step (`started` false); with `wrap` the
+    /// difference is taken into (−π, π] so an angle never averages across
+    /// ±π. Remembers x₁ in the slot and returns it, named `name`.
+    pub fn low_pass(
+        &mut self,
+        slot: SlotId,
+        x: V,
+        decay: V,
+        started: V,
+        wrap: bool,
+        name: &str,
+    ) -> V {
+        let prev = self.prev(slot);
+        let x0 = self.select(started, prev, x);
+        let d = self.sub(x0, x);
+        let d = if wrap { self.un(UnOp::WrapPi, d) } else { d };
+        let d = self.mul(d, decay);
+        let x1 = self.add(x, d);
+        let x1 = self.name(x1, name);
+        self.remember(slot, x1);
+        x1
+    }
+
     /// (sin a, cos a) through one `sin_cos` call, named `s_<n>` / `c_<n>`.
     pub fn sincos(&mut self, a: V, n: &str) -> (V, V) {
         let s = self.push(Op::SinCos(a), Ty::F64);

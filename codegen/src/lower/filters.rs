@@ -69,8 +69,8 @@ pub fn lower(
     let dt = kin.dt;
     // Constants and exp(−ω dt) once per distinct ω; an angle whose ω differs
     // from φ's gets its own, suffixed with its name.
-    let mut per_omega: Vec<(u64, [V; 4], V)> = Vec::new();
-    let mut params = [[ZERO; 4]; 3];
+    let mut per_omega: Vec<(u64, [V; 3], V)> = Vec::new();
+    let mut params = [[ZERO; 3]; 3];
     let mut decay = [ZERO; 3];
     for i in 0..3 {
         let w = omega[i];
@@ -92,13 +92,10 @@ pub fn lower(
             w,
             "Reference-filter natural frequency ω [rad/s].",
         );
-        let k_nom = lw.k(&format!("NEG_OMEGA{sfx}"), -w, "−ω [rad/s].");
         let k_om2 = lw.k(&format!("OMEGA_SQ{sfx}"), w * w, "ω² [1/s²].");
         let k_2om = lw.k(&format!("TWO_OMEGA{sfx}"), 2.0 * w, "2ω [1/s].");
-        let x = lw.mul(k_nom, dt);
-        let e = lw.un(UnOp::Exp, x);
-        let e = lw.name(e, &reg);
-        let k = [k_om, k_nom, k_om2, k_2om];
+        let e = lw.decay(&format!("NEG_OMEGA{sfx}"), w, "−ω [rad/s].", dt, &reg);
+        let k = [k_om, k_om2, k_2om];
         per_omega.push((w.to_bits(), k, e));
         (params[i], decay[i]) = (k, e);
     }
@@ -109,7 +106,7 @@ pub fn lower(
         accel: ZERO,
     }; 3];
     for i in 0..3 {
-        let [k_om, _, k_om2, k_2om] = params[i];
+        let [k_om, k_om2, k_2om] = params[i];
         let e = decay[i];
         let an = ANGLE_NAMES[i];
         let u = raw[i];

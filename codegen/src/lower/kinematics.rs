@@ -114,22 +114,15 @@ pub fn lower(lw: &mut Lw, input_ok: V, mem: &AirspeedMemory, started: SlotId) ->
             lw.comment(
                 "Airspeed filter: Va_f1 = Va + (Va_f0 − Va) exp(−ω dt) (docs/model.md §3.0)",
             );
-            let k = lw.k(
+            let decay = lw.decay(
                 "NEG_AIRSPEED_FILTER_OMEGA",
-                -omega,
+                omega,
                 "−ω of the airspeed filter [rad/s].",
+                dt,
+                "airspeed_filter_decay",
             );
-            let x = lw.mul(k, dt);
-            let e = lw.un(UnOp::Exp, x);
             let started = lw.prev(started);
-            let prev = lw.prev(slot);
-            let v0 = lw.select(started, prev, va_in);
-            let d = lw.sub(v0, va_in);
-            let d = lw.mul(d, e);
-            let v1 = lw.add(va_in, d);
-            let v1 = lw.name(v1, "va_filtered");
-            lw.remember(slot, v1);
-            v1
+            lw.low_pass(slot, va_in, decay, started, false, "va_filtered")
         }
         _ => va_in,
     };

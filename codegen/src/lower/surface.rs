@@ -126,26 +126,23 @@ impl SurfaceState {
             "Input filter of the {n} surface: x_f1 = x + (x_f0 − x) exp(−ω dt) for e and ė, docs/model.md §3.1"
         ));
         let decay = self.decay(lw, c, omega, dt);
-        let mut out = [e, edot];
-        for (j, x) in [e, edot].into_iter().enumerate() {
-            let prev = lw.prev(slots[j]);
-            let x0 = lw.select(started, prev, x);
-            let d = lw.sub(x0, x);
-            let d = if wrap && j == 0 {
-                lw.un(UnOp::WrapPi, d)
-            } else {
-                d
-            };
-            let d = lw.mul(d, decay);
-            let x1 = lw.add(x, d);
-            let x1 = lw.name(
-                x1,
-                &["e_{}_filtered", "e_{}_dot_filtered"][j].replace("{}", n),
-            );
-            lw.remember(slots[j], x1);
-            out[j] = x1;
-        }
-        (out[0], out[1])
+        let e = lw.low_pass(
+            slots[0],
+            e,
+            decay,
+            started,
+            wrap,
+            &format!("e_{n}_filtered"),
+        );
+        let edot = lw.low_pass(
+            slots[1],
+            edot,
+            decay,
+            started,
+            false,
+            &format!("e_{n}_dot_filtered"),
+        );
+        (e, edot)
     }
 
     /// σ of the surface value; also notes whether it lies inside the
@@ -163,14 +160,13 @@ impl SurfaceState {
         if let Some(&(_, e)) = self.decay.iter().find(|(w, _)| *w == omega.to_bits()) {
             return e;
         }
-        let k = lw.k(
+        let e = lw.decay(
             &format!("NEG_INPUT_FILTER_OMEGA_{}", c.name().to_uppercase()),
-            -omega,
+            omega,
             "−ω of the surface's input filter [rad/s].",
+            dt,
+            &format!("input_filter_decay_{}", c.name()),
         );
-        let x = lw.mul(k, dt);
-        let e = lw.un(UnOp::Exp, x);
-        let e = lw.name(e, &format!("input_filter_decay_{}", c.name()));
         self.decay.push((omega.to_bits(), e));
         e
     }

@@ -106,14 +106,13 @@ pub fn lower(
 /// within the thrust limits stays within them.
 fn smooth(lw: &mut Lw, out: &mut Allocated, slots: [SlotId; 4], omega: f64, dt: V, started: V) {
     lw.comment("Allocation filter: U1, φ_d, θ_d, ψ_d low-passed, x1 = x + (x0 − x) exp(−ω dt) (docs/model.md §3.5)");
-    let k = lw.k(
+    let decay = lw.decay(
         "NEG_ALLOCATION_FILTER_OMEGA",
-        -omega,
+        omega,
         "−ω of the allocation filter [rad/s].",
+        dt,
+        "allocation_filter_decay",
     );
-    let x = lw.mul(k, dt);
-    let decay = lw.un(UnOp::Exp, x);
-    let decay = lw.name(decay, "allocation_filter_decay");
     let values = [out.thrust_raw, out.raw[0], out.raw[1], out.raw[2]];
     let names = [
         "thrust_smoothed",
@@ -121,16 +120,8 @@ fn smooth(lw: &mut Lw, out: &mut Allocated, slots: [SlotId; 4], omega: f64, dt: 
         "theta_d_smoothed",
         "psi_d_smoothed",
     ];
-    let mut smoothed = values;
-    for j in 0..4 {
-        let prev = lw.prev(slots[j]);
-        let x0 = lw.select(started, prev, values[j]);
-        let d = lw.sub(x0, values[j]);
-        let d = lw.mul(d, decay);
-        let x1 = lw.add(values[j], d);
-        smoothed[j] = lw.name(x1, names[j]);
-        lw.remember(slots[j], smoothed[j]);
-    }
+    let smoothed: [V; 4] =
+        std::array::from_fn(|j| lw.low_pass(slots[j], values[j], decay, started, false, names[j]));
     out.thrust_raw = smoothed[0];
     out.raw = [smoothed[1], smoothed[2], smoothed[3]];
 }
