@@ -90,6 +90,30 @@ pub struct AerosondeFsmc {
     e_yaw_dot_filtered: f64,
     /// Airspeed filter state: the low-passed measured airspeed [m/s] (docs/model.md §3.0).
     va_filtered: f64,
+    /// dt of the last good step [s], the one the remembered filter decays belong to.
+    last_dt: f64,
+    /// e^(−ω dt) of the last good step's dt (recomputed when dt changes).
+    airspeed_filter_decay: f64,
+    /// e^(−ω dt) of the last good step's dt (recomputed when dt changes).
+    input_filter_decay_x: f64,
+    /// e^(−ω dt) of the last good step's dt (recomputed when dt changes).
+    input_filter_decay_y: f64,
+    /// e^(−ω dt) of the last good step's dt (recomputed when dt changes).
+    input_filter_decay_z: f64,
+    /// e^(−ω dt) of the last good step's dt (recomputed when dt changes).
+    allocation_filter_decay: f64,
+    /// e^(−ω dt) of the last good step's dt (recomputed when dt changes).
+    filter_decay: f64,
+    /// e^(−ω dt) of the last good step's dt (recomputed when dt changes).
+    filter_decay_theta: f64,
+    /// e^(−ω dt) of the last good step's dt (recomputed when dt changes).
+    filter_decay_psi: f64,
+    /// e^(−ω dt) of the last good step's dt (recomputed when dt changes).
+    input_filter_decay_roll: f64,
+    /// e^(−ω dt) of the last good step's dt (recomputed when dt changes).
+    input_filter_decay_pitch: f64,
+    /// e^(−ω dt) of the last good step's dt (recomputed when dt changes).
+    input_filter_decay_yaw: f64,
 }
 impl AerosondeFsmc {
     /// Mass m [kg].
@@ -320,6 +344,18 @@ impl AerosondeFsmc {
             e_yaw_filtered: 0.0,
             e_yaw_dot_filtered: 0.0,
             va_filtered: 0.0,
+            last_dt: 0.0,
+            airspeed_filter_decay: 1.0,
+            input_filter_decay_x: 1.0,
+            input_filter_decay_y: 1.0,
+            input_filter_decay_z: 1.0,
+            allocation_filter_decay: 1.0,
+            filter_decay: 1.0,
+            filter_decay_theta: 1.0,
+            filter_decay_psi: 1.0,
+            input_filter_decay_roll: 1.0,
+            input_filter_decay_pitch: 1.0,
+            input_filter_decay_yaw: 1.0,
         }
     }
     /// One control step: measured state and reference in, saturated
@@ -332,84 +368,20 @@ impl AerosondeFsmc {
         dt: f64,
     ) -> ::fsmc_runtime::Command {
         use ::fsmc_runtime::math;
-        // Input validation: every input finite and not absurd, dt > 0 (else hold the last good command)
-        let input_ok = (math::abs(x.pn) <= Self::POSITION_BOUND)
-            & (math::abs(x.pe) <= Self::POSITION_BOUND)
-            & (math::abs(x.pd) <= Self::POSITION_BOUND)
-            & (math::abs(x.u) <= Self::VELOCITY_BOUND)
-            & (math::abs(x.v) <= Self::VELOCITY_BOUND)
-            & (math::abs(x.w) <= Self::VELOCITY_BOUND)
-            & (math::abs(x.phi) <= Self::ANGLE_BOUND)
-            & (math::abs(x.theta) <= Self::ANGLE_BOUND)
-            & (math::abs(x.psi) <= Self::ANGLE_BOUND)
-            & (math::abs(x.p) <= Self::RATE_BOUND) & (math::abs(x.q) <= Self::RATE_BOUND)
-            & (math::abs(x.r) <= Self::RATE_BOUND)
-            & (math::abs(x.va) <= Self::VELOCITY_BOUND)
-            & (math::abs(x.alpha) <= Self::ANGLE_BOUND)
-            & (math::abs(x.beta) <= Self::ANGLE_BOUND)
-            & (math::abs(r.position[0]) <= Self::POSITION_BOUND)
-            & (math::abs(r.velocity[0]) <= Self::VELOCITY_BOUND)
-            & (math::abs(r.acceleration[0]) <= Self::VELOCITY_BOUND)
-            & (math::abs(r.position[1]) <= Self::POSITION_BOUND)
-            & (math::abs(r.velocity[1]) <= Self::VELOCITY_BOUND)
-            & (math::abs(r.acceleration[1]) <= Self::VELOCITY_BOUND)
-            & (math::abs(r.position[2]) <= Self::POSITION_BOUND)
-            & (math::abs(r.velocity[2]) <= Self::VELOCITY_BOUND)
-            & (math::abs(r.acceleration[2]) <= Self::VELOCITY_BOUND)
-            & (math::abs(r.roll) <= Self::ANGLE_BOUND)
-            & (math::abs(dt) <= Self::DT_BOUND) & (0.0 < dt);
-        // Controller memory at the start of the step
-        let prev_started = self.started;
-        let prev_thrust = self.thrust;
-        let prev_delta_a = self.delta_a;
-        let prev_delta_e = self.delta_e;
-        let prev_delta_r = self.delta_r;
-        let prev_delta_t = self.delta_t;
-        let prev_s_x = self.s_x;
-        let prev_s_y = self.s_y;
-        let prev_s_z = self.s_z;
-        let prev_s_roll = self.s_roll;
-        let prev_s_pitch = self.s_pitch;
-        let prev_s_yaw = self.s_yaw;
-        let prev_phi_d = self.phi_d;
-        let prev_theta_d = self.theta_d;
-        let prev_psi_d = self.psi_d;
-        let prev_psi_d_raw = self.psi_d_raw;
-        let prev_lift_dir_n = self.lift_dir_n;
-        let prev_lift_dir_e = self.lift_dir_e;
-        let prev_lift_dir_d = self.lift_dir_d;
-        let prev_allocation_filter_thrust = self.allocation_filter_thrust;
-        let prev_allocation_filter_phi_d = self.allocation_filter_phi_d;
-        let prev_allocation_filter_theta_d = self.allocation_filter_theta_d;
-        let prev_allocation_filter_psi_d = self.allocation_filter_psi_d;
-        let prev_filter_phi_rate = self.filter_phi_rate;
-        let prev_filter_theta_rate = self.filter_theta_rate;
-        let prev_filter_psi_rate = self.filter_psi_rate;
-        let prev_e_x_filtered = self.e_x_filtered;
-        let prev_e_x_dot_filtered = self.e_x_dot_filtered;
-        let prev_e_y_filtered = self.e_y_filtered;
-        let prev_e_y_dot_filtered = self.e_y_dot_filtered;
-        let prev_integral_z = self.integral_z;
-        let prev_e_z_filtered = self.e_z_filtered;
-        let prev_e_z_dot_filtered = self.e_z_dot_filtered;
-        let prev_e_roll_filtered = self.e_roll_filtered;
-        let prev_e_roll_dot_filtered = self.e_roll_dot_filtered;
-        let prev_integral_pitch = self.integral_pitch;
-        let prev_e_pitch_filtered = self.e_pitch_filtered;
-        let prev_e_pitch_dot_filtered = self.e_pitch_dot_filtered;
-        let prev_e_yaw_filtered = self.e_yaw_filtered;
-        let prev_e_yaw_dot_filtered = self.e_yaw_dot_filtered;
-        let prev_va_filtered = self.va_filtered;
         // Airspeed filter: Va_f1 = Va + (Va_f0 − Va) exp(−ω dt) (docs/model.md §3.0)
-        let airspeed_filter_decay = math::exp(Self::NEG_AIRSPEED_FILTER_OMEGA * dt);
+        let prev_last_dt = self.last_dt;
+        let same_dt = dt == prev_last_dt;
+        let prev_airspeed_filter_decay = self.airspeed_filter_decay;
+        let airspeed_filter_decay = if same_dt {
+            prev_airspeed_filter_decay
+        } else {
+            math::exp(Self::NEG_AIRSPEED_FILTER_OMEGA * dt)
+        };
+        let prev_started = self.started;
+        let prev_va_filtered = self.va_filtered;
         let va_filtered = x.va
             + ((if prev_started { prev_va_filtered } else { x.va }) - x.va)
                 * airspeed_filter_decay;
-        // Airspeed clamped into the envelope before any gain uses it (docs/model.md §3.0)
-        let va = math::clamp(va_filtered, Self::VA_MIN, Self::VA_MAX);
-        let va2 = va * va;
-        let inv_va = 1.0 / va;
-        let inv_va2 = inv_va * inv_va;
         // Attitude trigonometry and the body→NED rotation R (docs/model.md §1)
         let (s_phi, c_phi) = math::sin_cos(x.phi);
         let (s_theta, c_theta) = math::sin_cos(x.theta);
@@ -432,10 +404,17 @@ impl AerosondeFsmc {
         let e_x = x.pn - r.position[0];
         let e_x_dot = v_n - r.velocity[0];
         // Input filter of the x surface: x_f1 = x + (x_f0 − x) exp(−ω dt) for e and ė, docs/model.md §3.1
-        let input_filter_decay_x = math::exp(Self::NEG_INPUT_FILTER_OMEGA_X * dt);
+        let prev_input_filter_decay_x = self.input_filter_decay_x;
+        let input_filter_decay_x = if same_dt {
+            prev_input_filter_decay_x
+        } else {
+            math::exp(Self::NEG_INPUT_FILTER_OMEGA_X * dt)
+        };
+        let prev_e_x_filtered = self.e_x_filtered;
         let e_x_filtered = e_x
             + ((if prev_started { prev_e_x_filtered } else { e_x }) - e_x)
                 * input_filter_decay_x;
+        let prev_e_x_dot_filtered = self.e_x_dot_filtered;
         let e_x_dot_filtered = e_x_dot
             + ((if prev_started { prev_e_x_dot_filtered } else { e_x_dot }) - e_x_dot)
                 * input_filter_decay_x;
@@ -444,10 +423,17 @@ impl AerosondeFsmc {
         let e_y = x.pe - r.position[1];
         let e_y_dot = v_e - r.velocity[1];
         // Input filter of the y surface: x_f1 = x + (x_f0 − x) exp(−ω dt) for e and ė, docs/model.md §3.1
-        let input_filter_decay_y = math::exp(Self::NEG_INPUT_FILTER_OMEGA_Y * dt);
+        let prev_input_filter_decay_y = self.input_filter_decay_y;
+        let input_filter_decay_y = if same_dt {
+            prev_input_filter_decay_y
+        } else {
+            math::exp(Self::NEG_INPUT_FILTER_OMEGA_Y * dt)
+        };
+        let prev_e_y_filtered = self.e_y_filtered;
         let e_y_filtered = e_y
             + ((if prev_started { prev_e_y_filtered } else { e_y }) - e_y)
                 * input_filter_decay_y;
+        let prev_e_y_dot_filtered = self.e_y_dot_filtered;
         let e_y_dot_filtered = e_y_dot
             + ((if prev_started { prev_e_y_dot_filtered } else { e_y_dot }) - e_y_dot)
                 * input_filter_decay_y;
@@ -456,13 +442,21 @@ impl AerosondeFsmc {
         let e_z = x.pd - r.position[2];
         let e_z_dot = v_d - r.velocity[2];
         // Input filter of the z surface: x_f1 = x + (x_f0 − x) exp(−ω dt) for e and ė, docs/model.md §3.1
-        let input_filter_decay_z = math::exp(Self::NEG_INPUT_FILTER_OMEGA_Z * dt);
+        let prev_input_filter_decay_z = self.input_filter_decay_z;
+        let input_filter_decay_z = if same_dt {
+            prev_input_filter_decay_z
+        } else {
+            math::exp(Self::NEG_INPUT_FILTER_OMEGA_Z * dt)
+        };
+        let prev_e_z_filtered = self.e_z_filtered;
         let e_z_filtered = e_z
             + ((if prev_started { prev_e_z_filtered } else { e_z }) - e_z)
                 * input_filter_decay_z;
+        let prev_e_z_dot_filtered = self.e_z_dot_filtered;
         let e_z_dot_filtered = e_z_dot
             + ((if prev_started { prev_e_z_dot_filtered } else { e_z_dot }) - e_z_dot)
                 * input_filter_decay_z;
+        let prev_integral_z = self.integral_z;
         let s_z = e_z_dot_filtered + Self::SLOPE_Z * e_z_filtered
             + Self::INTEGRAL_GAIN_Z * prev_integral_z;
         // North (x) force U_x = m (a_d − c ė) − d̂ − k σ(s), docs/model.md §3.2 (eqs. 4.31–4.34 corrected)
@@ -496,6 +490,7 @@ impl AerosondeFsmc {
         );
         // Rule base `seven` is the identity on its universe: σ = F(x) = x
         let u_z = u_z_eq - Self::GAIN_Z * x_z;
+        let prev_psi_d_raw = self.psi_d_raw;
         let psi_d_prev = if prev_started { prev_psi_d_raw } else { x.psi };
         // Allocation, lift-based (docs/model.md §3.4): specific force f = U/m − g_e, split along the velocity
         let f_n = u_x * Self::INV_MASS;
@@ -504,11 +499,11 @@ impl AerosondeFsmc {
         // Flight path relative to the air: v̂ = R (cα cβ, sβ, sα cβ) (docs/model.md §3.4)
         let (s_alpha, c_alpha) = math::sin_cos(x.alpha);
         let (s_beta, c_beta) = math::sin_cos(x.beta);
-        let t275 = c_alpha * c_beta;
-        let t276 = s_alpha * c_beta;
-        let v_hat_n = r11 * t275 + r12 * s_beta + r13 * t276;
-        let v_hat_e = r21 * t275 + r22 * s_beta + r23 * t276;
-        let v_hat_d = r31 * t275 + r32 * s_beta + r33 * t276;
+        let t163 = c_alpha * c_beta;
+        let t164 = s_alpha * c_beta;
+        let v_hat_n = r11 * t163 + r12 * s_beta + r13 * t164;
+        let v_hat_e = r21 * t163 + r22 * s_beta + r23 * t164;
+        let v_hat_d = r31 * t163 + r32 * s_beta + r33 * t164;
         let f_t = f_n * v_hat_n + f_e * v_hat_e + f_d * v_hat_d;
         let f_normal_n = f_n - f_t * v_hat_n;
         let f_normal_e = f_e - f_t * v_hat_e;
@@ -516,24 +511,11 @@ impl AerosondeFsmc {
         let f_normal = math::sqrt(
             f_normal_n * f_normal_n + f_normal_e * f_normal_e + f_normal_d * f_normal_d,
         );
-        // Lift direction ŵ = f_n/|f_n|; the previous one while |f_n| < 0.01 g
-        let lift_dir_ok = f_normal >= Self::LIFT_DIRECTION_MIN;
-        let inv_f_normal = 1.0 / f_normal;
-        let w_hat_n = if lift_dir_ok {
-            f_normal_n * inv_f_normal
-        } else {
-            prev_lift_dir_n
-        };
-        let w_hat_e = if lift_dir_ok {
-            f_normal_e * inv_f_normal
-        } else {
-            prev_lift_dir_e
-        };
-        let w_hat_d = if lift_dir_ok {
-            f_normal_d * inv_f_normal
-        } else {
-            prev_lift_dir_d
-        };
+        // Airspeed clamped into the envelope before any gain uses it (docs/model.md §3.0)
+        let va = math::clamp(va_filtered, Self::VA_MIN, Self::VA_MAX);
+        let va2 = va * va;
+        let inv_va = 1.0 / va;
+        let inv_va2 = inv_va * inv_va;
         // Joint thrust / angle-of-attack solve on the trimmed lift curve, 3 iterations from U1 = 0 (docs/model.md §3.4)
         let qbar_s = Self::HALF_RHO_S * va2;
         let inv_qbar_s = Self::INV_HALF_RHO_S * inv_va2;
@@ -589,6 +571,27 @@ impl AerosondeFsmc {
             Self::THRUST_MIN,
             Self::THRUST_MAX,
         );
+        // Lift direction ŵ = f_n/|f_n|; the previous one while |f_n| < 0.01 g
+        let lift_dir_ok = f_normal >= Self::LIFT_DIRECTION_MIN;
+        let inv_f_normal = 1.0 / f_normal;
+        let prev_lift_dir_n = self.lift_dir_n;
+        let w_hat_n = if lift_dir_ok {
+            f_normal_n * inv_f_normal
+        } else {
+            prev_lift_dir_n
+        };
+        let prev_lift_dir_e = self.lift_dir_e;
+        let w_hat_e = if lift_dir_ok {
+            f_normal_e * inv_f_normal
+        } else {
+            prev_lift_dir_e
+        };
+        let prev_lift_dir_d = self.lift_dir_d;
+        let w_hat_d = if lift_dir_ok {
+            f_normal_d * inv_f_normal
+        } else {
+            prev_lift_dir_d
+        };
         // Desired body axes x_b = cα v̂ + sα ŵ, z_b = sα v̂ − cα ŵ, y_b = z_b × x_b → θ_d, ψ_d, φ_d
         let x_b_n = c_alpha_d_3 * v_hat_n + s_alpha_d_3 * w_hat_n;
         let z_b_n = s_alpha_d_3 * v_hat_n - c_alpha_d_3 * w_hat_n;
@@ -602,23 +605,49 @@ impl AerosondeFsmc {
         let psi_d_raw = psi_d_prev + math::wrap_pi(psi_d_atan2 - psi_d_prev);
         let phi_d_raw = math::atan2(y_b_d, z_b_d);
         // Allocation filter: U1, φ_d, θ_d, ψ_d low-passed, x1 = x + (x0 − x) exp(−ω dt) (docs/model.md §3.5)
-        let allocation_filter_decay = math::exp(Self::NEG_ALLOCATION_FILTER_OMEGA * dt);
+        let prev_allocation_filter_decay = self.allocation_filter_decay;
+        let allocation_filter_decay = if same_dt {
+            prev_allocation_filter_decay
+        } else {
+            math::exp(Self::NEG_ALLOCATION_FILTER_OMEGA * dt)
+        };
+        let prev_allocation_filter_thrust = self.allocation_filter_thrust;
         let thrust_smoothed = u1_3
             + ((if prev_started { prev_allocation_filter_thrust } else { u1_3 }) - u1_3)
                 * allocation_filter_decay;
+        let prev_allocation_filter_phi_d = self.allocation_filter_phi_d;
         let phi_d_smoothed = phi_d_raw
             + ((if prev_started { prev_allocation_filter_phi_d } else { phi_d_raw })
                 - phi_d_raw) * allocation_filter_decay;
+        let prev_allocation_filter_theta_d = self.allocation_filter_theta_d;
         let theta_d_smoothed = theta_d_raw
             + ((if prev_started { prev_allocation_filter_theta_d } else { theta_d_raw })
                 - theta_d_raw) * allocation_filter_decay;
+        let prev_allocation_filter_psi_d = self.allocation_filter_psi_d;
         let psi_d_smoothed = psi_d_raw
             + ((if prev_started { prev_allocation_filter_psi_d } else { psi_d_raw })
                 - psi_d_raw) * allocation_filter_decay;
         // Critically damped reference filters, exact over dt (docs/model.md §3.5): x1 = u + (e0 + k dt) E, v1 = (v0 − ω k dt) E
-        let filter_decay = math::exp(Self::NEG_OMEGA * dt);
-        let filter_decay_theta = math::exp(Self::NEG_OMEGA_THETA * dt);
-        let filter_decay_psi = math::exp(Self::NEG_OMEGA_PSI * dt);
+        let prev_filter_decay = self.filter_decay;
+        let filter_decay = if same_dt {
+            prev_filter_decay
+        } else {
+            math::exp(Self::NEG_OMEGA * dt)
+        };
+        let prev_filter_decay_theta = self.filter_decay_theta;
+        let filter_decay_theta = if same_dt {
+            prev_filter_decay_theta
+        } else {
+            math::exp(Self::NEG_OMEGA_THETA * dt)
+        };
+        let prev_filter_decay_psi = self.filter_decay_psi;
+        let filter_decay_psi = if same_dt {
+            prev_filter_decay_psi
+        } else {
+            math::exp(Self::NEG_OMEGA_PSI * dt)
+        };
+        let prev_phi_d = self.phi_d;
+        let prev_filter_phi_rate = self.filter_phi_rate;
         let phi_f0 = if prev_started { prev_phi_d } else { phi_d_smoothed };
         let phi_f0_rate = if prev_started { prev_filter_phi_rate } else { 0.0 };
         let phi_f0_err = phi_f0 - phi_d_smoothed;
@@ -627,6 +656,8 @@ impl AerosondeFsmc {
         let phi_d_dot = (phi_f0_rate - Self::OMEGA * phi_k_dt) * filter_decay;
         let phi_d_ddot = Self::OMEGA_SQ * (phi_d_smoothed - phi_d)
             - Self::TWO_OMEGA * phi_d_dot;
+        let prev_theta_d = self.theta_d;
+        let prev_filter_theta_rate = self.filter_theta_rate;
         let theta_f0 = if prev_started { prev_theta_d } else { theta_d_smoothed };
         let theta_f0_rate = if prev_started { prev_filter_theta_rate } else { 0.0 };
         let theta_f0_err = theta_f0 - theta_d_smoothed;
@@ -637,6 +668,8 @@ impl AerosondeFsmc {
             * filter_decay_theta;
         let theta_d_ddot = Self::OMEGA_SQ_THETA * (theta_d_smoothed - theta_d)
             - Self::TWO_OMEGA_THETA * theta_d_dot;
+        let prev_psi_d = self.psi_d;
+        let prev_filter_psi_rate = self.filter_psi_rate;
         let psi_f0 = if prev_started { prev_psi_d } else { psi_d_smoothed };
         let psi_f0_rate = if prev_started { prev_filter_psi_rate } else { 0.0 };
         let psi_f0_err = psi_f0 - psi_d_smoothed;
@@ -653,6 +686,66 @@ impl AerosondeFsmc {
         let phi_dot = x.p + d_phi1;
         let theta_dot = x.q * c_phi - x.r * s_phi;
         let psi_dot = q_s_phi_r_c_phi * inv_c_theta;
+        // Roll surface s = ė + c e, docs/model.md §3.5
+        let e_phi = x.phi - phi_d;
+        let e_phi_dot = phi_dot - phi_d_dot;
+        // Input filter of the roll surface: x_f1 = x + (x_f0 − x) exp(−ω dt) for e and ė, docs/model.md §3.1
+        let prev_input_filter_decay_roll = self.input_filter_decay_roll;
+        let input_filter_decay_roll = if same_dt {
+            prev_input_filter_decay_roll
+        } else {
+            math::exp(Self::NEG_INPUT_FILTER_OMEGA_ROLL * dt)
+        };
+        let prev_e_roll_filtered = self.e_roll_filtered;
+        let e_roll_filtered = e_phi
+            + ((if prev_started { prev_e_roll_filtered } else { e_phi }) - e_phi)
+                * input_filter_decay_roll;
+        let prev_e_roll_dot_filtered = self.e_roll_dot_filtered;
+        let e_roll_dot_filtered = e_phi_dot
+            + ((if prev_started { prev_e_roll_dot_filtered } else { e_phi_dot })
+                - e_phi_dot) * input_filter_decay_roll;
+        let s_roll = e_roll_dot_filtered + Self::SLOPE_ROLL * e_roll_filtered;
+        // Pitch surface s = ė + c e, docs/model.md §3.5
+        let e_theta = x.theta - theta_d;
+        let e_theta_dot = theta_dot - theta_d_dot;
+        // Input filter of the pitch surface: x_f1 = x + (x_f0 − x) exp(−ω dt) for e and ė, docs/model.md §3.1
+        let prev_input_filter_decay_pitch = self.input_filter_decay_pitch;
+        let input_filter_decay_pitch = if same_dt {
+            prev_input_filter_decay_pitch
+        } else {
+            math::exp(Self::NEG_INPUT_FILTER_OMEGA_PITCH * dt)
+        };
+        let prev_e_pitch_filtered = self.e_pitch_filtered;
+        let e_pitch_filtered = e_theta
+            + ((if prev_started { prev_e_pitch_filtered } else { e_theta }) - e_theta)
+                * input_filter_decay_pitch;
+        let prev_e_pitch_dot_filtered = self.e_pitch_dot_filtered;
+        let e_pitch_dot_filtered = e_theta_dot
+            + ((if prev_started { prev_e_pitch_dot_filtered } else { e_theta_dot })
+                - e_theta_dot) * input_filter_decay_pitch;
+        let prev_integral_pitch = self.integral_pitch;
+        let s_pitch = e_pitch_dot_filtered + Self::SLOPE_PITCH * e_pitch_filtered
+            + Self::INTEGRAL_GAIN_PITCH * prev_integral_pitch;
+        // Yaw surface s = ė + c e, docs/model.md §3.5 (yaw error wrapped to (−π, π])
+        let e_psi = math::wrap_pi(x.psi - psi_d);
+        let e_psi_dot = psi_dot - psi_d_dot;
+        // Input filter of the yaw surface: x_f1 = x + (x_f0 − x) exp(−ω dt) for e and ė, docs/model.md §3.1
+        let prev_input_filter_decay_yaw = self.input_filter_decay_yaw;
+        let input_filter_decay_yaw = if same_dt {
+            prev_input_filter_decay_yaw
+        } else {
+            math::exp(Self::NEG_INPUT_FILTER_OMEGA_YAW * dt)
+        };
+        let prev_e_yaw_filtered = self.e_yaw_filtered;
+        let e_yaw_filtered = e_psi
+            + math::wrap_pi(
+                (if prev_started { prev_e_yaw_filtered } else { e_psi }) - e_psi,
+            ) * input_filter_decay_yaw;
+        let prev_e_yaw_dot_filtered = self.e_yaw_dot_filtered;
+        let e_yaw_dot_filtered = e_psi_dot
+            + ((if prev_started { prev_e_yaw_dot_filtered } else { e_psi_dot })
+                - e_psi_dot) * input_filter_decay_yaw;
+        let s_yaw = e_yaw_dot_filtered + Self::SLOPE_YAW * e_yaw_filtered;
         // Design gains at the clamped airspeed, g(Va) (docs/model.md §2, eqs. 4.1–4.7 corrected)
         let g_phi1 = Self::G_PHI1_OVER_VA * va;
         let g_theta1 = Self::G_THETA1_OVER_VA * va;
@@ -661,18 +754,6 @@ impl AerosondeFsmc {
         let inv_g_phi2 = Self::INV_G_PHI2_OVER_VA2 * inv_va2;
         let inv_g_theta3 = Self::INV_G_THETA3_OVER_VA2 * inv_va2;
         let inv_g_psi2 = Self::INV_G_PSI2_OVER_VA2 * inv_va2;
-        // Roll surface s = ė + c e, docs/model.md §3.5
-        let e_phi = x.phi - phi_d;
-        let e_phi_dot = phi_dot - phi_d_dot;
-        // Input filter of the roll surface: x_f1 = x + (x_f0 − x) exp(−ω dt) for e and ė, docs/model.md §3.1
-        let input_filter_decay_roll = math::exp(Self::NEG_INPUT_FILTER_OMEGA_ROLL * dt);
-        let e_roll_filtered = e_phi
-            + ((if prev_started { prev_e_roll_filtered } else { e_phi }) - e_phi)
-                * input_filter_decay_roll;
-        let e_roll_dot_filtered = e_phi_dot
-            + ((if prev_started { prev_e_roll_dot_filtered } else { e_phi_dot })
-                - e_phi_dot) * input_filter_decay_roll;
-        let s_roll = e_roll_dot_filtered + Self::SLOPE_ROLL * e_roll_filtered;
         // Roll law (aileron): δa = (φ̈_d − cφ ėφ − gφ1 φ̇ − d̂φ) / gφ2 − kφ σ(sφ), docs/model.md §3.5, eq. 4.38
         let delta_a_eq = (phi_d_ddot - Self::SLOPE_ROLL * e_roll_dot_filtered
             - g_phi1 * (e_roll_dot_filtered + phi_d_dot)) * inv_g_phi2;
@@ -683,21 +764,6 @@ impl AerosondeFsmc {
         );
         // Rule base `seven` is the identity on its universe: σ = F(x) = x
         let delta_a_raw = delta_a_eq - Self::GAIN_ROLL * x_roll;
-        // Pitch surface s = ė + c e, docs/model.md §3.5
-        let e_theta = x.theta - theta_d;
-        let e_theta_dot = theta_dot - theta_d_dot;
-        // Input filter of the pitch surface: x_f1 = x + (x_f0 − x) exp(−ω dt) for e and ė, docs/model.md §3.1
-        let input_filter_decay_pitch = math::exp(
-            Self::NEG_INPUT_FILTER_OMEGA_PITCH * dt,
-        );
-        let e_pitch_filtered = e_theta
-            + ((if prev_started { prev_e_pitch_filtered } else { e_theta }) - e_theta)
-                * input_filter_decay_pitch;
-        let e_pitch_dot_filtered = e_theta_dot
-            + ((if prev_started { prev_e_pitch_dot_filtered } else { e_theta_dot })
-                - e_theta_dot) * input_filter_decay_pitch;
-        let s_pitch = e_pitch_dot_filtered + Self::SLOPE_PITCH * e_pitch_filtered
-            + Self::INTEGRAL_GAIN_PITCH * prev_integral_pitch;
         // Pitch law (elevator): δe = (θ̈_d − cθ ėθ − gθ1 θ̇ − gθ2 θ − d̂θ) / gθ3 − kθ σ(sθ), docs/model.md §3.5, eq. 4.42
         let ci_e_pitch = Self::INTEGRAL_GAIN_PITCH * e_pitch_filtered;
         let delta_e_eq = (theta_d_ddot - Self::SLOPE_PITCH * e_pitch_dot_filtered
@@ -712,19 +778,6 @@ impl AerosondeFsmc {
         );
         // Rule base `seven` is the identity on its universe: σ = F(x) = x
         let delta_e_raw = delta_e_eq - Self::GAIN_PITCH * x_pitch;
-        // Yaw surface s = ė + c e, docs/model.md §3.5 (yaw error wrapped to (−π, π])
-        let e_psi = math::wrap_pi(x.psi - psi_d);
-        let e_psi_dot = psi_dot - psi_d_dot;
-        // Input filter of the yaw surface: x_f1 = x + (x_f0 − x) exp(−ω dt) for e and ė, docs/model.md §3.1
-        let input_filter_decay_yaw = math::exp(Self::NEG_INPUT_FILTER_OMEGA_YAW * dt);
-        let e_yaw_filtered = e_psi
-            + math::wrap_pi(
-                (if prev_started { prev_e_yaw_filtered } else { e_psi }) - e_psi,
-            ) * input_filter_decay_yaw;
-        let e_yaw_dot_filtered = e_psi_dot
-            + ((if prev_started { prev_e_yaw_dot_filtered } else { e_psi_dot })
-                - e_psi_dot) * input_filter_decay_yaw;
-        let s_yaw = e_yaw_dot_filtered + Self::SLOPE_YAW * e_yaw_filtered;
         // Yaw law (rudder): δr = (ψ̈_d − cψ ėψ − gψ1 ψ̇ − d̂ψ) / gψ2 − kψ σ(sψ), docs/model.md §3.5, eq. 4.46
         let delta_r_eq = (psi_d_ddot - Self::SLOPE_YAW * e_yaw_dot_filtered
             - g_psi1 * (e_yaw_dot_filtered + psi_d_dot)) * inv_g_psi2;
@@ -738,25 +791,28 @@ impl AerosondeFsmc {
         // Saturation after the law (docs/model.md §3.6, Table 4.2)
         let delta_a = math::clamp(delta_a_raw, Self::AILERON_MIN, Self::AILERON_MAX);
         // Rate limit: delta_a moves at most 5 rad/s from the last good command (docs/model.md §3.6)
-        let t577 = Self::AILERON_RATE_LIMIT * dt;
+        let t499 = Self::AILERON_RATE_LIMIT * dt;
+        let prev_delta_a = self.delta_a;
         let delta_a_rate_limited = if prev_started {
-            math::clamp(delta_a, prev_delta_a - t577, prev_delta_a + t577)
+            math::clamp(delta_a, prev_delta_a - t499, prev_delta_a + t499)
         } else {
             delta_a
         };
         let delta_e = math::clamp(delta_e_raw, Self::ELEVATOR_MIN, Self::ELEVATOR_MAX);
         // Rate limit: delta_e moves at most 5 rad/s from the last good command (docs/model.md §3.6)
-        let t583 = Self::ELEVATOR_RATE_LIMIT * dt;
+        let t506 = Self::ELEVATOR_RATE_LIMIT * dt;
+        let prev_delta_e = self.delta_e;
         let delta_e_rate_limited = if prev_started {
-            math::clamp(delta_e, prev_delta_e - t583, prev_delta_e + t583)
+            math::clamp(delta_e, prev_delta_e - t506, prev_delta_e + t506)
         } else {
             delta_e
         };
         let delta_r = math::clamp(delta_r_raw, Self::RUDDER_MIN, Self::RUDDER_MAX);
         // Rate limit: delta_r moves at most 5 rad/s from the last good command (docs/model.md §3.6)
-        let t589 = Self::RUDDER_RATE_LIMIT * dt;
+        let t513 = Self::RUDDER_RATE_LIMIT * dt;
+        let prev_delta_r = self.delta_r;
         let delta_r_rate_limited = if prev_started {
-            math::clamp(delta_r, prev_delta_r - t589, prev_delta_r + t589)
+            math::clamp(delta_r, prev_delta_r - t513, prev_delta_r + t513)
         } else {
             delta_r
         };
@@ -787,22 +843,56 @@ impl AerosondeFsmc {
         } else {
             prev_integral_pitch
         };
+        // Input validation: every input finite and not absurd, dt > 0 (else hold the last good command)
+        let input_ok = (math::abs(x.pn) <= Self::POSITION_BOUND)
+            & (math::abs(x.pe) <= Self::POSITION_BOUND)
+            & (math::abs(x.pd) <= Self::POSITION_BOUND)
+            & (math::abs(x.u) <= Self::VELOCITY_BOUND)
+            & (math::abs(x.v) <= Self::VELOCITY_BOUND)
+            & (math::abs(x.w) <= Self::VELOCITY_BOUND)
+            & (math::abs(x.phi) <= Self::ANGLE_BOUND)
+            & (math::abs(x.theta) <= Self::ANGLE_BOUND)
+            & (math::abs(x.psi) <= Self::ANGLE_BOUND)
+            & (math::abs(x.p) <= Self::RATE_BOUND) & (math::abs(x.q) <= Self::RATE_BOUND)
+            & (math::abs(x.r) <= Self::RATE_BOUND)
+            & (math::abs(x.va) <= Self::VELOCITY_BOUND)
+            & (math::abs(x.alpha) <= Self::ANGLE_BOUND)
+            & (math::abs(x.beta) <= Self::ANGLE_BOUND)
+            & (math::abs(r.position[0]) <= Self::POSITION_BOUND)
+            & (math::abs(r.velocity[0]) <= Self::VELOCITY_BOUND)
+            & (math::abs(r.acceleration[0]) <= Self::VELOCITY_BOUND)
+            & (math::abs(r.position[1]) <= Self::POSITION_BOUND)
+            & (math::abs(r.velocity[1]) <= Self::VELOCITY_BOUND)
+            & (math::abs(r.acceleration[1]) <= Self::VELOCITY_BOUND)
+            & (math::abs(r.position[2]) <= Self::POSITION_BOUND)
+            & (math::abs(r.velocity[2]) <= Self::VELOCITY_BOUND)
+            & (math::abs(r.acceleration[2]) <= Self::VELOCITY_BOUND)
+            & (math::abs(r.roll) <= Self::ANGLE_BOUND)
+            & (math::abs(dt) <= Self::DT_BOUND) & (0.0 < dt);
         // Hold the last good command when the input or any raw result is unusable
         let good = input_ok & thrust_smoothed.is_finite() & delta_a_raw.is_finite()
             & delta_e_raw.is_finite() & delta_r_raw.is_finite() & delta_t_raw.is_finite()
             & s_x.is_finite() & s_y.is_finite() & s_z.is_finite() & s_roll.is_finite()
             & s_pitch.is_finite() & s_yaw.is_finite() & phi_d.is_finite()
             & theta_d.is_finite() & psi_d.is_finite();
+        let prev_thrust = self.thrust;
         let out_thrust = if good { thrust_smoothed } else { prev_thrust };
         let out_delta_a = if good { delta_a_rate_limited } else { prev_delta_a };
         let out_delta_e = if good { delta_e_rate_limited } else { prev_delta_e };
         let out_delta_r = if good { delta_r_rate_limited } else { prev_delta_r };
+        let prev_delta_t = self.delta_t;
         let out_delta_t = if good { delta_t } else { prev_delta_t };
+        let prev_s_x = self.s_x;
         let out_s_x = if good { s_x } else { prev_s_x };
+        let prev_s_y = self.s_y;
         let out_s_y = if good { s_y } else { prev_s_y };
+        let prev_s_z = self.s_z;
         let out_s_z = if good { s_z } else { prev_s_z };
+        let prev_s_roll = self.s_roll;
         let out_s_roll = if good { s_roll } else { prev_s_roll };
+        let prev_s_pitch = self.s_pitch;
         let out_s_pitch = if good { s_pitch } else { prev_s_pitch };
+        let prev_s_yaw = self.s_yaw;
         let out_s_yaw = if good { s_yaw } else { prev_s_yaw };
         let out_phi_d = if good { phi_d } else { prev_phi_d };
         let out_theta_d = if good { theta_d } else { prev_theta_d };
@@ -896,6 +986,58 @@ impl AerosondeFsmc {
             prev_e_yaw_dot_filtered
         };
         self.va_filtered = if good { va_filtered } else { prev_va_filtered };
+        self.last_dt = if good { dt } else { prev_last_dt };
+        self.airspeed_filter_decay = if good {
+            airspeed_filter_decay
+        } else {
+            prev_airspeed_filter_decay
+        };
+        self.input_filter_decay_x = if good {
+            input_filter_decay_x
+        } else {
+            prev_input_filter_decay_x
+        };
+        self.input_filter_decay_y = if good {
+            input_filter_decay_y
+        } else {
+            prev_input_filter_decay_y
+        };
+        self.input_filter_decay_z = if good {
+            input_filter_decay_z
+        } else {
+            prev_input_filter_decay_z
+        };
+        self.allocation_filter_decay = if good {
+            allocation_filter_decay
+        } else {
+            prev_allocation_filter_decay
+        };
+        self.filter_decay = if good { filter_decay } else { prev_filter_decay };
+        self.filter_decay_theta = if good {
+            filter_decay_theta
+        } else {
+            prev_filter_decay_theta
+        };
+        self.filter_decay_psi = if good {
+            filter_decay_psi
+        } else {
+            prev_filter_decay_psi
+        };
+        self.input_filter_decay_roll = if good {
+            input_filter_decay_roll
+        } else {
+            prev_input_filter_decay_roll
+        };
+        self.input_filter_decay_pitch = if good {
+            input_filter_decay_pitch
+        } else {
+            prev_input_filter_decay_pitch
+        };
+        self.input_filter_decay_yaw = if good {
+            input_filter_decay_yaw
+        } else {
+            prev_input_filter_decay_yaw
+        };
         self.started = good | prev_started;
         ::fsmc_runtime::Command {
             thrust: out_thrust,

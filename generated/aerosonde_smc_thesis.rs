@@ -46,6 +46,10 @@ pub struct AerosondeSmcThesis {
     filter_theta_rate: f64,
     /// Reference filter state: rate [rad/s] (docs/model.md §3.5); the angle is the attitude reference.
     filter_psi_rate: f64,
+    /// dt of the last good step [s], the one the remembered filter decays belong to.
+    last_dt: f64,
+    /// e^(−ω dt) of the last good step's dt (recomputed when dt changes).
+    filter_decay: f64,
 }
 impl AerosondeSmcThesis {
     /// Mass m [kg].
@@ -156,6 +160,8 @@ impl AerosondeSmcThesis {
             filter_phi_rate: 0.0,
             filter_theta_rate: 0.0,
             filter_psi_rate: 0.0,
+            last_dt: 0.0,
+            filter_decay: 1.0,
         }
     }
     /// One control step: measured state and reference in, saturated
@@ -168,57 +174,6 @@ impl AerosondeSmcThesis {
         dt: f64,
     ) -> ::fsmc_runtime::Command {
         use ::fsmc_runtime::math;
-        // Input validation: every input finite and not absurd, dt > 0 (else hold the last good command)
-        let input_ok = (math::abs(x.pn) <= Self::POSITION_BOUND)
-            & (math::abs(x.pe) <= Self::POSITION_BOUND)
-            & (math::abs(x.pd) <= Self::POSITION_BOUND)
-            & (math::abs(x.u) <= Self::VELOCITY_BOUND)
-            & (math::abs(x.v) <= Self::VELOCITY_BOUND)
-            & (math::abs(x.w) <= Self::VELOCITY_BOUND)
-            & (math::abs(x.phi) <= Self::ANGLE_BOUND)
-            & (math::abs(x.theta) <= Self::ANGLE_BOUND)
-            & (math::abs(x.psi) <= Self::ANGLE_BOUND)
-            & (math::abs(x.p) <= Self::RATE_BOUND) & (math::abs(x.q) <= Self::RATE_BOUND)
-            & (math::abs(x.r) <= Self::RATE_BOUND)
-            & (math::abs(x.va) <= Self::VELOCITY_BOUND)
-            & (math::abs(x.alpha) <= Self::ANGLE_BOUND)
-            & (math::abs(x.beta) <= Self::ANGLE_BOUND)
-            & (math::abs(r.position[0]) <= Self::POSITION_BOUND)
-            & (math::abs(r.velocity[0]) <= Self::VELOCITY_BOUND)
-            & (math::abs(r.acceleration[0]) <= Self::VELOCITY_BOUND)
-            & (math::abs(r.position[1]) <= Self::POSITION_BOUND)
-            & (math::abs(r.velocity[1]) <= Self::VELOCITY_BOUND)
-            & (math::abs(r.acceleration[1]) <= Self::VELOCITY_BOUND)
-            & (math::abs(r.position[2]) <= Self::POSITION_BOUND)
-            & (math::abs(r.velocity[2]) <= Self::VELOCITY_BOUND)
-            & (math::abs(r.acceleration[2]) <= Self::VELOCITY_BOUND)
-            & (math::abs(r.roll) <= Self::ANGLE_BOUND)
-            & (math::abs(dt) <= Self::DT_BOUND) & (0.0 < dt);
-        // Controller memory at the start of the step
-        let prev_started = self.started;
-        let prev_thrust = self.thrust;
-        let prev_delta_a = self.delta_a;
-        let prev_delta_e = self.delta_e;
-        let prev_delta_r = self.delta_r;
-        let prev_delta_t = self.delta_t;
-        let prev_s_x = self.s_x;
-        let prev_s_y = self.s_y;
-        let prev_s_z = self.s_z;
-        let prev_s_roll = self.s_roll;
-        let prev_s_pitch = self.s_pitch;
-        let prev_s_yaw = self.s_yaw;
-        let prev_phi_d = self.phi_d;
-        let prev_theta_d = self.theta_d;
-        let prev_psi_d = self.psi_d;
-        let prev_psi_d_raw = self.psi_d_raw;
-        let prev_filter_phi_rate = self.filter_phi_rate;
-        let prev_filter_theta_rate = self.filter_theta_rate;
-        let prev_filter_psi_rate = self.filter_psi_rate;
-        // Airspeed clamped into the envelope before any gain uses it (docs/model.md §3.0)
-        let va = math::clamp(x.va, Self::VA_MIN, Self::VA_MAX);
-        let va2 = va * va;
-        let inv_va = 1.0 / va;
-        let inv_va2 = inv_va * inv_va;
         // Attitude trigonometry and the body→NED rotation R (docs/model.md §1)
         let (s_phi, c_phi) = math::sin_cos(x.phi);
         let (s_theta, c_theta) = math::sin_cos(x.theta);
@@ -240,6 +195,7 @@ impl AerosondeSmcThesis {
         // North (x) position surface s = ė + c e (NED), docs/model.md §3.1
         let e_x = x.pn - r.position[0];
         let e_x_dot = v_n - r.velocity[0];
+        let prev_started = self.started;
         let s_x = e_x_dot + Self::SLOPE_X * e_x;
         // East (y) position surface s = ė + c e (NED), docs/model.md §3.1
         let e_y = x.pe - r.position[1];
@@ -261,6 +217,7 @@ impl AerosondeSmcThesis {
         let u_z_eq = Self::MASS * (r.acceleration[2] - Self::SLOPE_Z * e_z_dot);
         let sigma_z = math::sign(s_z);
         let u_z = u_z_eq - Self::GAIN_Z * sigma_z;
+        let prev_psi_d_raw = self.psi_d_raw;
         let psi_d_prev = if prev_started { prev_psi_d_raw } else { x.psi };
         // Allocation, thesis (docs/model.md §3.3, eq. 4.19 corrected): thrust magnitude and attitude references
         let u_horizontal_sq = u_x * u_x + u_y * u_y;
@@ -277,7 +234,16 @@ impl AerosondeSmcThesis {
         };
         let theta_d_raw = math::atan2(u_vertical, u_horizontal);
         // Critically damped reference filters, exact over dt (docs/model.md §3.5): x1 = u + (e0 + k dt) E, v1 = (v0 − ω k dt) E
-        let filter_decay = math::exp(Self::NEG_OMEGA * dt);
+        let prev_last_dt = self.last_dt;
+        let same_dt = dt == prev_last_dt;
+        let prev_filter_decay = self.filter_decay;
+        let filter_decay = if same_dt {
+            prev_filter_decay
+        } else {
+            math::exp(Self::NEG_OMEGA * dt)
+        };
+        let prev_phi_d = self.phi_d;
+        let prev_filter_phi_rate = self.filter_phi_rate;
         let phi_f0 = if prev_started { prev_phi_d } else { 0.0 };
         let phi_f0_rate = if prev_started { prev_filter_phi_rate } else { 0.0 };
         let phi_f0_err = phi_f0 - 0.0;
@@ -285,6 +251,8 @@ impl AerosondeSmcThesis {
         let phi_d = 0.0 + (phi_f0_err + phi_k_dt) * filter_decay;
         let phi_d_dot = (phi_f0_rate - Self::OMEGA * phi_k_dt) * filter_decay;
         let phi_d_ddot = Self::OMEGA_SQ * (0.0 - phi_d) - Self::TWO_OMEGA * phi_d_dot;
+        let prev_theta_d = self.theta_d;
+        let prev_filter_theta_rate = self.filter_theta_rate;
         let theta_f0 = if prev_started { prev_theta_d } else { theta_d_raw };
         let theta_f0_rate = if prev_started { prev_filter_theta_rate } else { 0.0 };
         let theta_f0_err = theta_f0 - theta_d_raw;
@@ -293,6 +261,8 @@ impl AerosondeSmcThesis {
         let theta_d_dot = (theta_f0_rate - Self::OMEGA * theta_k_dt) * filter_decay;
         let theta_d_ddot = Self::OMEGA_SQ * (theta_d_raw - theta_d)
             - Self::TWO_OMEGA * theta_d_dot;
+        let prev_psi_d = self.psi_d;
+        let prev_filter_psi_rate = self.filter_psi_rate;
         let psi_f0 = if prev_started { prev_psi_d } else { psi_d_raw };
         let psi_f0_rate = if prev_started { prev_filter_psi_rate } else { 0.0 };
         let psi_f0_err = psi_f0 - psi_d_raw;
@@ -309,6 +279,11 @@ impl AerosondeSmcThesis {
         let phi_dot = x.p + d_phi1;
         let theta_dot = x.q * c_phi - x.r * s_phi;
         let psi_dot = q_s_phi_r_c_phi * inv_c_theta;
+        // Airspeed clamped into the envelope before any gain uses it (docs/model.md §3.0)
+        let va = math::clamp(x.va, Self::VA_MIN, Self::VA_MAX);
+        let va2 = va * va;
+        let inv_va = 1.0 / va;
+        let inv_va2 = inv_va * inv_va;
         // Design gains at the clamped airspeed, g(Va) (docs/model.md §2, eqs. 4.1–4.7 corrected)
         let g_phi1 = Self::G_PHI1_OVER_VA * va;
         let g_theta1 = Self::G_THETA1_OVER_VA * va;
@@ -354,22 +329,59 @@ impl AerosondeSmcThesis {
             math::max(Self::TWO_OVER_RHO_SPROP_CPROP * thrust + va2, 0.0),
         ) * Self::INV_K_MOTOR;
         let delta_t = math::clamp(delta_t_raw, 0.0, 1.0);
+        // Input validation: every input finite and not absurd, dt > 0 (else hold the last good command)
+        let input_ok = (math::abs(x.pn) <= Self::POSITION_BOUND)
+            & (math::abs(x.pe) <= Self::POSITION_BOUND)
+            & (math::abs(x.pd) <= Self::POSITION_BOUND)
+            & (math::abs(x.u) <= Self::VELOCITY_BOUND)
+            & (math::abs(x.v) <= Self::VELOCITY_BOUND)
+            & (math::abs(x.w) <= Self::VELOCITY_BOUND)
+            & (math::abs(x.phi) <= Self::ANGLE_BOUND)
+            & (math::abs(x.theta) <= Self::ANGLE_BOUND)
+            & (math::abs(x.psi) <= Self::ANGLE_BOUND)
+            & (math::abs(x.p) <= Self::RATE_BOUND) & (math::abs(x.q) <= Self::RATE_BOUND)
+            & (math::abs(x.r) <= Self::RATE_BOUND)
+            & (math::abs(x.va) <= Self::VELOCITY_BOUND)
+            & (math::abs(x.alpha) <= Self::ANGLE_BOUND)
+            & (math::abs(x.beta) <= Self::ANGLE_BOUND)
+            & (math::abs(r.position[0]) <= Self::POSITION_BOUND)
+            & (math::abs(r.velocity[0]) <= Self::VELOCITY_BOUND)
+            & (math::abs(r.acceleration[0]) <= Self::VELOCITY_BOUND)
+            & (math::abs(r.position[1]) <= Self::POSITION_BOUND)
+            & (math::abs(r.velocity[1]) <= Self::VELOCITY_BOUND)
+            & (math::abs(r.acceleration[1]) <= Self::VELOCITY_BOUND)
+            & (math::abs(r.position[2]) <= Self::POSITION_BOUND)
+            & (math::abs(r.velocity[2]) <= Self::VELOCITY_BOUND)
+            & (math::abs(r.acceleration[2]) <= Self::VELOCITY_BOUND)
+            & (math::abs(r.roll) <= Self::ANGLE_BOUND)
+            & (math::abs(dt) <= Self::DT_BOUND) & (0.0 < dt);
         // Hold the last good command when the input or any raw result is unusable
         let good = input_ok & u1.is_finite() & delta_a_raw.is_finite()
             & delta_e_raw.is_finite() & delta_r_raw.is_finite() & delta_t_raw.is_finite()
             & s_x.is_finite() & s_y.is_finite() & s_z.is_finite() & s_roll.is_finite()
             & s_pitch.is_finite() & s_yaw.is_finite() & phi_d.is_finite()
             & theta_d.is_finite() & psi_d.is_finite();
+        let prev_thrust = self.thrust;
         let out_thrust = if good { thrust } else { prev_thrust };
+        let prev_delta_a = self.delta_a;
         let out_delta_a = if good { delta_a } else { prev_delta_a };
+        let prev_delta_e = self.delta_e;
         let out_delta_e = if good { delta_e } else { prev_delta_e };
+        let prev_delta_r = self.delta_r;
         let out_delta_r = if good { delta_r } else { prev_delta_r };
+        let prev_delta_t = self.delta_t;
         let out_delta_t = if good { delta_t } else { prev_delta_t };
+        let prev_s_x = self.s_x;
         let out_s_x = if good { s_x } else { prev_s_x };
+        let prev_s_y = self.s_y;
         let out_s_y = if good { s_y } else { prev_s_y };
+        let prev_s_z = self.s_z;
         let out_s_z = if good { s_z } else { prev_s_z };
+        let prev_s_roll = self.s_roll;
         let out_s_roll = if good { s_roll } else { prev_s_roll };
+        let prev_s_pitch = self.s_pitch;
         let out_s_pitch = if good { s_pitch } else { prev_s_pitch };
+        let prev_s_yaw = self.s_yaw;
         let out_s_yaw = if good { s_yaw } else { prev_s_yaw };
         let out_phi_d = if good { phi_d } else { prev_phi_d };
         let out_theta_d = if good { theta_d } else { prev_theta_d };
@@ -393,6 +405,8 @@ impl AerosondeSmcThesis {
         self.filter_phi_rate = if good { phi_d_dot } else { prev_filter_phi_rate };
         self.filter_theta_rate = if good { theta_d_dot } else { prev_filter_theta_rate };
         self.filter_psi_rate = if good { psi_d_dot } else { prev_filter_psi_rate };
+        self.last_dt = if good { dt } else { prev_last_dt };
+        self.filter_decay = if good { filter_decay } else { prev_filter_decay };
         self.started = good | prev_started;
         ::fsmc_runtime::Command {
             thrust: out_thrust,

@@ -52,6 +52,10 @@ pub struct UltrastickFsmc {
     filter_theta_rate: f64,
     /// Reference filter state: rate [rad/s] (docs/model.md §3.5); the angle is the attitude reference.
     filter_psi_rate: f64,
+    /// dt of the last good step [s], the one the remembered filter decays belong to.
+    last_dt: f64,
+    /// e^(−ω dt) of the last good step's dt (recomputed when dt changes).
+    filter_decay: f64,
 }
 impl UltrastickFsmc {
     /// Mass m [kg].
@@ -207,6 +211,8 @@ impl UltrastickFsmc {
             filter_phi_rate: 0.0,
             filter_theta_rate: 0.0,
             filter_psi_rate: 0.0,
+            last_dt: 0.0,
+            filter_decay: 1.0,
         }
     }
     /// One control step: measured state and reference in, saturated
@@ -219,60 +225,6 @@ impl UltrastickFsmc {
         dt: f64,
     ) -> ::fsmc_runtime::Command {
         use ::fsmc_runtime::math;
-        // Input validation: every input finite and not absurd, dt > 0 (else hold the last good command)
-        let input_ok = (math::abs(x.pn) <= Self::POSITION_BOUND)
-            & (math::abs(x.pe) <= Self::POSITION_BOUND)
-            & (math::abs(x.pd) <= Self::POSITION_BOUND)
-            & (math::abs(x.u) <= Self::VELOCITY_BOUND)
-            & (math::abs(x.v) <= Self::VELOCITY_BOUND)
-            & (math::abs(x.w) <= Self::VELOCITY_BOUND)
-            & (math::abs(x.phi) <= Self::ANGLE_BOUND)
-            & (math::abs(x.theta) <= Self::ANGLE_BOUND)
-            & (math::abs(x.psi) <= Self::ANGLE_BOUND)
-            & (math::abs(x.p) <= Self::RATE_BOUND) & (math::abs(x.q) <= Self::RATE_BOUND)
-            & (math::abs(x.r) <= Self::RATE_BOUND)
-            & (math::abs(x.va) <= Self::VELOCITY_BOUND)
-            & (math::abs(x.alpha) <= Self::ANGLE_BOUND)
-            & (math::abs(x.beta) <= Self::ANGLE_BOUND)
-            & (math::abs(r.position[0]) <= Self::POSITION_BOUND)
-            & (math::abs(r.velocity[0]) <= Self::VELOCITY_BOUND)
-            & (math::abs(r.acceleration[0]) <= Self::VELOCITY_BOUND)
-            & (math::abs(r.position[1]) <= Self::POSITION_BOUND)
-            & (math::abs(r.velocity[1]) <= Self::VELOCITY_BOUND)
-            & (math::abs(r.acceleration[1]) <= Self::VELOCITY_BOUND)
-            & (math::abs(r.position[2]) <= Self::POSITION_BOUND)
-            & (math::abs(r.velocity[2]) <= Self::VELOCITY_BOUND)
-            & (math::abs(r.acceleration[2]) <= Self::VELOCITY_BOUND)
-            & (math::abs(r.roll) <= Self::ANGLE_BOUND)
-            & (math::abs(dt) <= Self::DT_BOUND) & (0.0 < dt);
-        // Controller memory at the start of the step
-        let prev_started = self.started;
-        let prev_thrust = self.thrust;
-        let prev_delta_a = self.delta_a;
-        let prev_delta_e = self.delta_e;
-        let prev_delta_r = self.delta_r;
-        let prev_delta_t = self.delta_t;
-        let prev_s_x = self.s_x;
-        let prev_s_y = self.s_y;
-        let prev_s_z = self.s_z;
-        let prev_s_roll = self.s_roll;
-        let prev_s_pitch = self.s_pitch;
-        let prev_s_yaw = self.s_yaw;
-        let prev_phi_d = self.phi_d;
-        let prev_theta_d = self.theta_d;
-        let prev_psi_d = self.psi_d;
-        let prev_psi_d_raw = self.psi_d_raw;
-        let prev_lift_dir_n = self.lift_dir_n;
-        let prev_lift_dir_e = self.lift_dir_e;
-        let prev_lift_dir_d = self.lift_dir_d;
-        let prev_filter_phi_rate = self.filter_phi_rate;
-        let prev_filter_theta_rate = self.filter_theta_rate;
-        let prev_filter_psi_rate = self.filter_psi_rate;
-        // Airspeed clamped into the envelope before any gain uses it (docs/model.md §3.0)
-        let va = math::clamp(x.va, Self::VA_MIN, Self::VA_MAX);
-        let va2 = va * va;
-        let inv_va = 1.0 / va;
-        let inv_va2 = inv_va * inv_va;
         // Attitude trigonometry and the body→NED rotation R (docs/model.md §1)
         let (s_phi, c_phi) = math::sin_cos(x.phi);
         let (s_theta, c_theta) = math::sin_cos(x.theta);
@@ -294,6 +246,7 @@ impl UltrastickFsmc {
         // North (x) position surface s = ė + c e (NED), docs/model.md §3.1
         let e_x = x.pn - r.position[0];
         let e_x_dot = v_n - r.velocity[0];
+        let prev_started = self.started;
         let s_x = e_x_dot + Self::SLOPE_X * e_x;
         // East (y) position surface s = ė + c e (NED), docs/model.md §3.1
         let e_y = x.pe - r.position[1];
@@ -330,6 +283,7 @@ impl UltrastickFsmc {
         );
         // Rule base `seven` is the identity on its universe: σ = F(x) = x
         let u_z = u_z_eq - Self::GAIN_Z * x_z;
+        let prev_psi_d_raw = self.psi_d_raw;
         let psi_d_prev = if prev_started { prev_psi_d_raw } else { x.psi };
         // Allocation, lift-based (docs/model.md §3.4): specific force f = U/m − g_e, split along the velocity
         let f_n = u_x * Self::INV_MASS;
@@ -350,24 +304,11 @@ impl UltrastickFsmc {
         let f_normal = math::sqrt(
             f_normal_n * f_normal_n + f_normal_e * f_normal_e + f_normal_d * f_normal_d,
         );
-        // Lift direction ŵ = f_n/|f_n|; the previous one while |f_n| < 0.01 g
-        let lift_dir_ok = f_normal >= Self::LIFT_DIRECTION_MIN;
-        let inv_f_normal = 1.0 / f_normal;
-        let w_hat_n = if lift_dir_ok {
-            f_normal_n * inv_f_normal
-        } else {
-            prev_lift_dir_n
-        };
-        let w_hat_e = if lift_dir_ok {
-            f_normal_e * inv_f_normal
-        } else {
-            prev_lift_dir_e
-        };
-        let w_hat_d = if lift_dir_ok {
-            f_normal_d * inv_f_normal
-        } else {
-            prev_lift_dir_d
-        };
+        // Airspeed clamped into the envelope before any gain uses it (docs/model.md §3.0)
+        let va = math::clamp(x.va, Self::VA_MIN, Self::VA_MAX);
+        let va2 = va * va;
+        let inv_va = 1.0 / va;
+        let inv_va2 = inv_va * inv_va;
         // Joint thrust / angle-of-attack solve on the trimmed lift curve, 3 iterations from U1 = 0 (docs/model.md §3.4)
         let qbar_s = Self::HALF_RHO_S * va2;
         let inv_qbar_s = Self::INV_HALF_RHO_S * inv_va2;
@@ -423,6 +364,27 @@ impl UltrastickFsmc {
             Self::THRUST_MIN,
             Self::THRUST_MAX,
         );
+        // Lift direction ŵ = f_n/|f_n|; the previous one while |f_n| < 0.01 g
+        let lift_dir_ok = f_normal >= Self::LIFT_DIRECTION_MIN;
+        let inv_f_normal = 1.0 / f_normal;
+        let prev_lift_dir_n = self.lift_dir_n;
+        let w_hat_n = if lift_dir_ok {
+            f_normal_n * inv_f_normal
+        } else {
+            prev_lift_dir_n
+        };
+        let prev_lift_dir_e = self.lift_dir_e;
+        let w_hat_e = if lift_dir_ok {
+            f_normal_e * inv_f_normal
+        } else {
+            prev_lift_dir_e
+        };
+        let prev_lift_dir_d = self.lift_dir_d;
+        let w_hat_d = if lift_dir_ok {
+            f_normal_d * inv_f_normal
+        } else {
+            prev_lift_dir_d
+        };
         // Desired body axes x_b = cα v̂ + sα ŵ, z_b = sα v̂ − cα ŵ, y_b = z_b × x_b → θ_d, ψ_d, φ_d
         let x_b_n = c_alpha_d_3 * v_hat_n + s_alpha_d_3 * w_hat_n;
         let z_b_n = s_alpha_d_3 * v_hat_n - c_alpha_d_3 * w_hat_n;
@@ -436,7 +398,16 @@ impl UltrastickFsmc {
         let psi_d_raw = psi_d_prev + math::wrap_pi(psi_d_atan2 - psi_d_prev);
         let phi_d_raw = math::atan2(y_b_d, z_b_d);
         // Critically damped reference filters, exact over dt (docs/model.md §3.5): x1 = u + (e0 + k dt) E, v1 = (v0 − ω k dt) E
-        let filter_decay = math::exp(Self::NEG_OMEGA * dt);
+        let prev_last_dt = self.last_dt;
+        let same_dt = dt == prev_last_dt;
+        let prev_filter_decay = self.filter_decay;
+        let filter_decay = if same_dt {
+            prev_filter_decay
+        } else {
+            math::exp(Self::NEG_OMEGA * dt)
+        };
+        let prev_phi_d = self.phi_d;
+        let prev_filter_phi_rate = self.filter_phi_rate;
         let phi_f0 = if prev_started { prev_phi_d } else { phi_d_raw };
         let phi_f0_rate = if prev_started { prev_filter_phi_rate } else { 0.0 };
         let phi_f0_err = phi_f0 - phi_d_raw;
@@ -445,6 +416,8 @@ impl UltrastickFsmc {
         let phi_d_dot = (phi_f0_rate - Self::OMEGA * phi_k_dt) * filter_decay;
         let phi_d_ddot = Self::OMEGA_SQ * (phi_d_raw - phi_d)
             - Self::TWO_OMEGA * phi_d_dot;
+        let prev_theta_d = self.theta_d;
+        let prev_filter_theta_rate = self.filter_theta_rate;
         let theta_f0 = if prev_started { prev_theta_d } else { theta_d_raw };
         let theta_f0_rate = if prev_started { prev_filter_theta_rate } else { 0.0 };
         let theta_f0_err = theta_f0 - theta_d_raw;
@@ -453,6 +426,8 @@ impl UltrastickFsmc {
         let theta_d_dot = (theta_f0_rate - Self::OMEGA * theta_k_dt) * filter_decay;
         let theta_d_ddot = Self::OMEGA_SQ * (theta_d_raw - theta_d)
             - Self::TWO_OMEGA * theta_d_dot;
+        let prev_psi_d = self.psi_d;
+        let prev_filter_psi_rate = self.filter_psi_rate;
         let psi_f0 = if prev_started { prev_psi_d } else { psi_d_raw };
         let psi_f0_rate = if prev_started { prev_filter_psi_rate } else { 0.0 };
         let psi_f0_err = psi_f0 - psi_d_raw;
@@ -528,22 +503,59 @@ impl UltrastickFsmc {
             math::max(Self::TWO_OVER_RHO_SPROP_CPROP * u1_3 + va2, 0.0),
         ) * Self::INV_K_MOTOR;
         let delta_t = math::clamp(delta_t_raw, 0.0, 1.0);
+        // Input validation: every input finite and not absurd, dt > 0 (else hold the last good command)
+        let input_ok = (math::abs(x.pn) <= Self::POSITION_BOUND)
+            & (math::abs(x.pe) <= Self::POSITION_BOUND)
+            & (math::abs(x.pd) <= Self::POSITION_BOUND)
+            & (math::abs(x.u) <= Self::VELOCITY_BOUND)
+            & (math::abs(x.v) <= Self::VELOCITY_BOUND)
+            & (math::abs(x.w) <= Self::VELOCITY_BOUND)
+            & (math::abs(x.phi) <= Self::ANGLE_BOUND)
+            & (math::abs(x.theta) <= Self::ANGLE_BOUND)
+            & (math::abs(x.psi) <= Self::ANGLE_BOUND)
+            & (math::abs(x.p) <= Self::RATE_BOUND) & (math::abs(x.q) <= Self::RATE_BOUND)
+            & (math::abs(x.r) <= Self::RATE_BOUND)
+            & (math::abs(x.va) <= Self::VELOCITY_BOUND)
+            & (math::abs(x.alpha) <= Self::ANGLE_BOUND)
+            & (math::abs(x.beta) <= Self::ANGLE_BOUND)
+            & (math::abs(r.position[0]) <= Self::POSITION_BOUND)
+            & (math::abs(r.velocity[0]) <= Self::VELOCITY_BOUND)
+            & (math::abs(r.acceleration[0]) <= Self::VELOCITY_BOUND)
+            & (math::abs(r.position[1]) <= Self::POSITION_BOUND)
+            & (math::abs(r.velocity[1]) <= Self::VELOCITY_BOUND)
+            & (math::abs(r.acceleration[1]) <= Self::VELOCITY_BOUND)
+            & (math::abs(r.position[2]) <= Self::POSITION_BOUND)
+            & (math::abs(r.velocity[2]) <= Self::VELOCITY_BOUND)
+            & (math::abs(r.acceleration[2]) <= Self::VELOCITY_BOUND)
+            & (math::abs(r.roll) <= Self::ANGLE_BOUND)
+            & (math::abs(dt) <= Self::DT_BOUND) & (0.0 < dt);
         // Hold the last good command when the input or any raw result is unusable
         let good = input_ok & u1_3.is_finite() & delta_a_raw.is_finite()
             & delta_e_raw.is_finite() & delta_r_raw.is_finite() & delta_t_raw.is_finite()
             & s_x.is_finite() & s_y.is_finite() & s_z.is_finite() & s_roll.is_finite()
             & s_pitch.is_finite() & s_yaw.is_finite() & phi_d.is_finite()
             & theta_d.is_finite() & psi_d.is_finite();
+        let prev_thrust = self.thrust;
         let out_thrust = if good { u1_3 } else { prev_thrust };
+        let prev_delta_a = self.delta_a;
         let out_delta_a = if good { delta_a } else { prev_delta_a };
+        let prev_delta_e = self.delta_e;
         let out_delta_e = if good { delta_e } else { prev_delta_e };
+        let prev_delta_r = self.delta_r;
         let out_delta_r = if good { delta_r } else { prev_delta_r };
+        let prev_delta_t = self.delta_t;
         let out_delta_t = if good { delta_t } else { prev_delta_t };
+        let prev_s_x = self.s_x;
         let out_s_x = if good { s_x } else { prev_s_x };
+        let prev_s_y = self.s_y;
         let out_s_y = if good { s_y } else { prev_s_y };
+        let prev_s_z = self.s_z;
         let out_s_z = if good { s_z } else { prev_s_z };
+        let prev_s_roll = self.s_roll;
         let out_s_roll = if good { s_roll } else { prev_s_roll };
+        let prev_s_pitch = self.s_pitch;
         let out_s_pitch = if good { s_pitch } else { prev_s_pitch };
+        let prev_s_yaw = self.s_yaw;
         let out_s_yaw = if good { s_yaw } else { prev_s_yaw };
         let out_phi_d = if good { phi_d } else { prev_phi_d };
         let out_theta_d = if good { theta_d } else { prev_theta_d };
@@ -570,6 +582,8 @@ impl UltrastickFsmc {
         self.filter_phi_rate = if good { phi_d_dot } else { prev_filter_phi_rate };
         self.filter_theta_rate = if good { theta_d_dot } else { prev_filter_theta_rate };
         self.filter_psi_rate = if good { psi_d_dot } else { prev_filter_psi_rate };
+        self.last_dt = if good { dt } else { prev_last_dt };
+        self.filter_decay = if good { filter_decay } else { prev_filter_decay };
         self.started = good | prev_started;
         ::fsmc_runtime::Command {
             thrust: out_thrust,

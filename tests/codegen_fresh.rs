@@ -48,3 +48,40 @@ fn generated_files_are_fresh() {
         stale.join("\n  ")
     );
 }
+
+/// The step bench (issue 13) measures today's code generator on frozen copies of
+/// the two FSMC specs as they were before that work
+/// (codegen/benches/baseline/specs/), so later spec features do not blur the
+/// before/after comparison. codegen/benches/current/<stem>.rs must be what fsmc
+/// generates from them today; the same `UPDATE_GENERATED=1` refreshes them.
+#[test]
+fn bench_copies_are_fresh() {
+    let root = repo_root();
+    let update = std::env::var_os("UPDATE_GENERATED").is_some_and(|v| v != "0");
+    let mut stale = Vec::new();
+    for stem in ["aerosonde_fsmc", "aerosonde_fsmc_thesis"] {
+        let rel = format!("codegen/benches/baseline/specs/{stem}.fsmc");
+        let model =
+            fsmc_codegen::load_spec_at(&root, &rel).unwrap_or_else(|e| panic!("{rel}: {e}"));
+        let program = fsmc_codegen::lower(&model).unwrap_or_else(|e| panic!("{rel}: {e}"));
+        let code =
+            fsmc_codegen::emit::file(&program, &fsmc_codegen::emit::Header::new(&program, &rel));
+        let path = root
+            .join("codegen/benches/current")
+            .join(format!("{stem}.rs"));
+        let current = std::fs::read_to_string(&path).unwrap_or_default();
+        if current != code {
+            if update {
+                fsmc_codegen::builder::write_if_changed(&path, &code).unwrap();
+                eprintln!("updated codegen/benches/current/{stem}.rs");
+            } else {
+                stale.push(format!("codegen/benches/current/{stem}.rs (from {rel})"));
+            }
+        }
+    }
+    assert!(
+        stale.is_empty(),
+        "stale bench copies:\n  {}\nrefresh with:\n  {REFRESH}",
+        stale.join("\n  ")
+    );
+}

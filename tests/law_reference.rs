@@ -261,6 +261,12 @@ impl<'m> Law<'m> {
                 self.started = v != 0.0;
                 continue;
             }
+            // The remembered filter decays e^(−ω dt) and their dt are a cache
+            // of the lowering; this reference computes exp every step, so the
+            // comparison checks that the cache is exact.
+            if n == "last_dt" || n.contains("decay") {
+                continue;
+            }
             let mut slots = self.slots();
             let slot = slots.iter_mut().find(|(s, _)| s == n);
             let (_, x) = slot.unwrap_or_else(|| panic!("unknown memory slot {n}"));
@@ -836,7 +842,7 @@ struct Stats {
 
 impl Stats {
     /// Flies the interpreter and the reference on one random state
-    /// sequence (60 steps, one bad dt) and compares every command field and
+    /// sequence (60 steps, one bad dt, dt changing) and compares every command field and
     /// every memory slot after every step.
     fn fly(&mut self, m: &Model, name: &str, rng: &mut StdRng) {
         let (compared, inside, surface_cmds, worst) = (
@@ -854,7 +860,14 @@ impl Stats {
                 x = random_state(rng);
             }
             let r = random_reference(rng, &x);
-            let dt = if k == 30 { f64::NAN } else { 0.01 };
+            // One bad dt (held), and dt changes, which the remembered filter
+            // decays must follow.
+            let dt = match k {
+                30 => f64::NAN,
+                40..=44 => 0.02,
+                50 => 0.005,
+                _ => 0.01,
+            };
             law.sync(&interp);
             let got = interp.step(&x, &r, dt);
             let want = law.step(&x, &r, dt);

@@ -16,15 +16,18 @@ use fsmc_runtime::{Controller, Reference, State};
 mod baseline;
 
 mod lift {
-    include!("../../generated/aerosonde_fsmc.rs");
+    include!("current/aerosonde_fsmc.rs");
 }
 mod thesis {
-    include!("../../generated/aerosonde_fsmc_thesis.rs");
+    include!("current/aerosonde_fsmc_thesis.rs");
 }
 
 const SPECS: [(&str, &str); 2] = [
-    ("lift", "specs/aerosonde_fsmc.fsmc"),
-    ("thesis", "specs/aerosonde_fsmc_thesis.fsmc"),
+    ("lift", "codegen/benches/baseline/specs/aerosonde_fsmc.fsmc"),
+    (
+        "thesis",
+        "codegen/benches/baseline/specs/aerosonde_fsmc_thesis.fsmc",
+    ),
 ];
 
 /// (name, controller) for one spec: baseline, generated, interpreted.

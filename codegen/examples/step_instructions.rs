@@ -20,10 +20,10 @@ use fsmc_runtime::Controller;
 mod baseline;
 
 mod lift {
-    include!("../../generated/aerosonde_fsmc.rs");
+    include!("../benches/current/aerosonde_fsmc.rs");
 }
 mod thesis {
-    include!("../../generated/aerosonde_fsmc_thesis.rs");
+    include!("../benches/current/aerosonde_fsmc_thesis.rs");
 }
 
 fn main() {
@@ -39,9 +39,9 @@ fn main() {
         ("lift" | "thesis", "interpreted") => {
             let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
             let path = if spec == "lift" {
-                "specs/aerosonde_fsmc.fsmc"
+                "codegen/benches/baseline/specs/aerosonde_fsmc.fsmc"
             } else {
-                "specs/aerosonde_fsmc_thesis.fsmc"
+                "codegen/benches/baseline/specs/aerosonde_fsmc_thesis.fsmc"
             };
             let model = fsmc_codegen::load_spec_at(&root, path).expect("spec loads");
             Box::new(fsmc_codegen::Interpreted::new(&model).expect("lowers"))

@@ -19,7 +19,7 @@
 //! piece that does not verify is split. The result is the flat table that
 //! [`fsmc_runtime::fuzzy::closed_form`] evaluates.
 
-use fsmc_runtime::fuzzy::{self, CLOSED_FORM_COEFFS, CLOSED_FORM_HEADER};
+use fsmc_runtime::fuzzy::{self, closed_form_piece, CLOSED_FORM_COEFFS, CLOSED_FORM_HEADER};
 
 /// The defuzzifier and consequents of the rule base.
 #[derive(Clone, Copy, Debug)]
@@ -177,7 +177,7 @@ pub fn build(input: &[[f64; 3]], x0: f64, xn: f64, d: Defuzz<'_>) -> Option<Vec<
             return None;
         }
     }
-    Some(encode(input, d, x0, xn, &pieces))
+    Some(encode(input, d, xn, (deg_p, deg_q), &pieces))
 }
 
 /// Sorts, and drops knots closer than 1e-12 of the span to their predecessor.
@@ -322,7 +322,7 @@ fn fit(
             i as f64 / 16.0 + 0.013
         };
         let x = u + s.min(1.0 - 1e-6) * w;
-        let got = eval_piece(&c, x - u);
+        let got = closed_form_piece(&c, x - u, deg_p, deg_q);
         let want = reference(x, input, d);
         let close = (got - want).abs() <= tol;
         if !close {
@@ -330,13 +330,6 @@ fn fit(
         }
     }
     Some(c)
-}
-
-/// P(t)/Q(t) exactly as the runtime kernel computes it.
-fn eval_piece(c: &[f64; CLOSED_FORM_COEFFS], t: f64) -> f64 {
-    let p = c[0] + t * (c[1] + t * (c[2] + t * c[3]));
-    let q = c[4] + t * (c[5] + t * c[6]);
-    p / q
 }
 
 /// Monomial coefficients (in s) of the polynomial through `(s_i, y_i)`:
@@ -379,58 +372,17 @@ fn interpolate(s: &[f64], y: &[f64]) -> Option<Vec<f64>> {
 fn encode(
     input: &[[f64; 3]],
     d: Defuzz<'_>,
-    x0: f64,
     xn: f64,
+    (deg_p, deg_q): (usize, usize),
     pieces: &[(f64, [f64; CLOSED_FORM_COEFFS])],
 ) -> Vec<f64> {
     let n = pieces.len();
     let mut knots: Vec<f64> = pieces.iter().map(|p| p.0).collect();
     knots.push(xn);
-    let span = xn - x0;
-    // Enough cells that few knots share one: about two cells per knot,
-    // more when knots crowd, at most 64 n + 64.
-    let mut g = 2 * n + 2;
-    let cell_of = |x: f64, g: usize| (((x - x0) * (g as f64 / span)) as usize).min(g - 1);
-    let crowd = |g: usize| {
-        let mut count = vec![0usize; g];
-        for &k in &knots[1..n] {
-            count[cell_of(k, g)] += 1;
-        }
-        count.into_iter().max().unwrap_or(0)
-    };
-    while crowd(g) > 1 && g < 64 * n + 64 {
-        g *= 2;
-    }
-    let cell_scale = g as f64 / span;
-    let mut grid = Vec::with_capacity(g);
-    for j in 0..g {
-        // The first piece any x that maps to cell j can fall in: the piece
-        // of a point a little below the cell's nominal start.
-        let start = x0 + j as f64 / cell_scale;
-        let start = start - 8.0 * f64::EPSILON * (x0.abs() + start.abs() + span);
-        grid.push(
-            knots[..n]
-                .partition_point(|&k| k <= start)
-                .saturating_sub(1),
-        );
-    }
-    // Steps of the scan: the most knots between a cell's first piece and
-    // the last x of the cell, plus one for rounding at the cell edge.
-    let m = (0..g)
-        .map(|j| {
-            let end = x0 + (j + 1) as f64 / cell_scale;
-            let end = end + 8.0 * f64::EPSILON * (x0.abs() + end.abs() + span);
-            knots[..=n].partition_point(|&k| k <= end).saturating_sub(1) - grid[j]
-        })
-        .max()
-        .unwrap_or(0)
-        + 1;
-    let mut t = Vec::with_capacity(CLOSED_FORM_HEADER + 2 * (n + 1) + m + g + (n + 1) * 8);
-    t.extend([n as f64, g as f64, x0, cell_scale, m as f64]);
+    let mut t = Vec::with_capacity(CLOSED_FORM_HEADER + 2 * (n + 1) + (n + 1) * 8);
+    t.extend([n as f64, deg_p as f64, deg_q as f64]);
     t.extend(&knots);
-    t.extend(std::iter::repeat(f64::MAX).take(m));
     t.extend(knots.iter().map(|&x| reference(x, input, d)));
-    t.extend(grid.iter().map(|&k| k as f64));
     for p in pieces {
         t.extend(p.1);
     }

@@ -658,6 +658,7 @@ impl<'p> Emitter<'p> {
                     BinOp::Lt => infix(quote!(<), Prec::Cmp),
                     BinOp::Le => infix(quote!(<=), Prec::Cmp),
                     BinOp::Ge => infix(quote!(>=), Prec::Cmp),
+                    BinOp::Eq => infix(quote!(==), Prec::Cmp),
                     // Non-short-circuit: every operand is pure, and `&`/`|`
                     // keep the checks branch-free.
                     BinOp::And => infix(quote!(&), Prec::And),
@@ -674,6 +675,13 @@ impl<'p> Emitter<'p> {
             Op::Select(c, a, b) => {
                 let (c, a, b) = (self.arg(c), self.arg(a), self.arg(b));
                 (quote!(if #c { #a } else { #b }), Prec::Select)
+            }
+            Op::CachedExp(keep, prev, a) => {
+                let (keep, prev, a) = (self.arg(keep), self.arg(prev), self.arg(a));
+                (
+                    quote!(if #keep { #prev } else { math::exp(#a) }),
+                    Prec::Select,
+                )
             }
             Op::Fuzzy(f, a) => {
                 let x = self.arg(a);

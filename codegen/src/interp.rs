@@ -58,6 +58,7 @@ enum Code {
     Lt(V, V, V),
     Le(V, V, V),
     Ge(V, V, V),
+    Eq(V, V, V),
     And(V, V, V),
     Or(V, V, V),
     // Two arithmetic operations, the first used only by the second:
@@ -89,6 +90,8 @@ enum Code {
     Clamp(V, V, V, V),
     /// `d = if c != 0 { a } else { b }`.
     Select(V, V, V, V),
+    /// `d = if keep != 0 { prev } else { exp(a) }`.
+    CachedExp(V, V, V, V),
     /// `(d_sin, d_cos) = sin_cos(a)`.
     SinCos(V, V, V),
     /// `d = kernel(a)`, the kernel by index into [`Interpreted::kernels`].
@@ -257,6 +260,7 @@ impl Code {
             | C::Lt(d, a, b)
             | C::Le(d, a, b)
             | C::Ge(d, a, b)
+            | C::Eq(d, a, b)
             | C::And(d, a, b)
             | C::Or(d, a, b)
             | C::AbsLe(d, a, b)
@@ -282,7 +286,8 @@ impl Code {
             | C::MulmulR(d, a, b, c)
             | C::AbsLeAnd(d, a, b, c)
             | C::Clamp(d, a, b, c)
-            | C::Select(d, a, b, c) => vec![d, a, b, c],
+            | C::Select(d, a, b, c)
+            | C::CachedExp(d, a, b, c) => vec![d, a, b, c],
         }
     }
 }
@@ -432,12 +437,14 @@ impl Interpreted {
                         BinOp::Lt => Code::Lt(d, a, b),
                         BinOp::Le => Code::Le(d, a, b),
                         BinOp::Ge => Code::Ge(d, a, b),
+                        BinOp::Eq => Code::Eq(d, a, b),
                         BinOp::And => Code::And(d, a, b),
                         BinOp::Or => Code::Or(d, a, b),
                     }
                 }
                 Op::Clamp(a, lo, hi) => Code::Clamp(d, val(a), val(lo), val(hi)),
                 Op::Select(c, a, b) => Code::Select(d, val(c), val(a), val(b)),
+                Op::CachedExp(keep, prev, a) => Code::CachedExp(d, val(keep), val(prev), val(a)),
                 Op::SinCos(a) => Code::SinCos(d, cos_of[i].expect("allocated above"), val(a)),
                 Op::Fuzzy(f, a) => {
                     let k = match f {
@@ -590,6 +597,7 @@ impl Interpreted {
                 Code::Lt(d, a, c) => w!(d, b(r!(a) < r!(c))),
                 Code::Le(d, a, c) => w!(d, b(r!(a) <= r!(c))),
                 Code::Ge(d, a, c) => w!(d, b(r!(a) >= r!(c))),
+                Code::Eq(d, a, c) => w!(d, b(r!(a) == r!(c))),
                 Code::And(d, a, c) => w!(d, b((r!(a) != 0.0) & (r!(c) != 0.0))),
                 Code::Or(d, a, c) => w!(d, b((r!(a) != 0.0) | (r!(c) != 0.0))),
                 Code::AddaddL(d, a, m, c) => w!(d, (r!(a) + r!(m)) + r!(c)),
@@ -617,6 +625,14 @@ impl Interpreted {
                 Code::FiniteAnd(d, a, e) => w!(d, b((r!(e) != 0.0) & r!(a).is_finite())),
                 Code::Clamp(d, a, lo, hi) => w!(d, math::clamp(r!(a), r!(lo), r!(hi))),
                 Code::Select(d, c, a, e) => w!(d, if r!(c) != 0.0 { r!(a) } else { r!(e) }),
+                Code::CachedExp(d, keep, prev, a) => w!(
+                    d,
+                    if r!(keep) != 0.0 {
+                        r!(prev)
+                    } else {
+                        math::exp(r!(a))
+                    }
+                ),
                 Code::SinCos(d, dc, a) => {
                     let (s, c) = math::sin_cos(r!(a));
                     w!(d, s);

@@ -231,6 +231,7 @@ pub enum BinOp {
     Lt,
     Le,
     Ge,
+    Eq,
     /// bool × bool → bool.
     And,
     Or,
@@ -238,7 +239,7 @@ pub enum BinOp {
 
 impl BinOp {
     pub fn is_comparison(self) -> bool {
-        matches!(self, BinOp::Lt | BinOp::Le | BinOp::Ge)
+        matches!(self, BinOp::Lt | BinOp::Le | BinOp::Ge | BinOp::Eq)
     }
 }
 
@@ -278,6 +279,10 @@ pub enum Op {
     Clamp(Operand, Operand, Operand),
     /// `if c { a } else { b }`, c a bool.
     Select(Operand, Operand, Operand),
+    /// `if keep { prev } else { exp(arg) }`: the `exp` runs only when `keep`
+    /// is false. A filter decay `e^(−ω dt)` remembered from the last good
+    /// step while dt is unchanged. Operands `(keep, prev, arg)`.
+    CachedExp(Operand, Operand, Operand),
     Fuzzy(Fuzzy, Operand),
     /// `math::sin_cos(x)`: defines sin(x); its cos is read by [`Op::CosOf`].
     SinCos(Operand),
@@ -299,7 +304,9 @@ impl Op {
                 [Some(a), None, None]
             }
             Op::Bin(_, a, b) => [Some(a), Some(b), None],
-            Op::Clamp(a, b, c) | Op::Select(a, b, c) => [Some(a), Some(b), Some(c)],
+            Op::Clamp(a, b, c) | Op::Select(a, b, c) | Op::CachedExp(a, b, c) => {
+                [Some(a), Some(b), Some(c)]
+            }
         };
         v.into_iter().flatten()
     }
@@ -333,6 +340,10 @@ impl Op {
             Op::Select(a, b, c) => {
                 let (a, b) = (f(a), f(b));
                 Op::Select(a, b, f(c))
+            }
+            Op::CachedExp(a, b, c) => {
+                let (a, b) = (f(a), f(b));
+                Op::CachedExp(a, b, f(c))
             }
             Op::Fuzzy(call, a) => {
                 let call = match call {
@@ -492,6 +503,9 @@ impl Program {
             Op::Bin(b, x, y) => format!("{} {}, {}", bin_name(b), o(x), o(y)),
             Op::Clamp(a, lo, hi) => format!("clamp {}, {}, {}", o(a), o(lo), o(hi)),
             Op::Select(c, a, b) => format!("select {}, {}, {}", o(c), o(a), o(b)),
+            Op::CachedExp(keep, prev, arg) => {
+                format!("cached_exp {}, {}, {}", o(keep), o(prev), o(arg))
+            }
             Op::Fuzzy(call, a) => match call {
                 Fuzzy::Table {
                     knots,
@@ -571,6 +585,7 @@ fn bin_name(b: BinOp) -> &'static str {
         BinOp::Lt => "lt",
         BinOp::Le => "le",
         BinOp::Ge => "ge",
+        BinOp::Eq => "eq",
         BinOp::And => "and",
         BinOp::Or => "or",
     }

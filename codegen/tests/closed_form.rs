@@ -8,7 +8,7 @@
 mod common;
 
 use fsmc_codegen::closed_form::{build, output_scale, reference, reference_resolution, Defuzz};
-use fsmc_runtime::fuzzy::closed_form;
+use fsmc_runtime::fuzzy::{closed_form, CLOSED_FORM_HEADER};
 use proptest::prelude::*;
 
 /// A valid rule base: input terms whose supports cover [-1, 1] (so some rule
@@ -83,7 +83,7 @@ fn check(rb: &RuleBase, d: Defuzz<'_>, xs: &[f64]) -> Result<(), TestCaseError> 
     // where an input edge is so narrow that the sweep rounds coarser.
     let tol = output_scale(d) * 1e-12f64.max(64.0 * reference_resolution(&rb.input, -1.0, 1.0));
     let n = table[0] as usize;
-    let knots = &table[5..5 + n + 1];
+    let knots = &table[CLOSED_FORM_HEADER..CLOSED_FORM_HEADER + n + 1];
     for &x in xs.iter().chain(knots) {
         let got = closed_form(x, &table);
         let want = reference(x, &rb.input, d);
@@ -146,4 +146,47 @@ fn centroid_rule_base_lowers_to_its_closed_form() {
         .count();
     assert!(closed >= 1, "no closed form in the lowered program");
     assert_eq!(sweeps, 0, "a centroid sweep is left in the step");
+}
+
+/// Many pieces (fifteen terms under the centroid) and few (seven under the
+/// centre of average) both match the sweep: the binary search over the
+/// knots finds every piece.
+#[test]
+fn few_and_many_pieces_match_the_sweep() {
+    let terms = |n: usize| -> Vec<[f64; 3]> {
+        let w = 2.0 / (n - 1) as f64;
+        (0..n)
+            .map(|i| {
+                let b = -1.0 + i as f64 * w;
+                [b - w, b, b + w]
+            })
+            .collect()
+    };
+    let (seven, fifteen) = (terms(7), terms(15));
+    let peaks: Vec<f64> = seven.iter().map(|t| t[1]).collect();
+    let cases = [
+        (&seven, Defuzz::CenterOfAverage { peaks: &peaks }, 6),
+        (
+            &fifteen,
+            Defuzz::Centroid {
+                consequents: &fifteen,
+                lo: -1.0,
+                hi: 1.0,
+            },
+            17,
+        ),
+    ];
+    for (input, d, at_least) in cases {
+        let table = build(input, -1.0, 1.0, d).expect("closed form builds");
+        let n = table[0] as usize;
+        assert!(n >= at_least, "{n} pieces");
+        for k in 0..=4000 {
+            let x = -1.0 + k as f64 / 2000.0;
+            let (got, want) = (closed_form(x, &table), reference(x, input, d));
+            assert!(
+                (got - want).abs() <= 1e-12,
+                "{n} pieces, x = {x}: {got} vs {want}"
+            );
+        }
+    }
 }

@@ -245,7 +245,7 @@ pub fn centroid_parts(
 }
 
 /// Header length of a [`closed_form`] table.
-pub const CLOSED_FORM_HEADER: usize = 5;
+pub const CLOSED_FORM_HEADER: usize = 3;
 /// Coefficients per piece of a [`closed_form`] table: `P(t) = p0 + p1 t +
 /// p2 t² + p3 t³`, `Q(t) = q0 + q1 t + q2 t²`, and one unused slot so a piece
 /// is one 64-byte line.
@@ -261,49 +261,64 @@ pub const CLOSED_FORM_COEFFS: usize = 8;
 /// [`centroid`], the exact sweeps, which stay the reference.
 ///
 /// `table` layout (one flat slice so generated code hands over one `const`):
-/// `[n, g, x_0, g/(x_n − x_0), m]`, then the `n + 1` knots and `m` padding
-/// `f64::MAX`, then F at each knot (exactly as the reference computes it — F may
-/// jump at a shoulder), then a uniform grid of `g` cells over `[x_0, x_n]`
-/// holding the first piece each cell meets, then `n + 1` pieces of
+/// `[n, deg P, deg Q]`, the `n + 1` knots, F at each knot (exactly as the
+/// reference computes it — F may jump at a shoulder), then `n + 1` pieces of
 /// [`CLOSED_FORM_COEFFS`] coefficients in `t = x − x_k` (the last one is the
-/// constant F(x_n)). No cell meets more than `m` knots, so the search is a
-/// multiply, a load and `m` branch-free compare-and-adds.
+/// constant F(x_n)).
+///
+/// The piece is found by a branch-free binary search (⌈log₂(n + 1)⌉
+/// compare-and-selects). In generated code the table is a `const`, so the
+/// compiler folds the header: the search unrolls and P/Q becomes one
+/// fixed-degree polynomial pair.
 ///
 /// Callers clamp `x` to `[x_0, x_n]` first, as for the other kernels. A
 /// malformed table returns 0; it never panics.
-#[inline]
+#[inline(always)]
 pub fn closed_form(x: f64, table: &[f64]) -> f64 {
     let h = CLOSED_FORM_HEADER;
     if table.len() < h {
         return 0.0;
     }
-    let (n, g, m) = (table[0] as usize, table[1] as usize, table[4] as usize);
+    let n = table[0] as usize;
+    let (deg_p, deg_q) = (table[1] as usize, table[2] as usize);
     let knots_at = h;
-    let values_at = knots_at + n + 1 + m;
-    let grid_at = values_at + n + 1;
-    let coeffs_at = grid_at + g;
-    let len = coeffs_at + (n + 1) * CLOSED_FORM_COEFFS;
-    if g == 0 || table.len() != len {
+    let values_at = knots_at + n + 1;
+    let coeffs_at = values_at + n + 1;
+    if table.len() != coeffs_at + (n + 1) * CLOSED_FORM_COEFFS {
         return 0.0;
     }
     let knots = &table[knots_at..values_at];
-    // `as usize` saturates: below x_0 (and NaN) is cell 0.
-    let cell = (((x - table[2]) * table[3]) as usize).min(g - 1);
-    let mut k = (table[grid_at + cell] as usize).min(n);
-    for _ in 0..m {
-        // k ≤ n + m − 1 here, so k + 1 is a knot or padding.
-        k += (x >= knots[k + 1]) as usize;
+    // The largest k ≤ n with x_k ≤ x; 0 below x_0 and for NaN.
+    let (mut k, mut len) = (0, n + 1);
+    while len > 1 {
+        let half = len / 2;
+        k = if x >= knots[k + half] { k + half } else { k };
+        len -= half;
     }
-    let k = k.min(n);
     let c = &table[coeffs_at + k * CLOSED_FORM_COEFFS..][..CLOSED_FORM_COEFFS];
     let t = x - knots[k];
-    let p = c[0] + t * (c[1] + t * (c[2] + t * c[3]));
-    let q = c[4] + t * (c[5] + t * c[6]);
-    let v = p / q;
+    let v = closed_form_piece(c, t, deg_p, deg_q);
     if x == knots[k] {
         table[values_at + k]
     } else {
         v
+    }
+}
+
+/// One piece of a [`closed_form`] table, `P(t)/Q(t)` by Horner's rule: of
+/// degree 1/1 when the table says so (its higher coefficients are then 0),
+/// else 3/2. The table builder verifies its pieces with this same function.
+#[inline(always)]
+pub fn closed_form_piece(c: &[f64], t: f64, deg_p: usize, deg_q: usize) -> f64 {
+    if c.len() < CLOSED_FORM_COEFFS {
+        return 0.0;
+    }
+    if deg_p <= 1 && deg_q <= 1 {
+        (c[0] + t * c[1]) / (c[4] + t * c[5])
+    } else {
+        let p = c[0] + t * (c[1] + t * (c[2] + t * c[3]));
+        let q = c[4] + t * (c[5] + t * c[6]);
+        p / q
     }
 }
 

@@ -22,10 +22,34 @@ pub fn tan(x: f64) -> f64 {
     libm::tan(x)
 }
 
-/// atan2(y, x).
+/// atan2(y, x), bit for bit `libm::atan2`.
+///
+/// The usual case (both finite and non-zero, |y/x| within 2^±60) goes
+/// straight to `atan(|y/x|)` and the quadrant, which is the path `libm::atan2`
+/// takes for those inputs, without its ten special-case tests; every other
+/// input is `libm::atan2` itself (tested against it below).
 #[inline]
 pub fn atan2(y: f64, x: f64) -> f64 {
-    libm::atan2(y, x)
+    /// 2^60 and 2^−60: inside these, `libm::atan2` neither rounds to ±π/2
+    /// nor to 0 / ±π, and the ratio is finite and non-zero (so neither
+    /// input is 0, ∞ or NaN).
+    const BIG: f64 = 1.152_921_504_606_847e18;
+    const SMALL: f64 = 8.673_617_379_884_035e-19;
+    /// π and the part of π a double misses: π − (z − PI_LO) rounds like libm.
+    const PI: f64 = core::f64::consts::PI;
+    const PI_LO: f64 = 1.224_646_799_147_353_2e-16;
+    let q = libm::fabs(y / x);
+    if q < BIG && q > SMALL {
+        let z = libm::atan(q);
+        match (x < 0.0, y < 0.0) {
+            (false, false) => z,
+            (false, true) => -z,
+            (true, false) => PI - (z - PI_LO),
+            (true, true) => (z - PI_LO) - PI,
+        }
+    } else {
+        libm::atan2(y, x)
+    }
 }
 
 /// asin(x).
@@ -174,6 +198,68 @@ mod tests {
                 for &x in &special {
                     let (a, b) = (clamp(x, lo, hi), nested(x, lo, hi));
                     assert_eq!(a.to_bits(), b.to_bits(), "clamp({x}, {lo}, {hi})");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn atan2_is_libm_bit_for_bit() {
+        let special = [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            f64::MIN_POSITIVE,
+            -f64::MIN_POSITIVE,
+            5e-324,
+            f64::MAX,
+            f64::MIN,
+            1.152_921_504_606_847e18,
+            8.673_617_379_884_035e-19,
+            3.0,
+            -2.5,
+            1e-300,
+            1e300,
+        ];
+        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        let mut xs = [0.0; 18 + 800];
+        xs[..18].copy_from_slice(&special);
+        for k in 0..400 {
+            // Random bit patterns (every exponent) and ordinary magnitudes.
+            xs[18 + 2 * k] = f64::from_bits(next());
+            let m = (next() >> 11) as f64 / (1u64 << 53) as f64;
+            let e = (next() % 160) as i32 - 80;
+            let sign = if next() & 1 == 0 { 1.0 } else { -1.0 };
+            xs[19 + 2 * k] = sign * m * libm::exp2(e as f64);
+        }
+        for &y in &xs {
+            for &x in &xs {
+                let (a, b) = (atan2(y, x), libm::atan2(y, x));
+                assert!(
+                    a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()),
+                    "atan2({y:e}, {x:e}) = {a:e}, libm {b:e}"
+                );
+            }
+        }
+        // Ratios right at the edges of the fast path, both signs, both ways.
+        for k in 55..=70 {
+            for &x in &[1.0, -1.0, 3.7, -0.3, 1e-200, -1e200] {
+                for ulps in -3i64..=3 {
+                    let t = f64::from_bits((libm::exp2(k as f64).to_bits() as i64 + ulps) as u64);
+                    for (y, x) in [(x * t, x), (x / t, x), (-x * t, x), (-x / t, x)] {
+                        let (a, b) = (atan2(y, x), libm::atan2(y, x));
+                        assert_eq!(a.to_bits(), b.to_bits(), "atan2({y:e}, {x:e})");
+                    }
                 }
             }
         }

@@ -1,25 +1,22 @@
 //! One fuzzy evaluation of the thesis's seven-term rule base (Table 4.1, one
-//! input, triangles, identity rules): fsmc's closed form (issue 13) and its
-//! exact sweeps, side by side with fuzzylite when it is installed
+//! input, triangles, identity rules): fsmc's closed form (issue 13) as
+//! generated code runs it (a `const` table, benches/tables.rs) and as the
+//! interpreter runs it (a runtime slice), its exact sweeps, side by side with
+//! fuzzylite when it is installed
 //! (`apt-get install -y libfuzzylite-dev`), in one run; prints the ratios.
 //!
 //! `CARGO_TARGET_DIR=… cargo bench -p fsmc-fuzzylite-bench --bench fuzzy -- --warm-up-time 1 --measurement-time 3`
 use std::hint::black_box;
 
 use criterion::{criterion_group, Criterion};
-use fsmc_codegen::closed_form::{build, Defuzz};
-use fsmc_fuzzylite_bench::{Fuzzylite, Kind};
+use fsmc_fuzzylite_bench::{seven, seven_tables, Fuzzylite, Kind};
 use fsmc_runtime::fuzzy;
 
-/// Seven evenly spaced triangles on [-1, 1] (thesis Table 4.1).
-fn seven() -> Vec<[f64; 3]> {
-    (0..7)
-        .map(|i| {
-            let b = -1.0 + i as f64 / 3.0;
-            [b - 1.0 / 3.0, b, b + 1.0 / 3.0]
-        })
-        .collect()
-}
+mod tables;
+use tables::{SEVEN_CENTRE_OF_AVERAGE, SEVEN_CENTROID};
+
+const GEN_COA: &str = "fsmc generated code, centre of average";
+const GEN_CENTROID: &str = "fsmc generated code, centroid (exact)";
 
 /// 1024 inputs spread over the universe (no two neighbours in one piece).
 fn inputs() -> Vec<f64> {
@@ -36,27 +33,25 @@ struct Case {
 fn cases() -> Vec<Case> {
     let t = seven();
     let peaks: Vec<f64> = t.iter().map(|t| t[1]).collect();
-    let coa = build(&t, -1.0, 1.0, Defuzz::CenterOfAverage { peaks: &peaks }).expect("builds");
-    let cen = build(
-        &t,
-        -1.0,
-        1.0,
-        Defuzz::Centroid {
-            consequents: &t,
-            lo: -1.0,
-            hi: 1.0,
+    let (coa, cen) = seven_tables();
+    let mut v: Vec<Case> = vec![
+        Case {
+            name: GEN_COA,
+            eval: Box::new(|x| fuzzy::closed_form(x, &SEVEN_CENTRE_OF_AVERAGE)),
         },
-    )
-    .expect("builds");
-    let mut v: Vec<Case> = Vec::new();
-    v.push(Case {
-        name: "fsmc closed form, centre of average",
-        eval: Box::new(move |x| fuzzy::closed_form(x, &coa)),
-    });
-    v.push(Case {
-        name: "fsmc closed form, centroid (exact)",
-        eval: Box::new(move |x| fuzzy::closed_form(x, &cen)),
-    });
+        Case {
+            name: GEN_CENTROID,
+            eval: Box::new(|x| fuzzy::closed_form(x, &SEVEN_CENTROID)),
+        },
+        Case {
+            name: "fsmc closed form (slice), centre of average",
+            eval: Box::new(move |x| fuzzy::closed_form(x, &coa)),
+        },
+        Case {
+            name: "fsmc closed form (slice), centroid (exact)",
+            eval: Box::new(move |x| fuzzy::closed_form(x, &cen)),
+        },
+    ];
     let (t1, p1) = (t.clone(), peaks.clone());
     v.push(Case {
         name: "fsmc sweep, centre of average",
@@ -87,31 +82,32 @@ fn bench(c: &mut Criterion) {
     let xs = inputs();
     let t = seven();
     let peaks: Vec<f64> = t.iter().map(|t| t[1]).collect();
-    let coa = build(&t, -1.0, 1.0, Defuzz::CenterOfAverage { peaks: &peaks }).expect("builds");
-    let cen = build(
-        &t,
-        -1.0,
-        1.0,
-        Defuzz::Centroid {
-            consequents: &t,
-            lo: -1.0,
-            hi: 1.0,
-        },
-    )
-    .expect("builds");
+    let (coa, cen) = seven_tables();
     println!(
         "closed form tables: centre of average {} pieces, centroid {} pieces",
         coa[0], cen[0]
     );
     let mut g = c.benchmark_group("fuzzy_eval_7_terms");
     let mut k = 0usize;
-    g.bench_function("fsmc closed form, centre of average", |b| {
+    g.bench_function(GEN_COA, |b| {
+        b.iter(|| {
+            k += 1;
+            fuzzy::closed_form(black_box(xs[k & 1023]), &SEVEN_CENTRE_OF_AVERAGE)
+        })
+    });
+    g.bench_function(GEN_CENTROID, |b| {
+        b.iter(|| {
+            k += 1;
+            fuzzy::closed_form(black_box(xs[k & 1023]), &SEVEN_CENTROID)
+        })
+    });
+    g.bench_function("fsmc closed form (slice), centre of average", |b| {
         b.iter(|| {
             k += 1;
             fuzzy::closed_form(black_box(xs[k & 1023]), black_box(&coa))
         })
     });
-    g.bench_function("fsmc closed form, centroid (exact)", |b| {
+    g.bench_function("fsmc closed form (slice), centroid (exact)", |b| {
         b.iter(|| {
             k += 1;
             fuzzy::closed_form(black_box(xs[k & 1023]), black_box(&cen))
@@ -158,13 +154,23 @@ fn ratio_summary() {
     let mut cases = cases();
     // Agreement first: the closed form against the sweeps and fuzzylite.
     let mut worst = vec![0.0f64; cases.len()];
+    let index = |name: &str| {
+        cases
+            .iter()
+            .position(|c| c.name == name)
+            .expect("the sweeps are always cases")
+    };
+    let (sweep_coa, sweep_centroid) = (
+        index("fsmc sweep, centre of average"),
+        index("fsmc sweep, centroid (exact)"),
+    );
     for &x in &xs {
         let v: Vec<f64> = cases.iter_mut().map(|c| (c.eval)(x)).collect();
         for (i, vi) in v.iter().enumerate() {
             let reference = if cases[i].name.contains("centroid") {
-                v[3]
+                v[sweep_centroid]
             } else {
-                v[2]
+                v[sweep_coa]
             };
             worst[i] = worst[i].max((vi - reference).abs());
         }
@@ -201,22 +207,12 @@ fn ratio_summary() {
     }
     let find = |s: &str| cases.iter().position(|c| c.name == s);
     let pairs = [
-        (
-            "fsmc closed form, centre of average",
-            "fsmc sweep, centre of average",
-        ),
-        (
-            "fsmc closed form, centroid (exact)",
-            "fsmc sweep, centroid (exact)",
-        ),
-        (
-            "fsmc closed form, centre of average",
-            "fuzzylite, weighted average (TSK)",
-        ),
-        (
-            "fsmc closed form, centroid (exact)",
-            "fuzzylite, Mamdani centroid (1000 samples)",
-        ),
+        (GEN_COA, "fsmc closed form (slice), centre of average"),
+        (GEN_CENTROID, "fsmc closed form (slice), centroid (exact)"),
+        (GEN_COA, "fsmc sweep, centre of average"),
+        (GEN_CENTROID, "fsmc sweep, centroid (exact)"),
+        (GEN_COA, "fuzzylite, weighted average (TSK)"),
+        (GEN_CENTROID, "fuzzylite, Mamdani centroid (1000 samples)"),
     ];
     for (fast, slow) in pairs {
         if let (Some(a), Some(b)) = (find(fast), find(slow)) {

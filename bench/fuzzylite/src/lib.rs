@@ -109,3 +109,36 @@ impl Drop for Fuzzylite {
         }
     }
 }
+
+/// Seven evenly spaced triangles on [-1, 1] (thesis Table 4.1): the input
+/// terms and, with identity rules, the consequents.
+pub fn seven() -> Vec<[f64; 3]> {
+    (0..7)
+        .map(|i| {
+            let b = -1.0 + i as f64 / 3.0;
+            [b - 1.0 / 3.0, b, b + 1.0 / 3.0]
+        })
+        .collect()
+}
+
+/// The closed-form tables of [`seven`] with identity rules:
+/// (centre of average, centroid over [-1, 1]).
+pub fn seven_tables() -> (Vec<f64>, Vec<f64>) {
+    use fsmc_codegen::closed_form::{build, Defuzz};
+    let t = seven();
+    let peaks: Vec<f64> = t.iter().map(|t| t[1]).collect();
+    let coa = build(&t, -1.0, 1.0, Defuzz::CenterOfAverage { peaks: &peaks })
+        .expect("the thesis rule base has a closed form");
+    let centroid = build(
+        &t,
+        -1.0,
+        1.0,
+        Defuzz::Centroid {
+            consequents: &t,
+            lo: -1.0,
+            hi: 1.0,
+        },
+    )
+    .expect("the thesis rule base has a closed form");
+    (coa, centroid)
+}

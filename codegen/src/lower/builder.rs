@@ -38,6 +38,8 @@ pub(super) struct Lw<'m> {
     /// The first internal inconsistency found (e.g. one constant name
     /// declared with two values); reported by [`Lw::finish`].
     error: Option<LowerError>,
+    /// `dt == last_dt`, once a filter decay needs it ([`Lw::decay`]).
+    same_dt: Option<V>,
 }
 
 impl<'m> Lw<'m> {
@@ -61,6 +63,7 @@ impl<'m> Lw<'m> {
             pending_comment: None,
             cells: Vec::new(),
             error: None,
+            same_dt: None,
         }
     }
 
@@ -150,16 +153,16 @@ impl<'m> Lw<'m> {
         slot
     }
 
-    /// The slot's value at the start of the step (after [`super::memory::load`]).
+    /// The slot's value at the start of the step. The first call reads the
+    /// slot (a load where the law first needs it, which keeps the value out
+    /// of registers until then); later calls reuse that read.
     pub fn prev(&mut self, s: SlotId) -> V {
-        match self.cells[s.0 as usize].prev {
-            Some(v) => v,
-            None => {
-                let name = self.prog.memory[s.0 as usize].name.clone();
-                self.internal(format!("memory slot {name} read before it was loaded"));
-                ZERO
-            }
+        if let Some(v) = self.cells[s.0 as usize].prev {
+            return v;
         }
+        let v = self.load(s);
+        self.cells[s.0 as usize].prev = Some(v);
+        v
     }
 
     /// The value to keep in slot `s` if the step is good.
@@ -255,7 +258,7 @@ impl<'m> Lw<'m> {
     }
     pub fn bin(&mut self, op: BinOp, a: V, b: V) -> V {
         let ty = match op {
-            BinOp::Lt | BinOp::Le | BinOp::Ge | BinOp::And | BinOp::Or => Ty::Bool,
+            BinOp::Lt | BinOp::Le | BinOp::Ge | BinOp::Eq | BinOp::And | BinOp::Or => Ty::Bool,
             _ => Ty::F64,
         };
         self.push(Op::Bin(op, a, b), ty)
@@ -280,11 +283,48 @@ impl<'m> Lw<'m> {
     }
     /// `e^(−ω dt)`, the decay over this step of a filter with corner ω: the
     /// constant `const_name` = −ω (documented by `doc`), the register `reg`.
+    ///
+    /// dt is nearly always the same from step to step, so the decay is
+    /// remembered (slot `reg`) with the dt it was computed for (slot
+    /// `last_dt`, shared by every decay) and `exp` runs only when dt differs
+    /// from the last good step's. The remembered decay is `exp(−ω·last_dt)`
+    /// bit for bit (both start at `exp(−ω·0) = 1` and are stored together),
+    /// so the result is exactly the uncached one.
     pub fn decay(&mut self, const_name: &str, omega: f64, doc: &str, dt: V, reg: &str) -> V {
         let k = self.k(const_name, -omega, doc);
+        let same_dt = self.same_dt(dt);
+        let slot = self.declare(
+            reg,
+            Ty::F64,
+            1.0,
+            "e^(−ω dt) of the last good step's dt (recomputed when dt changes).",
+        );
+        let prev = self.prev(slot);
         let x = self.mul(k, dt);
-        let e = self.un(UnOp::Exp, x);
-        self.name(e, reg)
+        let e = self.push(Op::CachedExp(same_dt, prev, x), Ty::F64);
+        let e = self.name(e, reg);
+        self.remember(slot, e);
+        e
+    }
+
+    /// `dt == last_dt`: this step's dt is the last good step's (slot
+    /// `last_dt`, declared on first use).
+    fn same_dt(&mut self, dt: V) -> V {
+        if let Some(v) = self.same_dt {
+            return v;
+        }
+        let slot = self.declare(
+            "last_dt",
+            Ty::F64,
+            0.0,
+            "dt of the last good step [s], the one the remembered filter decays belong to.",
+        );
+        let prev = self.prev(slot);
+        let same = self.bin(BinOp::Eq, dt, prev);
+        let same = self.name(same, "same_dt");
+        self.remember(slot, dt);
+        self.same_dt = Some(same);
+        same
     }
 
     /// One step of a first-order low-pass, exact for an input held over the

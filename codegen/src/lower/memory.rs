@@ -1,6 +1,6 @@
 //! Controller memory and the hold logic: the last good command (the step's
-//! effects). A stage declares the slots it needs ([`Lw::declare`]); [`load`]
-//! reads every declared slot once, after input validation; [`hold`] decides
+//! effects). A stage declares the slots it needs ([`Lw::declare`]) and reads
+//! one where it first needs it ([`Lw::prev`]); [`hold`] decides
 //! whether this step is good and stores every declared slot — its new value
 //! when good, its old one when held.
 use fsmc_runtime::Channel;
@@ -84,16 +84,6 @@ pub fn declare(lw: &mut Lw) -> CommandMemory {
     }
 }
 
-/// Reads every declared slot, in declaration order.
-pub fn load(lw: &mut Lw) {
-    lw.comment("Controller memory at the start of the step");
-    for i in 0..lw.cells.len() {
-        let slot = lw.cells[i].slot;
-        let v = lw.load(slot);
-        lw.cells[i].prev = Some(v);
-    }
-}
-
 /// Hold logic: the step is good when its input was and every raw result is
 /// finite; then every declared slot takes its new value, else its old one.
 /// Emits the stores and the command.
@@ -162,11 +152,12 @@ pub fn hold(
     let mut outputs: Vec<(OutputField, V)> = Vec::new();
     let cells = lw.cells.clone();
     for cell in cells.iter().filter(|c| c.slot != mem.started) {
-        let (Some(prev), Some(next)) = (cell.prev, cell.next) else {
+        let Some(next) = cell.next else {
             let name = lw.prog.slot(cell.slot).name.clone();
             lw.internal(format!("memory slot {name} declared but never remembered"));
             continue;
         };
+        let prev = lw.prev(cell.slot);
         let x = lw.select(ok, next, prev);
         if let Some((field, name)) = &cell.output {
             let x = lw.name(x, name);

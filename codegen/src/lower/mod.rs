@@ -38,12 +38,16 @@
 //! | hold logic and memory (the step's effects) | `memory` | — |
 //!
 //! Memory is declared by the stage that owns it (`builder::Lw::declare`),
-//! loaded once after input validation (`memory::load`), given its next
+//! read where the law first needs it (`builder::Lw::prev`), given its next
 //! value by its stage (`builder::Lw::remember`), and stored by
 //! `memory::hold`, which keeps every declared slot unchanged when the step
 //! holds and reports a slot that no stage remembered as an internal error.
 //! Constants that several stages use are declared once, in `constants`;
 //! a second declaration of a name with another value is an internal error.
+//!
+//! After lowering, `prune` drops what nothing uses and `schedule` reorders
+//! the blocks for the machine (input validation next to the hold that reads
+//! it, cheap blocks after the calls they do not feed); no operation changes.
 //!
 //! # Adding an allocation
 //! One new file and one match arm: write `allocation/<name>.rs` with a type
@@ -74,6 +78,7 @@ mod kinematics;
 mod memory;
 mod outer;
 mod saturation;
+mod schedule;
 mod surface;
 mod switching;
 
@@ -122,6 +127,7 @@ pub fn lower(model: &Model) -> Result<Program, LowerError> {
     control_law(&mut lw)?;
     let mut prog = lw.finish()?;
     prune(&mut prog);
+    schedule::schedule(&mut prog);
     // A valid spec can still fold to an overflow (e.g. `Jx 1e300` makes Γ
     // infinite, `omega 1e300` makes ω² infinite): such a controller could only
     // ever hold its command, so refuse it here, with the constant's name.
@@ -170,7 +176,6 @@ fn control_law(lw: &mut Lw) -> Result<(), LowerError> {
     let airspeed = kinematics::declare(lw);
     lw.declare_shared();
     let input_ok = kinematics::input_ok(lw);
-    memory::load(lw);
     let kin = kinematics::lower(lw, input_ok, &airspeed, mem.started);
     let outer = outer::lower(lw, &kin, &mem, &mut surf)?;
     let allocated = allocation::lower(lw, &alloc, &kin, &outer, &mem)?;
