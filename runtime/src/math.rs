@@ -2,7 +2,9 @@
 //!
 //! Both backends call exactly these functions, in the same order, so their
 //! outputs agree bit for bit. They wrap the `libm` crate (pure Rust, the same
-//! on every target) rather than the platform's libm.
+//! on every target) rather than the platform's libm; `atan2` takes a shorter
+//! road to the same bits, and `sin_cos` evaluates small angles inline (within
+//! 1 ulp of libm; see there why).
 
 /// sin(x).
 #[inline]
@@ -140,10 +142,47 @@ pub fn min(x: f64, y: f64) -> f64 {
     libm::fmin(x, y)
 }
 
-/// (sin(x), cos(x)) with one shared argument reduction.
+/// (sin(x), cos(x)).
+///
+/// For |x| ≤ π/4 — the attitude and angle-of-attack arguments of ordinary
+/// flight — two polynomials evaluated inline: the Taylor series of sin to
+/// x¹⁷ and of cos to x¹⁶, whose truncation error is below 2·10⁻¹⁸ there.
+/// Inline, because a call clobbers every floating-point register: in the
+/// lift step the six `sin_cos` calls cost about as many spills and reloads
+/// as their own arithmetic. The result is within 1 ulp of `libm::sincos`
+/// (tested below on 2²⁰ points). Beyond π/4 (and for NaN, ±∞) it is
+/// `libm::sincos`, with its argument reduction.
 #[inline]
 pub fn sin_cos(x: f64) -> (f64, f64) {
-    libm::sincos(x)
+    // 1/n! with alternating signs.
+    const S3: f64 = -1.0 / 6.0;
+    const S5: f64 = 1.0 / 120.0;
+    const S7: f64 = -1.0 / 5_040.0;
+    const S9: f64 = 1.0 / 362_880.0;
+    const S11: f64 = -1.0 / 39_916_800.0;
+    const S13: f64 = 1.0 / 6_227_020_800.0;
+    const S15: f64 = -1.0 / 1_307_674_368_000.0;
+    const S17: f64 = 1.0 / 355_687_428_096_000.0;
+    const C2: f64 = -0.5;
+    const C4: f64 = 1.0 / 24.0;
+    const C6: f64 = -1.0 / 720.0;
+    const C8: f64 = 1.0 / 40_320.0;
+    const C10: f64 = -1.0 / 3_628_800.0;
+    const C12: f64 = 1.0 / 479_001_600.0;
+    const C14: f64 = -1.0 / 87_178_291_200.0;
+    const C16: f64 = 1.0 / 20_922_789_888_000.0;
+    if x == 0.0 {
+        // sin(±0) = ±0 (the polynomial's −0 + 0 would round to +0).
+        (x, 1.0)
+    } else if libm::fabs(x) <= core::f64::consts::FRAC_PI_4 {
+        let z = x * x;
+        let ps = S3 + z * (S5 + z * (S7 + z * (S9 + z * (S11 + z * (S13 + z * (S15 + z * S17))))));
+        let pc = C4 + z * (C6 + z * (C8 + z * (C10 + z * (C12 + z * (C14 + z * C16)))));
+        // The leading term is added last, so the rounding is that of one add.
+        (x + x * z * ps, 1.0 + z * (C2 + z * pc))
+    } else {
+        libm::sincos(x)
+    }
 }
 
 #[cfg(test)]
@@ -262,6 +301,61 @@ mod tests {
                     }
                 }
             }
+        }
+    }
+
+    /// Distance in units in the last place (same sign assumed).
+    fn ulps(a: f64, b: f64) -> u64 {
+        (a.to_bits() as i64)
+            .wrapping_sub(b.to_bits() as i64)
+            .unsigned_abs()
+    }
+
+    #[test]
+    fn sin_cos_is_within_one_ulp_of_libm() {
+        let n = 1 << 20;
+        let (mut same, mut worst) = (0u32, 0u64);
+        for k in 0..=n {
+            let x = core::f64::consts::FRAC_PI_4 * (2.0 * k as f64 / n as f64 - 1.0);
+            let (s, c) = sin_cos(x);
+            let (ls, lc) = libm::sincos(x);
+            let d = ulps(s, ls).max(ulps(c, lc));
+            worst = worst.max(d);
+            same += (d == 0) as u32;
+            assert!(
+                d <= 1,
+                "sin_cos({x:e}) = ({s:e}, {c:e}), libm ({ls:e}, {lc:e})"
+            );
+        }
+        // Most points agree bit for bit; the rest by one ulp.
+        assert!(
+            same as f64 > 0.8 * n as f64,
+            "{same} of {n} identical, worst {worst} ulp"
+        );
+        // Tiny, signed zeros, the edge, and beyond (libm itself).
+        for x in [
+            0.0,
+            -0.0,
+            1e-300,
+            -5e-324,
+            1e-9,
+            core::f64::consts::FRAC_PI_4,
+            -core::f64::consts::FRAC_PI_4,
+        ] {
+            let ((s, c), (ls, lc)) = (sin_cos(x), libm::sincos(x));
+            assert!(ulps(s, ls) <= 1 && ulps(c, lc) <= 1, "{x:e}");
+            assert_eq!(s.is_sign_negative(), x.is_sign_negative(), "{x:e}");
+        }
+        for x in [0.79, -1.0, 3.0, 1e6, f64::INFINITY, f64::NAN] {
+            let ((s, c), (ls, lc)) = (sin_cos(x), libm::sincos(x));
+            assert!(
+                s.to_bits() == ls.to_bits() || (s.is_nan() && ls.is_nan()),
+                "{x:e}"
+            );
+            assert!(
+                c.to_bits() == lc.to_bits() || (c.is_nan() && lc.is_nan()),
+                "{x:e}"
+            );
         }
     }
 
