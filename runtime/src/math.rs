@@ -86,19 +86,21 @@ pub fn abs(x: f64) -> f64 {
 
 /// Clamp `x` into `[lo, hi]`; NaN maps to `lo` so a clamp never lets NaN out.
 ///
-/// Two independent selects (a max, then a min), which compile to branch-free
-/// code, instead of a chain of two branches. For `lo < hi` this is the
-/// nested form `if x >= hi { hi } else if x >= lo { x } else { lo }` bit for
-/// bit on every input, NaN, ±0 and ±∞ included (tested below): NaN fails
-/// `x >= lo` and becomes `lo`, which is below `hi`; `x ≥ hi` passes the first
-/// select unchanged and becomes `hi`.
+/// Two nested comparisons, which compile to branches. A branch-free form
+/// (a max, then a min) is the same bit for bit and has ~2 % fewer
+/// instructions, but it puts the clamp's select on the data path: in the
+/// lift step the angle-of-attack solve is a serial chain of clamps, and the
+/// predicted branches made that step ~3 % faster (issue 13, measured side by
+/// side with `cargo bench -p fsmc-codegen --bench step`). The test below
+/// keeps the select form as the reference, on every input class.
 #[inline]
 pub fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
-    let y = if x >= lo { x } else { lo };
-    if y >= hi {
+    if x >= hi {
         hi
+    } else if x >= lo {
+        x
     } else {
-        y
+        lo
     }
 }
 
@@ -175,11 +177,16 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
         // sin(±0) = ±0 (the polynomial's −0 + 0 would round to +0).
         (x, 1.0)
     } else if libm::fabs(x) <= core::f64::consts::FRAC_PI_4 {
+        // Estrin's scheme: pairs, then pairs of pairs, so the chain of
+        // dependent operations is 4 deep instead of Horner's 8 (the lift
+        // step's angle-of-attack solve calls this three times in series).
         let z = x * x;
-        let ps = S3 + z * (S5 + z * (S7 + z * (S9 + z * (S11 + z * (S13 + z * (S15 + z * S17))))));
-        let pc = C4 + z * (C6 + z * (C8 + z * (C10 + z * (C12 + z * (C14 + z * C16)))));
+        let z2 = z * z;
+        let z4 = z2 * z2;
+        let ps = (S3 + z * S5) + z2 * (S7 + z * S9) + z4 * ((S11 + z * S13) + z2 * (S15 + z * S17));
+        let pc = (C2 + z * C4) + z2 * (C6 + z * C8) + z4 * ((C10 + z * C12) + z2 * (C14 + z * C16));
         // The leading term is added last, so the rounding is that of one add.
-        (x + x * z * ps, 1.0 + z * (C2 + z * pc))
+        (x + x * z * ps, 1.0 + z * pc)
     } else {
         libm::sincos(x)
     }
@@ -199,14 +206,13 @@ mod tests {
     }
 
     #[test]
-    fn clamp_is_the_nested_form_bit_for_bit() {
+    fn clamp_is_the_select_form_bit_for_bit() {
         fn nested(x: f64, lo: f64, hi: f64) -> f64 {
-            if x >= hi {
+            let y = if x >= lo { x } else { lo };
+            if y >= hi {
                 hi
-            } else if x >= lo {
-                x
             } else {
-                lo
+                y
             }
         }
         let special = [
