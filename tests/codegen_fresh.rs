@@ -13,19 +13,9 @@ fn generated_files_are_fresh() {
     assert!(!specs.is_empty(), "no controller specs found in specs/");
     let mut stale = Vec::new();
     for (stem, rel) in &specs {
-        let model = fsmc_codegen::load_spec_at(&root, rel).unwrap_or_else(|e| panic!("{rel}: {e}"));
-        let program = fsmc_codegen::lower(&model).unwrap_or_else(|e| panic!("{rel}: {e}"));
-        let code =
-            fsmc_codegen::emit::file(&program, &fsmc_codegen::emit::Header::new(&program, rel));
-        let path = root.join("generated").join(format!("{stem}.rs"));
-        let current = std::fs::read_to_string(&path).unwrap_or_default();
-        if current != code {
-            if update {
-                fsmc_codegen::builder::write_if_changed(&path, &code).unwrap();
-                eprintln!("updated generated/{stem}.rs");
-            } else {
-                stale.push(format!("generated/{stem}.rs (from {rel})"));
-            }
+        let out = format!("generated/{stem}.rs");
+        if !fresh(&root, rel, &out, update) {
+            stale.push(format!("{out} (from {rel})"));
         }
     }
     // Generated files of specs that no longer exist are stale too.
@@ -61,22 +51,9 @@ fn bench_copies_are_fresh() {
     let mut stale = Vec::new();
     for stem in ["aerosonde_fsmc", "aerosonde_fsmc_thesis"] {
         let rel = format!("codegen/benches/baseline/specs/{stem}.fsmc");
-        let model =
-            fsmc_codegen::load_spec_at(&root, &rel).unwrap_or_else(|e| panic!("{rel}: {e}"));
-        let program = fsmc_codegen::lower(&model).unwrap_or_else(|e| panic!("{rel}: {e}"));
-        let code =
-            fsmc_codegen::emit::file(&program, &fsmc_codegen::emit::Header::new(&program, &rel));
-        let path = root
-            .join("codegen/benches/current")
-            .join(format!("{stem}.rs"));
-        let current = std::fs::read_to_string(&path).unwrap_or_default();
-        if current != code {
-            if update {
-                fsmc_codegen::builder::write_if_changed(&path, &code).unwrap();
-                eprintln!("updated codegen/benches/current/{stem}.rs");
-            } else {
-                stale.push(format!("codegen/benches/current/{stem}.rs (from {rel})"));
-            }
+        let out = format!("codegen/benches/current/{stem}.rs");
+        if !fresh(&root, &rel, &out, update) {
+            stale.push(format!("{out} (from {rel})"));
         }
     }
     assert!(
@@ -84,4 +61,22 @@ fn bench_copies_are_fresh() {
         "stale bench copies:\n  {}\nrefresh with:\n  {REFRESH}",
         stale.join("\n  ")
     );
+}
+
+/// Whether `out` (relative to the repository root) is what fsmc generates
+/// today from the spec `rel`; with `update`, rewrites it when it is not (and
+/// reports it fresh).
+fn fresh(root: &std::path::Path, rel: &str, out: &str, update: bool) -> bool {
+    let model = fsmc_codegen::load_spec_at(root, rel).unwrap_or_else(|e| panic!("{rel}: {e}"));
+    let program = fsmc_codegen::lower(&model).unwrap_or_else(|e| panic!("{rel}: {e}"));
+    let code = fsmc_codegen::emit::file(&program, &fsmc_codegen::emit::Header::new(&program, rel));
+    let path = root.join(out);
+    if std::fs::read_to_string(&path).unwrap_or_default() == code {
+        return true;
+    }
+    if update {
+        fsmc_codegen::builder::write_if_changed(&path, &code).unwrap();
+        eprintln!("updated {out}");
+    }
+    update
 }

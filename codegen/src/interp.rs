@@ -385,15 +385,8 @@ impl Interpreted {
             let d = reg[i];
             // Reads emit no code (inputs sit in the file, loads run in the
             // prologue), so they do not separate a producer from its user.
-            match inst.op {
-                Op::Input(_) | Op::CosOf(_) => continue,
-                Op::Load(SlotId(s)) => {
-                    loads.push((d, s));
-                    continue;
-                }
-                _ => {}
-            }
-            if let Some((m, md)) = last.take() {
+            let read = matches!(inst.op, Op::Input(_) | Op::CosOf(_) | Op::Load(_));
+            if let Some((m, md)) = if read { None } else { last.take() } {
                 if let Some(f) = fuse(code[m], md, d, &inst.op, &val) {
                     code[m] = f;
                     if uses[i] == 1 {

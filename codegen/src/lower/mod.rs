@@ -191,6 +191,28 @@ fn control_law(lw: &mut Lw) -> Result<(), LowerError> {
     Ok(())
 }
 
+/// Makes the program the instructions at `order` (old indices, each at most
+/// once, every definition before its uses) and renumbers the registers, so
+/// instruction `i` defines `%i` again. Pruning and scheduling both end here.
+fn rebuild(prog: &mut Program, order: &[usize]) {
+    let mut map = vec![u32::MAX; prog.insts.len()];
+    for (new, &old) in order.iter().enumerate() {
+        map[old] = new as u32;
+    }
+    let mut old: Vec<Option<Inst>> = prog.insts.drain(..).map(Some).collect();
+    prog.insts = order
+        .iter()
+        .map(|&i| {
+            let mut inst = old[i].take().expect("each instruction placed once");
+            inst.op = inst.op.map_operands(|o| match o {
+                Operand::Reg(Reg(j)) => Operand::Reg(Reg(map[j as usize])),
+                x => x,
+            });
+            inst
+        })
+        .collect();
+}
+
 /// Dead-code elimination: drops instructions and constants nothing uses,
 /// renumbering registers.
 fn prune(prog: &mut Program) {
@@ -209,29 +231,21 @@ fn prune(prog: &mut Program) {
             });
         }
     }
-    let mut map = vec![u32::MAX; n];
-    let mut kept = Vec::new();
+    // A dropped instruction's comment goes to the next kept one without one.
     let mut carry: Option<String> = None;
-    for (i, mut inst) in prog.insts.drain(..).enumerate() {
+    for (i, inst) in prog.insts.iter_mut().enumerate() {
         if live[i] {
-            map[i] = kept.len() as u32;
             if inst.comment.is_none() {
                 inst.comment = carry.take();
             } else {
                 carry = None;
             }
-            kept.push(inst);
         } else if inst.comment.is_some() {
-            carry = inst.comment;
+            carry = inst.comment.take();
         }
     }
-    for inst in &mut kept {
-        inst.op = inst.op.map_operands(|o| match o {
-            Operand::Reg(Reg(j)) => Operand::Reg(Reg(map[j as usize])),
-            x => x,
-        });
-    }
-    prog.insts = kept;
+    let kept: Vec<usize> = (0..n).filter(|&i| live[i]).collect();
+    rebuild(prog, &kept);
     // Constants: keep only the used ones (also those a fuzzy call names).
     let mut used = vec![false; prog.consts.len()];
     for inst in &prog.insts {

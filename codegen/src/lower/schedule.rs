@@ -15,14 +15,18 @@
 //! * input reads (`x.phi`, `dt`) are not instructions of any block: each is
 //!   placed right before its first use (generated code reads the field
 //!   there; a comment one of them carried moves to the next instruction);
-//! * each block without a call and without an effect moves down past the
-//!   blocks with calls that lie before the first block using one of its
-//!   values, to just after the last of those calls, never past a block with
-//!   a store or an output. Blocks that no call separates from their users
+//! * a block without a call and without an effect that reads only inputs
+//!   and constants (input validation, the airspeed clamp) moves down to just
+//!   before the first block using one of its values: that lengthens no live
+//!   range;
+//! * any other block without a call and without an effect moves down past
+//!   the blocks with calls that lie before its first user, to just after the
+//!   last of those calls. Blocks that no call separates from their users
 //!   keep their place, so the code still reads in the order of the law;
+//! * no block moves past a block with a store or an output;
 //! * blocks with calls and blocks with effects keep their order.
 //!
-//! Registers are renumbered afterwards (SSA: instruction `i` defines `%i`).
+//! Registers are renumbered afterwards (`super::rebuild`, as after pruning).
 use crate::ir::*;
 
 /// Reorders `prog.insts` as described in the module docs.
@@ -79,12 +83,8 @@ pub(super) fn schedule(prog: &mut Program) {
     let effect: Vec<bool> = blocks.iter().map(|insts| has_effect(prog, insts)).collect();
     // Blocks that read no other block's values (only inputs and constants).
     let mut leaf = vec![true; blocks.len()];
-    for (d, us) in users.iter().enumerate() {
-        for &u in us {
-            if u != d {
-                leaf[u] = false;
-            }
-        }
+    for &u in users.iter().flatten() {
+        leaf[u] = false;
     }
     // Sink, last block first, so each block moves below already placed ones.
     let mut order: Vec<usize> = (0..blocks.len()).collect();
@@ -134,22 +134,7 @@ pub(super) fn schedule(prog: &mut Program) {
     }
     // Inputs nothing reads (pruned programs have none) keep a place at the end.
     new_order.extend(inputs.into_iter().filter(|&j| !placed[j]));
-    let mut map = vec![0u32; n];
-    for (new, &old) in new_order.iter().enumerate() {
-        map[old] = new as u32;
-    }
-    let mut old: Vec<Option<Inst>> = prog.insts.drain(..).map(Some).collect();
-    prog.insts = new_order
-        .iter()
-        .map(|&i| {
-            let mut inst = old[i].take().expect("each instruction placed once");
-            inst.op = inst.op.map_operands(|o| match o {
-                Operand::Reg(Reg(j)) => Operand::Reg(Reg(map[j as usize])),
-                x => x,
-            });
-            inst
-        })
-        .collect();
+    super::rebuild(prog, &new_order);
     debug_assert!(is_topological(prog));
 }
 
