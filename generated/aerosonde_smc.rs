@@ -336,7 +336,7 @@ impl AerosondeSmc {
     }
     /// One control step: measured state and reference in, saturated
     /// actuator command out. Allocation-free; finite for every input.
-    #[allow(unused_parens)]
+    #[allow(unused_parens, clippy::eq_op)]
     pub fn step(
         &mut self,
         x: &::fsmc_runtime::State,
@@ -807,185 +807,95 @@ impl AerosondeSmc {
             & (math::abs(r.acceleration[2]) <= Self::VELOCITY_BOUND)
             & (math::abs(r.roll) <= Self::ANGLE_BOUND)
             & (math::abs(dt) <= Self::DT_BOUND) & (0.0 < dt);
-        // Hold the last good command when the input or any raw result is unusable
-        let good = input_ok & thrust_smoothed.is_finite() & delta_a_raw.is_finite()
-            & delta_e_raw.is_finite() & delta_r_raw.is_finite() & delta_t_raw.is_finite()
-            & s_x.is_finite() & s_y.is_finite() & s_z.is_finite() & s_roll.is_finite()
-            & s_pitch.is_finite() & s_yaw.is_finite() & phi_d.is_finite()
-            & theta_d.is_finite() & psi_d.is_finite();
-        let prev_thrust = self.thrust;
-        let out_thrust = if good { thrust_smoothed } else { prev_thrust };
-        let out_delta_a = if good { delta_a_rate_limited } else { prev_delta_a };
-        let out_delta_e = if good { delta_e_rate_limited } else { prev_delta_e };
-        let out_delta_r = if good { delta_r_rate_limited } else { prev_delta_r };
-        let prev_delta_t = self.delta_t;
-        let out_delta_t = if good { delta_t } else { prev_delta_t };
-        let prev_s_x = self.s_x;
-        let out_s_x = if good { s_x } else { prev_s_x };
-        let prev_s_y = self.s_y;
-        let out_s_y = if good { s_y } else { prev_s_y };
-        let prev_s_z = self.s_z;
-        let out_s_z = if good { s_z } else { prev_s_z };
-        let prev_s_roll = self.s_roll;
-        let out_s_roll = if good { s_roll } else { prev_s_roll };
-        let prev_s_pitch = self.s_pitch;
-        let out_s_pitch = if good { s_pitch } else { prev_s_pitch };
-        let prev_s_yaw = self.s_yaw;
-        let out_s_yaw = if good { s_yaw } else { prev_s_yaw };
-        let out_phi_d = if good { phi_d } else { prev_phi_d };
-        let out_theta_d = if good { theta_d } else { prev_theta_d };
-        let out_psi_d = if good { psi_d } else { prev_psi_d };
-        // Remember this step (memory untouched when held)
-        self.thrust = out_thrust;
-        self.delta_a = out_delta_a;
-        self.delta_e = out_delta_e;
-        self.delta_r = out_delta_r;
-        self.delta_t = out_delta_t;
-        self.s_x = out_s_x;
-        self.s_y = out_s_y;
-        self.s_z = out_s_z;
-        self.s_roll = out_s_roll;
-        self.s_pitch = out_s_pitch;
-        self.s_yaw = out_s_yaw;
-        self.phi_d = out_phi_d;
-        self.theta_d = out_theta_d;
-        self.psi_d = out_psi_d;
-        self.psi_d_raw = if good { psi_d_raw } else { prev_psi_d_raw };
-        self.lift_dir_n = if good { w_hat_n } else { prev_lift_dir_n };
-        self.lift_dir_e = if good { w_hat_e } else { prev_lift_dir_e };
-        self.lift_dir_d = if good { w_hat_d } else { prev_lift_dir_d };
-        self.allocation_filter_thrust = if good {
-            thrust_smoothed
-        } else {
-            prev_allocation_filter_thrust
-        };
-        self.allocation_filter_phi_d = if good {
-            phi_d_smoothed
-        } else {
-            prev_allocation_filter_phi_d
-        };
-        self.allocation_filter_theta_d = if good {
-            theta_d_smoothed
-        } else {
-            prev_allocation_filter_theta_d
-        };
-        self.allocation_filter_psi_d = if good {
-            psi_d_smoothed
-        } else {
-            prev_allocation_filter_psi_d
-        };
-        self.filter_phi_rate = if good { phi_d_dot } else { prev_filter_phi_rate };
-        self.filter_theta_rate = if good { theta_d_dot } else { prev_filter_theta_rate };
-        self.filter_psi_rate = if good { psi_d_dot } else { prev_filter_psi_rate };
-        self.e_x_filtered = if good { e_x_filtered } else { prev_e_x_filtered };
-        self.e_x_dot_filtered = if good {
-            e_x_dot_filtered
-        } else {
-            prev_e_x_dot_filtered
-        };
-        self.e_y_filtered = if good { e_y_filtered } else { prev_e_y_filtered };
-        self.e_y_dot_filtered = if good {
-            e_y_dot_filtered
-        } else {
-            prev_e_y_dot_filtered
-        };
-        self.integral_z = if good { integral_z_next } else { prev_integral_z };
-        self.e_z_filtered = if good { e_z_filtered } else { prev_e_z_filtered };
-        self.e_z_dot_filtered = if good {
-            e_z_dot_filtered
-        } else {
-            prev_e_z_dot_filtered
-        };
-        self.e_roll_filtered = if good { e_roll_filtered } else { prev_e_roll_filtered };
-        self.e_roll_dot_filtered = if good {
-            e_roll_dot_filtered
-        } else {
-            prev_e_roll_dot_filtered
-        };
-        self.integral_pitch = if good {
-            integral_pitch_next
-        } else {
-            prev_integral_pitch
-        };
-        self.e_pitch_filtered = if good {
-            e_pitch_filtered
-        } else {
-            prev_e_pitch_filtered
-        };
-        self.e_pitch_dot_filtered = if good {
-            e_pitch_dot_filtered
-        } else {
-            prev_e_pitch_dot_filtered
-        };
-        self.e_yaw_filtered = if good { e_yaw_filtered } else { prev_e_yaw_filtered };
-        self.e_yaw_dot_filtered = if good {
-            e_yaw_dot_filtered
-        } else {
-            prev_e_yaw_dot_filtered
-        };
-        self.va_filtered = if good { va_filtered } else { prev_va_filtered };
-        self.last_dt = if good { dt } else { prev_last_dt };
-        self.airspeed_filter_decay = if good {
-            airspeed_filter_decay
-        } else {
-            prev_airspeed_filter_decay
-        };
-        self.input_filter_decay_x = if good {
-            input_filter_decay_x
-        } else {
-            prev_input_filter_decay_x
-        };
-        self.input_filter_decay_y = if good {
-            input_filter_decay_y
-        } else {
-            prev_input_filter_decay_y
-        };
-        self.input_filter_decay_z = if good {
-            input_filter_decay_z
-        } else {
-            prev_input_filter_decay_z
-        };
-        self.allocation_filter_decay = if good {
-            allocation_filter_decay
-        } else {
-            prev_allocation_filter_decay
-        };
-        self.filter_decay = if good { filter_decay } else { prev_filter_decay };
-        self.filter_decay_theta = if good {
-            filter_decay_theta
-        } else {
-            prev_filter_decay_theta
-        };
-        self.filter_decay_psi = if good {
-            filter_decay_psi
-        } else {
-            prev_filter_decay_psi
-        };
-        self.input_filter_decay_roll = if good {
-            input_filter_decay_roll
-        } else {
-            prev_input_filter_decay_roll
-        };
-        self.input_filter_decay_pitch = if good {
-            input_filter_decay_pitch
-        } else {
-            prev_input_filter_decay_pitch
-        };
-        self.input_filter_decay_yaw = if good {
-            input_filter_decay_yaw
-        } else {
-            prev_input_filter_decay_yaw
-        };
-        self.started = good | prev_started;
+        // Hold the last good command when the input or any raw result is unusable (x − x is 0 for finite x, NaN for ±∞ and NaN)
+        let finite = thrust_smoothed - thrust_smoothed + (delta_a_raw - delta_a_raw)
+            + (delta_e_raw - delta_e_raw + (delta_r_raw - delta_r_raw))
+            + (delta_t_raw - delta_t_raw + (s_x - s_x) + (s_y - s_y + (s_z - s_z)))
+            + (s_roll - s_roll + (s_pitch - s_pitch) + (s_yaw - s_yaw + (phi_d - phi_d))
+                + (theta_d - theta_d + (psi_d - psi_d))) == 0.0;
+        let good = input_ok & finite;
+        if !good {
+            return ::fsmc_runtime::Command {
+                thrust: self.thrust,
+                delta_a: self.delta_a,
+                delta_e: self.delta_e,
+                delta_r: self.delta_r,
+                delta_t: self.delta_t,
+                held: true,
+                surfaces: [
+                    self.s_x,
+                    self.s_y,
+                    self.s_z,
+                    self.s_roll,
+                    self.s_pitch,
+                    self.s_yaw,
+                ],
+                attitude_reference: [self.phi_d, self.theta_d, self.psi_d],
+            };
+        }
+        // Remember this step
+        self.thrust = thrust_smoothed;
+        self.delta_a = delta_a_rate_limited;
+        self.delta_e = delta_e_rate_limited;
+        self.delta_r = delta_r_rate_limited;
+        self.delta_t = delta_t;
+        self.s_x = s_x;
+        self.s_y = s_y;
+        self.s_z = s_z;
+        self.s_roll = s_roll;
+        self.s_pitch = s_pitch;
+        self.s_yaw = s_yaw;
+        self.phi_d = phi_d;
+        self.theta_d = theta_d;
+        self.psi_d = psi_d;
+        self.psi_d_raw = psi_d_raw;
+        self.lift_dir_n = w_hat_n;
+        self.lift_dir_e = w_hat_e;
+        self.lift_dir_d = w_hat_d;
+        self.allocation_filter_thrust = thrust_smoothed;
+        self.allocation_filter_phi_d = phi_d_smoothed;
+        self.allocation_filter_theta_d = theta_d_smoothed;
+        self.allocation_filter_psi_d = psi_d_smoothed;
+        self.filter_phi_rate = phi_d_dot;
+        self.filter_theta_rate = theta_d_dot;
+        self.filter_psi_rate = psi_d_dot;
+        self.e_x_filtered = e_x_filtered;
+        self.e_x_dot_filtered = e_x_dot_filtered;
+        self.e_y_filtered = e_y_filtered;
+        self.e_y_dot_filtered = e_y_dot_filtered;
+        self.integral_z = integral_z_next;
+        self.e_z_filtered = e_z_filtered;
+        self.e_z_dot_filtered = e_z_dot_filtered;
+        self.e_roll_filtered = e_roll_filtered;
+        self.e_roll_dot_filtered = e_roll_dot_filtered;
+        self.integral_pitch = integral_pitch_next;
+        self.e_pitch_filtered = e_pitch_filtered;
+        self.e_pitch_dot_filtered = e_pitch_dot_filtered;
+        self.e_yaw_filtered = e_yaw_filtered;
+        self.e_yaw_dot_filtered = e_yaw_dot_filtered;
+        self.va_filtered = va_filtered;
+        self.last_dt = dt;
+        self.airspeed_filter_decay = airspeed_filter_decay;
+        self.input_filter_decay_x = input_filter_decay_x;
+        self.input_filter_decay_y = input_filter_decay_y;
+        self.input_filter_decay_z = input_filter_decay_z;
+        self.allocation_filter_decay = allocation_filter_decay;
+        self.filter_decay = filter_decay;
+        self.filter_decay_theta = filter_decay_theta;
+        self.filter_decay_psi = filter_decay_psi;
+        self.input_filter_decay_roll = input_filter_decay_roll;
+        self.input_filter_decay_pitch = input_filter_decay_pitch;
+        self.input_filter_decay_yaw = input_filter_decay_yaw;
+        self.started = true;
         ::fsmc_runtime::Command {
-            thrust: out_thrust,
-            delta_a: out_delta_a,
-            delta_e: out_delta_e,
-            delta_r: out_delta_r,
-            delta_t: out_delta_t,
-            held: !good,
-            surfaces: [out_s_x, out_s_y, out_s_z, out_s_roll, out_s_pitch, out_s_yaw],
-            attitude_reference: [out_phi_d, out_theta_d, out_psi_d],
+            thrust: thrust_smoothed,
+            delta_a: delta_a_rate_limited,
+            delta_e: delta_e_rate_limited,
+            delta_r: delta_r_rate_limited,
+            delta_t,
+            held: false,
+            surfaces: [s_x, s_y, s_z, s_roll, s_pitch, s_yaw],
+            attitude_reference: [phi_d, theta_d, psi_d],
         }
     }
 }

@@ -273,9 +273,12 @@ impl<'p> Emitter<'p> {
             .enumerate()
             .map(|(i, inst)| match inst.op {
                 Op::Input(_) => true,
-                Op::Load(_) | Op::Store(..) | Op::Output(..) | Op::SinCos(_) | Op::CosOf(_) => {
-                    false
-                }
+                Op::Load(_)
+                | Op::HoldUnless(_)
+                | Op::Store(..)
+                | Op::Output(..)
+                | Op::SinCos(_)
+                | Op::CosOf(_) => false,
                 _ => inst.name.is_none() && uses[i] == 1,
             })
             .collect();
@@ -382,7 +385,7 @@ impl<'p> Emitter<'p> {
 
                 /// One control step: measured state and reference in, saturated
                 /// actuator command out. Allocation-free; finite for every input.
-                #[allow(unused_parens)]
+                #[allow(unused_parens, clippy::eq_op)]
                 pub fn step(
                     &mut self,
                     x: &#rt::State,
@@ -465,14 +468,24 @@ impl<'p> Emitter<'p> {
                     let a = self.arg(a);
                     quote!(let (#sn, #cn) = math::sin_cos(#a);)
                 }
+                Op::HoldUnless(a) => {
+                    let good = self.sub(a, Prec::Unary);
+                    let held = self.held_command();
+                    quote!(if !#good { return #held; })
+                }
                 Op::Store(SlotId(s), a) => {
-                    let f = format_ident!("{}", self.prog.memory[s as usize].name);
-                    let (e, _) = self.operand(a);
+                    let slot = &self.prog.memory[s as usize];
+                    let f = format_ident!("{}", slot.name);
+                    let e = self.typed(a, slot.ty);
                     quote!(self.#f = #e;)
                 }
                 Op::Output(f, a) => {
-                    let (e, _) = self.operand(a);
-                    outputs.push((f, e));
+                    let ty = if f == OutputField::Held {
+                        Ty::Bool
+                    } else {
+                        Ty::F64
+                    };
+                    outputs.push((f, self.typed(a, ty)));
                     continue;
                 }
                 _ => {
@@ -489,6 +502,28 @@ impl<'p> Emitter<'p> {
         if let Some(c) = pending.take() {
             out.extend(self.comment(&c));
         }
+        out.extend(self.command(&outputs));
+        out
+    }
+
+    /// The command a holding step returns: each field from its slot.
+    fn held_command(&self) -> TokenStream {
+        let mut fields: Vec<(OutputField, TokenStream)> = self
+            .prog
+            .held
+            .iter()
+            .map(|&(f, SlotId(s))| {
+                let n = format_ident!("{}", self.prog.memory[s as usize].name);
+                (f, quote!(self.#n))
+            })
+            .collect();
+        fields.push((OutputField::Held, quote!(true)));
+        self.command(&fields)
+    }
+
+    /// A `Command` literal from its fields' expressions (missing ones 0).
+    fn command(&self, outputs: &[(OutputField, TokenStream)]) -> TokenStream {
+        let rt = &self.runtime;
         let field = |f: &OutputField| -> (u8, TokenStream) {
             match f {
                 OutputField::Thrust => (0, quote!(thrust)),
@@ -504,13 +539,18 @@ impl<'p> Emitter<'p> {
         let mut scalars = Vec::new();
         let mut surfaces: [TokenStream; 6] = Default::default();
         let mut att: [TokenStream; 3] = Default::default();
-        for (f, e) in &outputs {
+        for (f, e) in outputs {
             match f {
                 OutputField::Surface(c) => surfaces[*c as usize] = e.clone(),
                 OutputField::AttitudeReference(k) => att[*k as usize % 3] = e.clone(),
                 other => {
                     let (k, n) = field(other);
-                    scalars.push((k, quote!(#n: #e,)));
+                    // `delta_a: delta_a` is written `delta_a`.
+                    if e.to_string() == n.to_string() {
+                        scalars.push((k, quote!(#n,)));
+                    } else {
+                        scalars.push((k, quote!(#n: #e,)));
+                    }
                 }
             }
         }
@@ -522,14 +562,23 @@ impl<'p> Emitter<'p> {
         let att = att
             .iter()
             .map(|t| if t.is_empty() { quote!(0.0) } else { t.clone() });
-        out.extend(quote! {
+        quote! {
             #rt::Command {
                 #(#scalars)*
                 surfaces: [#(#surfaces),*],
                 attitude_reference: [#(#att),*],
             }
-        });
-        out
+        }
+    }
+
+    /// An operand stored into a value of type `ty`: a literal into a bool
+    /// is `true`/`false`.
+    fn typed(&self, o: Operand, ty: Ty) -> TokenStream {
+        match (o, ty) {
+            (Operand::Lit(v), Ty::Bool) if v != 0.0 => quote!(true),
+            (Operand::Lit(_), Ty::Bool) => quote!(false),
+            _ => self.operand(o).0,
+        }
     }
 
     fn operand(&self, o: Operand) -> (TokenStream, Prec) {
@@ -716,7 +765,7 @@ impl<'p> Emitter<'p> {
                 };
                 (t, Prec::Atom)
             }
-            Op::Store(..) | Op::Output(..) | Op::SinCos(_) | Op::CosOf(_) => {
+            Op::HoldUnless(_) | Op::Store(..) | Op::Output(..) | Op::SinCos(_) | Op::CosOf(_) => {
                 (TokenStream::new(), Prec::Atom)
             }
         }

@@ -96,6 +96,8 @@ enum Code {
     SinCos(V, V, V),
     /// `d = kernel(a)`, the kernel by index into [`Interpreted::kernels`].
     Fuzzy(V, V, u32),
+    /// End the step with the held command unless `a != 0`.
+    HoldUnless(V),
 }
 
 /// A fuzzy kernel with its tables resolved.
@@ -135,6 +137,8 @@ pub struct Interpreted {
     stores: Vec<(u32, V)>,
     /// `(command field, value)`: outputs, in program order.
     outputs: Vec<(u8, V)>,
+    /// `(command field, slot)`: the command of a step that holds.
+    held: Vec<(u8, u32)>,
     memory: Vec<f64>,
 }
 
@@ -250,6 +254,7 @@ impl Code {
             | C::IsFinite(d, a)
             | C::Not(d, a)
             | C::Fuzzy(d, a, _) => vec![d, a],
+            C::HoldUnless(a) => vec![a],
             C::Add(d, a, b)
             | C::Sub(d, a, b)
             | C::Mul(d, a, b)
@@ -402,6 +407,7 @@ impl Interpreted {
                     loads.push((d, s));
                     continue;
                 }
+                Op::HoldUnless(a) => Code::HoldUnless(val(a)),
                 Op::Store(SlotId(s), a) => {
                     stores.push((s, val(a)));
                     continue;
@@ -502,6 +508,14 @@ impl Interpreted {
         assert!(outputs
             .iter()
             .all(|&(f, a)| a < n_vals && (f as usize) < OUTPUTS));
+        let held: Vec<(u8, u32)> = program
+            .held
+            .iter()
+            .map(|&(f, SlotId(s))| (output_index(f), s))
+            .collect();
+        assert!(held
+            .iter()
+            .all(|&(f, s)| (f as usize) < OUTPUTS && (s as usize) < memory.len()));
         assert!(inputs_at + INPUTS <= vals.len());
         Interpreted {
             program,
@@ -512,6 +526,7 @@ impl Interpreted {
             loads,
             stores,
             outputs,
+            held,
             memory,
         }
     }
@@ -662,6 +677,16 @@ impl Interpreted {
                     };
                     w!(d, f);
                 }
+                Code::HoldUnless(a) => {
+                    if r!(a) == 0.0 {
+                        let mut out = [0.0; OUTPUTS];
+                        for &(f, s) in &self.held {
+                            out[f as usize] = self.memory[s as usize];
+                        }
+                        out[output_index(OutputField::Held) as usize] = 1.0;
+                        return command(&out);
+                    }
+                }
             }
         }
         for &(s, a) in &self.stores {
@@ -671,16 +696,21 @@ impl Interpreted {
         for &(f, a) in &self.outputs {
             out[f as usize] = v[a as usize];
         }
-        Command {
-            thrust: out[0],
-            delta_a: out[1],
-            delta_e: out[2],
-            delta_r: out[3],
-            delta_t: out[4],
-            surfaces: [out[5], out[6], out[7], out[8], out[9], out[10]],
-            attitude_reference: [out[11], out[12], out[13]],
-            held: out[14] != 0.0,
-        }
+        command(&out)
+    }
+}
+
+/// The command of the fields in [`output_index`] order (booleans as 0/1).
+fn command(out: &[f64; OUTPUTS]) -> Command {
+    Command {
+        thrust: out[0],
+        delta_a: out[1],
+        delta_e: out[2],
+        delta_r: out[3],
+        delta_t: out[4],
+        surfaces: [out[5], out[6], out[7], out[8], out[9], out[10]],
+        attitude_reference: [out[11], out[12], out[13]],
+        held: out[14] != 0.0,
     }
 }
 

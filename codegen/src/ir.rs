@@ -288,6 +288,11 @@ pub enum Op {
     SinCos(Operand),
     /// The cos half of the [`Op::SinCos`] in the given register.
     CosOf(Reg),
+    /// The hold: if the operand (a bool, "this step is good") is false, the
+    /// step ends here and returns [`Program::held`], the last good command,
+    /// with memory untouched. Every store and output comes after it, so they
+    /// run only when it is true.
+    HoldUnless(Operand),
     /// Write a memory slot (all stores come after every load).
     Store(SlotId, Operand),
     /// Set a field of the returned command.
@@ -300,9 +305,12 @@ impl Op {
         let v: [Option<Operand>; 3] = match *self {
             Op::Input(_) | Op::Load(_) => [None, None, None],
             Op::CosOf(r) => [Some(Operand::Reg(r)), None, None],
-            Op::Un(_, a) | Op::Fuzzy(_, a) | Op::SinCos(a) | Op::Store(_, a) | Op::Output(_, a) => {
-                [Some(a), None, None]
-            }
+            Op::Un(_, a)
+            | Op::Fuzzy(_, a)
+            | Op::SinCos(a)
+            | Op::HoldUnless(a)
+            | Op::Store(_, a)
+            | Op::Output(_, a) => [Some(a), None, None],
             Op::Bin(_, a, b) => [Some(a), Some(b), None],
             Op::Clamp(a, b, c) | Op::Select(a, b, c) | Op::CachedExp(a, b, c) => {
                 [Some(a), Some(b), Some(c)]
@@ -364,14 +372,15 @@ impl Op {
             }
             Op::SinCos(a) => Op::SinCos(f(a)),
             Op::CosOf(r) => Op::CosOf(reg(r, &mut f)),
+            Op::HoldUnless(a) => Op::HoldUnless(f(a)),
             Op::Store(s, a) => Op::Store(s, f(a)),
             Op::Output(o, a) => Op::Output(o, f(a)),
         }
     }
 
-    /// Stores and outputs: kept even though nothing reads them.
+    /// The hold, stores and outputs: kept even though nothing reads them.
     pub fn is_effect(&self) -> bool {
-        matches!(self, Op::Store(..) | Op::Output(..))
+        matches!(self, Op::HoldUnless(_) | Op::Store(..) | Op::Output(..))
     }
 }
 
@@ -398,6 +407,10 @@ pub struct Program {
     pub consts: Vec<Const>,
     pub tables: Vec<Table>,
     pub memory: Vec<Slot>,
+    /// The command a step returns when its [`Op::HoldUnless`] holds: each
+    /// field read from a memory slot (the last good command), and
+    /// `held = true`. A field not listed is 0.
+    pub held: Vec<(OutputField, SlotId)>,
     pub insts: Vec<Inst>,
 }
 
@@ -454,6 +467,14 @@ impl std::fmt::Display for Program {
                 s.init,
                 one_line(&s.doc)
             )?;
+        }
+        if !self.held.is_empty() {
+            let fields: Vec<String> = self
+                .held
+                .iter()
+                .map(|&(field, s)| format!("{} = {}", output_name(field), self.slot(s).name))
+                .collect();
+            writeln!(f, "\nheld command: {}", fields.join(", "))?;
         }
         writeln!(f, "\nstep ({} instructions):", self.insts.len())?;
         for (i, inst) in self.insts.iter().enumerate() {
@@ -538,21 +559,24 @@ impl Program {
             },
             Op::SinCos(a) => format!("sin_cos {}", o(a)),
             Op::CosOf(r) => format!("cos_of %{}", r.0),
+            Op::HoldUnless(a) => format!("hold_unless {}", o(a)),
             Op::Store(s, a) => format!("store {}, {}", self.slot(s).name, o(a)),
-            Op::Output(field, a) => {
-                let name = match field {
-                    OutputField::Thrust => "thrust".to_string(),
-                    OutputField::DeltaA => "delta_a".into(),
-                    OutputField::DeltaE => "delta_e".into(),
-                    OutputField::DeltaR => "delta_r".into(),
-                    OutputField::DeltaT => "delta_t".into(),
-                    OutputField::Surface(c) => format!("surfaces[{}]", c.name()),
-                    OutputField::AttitudeReference(i) => format!("attitude_reference[{i}]"),
-                    OutputField::Held => "held".into(),
-                };
-                format!("output {name}, {}", o(a))
-            }
+            Op::Output(field, a) => format!("output {}, {}", output_name(field), o(a)),
         }
+    }
+}
+
+/// A command field as the listing names it.
+fn output_name(field: OutputField) -> String {
+    match field {
+        OutputField::Thrust => "thrust".to_string(),
+        OutputField::DeltaA => "delta_a".into(),
+        OutputField::DeltaE => "delta_e".into(),
+        OutputField::DeltaR => "delta_r".into(),
+        OutputField::DeltaT => "delta_t".into(),
+        OutputField::Surface(c) => format!("surfaces[{}]", c.name()),
+        OutputField::AttitudeReference(i) => format!("attitude_reference[{i}]"),
+        OutputField::Held => "held".into(),
     }
 }
 

@@ -173,10 +173,10 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     const C12: f64 = 1.0 / 479_001_600.0;
     const C14: f64 = -1.0 / 87_178_291_200.0;
     const C16: f64 = 1.0 / 20_922_789_888_000.0;
-    if x == 0.0 {
-        // sin(±0) = ±0 (the polynomial's −0 + 0 would round to +0).
-        (x, 1.0)
-    } else if libm::fabs(x) <= core::f64::consts::FRAC_PI_4 {
+    // 0 < |x| <= pi/4 in one unsigned comparison of the magnitude's bits
+    // (0 wraps to the top; NaN's bits are above every finite's).
+    let mag = x.to_bits() & !(1u64 << 63);
+    if mag.wrapping_sub(1) < core::f64::consts::FRAC_PI_4.to_bits() {
         // Estrin's scheme: pairs, then pairs of pairs, so the chain of
         // dependent operations is 4 deep instead of Horner's 8 (the lift
         // step's angle-of-attack solve calls this three times in series).
@@ -187,6 +187,9 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
         let pc = (C2 + z * C4) + z2 * (C6 + z * C8) + z4 * ((C10 + z * C12) + z2 * (C14 + z * C16));
         // The leading term is added last, so the rounding is that of one add.
         (x + x * z * ps, 1.0 + z * pc)
+    } else if x == 0.0 {
+        // sin(±0) = ±0 (the polynomial's −0 + 0 would round to +0).
+        (x, 1.0)
     } else {
         libm::sincos(x)
     }

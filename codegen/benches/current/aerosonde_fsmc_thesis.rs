@@ -182,7 +182,7 @@ impl AerosondeFsmcThesis {
     }
     /// One control step: measured state and reference in, saturated
     /// actuator command out. Allocation-free; finite for every input.
-    #[allow(unused_parens)]
+    #[allow(unused_parens, clippy::eq_op)]
     pub fn step(
         &mut self,
         x: &::fsmc_runtime::State,
@@ -401,68 +401,63 @@ impl AerosondeFsmcThesis {
             & (math::abs(r.acceleration[2]) <= Self::VELOCITY_BOUND)
             & (math::abs(r.roll) <= Self::ANGLE_BOUND)
             & (math::abs(dt) <= Self::DT_BOUND) & (0.0 < dt);
-        // Hold the last good command when the input or any raw result is unusable
-        let good = input_ok & u1.is_finite() & delta_a_raw.is_finite()
-            & delta_e_raw.is_finite() & delta_r_raw.is_finite() & delta_t_raw.is_finite()
-            & s_x.is_finite() & s_y.is_finite() & s_z.is_finite() & s_roll.is_finite()
-            & s_pitch.is_finite() & s_yaw.is_finite() & phi_d.is_finite()
-            & theta_d.is_finite() & psi_d.is_finite();
-        let prev_thrust = self.thrust;
-        let out_thrust = if good { thrust } else { prev_thrust };
-        let prev_delta_a = self.delta_a;
-        let out_delta_a = if good { delta_a } else { prev_delta_a };
-        let prev_delta_e = self.delta_e;
-        let out_delta_e = if good { delta_e } else { prev_delta_e };
-        let prev_delta_r = self.delta_r;
-        let out_delta_r = if good { delta_r } else { prev_delta_r };
-        let prev_delta_t = self.delta_t;
-        let out_delta_t = if good { delta_t } else { prev_delta_t };
-        let prev_s_x = self.s_x;
-        let out_s_x = if good { s_x } else { prev_s_x };
-        let prev_s_y = self.s_y;
-        let out_s_y = if good { s_y } else { prev_s_y };
-        let prev_s_z = self.s_z;
-        let out_s_z = if good { s_z } else { prev_s_z };
-        let prev_s_roll = self.s_roll;
-        let out_s_roll = if good { s_roll } else { prev_s_roll };
-        let prev_s_pitch = self.s_pitch;
-        let out_s_pitch = if good { s_pitch } else { prev_s_pitch };
-        let prev_s_yaw = self.s_yaw;
-        let out_s_yaw = if good { s_yaw } else { prev_s_yaw };
-        let out_phi_d = if good { phi_d } else { prev_phi_d };
-        let out_theta_d = if good { theta_d } else { prev_theta_d };
-        let out_psi_d = if good { psi_d } else { prev_psi_d };
-        // Remember this step (memory untouched when held)
-        self.thrust = out_thrust;
-        self.delta_a = out_delta_a;
-        self.delta_e = out_delta_e;
-        self.delta_r = out_delta_r;
-        self.delta_t = out_delta_t;
-        self.s_x = out_s_x;
-        self.s_y = out_s_y;
-        self.s_z = out_s_z;
-        self.s_roll = out_s_roll;
-        self.s_pitch = out_s_pitch;
-        self.s_yaw = out_s_yaw;
-        self.phi_d = out_phi_d;
-        self.theta_d = out_theta_d;
-        self.psi_d = out_psi_d;
-        self.psi_d_raw = if good { psi_d_raw } else { prev_psi_d_raw };
-        self.filter_phi_rate = if good { phi_d_dot } else { prev_filter_phi_rate };
-        self.filter_theta_rate = if good { theta_d_dot } else { prev_filter_theta_rate };
-        self.filter_psi_rate = if good { psi_d_dot } else { prev_filter_psi_rate };
-        self.last_dt = if good { dt } else { prev_last_dt };
-        self.filter_decay = if good { filter_decay } else { prev_filter_decay };
-        self.started = good | prev_started;
+        // Hold the last good command when the input or any raw result is unusable (x − x is 0 for finite x, NaN for ±∞ and NaN)
+        let finite = u1 - u1 + (delta_a_raw - delta_a_raw)
+            + (delta_e_raw - delta_e_raw + (delta_r_raw - delta_r_raw))
+            + (delta_t_raw - delta_t_raw + (s_x - s_x) + (s_y - s_y + (s_z - s_z)))
+            + (s_roll - s_roll + (s_pitch - s_pitch) + (s_yaw - s_yaw + (phi_d - phi_d))
+                + (theta_d - theta_d + (psi_d - psi_d))) == 0.0;
+        let good = input_ok & finite;
+        if !good {
+            return ::fsmc_runtime::Command {
+                thrust: self.thrust,
+                delta_a: self.delta_a,
+                delta_e: self.delta_e,
+                delta_r: self.delta_r,
+                delta_t: self.delta_t,
+                held: true,
+                surfaces: [
+                    self.s_x,
+                    self.s_y,
+                    self.s_z,
+                    self.s_roll,
+                    self.s_pitch,
+                    self.s_yaw,
+                ],
+                attitude_reference: [self.phi_d, self.theta_d, self.psi_d],
+            };
+        }
+        // Remember this step
+        self.thrust = thrust;
+        self.delta_a = delta_a;
+        self.delta_e = delta_e;
+        self.delta_r = delta_r;
+        self.delta_t = delta_t;
+        self.s_x = s_x;
+        self.s_y = s_y;
+        self.s_z = s_z;
+        self.s_roll = s_roll;
+        self.s_pitch = s_pitch;
+        self.s_yaw = s_yaw;
+        self.phi_d = phi_d;
+        self.theta_d = theta_d;
+        self.psi_d = psi_d;
+        self.psi_d_raw = psi_d_raw;
+        self.filter_phi_rate = phi_d_dot;
+        self.filter_theta_rate = theta_d_dot;
+        self.filter_psi_rate = psi_d_dot;
+        self.last_dt = dt;
+        self.filter_decay = filter_decay;
+        self.started = true;
         ::fsmc_runtime::Command {
-            thrust: out_thrust,
-            delta_a: out_delta_a,
-            delta_e: out_delta_e,
-            delta_r: out_delta_r,
-            delta_t: out_delta_t,
-            held: !good,
-            surfaces: [out_s_x, out_s_y, out_s_z, out_s_roll, out_s_pitch, out_s_yaw],
-            attitude_reference: [out_phi_d, out_theta_d, out_psi_d],
+            thrust,
+            delta_a,
+            delta_e,
+            delta_r,
+            delta_t,
+            held: false,
+            surfaces: [s_x, s_y, s_z, s_roll, s_pitch, s_yaw],
+            attitude_reference: [phi_d, theta_d, psi_d],
         }
     }
 }

@@ -23,8 +23,8 @@ pub(super) struct Cell {
     pub slot: SlotId,
     pub prev: Option<V>,
     pub next: Option<V>,
-    /// Also returned in the command, under this register name.
-    pub output: Option<(OutputField, String)>,
+    /// Also returned in the command, as this field.
+    pub output: Option<OutputField>,
 }
 
 /// Instruction builder with name bookkeeping.
@@ -57,6 +57,7 @@ impl<'m> Lw<'m> {
                 consts: Vec::new(),
                 tables: Vec::new(),
                 memory: Vec::new(),
+                held: Vec::new(),
                 insts: Vec::new(),
             },
             names,
@@ -175,10 +176,10 @@ impl<'m> Lw<'m> {
     }
 
     /// [`Lw::remember`], and also return the kept value in the command as
-    /// `field`, named `name`.
-    pub fn remember_output(&mut self, s: SlotId, v: V, field: OutputField, name: String) {
+    /// `field` (and, when the step holds, the slot's old value).
+    pub fn remember_output(&mut self, s: SlotId, v: V, field: OutputField) {
         self.remember(s, v);
-        self.cells[s.0 as usize].output = Some((field, name));
+        self.cells[s.0 as usize].output = Some(field);
     }
 
     // ---- instructions -----------------------------------------------------
@@ -241,6 +242,10 @@ impl<'m> Lw<'m> {
         let n = format!("prev_{}", self.prog.memory[s.0 as usize].name);
         let n = n.replace("prev_prev_", "prev_");
         self.name(v, &n)
+    }
+    /// Ends the step with [`Program::held`] unless `good` is true.
+    pub fn hold_unless(&mut self, good: V) {
+        self.push(Op::HoldUnless(good), Ty::Unit);
     }
     pub fn store(&mut self, s: SlotId, v: V) {
         self.push(Op::Store(s, v), Ty::Unit);

@@ -1,13 +1,14 @@
 //! Controller memory and the hold logic: the last good command (the step's
 //! effects). A stage declares the slots it needs ([`Lw::declare`]) and reads
 //! one where it first needs it ([`Lw::prev`]); [`hold`] decides
-//! whether this step is good and stores every declared slot — its new value
-//! when good, its old one when held.
+//! whether this step is good: if so it stores every declared slot's new
+//! value and returns the new command, else the step ends with the last good
+//! command ([`Op::HoldUnless`]) and memory untouched.
 use fsmc_runtime::Channel;
 
-use super::builder::{Lw, V};
+use super::builder::{Lw, ONE, V, ZERO};
 use super::filters::AttitudeReference;
-use super::inner::{self, InnerLoop};
+use super::inner::InnerLoop;
 use super::kinematics::Kinematics;
 use super::outer::OuterLoop;
 use super::saturation::Saturated;
@@ -96,7 +97,10 @@ pub fn hold(
     inner: &InnerLoop,
     sat: &Saturated,
 ) {
-    lw.comment("Hold the last good command when the input or any raw result is unusable");
+    lw.comment(
+        "Hold the last good command when the input or any raw result is unusable \
+         (x − x is 0 for finite x, NaN for ±∞ and NaN)",
+    );
     let mut checks = vec![
         sat.thrust_raw,
         inner.raw[0],
@@ -107,47 +111,51 @@ pub fn hold(
     checks.extend_from_slice(&outer.s);
     checks.extend_from_slice(&inner.s);
     checks.extend(refs.angle.iter().map(|r| r.value));
-    let mut ok = kin.input_ok;
-    for x in checks {
-        let f = lw.un(UnOp::IsFinite, x);
-        ok = lw.and(ok, f);
+    // x − x is +0 for every finite x and NaN for ±∞ and NaN, so a sum of
+    // them is 0 exactly when every check is finite: one comparison instead
+    // of one per value. Summed as a balanced tree (a shorter chain).
+    let mut zeros: Vec<V> = checks.into_iter().map(|x| lw.sub(x, x)).collect();
+    while zeros.len() > 1 {
+        zeros = zeros
+            .chunks(2)
+            .map(|p| {
+                if p.len() == 2 {
+                    lw.add(p[0], p[1])
+                } else {
+                    p[0]
+                }
+            })
+            .collect();
     }
+    let finite = lw.bin(BinOp::Eq, zeros[0], ZERO);
+    let finite = lw.name(finite, "finite");
+    let ok = lw.and(kin.input_ok, finite);
     let ok = lw.name(ok, "good");
 
-    lw.remember_output(
-        mem.thrust,
-        sat.thrust,
-        OutputField::Thrust,
-        "out_thrust".into(),
-    );
+    lw.remember_output(mem.thrust, sat.thrust, OutputField::Thrust);
     let fields = [
         OutputField::DeltaA,
         OutputField::DeltaE,
         OutputField::DeltaR,
     ];
     for (i, field) in fields.into_iter().enumerate() {
-        let name = format!("out_{}", inner::ACTUATOR_NAMES[i]);
-        lw.remember_output(mem.surfaces[i], sat.surfaces[i], field, name);
+        lw.remember_output(mem.surfaces[i], sat.surfaces[i], field);
     }
-    lw.remember_output(
-        mem.throttle,
-        sat.throttle,
-        OutputField::DeltaT,
-        "out_delta_t".into(),
-    );
+    lw.remember_output(mem.throttle, sat.throttle, OutputField::DeltaT);
     let s_all = [
         outer.s[0], outer.s[1], outer.s[2], inner.s[0], inner.s[1], inner.s[2],
     ];
     for (i, c) in Channel::ALL.iter().enumerate() {
-        let name = format!("out_s_{}", c.name());
-        lw.remember_output(mem.s[i], s_all[i], OutputField::Surface(*c), name);
+        lw.remember_output(mem.s[i], s_all[i], OutputField::Surface(*c));
     }
     for i in 0..3 {
-        let name = format!("out_{}_d", inner::ANGLE_NAMES[i]);
         let field = OutputField::AttitudeReference(i as u8);
-        lw.remember_output(mem.attitude[i], refs.angle[i].value, field, name);
+        lw.remember_output(mem.attitude[i], refs.angle[i].value, field);
     }
 
+    // Held: the step ends here, memory untouched, and returns each output
+    // from the slot that remembers it.
+    let mut held = Vec::new();
     let mut stores: Vec<(SlotId, V)> = Vec::new();
     let mut outputs: Vec<(OutputField, V)> = Vec::new();
     let cells = lw.cells.clone();
@@ -157,21 +165,18 @@ pub fn hold(
             lw.internal(format!("memory slot {name} declared but never remembered"));
             continue;
         };
-        let prev = lw.prev(cell.slot);
-        let x = lw.select(ok, next, prev);
-        if let Some((field, name)) = &cell.output {
-            let x = lw.name(x, name);
-            outputs.push((*field, x));
+        if let Some(field) = cell.output {
+            held.push((field, cell.slot));
+            outputs.push((field, next));
         }
-        stores.push((cell.slot, x));
+        stores.push((cell.slot, next));
     }
-    let started = lw.prev(mem.started);
-    let st = lw.bin(BinOp::Or, ok, started);
-    stores.push((mem.started, st));
-    let held = lw.un(UnOp::Not, ok);
-    outputs.push((OutputField::Held, held));
+    stores.push((mem.started, ONE));
+    outputs.push((OutputField::Held, ZERO));
+    lw.prog.held = held;
+    lw.hold_unless(ok);
 
-    lw.comment("Remember this step (memory untouched when held)");
+    lw.comment("Remember this step");
     for (s, v) in stores {
         lw.store(s, v);
     }
