@@ -147,46 +147,47 @@ pub fn min(x: f64, y: f64) -> f64 {
 /// (sin(x), cos(x)).
 ///
 /// For |x| ≤ π/4 — the attitude and angle-of-attack arguments of ordinary
-/// flight — two polynomials evaluated inline: the Taylor series of sin to
-/// x¹⁷ and of cos to x¹⁶, whose truncation error is below 2·10⁻¹⁸ there.
-/// Inline, because a call clobbers every floating-point register: in the
-/// lift step the six `sin_cos` calls cost about as many spills and reloads
-/// as their own arithmetic. The result is within 1 ulp of `libm::sincos`
+/// flight — two polynomials of degree 13 and 14 evaluated inline. Inline,
+/// because a call clobbers every floating-point register: in the lift step
+/// the six `sin_cos` calls cost about as many spills and reloads as their
+/// own arithmetic. Against the exact values (40 000 points, half of them in
+/// |x| ≤ 0.3) the result is correctly rounded at 94 % of points and within
+/// 1.1 ulp at worst, as accurate as the Taylor series to x¹⁷/x¹⁶ it
+/// replaced with two terms fewer; it is within 1 ulp of `libm::sincos`
 /// (tested below on 2²⁰ points). Beyond π/4 (and for NaN, ±∞) it is
 /// `libm::sincos`, with its argument reduction.
 #[inline]
 pub fn sin_cos(x: f64) -> (f64, f64) {
-    // 1/n! with alternating signs.
-    const S3: f64 = -1.0 / 6.0;
-    const S5: f64 = 1.0 / 120.0;
-    const S7: f64 = -1.0 / 5_040.0;
-    const S9: f64 = 1.0 / 362_880.0;
-    const S11: f64 = -1.0 / 39_916_800.0;
-    const S13: f64 = 1.0 / 6_227_020_800.0;
-    const S15: f64 = -1.0 / 1_307_674_368_000.0;
-    const S17: f64 = 1.0 / 355_687_428_096_000.0;
-    const C2: f64 = -0.5;
-    const C4: f64 = 1.0 / 24.0;
-    const C6: f64 = -1.0 / 720.0;
-    const C8: f64 = 1.0 / 40_320.0;
-    const C10: f64 = -1.0 / 3_628_800.0;
-    const C12: f64 = 1.0 / 479_001_600.0;
-    const C14: f64 = -1.0 / 87_178_291_200.0;
-    const C16: f64 = 1.0 / 20_922_789_888_000.0;
+    // sin x = x + x³ P(x²) and cos x = 1 + x² Q(x²), with P of degree 5 and
+    // Q of degree 6 whose constant term is −1/2: Chebyshev fits on
+    // x² ∈ [0, (π/4)²] to (sin x − x)/x³ and (cos x − 1 + x²/2)/x⁴, errors
+    // below 2.1e-17 and 1.3e-18 (under 0.2 ulp of the result).
+    const S3: f64 = -0.16666666666666666;
+    const S5: f64 = 0.008333333333330948;
+    const S7: f64 = -0.00019841269836758574;
+    const S9: f64 = 2.755731610255244e-06;
+    const S11: f64 = -2.5051131845003624e-08;
+    const S13: f64 = 1.5918129294866608e-10;
+    const C4: f64 = 0.041666666666666664;
+    const C6: f64 = -0.0013888888888887398;
+    const C8: f64 = 2.480158729876569e-05;
+    const C10: f64 = -2.7557317271729793e-07;
+    const C12: f64 = 2.08761462684032e-09;
+    const C14: f64 = -1.1382632425521717e-11;
     // 0 < |x| <= pi/4 in one unsigned comparison of the magnitude's bits
     // (0 wraps to the top; NaN's bits are above every finite's).
     let mag = x.to_bits() & !(1u64 << 63);
     if mag.wrapping_sub(1) < core::f64::consts::FRAC_PI_4.to_bits() {
-        // Estrin's scheme: pairs, then pairs of pairs, so the chain of
-        // dependent operations is 4 deep instead of Horner's 8 (the lift
-        // step's angle-of-attack solve calls this three times in series).
+        // Pairs (a + z b) combined in powers of z²: the chain of dependent
+        // multiply-adds is 3 or 4 deep instead of Horner's 5 or 6 (the lift
+        // step's angle-of-attack solve calls this three times in series),
+        // and the compiler evaluates the sin and cos pairs side by side.
         let z = x * x;
         let z2 = z * z;
-        let z4 = z2 * z2;
-        let ps = (S3 + z * S5) + z2 * (S7 + z * S9) + z4 * ((S11 + z * S13) + z2 * (S15 + z * S17));
-        let pc = (C2 + z * C4) + z2 * (C6 + z * C8) + z4 * ((C10 + z * C12) + z2 * (C14 + z * C16));
+        let p = (S3 + z * S5) + z2 * ((S7 + z * S9) + z2 * (S11 + z * S13));
+        let q = (-0.5 + z * C4) + z2 * ((C6 + z * C8) + z2 * ((C10 + z * C12) + z2 * C14));
         // The leading term is added last, so the rounding is that of one add.
-        (x + x * z * ps, 1.0 + z * pc)
+        (x + x * z * p, 1.0 + z * q)
     } else if x == 0.0 {
         // sin(±0) = ±0 (the polynomial's −0 + 0 would round to +0).
         (x, 1.0)
