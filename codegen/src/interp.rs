@@ -3,19 +3,19 @@
 //!
 //! [`Interpreted::from_program`] compiles the program once into a compact
 //! form, so a step dispatches only on arithmetic:
-//! * one value file holds constants, literals, the step's inputs and every
-//!   register, so every operand is a plain index (no per-operand dispatch);
-//! * inputs are copied into the file in one straight block, memory loads in
-//!   a prologue, stores and outputs in an epilogue (the IR puts every store
-//!   after every load, and registers are SSA, so deferring them is exact);
-//! * an operation whose only use is the instruction right after it is fused
-//!   with it where that pays (two arithmetic operations, still rounded one
-//!   by one as in generated code; `|x| <= bound` and `&&` of the input
-//!   validation; `is_finite` and `&&` of the hold).
+//! * one value file holds constants, literals, the step's inputs, the
+//!   controller memory and every register, so every operand is a plain
+//!   index (no per-operand dispatch) and a load is no code at all: its
+//!   register *is* the memory slot, which the epilogue's stores overwrite
+//!   only after the body has run (the IR puts every store after every load);
+//! * an operation whose only use is another one is fused into it where
+//!   that pays (two or three arithmetic operations, still rounded one by
+//!   one as in generated code), wherever the two sit in the program;
+//! * a tree of `&&` (the input validation, the hold's finiteness test) is
+//!   one code over lists of `|x| <= bound`, `x` finite and plain booleans.
 //!
-//! It calls the same `fsmc_runtime` kernels, in the same order, with the
-//! same operands as generated code, so the two agree bit for bit. A step
-//! allocates nothing.
+//! It calls the same `fsmc_runtime` kernels, with the same operands, as
+//! generated code, so the two agree bit for bit. A step allocates nothing.
 
 use fsmc_dsl::model::Model;
 use fsmc_runtime::{fuzzy, math, Command, Controller, Reference, State};
@@ -30,74 +30,394 @@ type V = u32;
 /// roll reference, dt.
 const INPUTS: usize = 15 + 9 + 1 + 1;
 
-/// Fields of the returned [`Command`], in [`Interpreted::command`] order.
+/// Fields of the returned [`Command`], in [`output_index`] order.
 const OUTPUTS: usize = 5 + 6 + 3 + 1;
 
-/// One compiled operation: `d` is the destination, the rest are operands.
-#[derive(Clone, Copy, Debug)]
-enum Code {
-    Neg(V, V),
-    Abs(V, V),
-    Sqrt(V, V),
-    Sin(V, V),
-    Cos(V, V),
-    Asin(V, V),
-    Tanh(V, V),
-    Exp(V, V),
-    Sign(V, V),
-    WrapPi(V, V),
-    IsFinite(V, V),
-    Not(V, V),
-    Add(V, V, V),
-    Sub(V, V, V),
-    Mul(V, V, V),
-    Div(V, V, V),
-    Atan2(V, V, V),
-    Min(V, V, V),
-    Max(V, V, V),
-    Lt(V, V, V),
-    Le(V, V, V),
-    Ge(V, V, V),
-    Eq(V, V, V),
-    And(V, V, V),
-    Or(V, V, V),
+/// Operand slots of one code: destinations, then the values read.
+const W: usize = 5;
+
+/// What a code computes. Its operands are its destinations, then the
+/// values it reads ([`Kind::shape`]); `d` is the destination below.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Kind {
+    Neg,
+    Abs,
+    Sqrt,
+    Sin,
+    Cos,
+    Asin,
+    Tanh,
+    Exp,
+    Sign,
+    WrapPi,
+    IsFinite,
+    Not,
+    /// `d = a` (a store's value, read before the stores overwrite memory).
+    Copy,
+    Add,
+    Sub,
+    Mul,
+    Div,
+    Atan2,
+    Min,
+    Max,
+    Lt,
+    Le,
+    Ge,
+    Eq,
+    And,
+    Or,
     // Two arithmetic operations, the first used only by the second:
     // `XyL`: d = (a x b) y c, `XyR`: d = c y (a x b), both rounded as written.
-    AddaddL(V, V, V, V),
-    AddaddR(V, V, V, V),
-    AddsubL(V, V, V, V),
-    AddsubR(V, V, V, V),
-    AddmulL(V, V, V, V),
-    AddmulR(V, V, V, V),
-    SubaddL(V, V, V, V),
-    SubaddR(V, V, V, V),
-    SubsubL(V, V, V, V),
-    SubsubR(V, V, V, V),
-    SubmulL(V, V, V, V),
-    SubmulR(V, V, V, V),
-    MuladdL(V, V, V, V),
-    MuladdR(V, V, V, V),
-    MulsubL(V, V, V, V),
-    MulsubR(V, V, V, V),
-    MulmulL(V, V, V, V),
-    MulmulR(V, V, V, V),
-    /// `d = |a| <= c`.
-    AbsLe(V, V, V),
-    /// `d = e && |a| <= c`.
-    AbsLeAnd(V, V, V, V),
-    /// `d = e && a.is_finite()`.
-    FiniteAnd(V, V, V),
-    Clamp(V, V, V, V),
+    AddaddL,
+    AddaddR,
+    AddsubL,
+    AddsubR,
+    AddmulL,
+    AddmulR,
+    SubaddL,
+    SubaddR,
+    SubsubL,
+    SubsubR,
+    SubmulL,
+    SubmulR,
+    MuladdL,
+    MuladdR,
+    MulsubL,
+    MulsubR,
+    MulmulL,
+    MulmulR,
+    /// `d = a * b + c * e`.
+    Mul2add,
+    /// `d = a * b - c * e`.
+    Mul2sub,
+    /// `d = clamp(a * b, lo, hi)`.
+    MulClamp,
+    Clamp,
     /// `d = if c != 0 { a } else { b }`.
-    Select(V, V, V, V),
+    Select,
     /// `d = if keep != 0 { prev } else { exp(a) }`.
-    CachedExp(V, V, V, V),
+    CachedExp,
     /// `(d_sin, d_cos) = sin_cos(a)`.
-    SinCos(V, V, V),
-    /// `d = kernel(a)`, the kernel by index into [`Interpreted::kernels`].
-    Fuzzy(V, V, u32),
+    SinCos,
+    /// `d = kernel(a)`, the kernel by index into [`Interpreted::kernels`]
+    /// (the code's third slot, not a value).
+    Fuzzy,
+    /// `d = ` every `|x| <= bound`, every `x` finite and every `e != 0`:
+    /// slots `[d, start, n_abs, n_finite, n_bool]` name the lists in
+    /// [`Interpreted::lists`] (`(x, bound)` pairs, then the `x`s, then the
+    /// `e`s), not values.
+    All,
     /// End the step with the held command unless `a != 0`.
-    HoldUnless(V),
+    HoldUnless,
+}
+
+/// `PAIRS[x][y][right]`: the fused kind of `x` then `y` (0 add, 1 sub,
+/// 2 mul), the first result on the left of the second (`right` 0) or on
+/// its right (1).
+const PAIRS: [[[Kind; 2]; 3]; 3] = {
+    use Kind as K;
+    [
+        [
+            [K::AddaddL, K::AddaddR],
+            [K::AddsubL, K::AddsubR],
+            [K::AddmulL, K::AddmulR],
+        ],
+        [
+            [K::SubaddL, K::SubaddR],
+            [K::SubsubL, K::SubsubR],
+            [K::SubmulL, K::SubmulR],
+        ],
+        [
+            [K::MuladdL, K::MuladdR],
+            [K::MulsubL, K::MulsubR],
+            [K::MulmulL, K::MulmulR],
+        ],
+    ]
+};
+
+impl Kind {
+    /// (destinations, values read): the code's first slots, in this order.
+    fn shape(self) -> (usize, usize) {
+        use Kind as K;
+        match self {
+            K::HoldUnless => (0, 1),
+            K::SinCos => (2, 1),
+            K::All => (1, 0),
+            K::Neg
+            | K::Abs
+            | K::Sqrt
+            | K::Sin
+            | K::Cos
+            | K::Asin
+            | K::Tanh
+            | K::Exp
+            | K::Sign
+            | K::WrapPi
+            | K::IsFinite
+            | K::Not
+            | K::Copy
+            | K::Fuzzy => (1, 1),
+            K::Add
+            | K::Sub
+            | K::Mul
+            | K::Div
+            | K::Atan2
+            | K::Min
+            | K::Max
+            | K::Lt
+            | K::Le
+            | K::Ge
+            | K::Eq
+            | K::And
+            | K::Or => (1, 2),
+            K::Mul2add | K::Mul2sub | K::MulClamp => (1, 4),
+            _ => (1, 3),
+        }
+    }
+
+    /// 0, 1, 2 for add, sub, mul: the kinds [`PAIRS`] fuses.
+    fn arith(self) -> Option<usize> {
+        match self {
+            Kind::Add => Some(0),
+            Kind::Sub => Some(1),
+            Kind::Mul => Some(2),
+            _ => None,
+        }
+    }
+}
+
+/// One compiled operation.
+#[derive(Clone, Copy, Debug)]
+struct Code {
+    kind: Kind,
+    v: [V; W],
+}
+
+impl Code {
+    fn new(kind: Kind, ops: &[V]) -> Code {
+        let mut v = [0; W];
+        v[..ops.len()].copy_from_slice(ops);
+        Code { kind, v }
+    }
+
+    fn dests(&self) -> &[V] {
+        &self.v[..self.kind.shape().0]
+    }
+
+    fn reads(&self) -> &[V] {
+        let (d, r) = self.kind.shape();
+        &self.v[d..d + r]
+    }
+}
+
+/// A code being compiled, with the lists of a [`Kind::All`].
+#[derive(Clone, Debug, Default)]
+struct Lists {
+    abs: Vec<[V; 2]>,
+    finite: Vec<V>,
+    bools: Vec<V>,
+}
+
+/// The code of `c` with `p`, whose result `c` reads exactly once and
+/// nothing else reads, fused into it; `None` when there is no such kind.
+fn fuse(p: Code, c: Code) -> Option<Code> {
+    use Kind as K;
+    let m = p.v[0];
+    let [d, x, y, z, _] = c.v;
+    // The other operand of a binary `c` that reads `m` once, and whether
+    // `m` is on the right.
+    let other = || {
+        if x == m && y != m {
+            Some((y, 0))
+        } else if y == m && x != m {
+            Some((x, 1))
+        } else {
+            None
+        }
+    };
+    match (p.kind, c.kind) {
+        (_, K::Add | K::Sub | K::Mul) => {
+            let (o1, o2) = (p.kind.arith()?, c.kind.arith()?);
+            let (e, right) = other()?;
+            let kind = PAIRS[o1][o2][right];
+            Some(Code::new(kind, &[d, p.v[1], p.v[2], e]))
+        }
+        // A second product: `(x * y) ± (a * b)` or `(a * b) ± (x * y)`.
+        (K::Mul, K::MuladdL | K::MulsubL | K::MuladdR | K::MulsubR) if z == m => {
+            let kind = match c.kind {
+                K::MuladdL | K::MuladdR => K::Mul2add,
+                _ => K::Mul2sub,
+            };
+            let ops = match c.kind {
+                K::MuladdL | K::MulsubL => [d, x, y, p.v[1], p.v[2]],
+                _ => [d, p.v[1], p.v[2], x, y],
+            };
+            Some(Code::new(kind, &ops))
+        }
+        (K::Mul, K::Clamp) if x == m => Some(Code::new(K::MulClamp, &[d, p.v[1], p.v[2], y, z])),
+        _ => None,
+    }
+}
+
+/// The code defining each value index (`usize::MAX` for none).
+fn definitions(codes: &[Option<Code>], n_vals: usize) -> Vec<usize> {
+    let mut def = vec![usize::MAX; n_vals];
+    for (i, c) in codes.iter().enumerate() {
+        for &d in c.as_ref().map_or(&[][..], |c| c.dests()) {
+            def[d as usize] = i;
+        }
+    }
+    def
+}
+
+/// Rewrites every `x == 0` of a sum of `y - y` terms as one [`Kind::All`]
+/// over the `y`s being finite: `y - y` is 0 for finite `y` and NaN for ±∞
+/// and NaN, so the sum is 0 exactly when every `y` is finite, whatever the
+/// order of the additions. Every term and partial sum must have no other
+/// use; they are removed.
+fn finite_sums(
+    codes: &mut [Option<Code>],
+    lists: &mut [Lists],
+    uses: &[u32],
+    zero: impl Fn(V) -> bool,
+) {
+    let def = definitions(codes, uses.len());
+    for i in 0..codes.len() {
+        let Some(c) = codes[i] else { continue };
+        if c.kind != Kind::Eq {
+            continue;
+        }
+        let [d, x, y, ..] = c.v;
+        let sum = if zero(y) { x } else { y };
+        if !zero(if sum == x { y } else { x }) {
+            continue;
+        }
+        let (mut terms, mut removed, mut stack) = (Vec::new(), Vec::new(), vec![sum]);
+        while let Some(s) = stack.pop() {
+            let p = def[s as usize];
+            let Some(pc) = codes.get(p).copied().flatten().filter(|_| uses[s as usize] == 1) else {
+                terms.clear();
+                break;
+            };
+            match pc.kind {
+                Kind::Sub if pc.v[1] == pc.v[2] => terms.push(pc.v[1]),
+                Kind::Add => stack.extend([pc.v[1], pc.v[2]]),
+                _ => {
+                    terms.clear();
+                    break;
+                }
+            }
+            removed.push(p);
+        }
+        if terms.is_empty() {
+            continue;
+        }
+        for p in removed {
+            codes[p] = None;
+        }
+        codes[i] = Some(Code::new(Kind::All, &[d]));
+        lists[i].finite = terms;
+    }
+}
+
+/// Rewrites every tree of `&&` (of two or more tests, not all of them
+/// plain booleans) as one [`Kind::All`]: `|x| <= bound` leaves, `is_finite`
+/// leaves and earlier `All`s join its lists, any other leaf is a boolean.
+/// `&&` of booleans does not depend on their order. Inner nodes and the
+/// absorbed tests must have no other use; they are removed.
+fn and_trees(codes: &mut [Option<Code>], lists: &mut [Lists], uses: &[u32]) {
+    let def = definitions(codes, uses.len());
+    // The single-use producer of value `x` of one of `kinds`.
+    let single = |codes: &[Option<Code>], x: V, kinds: &[Kind]| {
+        let p = def[x as usize];
+        match codes.get(p).copied().flatten() {
+            Some(c) if uses[x as usize] == 1 && kinds.contains(&c.kind) => Some(p),
+            _ => None,
+        }
+    };
+    // Roots first would be wrong: an inner `&&` is absorbed by its root, so
+    // only visit codes whose result is not itself a single-use `&&` input.
+    let mut inner = vec![false; codes.len()];
+    for c in codes.iter().flatten() {
+        if c.kind == Kind::And {
+            for &x in c.reads() {
+                if let Some(p) = single(codes, x, &[Kind::And]) {
+                    inner[p] = true;
+                }
+            }
+        }
+    }
+    for i in 0..codes.len() {
+        let Some(c) = codes[i] else { continue };
+        if c.kind != Kind::And || inner[i] {
+            continue;
+        }
+        let (mut l, mut removed, mut stack) = (Lists::default(), Vec::new(), c.reads().to_vec());
+        while let Some(x) = stack.pop() {
+            if let Some(p) = single(codes, x, &[Kind::And]) {
+                stack.extend_from_slice(codes[p].expect("live").reads());
+                removed.push(p);
+            } else if let Some(p) = single(codes, x, &[Kind::Le]) {
+                let [_, a, bound, ..] = codes[p].expect("live").v;
+                match single(codes, a, &[Kind::Abs]).filter(|_| a != bound) {
+                    Some(q) => {
+                        l.abs.push([codes[q].expect("live").v[1], bound]);
+                        removed.extend([p, q]);
+                    }
+                    None => l.bools.push(x),
+                }
+            } else if let Some(p) = single(codes, x, &[Kind::IsFinite]) {
+                l.finite.push(codes[p].expect("live").v[1]);
+                removed.push(p);
+            } else if let Some(p) = single(codes, x, &[Kind::All]) {
+                let inner = std::mem::take(&mut lists[p]);
+                l.abs.extend(inner.abs);
+                l.finite.extend(inner.finite);
+                l.bools.extend(inner.bools);
+                removed.push(p);
+            } else {
+                l.bools.push(x);
+            }
+        }
+        if l.abs.is_empty() && l.finite.is_empty() && l.bools.len() <= 2 {
+            // A plain `a && b`: keep it (nothing was removed but inner
+            // `&&`s, which then stay too).
+            if removed.is_empty() {
+                continue;
+            }
+        }
+        for p in removed {
+            codes[p] = None;
+        }
+        codes[i] = Some(Code::new(Kind::All, &[c.v[0]]));
+        lists[i] = l;
+    }
+}
+
+/// Fuses, in program order, every code whose result has one use into that
+/// use where [`fuse`] knows how; the fused producers are removed. Exact
+/// wherever the two codes sit: the producer's operands are SSA values,
+/// still the same when the user runs.
+fn fuse_all(codes: &mut [Option<Code>], uses: &[u32]) {
+    let def = definitions(codes, uses.len());
+    for i in 0..codes.len() {
+        'again: while let Some(c) = codes[i] {
+            for &x in c.reads() {
+                let p = def[x as usize];
+                if uses[x as usize] != 1 || p == usize::MAX || p == i {
+                    continue;
+                }
+                let Some(pc) = codes[p] else { continue };
+                if let Some(f) = fuse(pc, c) {
+                    codes[i] = Some(f);
+                    codes[p] = None;
+                    continue 'again;
+                }
+            }
+            break;
+        }
+    }
 }
 
 /// A fuzzy kernel with its tables resolved.
@@ -125,21 +445,23 @@ enum Kernel {
 #[derive(Clone, Debug)]
 pub struct Interpreted {
     program: Program,
-    /// Constants, literals, inputs, registers (booleans as 0/1).
+    /// Constants, literals, inputs, memory, registers (booleans as 0/1).
     vals: Vec<f64>,
     /// Where the inputs start in `vals`.
     inputs_at: usize,
+    /// Where the memory starts in `vals` ([`Program::memory`] order).
+    memory_at: usize,
+    /// The body, in execution order.
     code: Vec<Code>,
+    /// The lists of the [`Kind::All`] codes.
+    lists: Vec<V>,
     kernels: Vec<Kernel>,
-    /// `(register, slot)`: loads, run before the body.
-    loads: Vec<(V, u32)>,
-    /// `(slot, value)`: stores, run after the body, in program order.
-    stores: Vec<(u32, V)>,
-    /// `(command field, value)`: outputs, in program order.
-    outputs: Vec<(u8, V)>,
-    /// `(command field, slot)`: the command of a step that holds.
-    held: Vec<(u8, u32)>,
-    memory: Vec<f64>,
+    /// `(memory value, value)`: stores, run after the body, in program order.
+    stores: Vec<(V, V)>,
+    /// The value of each command field, in [`output_index`] order.
+    outputs: [V; OUTPUTS],
+    /// The same for a step that holds: the last good command.
+    held: [V; OUTPUTS],
 }
 
 fn input_index(i: Input) -> usize {
@@ -153,154 +475,17 @@ fn input_index(i: Input) -> usize {
     }
 }
 
-fn output_index(f: OutputField) -> u8 {
+fn output_index(f: OutputField) -> usize {
     match f {
         OutputField::Thrust => 0,
         OutputField::DeltaA => 1,
         OutputField::DeltaE => 2,
         OutputField::DeltaR => 3,
         OutputField::DeltaT => 4,
-        OutputField::Surface(c) => 5 + c as u8,
-        OutputField::AttitudeReference(k) => 11 + (k % 3),
+        OutputField::Surface(c) => 5 + c as usize,
+        OutputField::AttitudeReference(k) => 11 + (k as usize % 3),
         OutputField::Held => 14,
     }
-}
-
-/// The fused code for instruction `op` (defining `d`) that consumes `prev`,
-/// whose destination `md` has no other use; `None` when there is none.
-fn fuse(prev: Code, md: V, d: V, op: &Op, val: &impl Fn(Operand) -> V) -> Option<Code> {
-    use Code as C;
-    match *op {
-        Op::Bin(op2 @ (BinOp::Add | BinOp::Sub | BinOp::Mul), x, y) => {
-            let (x, y) = (val(x), val(y));
-            let (a, b, o1) = match prev {
-                C::Add(_, a, b) => (a, b, 0),
-                C::Sub(_, a, b) => (a, b, 1),
-                C::Mul(_, a, b) => (a, b, 2),
-                _ => return None,
-            };
-            let o2 = match op2 {
-                BinOp::Add => 0,
-                BinOp::Sub => 1,
-                _ => 2,
-            };
-            let (left, c) = if x == md && y != md {
-                (true, y)
-            } else if y == md && x != md {
-                (false, x)
-            } else {
-                return None;
-            };
-            Some(match (o1, o2, left) {
-                (0, 0, true) => C::AddaddL(d, a, b, c),
-                (0, 0, false) => C::AddaddR(d, a, b, c),
-                (0, 1, true) => C::AddsubL(d, a, b, c),
-                (0, 1, false) => C::AddsubR(d, a, b, c),
-                (0, 2, true) => C::AddmulL(d, a, b, c),
-                (0, 2, false) => C::AddmulR(d, a, b, c),
-                (1, 0, true) => C::SubaddL(d, a, b, c),
-                (1, 0, false) => C::SubaddR(d, a, b, c),
-                (1, 1, true) => C::SubsubL(d, a, b, c),
-                (1, 1, false) => C::SubsubR(d, a, b, c),
-                (1, 2, true) => C::SubmulL(d, a, b, c),
-                (1, 2, false) => C::SubmulR(d, a, b, c),
-                (2, 0, true) => C::MuladdL(d, a, b, c),
-                (2, 0, false) => C::MuladdR(d, a, b, c),
-                (2, 1, true) => C::MulsubL(d, a, b, c),
-                (2, 1, false) => C::MulsubR(d, a, b, c),
-                (2, 2, true) => C::MulmulL(d, a, b, c),
-                (2, 2, false) => C::MulmulR(d, a, b, c),
-                _ => return None,
-            })
-        }
-        Op::Bin(BinOp::Le, x, y) => match prev {
-            C::Abs(_, a) if val(x) == md && val(y) != md => Some(C::AbsLe(d, a, val(y))),
-            _ => None,
-        },
-        Op::Bin(BinOp::And, x, y) => {
-            let (x, y) = (val(x), val(y));
-            let e = if x == md && y != md {
-                y
-            } else if y == md && x != md {
-                x
-            } else {
-                return None;
-            };
-            match prev {
-                C::AbsLe(_, a, c) => Some(C::AbsLeAnd(d, a, c, e)),
-                C::IsFinite(_, a) => Some(C::FiniteAnd(d, a, e)),
-                _ => None,
-            }
-        }
-        _ => None,
-    }
-}
-
-impl Code {
-    /// Every value-file index the code reads or writes.
-    fn indices(&self) -> Vec<V> {
-        use Code as C;
-        match *self {
-            C::Neg(d, a)
-            | C::Abs(d, a)
-            | C::Sqrt(d, a)
-            | C::Sin(d, a)
-            | C::Cos(d, a)
-            | C::Asin(d, a)
-            | C::Tanh(d, a)
-            | C::Exp(d, a)
-            | C::Sign(d, a)
-            | C::WrapPi(d, a)
-            | C::IsFinite(d, a)
-            | C::Not(d, a)
-            | C::Fuzzy(d, a, _) => vec![d, a],
-            C::HoldUnless(a) => vec![a],
-            C::Add(d, a, b)
-            | C::Sub(d, a, b)
-            | C::Mul(d, a, b)
-            | C::Div(d, a, b)
-            | C::Atan2(d, a, b)
-            | C::Min(d, a, b)
-            | C::Max(d, a, b)
-            | C::Lt(d, a, b)
-            | C::Le(d, a, b)
-            | C::Ge(d, a, b)
-            | C::Eq(d, a, b)
-            | C::And(d, a, b)
-            | C::Or(d, a, b)
-            | C::AbsLe(d, a, b)
-            | C::FiniteAnd(d, a, b)
-            | C::SinCos(d, a, b) => vec![d, a, b],
-            C::AddaddL(d, a, b, c)
-            | C::AddaddR(d, a, b, c)
-            | C::AddsubL(d, a, b, c)
-            | C::AddsubR(d, a, b, c)
-            | C::AddmulL(d, a, b, c)
-            | C::AddmulR(d, a, b, c)
-            | C::SubaddL(d, a, b, c)
-            | C::SubaddR(d, a, b, c)
-            | C::SubsubL(d, a, b, c)
-            | C::SubsubR(d, a, b, c)
-            | C::SubmulL(d, a, b, c)
-            | C::SubmulR(d, a, b, c)
-            | C::MuladdL(d, a, b, c)
-            | C::MuladdR(d, a, b, c)
-            | C::MulsubL(d, a, b, c)
-            | C::MulsubR(d, a, b, c)
-            | C::MulmulL(d, a, b, c)
-            | C::MulmulR(d, a, b, c)
-            | C::AbsLeAnd(d, a, b, c)
-            | C::Clamp(d, a, b, c)
-            | C::Select(d, a, b, c)
-            | C::CachedExp(d, a, b, c) => vec![d, a, b, c],
-        }
-    }
-}
-
-/// Every fuzzy code names an existing kernel.
-fn kernel_indices_ok(code: &[Code], n: usize) -> bool {
-    code.iter()
-        .all(|c| !matches!(*c, Code::Fuzzy(_, _, k) if k as usize >= n))
 }
 
 impl Interpreted {
@@ -312,28 +497,43 @@ impl Interpreted {
     /// Prepares the interpreter for an already lowered program.
     pub fn from_program(program: Program) -> Self {
         let mut vals: Vec<f64> = program.consts.iter().map(|c| c.value).collect();
-        // Literals, one slot per distinct bit pattern.
+        // Literals, one slot per distinct bit pattern; 0 and 1 always (the
+        // fields no output sets, `held`).
         let mut lits: Vec<(u64, V)> = Vec::new();
-        for inst in &program.insts {
-            for o in inst.op.operands() {
-                if let Operand::Lit(v) = o {
-                    if !lits.iter().any(|&(b, _)| b == v.to_bits()) {
-                        lits.push((v.to_bits(), vals.len() as V));
-                        vals.push(v);
-                    }
-                }
+        let literals = program
+            .insts
+            .iter()
+            .flat_map(|inst| inst.op.operands())
+            .filter_map(|o| match o {
+                Operand::Lit(v) => Some(v),
+                _ => None,
+            });
+        for v in [0.0, 1.0].into_iter().chain(literals) {
+            if !lits.iter().any(|&(b, _)| b == v.to_bits()) {
+                lits.push((v.to_bits(), vals.len() as V));
+                vals.push(v);
             }
         }
+        let lit = |v: f64| -> V {
+            lits.iter()
+                .find(|&&(b, _)| b == v.to_bits())
+                .map(|&(_, k)| k)
+                .expect("every literal has a slot")
+        };
+        let fixed = vals.len();
         let inputs_at = vals.len();
         vals.extend([0.0; INPUTS]);
-        // Register i's value index; CosOf registers share their SinCos's
-        // second destination.
+        let memory_at = vals.len();
+        vals.extend(program.memory.iter().map(|s| s.init));
+        // Register i's value index; a load's is its memory slot, a CosOf's
+        // its SinCos's second destination.
         let n = program.insts.len();
         let mut reg = vec![0 as V; n];
         let mut cos_of = vec![None::<V>; n];
         for (i, inst) in program.insts.iter().enumerate() {
             reg[i] = match inst.op {
                 Op::Input(f) => (inputs_at + input_index(f)) as V,
+                Op::Load(SlotId(s)) => (memory_at + s as usize) as V,
                 Op::CosOf(Reg(j)) => match cos_of[j as usize] {
                     Some(v) => v,
                     None => {
@@ -355,20 +555,15 @@ impl Interpreted {
             match o {
                 Operand::Reg(Reg(i)) => reg[i as usize],
                 Operand::Const(ConstId(i)) => i,
-                Operand::Lit(v) => lits
-                    .iter()
-                    .find(|&&(b, _)| b == v.to_bits())
-                    .map(|&(_, k)| k)
-                    .expect("every literal has a slot"),
+                Operand::Lit(v) => lit(v),
             }
         };
-        // Uses of each register, to fuse a multiply into its only user.
-        let mut uses = vec![0u32; n];
+        // Uses of each value index (stores, outputs and the hold count), to
+        // fuse a code into its only user.
+        let mut uses = vec![0u32; vals.len()];
         for inst in &program.insts {
             for o in inst.op.operands() {
-                if let Operand::Reg(Reg(i)) = o {
-                    uses[i as usize] += 1;
-                }
+                uses[val(o) as usize] += 1;
             }
         }
         let tables = &program.tables;
@@ -380,81 +575,67 @@ impl Interpreted {
             TableData::Triangles(v) => v.clone(),
             TableData::Numbers(_) => Vec::new(),
         };
-        let mut code: Vec<Code> = Vec::with_capacity(n);
+        let mut code: Vec<Option<Code>> = Vec::with_capacity(n);
         let mut kernels = Vec::new();
-        let (mut loads, mut stores, mut outputs) = (Vec::new(), Vec::new(), Vec::new());
-        // The code emitted for the previous instruction, when its register
-        // has exactly one use: the current instruction may absorb it.
-        let mut last: Option<(usize, V)> = None;
+        let mut stores = Vec::new();
+        let mut outputs = [lit(0.0); OUTPUTS];
         for (i, inst) in program.insts.iter().enumerate() {
             let d = reg[i];
-            // Reads emit no code (inputs sit in the file, loads run in the
-            // prologue), so they do not separate a producer from its user.
-            let read = matches!(inst.op, Op::Input(_) | Op::CosOf(_) | Op::Load(_));
-            if let Some((m, md)) = if read { None } else { last.take() } {
-                if let Some(f) = fuse(code[m], md, d, &inst.op, &val) {
-                    code[m] = f;
-                    if uses[i] == 1 {
-                        last = Some((m, d));
-                    }
-                    continue;
-                }
-            }
-            let single = uses[i] == 1;
-            let c = match inst.op {
-                Op::Input(_) | Op::CosOf(_) => continue,
-                Op::Load(SlotId(s)) => {
-                    loads.push((d, s));
-                    continue;
-                }
-                Op::HoldUnless(a) => Code::HoldUnless(val(a)),
+            let (kind, ops): (Kind, Vec<V>) = match inst.op {
+                Op::Input(_) | Op::CosOf(_) | Op::Load(_) => continue,
                 Op::Store(SlotId(s), a) => {
-                    stores.push((s, val(a)));
+                    stores.push(((memory_at + s as usize) as V, val(a)));
                     continue;
                 }
                 Op::Output(f, a) => {
-                    outputs.push((output_index(f), val(a)));
+                    outputs[output_index(f)] = val(a);
                     continue;
                 }
+                Op::HoldUnless(a) => (Kind::HoldUnless, vec![val(a)]),
                 Op::Un(u, a) => {
-                    let a = val(a);
-                    match u {
-                        UnOp::Neg => Code::Neg(d, a),
-                        UnOp::Abs => Code::Abs(d, a),
-                        UnOp::Sqrt => Code::Sqrt(d, a),
-                        UnOp::Sin => Code::Sin(d, a),
-                        UnOp::Cos => Code::Cos(d, a),
-                        UnOp::Asin => Code::Asin(d, a),
-                        UnOp::Tanh => Code::Tanh(d, a),
-                        UnOp::Exp => Code::Exp(d, a),
-                        UnOp::Sign => Code::Sign(d, a),
-                        UnOp::WrapPi => Code::WrapPi(d, a),
-                        UnOp::IsFinite => Code::IsFinite(d, a),
-                        UnOp::Not => Code::Not(d, a),
-                    }
+                    let kind = match u {
+                        UnOp::Neg => Kind::Neg,
+                        UnOp::Abs => Kind::Abs,
+                        UnOp::Sqrt => Kind::Sqrt,
+                        UnOp::Sin => Kind::Sin,
+                        UnOp::Cos => Kind::Cos,
+                        UnOp::Asin => Kind::Asin,
+                        UnOp::Tanh => Kind::Tanh,
+                        UnOp::Exp => Kind::Exp,
+                        UnOp::Sign => Kind::Sign,
+                        UnOp::WrapPi => Kind::WrapPi,
+                        UnOp::IsFinite => Kind::IsFinite,
+                        UnOp::Not => Kind::Not,
+                    };
+                    (kind, vec![d, val(a)])
                 }
                 Op::Bin(op, a, b) => {
-                    let (a, b) = (val(a), val(b));
-                    match op {
-                        BinOp::Add => Code::Add(d, a, b),
-                        BinOp::Sub => Code::Sub(d, a, b),
-                        BinOp::Mul => Code::Mul(d, a, b),
-                        BinOp::Div => Code::Div(d, a, b),
-                        BinOp::Atan2 => Code::Atan2(d, a, b),
-                        BinOp::Min => Code::Min(d, a, b),
-                        BinOp::Max => Code::Max(d, a, b),
-                        BinOp::Lt => Code::Lt(d, a, b),
-                        BinOp::Le => Code::Le(d, a, b),
-                        BinOp::Ge => Code::Ge(d, a, b),
-                        BinOp::Eq => Code::Eq(d, a, b),
-                        BinOp::And => Code::And(d, a, b),
-                        BinOp::Or => Code::Or(d, a, b),
-                    }
+                    let kind = match op {
+                        BinOp::Add => Kind::Add,
+                        BinOp::Sub => Kind::Sub,
+                        BinOp::Mul => Kind::Mul,
+                        BinOp::Div => Kind::Div,
+                        BinOp::Atan2 => Kind::Atan2,
+                        BinOp::Min => Kind::Min,
+                        BinOp::Max => Kind::Max,
+                        BinOp::Lt => Kind::Lt,
+                        BinOp::Le => Kind::Le,
+                        BinOp::Ge => Kind::Ge,
+                        BinOp::Eq => Kind::Eq,
+                        BinOp::And => Kind::And,
+                        BinOp::Or => Kind::Or,
+                    };
+                    (kind, vec![d, val(a), val(b)])
                 }
-                Op::Clamp(a, lo, hi) => Code::Clamp(d, val(a), val(lo), val(hi)),
-                Op::Select(c, a, b) => Code::Select(d, val(c), val(a), val(b)),
-                Op::CachedExp(keep, prev, a) => Code::CachedExp(d, val(keep), val(prev), val(a)),
-                Op::SinCos(a) => Code::SinCos(d, cos_of[i].expect("allocated above"), val(a)),
+                Op::Clamp(a, lo, hi) => (Kind::Clamp, vec![d, val(a), val(lo), val(hi)]),
+                Op::Select(c, a, b) => (Kind::Select, vec![d, val(c), val(a), val(b)]),
+                Op::CachedExp(keep, prev, a) => {
+                    (Kind::CachedExp, vec![d, val(keep), val(prev), val(a)])
+                }
+                Op::SinCos(a) => (
+                    Kind::SinCos,
+                    vec![d, cos_of[i].expect("allocated above"), val(a)],
+                ),
                 Op::Fuzzy(f, a) => {
                     let k = match f {
                         Fuzzy::Table {
@@ -484,50 +665,83 @@ impl Interpreted {
                         },
                     };
                     kernels.push(k);
-                    Code::Fuzzy(d, val(a), (kernels.len() - 1) as u32)
+                    (Kind::Fuzzy, vec![d, val(a), (kernels.len() - 1) as V])
                 }
             };
-            if single {
-                last = Some((code.len(), d));
-            }
-            code.push(c);
+            code.push(Some(Code::new(kind, &ops)));
         }
-        let memory: Vec<f64> = program.memory.iter().map(|s| s.init).collect();
+        let mut lists = vec![Lists::default(); code.len()];
+        let zero = |x: V| (x as usize) < fixed && vals[x as usize] == 0.0;
+        finite_sums(&mut code, &mut lists, &uses, zero);
+        and_trees(&mut code, &mut lists, &uses);
+        fuse_all(&mut code, &uses);
+        // A store whose value is a memory slot that an earlier store
+        // overwrites reads a copy, taken at the end of the body.
+        let memory = memory_at as V..(memory_at + program.memory.len()) as V;
+        for k in 0..stores.len() {
+            let a = stores[k].1;
+            if memory.contains(&a) && stores[..k].iter().any(|&(s, _)| s == a) {
+                vals.push(0.0);
+                let copy = (vals.len() - 1) as V;
+                code.push(Some(Code::new(Kind::Copy, &[copy, a])));
+                lists.push(Lists::default());
+                stores[k].1 = copy;
+            }
+        }
+        // The lists, flattened; an `All` code names its own.
+        let mut flat: Vec<V> = Vec::new();
+        let mut body = Vec::new();
+        for (c, l) in code.into_iter().zip(lists) {
+            let Some(mut c) = c else { continue };
+            if c.kind == Kind::All {
+                c.v[1..].copy_from_slice(&[
+                    flat.len() as V,
+                    l.abs.len() as V,
+                    l.finite.len() as V,
+                    l.bools.len() as V,
+                ]);
+                flat.extend(l.abs.iter().flatten());
+                flat.extend(&l.finite);
+                flat.extend(&l.bools);
+            }
+            body.push(c);
+        }
+        let mut held = [lit(0.0); OUTPUTS];
+        for &(f, SlotId(s)) in &program.held {
+            held[output_index(f)] = (memory_at + s as usize) as V;
+        }
+        held[output_index(OutputField::Held)] = lit(1.0);
         // The invariant `run` relies on to index without checks: every
-        // index is inside the value file (which never changes length),
-        // memory, or the command.
+        // value index is inside the value file (which never changes
+        // length).
         let n_vals = vals.len() as V;
-        assert!(code.iter().all(|c| c.indices().iter().all(|&i| i < n_vals)));
-        assert!(kernel_indices_ok(&code, kernels.len()));
-        assert!(loads
+        let all_in = |xs: &[V]| xs.iter().all(|&i| i < n_vals);
+        assert!(body
             .iter()
-            .all(|&(d, s)| d < n_vals && (s as usize) < memory.len()));
-        assert!(stores
-            .iter()
-            .all(|&(s, a)| a < n_vals && (s as usize) < memory.len()));
-        assert!(outputs
-            .iter()
-            .all(|&(f, a)| a < n_vals && (f as usize) < OUTPUTS));
-        let held: Vec<(u8, u32)> = program
-            .held
-            .iter()
-            .map(|&(f, SlotId(s))| (output_index(f), s))
-            .collect();
-        assert!(held
-            .iter()
-            .all(|&(f, s)| (f as usize) < OUTPUTS && (s as usize) < memory.len()));
+            .all(|c| all_in(c.dests()) && all_in(c.reads())));
+        assert!(all_in(&flat));
+        assert!(body.iter().all(|c| match c.kind {
+            Kind::Fuzzy => (c.v[2] as usize) < kernels.len(),
+            Kind::All => {
+                let [_, s, a, f, b] = c.v.map(|x| x as usize);
+                s + 2 * a + f + b <= flat.len()
+            }
+            _ => true,
+        }));
+        assert!(stores.iter().all(|&(s, a)| memory.contains(&s) && a < n_vals));
+        assert!(all_in(&outputs) && all_in(&held));
         assert!(inputs_at + INPUTS <= vals.len());
         Interpreted {
             program,
             vals,
             inputs_at,
-            code,
+            memory_at,
+            code: body,
+            lists: flat,
             kernels,
-            loads,
             stores,
             outputs,
             held,
-            memory,
         }
     }
 
@@ -538,7 +752,7 @@ impl Interpreted {
 
     /// The current memory, in [`Program::memory`] order (booleans as 0/1).
     pub fn memory(&self) -> &[f64] {
-        &self.memory
+        &self.vals[self.memory_at..self.memory_at + self.program.memory.len()]
     }
 
     /// One control step.
@@ -573,12 +787,10 @@ impl Interpreted {
             dt,
         ];
         v[self.inputs_at..self.inputs_at + INPUTS].copy_from_slice(&inputs);
-        for &(d, s) in &self.loads {
-            v[d as usize] = self.memory[s as usize];
-        }
         let p = v.as_mut_ptr();
-        // SAFETY: `from_program` asserted that every index in `code` is
-        // below `vals.len()`, and `vals` never changes length afterwards.
+        // SAFETY: `from_program` asserted that every value index of every
+        // code, list, store and command field is below `vals.len()`, and
+        // `vals` never changes length afterwards.
         macro_rules! r {
             ($i:expr) => {
                 unsafe { *p.add($i as usize) }
@@ -590,127 +802,140 @@ impl Interpreted {
                 unsafe { *p.add($d as usize) = x }
             }};
         }
-        let b = |t: bool| if t { 1.0 } else { 0.0 };
-        for &c in &self.code {
-            match c {
-                Code::Neg(d, a) => w!(d, -r!(a)),
-                Code::Abs(d, a) => w!(d, math::abs(r!(a))),
-                Code::Sqrt(d, a) => w!(d, math::sqrt(r!(a))),
-                Code::Sin(d, a) => w!(d, math::sin(r!(a))),
-                Code::Cos(d, a) => w!(d, math::cos(r!(a))),
-                Code::Asin(d, a) => w!(d, math::asin(r!(a))),
-                Code::Tanh(d, a) => w!(d, math::tanh(r!(a))),
-                Code::Exp(d, a) => w!(d, math::exp(r!(a))),
-                Code::Sign(d, a) => w!(d, math::sign(r!(a))),
-                Code::WrapPi(d, a) => w!(d, math::wrap_pi(r!(a))),
-                Code::IsFinite(d, a) => w!(d, b(r!(a).is_finite())),
-                Code::Not(d, a) => w!(d, b(r!(a) == 0.0)),
-                Code::Add(d, a, c) => w!(d, r!(a) + r!(c)),
-                Code::Sub(d, a, c) => w!(d, r!(a) - r!(c)),
-                Code::Mul(d, a, c) => w!(d, r!(a) * r!(c)),
-                Code::Div(d, a, c) => w!(d, r!(a) / r!(c)),
-                Code::Atan2(d, a, c) => w!(d, math::atan2(r!(a), r!(c))),
-                Code::Min(d, a, c) => w!(d, math::min(r!(a), r!(c))),
-                Code::Max(d, a, c) => w!(d, math::max(r!(a), r!(c))),
-                Code::Lt(d, a, c) => w!(d, b(r!(a) < r!(c))),
-                Code::Le(d, a, c) => w!(d, b(r!(a) <= r!(c))),
-                Code::Ge(d, a, c) => w!(d, b(r!(a) >= r!(c))),
-                Code::Eq(d, a, c) => w!(d, b(r!(a) == r!(c))),
-                Code::And(d, a, c) => w!(d, b((r!(a) != 0.0) & (r!(c) != 0.0))),
-                Code::Or(d, a, c) => w!(d, b((r!(a) != 0.0) | (r!(c) != 0.0))),
-                Code::AddaddL(d, a, m, c) => w!(d, (r!(a) + r!(m)) + r!(c)),
-                Code::AddaddR(d, a, m, c) => w!(d, r!(c) + (r!(a) + r!(m))),
-                Code::AddsubL(d, a, m, c) => w!(d, (r!(a) + r!(m)) - r!(c)),
-                Code::AddsubR(d, a, m, c) => w!(d, r!(c) - (r!(a) + r!(m))),
-                Code::AddmulL(d, a, m, c) => w!(d, (r!(a) + r!(m)) * r!(c)),
-                Code::AddmulR(d, a, m, c) => w!(d, r!(c) * (r!(a) + r!(m))),
-                Code::SubaddL(d, a, m, c) => w!(d, (r!(a) - r!(m)) + r!(c)),
-                Code::SubaddR(d, a, m, c) => w!(d, r!(c) + (r!(a) - r!(m))),
-                Code::SubsubL(d, a, m, c) => w!(d, (r!(a) - r!(m)) - r!(c)),
-                Code::SubsubR(d, a, m, c) => w!(d, r!(c) - (r!(a) - r!(m))),
-                Code::SubmulL(d, a, m, c) => w!(d, (r!(a) - r!(m)) * r!(c)),
-                Code::SubmulR(d, a, m, c) => w!(d, r!(c) * (r!(a) - r!(m))),
-                Code::MuladdL(d, a, m, c) => w!(d, (r!(a) * r!(m)) + r!(c)),
-                Code::MuladdR(d, a, m, c) => w!(d, r!(c) + (r!(a) * r!(m))),
-                Code::MulsubL(d, a, m, c) => w!(d, (r!(a) * r!(m)) - r!(c)),
-                Code::MulsubR(d, a, m, c) => w!(d, r!(c) - (r!(a) * r!(m))),
-                Code::MulmulL(d, a, m, c) => w!(d, (r!(a) * r!(m)) * r!(c)),
-                Code::MulmulR(d, a, m, c) => w!(d, r!(c) * (r!(a) * r!(m))),
-                Code::AbsLe(d, a, c) => w!(d, b(math::abs(r!(a)) <= r!(c))),
-                Code::AbsLeAnd(d, a, c, e) => {
-                    w!(d, b((r!(e) != 0.0) & (math::abs(r!(a)) <= r!(c))))
+        // The command whose fields are the values `$f`.
+        macro_rules! command {
+            ($f:expr) => {{
+                let f = &$f;
+                Command {
+                    thrust: r!(f[0]),
+                    delta_a: r!(f[1]),
+                    delta_e: r!(f[2]),
+                    delta_r: r!(f[3]),
+                    delta_t: r!(f[4]),
+                    surfaces: [r!(f[5]), r!(f[6]), r!(f[7]), r!(f[8]), r!(f[9]), r!(f[10])],
+                    attitude_reference: [r!(f[11]), r!(f[12]), r!(f[13])],
+                    held: r!(f[14]) != 0.0,
                 }
-                Code::FiniteAnd(d, a, e) => w!(d, b((r!(e) != 0.0) & r!(a).is_finite())),
-                Code::Clamp(d, a, lo, hi) => w!(d, math::clamp(r!(a), r!(lo), r!(hi))),
-                Code::Select(d, c, a, e) => w!(d, if r!(c) != 0.0 { r!(a) } else { r!(e) }),
-                Code::CachedExp(d, keep, prev, a) => w!(
+            }};
+        }
+        let b = |t: bool| if t { 1.0 } else { 0.0 };
+        for c in &self.code {
+            let [d, a, m, c2, e] = c.v;
+            match c.kind {
+                Kind::Neg => w!(d, -r!(a)),
+                Kind::Abs => w!(d, math::abs(r!(a))),
+                Kind::Sqrt => w!(d, math::sqrt(r!(a))),
+                Kind::Sin => w!(d, math::sin(r!(a))),
+                Kind::Cos => w!(d, math::cos(r!(a))),
+                Kind::Asin => w!(d, math::asin(r!(a))),
+                Kind::Tanh => w!(d, math::tanh(r!(a))),
+                Kind::Exp => w!(d, math::exp(r!(a))),
+                Kind::Sign => w!(d, math::sign(r!(a))),
+                Kind::WrapPi => w!(d, math::wrap_pi(r!(a))),
+                Kind::IsFinite => w!(d, b(r!(a).is_finite())),
+                Kind::Not => w!(d, b(r!(a) == 0.0)),
+                Kind::Copy => w!(d, r!(a)),
+                Kind::Add => w!(d, r!(a) + r!(m)),
+                Kind::Sub => w!(d, r!(a) - r!(m)),
+                Kind::Mul => w!(d, r!(a) * r!(m)),
+                Kind::Div => w!(d, r!(a) / r!(m)),
+                Kind::Atan2 => w!(d, math::atan2(r!(a), r!(m))),
+                Kind::Min => w!(d, math::min(r!(a), r!(m))),
+                Kind::Max => w!(d, math::max(r!(a), r!(m))),
+                Kind::Lt => w!(d, b(r!(a) < r!(m))),
+                Kind::Le => w!(d, b(r!(a) <= r!(m))),
+                Kind::Ge => w!(d, b(r!(a) >= r!(m))),
+                Kind::Eq => w!(d, b(r!(a) == r!(m))),
+                Kind::And => w!(d, b((r!(a) != 0.0) & (r!(m) != 0.0))),
+                Kind::Or => w!(d, b((r!(a) != 0.0) | (r!(m) != 0.0))),
+                Kind::AddaddL => w!(d, (r!(a) + r!(m)) + r!(c2)),
+                Kind::AddaddR => w!(d, r!(c2) + (r!(a) + r!(m))),
+                Kind::AddsubL => w!(d, (r!(a) + r!(m)) - r!(c2)),
+                Kind::AddsubR => w!(d, r!(c2) - (r!(a) + r!(m))),
+                Kind::AddmulL => w!(d, (r!(a) + r!(m)) * r!(c2)),
+                Kind::AddmulR => w!(d, r!(c2) * (r!(a) + r!(m))),
+                Kind::SubaddL => w!(d, (r!(a) - r!(m)) + r!(c2)),
+                Kind::SubaddR => w!(d, r!(c2) + (r!(a) - r!(m))),
+                Kind::SubsubL => w!(d, (r!(a) - r!(m)) - r!(c2)),
+                Kind::SubsubR => w!(d, r!(c2) - (r!(a) - r!(m))),
+                Kind::SubmulL => w!(d, (r!(a) - r!(m)) * r!(c2)),
+                Kind::SubmulR => w!(d, r!(c2) * (r!(a) - r!(m))),
+                Kind::MuladdL => w!(d, (r!(a) * r!(m)) + r!(c2)),
+                Kind::MuladdR => w!(d, r!(c2) + (r!(a) * r!(m))),
+                Kind::MulsubL => w!(d, (r!(a) * r!(m)) - r!(c2)),
+                Kind::MulsubR => w!(d, r!(c2) - (r!(a) * r!(m))),
+                Kind::MulmulL => w!(d, (r!(a) * r!(m)) * r!(c2)),
+                Kind::MulmulR => w!(d, r!(c2) * (r!(a) * r!(m))),
+                Kind::Mul2add => w!(d, r!(a) * r!(m) + r!(c2) * r!(e)),
+                Kind::Mul2sub => w!(d, r!(a) * r!(m) - r!(c2) * r!(e)),
+                Kind::MulClamp => w!(d, math::clamp(r!(a) * r!(m), r!(c2), r!(e))),
+                Kind::Clamp => w!(d, math::clamp(r!(a), r!(m), r!(c2))),
+                Kind::Select => w!(d, if r!(a) != 0.0 { r!(m) } else { r!(c2) }),
+                Kind::CachedExp => w!(
                     d,
-                    if r!(keep) != 0.0 {
-                        r!(prev)
+                    if r!(a) != 0.0 {
+                        r!(m)
                     } else {
-                        math::exp(r!(a))
+                        math::exp(r!(c2))
                     }
                 ),
-                Code::SinCos(d, dc, a) => {
-                    let (s, c) = math::sin_cos(r!(a));
+                Kind::SinCos => {
+                    let (s, c) = math::sin_cos(r!(m));
                     w!(d, s);
-                    w!(dc, c);
+                    w!(a, c);
                 }
-                Code::Fuzzy(d, a, k) => {
-                    let a = r!(a);
-                    let f = match &self.kernels[k as usize] {
+                Kind::Fuzzy => {
+                    let x = r!(a);
+                    let f = match &self.kernels[m as usize] {
                         Kernel::Table {
                             knots,
                             values,
                             slopes,
-                        } => fuzzy::piecewise_linear(a, knots, values, slopes),
+                        } => fuzzy::piecewise_linear(x, knots, values, slopes),
                         Kernel::CenterOfAverage { input, peaks } => {
-                            fuzzy::center_of_average(a, input, peaks)
+                            fuzzy::center_of_average(x, input, peaks)
                         }
-                        Kernel::ClosedForm(table) => fuzzy::closed_form(a, table),
+                        Kernel::ClosedForm(table) => fuzzy::closed_form(x, table),
                         Kernel::Centroid {
                             input,
                             consequents,
                             lo,
                             hi,
-                        } => fuzzy::centroid(a, input, consequents, *lo, *hi),
+                        } => fuzzy::centroid(x, input, consequents, *lo, *hi),
                     };
                     w!(d, f);
                 }
-                Code::HoldUnless(a) => {
-                    if r!(a) == 0.0 {
-                        let mut out = [0.0; OUTPUTS];
-                        for &(f, s) in &self.held {
-                            out[f as usize] = self.memory[s as usize];
-                        }
-                        out[output_index(OutputField::Held) as usize] = 1.0;
-                        return command(&out);
+                Kind::All => {
+                    let (start, n_abs, n_fin) = (a as usize, m as usize, c2 as usize);
+                    let end = start + 2 * n_abs + n_fin + e as usize;
+                    let (abs, rest) = self.lists[start..end].split_at(2 * n_abs);
+                    let (finite, bools) = rest.split_at(n_fin);
+                    let mut ok = true;
+                    for t in abs.chunks_exact(2) {
+                        ok &= math::abs(r!(t[0])) <= r!(t[1]);
+                    }
+                    // x - x is 0 for finite x, NaN otherwise; so is the sum.
+                    let mut z = 0.0;
+                    for &x in finite {
+                        z += r!(x) - r!(x);
+                    }
+                    ok &= z == 0.0;
+                    for &x in bools {
+                        ok &= r!(x) != 0.0;
+                    }
+                    w!(d, b(ok));
+                }
+                Kind::HoldUnless => {
+                    if r!(d) == 0.0 {
+                        return command!(self.held);
                     }
                 }
             }
         }
         for &(s, a) in &self.stores {
-            self.memory[s as usize] = v[a as usize];
+            w!(s, r!(a));
         }
-        let mut out = [0.0; OUTPUTS];
-        for &(f, a) in &self.outputs {
-            out[f as usize] = v[a as usize];
-        }
-        command(&out)
-    }
-}
-
-/// The command of the fields in [`output_index`] order (booleans as 0/1).
-fn command(out: &[f64; OUTPUTS]) -> Command {
-    Command {
-        thrust: out[0],
-        delta_a: out[1],
-        delta_e: out[2],
-        delta_r: out[3],
-        delta_t: out[4],
-        surfaces: [out[5], out[6], out[7], out[8], out[9], out[10]],
-        attitude_reference: [out[11], out[12], out[13]],
-        held: out[14] != 0.0,
+        command!(self.outputs)
     }
 }
 
@@ -720,7 +945,8 @@ impl Controller for Interpreted {
     }
 
     fn reset(&mut self) {
-        for (m, s) in self.memory.iter_mut().zip(&self.program.memory) {
+        let at = self.memory_at;
+        for (m, s) in self.vals[at..].iter_mut().zip(&self.program.memory) {
             *m = s.init;
         }
     }
