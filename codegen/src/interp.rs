@@ -34,7 +34,7 @@ const INPUTS: usize = 15 + 9 + 1 + 1;
 const OUTPUTS: usize = 5 + 6 + 3 + 1;
 
 /// Operand slots of one code: destinations, then the values read.
-const W: usize = 5;
+const W: usize = 7;
 
 /// What a code computes. Its operands are its destinations, then the
 /// values it reads ([`Kind::shape`]); `d` is the destination below.
@@ -93,6 +93,37 @@ enum Kind {
     Mul2sub,
     /// `d = clamp(a * b, lo, hi)`.
     MulClamp,
+    // Three or four operations, each result used only by the next:
+    /// `d = (a * b + c * e) + f * g`.
+    Mul3add,
+    /// `d = (c - a * b) - e * f`.
+    MulsubRsub,
+    /// `d = k * (a - b) - e * f`.
+    DiffmulSub,
+    /// `d = e * (c - a * b) - f * g`.
+    MulsubRmulSub,
+    /// `d = x + k * (a - b)`.
+    AddDiffmul,
+    /// `d = x + (a + b) * c`.
+    AddSummul,
+    /// `d = (c - a * b) * e`.
+    MulsubRmul,
+    /// `d = (c + a * b) * e`.
+    MuladdRmul,
+    /// `d = (a * b - c) * e`.
+    MulsubLmul,
+    /// `d = (c + a * b) / e`.
+    MuladdRdiv,
+    /// `d = clamp(c - a * b, lo, hi)`.
+    MulsubRclamp,
+    /// `d = c - k * clamp(a * b, lo, hi)`.
+    MulClampSub,
+    /// `d = if c != 0 { a } else { b } - e`.
+    SelectSub,
+    /// `d = if a >= b { x } else { y }`.
+    GeSelect,
+    /// `d = if a < b { x } else { y }`.
+    LtSelect,
     Clamp,
     /// `d = if c != 0 { a } else { b }`.
     Select,
@@ -171,7 +202,20 @@ impl Kind {
             | K::Eq
             | K::And
             | K::Or => (1, 2),
-            K::Mul2add | K::Mul2sub | K::MulClamp => (1, 4),
+            K::Mul2add
+            | K::Mul2sub
+            | K::MulClamp
+            | K::AddDiffmul
+            | K::AddSummul
+            | K::MulsubRmul
+            | K::MuladdRmul
+            | K::MulsubLmul
+            | K::MuladdRdiv
+            | K::SelectSub
+            | K::GeSelect
+            | K::LtSelect => (1, 4),
+            K::MulsubRsub | K::DiffmulSub | K::MulsubRclamp => (1, 5),
+            K::Mul3add | K::MulsubRmulSub | K::MulClampSub => (1, 6),
             _ => (1, 3),
         }
     }
@@ -223,41 +267,44 @@ struct Lists {
 /// nothing else reads, fused into it; `None` when there is no such kind.
 fn fuse(p: Code, c: Code) -> Option<Code> {
     use Kind as K;
-    let m = p.v[0];
-    let [d, x, y, z, _] = c.v;
-    // The other operand of a binary `c` that reads `m` once, and whether
-    // `m` is on the right.
-    let other = || {
-        if x == m && y != m {
-            Some((y, 0))
-        } else if y == m && x != m {
-            Some((x, 1))
-        } else {
-            None
-        }
-    };
-    match (p.kind, c.kind) {
-        (_, K::Add | K::Sub | K::Mul) => {
+    let (m, d) = (p.v[0], c.v[0]);
+    let (q, r) = (p.reads(), c.reads());
+    // Where `c` reads `m`, and its other operands in order.
+    let at = r.iter().position(|&x| x == m)?;
+    let o: Vec<V> = r.iter().copied().filter(|&x| x != m).collect();
+    if o.len() + 1 != r.len() {
+        return None;
+    }
+    let (kind, ops): (Kind, Vec<V>) = match (p.kind, c.kind, at) {
+        (K::Add | K::Sub | K::Mul, K::Add | K::Sub | K::Mul, _) => {
             let (o1, o2) = (p.kind.arith()?, c.kind.arith()?);
-            let (e, right) = other()?;
-            let kind = PAIRS[o1][o2][right];
-            Some(Code::new(kind, &[d, p.v[1], p.v[2], e]))
+            (PAIRS[o1][o2][at], vec![q[0], q[1], o[0]])
         }
         // A second product: `(x * y) ± (a * b)` or `(a * b) ± (x * y)`.
-        (K::Mul, K::MuladdL | K::MulsubL | K::MuladdR | K::MulsubR) if z == m => {
-            let kind = match c.kind {
-                K::MuladdL | K::MuladdR => K::Mul2add,
-                _ => K::Mul2sub,
-            };
-            let ops = match c.kind {
-                K::MuladdL | K::MulsubL => [d, x, y, p.v[1], p.v[2]],
-                _ => [d, p.v[1], p.v[2], x, y],
-            };
-            Some(Code::new(kind, &ops))
-        }
-        (K::Mul, K::Clamp) if x == m => Some(Code::new(K::MulClamp, &[d, p.v[1], p.v[2], y, z])),
-        _ => None,
-    }
+        (K::Mul, K::MuladdL, 2) => (K::Mul2add, vec![r[0], r[1], q[0], q[1]]),
+        (K::Mul, K::MulsubL, 2) => (K::Mul2sub, vec![r[0], r[1], q[0], q[1]]),
+        (K::Mul, K::MuladdR, 2) => (K::Mul2add, vec![q[0], q[1], r[0], r[1]]),
+        (K::Mul, K::MulsubR, 2) => (K::Mul2sub, vec![q[0], q[1], r[0], r[1]]),
+        (K::Mul2add, K::MuladdR, 2) => (K::Mul3add, [q, &r[..2]].concat()),
+        (K::MulsubR, K::MulsubR, 2) => (K::MulsubRsub, [q, &r[..2]].concat()),
+        (K::SubmulR, K::MulsubR, 2) => (K::DiffmulSub, [q, &r[..2]].concat()),
+        (K::MulsubR, K::Mul2sub, 1) => (K::MulsubRmulSub, [q, &o].concat()),
+        // A pair, then one more operation with a plain operand.
+        (K::SubmulR, K::Add, 1) => (K::AddDiffmul, [q, &o].concat()),
+        (K::AddmulL, K::Add, 1) => (K::AddSummul, [q, &o].concat()),
+        (K::MulsubR, K::Mul, 0) => (K::MulsubRmul, [q, &o].concat()),
+        (K::MuladdR, K::Mul, 0) => (K::MuladdRmul, [q, &o].concat()),
+        (K::MulsubL, K::Mul, 0) => (K::MulsubLmul, [q, &o].concat()),
+        (K::MuladdR, K::Div, 0) => (K::MuladdRdiv, [q, &o].concat()),
+        (K::Mul, K::Clamp, 0) => (K::MulClamp, [q, &o].concat()),
+        (K::MulsubR, K::Clamp, 0) => (K::MulsubRclamp, [q, &o].concat()),
+        (K::MulClamp, K::MulsubR, 1) => (K::MulClampSub, [q, &o].concat()),
+        (K::Select, K::Sub, 0) => (K::SelectSub, [q, &o].concat()),
+        (K::Ge, K::Select, 0) => (K::GeSelect, [q, &o].concat()),
+        (K::Lt, K::Select, 0) => (K::LtSelect, [q, &o].concat()),
+        _ => return None,
+    };
+    Some(Code::new(kind, &[&[d][..], &ops].concat()))
 }
 
 /// The code defining each value index (`usize::MAX` for none).
@@ -694,7 +741,7 @@ impl Interpreted {
         for (c, l) in code.into_iter().zip(lists) {
             let Some(mut c) = c else { continue };
             if c.kind == Kind::All {
-                c.v[1..].copy_from_slice(&[
+                c.v[1..5].copy_from_slice(&[
                     flat.len() as V,
                     l.abs.len() as V,
                     l.finite.len() as V,
@@ -723,7 +770,7 @@ impl Interpreted {
         assert!(body.iter().all(|c| match c.kind {
             Kind::Fuzzy => (c.v[2] as usize) < kernels.len(),
             Kind::All => {
-                let [_, s, a, f, b] = c.v.map(|x| x as usize);
+                let [_, s, a, f, b, ..] = c.v.map(|x| x as usize);
                 s + 2 * a + f + b <= flat.len()
             }
             _ => true,
@@ -820,73 +867,101 @@ impl Interpreted {
         }
         let b = |t: bool| if t { 1.0 } else { 0.0 };
         for c in &self.code {
-            let [d, a, m, c2, e] = c.v;
+            // `d = expr` of the slots named, so each arm reads only those.
+            macro_rules! set {
+                (|$d:ident $(, $x:tt)*| $e:expr) => {{
+                    let [$d, $($x,)* ..] = c.v;
+                    w!($d, $e)
+                }};
+            }
             match c.kind {
-                Kind::Neg => w!(d, -r!(a)),
-                Kind::Abs => w!(d, math::abs(r!(a))),
-                Kind::Sqrt => w!(d, math::sqrt(r!(a))),
-                Kind::Sin => w!(d, math::sin(r!(a))),
-                Kind::Cos => w!(d, math::cos(r!(a))),
-                Kind::Asin => w!(d, math::asin(r!(a))),
-                Kind::Tanh => w!(d, math::tanh(r!(a))),
-                Kind::Exp => w!(d, math::exp(r!(a))),
-                Kind::Sign => w!(d, math::sign(r!(a))),
-                Kind::WrapPi => w!(d, math::wrap_pi(r!(a))),
-                Kind::IsFinite => w!(d, b(r!(a).is_finite())),
-                Kind::Not => w!(d, b(r!(a) == 0.0)),
-                Kind::Copy => w!(d, r!(a)),
-                Kind::Add => w!(d, r!(a) + r!(m)),
-                Kind::Sub => w!(d, r!(a) - r!(m)),
-                Kind::Mul => w!(d, r!(a) * r!(m)),
-                Kind::Div => w!(d, r!(a) / r!(m)),
-                Kind::Atan2 => w!(d, math::atan2(r!(a), r!(m))),
-                Kind::Min => w!(d, math::min(r!(a), r!(m))),
-                Kind::Max => w!(d, math::max(r!(a), r!(m))),
-                Kind::Lt => w!(d, b(r!(a) < r!(m))),
-                Kind::Le => w!(d, b(r!(a) <= r!(m))),
-                Kind::Ge => w!(d, b(r!(a) >= r!(m))),
-                Kind::Eq => w!(d, b(r!(a) == r!(m))),
-                Kind::And => w!(d, b((r!(a) != 0.0) & (r!(m) != 0.0))),
-                Kind::Or => w!(d, b((r!(a) != 0.0) | (r!(m) != 0.0))),
-                Kind::AddaddL => w!(d, (r!(a) + r!(m)) + r!(c2)),
-                Kind::AddaddR => w!(d, r!(c2) + (r!(a) + r!(m))),
-                Kind::AddsubL => w!(d, (r!(a) + r!(m)) - r!(c2)),
-                Kind::AddsubR => w!(d, r!(c2) - (r!(a) + r!(m))),
-                Kind::AddmulL => w!(d, (r!(a) + r!(m)) * r!(c2)),
-                Kind::AddmulR => w!(d, r!(c2) * (r!(a) + r!(m))),
-                Kind::SubaddL => w!(d, (r!(a) - r!(m)) + r!(c2)),
-                Kind::SubaddR => w!(d, r!(c2) + (r!(a) - r!(m))),
-                Kind::SubsubL => w!(d, (r!(a) - r!(m)) - r!(c2)),
-                Kind::SubsubR => w!(d, r!(c2) - (r!(a) - r!(m))),
-                Kind::SubmulL => w!(d, (r!(a) - r!(m)) * r!(c2)),
-                Kind::SubmulR => w!(d, r!(c2) * (r!(a) - r!(m))),
-                Kind::MuladdL => w!(d, (r!(a) * r!(m)) + r!(c2)),
-                Kind::MuladdR => w!(d, r!(c2) + (r!(a) * r!(m))),
-                Kind::MulsubL => w!(d, (r!(a) * r!(m)) - r!(c2)),
-                Kind::MulsubR => w!(d, r!(c2) - (r!(a) * r!(m))),
-                Kind::MulmulL => w!(d, (r!(a) * r!(m)) * r!(c2)),
-                Kind::MulmulR => w!(d, r!(c2) * (r!(a) * r!(m))),
-                Kind::Mul2add => w!(d, r!(a) * r!(m) + r!(c2) * r!(e)),
-                Kind::Mul2sub => w!(d, r!(a) * r!(m) - r!(c2) * r!(e)),
-                Kind::MulClamp => w!(d, math::clamp(r!(a) * r!(m), r!(c2), r!(e))),
-                Kind::Clamp => w!(d, math::clamp(r!(a), r!(m), r!(c2))),
-                Kind::Select => w!(d, if r!(a) != 0.0 { r!(m) } else { r!(c2) }),
-                Kind::CachedExp => w!(
-                    d,
-                    if r!(a) != 0.0 {
-                        r!(m)
-                    } else {
-                        math::exp(r!(c2))
-                    }
-                ),
+                Kind::Neg => set!(|d, a| -r!(a)),
+                Kind::Abs => set!(|d, a| math::abs(r!(a))),
+                Kind::Sqrt => set!(|d, a| math::sqrt(r!(a))),
+                Kind::Sin => set!(|d, a| math::sin(r!(a))),
+                Kind::Cos => set!(|d, a| math::cos(r!(a))),
+                Kind::Asin => set!(|d, a| math::asin(r!(a))),
+                Kind::Tanh => set!(|d, a| math::tanh(r!(a))),
+                Kind::Exp => set!(|d, a| math::exp(r!(a))),
+                Kind::Sign => set!(|d, a| math::sign(r!(a))),
+                Kind::WrapPi => set!(|d, a| math::wrap_pi(r!(a))),
+                Kind::IsFinite => set!(|d, a| b(r!(a).is_finite())),
+                Kind::Not => set!(|d, a| b(r!(a) == 0.0)),
+                Kind::Copy => set!(|d, a| r!(a)),
+                Kind::Add => set!(|d, a, m| r!(a) + r!(m)),
+                Kind::Sub => set!(|d, a, m| r!(a) - r!(m)),
+                Kind::Mul => set!(|d, a, m| r!(a) * r!(m)),
+                Kind::Div => set!(|d, a, m| r!(a) / r!(m)),
+                Kind::Atan2 => set!(|d, a, m| math::atan2(r!(a), r!(m))),
+                Kind::Min => set!(|d, a, m| math::min(r!(a), r!(m))),
+                Kind::Max => set!(|d, a, m| math::max(r!(a), r!(m))),
+                Kind::Lt => set!(|d, a, m| b(r!(a) < r!(m))),
+                Kind::Le => set!(|d, a, m| b(r!(a) <= r!(m))),
+                Kind::Ge => set!(|d, a, m| b(r!(a) >= r!(m))),
+                Kind::Eq => set!(|d, a, m| b(r!(a) == r!(m))),
+                Kind::And => set!(|d, a, m| b((r!(a) != 0.0) & (r!(m) != 0.0))),
+                Kind::Or => set!(|d, a, m| b((r!(a) != 0.0) | (r!(m) != 0.0))),
+                Kind::AddaddL => set!(|d, a, m, c2| (r!(a) + r!(m)) + r!(c2)),
+                Kind::AddaddR => set!(|d, a, m, c2| r!(c2) + (r!(a) + r!(m))),
+                Kind::AddsubL => set!(|d, a, m, c2| (r!(a) + r!(m)) - r!(c2)),
+                Kind::AddsubR => set!(|d, a, m, c2| r!(c2) - (r!(a) + r!(m))),
+                Kind::AddmulL => set!(|d, a, m, c2| (r!(a) + r!(m)) * r!(c2)),
+                Kind::AddmulR => set!(|d, a, m, c2| r!(c2) * (r!(a) + r!(m))),
+                Kind::SubaddL => set!(|d, a, m, c2| (r!(a) - r!(m)) + r!(c2)),
+                Kind::SubaddR => set!(|d, a, m, c2| r!(c2) + (r!(a) - r!(m))),
+                Kind::SubsubL => set!(|d, a, m, c2| (r!(a) - r!(m)) - r!(c2)),
+                Kind::SubsubR => set!(|d, a, m, c2| r!(c2) - (r!(a) - r!(m))),
+                Kind::SubmulL => set!(|d, a, m, c2| (r!(a) - r!(m)) * r!(c2)),
+                Kind::SubmulR => set!(|d, a, m, c2| r!(c2) * (r!(a) - r!(m))),
+                Kind::MuladdL => set!(|d, a, m, c2| (r!(a) * r!(m)) + r!(c2)),
+                Kind::MuladdR => set!(|d, a, m, c2| r!(c2) + (r!(a) * r!(m))),
+                Kind::MulsubL => set!(|d, a, m, c2| (r!(a) * r!(m)) - r!(c2)),
+                Kind::MulsubR => set!(|d, a, m, c2| r!(c2) - (r!(a) * r!(m))),
+                Kind::MulmulL => set!(|d, a, m, c2| (r!(a) * r!(m)) * r!(c2)),
+                Kind::MulmulR => set!(|d, a, m, c2| r!(c2) * (r!(a) * r!(m))),
+                Kind::Mul2add => set!(|d, a, m, c2, e| r!(a) * r!(m) + r!(c2) * r!(e)),
+                Kind::Mul2sub => set!(|d, a, m, c2, e| r!(a) * r!(m) - r!(c2) * r!(e)),
+                Kind::MulClamp => set!(|d, a, m, lo, hi| math::clamp(r!(a) * r!(m), r!(lo), r!(hi))),
+                Kind::Mul3add => set!(|d, a, m, c, e, f, g| (r!(a) * r!(m) + r!(c) * r!(e))
+                    + r!(f) * r!(g)),
+                Kind::MulsubRsub => set!(|d, a, m, c, e, f| (r!(c) - r!(a) * r!(m)) - r!(e) * r!(f)),
+                Kind::DiffmulSub => set!(|d, a, m, k, e, f| r!(k) * (r!(a) - r!(m)) - r!(e) * r!(f)),
+                Kind::MulsubRmulSub => set!(|d, a, m, c, e, f, g| r!(e) * (r!(c) - r!(a) * r!(m))
+                    - r!(f) * r!(g)),
+                Kind::AddDiffmul => set!(|d, a, m, k, x| r!(x) + r!(k) * (r!(a) - r!(m))),
+                Kind::AddSummul => set!(|d, a, m, c, x| r!(x) + (r!(a) + r!(m)) * r!(c)),
+                Kind::MulsubRmul => set!(|d, a, m, c, e| (r!(c) - r!(a) * r!(m)) * r!(e)),
+                Kind::MuladdRmul => set!(|d, a, m, c, e| (r!(c) + r!(a) * r!(m)) * r!(e)),
+                Kind::MulsubLmul => set!(|d, a, m, c, e| (r!(a) * r!(m) - r!(c)) * r!(e)),
+                Kind::MuladdRdiv => set!(|d, a, m, c, e| (r!(c) + r!(a) * r!(m)) / r!(e)),
+                Kind::MulsubRclamp => set!(|d, a, m, c, lo, hi| math::clamp(
+                    r!(c) - r!(a) * r!(m),
+                    r!(lo),
+                    r!(hi)
+                )),
+                Kind::MulClampSub => set!(|d, a, m, lo, hi, k, c| r!(c)
+                    - r!(k) * math::clamp(r!(a) * r!(m), r!(lo), r!(hi))),
+                Kind::SelectSub => set!(|d, c, a, m, e| (if r!(c) != 0.0 { r!(a) } else { r!(m) })
+                    - r!(e)),
+                Kind::GeSelect => set!(|d, a, m, x, y| if r!(a) >= r!(m) { r!(x) } else { r!(y) }),
+                Kind::LtSelect => set!(|d, a, m, x, y| if r!(a) < r!(m) { r!(x) } else { r!(y) }),
+                Kind::Clamp => set!(|d, a, m, c2| math::clamp(r!(a), r!(m), r!(c2))),
+                Kind::Select => set!(|d, a, m, c2| if r!(a) != 0.0 { r!(m) } else { r!(c2) }),
+                Kind::CachedExp => set!(|d, keep, prev, a| if r!(keep) != 0.0 {
+                    r!(prev)
+                } else {
+                    math::exp(r!(a))
+                }),
                 Kind::SinCos => {
-                    let (s, c) = math::sin_cos(r!(m));
+                    let [d, dc, a, ..] = c.v;
+                    let (s, c) = math::sin_cos(r!(a));
                     w!(d, s);
-                    w!(a, c);
+                    w!(dc, c);
                 }
                 Kind::Fuzzy => {
+                    let [d, a, k, ..] = c.v;
                     let x = r!(a);
-                    let f = match &self.kernels[m as usize] {
+                    let f = match &self.kernels[k as usize] {
                         Kernel::Table {
                             knots,
                             values,
@@ -906,8 +981,8 @@ impl Interpreted {
                     w!(d, f);
                 }
                 Kind::All => {
-                    let (start, n_abs, n_fin) = (a as usize, m as usize, c2 as usize);
-                    let end = start + 2 * n_abs + n_fin + e as usize;
+                    let [d, start, n_abs, n_fin, n_bool, ..] = c.v.map(|x| x as usize);
+                    let end = start + 2 * n_abs + n_fin + n_bool;
                     let (abs, rest) = self.lists[start..end].split_at(2 * n_abs);
                     let (finite, bools) = rest.split_at(n_fin);
                     let mut ok = true;
@@ -926,7 +1001,7 @@ impl Interpreted {
                     w!(d, b(ok));
                 }
                 Kind::HoldUnless => {
-                    if r!(d) == 0.0 {
+                    if r!(c.v[0]) == 0.0 {
                         return command!(self.held);
                     }
                 }
