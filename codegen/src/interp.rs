@@ -1,18 +1,34 @@
 //! Interpreter of a lowered [`Program`]: flies any spec without compiling
 //! Rust, and is the oracle the generated code is tested against.
 //!
-//! [`Interpreted::from_program`] compiles the program once into a compact
-//! form, so a step dispatches only on arithmetic:
+//! [`Interpreted::from_program`] compiles the program once into a short
+//! list of codes, so a step does little but arithmetic:
 //! * one value file holds constants, literals, the step's inputs, the
 //!   controller memory and every register, so every operand is a plain
-//!   index (no per-operand dispatch) and a load is no code at all: its
-//!   register *is* the memory slot, which the epilogue's stores overwrite
-//!   only after the body has run (the IR puts every store after every load);
-//! * an operation whose only use is another one is fused into it where
-//!   that pays (two or three arithmetic operations, still rounded one by
-//!   one as in generated code), wherever the two sit in the program;
-//! * a tree of `&&` (the input validation, the hold's finiteness test) is
-//!   one code over lists of `|x| <= bound`, `x` finite and plain booleans.
+//!   index (no per-operand dispatch). A load is no code at all: its
+//!   register *is* the memory slot, which only the epilogue's stores
+//!   overwrite, after the body has run and the command has been read (the
+//!   IR puts every store after every load; a store of a slot that an
+//!   earlier store overwrites reads a copy taken at the end of the body);
+//! * a code whose result has one use is fused into its user wherever the
+//!   two sit in the program, when a kind for the pair exists: up to four
+//!   arithmetic operations (`c - a * b`, `a * b + c * e`,
+//!   `x + k * (a - b)`, …), still rounded one by one in the program's
+//!   order, and a comparison into its `select`. Fusing is exact because
+//!   registers are SSA: the producer's operands still hold their values
+//!   when the user runs;
+//! * a tree of `&&` (the input validation with the hold's finiteness test)
+//!   is one code over lists of `|x| <= bound`, `x` finite and plain
+//!   booleans, and `Σ (x - x) == 0` is "every `x` finite" (`x - x` is 0
+//!   for finite `x` and NaN otherwise, in any order of the sum). Both are
+//!   booleans, identical to the program's.
+//!
+//! The benchmark's lift spec (`codegen/benches/baseline/specs/`) lowers to
+//! 510 instructions and compiles to 169 codes, which `run` executes in
+//! program order with one `match` each; each arm reads only its own
+//! operand slots. (Grouping codes of one kind into runs, each run one
+//! loop, was measured too: with this many kinds a run averages fewer than
+//! three codes and costs more to enter than the `match` it saves.)
 //!
 //! It calls the same `fsmc_runtime` kernels, with the same operands, as
 //! generated code, so the two agree bit for bit. A step allocates nothing.
@@ -36,8 +52,9 @@ const OUTPUTS: usize = 5 + 6 + 3 + 1;
 /// Operand slots of one code: destinations, then the values read.
 const W: usize = 7;
 
-/// What a code computes. Its operands are its destinations, then the
-/// values it reads ([`Kind::shape`]); `d` is the destination below.
+/// What a code computes. Its slots are its destinations, then the values
+/// it reads ([`Kind::shape`]), in the order the formulas below name them
+/// (`d` first).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Kind {
     Neg,
@@ -388,8 +405,8 @@ fn and_trees(codes: &mut [Option<Code>], lists: &mut [Lists], uses: &[u32]) {
             _ => None,
         }
     };
-    // Roots first would be wrong: an inner `&&` is absorbed by its root, so
-    // only visit codes whose result is not itself a single-use `&&` input.
+    // An inner `&&` (whose only use is another `&&`) joins its root's code,
+    // so only roots start a tree.
     let mut inner = vec![false; codes.len()];
     for c in codes.iter().flatten() {
         if c.kind == Kind::And {
@@ -432,12 +449,9 @@ fn and_trees(codes: &mut [Option<Code>], lists: &mut [Lists], uses: &[u32]) {
                 l.bools.push(x);
             }
         }
-        if l.abs.is_empty() && l.finite.is_empty() && l.bools.len() <= 2 {
-            // A plain `a && b`: keep it (nothing was removed but inner
-            // `&&`s, which then stay too).
-            if removed.is_empty() {
-                continue;
-            }
+        if l.abs.is_empty() && l.finite.is_empty() && removed.is_empty() {
+            // A plain `a && b` of two booleans stays an `And`.
+            continue;
         }
         for p in removed {
             codes[p] = None;
@@ -870,7 +884,7 @@ impl Interpreted {
                 }
             }};
         }
-        let b = |t: bool| if t { 1.0 } else { 0.0 };
+        let bit = |t: bool| if t { 1.0 } else { 0.0 };
         for c in &self.code {
             // `d = expr` of the slots named, so each arm reads only those.
             macro_rules! set {
@@ -890,75 +904,75 @@ impl Interpreted {
                 Kind::Exp => set!(|d, a| math::exp(r!(a))),
                 Kind::Sign => set!(|d, a| math::sign(r!(a))),
                 Kind::WrapPi => set!(|d, a| math::wrap_pi(r!(a))),
-                Kind::IsFinite => set!(|d, a| b(r!(a).is_finite())),
-                Kind::Not => set!(|d, a| b(r!(a) == 0.0)),
+                Kind::IsFinite => set!(|d, a| bit(r!(a).is_finite())),
+                Kind::Not => set!(|d, a| bit(r!(a) == 0.0)),
                 Kind::Copy => set!(|d, a| r!(a)),
-                Kind::Add => set!(|d, a, m| r!(a) + r!(m)),
-                Kind::Sub => set!(|d, a, m| r!(a) - r!(m)),
-                Kind::Mul => set!(|d, a, m| r!(a) * r!(m)),
-                Kind::Div => set!(|d, a, m| r!(a) / r!(m)),
-                Kind::Atan2 => set!(|d, a, m| math::atan2(r!(a), r!(m))),
-                Kind::Min => set!(|d, a, m| math::min(r!(a), r!(m))),
-                Kind::Max => set!(|d, a, m| math::max(r!(a), r!(m))),
-                Kind::Lt => set!(|d, a, m| b(r!(a) < r!(m))),
-                Kind::Le => set!(|d, a, m| b(r!(a) <= r!(m))),
-                Kind::Ge => set!(|d, a, m| b(r!(a) >= r!(m))),
-                Kind::Eq => set!(|d, a, m| b(r!(a) == r!(m))),
-                Kind::And => set!(|d, a, m| b((r!(a) != 0.0) & (r!(m) != 0.0))),
-                Kind::Or => set!(|d, a, m| b((r!(a) != 0.0) | (r!(m) != 0.0))),
-                Kind::AddaddL => set!(|d, a, m, c2| (r!(a) + r!(m)) + r!(c2)),
-                Kind::AddaddR => set!(|d, a, m, c2| r!(c2) + (r!(a) + r!(m))),
-                Kind::AddsubL => set!(|d, a, m, c2| (r!(a) + r!(m)) - r!(c2)),
-                Kind::AddsubR => set!(|d, a, m, c2| r!(c2) - (r!(a) + r!(m))),
-                Kind::AddmulL => set!(|d, a, m, c2| (r!(a) + r!(m)) * r!(c2)),
-                Kind::AddmulR => set!(|d, a, m, c2| r!(c2) * (r!(a) + r!(m))),
-                Kind::SubaddL => set!(|d, a, m, c2| (r!(a) - r!(m)) + r!(c2)),
-                Kind::SubaddR => set!(|d, a, m, c2| r!(c2) + (r!(a) - r!(m))),
-                Kind::SubsubL => set!(|d, a, m, c2| (r!(a) - r!(m)) - r!(c2)),
-                Kind::SubsubR => set!(|d, a, m, c2| r!(c2) - (r!(a) - r!(m))),
-                Kind::SubmulL => set!(|d, a, m, c2| (r!(a) - r!(m)) * r!(c2)),
-                Kind::SubmulR => set!(|d, a, m, c2| r!(c2) * (r!(a) - r!(m))),
-                Kind::MuladdL => set!(|d, a, m, c2| (r!(a) * r!(m)) + r!(c2)),
-                Kind::MuladdR => set!(|d, a, m, c2| r!(c2) + (r!(a) * r!(m))),
-                Kind::MulsubL => set!(|d, a, m, c2| (r!(a) * r!(m)) - r!(c2)),
-                Kind::MulsubR => set!(|d, a, m, c2| r!(c2) - (r!(a) * r!(m))),
-                Kind::MulmulL => set!(|d, a, m, c2| (r!(a) * r!(m)) * r!(c2)),
-                Kind::MulmulR => set!(|d, a, m, c2| r!(c2) * (r!(a) * r!(m))),
-                Kind::Mul2add => set!(|d, a, m, c2, e| r!(a) * r!(m) + r!(c2) * r!(e)),
-                Kind::Mul2sub => set!(|d, a, m, c2, e| r!(a) * r!(m) - r!(c2) * r!(e)),
+                Kind::Add => set!(|d, a, b| r!(a) + r!(b)),
+                Kind::Sub => set!(|d, a, b| r!(a) - r!(b)),
+                Kind::Mul => set!(|d, a, b| r!(a) * r!(b)),
+                Kind::Div => set!(|d, a, b| r!(a) / r!(b)),
+                Kind::Atan2 => set!(|d, a, b| math::atan2(r!(a), r!(b))),
+                Kind::Min => set!(|d, a, b| math::min(r!(a), r!(b))),
+                Kind::Max => set!(|d, a, b| math::max(r!(a), r!(b))),
+                Kind::Lt => set!(|d, a, b| bit(r!(a) < r!(b))),
+                Kind::Le => set!(|d, a, b| bit(r!(a) <= r!(b))),
+                Kind::Ge => set!(|d, a, b| bit(r!(a) >= r!(b))),
+                Kind::Eq => set!(|d, a, b| bit(r!(a) == r!(b))),
+                Kind::And => set!(|d, a, b| bit((r!(a) != 0.0) & (r!(b) != 0.0))),
+                Kind::Or => set!(|d, a, b| bit((r!(a) != 0.0) | (r!(b) != 0.0))),
+                Kind::AddaddL => set!(|d, a, b, c| (r!(a) + r!(b)) + r!(c)),
+                Kind::AddaddR => set!(|d, a, b, c| r!(c) + (r!(a) + r!(b))),
+                Kind::AddsubL => set!(|d, a, b, c| (r!(a) + r!(b)) - r!(c)),
+                Kind::AddsubR => set!(|d, a, b, c| r!(c) - (r!(a) + r!(b))),
+                Kind::AddmulL => set!(|d, a, b, c| (r!(a) + r!(b)) * r!(c)),
+                Kind::AddmulR => set!(|d, a, b, c| r!(c) * (r!(a) + r!(b))),
+                Kind::SubaddL => set!(|d, a, b, c| (r!(a) - r!(b)) + r!(c)),
+                Kind::SubaddR => set!(|d, a, b, c| r!(c) + (r!(a) - r!(b))),
+                Kind::SubsubL => set!(|d, a, b, c| (r!(a) - r!(b)) - r!(c)),
+                Kind::SubsubR => set!(|d, a, b, c| r!(c) - (r!(a) - r!(b))),
+                Kind::SubmulL => set!(|d, a, b, c| (r!(a) - r!(b)) * r!(c)),
+                Kind::SubmulR => set!(|d, a, b, c| r!(c) * (r!(a) - r!(b))),
+                Kind::MuladdL => set!(|d, a, b, c| (r!(a) * r!(b)) + r!(c)),
+                Kind::MuladdR => set!(|d, a, b, c| r!(c) + (r!(a) * r!(b))),
+                Kind::MulsubL => set!(|d, a, b, c| (r!(a) * r!(b)) - r!(c)),
+                Kind::MulsubR => set!(|d, a, b, c| r!(c) - (r!(a) * r!(b))),
+                Kind::MulmulL => set!(|d, a, b, c| (r!(a) * r!(b)) * r!(c)),
+                Kind::MulmulR => set!(|d, a, b, c| r!(c) * (r!(a) * r!(b))),
+                Kind::Mul2add => set!(|d, a, b, c, e| r!(a) * r!(b) + r!(c) * r!(e)),
+                Kind::Mul2sub => set!(|d, a, b, c, e| r!(a) * r!(b) - r!(c) * r!(e)),
                 Kind::MulClamp => {
-                    set!(|d, a, m, lo, hi| math::clamp(r!(a) * r!(m), r!(lo), r!(hi)))
+                    set!(|d, a, b, lo, hi| math::clamp(r!(a) * r!(b), r!(lo), r!(hi)))
                 }
                 Kind::Mul3add => {
-                    set!(|d, a, m, c, e, f, g| (r!(a) * r!(m) + r!(c) * r!(e)) + r!(f) * r!(g))
+                    set!(|d, a, b, c, e, f, g| (r!(a) * r!(b) + r!(c) * r!(e)) + r!(f) * r!(g))
                 }
                 Kind::MulsubRsub => {
-                    set!(|d, a, m, c, e, f| (r!(c) - r!(a) * r!(m)) - r!(e) * r!(f))
+                    set!(|d, a, b, c, e, f| (r!(c) - r!(a) * r!(b)) - r!(e) * r!(f))
                 }
                 Kind::DiffmulSub => {
-                    set!(|d, a, m, k, e, f| r!(k) * (r!(a) - r!(m)) - r!(e) * r!(f))
+                    set!(|d, a, b, k, e, f| r!(k) * (r!(a) - r!(b)) - r!(e) * r!(f))
                 }
                 Kind::MulsubRmulSub => {
-                    set!(|d, a, m, c, e, f, g| r!(e) * (r!(c) - r!(a) * r!(m)) - r!(f) * r!(g))
+                    set!(|d, a, b, c, e, f, g| r!(e) * (r!(c) - r!(a) * r!(b)) - r!(f) * r!(g))
                 }
-                Kind::AddDiffmul => set!(|d, a, m, k, x| r!(x) + r!(k) * (r!(a) - r!(m))),
-                Kind::AddSummul => set!(|d, a, m, c, x| r!(x) + (r!(a) + r!(m)) * r!(c)),
-                Kind::MulsubRmul => set!(|d, a, m, c, e| (r!(c) - r!(a) * r!(m)) * r!(e)),
-                Kind::MuladdRmul => set!(|d, a, m, c, e| (r!(c) + r!(a) * r!(m)) * r!(e)),
-                Kind::MulsubLmul => set!(|d, a, m, c, e| (r!(a) * r!(m) - r!(c)) * r!(e)),
-                Kind::MuladdRdiv => set!(|d, a, m, c, e| (r!(c) + r!(a) * r!(m)) / r!(e)),
+                Kind::AddDiffmul => set!(|d, a, b, k, x| r!(x) + r!(k) * (r!(a) - r!(b))),
+                Kind::AddSummul => set!(|d, a, b, c, x| r!(x) + (r!(a) + r!(b)) * r!(c)),
+                Kind::MulsubRmul => set!(|d, a, b, c, e| (r!(c) - r!(a) * r!(b)) * r!(e)),
+                Kind::MuladdRmul => set!(|d, a, b, c, e| (r!(c) + r!(a) * r!(b)) * r!(e)),
+                Kind::MulsubLmul => set!(|d, a, b, c, e| (r!(a) * r!(b) - r!(c)) * r!(e)),
+                Kind::MuladdRdiv => set!(|d, a, b, c, e| (r!(c) + r!(a) * r!(b)) / r!(e)),
                 Kind::MulsubRclamp => {
-                    set!(|d, a, m, c, lo, hi| math::clamp(r!(c) - r!(a) * r!(m), r!(lo), r!(hi)))
+                    set!(|d, a, b, c, lo, hi| math::clamp(r!(c) - r!(a) * r!(b), r!(lo), r!(hi)))
                 }
-                Kind::MulClampSub => set!(|d, a, m, lo, hi, k, c| r!(c)
-                    - r!(k) * math::clamp(r!(a) * r!(m), r!(lo), r!(hi))),
+                Kind::MulClampSub => set!(|d, a, b, lo, hi, k, c| r!(c)
+                    - r!(k) * math::clamp(r!(a) * r!(b), r!(lo), r!(hi))),
                 Kind::SelectSub => {
-                    set!(|d, c, a, m, e| (if r!(c) != 0.0 { r!(a) } else { r!(m) }) - r!(e))
+                    set!(|d, c, a, b, e| (if r!(c) != 0.0 { r!(a) } else { r!(b) }) - r!(e))
                 }
-                Kind::GeSelect => set!(|d, a, m, x, y| if r!(a) >= r!(m) { r!(x) } else { r!(y) }),
-                Kind::LtSelect => set!(|d, a, m, x, y| if r!(a) < r!(m) { r!(x) } else { r!(y) }),
-                Kind::Clamp => set!(|d, a, m, c2| math::clamp(r!(a), r!(m), r!(c2))),
-                Kind::Select => set!(|d, a, m, c2| if r!(a) != 0.0 { r!(m) } else { r!(c2) }),
+                Kind::GeSelect => set!(|d, a, b, x, y| if r!(a) >= r!(b) { r!(x) } else { r!(y) }),
+                Kind::LtSelect => set!(|d, a, b, x, y| if r!(a) < r!(b) { r!(x) } else { r!(y) }),
+                Kind::Clamp => set!(|d, a, lo, hi| math::clamp(r!(a), r!(lo), r!(hi))),
+                Kind::Select => set!(|d, c, a, b| if r!(c) != 0.0 { r!(a) } else { r!(b) }),
                 Kind::CachedExp => set!(|d, keep, prev, a| if r!(keep) != 0.0 {
                     r!(prev)
                 } else {
@@ -1010,7 +1024,7 @@ impl Interpreted {
                     for &x in bools {
                         ok &= r!(x) != 0.0;
                     }
-                    w!(d, b(ok));
+                    w!(d, bit(ok));
                 }
                 Kind::HoldUnless => {
                     if r!(c.v[0]) == 0.0 {
