@@ -277,9 +277,8 @@ impl AerosondeFsmcThesis {
         let prev_filter_phi_rate = self.filter_phi_rate;
         let phi_f0 = if prev_started { prev_phi_d } else { 0.0 };
         let phi_f0_rate = if prev_started { prev_filter_phi_rate } else { 0.0 };
-        let phi_f0_err = phi_f0 - 0.0;
-        let phi_k_dt = (phi_f0_rate + Self::OMEGA * phi_f0_err) * dt;
-        let phi_d = 0.0 + (phi_f0_err + phi_k_dt) * filter_decay;
+        let phi_k_dt = (phi_f0_rate + Self::OMEGA * phi_f0) * dt;
+        let phi_d = 0.0 + (phi_f0 + phi_k_dt) * filter_decay;
         let phi_d_dot = (phi_f0_rate - Self::OMEGA * phi_k_dt) * filter_decay;
         let phi_d_ddot = Self::OMEGA_SQ * (0.0 - phi_d) - Self::TWO_OMEGA * phi_d_dot;
         let prev_theta_d = self.theta_d;

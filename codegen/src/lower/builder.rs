@@ -271,8 +271,13 @@ impl<'m> Lw<'m> {
     pub fn add(&mut self, a: V, b: V) -> V {
         self.bin(BinOp::Add, a, b)
     }
+    /// `a − b`; `a − (+0)` is `a` for every `a` (−0 and NaN included), so
+    /// it is folded. (`+0 + a` is not: it turns −0 into +0.)
     pub fn sub(&mut self, a: V, b: V) -> V {
-        self.bin(BinOp::Sub, a, b)
+        match b {
+            Operand::Lit(z) if z.to_bits() == 0 => a,
+            _ => self.bin(BinOp::Sub, a, b),
+        }
     }
     pub fn mul(&mut self, a: V, b: V) -> V {
         self.bin(BinOp::Mul, a, b)
