@@ -32,8 +32,10 @@ pub enum Ty {
 }
 
 /// An operand: a register, a named constant, or a literal (small exact
-/// numbers such as 0, 1, 0.5; booleans are `Lit(0.0)`/`Lit(1.0)` only in
-/// memory initialisers).
+/// numbers such as 0, 1, 0.5). A boolean literal is `Lit(0.0)`/`Lit(1.0)`
+/// and appears only as the value of a store into a bool slot or of the
+/// `held` output (the hold's `store started, 1.0` and `output held, 0.0`),
+/// which the emitter writes as `true`/`false`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Operand {
     Reg(Reg),

@@ -150,10 +150,11 @@ pub fn min(x: f64, y: f64) -> f64 {
 /// flight — two polynomials of degree 13 and 14 evaluated inline. Inline,
 /// because a call clobbers every floating-point register: in the lift step
 /// the six `sin_cos` calls cost about as many spills and reloads as their
-/// own arithmetic. Against the exact values (40 000 points, half of them in
-/// |x| ≤ 0.3) the result is correctly rounded at 94 % of points and within
-/// 1.1 ulp at worst, as accurate as the Taylor series to x¹⁷/x¹⁶ it
-/// replaced with two terms fewer; it is within 1 ulp of `libm::sincos`
+/// own arithmetic. Against exact values (mpmath, 40 000 points, half of
+/// them in |x| ≤ 0.3; issue 13) the result is correctly rounded at 94 % of
+/// points and within 1.1 ulp at worst, as accurate as the Taylor series to
+/// x¹⁷/x¹⁶ it replaced with two terms fewer; it is within 1 ulp of
+/// `libm::sincos`
 /// (tested below on 2²⁰ points). Beyond π/4 (and for NaN, ±∞) it is
 /// `libm::sincos`, with its argument reduction.
 #[inline]
