@@ -6,15 +6,15 @@
 use fsmc::sim::{fly_spec, FlightOptions, PlantArg, Run};
 use fsmc_tests::repo_root;
 
-fn fly(spec: &str, scenario: &str, plant: PlantArg, disturbance: bool) -> Run {
+fn fly(spec: &str, scenario: &str, plant: PlantArg, disturbance: bool) -> &'static Run {
     let options = FlightOptions {
         disturbance,
         ..FlightOptions::new(scenario, plant)
     };
     let path = repo_root().join("specs").join(format!("{spec}.fsmc"));
-    match fly_spec(&path, &options) {
-        Ok(run) => run,
-        Err(_) => panic!("{spec} could not be flown on {scenario}"),
+    match crate::flights::flown(&path, &options) {
+        Some(run) => run,
+        None => panic!("{spec} could not be flown on {scenario}"),
     }
 }
 
@@ -82,10 +82,10 @@ fn tnl_full_plant() {
     for r in [&fsmc, &tanh] {
         assert_clean(r);
     }
-    assert_rms_at_most(&fsmc, 0.5); // issue target; measured 0.381
-    assert_rms_at_most(&tanh, 0.5); // measured 0.405
-    assert_fsmc_beats_sign(&fsmc, &smc);
-    assert_chatters_far_less(&tanh, &smc);
+    assert_rms_at_most(fsmc, 0.5); // issue target; measured 0.381
+    assert_rms_at_most(tanh, 0.5); // measured 0.405
+    assert_fsmc_beats_sign(fsmc, smc);
+    assert_chatters_far_less(tanh, smc);
 }
 
 #[test]
@@ -96,9 +96,9 @@ fn helix_wide_full_plant() {
     for r in [&fsmc, &tanh] {
         assert_clean(r);
     }
-    assert_rms_at_most(&fsmc, 0.26); // issue target 0.5; measured 0.196
-    assert_rms_at_most(&tanh, 0.28); // measured 0.211
-    assert_fsmc_beats_sign(&fsmc, &smc);
+    assert_rms_at_most(fsmc, 0.26); // issue target 0.5; measured 0.196
+    assert_rms_at_most(tanh, 0.28); // measured 0.211
+    assert_fsmc_beats_sign(fsmc, smc);
 }
 
 /// The 14 m step of the line. The shipped specs trade step response for
@@ -111,14 +111,14 @@ fn step_full_plant_with_and_without_disturbance() {
     for disturbance in [false, true] {
         let fsmc = fly("aerosonde_fsmc", "step", PlantArg::Full, disturbance);
         let smc = fly("aerosonde_smc", "step", PlantArg::Full, disturbance);
-        assert_clean(&fsmc);
-        assert_rms_at_most(&fsmc, 5.6); // measured 4.28 / 4.28
+        assert_clean(fsmc);
+        assert_rms_at_most(fsmc, 5.6); // measured 4.28 / 4.28
         assert!(
             fsmc.metrics.steady_state_error <= 1.1,
             "steady-state error {} m (measured 0.78 / 0.87)",
             fsmc.metrics.steady_state_error
         );
-        assert_fsmc_beats_sign(&fsmc, &smc);
+        assert_fsmc_beats_sign(fsmc, smc);
     }
 }
 
@@ -130,10 +130,10 @@ fn step_full_plant_with_and_without_disturbance() {
 fn ultrastick_full_plant() {
     for (scenario, measured) in [("tnl", 0.0063), ("helix-wide", 0.0072)] {
         let run = fly("ultrastick_fsmc", scenario, PlantArg::Full, false);
-        assert_clean(&run);
-        assert_rms_at_most(&run, 1.0);
+        assert_clean(run);
+        assert_rms_at_most(run, 1.0);
         // Regression bound: about 1.3x what the tuner left.
-        assert_rms_at_most(&run, 1.3 * measured + 1e-3);
+        assert_rms_at_most(run, 1.3 * measured + 1e-3);
     }
 }
 
@@ -163,10 +163,10 @@ fn thesis_specs_on_the_design_plant() {
             PlantArg::Design,
             disturbance,
         );
-        assert_clean(&fsmc);
-        assert_clean(&smc);
-        assert_rms_at_most(&fsmc, bound);
-        assert_chatters_far_less(&fsmc, &smc);
+        assert_clean(fsmc);
+        assert_clean(smc);
+        assert_rms_at_most(fsmc, bound);
+        assert_chatters_far_less(fsmc, smc);
     }
 }
 

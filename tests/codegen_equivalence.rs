@@ -310,6 +310,23 @@ fn within(c: &Command, m: &Model) -> bool {
         && (0.0..=1.0).contains(&c.delta_t)
 }
 
+/// Every spec of [`specs`] checked and lowered once for the whole property
+/// test (its 2000 cases each run three steps; parsing, checking and lowering
+/// per case cost more than the steps).
+fn checked_and_lowered() -> &'static [(Model, Interpreted)] {
+    static ONCE: std::sync::OnceLock<Vec<(Model, Interpreted)>> = std::sync::OnceLock::new();
+    ONCE.get_or_init(|| {
+        specs()
+            .iter()
+            .map(|(stem, _)| {
+                let m = model(stem);
+                let interp = Interpreted::new(&m).unwrap();
+                (m, interp)
+            })
+            .collect()
+    })
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 2000, ..ProptestConfig::default() })]
     #[test]
@@ -320,8 +337,8 @@ proptest! {
         which in 0usize..7,
     ) {
         let (stem, make) = specs()[which];
-        let m = model(stem);
-        let mut interp = Interpreted::new(&m).unwrap();
+        let (m, prototype) = &checked_and_lowered()[which];
+        let mut interp = prototype.clone();
         let mut gen = make();
         let x = State::from_array(xs[..12].try_into().unwrap(), xs[12], xs[13], xs[14]);
         let r = Reference {
@@ -335,7 +352,7 @@ proptest! {
             let a = interp.step(&x, &r, dt);
             let b = gen.step(&x, &r, dt);
             prop_assert_eq!(bits(&a), bits(&b));
-            prop_assert!(within(&a, &m), "{}: {:?}", stem, a);
+            prop_assert!(within(&a, m), "{}: {:?}", stem, a);
         }
     }
 }

@@ -1,9 +1,10 @@
 //! generated/<stem>.rs must be exactly what fsmc generates today from
 //! specs/<stem>.fsmc. Refresh all of them with
-//! `UPDATE_GENERATED=1 cargo test -p fsmc-tests --test codegen_fresh`.
+//! `UPDATE_GENERATED=1 cargo test -p fsmc-tests --test integration codegen_fresh`.
 use fsmc_tests::{controller_specs, repo_root};
 
-const REFRESH: &str = "UPDATE_GENERATED=1 cargo test -p fsmc-tests --test codegen_fresh";
+const REFRESH: &str =
+    "UPDATE_GENERATED=1 cargo test -p fsmc-tests --test integration codegen_fresh";
 
 #[test]
 fn generated_files_are_fresh() {

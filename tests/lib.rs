@@ -1,5 +1,5 @@
-//! Shared helpers for the workspace integration tests (the `[[test]]` targets
-//! listed in this crate's `Cargo.toml`).
+//! Shared helpers for the workspace integration tests (the modules of
+//! `main.rs`, and `outside_crate.rs`).
 use std::path::PathBuf;
 
 /// The repository root (parent of this crate's folder).

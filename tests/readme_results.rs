@@ -1,8 +1,5 @@
 //! The README's results block is the main command's output, number for number.
-use fsmc::{
-    report,
-    sim::{fly_spec, FlightOptions},
-};
+use fsmc::{report, sim::FlightOptions};
 use fsmc_tests::repo_root;
 
 /// The specs of the README's main command, in its order.
@@ -42,9 +39,9 @@ fn readme_main_command_and_its_output_match() {
     // Run from the repository root so the labels are the command's.
     let runs: Vec<_> = MAIN_COMMAND_SPECS
         .iter()
-        .map(|s| match fly_spec(&root.join(s), &options) {
-            Ok(run) => run,
-            Err(_) => panic!("{s} could not be flown"),
+        .map(|s| match crate::flights::flown(&root.join(s), &options) {
+            Some(run) => run,
+            None => panic!("{s} could not be flown"),
         })
         .collect();
     let table = report::table(&runs);

@@ -155,10 +155,12 @@ fn num(v: f64, digits: usize) -> String {
     }
 }
 
-/// The side-by-side table (thesis §5.4–5.6), one column per run.
-pub fn table(runs: &[Run]) -> String {
+/// The side-by-side table (thesis §5.4–5.6), one column per run (owned or
+/// borrowed runs alike).
+pub fn table<R: std::borrow::Borrow<Run>>(runs: &[R]) -> String {
+    let runs: Vec<&Run> = runs.iter().map(|r| r.borrow()).collect();
     let mut out = String::new();
-    let Some(first) = runs.first() else {
+    let Some(&first) = runs.first() else {
         return out;
     };
     let f = &first.flight;
@@ -189,7 +191,7 @@ pub fn table(runs: &[Run]) -> String {
         }
         out.push('\n');
     };
-    let each = |g: &dyn Fn(&Run) -> String| runs.iter().map(g).collect::<Vec<_>>();
+    let each = |g: &dyn Fn(&Run) -> String| runs.iter().copied().map(g).collect::<Vec<_>>();
     row("", each(&|r| r.label()));
     row("status", each(&|r| status(r).into()));
     row("flown [s]", each(&|r| num(r.metrics.flown, 2)));

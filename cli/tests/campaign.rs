@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use fsmc::campaign::{merge_paths, run_campaign, RunArgs};
 
-mod common;
+use crate::common;
 use common::{fsmc, root};
 
 fn tmp(name: &str) -> PathBuf {

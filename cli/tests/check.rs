@@ -1,7 +1,7 @@
 //! `fsmc check` / `fsmc fmt` exit codes and output: 0 valid, 1 invalid spec,
 //! 2 usage or I/O error.
 
-mod common;
+use crate::common;
 use common::{fsmc, root};
 
 fn text(b: &[u8]) -> String {

@@ -3,7 +3,7 @@
 //! `compare --out` folders and overlays, `gen --out`, `plant trim` warnings.
 use std::path::PathBuf;
 
-mod common;
+use crate::common;
 use common::fsmc;
 
 fn stderr(out: &std::process::Output) -> String {

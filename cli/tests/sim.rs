@@ -2,7 +2,7 @@
 //! trajectories and bad input.
 use std::process::Output;
 
-mod common;
+use crate::common;
 use common::fsmc;
 
 fn json(out: &Output) -> serde_json::Value {

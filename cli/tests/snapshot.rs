@@ -1,7 +1,7 @@
 //! `fsmc snapshot SPEC [--code|--behaviour]`: what it prints and its exit
 //! codes (0 success, 1 invalid spec, 2 usage or I/O error).
 
-mod common;
+use crate::common;
 use common::fsmc;
 
 fn text(b: &[u8]) -> String {

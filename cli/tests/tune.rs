@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Output;
 
-mod common;
+use crate::common;
 use common::{fsmc, root};
 
 /// A copy of the perfect-world FSMC spec (cli/tests/data) with position gains a tenth of the

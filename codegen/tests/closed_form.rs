@@ -5,7 +5,7 @@
 //! weighted mean of such values, and the sweep itself rounds at that scale) —
 //! or the sweep's own resolution where a random input edge is so narrow that
 //! the sweep is coarser than that (`reference_resolution`).
-mod common;
+use crate::common;
 
 use fsmc_codegen::closed_form::{build, output_scale, reference, reference_resolution, Defuzz};
 use fsmc_runtime::fuzzy::{closed_form, CLOSED_FORM_HEADER};

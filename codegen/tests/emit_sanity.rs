@@ -1,7 +1,7 @@
 //! The emitted file is valid Rust with the parts a reviewer expects: the
 //! `@generated` header with the options, one controller struct with `new`,
 //! `reset` and `step`, the `Controller` impl, and no leftover comment markers.
-mod common;
+use crate::common;
 
 use fsmc_codegen::{emit, lower};
 

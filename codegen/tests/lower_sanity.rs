@@ -1,4 +1,4 @@
-mod common;
+use crate::common;
 
 use fsmc_codegen::Interpreted;
 use fsmc_runtime::{Controller, Reference, State};

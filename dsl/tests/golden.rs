@@ -1,6 +1,6 @@
 //! Golden diagnostics: every `tests/golden/<name>.fsmc` is loaded and its
 //! full rendered report (plain text) compared with `<name>.stderr`.
-//! `UPDATE_GOLDEN=1 cargo test -p fsmc-dsl --test golden` rewrites them.
+//! `UPDATE_GOLDEN=1 cargo test -p fsmc-dsl --test integration golden` rewrites them.
 //!
 //! Names say what they test: `E020_…` must report E020, `W002_…` W002,
 //! `ok_…` nothing at all. So removing a check fails its golden twice over.

@@ -10,6 +10,12 @@
 //! harness first copies the specs of tests/ui/ there, and the cases name them
 //! by bare relative file names, which is all the diagnostics show. The I/O
 //! message is the Linux one (`No such file or directory (os error 2)`).
+//!
+//! `#[ignore]`d in the default suite: trybuild compiles the macro's whole
+//! dependency graph (syn, pest, …) once more in its own target directory,
+//! over two minutes on a cold 2-core machine — more than the rest of the
+//! suite's run. `.ci/run` runs it with
+//! `cargo test -p fsmc-macros --test ui -- --ignored`.
 use std::path::{Path, PathBuf};
 
 fn trybuild_project_dir() -> PathBuf {
@@ -20,6 +26,7 @@ fn trybuild_project_dir() -> PathBuf {
 }
 
 #[test]
+#[ignore = "compiles the macro graph again (minutes cold); .ci/run runs it"]
 fn macro_errors() {
     let ui = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/ui");
     let project = trybuild_project_dir();

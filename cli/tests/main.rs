@@ -1,0 +1,9 @@
+//! The integration tests in one binary: each module is what used to be a
+//! test target of its own (one link instead of several in a cold build).
+mod campaign;
+mod check;
+mod common;
+mod newcomer;
+mod sim;
+mod snapshot;
+mod tune;
