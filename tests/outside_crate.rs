@@ -17,6 +17,11 @@
 //! (`tests/outside-crate`), kept between runs, so a warm run takes seconds.
 //! The crates themselves live under the system temp dir (not inside this
 //! workspace, which cargo would otherwise take as their workspace).
+//!
+//! The `controller!` error cases (`macros/tests/ui/*.rs`, each with the
+//! compiler output it must give in a `.stderr` beside it) are built here too,
+//! each as a macro-route crate of its own: the same dependency graph as the
+//! macro route, so they cost seconds once that route is built.
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -194,4 +199,60 @@ fn readme_routes_build_outside_the_workspace() {
         !stderr.contains("rendered:"),
         "not a Debug struct:\n{stderr}"
     );
+}
+
+/// Every `macros/tests/ui/<case>.rs`, built as the `src/lib.rs` of a
+/// macro-route crate (with the `.fsmc` files beside the cases at its root,
+/// where the macro resolves relative spec paths), fails to compile with the
+/// compiler output of `<case>.stderr`, its source path read as `src/lib.rs`.
+#[test]
+#[ignore = "builds crates outside the workspace (minutes cold); .ci/run runs it with --ignored"]
+fn controller_macro_errors_outside_the_workspace() {
+    let files = readme_routes();
+    let ui = repo_root().join("macros/tests/ui");
+    let mut cases: Vec<PathBuf> = std::fs::read_dir(&ui)
+        .unwrap()
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "rs"))
+        .collect();
+    cases.sort();
+    assert!(!cases.is_empty(), "no UI cases in {}", ui.display());
+    for case in &cases {
+        let name = case.file_stem().unwrap().to_string_lossy().into_owned();
+        let dir = crates_dir().join(format!("macro-ui-{name}"));
+        write_crate(&dir, "macro", &files);
+        for e in std::fs::read_dir(&ui).unwrap().flatten() {
+            let p = e.path();
+            if p.extension().is_some_and(|x| x == "fsmc") {
+                let body = std::fs::read_to_string(&p).unwrap();
+                write_if_changed(&dir.join(p.file_name().unwrap()), &body);
+            }
+        }
+        let source = std::fs::read_to_string(case).unwrap();
+        write_if_changed(
+            &dir.join("src/lib.rs"),
+            &format!("#![allow(dead_code)]\n{source}"),
+        );
+        let expected = std::fs::read_to_string(case.with_extension("stderr"))
+            .unwrap()
+            .replace(&format!("tests/ui/{name}.rs:1:"), "src/lib.rs:2:")
+            .replace("\n1 | ", "\n2 | ");
+        let (ok, stderr) = cargo_build(&dir);
+        // Trailing white space of each line aside (rustc pads blank lines).
+        let stderr = trim_lines(&stderr);
+        let expected = trim_lines(&expected);
+        assert!(!ok, "UI case `{name}` must not compile");
+        assert!(
+            stderr.contains(expected.trim_end()),
+            "UI case `{name}`: the compiler output\n{stderr}\ndoes not contain\n{expected}"
+        );
+    }
+}
+
+fn trim_lines(text: &str) -> String {
+    text.lines()
+        .map(str::trim_end)
+        .collect::<Vec<_>>()
+        .join("\n")
 }
