@@ -3,6 +3,13 @@
 //! implication min, aggregation max; the centroid integral by a quadrature
 //! that is exact for this integrand (Simpson on every interval between a
 //! superset of its breakpoints, found independently of the kernel).
+//!
+//! This is the workspace's one independent fuzzy oracle, on purpose not the
+//! kernel's algorithm: membership by the textbook min/max formula, the
+//! centroid by quadrature over every pairwise line crossing rather than the
+//! kernel's envelope sweep. Everything else (the checks through
+//! `fsmc_dsl::fuzzy`, the law reference, generated code, the interpreter)
+//! calls the kernels themselves.
 use fsmc_runtime::fuzzy;
 
 /// The thesis's seven-term rule base (Table 4.1), from the shipped spec.

@@ -11,6 +11,11 @@
 //! for every command field, unit 1 (rad, or the surface's unit) and m g for
 //! thrust, which is a difference of forces of that size (the two sides differ
 //! only by rounding order and by std vs libm maths).
+//!
+//! The fuzzy switching term is the one exception to "by hand": it calls the
+//! runtime's kernels (`fsmc_dsl::fuzzy::eval`), which `codegen_fuzzy.rs`
+//! checks against its own, deliberately different, evaluation of the
+//! definition; a third copy here would only repeat one of the two.
 use std::f64::consts::PI;
 
 use fsmc_codegen::lower::INPUT_BOUNDS;
@@ -60,18 +65,6 @@ fn wrap(x: f64) -> f64 {
     y
 }
 
-fn tri(x: f64, t: &Term) -> f64 {
-    if x == t.b {
-        1.0
-    } else if x > t.a && x < t.b {
-        (x - t.a) / (t.b - t.a)
-    } else if x > t.b && x < t.c {
-        (t.c - x) / (t.c - t.b)
-    } else {
-        0.0
-    }
-}
-
 /// σ(s), docs/model.md §3.1 and §3.7.
 fn sigma(law: &SwitchingLaw, s: f64) -> f64 {
     match law {
@@ -90,35 +83,11 @@ fn sigma(law: &SwitchingLaw, s: f64) -> f64 {
             rule_base: rb,
             scale,
         } => {
-            let x = clamp(s / scale, rb.input.range);
-            match rb.defuzzifier {
-                Defuzzifier::CenterOfAverage => {
-                    let (mut num, mut den) = (0.0, 0.0);
-                    for (t, &o) in rb.input.terms.iter().zip(&rb.rules) {
-                        let mu = tri(x, t);
-                        num += rb.output.terms[o].b * mu;
-                        den += mu;
-                    }
-                    num / den
-                }
-                // The exact centroid is a kernel of its own (tested against
-                // quadrature in codegen_fuzzy); here the rule base goes to it
-                // directly, not through the lowering's tables.
-                Defuzzifier::Centroid => {
-                    let input: Vec<[f64; 3]> =
-                        rb.input.terms.iter().map(|t| [t.a, t.b, t.c]).collect();
-                    let cons: Vec<[f64; 3]> = rb
-                        .rules
-                        .iter()
-                        .map(|&o| {
-                            let t = &rb.output.terms[o];
-                            [t.a, t.b, t.c]
-                        })
-                        .collect();
-                    let r = rb.output.range;
-                    fsmc_runtime::fuzzy::centroid(x, &input, &cons, r.min, r.max)
-                }
-            }
+            // The rule base goes straight to the runtime's kernels (through
+            // the checked model's evaluation), not through the lowering's
+            // tables; the kernels themselves are checked against the
+            // definition by an independent quadrature in codegen_fuzzy.rs.
+            fsmc_dsl::fuzzy::eval(rb, clamp(s / scale, rb.input.range))
         }
     }
 }

@@ -1,23 +1,21 @@
 //! Evaluation of a checked rule base (docs/model.md §3.7), used by the checks
-//! (sector condition, gaps, the `sat` lint). Codegen has its own kernels.
+//! (sector condition, gaps, the `sat` lint). It hands the rule base to the
+//! kernels of [`fsmc_runtime::fuzzy`], the ones generated code and the
+//! interpreter call, so the checks judge the very function that flies: one
+//! membership, one centre of average, one centroid algorithm.
+
+use fsmc_runtime::fuzzy as kernel;
 
 use crate::model::{Defuzzifier, RuleBase, Term};
 
+/// `[a, b, c]` of a term, the kernels' layout.
+fn corners(t: &Term) -> [f64; 3] {
+    [t.a, t.b, t.c]
+}
+
 /// Membership of `x` in `tri(a, b, c)`; a vertical edge (`a == b`) counts as 1.
 pub fn membership(t: &Term, x: f64) -> f64 {
-    if x < t.a || x > t.c {
-        0.0
-    } else if x <= t.b {
-        if t.b == t.a {
-            1.0
-        } else {
-            (x - t.a) / (t.b - t.a)
-        }
-    } else if t.c == t.b {
-        1.0
-    } else {
-        (t.c - x) / (t.c - t.b)
-    }
+    kernel::membership(x, &corners(t))
 }
 
 /// Σ μ_i(x) over the input terms.
@@ -29,156 +27,19 @@ pub fn total_membership(terms: &[Term], x: f64) -> f64 {
 /// Returns 0 when no rule fires (the checks reject such rule bases).
 pub fn eval(rb: &RuleBase, x: f64) -> f64 {
     let x = x.clamp(rb.input.range.min, rb.input.range.max);
-    let w: Vec<f64> = rb.input.terms.iter().map(|t| membership(t, x)).collect();
+    let input: Vec<[f64; 3]> = rb.input.terms.iter().map(corners).collect();
+    // Rule i maps input term i to output term rules[i].
+    let consequent = |&o: &usize| &rb.output.terms[o];
     match rb.defuzzifier {
         Defuzzifier::CenterOfAverage => {
-            let (mut num, mut den) = (0.0, 0.0);
-            for (i, wi) in w.iter().enumerate() {
-                num += rb.output.terms[rb.rules[i]].b * wi;
-                den += wi;
-            }
-            if den > 0.0 {
-                num / den
-            } else {
-                0.0
-            }
+            let peaks: Vec<f64> = rb.rules.iter().map(|o| consequent(o).b).collect();
+            kernel::center_of_average(x, &input, &peaks)
         }
-        Defuzzifier::Centroid => centroid(rb, &w),
-    }
-}
-
-/// Exact centroid over the output universe of `max_i min(w_i, μ_out(i)(y))`.
-/// Each clipped triangle is a trapezoid, i.e. a few linear pieces; their
-/// upper envelope is built by merging one trapezoid at a time, then every
-/// linear piece integrates exactly. Values at single points (vertical edges)
-/// do not matter to the integrals, so pieces are open intervals.
-fn centroid(rb: &RuleBase, w: &[f64]) -> f64 {
-    let (lo, hi) = (rb.output.range.min, rb.output.range.max);
-    // Strength of each output term (aggregation max over its rules).
-    let mut strength = vec![0.0f64; rb.output.terms.len()];
-    for (i, &o) in rb.rules.iter().enumerate() {
-        strength[o] = strength[o].max(w[i]);
-    }
-    let mut envelope = vec![Piece {
-        y0: lo,
-        y1: hi,
-        p: 0.0,
-        q: 0.0,
-    }];
-    for (t, &s) in rb.output.terms.iter().zip(&strength) {
-        if s > 0.0 {
-            envelope = upper_envelope(&envelope, &trapezoid(t, s.min(1.0), lo, hi));
+        Defuzzifier::Centroid => {
+            let cons: Vec<[f64; 3]> = rb.rules.iter().map(|o| corners(consequent(o))).collect();
+            kernel::centroid(x, &input, &cons, rb.output.range.min, rb.output.range.max)
         }
     }
-    let (mut area, mut moment) = (0.0, 0.0);
-    for pc in &envelope {
-        let h = pc.y1 - pc.y0;
-        if h <= 0.0 {
-            continue;
-        }
-        let (f0, f1) = (pc.p * pc.y0 + pc.q, pc.p * pc.y1 + pc.q);
-        area += 0.5 * (f0 + f1) * h;
-        moment += h * (pc.y0 * (2.0 * f0 + f1) + pc.y1 * (f0 + 2.0 * f1)) / 6.0;
-    }
-    if area > 0.0 {
-        moment / area
-    } else {
-        0.0
-    }
-}
-
-/// `p·y + q` on the open interval `(y0, y1)`.
-#[derive(Clone, Copy, Debug)]
-struct Piece {
-    y0: f64,
-    y1: f64,
-    p: f64,
-    q: f64,
-}
-
-impl Piece {
-    fn at(&self, y: f64) -> f64 {
-        self.p * y + self.q
-    }
-}
-
-/// `min(s, tri(a, b, c))` over `[lo, hi]` as contiguous linear pieces.
-fn trapezoid(t: &Term, s: f64, lo: f64, hi: f64) -> Vec<Piece> {
-    let ya = t.a + s * (t.b - t.a);
-    let yc = t.c - s * (t.c - t.b);
-    let rise = if t.b > t.a {
-        (1.0 / (t.b - t.a), -t.a / (t.b - t.a))
-    } else {
-        (0.0, s)
-    };
-    let fall = if t.c > t.b {
-        (-1.0 / (t.c - t.b), t.c / (t.c - t.b))
-    } else {
-        (0.0, s)
-    };
-    let parts = [
-        (f64::NEG_INFINITY, t.a, (0.0, 0.0)),
-        (t.a, ya, rise),
-        (ya, yc, (0.0, s)),
-        (yc, t.c, fall),
-        (t.c, f64::INFINITY, (0.0, 0.0)),
-    ];
-    let mut out = Vec::with_capacity(5);
-    for (y0, y1, (p, q)) in parts {
-        let (y0, y1) = (y0.max(lo), y1.min(hi));
-        if y1 > y0 {
-            out.push(Piece { y0, y1, p, q });
-        }
-    }
-    // Rounding in ya/yc must not leave holes: make the pieces contiguous.
-    for i in 1..out.len() {
-        out[i].y0 = out[i - 1].y1;
-    }
-    if let Some(l) = out.last_mut() {
-        l.y1 = hi;
-    }
-    if let Some(f) = out.first_mut() {
-        f.y0 = lo;
-    }
-    out
-}
-
-/// Pointwise max of two piecewise-linear functions covering the same interval.
-fn upper_envelope(e: &[Piece], t: &[Piece]) -> Vec<Piece> {
-    let mut out = Vec::with_capacity(e.len() + t.len() + 4);
-    let (mut i, mut j) = (0, 0);
-    let mut cur = e.first().map(|p| p.y0).unwrap_or(0.0);
-    while i < e.len() && j < t.len() {
-        let (a, b) = (e[i], t[j]);
-        let end = a.y1.min(b.y1);
-        if end > cur {
-            let (d0, d1) = (a.at(cur) - b.at(cur), a.at(end) - b.at(end));
-            let line = |x: Piece, y0: f64, y1: f64| Piece {
-                y0,
-                y1,
-                p: x.p,
-                q: x.q,
-            };
-            if d0 >= 0.0 && d1 >= 0.0 {
-                out.push(line(a, cur, end));
-            } else if d0 <= 0.0 && d1 <= 0.0 {
-                out.push(line(b, cur, end));
-            } else {
-                let y = (cur + (end - cur) * d0 / (d0 - d1)).clamp(cur, end);
-                let (first, second) = if d0 > 0.0 { (a, b) } else { (b, a) };
-                out.push(line(first, cur, y));
-                out.push(line(second, y, end));
-            }
-            cur = end;
-        }
-        if a.y1 <= end {
-            i += 1;
-        }
-        if b.y1 <= end {
-            j += 1;
-        }
-    }
-    out
 }
 
 /// Points where F and Σμ change shape: every input breakpoint inside the
@@ -257,8 +118,9 @@ mod tests {
         assert!(eval(&rb, 0.0).abs() < 1e-12);
     }
 
-    /// The exact centroid against a fine midpoint-rule integration, on
-    /// pseudo-random explicit triangles and firing strengths.
+    /// F through the runtime's centroid against a fine midpoint-rule
+    /// integration of the definition, on pseudo-random explicit triangles,
+    /// inputs and a reversed rule order (so the rule mapping is exercised).
     #[test]
     fn centroid_matches_numerical_integration() {
         let mut seed = 0x2545_f491_4f6c_dd1du64;
@@ -268,45 +130,56 @@ mod tests {
             seed ^= seed << 17;
             (seed >> 11) as f64 / (1u64 << 53) as f64
         };
+        let mut triangle = |i: usize, spread: f64| {
+            let b = -spread + 2.0 * spread * rnd();
+            let a = b - if rnd() < 0.2 { 0.0 } else { rnd() };
+            let c = b + if rnd() < 0.2 { 0.0 } else { rnd() } + 1e-3;
+            (
+                Term {
+                    name: format!("T{i}"),
+                    a,
+                    b,
+                    c,
+                },
+                -1.0 + 2.0 * rnd(),
+            )
+        };
         for _ in 0..200 {
-            let n = 1 + (rnd() * 6.0) as usize;
+            let n = 1 + (3.0 * (1.0 + triangle(0, 1.0).1)) as usize;
             let mut rb = seven(Defuzzifier::Centroid);
-            rb.output.terms = (0..n)
-                .map(|i| {
-                    let b = -1.5 + 3.0 * rnd();
-                    let a = b - if rnd() < 0.2 { 0.0 } else { rnd() };
-                    let c = b + if rnd() < 0.2 { 0.0 } else { rnd() } + 1e-3;
-                    Term {
-                        name: format!("T{i}"),
-                        a,
-                        b,
-                        c,
-                    }
-                })
-                .collect();
-            let w: Vec<f64> = (0..n)
-                .map(|_| if rnd() < 0.2 { 0.0 } else { rnd() })
-                .collect();
-            rb.rules = (0..n).collect();
-            let got = centroid(&rb, &w);
-            let m = 200_000;
+            rb.output.terms = (0..n).map(|i| triangle(i, 1.5).0).collect();
+            rb.input.terms = (0..n).map(|i| triangle(i, 1.0).0).collect();
+            rb.rules = (0..n).rev().collect();
+            let x = triangle(0, 1.0).1;
+            let w: Vec<f64> = rb.input.terms.iter().map(|t| membership(t, x)).collect();
+            let got = eval(&rb, x);
+            // Midpoint cells between the term corners, so every vertical
+            // edge falls on a cell boundary (only the kinks cost accuracy).
+            let mut corners = vec![-1.0, 1.0];
+            for t in &rb.output.terms {
+                corners.extend([t.a, t.b, t.c].into_iter().filter(|v| v.abs() < 1.0));
+            }
+            corners.sort_by(f64::total_cmp);
             let (mut area, mut moment) = (0.0, 0.0);
-            for k in 0..m {
-                let y = -1.0 + 2.0 * (k as f64 + 0.5) / m as f64;
-                let mu = rb
-                    .output
-                    .terms
-                    .iter()
-                    .zip(&w)
-                    .map(|(t, s)| membership(t, y).min(*s))
-                    .fold(0.0, f64::max);
-                area += mu;
-                moment += mu * y;
+            for span in corners.windows(2) {
+                let m = 2_000;
+                let h = (span[1] - span[0]) / m as f64;
+                for k in 0..m {
+                    let y = span[0] + h * (k as f64 + 0.5);
+                    let mu = rb
+                        .rules
+                        .iter()
+                        .zip(&w)
+                        .map(|(&o, s)| membership(&rb.output.terms[o], y).min(*s))
+                        .fold(0.0, f64::max);
+                    area += mu * h;
+                    moment += mu * y * h;
+                }
             }
             let want = if area > 0.0 { moment / area } else { 0.0 };
             assert!(
-                (got - want).abs() < 1e-4,
-                "got {got}, want {want} for {:?} {w:?}",
+                (got - want).abs() < 1e-6,
+                "got {got}, want {want} at x = {x} for {:?} {w:?}",
                 rb.output.terms
             );
         }
