@@ -24,8 +24,8 @@ use fsmc_sim::{
 };
 
 use crate::{
-    campaign_plot::{self, WorstPath},
     environment::sim_environment,
+    plot::campaign::{self as campaign_plot, WorstPath},
     sim::{aircraft_of, Failure},
 };
 
@@ -108,7 +108,9 @@ pub struct MergeArgs {
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
-    /// Write the merged per-flight CSV, result, report JSON and plots here.
+    /// Write the merged per-flight CSV, result, report JSON and plots here
+    /// (`worst_path`: the worst flight flown again from the spec and
+    /// environment files the shards recorded, if they are still the same).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
 }
@@ -677,18 +679,37 @@ pub fn flights_csv(result: &ShardResult, out: &mut dyn std::io::Write) -> std::i
     Ok(())
 }
 
+/// Writes `path` through a hidden temporary file beside it, renamed into
+/// place once complete: a failed write leaves no partial or empty file.
+fn write_whole(
+    path: &Path,
+    write: impl FnOnce(&mut BufWriter<std::fs::File>) -> std::io::Result<()>,
+) -> Result<(), Failure> {
+    let name = path
+        .file_name()
+        .map_or_else(Default::default, |n| n.to_string_lossy());
+    let partial = path.with_file_name(format!(".{name}.partial"));
+    let written = std::fs::File::create(&partial).and_then(|file| {
+        let mut w = BufWriter::new(file);
+        write(&mut w)?;
+        w.flush()?;
+        std::fs::rename(&partial, path)
+    });
+    written.map_err(|e| {
+        let _ = std::fs::remove_file(&partial);
+        usage(format!("cannot write {}: {e}", path.display()))
+    })
+}
+
 fn write_json<T: serde::Serialize>(path: &Path, value: &T, pretty: bool) -> Result<(), Failure> {
-    let io = |e: &dyn std::fmt::Display| usage(format!("cannot write {}: {e}", path.display()));
-    let file = std::fs::File::create(path).map_err(|e| io(&e))?;
-    let mut w = BufWriter::new(file);
-    if pretty {
-        serde_json::to_writer_pretty(&mut w, value).map_err(|e| io(&e))?;
-    } else {
-        serde_json::to_writer(&mut w, value).map_err(|e| io(&e))?;
-    }
-    w.write_all(b"\n")
-        .and_then(|()| w.flush())
-        .map_err(|e| io(&e))
+    write_whole(path, |w| {
+        if pretty {
+            serde_json::to_writer_pretty(&mut *w, value)?;
+        } else {
+            serde_json::to_writer(&mut *w, value)?;
+        }
+        w.write_all(b"\n")
+    })
 }
 
 /// The worst completed-or-not flight: the highest RMS among feasible
@@ -733,11 +754,7 @@ pub fn write_outputs(
     write_json(&report_path, report, true)?;
     written.push(report_path);
     let csv_path = dir.join(format!("flights{suffix}.csv"));
-    let io = |e: std::io::Error| usage(format!("cannot write {}: {e}", csv_path.display()));
-    let mut w = BufWriter::new(std::fs::File::create(&csv_path).map_err(io)?);
-    flights_csv(result, &mut w)
-        .and_then(|()| w.flush())
-        .map_err(io)?;
+    write_whole(&csv_path, |w| flights_csv(result, w))?;
     written.push(csv_path.clone());
     let plots = campaign_plot::write_all(dir, &suffix, result, worst_path)
         .map_err(|e| usage(format!("cannot write the plots in {}: {e}", dir.display())))?;
@@ -813,6 +830,44 @@ pub fn merge_paths(paths: &[PathBuf]) -> Result<(ShardResult, Report), Failure> 
     Ok((merged, report))
 }
 
+/// The worst flight of merged shards flown again for its `worst_path` plot
+/// (merge flies no other flight), from the spec and environment paths the
+/// shards recorded, relative to where they flew. Refused, with the reason,
+/// when those files no longer make the same campaign (another folder, an
+/// edited spec): the plot would show another flight.
+fn fly_worst_again(merged: &ShardResult) -> Result<Option<(FlightRecord, WorstPath)>, String> {
+    let Some(w) = worst(&merged.records) else {
+        return Ok(None);
+    };
+    let h = &merged.campaign;
+    let specs: Vec<&Path> = merged.spec_paths.iter().map(Path::new).collect();
+    let env = Path::new(&merged.environment_path);
+    let mut args = RunArgs::new(&specs, env, h.flights, &h.scenarios.join(","));
+    args.seed = h.seed;
+    args.duration = h.duration_s;
+    let why = |what: String| {
+        format!(
+            "merge flies the worst flight again from the specs and environment the shards \
+             recorded ({} --env {}), and {what}",
+            merged.spec_paths.join(" "),
+            merged.environment_path
+        )
+    };
+    let prepared =
+        prepare(&args).map_err(|f| why(format!("they do not load: {}", f.message().trim_end())))?;
+    if prepared.header != *h {
+        return Err(why("they are no longer those of this campaign".into()));
+    }
+    let job = Job {
+        spec: w.spec as usize,
+        scenario: w.scenario as usize,
+        draw: w.draw,
+    };
+    let mut path = WorstPath::default();
+    prepared.fly_observed(job, Some(&mut path));
+    Ok(Some((w.clone(), path)))
+}
+
 fn print(report: &Report, json: bool) {
     if json {
         match serde_json::to_string_pretty(report) {
@@ -829,7 +884,12 @@ pub fn run_cli(args: CampaignArgs) -> ExitCode {
         Some(CampaignCommand::Merge(m)) => match merge_paths(&m.dirs) {
             Ok((merged, report)) => {
                 if let Some(dir) = &m.out {
-                    if let Err(f) = write_outputs(dir, &merged, &report, None) {
+                    let worst = fly_worst_again(&merged).unwrap_or_else(|why| {
+                        eprintln!("note: no worst_path plot: {why}");
+                        None
+                    });
+                    let worst = worst.as_ref().map(|(r, p)| (r, p));
+                    if let Err(f) = write_outputs(dir, &merged, &report, worst) {
                         return f.exit();
                     }
                 }

@@ -2,7 +2,6 @@
 //! integration tests (the closed-loop bounds, the README's results table)
 //! exercise exactly what the binary runs.
 pub mod campaign;
-pub mod campaign_plot;
 pub mod check;
 pub mod environment;
 pub mod gen;

@@ -117,13 +117,63 @@ fn shards_merge_into_the_unsharded_report_and_outputs_are_written() {
     );
     assert_eq!(csv.lines().count(), 1 + 20);
 
+    // The binary's merge writes the unsharded run's folder, byte for byte:
+    // it flies the worst flight again (from the recorded spec paths) for
+    // worst_path, and leaves no temporary file.
+    let merged_dir = tmp("merged");
+    let mut merge_args = vec!["campaign", "merge"];
+    merge_args.extend(dirs.iter().map(|d| d.to_str().unwrap()));
+    merge_args.extend(["--out", merged_dir.to_str().unwrap()]);
+    let out = fsmc(&merge_args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let names = |d: &PathBuf| {
+        let mut v: Vec<String> = std::fs::read_dir(d)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    };
+    assert_eq!(names(&merged_dir), names(&whole_dir));
+    for f in names(&whole_dir) {
+        let same = std::fs::read(whole_dir.join(&f)).unwrap()
+            == std::fs::read(merged_dir.join(&f)).unwrap();
+        assert!(same, "merged {f} differs from the unsharded run's");
+    }
+    // Recorded specs gone: merged all the same, without worst_path, and says so.
+    let gone_dir = tmp("gone");
+    std::fs::create_dir_all(&gone_dir).unwrap();
+    let shard = std::fs::read_to_string(whole_dir.join("shard-1-of-1.json")).unwrap();
+    let gone = shard.replace("specs/aerosonde_fsmc.fsmc", "specs/gone.fsmc");
+    assert_ne!(gone, shard);
+    std::fs::write(gone_dir.join("shard-1-of-1.json"), gone).unwrap();
+    let gone_out = gone_dir.join("merged");
+    let out = fsmc(&[
+        "campaign",
+        "merge",
+        gone_dir.to_str().unwrap(),
+        "--out",
+        gone_out.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(
+        err.contains("no worst_path plot") && err.contains("gone.fsmc"),
+        "{err}"
+    );
+    assert!(gone_out.join("report.json").is_file() && !gone_out.join("worst_path.png").exists());
+
     // Merging the whole run with a shard of it: shard counts differ.
     let e = match merge_paths(&[whole_dir.clone(), dirs[0].clone()]) {
         Err(fsmc::sim::Failure::Data(m)) => m,
         _ => panic!("merged a whole run with a shard of it"),
     };
     assert!(e.contains("different shard counts"), "{e}");
-    for d in dirs.iter().chain([&whole_dir]) {
+    for d in dirs.iter().chain([&whole_dir, &merged_dir, &gone_dir]) {
         let _ = std::fs::remove_dir_all(d);
     }
 }
@@ -152,10 +202,22 @@ fn merge_refuses_shards_of_another_campaign() {
         err.contains("different campaigns") && err.contains("seed 5 vs 6"),
         "{err}"
     );
-    // One shard alone: the other is missing.
-    let out = fsmc(&["campaign", "merge", a.to_str().unwrap()]);
+    // One shard alone: the other is missing, and nothing is written.
+    let merged = tmp("merged-incomplete");
+    let out = fsmc(&[
+        "campaign",
+        "merge",
+        a.to_str().unwrap(),
+        "--out",
+        merged.to_str().unwrap(),
+    ]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("missing shard 2 of 2"), "{err}");
+    assert!(
+        !merged.exists(),
+        "a failed merge wrote {}",
+        merged.display()
+    );
     let _ = (std::fs::remove_dir_all(&a), std::fs::remove_dir_all(&b));
 }
 

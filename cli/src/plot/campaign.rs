@@ -1,77 +1,28 @@
 //! Campaign plots (PNG + SVG): the CDF of the RMS tracking error per spec,
 //! chattering box plots, RMS against the draw's trim α and wind speed, and
-//! the worst flight's path. Built on the font and colours of `plot.rs`.
-use std::{
-    error::Error,
-    ops::Range,
-    path::{Path, PathBuf},
-};
+//! the worst flight's path. Drawn with the font, backend, writer and axis
+//! rules of [`super`].
+use std::path::{Path, PathBuf};
 
-use fsmc_campaign::{FlightRecord, ShardResult, Verdict};
+use fsmc_campaign::{FlightRecord, Header, ShardResult, Verdict};
 use fsmc_runtime::Actuator;
 use plotters::{coord::Shift, prelude::*};
 
-use crate::plot::{self, boxed, register_font, COLORS, FAMILY};
+use super::{
+    axis::{log_range, padded_range, short_tick as tick, LOG_FLOOR},
+    boxed, write_png_svg, Draw, Entry, PathFigure, Pen, Result, Track, FAMILY,
+};
 
-type Result<T> = std::result::Result<T, Box<dyn Error>>;
-
-/// Smallest value drawn on a log axis (zero chattering is drawn there).
-const LOG_FLOOR: f64 = 1e-4;
+/// Line colours of the specs, in this order: blue, green, purple, red.
+const SPEC_COLORS: [RGBColor; 4] = [
+    RGBColor(31, 119, 180),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+    RGBColor(214, 39, 40),
+];
 
 fn color(i: usize) -> RGBColor {
-    // COLORS[1] is the reference red of the flight plots; specs take the others first.
-    const ORDER: [usize; 4] = [0, 2, 3, 1];
-    COLORS[ORDER[i % ORDER.len()]]
-}
-
-/// Log range over finite values (floored at [`LOG_FLOOR`]), padded; never empty.
-fn log_range(values: impl Iterator<Item = f64>) -> Range<f64> {
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for v in values.filter(|v| v.is_finite()) {
-        let v = v.max(LOG_FLOOR);
-        lo = lo.min(v);
-        hi = hi.max(v);
-    }
-    if !lo.is_finite() {
-        return 0.01..10.0;
-    }
-    (lo / 1.5)..(hi * 1.5).max(lo * 10.0)
-}
-
-fn lin_range(values: impl Iterator<Item = f64>) -> Range<f64> {
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for v in values.filter(|v| v.is_finite()) {
-        lo = lo.min(v);
-        hi = hi.max(v);
-    }
-    if !lo.is_finite() {
-        return -1.0..1.0;
-    }
-    let pad = ((hi - lo) * 0.05).max(1e-3 * (1.0 + lo.abs().max(hi.abs())));
-    (lo - pad)..(hi + pad)
-}
-
-/// A tick label: at most 3 decimals, no trailing zeros (log axes give
-/// values like 0.30000000000000004).
-fn tick(v: &f64) -> String {
-    let t = format!("{v:.3}");
-    let t = t.trim_end_matches('0').trim_end_matches('.');
-    if t.is_empty() || t == "-" {
-        "0".into()
-    } else {
-        t.to_string()
-    }
-}
-
-/// Draws with `$draw` into `<stem>.png` and `<stem>.svg`; the two paths.
-macro_rules! write_both {
-    ($stem:expr, $size:expr, $draw:ident, $($arg:expr),*) => {{
-        let png = $stem.with_extension("png");
-        let svg = $stem.with_extension("svg");
-        $draw(BitMapBackend::new(&png, $size).into_drawing_area(), $($arg),*)?;
-        $draw(SVGBackend::new(&svg, $size).into_drawing_area(), $($arg),*)?;
-        vec![png, svg]
-    }};
+    SPEC_COLORS[i % SPEC_COLORS.len()]
 }
 
 /// One line or point set per spec.
@@ -86,6 +37,18 @@ struct SpecSeries<T> {
 struct CdfPanel {
     title: String,
     specs: Vec<SpecSeries<(Vec<f64>, usize)>>,
+}
+
+/// One CDF panel per scenario, side by side.
+struct CdfFigure(Vec<CdfPanel>);
+
+impl Draw for CdfFigure {
+    fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<()>
+    where
+        DB::ErrorType: 'static,
+    {
+        draw_cdf(root, &self.0)
+    }
 }
 
 fn draw_cdf<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, panels: &[CdfPanel]) -> Result<()>
@@ -173,6 +136,18 @@ struct BoxPanel {
     boxes: Vec<(String, usize, Vec<f64>)>,
 }
 
+/// One box-plot panel per actuator, 2 × 2.
+struct BoxFigure(Vec<BoxPanel>);
+
+impl Draw for BoxFigure {
+    fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<()>
+    where
+        DB::ErrorType: 'static,
+    {
+        draw_boxes(root, &self.0)
+    }
+}
+
 fn draw_boxes<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, panels: &[BoxPanel]) -> Result<()>
 where
     DB::ErrorType: 'static,
@@ -255,9 +230,27 @@ struct ScatterPanel {
     specs: Vec<SpecSeries<Vec<(f64, f64)>>>,
 }
 
+/// RMS against one property of the draw, one panel per scenario.
+struct ScatterFigure {
+    title: &'static str,
+    x_desc: &'static str,
+    panels: Vec<ScatterPanel>,
+}
+
+impl Draw for ScatterFigure {
+    fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<()>
+    where
+        DB::ErrorType: 'static,
+    {
+        draw_scatter(root, self.title, self.x_desc, &self.panels)
+    }
+}
+
 fn draw_scatter<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
-    (title, x_desc, panels): (&str, &str, &[ScatterPanel]),
+    title: &str,
+    x_desc: &str,
+    panels: &[ScatterPanel],
 ) -> Result<()>
 where
     DB::ErrorType: 'static,
@@ -267,7 +260,7 @@ where
     let areas = root.split_evenly((1, panels.len().max(1)));
     for (area, panel) in areas.iter().zip(panels) {
         let all = || panel.specs.iter().flat_map(|s| s.data.iter());
-        let x = lin_range(all().map(|p| p.0));
+        let x = padded_range(all().map(|p| p.0));
         let y = log_range(all().map(|p| p.1));
         let mut chart = ChartBuilder::on(area)
             .caption(&panel.title, (FAMILY, 15))
@@ -317,25 +310,72 @@ pub struct WorstPath {
 }
 
 /// Writes every campaign plot into `dir` (`<name><suffix>.png/.svg`); the
-/// worst flight's path when it was flown again with its samples.
+/// worst flight's path when it was flown again with its samples. Returns
+/// the files written.
 pub fn write_all(
     dir: &Path,
     suffix: &str,
     result: &ShardResult,
     worst: Option<(&FlightRecord, &WorstPath)>,
 ) -> Result<Vec<PathBuf>> {
-    register_font();
     let h = &result.campaign;
-    let of = |spec: usize, scenario: usize| {
-        result
-            .records
-            .iter()
-            .filter(move |r| r.spec as usize == spec && r.scenario as usize == scenario)
-    };
-    let completed = |r: &&FlightRecord| r.verdict.completed();
+    let stem = |name: &str| dir.join(format!("{name}{suffix}"));
+    // One panel per scenario, 500 px each.
+    let width = 500 * h.scenarios.len().max(1) as u32;
     let mut written = Vec::new();
+    let cdf = CdfFigure(cdf_panels(result));
+    written.extend(write_png_svg(&stem("rms_cdf"), (width, 450), &cdf)?);
+    let boxes = BoxFigure(box_panels(result));
+    let box_width = (260 * h.specs.len().max(1) as u32).max(900);
+    written.extend(write_png_svg(
+        &stem("chattering"),
+        (box_width, 800),
+        &boxes,
+    )?);
+    let alpha = ScatterFigure {
+        title: "RMS e_tr against the flown plant's trim α at 20 m/s (completed flights)",
+        x_desc: "trim α [deg]",
+        panels: scatter_panels(result, &|r| r.draw_info.trim_alpha_rad.map(f64::to_degrees)),
+    };
+    written.extend(write_png_svg(&stem("rms_vs_alpha"), (width, 450), &alpha)?);
+    let wind = ScatterFigure {
+        title: "RMS e_tr against the draw's mean wind speed (completed flights)",
+        x_desc: "mean wind [m/s]",
+        panels: scatter_panels(result, &|r| Some(r.draw_info.wind_speed())),
+    };
+    written.extend(write_png_svg(&stem("rms_vs_wind"), (width, 450), &wind)?);
+    if let Some((record, path)) = worst {
+        let figure = worst_path_figure(h, record, path);
+        written.extend(write_png_svg(
+            &stem("worst_path"),
+            super::PATH_SIZE,
+            &figure,
+        )?);
+    }
+    Ok(written)
+}
 
-    let cdf: Vec<CdfPanel> = (0..h.scenarios.len())
+/// The records of spec `spec` on scenario `scenario`.
+fn of(
+    result: &ShardResult,
+    spec: usize,
+    scenario: usize,
+) -> impl Iterator<Item = &FlightRecord> + '_ {
+    result
+        .records
+        .iter()
+        .filter(move |r| r.spec as usize == spec && r.scenario as usize == scenario)
+}
+
+fn completed(r: &&FlightRecord) -> bool {
+    r.verdict.completed()
+}
+
+/// Per scenario, per spec: the sorted RMS of the completed flights over the
+/// feasible ones.
+fn cdf_panels(result: &ShardResult) -> Vec<CdfPanel> {
+    let h = &result.campaign;
+    (0..h.scenarios.len())
         .map(|j| CdfPanel {
             title: h.scenarios[j].clone(),
             specs: h
@@ -343,10 +383,12 @@ pub fn write_all(
                 .iter()
                 .enumerate()
                 .map(|(i, s)| {
-                    let mut v: Vec<f64> =
-                        of(i, j).filter(completed).filter_map(|r| r.rms_m).collect();
+                    let mut v: Vec<f64> = of(result, i, j)
+                        .filter(completed)
+                        .filter_map(|r| r.rms_m)
+                        .collect();
                     v.sort_by(f64::total_cmp);
-                    let feasible = of(i, j)
+                    let feasible = of(result, i, j)
                         .filter(|r| r.verdict != Verdict::Infeasible)
                         .count();
                     SpecSeries {
@@ -356,12 +398,28 @@ pub fn write_all(
                 })
                 .collect(),
         })
-        .collect();
-    let width = 500 * h.scenarios.len().max(1) as u32;
-    let stem = dir.join(format!("rms_cdf{suffix}"));
-    written.extend(write_both!(stem, (width, 450), draw_cdf, &cdf));
+        .collect()
+}
 
-    let boxes: Vec<BoxPanel> = (0..4)
+/// Per actuator, per spec: the chattering of commands and of positions over
+/// every feasible flight (all scenarios).
+fn box_panels(result: &ShardResult) -> Vec<BoxPanel> {
+    let h = &result.campaign;
+    let values = |spec: usize, a: usize, position: bool| {
+        result
+            .records
+            .iter()
+            .filter(|r| r.spec as usize == spec && r.verdict != Verdict::Infeasible)
+            .map(|r| {
+                if position {
+                    r.chattering_position[a]
+                } else {
+                    r.chattering_command[a]
+                }
+            })
+            .collect::<Vec<f64>>()
+    };
+    (0..4)
         .map(|a| BoxPanel {
             title: Actuator::ALL[a].name().into(),
             boxes: h
@@ -369,116 +427,75 @@ pub fn write_all(
                 .iter()
                 .enumerate()
                 .flat_map(|(i, s)| {
-                    let values = |pos: bool| {
-                        result
-                            .records
-                            .iter()
-                            .filter(|r| r.spec as usize == i && r.verdict != Verdict::Infeasible)
-                            .map(|r| {
-                                if pos {
-                                    r.chattering_position[a]
-                                } else {
-                                    r.chattering_command[a]
-                                }
-                            })
-                            .collect::<Vec<f64>>()
-                    };
                     [
-                        (format!("{} cmd", s.label), i, values(false)),
-                        (format!("{} pos", s.label), i, values(true)),
+                        (format!("{} cmd", s.label), i, values(i, a, false)),
+                        (format!("{} pos", s.label), i, values(i, a, true)),
                     ]
                 })
                 .collect(),
         })
-        .collect();
-    let stem = dir.join(format!("chattering{suffix}"));
-    let w = (260 * h.specs.len().max(1) as u32).max(900);
-    written.extend(write_both!(stem, (w, 800), draw_boxes, &boxes));
+        .collect()
+}
 
-    let scatter = |x: &dyn Fn(&FlightRecord) -> Option<f64>| -> Vec<ScatterPanel> {
-        (0..h.scenarios.len())
-            .map(|j| ScatterPanel {
-                title: h.scenarios[j].clone(),
-                specs: h
-                    .specs
-                    .iter()
-                    .enumerate()
-                    .map(|(i, s)| SpecSeries {
-                        label: s.label.clone(),
-                        data: of(i, j)
-                            .filter(completed)
-                            .filter_map(|r| Some((x(r)?, r.rms_m?)))
-                            .collect(),
-                    })
-                    .collect(),
-            })
-            .collect()
-    };
-    let alpha = scatter(&|r| r.draw_info.trim_alpha_rad.map(f64::to_degrees));
-    let stem = dir.join(format!("rms_vs_alpha{suffix}"));
-    written.extend(write_both!(
-        stem,
-        (width, 450),
-        draw_scatter,
-        (
-            "RMS e_tr against the flown plant's trim α at 20 m/s (completed flights)",
-            "trim α [deg]",
-            &alpha
-        )
-    ));
-    let wind = scatter(&|r| Some(r.draw_info.wind_speed()));
-    let stem = dir.join(format!("rms_vs_wind{suffix}"));
-    written.extend(write_both!(
-        stem,
-        (width, 450),
-        draw_scatter,
-        (
-            "RMS e_tr against the draw's mean wind speed (completed flights)",
-            "mean wind [m/s]",
-            &wind
-        )
-    ));
+/// Per scenario, per spec: (x, RMS) of the completed flights.
+fn scatter_panels(
+    result: &ShardResult,
+    x: &dyn Fn(&FlightRecord) -> Option<f64>,
+) -> Vec<ScatterPanel> {
+    let h = &result.campaign;
+    (0..h.scenarios.len())
+        .map(|j| ScatterPanel {
+            title: h.scenarios[j].clone(),
+            specs: h
+                .specs
+                .iter()
+                .enumerate()
+                .map(|(i, s)| SpecSeries {
+                    label: s.label.clone(),
+                    data: of(result, i, j)
+                        .filter(completed)
+                        .filter_map(|r| Some((x(r)?, r.rms_m?)))
+                        .collect(),
+                })
+                .collect(),
+        })
+        .collect()
+}
 
-    if let Some((record, path)) = worst {
-        let figure = plot::PathFigure {
-            title: format!(
-                "worst flight: {} on {}, draw {} — {}{}",
-                h.specs[record.spec as usize].label,
-                h.scenarios[record.scenario as usize],
-                record.draw,
-                record.verdict.name(),
-                record
-                    .rms_m
-                    .map_or(String::new(), |r| format!(", RMS {r:.2} m"))
-            ),
-            subtitle: "top view and altitude profile of the flight with the largest RMS e_tr"
-                .into(),
-            legend: vec![
-                plot::Entry {
-                    label: "flown".into(),
-                    pen: plot::Pen::flown(0),
-                },
-                plot::Entry {
-                    label: "reference".into(),
-                    pen: plot::Pen::reference(),
-                },
-            ],
-            // The reference first, so the flown path lies on top.
-            tracks: vec![
-                plot::Track {
-                    points: path.reference.clone(),
-                    pen: plot::Pen::reference(),
-                },
-                plot::Track {
-                    points: path.flown.clone(),
-                    pen: plot::Pen::flown(0),
-                },
-            ],
-        };
-        let stem = dir.join(format!("worst_path{suffix}"));
-        plot::write_path(&stem, &figure)?;
-        written.push(stem.with_extension("png"));
-        written.push(stem.with_extension("svg"));
+/// The worst flight's path and its reference, titled with its verdict.
+fn worst_path_figure(h: &Header, record: &FlightRecord, path: &WorstPath) -> PathFigure {
+    PathFigure {
+        title: format!(
+            "worst flight: {} on {}, draw {} — {}{}",
+            h.specs[record.spec as usize].label,
+            h.scenarios[record.scenario as usize],
+            record.draw,
+            record.verdict.name(),
+            record
+                .rms_m
+                .map_or(String::new(), |r| format!(", RMS {r:.2} m"))
+        ),
+        subtitle: "top view and altitude profile of the flight with the largest RMS e_tr".into(),
+        legend: vec![
+            Entry {
+                label: "flown".into(),
+                pen: Pen::flown(0),
+            },
+            Entry {
+                label: "reference".into(),
+                pen: Pen::reference(),
+            },
+        ],
+        // The reference first, so the flown path lies on top.
+        tracks: vec![
+            Track {
+                points: path.reference.clone(),
+                pen: Pen::reference(),
+            },
+            Track {
+                points: path.flown.clone(),
+                pen: Pen::flown(0),
+            },
+        ],
     }
-    Ok(written)
 }
