@@ -1,5 +1,8 @@
 # Merges the 100 shard folders written by campaign-job.yaml (same image and
-# volume) into /out/merged: report.json, flights.csv, shard-1-of-1.json, plots.
+# volume) into /out/merged: report.json, flights.csv, shard-1-of-1.json, plots
+# (worst_path: the worst flight flown again from the specs the shards
+# recorded, relative to workingDir /fsmc). A missing shard (a failed index)
+# fails the merge with its name, and nothing is written.
 apiVersion: batch/v1
 kind: Job
 metadata:
