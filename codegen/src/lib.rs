@@ -1,19 +1,21 @@
-//! `fsmc-codegen`: lowering, control-law IR, interpreter, Rust emitter, build-script `Builder`.
+//! `fsmc-codegen`: lowering, control-law IR and its plain evaluator,
+//! interpreter, source backends, build-script `Builder`.
 //!
 //! ```text
-//! Model ──lower──▶ Program ──┬── Interpreted (fsmc_runtime::Controller)
-//!                            └── emit ──▶ Rust tokens / formatted file
+//! Model ──lower──▶ Program ──┬── ir::eval (the plain meaning, the oracle)
+//!                            ├── Interpreted (fsmc_runtime::Controller)
+//!                            └── back::plan ──▶ back::rust ──▶ Rust tokens / file
 //! ```
-//! The control law (`docs/model.md` §3) lives in [`lower`] only; both backends
-//! execute its [`Program`] operation for operation, so generated code and the
-//! interpreter agree bit for bit. [`snapshot`] pins a controller's code and
+//! The control law (`docs/model.md` §3) lives in [`lower`] only; every
+//! backend executes its [`Program`] operation for operation, so generated
+//! code, the interpreter and [`ir::eval`] agree bit for bit. [`snapshot`] pins a controller's code and
 //! behaviour for snapshot tests of users' own specs.
 use std::fmt;
 use std::path::{Path, PathBuf};
 
+pub mod back;
 pub mod builder;
 pub mod closed_form;
-pub mod emit;
 #[cfg(test)]
 mod fixture;
 pub mod interp;
@@ -21,6 +23,8 @@ pub mod ir;
 pub mod lower;
 pub mod snapshot;
 
+/// The Rust backend under its historical name (`fsmc_codegen::emit::file`).
+pub use back::rust as emit;
 pub use builder::Builder;
 pub use interp::Interpreted;
 pub use ir::Program;

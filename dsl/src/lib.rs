@@ -11,6 +11,7 @@
 pub mod ast;
 pub mod check;
 pub mod derived;
+pub mod describe;
 pub mod diagnostics;
 pub mod environment;
 pub mod format;

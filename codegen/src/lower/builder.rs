@@ -33,6 +33,8 @@ pub(super) struct Lw<'m> {
     pub prog: Program,
     names: HashSet<String>,
     pending_comment: Option<String>,
+    /// The block new instructions join ([`Lw::block`]).
+    block: u32,
     /// Declared memory, in declaration order (index = `SlotId`).
     pub cells: Vec<Cell>,
     /// The first internal inconsistency found (e.g. one constant name
@@ -44,24 +46,22 @@ pub(super) struct Lw<'m> {
 
 impl<'m> Lw<'m> {
     pub fn new(m: &'m Model) -> Self {
-        let names = ["x", "r", "dt", "math", "fuzzy", "self", "ok"]
-            .iter()
-            .map(|s| s.to_string())
-            .collect();
         Lw {
             m,
             prog: Program {
                 name: m.name.clone(),
                 source: m.source.clone(),
-                options: m.options,
+                precision: Precision::F64,
+                options_text: fsmc_dsl::describe::options(&m.options),
                 consts: Vec::new(),
                 tables: Vec::new(),
                 memory: Vec::new(),
                 held: Vec::new(),
                 insts: Vec::new(),
             },
-            names,
+            names: HashSet::new(),
             pending_comment: None,
+            block: 0,
             cells: Vec::new(),
             error: None,
             same_dt: None,
@@ -134,13 +134,17 @@ impl<'m> Lw<'m> {
         TableId(self.prog.tables.len() as u32 - 1)
     }
 
-    /// Declares a memory slot (a field of the generated struct). The stage
-    /// that declares it reads it with [`Lw::prev`] and must give it its next
-    /// value with [`Lw::remember`]; [`super::memory::hold`] stores it.
-    pub fn declare(&mut self, name: &str, ty: Ty, init: f64, doc: &str) -> SlotId {
+    /// Declares a float memory slot (a field of the generated struct). The
+    /// stage that declares it reads it with [`Lw::prev`] and must give it its
+    /// next value with [`Lw::remember`]; [`super::memory::hold`] stores it.
+    pub fn declare(&mut self, name: &str, init: f64, doc: &str) -> SlotId {
+        self.declare_slot(name, Value::Float(init), doc)
+    }
+
+    /// [`Lw::declare`] for a slot of any type, given by its initial value.
+    pub fn declare_slot(&mut self, name: &str, init: Value, doc: &str) -> SlotId {
         self.prog.memory.push(Slot {
             name: name.to_string(),
-            ty,
             init,
             doc: doc.to_string(),
         });
@@ -184,9 +188,11 @@ impl<'m> Lw<'m> {
 
     // ---- instructions -----------------------------------------------------
 
-    /// A block comment for the next instruction pushed.
-    pub fn comment(&mut self, text: &str) {
-        self.pending_comment = Some(text.to_string());
+    /// Starts a new block of the law (the unit the scheduler moves whole,
+    /// [`Inst::block`]) at the next instruction pushed, documented by `doc`.
+    pub fn block(&mut self, doc: &str) {
+        self.block += 1;
+        self.pending_comment = Some(doc.to_string());
     }
 
     pub fn push(&mut self, op: Op, ty: Ty) -> V {
@@ -195,6 +201,7 @@ impl<'m> Lw<'m> {
             op,
             ty,
             name: None,
+            block: self.block,
             comment,
         });
         Operand::Reg(Reg(self.prog.insts.len() as u32 - 1))
@@ -228,7 +235,7 @@ impl<'m> Lw<'m> {
         {
             return Operand::Reg(Reg(pos as u32));
         }
-        self.push(Op::Input(i), Ty::F64)
+        self.push(Op::Input(i), Ty::Float)
     }
     pub fn st(&mut self, f: StateField) -> V {
         self.input(Input::State(f))
@@ -237,7 +244,7 @@ impl<'m> Lw<'m> {
         self.input(Input::Reference(f))
     }
     pub fn load(&mut self, s: SlotId) -> V {
-        let ty = self.prog.memory[s.0 as usize].ty;
+        let ty = self.prog.memory[s.0 as usize].ty();
         let v = self.push(Op::Load(s), ty);
         let n = format!("prev_{}", self.prog.memory[s.0 as usize].name);
         let n = n.replace("prev_prev_", "prev_");
@@ -257,14 +264,14 @@ impl<'m> Lw<'m> {
     pub fn un(&mut self, op: UnOp, a: V) -> V {
         let ty = match op {
             UnOp::IsFinite | UnOp::Not => Ty::Bool,
-            _ => Ty::F64,
+            _ => Ty::Float,
         };
         self.push(Op::Un(op, a), ty)
     }
     pub fn bin(&mut self, op: BinOp, a: V, b: V) -> V {
         let ty = match op {
             BinOp::Lt | BinOp::Le | BinOp::Ge | BinOp::Eq | BinOp::And | BinOp::Or => Ty::Bool,
-            _ => Ty::F64,
+            _ => Ty::Float,
         };
         self.push(Op::Bin(op, a, b), ty)
     }
@@ -305,13 +312,12 @@ impl<'m> Lw<'m> {
         let same_dt = self.same_dt(dt);
         let slot = self.declare(
             reg,
-            Ty::F64,
             1.0,
             "e^(−ω dt) of the last good step's dt (recomputed when dt changes).",
         );
         let prev = self.prev(slot);
         let x = self.mul(k, dt);
-        let e = self.push(Op::CachedExp(same_dt, prev, x), Ty::F64);
+        let e = self.push(Op::CachedExp(same_dt, prev, x), Ty::Float);
         let e = self.name(e, reg);
         self.remember(slot, e);
         e
@@ -325,7 +331,6 @@ impl<'m> Lw<'m> {
         }
         let slot = self.declare(
             "last_dt",
-            Ty::F64,
             0.0,
             "dt of the last good step [s], the one the remembered filter decays belong to.",
         );
@@ -364,12 +369,12 @@ impl<'m> Lw<'m> {
 
     /// (sin a, cos a) through one `sin_cos` call, named `s_<n>` / `c_<n>`.
     pub fn sincos(&mut self, a: V, n: &str) -> (V, V) {
-        let s = self.push(Op::SinCos(a), Ty::F64);
+        let s = self.push(Op::SinCos(a), Ty::Float);
         let s = self.name(s, &format!("s_{n}"));
         let Operand::Reg(r) = s else {
             unreachable!("push returns a register")
         };
-        let c = self.push(Op::CosOf(r), Ty::F64);
+        let c = self.push(Op::CosOf(r), Ty::Float);
         let c = self.name(c, &format!("c_{n}"));
         (s, c)
     }
@@ -377,7 +382,7 @@ impl<'m> Lw<'m> {
         self.bin(BinOp::Atan2, y, x)
     }
     pub fn clamp(&mut self, x: V, lo: V, hi: V) -> V {
-        self.push(Op::Clamp(x, lo, hi), Ty::F64)
+        self.push(Op::Clamp(x, lo, hi), Ty::Float)
     }
     pub fn select(&mut self, c: V, a: V, b: V) -> V {
         let ty = self.ty(a);
@@ -389,7 +394,8 @@ impl<'m> Lw<'m> {
     fn ty(&self, v: V) -> Ty {
         match v {
             Operand::Reg(Reg(i)) => self.prog.insts[i as usize].ty,
-            _ => Ty::F64,
+            Operand::Bool(_) => Ty::Bool,
+            Operand::Const(_) | Operand::Lit(_) => Ty::Float,
         }
     }
 
@@ -509,7 +515,7 @@ mod tests {
     fn a_slot_remembered_twice_is_an_internal_error() {
         let m = crate::fixture::aerosonde_fsmc();
         let mut lw = Lw::new(&m);
-        let s = lw.declare("orphan", Ty::F64, 0.0, "Never remembered.");
+        let s = lw.declare("orphan", 0.0, "Never remembered.");
         assert!(lw.cells[s.0 as usize].next.is_none());
         lw.remember(s, ONE);
         lw.remember(s, ZERO);

@@ -37,7 +37,6 @@ pub fn declare(lw: &mut Lw) -> FilterMemory {
         ReferenceDerivatives::Filter { .. } => Some(ANGLE_NAMES.map(|a| {
             lw.declare(
                 &format!("filter_{a}_rate"),
-                Ty::F64,
                 0.0,
                 "Reference filter state: rate [rad/s] (docs/model.md §3.5); the angle is the attitude reference.",
             )
@@ -65,7 +64,7 @@ pub fn lower(
             }),
         };
     };
-    lw.comment("Critically damped reference filters, exact over dt (docs/model.md §3.5): x1 = u + (e0 + k dt) E, v1 = (v0 − ω k dt) E");
+    lw.block("Critically damped reference filters, exact over dt (docs/model.md §3.5): x1 = u + (e0 + k dt) E, v1 = (v0 − ω k dt) E");
     let dt = kin.dt;
     // Constants and exp(−ω dt) once per distinct ω; an angle whose ω differs
     // from φ's gets its own, suffixed with its name.

@@ -34,7 +34,7 @@ pub struct Kinematics {
 /// Input validation: every state and reference field and dt within
 /// [`INPUT_BOUNDS`], dt > 0. Reads every input, so later reads reuse these.
 pub fn input_ok(lw: &mut Lw) -> V {
-    lw.comment("Input validation: every input finite and not absurd, dt > 0 (else hold the last good command)");
+    lw.block("Input validation: every input finite and not absurd, dt > 0 (else hold the last good command)");
     let b = INPUT_BOUNDS;
     let kb_pos = lw.k(
         "POSITION_BOUND",
@@ -96,7 +96,6 @@ pub fn declare(lw: &mut Lw) -> AirspeedMemory {
     let filtered = lw.m.options.airspeed_filter.map(|_| {
         lw.declare(
             "va_filtered",
-            Ty::F64,
             0.0,
             "Airspeed filter state: the low-passed measured airspeed [m/s] (docs/model.md §3.0).",
         )
@@ -111,9 +110,7 @@ pub fn lower(lw: &mut Lw, input_ok: V, mem: &AirspeedMemory, started: SlotId) ->
     let dt = lw.input(Input::Dt);
     let va_in = match (mem.filtered, lw.m.options.airspeed_filter) {
         (Some(slot), Some(omega)) => {
-            lw.comment(
-                "Airspeed filter: Va_f1 = Va + (Va_f0 − Va) exp(−ω dt) (docs/model.md §3.0)",
-            );
+            lw.block("Airspeed filter: Va_f1 = Va + (Va_f0 − Va) exp(−ω dt) (docs/model.md §3.0)");
             let decay = lw.decay(
                 "NEG_AIRSPEED_FILTER_OMEGA",
                 omega,
@@ -126,7 +123,7 @@ pub fn lower(lw: &mut Lw, input_ok: V, mem: &AirspeedMemory, started: SlotId) ->
         }
         _ => va_in,
     };
-    lw.comment("Airspeed clamped into the envelope before any gain uses it (docs/model.md §3.0)");
+    lw.block("Airspeed clamped into the envelope before any gain uses it (docs/model.md §3.0)");
     let (va_min, va_max) = lw.airspeed_envelope();
     let va = lw.clamp(va_in, va_min, va_max);
     let va = lw.name(va, "va");
@@ -138,7 +135,7 @@ pub fn lower(lw: &mut Lw, input_ok: V, mem: &AirspeedMemory, started: SlotId) ->
     let inv_va2 = lw.mul(inv_va, inv_va);
     let inv_va2 = lw.name(inv_va2, "inv_va2");
 
-    lw.comment("Attitude trigonometry and the body→NED rotation R (docs/model.md §1)");
+    lw.block("Attitude trigonometry and the body→NED rotation R (docs/model.md §1)");
     let angle = [lw.st(S::Phi), lw.st(S::Theta), lw.st(S::Psi)];
     let (sphi, cphi) = lw.sincos(angle[0], "phi");
     let (sth, cth) = lw.sincos(angle[1], "theta");

@@ -6,7 +6,7 @@
 //! command ([`Op::HoldUnless`]) and memory untouched.
 use fsmc_runtime::Channel;
 
-use super::builder::{Lw, ONE, V, ZERO};
+use super::builder::{Lw, V, ZERO};
 use super::filters::AttitudeReference;
 use super::inner::InnerLoop;
 use super::kinematics::Kinematics;
@@ -33,36 +33,27 @@ pub struct CommandMemory {
 pub fn declare(lw: &mut Lw) -> CommandMemory {
     let lim = lw.m.limits;
     let zero_in = |i: fsmc_dsl::model::Interval| fsmc_runtime::math::clamp(0.0, i.min, i.max);
-    let started = lw.declare("started", Ty::Bool, 0.0, "True after the first good step.");
-    let thrust = lw.declare(
-        "thrust",
-        Ty::F64,
-        zero_in(lim.thrust),
-        "Last good thrust U1 [N].",
+    let started = lw.declare_slot(
+        "started",
+        Value::Bool(false),
+        "True after the first good step.",
     );
+    let thrust = lw.declare("thrust", zero_in(lim.thrust), "Last good thrust U1 [N].");
     let da = lw.declare(
         "delta_a",
-        Ty::F64,
         zero_in(lim.aileron),
         "Last good aileron δa [rad].",
     );
     let de = lw.declare(
         "delta_e",
-        Ty::F64,
         zero_in(lim.elevator),
         "Last good elevator δe [rad].",
     );
-    let dr = lw.declare(
-        "delta_r",
-        Ty::F64,
-        zero_in(lim.rudder),
-        "Last good rudder δr [rad].",
-    );
-    let throttle = lw.declare("delta_t", Ty::F64, 0.0, "Last good throttle δt.");
+    let dr = lw.declare("delta_r", zero_in(lim.rudder), "Last good rudder δr [rad].");
+    let throttle = lw.declare("delta_t", 0.0, "Last good throttle δt.");
     let s = Channel::ALL.map(|c| {
         lw.declare(
             &format!("s_{}", c.name()),
-            Ty::F64,
             0.0,
             "Last good sliding-surface value (logging).",
         )
@@ -70,7 +61,6 @@ pub fn declare(lw: &mut Lw) -> CommandMemory {
     let attitude = ["phi_d", "theta_d", "psi_d"].map(|n| {
         lw.declare(
             n,
-            Ty::F64,
             0.0,
             "Last good attitude reference tracked by the inner loop [rad].",
         )
@@ -97,7 +87,7 @@ pub fn hold(
     inner: &InnerLoop,
     sat: &Saturated,
 ) {
-    lw.comment(
+    lw.block(
         "Hold the last good command when the input or any raw result is unusable \
          (x − x is 0 for finite x, NaN for ±∞ and NaN)",
     );
@@ -171,12 +161,12 @@ pub fn hold(
         }
         stores.push((cell.slot, next));
     }
-    stores.push((mem.started, ONE));
-    outputs.push((OutputField::Held, ZERO));
+    stores.push((mem.started, Operand::Bool(true)));
+    outputs.push((OutputField::Held, Operand::Bool(false)));
     lw.prog.held = held;
     lw.hold_unless(ok);
 
-    lw.comment("Remember this step");
+    lw.block("Remember this step");
     for (s, v) in stores {
         lw.store(s, v);
     }

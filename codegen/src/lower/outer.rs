@@ -30,7 +30,7 @@ pub fn lower(
     let mut edot = [ZERO; 3];
     for (i, c) in POSITION_CHANNELS.into_iter().enumerate() {
         let n = c.name();
-        lw.comment(&format!(
+        lw.block(&format!(
             "{} position surface s = ė + c e (NED), docs/model.md §3.1",
             axis_word(c)
         ));
@@ -58,7 +58,7 @@ pub fn lower(
     let mut force = [ZERO; 3];
     for (i, c) in POSITION_CHANNELS.into_iter().enumerate() {
         let n = c.name();
-        lw.comment(&format!(
+        lw.block(&format!(
             "{} force U_{n} = m (a_d − c ė) − d̂ − k σ(s), docs/model.md §3.2 (eqs. 4.31–4.34 corrected)",
             axis_word(c)
         ));
@@ -89,7 +89,7 @@ pub fn lower(
 /// d̂ = R f_aero: the aerodynamic force in NED with the previous surfaces
 /// (docs/model.md §2, eq. 4.14 corrected).
 fn disturbance(lw: &mut Lw, kin: &Kinematics, mem: &CommandMemory) -> Vec3 {
-    lw.comment("Position disturbance estimate d̂: aerodynamic force in NED with the previous surfaces (docs/model.md §2, eq. 4.14 corrected)");
+    lw.block("Position disturbance estimate d̂: aerodynamic force in NED with the previous surfaces (docs/model.md §2, eq. 4.14 corrected)");
     let k = lw.half_rho_s();
     let x = lw.mul(k, kin.va2);
     let qbar_s = lw.name(x, "qbar_s");

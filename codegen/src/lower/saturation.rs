@@ -26,7 +26,7 @@ pub fn lower(
     inner: &InnerLoop,
     mem: &CommandMemory,
 ) -> Saturated {
-    lw.comment("Saturation after the law (docs/model.md §3.6, Table 4.2)");
+    lw.block("Saturation after the law (docs/model.md §3.6, Table 4.2)");
     let thrust = if alloc.saturated {
         alloc.thrust_raw
     } else {
@@ -64,7 +64,7 @@ pub fn lower(
             None => x,
         };
     }
-    lw.comment("Throttle from thrust, inverse propeller law δt = √(2 U1/(ρ S_prop C_prop) + Va²)/k_motor, clamped to [0, 1]");
+    lw.block("Throttle from thrust, inverse propeller law δt = √(2 U1/(ρ S_prop C_prop) + Va²)/k_motor, clamped to [0, 1]");
     let p = &lw.m.plant;
     let (two_over, inv_km) = (2.0 / (p.rho * p.s_prop * p.c_prop), 1.0 / p.k_motor);
     let k = lw.k(
@@ -107,7 +107,7 @@ fn rate_limited(
     name: &str,
     unit: &str,
 ) -> V {
-    lw.comment(&format!(
+    lw.block(&format!(
         "Rate limit: {name} moves at most {rate} {unit} from the last good command (docs/model.md §3.6)"
     ));
     let k = lw.k(

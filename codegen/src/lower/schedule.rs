@@ -9,9 +9,9 @@
 //! only the hold at the end needs the result; the airspeed block runs before
 //! the attitude trigonometry it does not feed.
 //!
-//! The pass works on *blocks*: an instruction with a comment starts one and
-//! it runs to the next commented instruction, so every comment keeps the
-//! code it describes. Then:
+//! The pass works on the law's *blocks* ([`Inst::block`], opened by the
+//! stages with `Lw::block`); comments are only carried along with the code
+//! they describe and never decide the order. Then:
 //! * input reads (`x.phi`, `dt`) are not instructions of any block: each is
 //!   placed right before its first use (generated code reads the field
 //!   there; a comment one of them carried moves to the next instruction);
@@ -36,6 +36,7 @@ pub(super) fn schedule(prog: &mut Program) {
     let mut blocks: Vec<Vec<usize>> = Vec::new();
     let mut carry: Option<String> = None;
     let mut inputs = Vec::new();
+    let mut current: Option<u32> = None;
     for i in 0..n {
         if matches!(prog.insts[i].op, Op::Input(_)) {
             if let Some(c) = prog.insts[i].comment.take() {
@@ -51,7 +52,8 @@ pub(super) fn schedule(prog: &mut Program) {
                 None => c,
             });
         }
-        if prog.insts[i].comment.is_some() || blocks.is_empty() {
+        if current != Some(prog.insts[i].block) {
+            current = Some(prog.insts[i].block);
             blocks.push(Vec::new());
         }
         blocks.last_mut().expect("pushed above").push(i);

@@ -40,7 +40,6 @@ pub fn declare(lw: &mut Lw) -> SurfaceState {
         if surf.integral.is_some() {
             integral[c as usize] = Some(lw.declare(
                 &format!("integral_{n}"),
-                Ty::F64,
                 0.0,
                 &format!("Integral of the {n} error ∫e [{unit}] (docs/model.md §3.1)."),
             ));
@@ -49,7 +48,6 @@ pub fn declare(lw: &mut Lw) -> SurfaceState {
             let du = if c.is_position() { "m/s" } else { "rad/s" };
             let e = lw.declare(
                 &format!("e_{n}_filtered"),
-                Ty::F64,
                 0.0,
                 &format!(
                     "Input filter: the low-passed {n} error [{}] (docs/model.md §3.1).",
@@ -58,7 +56,6 @@ pub fn declare(lw: &mut Lw) -> SurfaceState {
             );
             let ed = lw.declare(
                 &format!("e_{n}_dot_filtered"),
-                Ty::F64,
                 0.0,
                 &format!(
                     "Input filter: the low-passed {n} error rate [{du}] (docs/model.md §3.1)."
@@ -122,7 +119,7 @@ impl SurfaceState {
             return (e, edot);
         };
         let n = c.name();
-        lw.comment(&format!(
+        lw.block(&format!(
             "Input filter of the {n} surface: x_f1 = x + (x_f0 − x) exp(−ω dt) for e and ė, docs/model.md §3.1"
         ));
         let decay = self.decay(lw, c, omega, dt);
@@ -185,7 +182,7 @@ impl SurfaceState {
             };
             let n = c.name();
             let up = n.to_uppercase();
-            lw.comment(&format!(
+            lw.block(&format!(
                 "Integral of the {n} error, bounded, held while σ is outside its boundary layer or the command is clipped the way it pushes (docs/model.md §3.1)"
             ));
             let e = self.error[c as usize];

@@ -64,14 +64,14 @@ impl Lw<'_> {
                 if is_identity(rb) {
                     // F(x) = x exactly on the universe (docs/model.md §3.7; lint W002):
                     // the clamped input is the defuzzified output, no table needed.
-                    self.comment(&format!(
+                    self.block(&format!(
                         "Rule base `{}` is the identity on its universe: σ = F(x) = x",
                         rb.name
                     ));
                     return Ok(self.name(x, &format!("sigma_{n}")));
                 }
                 let call = self.fuzzy_call(rb)?;
-                let f = self.push(Op::Fuzzy(call, x), Ty::F64);
+                let f = self.push(Op::Fuzzy(call, x), Ty::Float);
                 self.name(f, &format!("sigma_{n}"))
             }
         })

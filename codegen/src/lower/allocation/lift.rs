@@ -24,7 +24,6 @@ impl Lift {
         .map(|(n, init)| {
             lw.declare(
                 n,
-                Ty::F64,
                 init,
                 "Last lift direction ŵ, NED (docs/model.md §3.4); starts straight up.",
             )
@@ -49,7 +48,7 @@ impl AllocationLaw for Lift {
     fn lower(&self, lw: &mut Lw, cx: &Context) -> Result<Allocated, LowerError> {
         let split = self.split(lw, cx);
         let (u1, sin_a, cos_a) = thrust_and_alpha(lw, cx, &split)?;
-        lw.comment("Desired body axes x_b = cα v̂ + sα ŵ, z_b = sα v̂ − cα ŵ, y_b = z_b × x_b → θ_d, ψ_d, φ_d");
+        lw.block("Desired body axes x_b = cα v̂ + sα ŵ, z_b = sα v̂ − cα ŵ, y_b = z_b × x_b → θ_d, ψ_d, φ_d");
         let mut xb = [ZERO; 3];
         let mut zb = [ZERO; 3];
         for i in 0..3 {
@@ -96,7 +95,7 @@ impl AllocationLaw for Lift {
 impl Lift {
     /// f = U/m − g_e, v̂, f_t = f·v̂, f_n = f − f_t v̂, ŵ = f_n/|f_n|.
     fn split(&self, lw: &mut Lw, cx: &Context) -> Split {
-        lw.comment("Allocation, lift-based (docs/model.md §3.4): specific force f = U/m − g_e, split along the velocity");
+        lw.block("Allocation, lift-based (docs/model.md §3.4): specific force f = U/m − g_e, split along the velocity");
         let fnames = ["f_n", "f_e", "f_d"];
         let mut f = [ZERO; 3];
         for i in 0..3 {
@@ -140,7 +139,7 @@ impl Lift {
         }
         let fnn = lw.norm3(fnv);
         let fnn = lw.name(fnn, "f_normal");
-        lw.comment("Lift direction ŵ = f_n/|f_n|; the previous one while |f_n| < 0.01 g");
+        lw.block("Lift direction ŵ = f_n/|f_n|; the previous one while |f_n| < 0.01 g");
         let wmin_v = 0.01 * lw.m.plant.gravity;
         let wmin = lw.k(
             "LIFT_DIRECTION_MIN",
@@ -172,7 +171,7 @@ impl Lift {
 /// by construction). In a crosswind the wing's lift and the body then point
 /// with the air, and the aircraft crabs (docs/model.md §3.4).
 fn air_path(lw: &mut Lw, cx: &Context) -> Vec3 {
-    lw.comment("Flight path relative to the air: v̂ = R (cα cβ, sβ, sα cβ) (docs/model.md §3.4)");
+    lw.block("Flight path relative to the air: v̂ = R (cα cβ, sβ, sα cβ) (docs/model.md §3.4)");
     let (sa, ca) = lw.sincos(cx.kin.alpha, "alpha");
     let (sb, cb) = lw.sincos(cx.kin.beta, "beta");
     let u = lw.mul(ca, cb);
@@ -186,7 +185,7 @@ pub const STALL_RULE_TOLERANCE: f64 = 1e-9;
 /// The joint thrust / angle-of-attack solve on the trimmed lift curve: three
 /// fixed-point iterations from U1 = 0. Returns U1 and sin, cos of α_d.
 fn thrust_and_alpha(lw: &mut Lw, cx: &Context, sp: &Split) -> Result<(V, V, V), LowerError> {
-    lw.comment("Joint thrust / angle-of-attack solve on the trimmed lift curve, 3 iterations from U1 = 0 (docs/model.md §3.4)");
+    lw.block("Joint thrust / angle-of-attack solve on the trimmed lift curve, 3 iterations from U1 = 0 (docs/model.md §3.4)");
     let p = &lw.m.plant;
     let aero = p.aero;
     let cm_de = aero.c_m_delta_e;

@@ -49,7 +49,6 @@ pub struct AllocationMemory {
 pub fn declare(lw: &mut Lw) -> AllocationMemory {
     let psi_d_raw = lw.declare(
         "psi_d_raw",
-        Ty::F64,
         0.0,
         "Last unfiltered, unwrapped heading reference ψ_d [rad] (docs/model.md §3.3).",
     );
@@ -61,7 +60,6 @@ pub fn declare(lw: &mut Lw) -> AllocationMemory {
         ["thrust", "phi_d", "theta_d", "psi_d"].map(|n| {
             lw.declare(
                 &format!("allocation_filter_{n}"),
-                Ty::F64,
                 0.0,
                 "Allocation filter state: the low-passed allocation output (docs/model.md §3.5).",
             )
@@ -105,7 +103,7 @@ pub fn lower(
 /// reference filters' acceleration rolled off. A convex combination of values
 /// within the thrust limits stays within them.
 fn smooth(lw: &mut Lw, out: &mut Allocated, slots: [SlotId; 4], omega: f64, dt: V, started: V) {
-    lw.comment("Allocation filter: U1, φ_d, θ_d, ψ_d low-passed, x1 = x + (x0 − x) exp(−ω dt) (docs/model.md §3.5)");
+    lw.block("Allocation filter: U1, φ_d, θ_d, ψ_d low-passed, x1 = x + (x0 − x) exp(−ω dt) (docs/model.md §3.5)");
     let decay = lw.decay(
         "NEG_ALLOCATION_FILTER_OMEGA",
         omega,

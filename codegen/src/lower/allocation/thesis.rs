@@ -11,7 +11,7 @@ pub struct Thesis;
 
 impl AllocationLaw for Thesis {
     fn lower(&self, lw: &mut Lw, cx: &Context) -> Result<Allocated, LowerError> {
-        lw.comment("Allocation, thesis (docs/model.md §3.3, eq. 4.19 corrected): thrust magnitude and attitude references");
+        lw.block("Allocation, thesis (docs/model.md §3.3, eq. 4.19 corrected): thrust magnitude and attitude references");
         let [ux, uy, uz] = cx.outer.force;
         let a = lw.mul(ux, ux);
         let b = lw.mul(uy, uy);
@@ -26,7 +26,7 @@ impl AllocationLaw for Thesis {
         let s = lw.add(h2, vz2);
         let u1 = lw.sqrt(s);
         let u1 = lw.name(u1, "u1");
-        lw.comment("ψ_d = atan2(Uy, Ux), continuous, held while √(Ux² + Uy²) < 0.01 m g");
+        lw.block("ψ_d = atan2(Uy, Ux), continuous, held while √(Ux² + Uy²) < 0.01 m g");
         let raw = lw.atan2(uy, ux);
         let raw = lw.name(raw, "psi_d_atan2");
         let unwrapped = continuous_heading(lw, cx, raw);

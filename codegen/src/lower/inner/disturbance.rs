@@ -52,7 +52,7 @@ pub(super) fn lower(
     gains: &Gains,
     mem: &CommandMemory,
 ) -> Vec3 {
-    lw.comment("Attitude disturbance estimates d̂φ, d̂θ, d̂ψ: eqs. 4.2, 4.3, 4.6 corrected, ḋ terms neglected, previous command");
+    lw.block("Attitude disturbance estimates d̂φ, d̂θ, d̂ψ: eqs. 4.2, 4.3, 4.6 corrected, ḋ terms neglected, previous command");
     let p = &lw.m.plant;
     let g = p.gammas();
     let lat = p.lateral();

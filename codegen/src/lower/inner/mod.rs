@@ -175,7 +175,7 @@ pub fn lower(
 }
 
 fn euler_rates(lw: &mut Lw, kin: &Kinematics) -> EulerRates {
-    lw.comment("Euler rates from the body rates (docs/model.md §1)");
+    lw.block("Euler rates from the body rates (docs/model.md §1)");
     let [pr, qr, rr] = kin.rate;
     let [sphi, sth, _] = kin.sin;
     let [cphi, cth, _] = kin.cos;
@@ -205,7 +205,7 @@ fn euler_rates(lw: &mut Lw, kin: &Kinematics) -> EulerRates {
 
 /// g(Va) from the design-gain coefficients of `fsmc_dsl::derived`.
 fn gains(lw: &mut Lw, kin: &Kinematics) -> Gains {
-    lw.comment(
+    lw.block(
         "Design gains at the clamped airspeed, g(Va) (docs/model.md §2, eqs. 4.1–4.7 corrected)",
     );
     let coef = lw.m.plant.design_gain_coefficients();
@@ -260,7 +260,7 @@ fn law(
     } else {
         ""
     };
-    lw.comment(&format!(
+    lw.block(&format!(
         "{} surface s = ė + c e, docs/model.md §3.5{wrap}",
         ch.title
     ));
@@ -292,7 +292,7 @@ fn law(
     };
     let s = surf.value(lw, c, e, ed);
 
-    lw.comment(ch.law);
+    lw.block(ch.law);
     let slope = lw.slope(c);
     let ced = lw.mul(slope, ed);
     let mut num = if r.accel == ZERO {

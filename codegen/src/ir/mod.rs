@@ -2,12 +2,23 @@
 //! SSA form (instruction `i` defines register `i`), with named constants,
 //! constant tables for the fuzzy kernels, and controller memory slots.
 //!
-//! Both backends (the interpreter and the Rust emitter) execute exactly these
+//! The IR names no target language: its float type is stated per program
+//! ([`Precision`]), booleans are a type of their own ([`Ty::Bool`],
+//! [`Operand::Bool`], [`Value::Bool`]), constants keep their exact values
+//! (rounded once, by [`Precision::round`], when a backend reads them through
+//! [`Program::value`]), and blocks for the scheduler are explicit
+//! ([`Inst::block`]), not inferred from comments. [`eval`] is its plain
+//! meaning; the interpreter and every backend are tested against it.
+//!
+//! The backends (the interpreter and [`crate::back`]) execute exactly these
 //! operations in this order and call the same `fsmc_runtime` kernels, so they
 //! agree bit for bit.
 
-use fsmc_dsl::model::{Options, SourceInfo};
+use fsmc_dsl::model::SourceInfo;
 use fsmc_runtime::Channel;
+
+pub mod eval;
+mod listing;
 
 /// A register: the value defined by instruction `Reg.0`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -22,32 +33,82 @@ pub struct TableId(pub u32);
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct SlotId(pub u32);
 
+/// The float type a program computes in: every [`Ty::Float`] value, constant,
+/// table entry and literal of the program is of this type.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Precision {
+    F32,
+    F64,
+}
+
+impl Precision {
+    /// The type's name (`f32`, `f64`), as listings print it.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Precision::F32 => "f32",
+            Precision::F64 => "f64",
+        }
+    }
+
+    /// The one rounding of an exact value (a constant, a table entry, a
+    /// literal, an initial value) to this precision, to nearest, ties to
+    /// even; the result is returned as the f64 holding it exactly. Every
+    /// backend and evaluator reads numbers of a program through this (via
+    /// [`Program::value`] and [`Program::rounded`]), so each is rounded once.
+    pub fn round(self, exact: f64) -> f64 {
+        match self {
+            Precision::F64 => exact,
+            Precision::F32 => exact as f32 as f64,
+        }
+    }
+}
+
 /// The type of a register or memory slot.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Ty {
-    F64,
+    /// The program's float type ([`Program::precision`]).
+    Float,
     Bool,
     /// Instructions that define nothing (stores, outputs).
     Unit,
 }
 
-/// An operand: a register, a named constant, or a literal (small exact
-/// numbers such as 0, 1, 0.5). A boolean literal is `Lit(0.0)`/`Lit(1.0)`
-/// and appears only as the value of a store into a bool slot or of the
-/// `held` output (the hold's `store started, 1.0` and `output held, 0.0`),
-/// which the emitter writes as `true`/`false`.
+/// An operand: a register, a named constant, a float literal (small exact
+/// numbers such as 0, 1, 0.5) or a boolean literal (the hold's
+/// `store started, true` and `output held, false`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Operand {
     Reg(Reg),
     Const(ConstId),
+    /// A float literal, its exact value (rounded by [`Program::rounded`]).
     Lit(f64),
+    Bool(bool),
 }
 
-/// A folded constant, emitted as `const NAME: f64 = <exact literal>;`.
+/// A value a memory slot starts from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Value {
+    /// A float, its exact value (rounded by [`Program::rounded`]).
+    Float(f64),
+    Bool(bool),
+}
+
+impl Value {
+    pub fn ty(self) -> Ty {
+        match self {
+            Value::Float(_) => Ty::Float,
+            Value::Bool(_) => Ty::Bool,
+        }
+    }
+}
+
+/// A folded constant.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Const {
     /// SCREAMING_SNAKE_CASE name, e.g. `G_PHI2_OVER_VA2`.
     pub name: String,
+    /// The exact value (as the spec's numbers give it, folded in f64);
+    /// backends read it rounded, through [`Program::value`].
     pub value: f64,
     /// What it is and where it comes from (`½ ρ S b C_pδa, docs/model.md §2`).
     pub doc: String,
@@ -61,6 +122,7 @@ pub struct Table {
     pub data: TableData,
 }
 
+/// A table's entries, exact (rounded by [`Program::rounded`] when read).
 #[derive(Clone, Debug, PartialEq)]
 pub enum TableData {
     Numbers(Vec<f64>),
@@ -71,12 +133,17 @@ pub enum TableData {
 /// One memory slot of the controller (a field of the generated struct).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Slot {
-    /// snake_case field name.
+    /// snake_case name.
     pub name: String,
-    pub ty: Ty,
-    /// Value after `new()`/`reset()` (`0.0`/`1.0` for booleans).
-    pub init: f64,
+    /// Value after `new()`/`reset()`; its type is the slot's.
+    pub init: Value,
     pub doc: String,
+}
+
+impl Slot {
+    pub fn ty(&self) -> Ty {
+        self.init.ty()
+    }
 }
 
 /// Fields of [`fsmc_runtime::State`].
@@ -118,7 +185,7 @@ impl StateField {
         StateField::Beta,
     ];
 
-    /// The Rust field name.
+    /// The field's name (in `fsmc_runtime::State` and in the listing).
     pub const fn name(self) -> &'static str {
         match self {
             StateField::Pn => "pn",
@@ -214,7 +281,7 @@ pub enum UnOp {
     Exp,
     Sign,
     WrapPi,
-    /// f64 → bool.
+    /// float → bool.
     IsFinite,
     /// bool → bool.
     Not,
@@ -229,7 +296,7 @@ pub enum BinOp {
     Atan2,
     Min,
     Max,
-    /// Comparisons, f64 × f64 → bool.
+    /// Comparisons, float × float → bool.
     Lt,
     Le,
     Ge,
@@ -277,7 +344,7 @@ pub enum Op {
     Load(SlotId),
     Un(UnOp, Operand),
     Bin(BinOp, Operand, Operand),
-    /// `math::clamp(x, lo, hi)`.
+    /// `clamp(x, lo, hi)` (`fsmc_runtime::math::clamp`).
     Clamp(Operand, Operand, Operand),
     /// `if c { a } else { b }`, c a bool.
     Select(Operand, Operand, Operand),
@@ -286,7 +353,7 @@ pub enum Op {
     /// step while dt is unchanged. Operands `(keep, prev, arg)`.
     CachedExp(Operand, Operand, Operand),
     Fuzzy(Fuzzy, Operand),
-    /// `math::sin_cos(x)`: defines sin(x); its cos is read by [`Op::CosOf`].
+    /// `sin_cos(x)`: defines sin(x); its cos is read by [`Op::CosOf`].
     SinCos(Operand),
     /// The cos half of the [`Op::SinCos`] in the given register.
     CosOf(Reg),
@@ -392,20 +459,28 @@ pub struct Inst {
     pub op: Op,
     pub ty: Ty,
     /// A domain name for the value (`s_roll`, `theta_d`); unnamed values may be
-    /// inlined by the emitter.
+    /// inlined by a backend ([`crate::back::plan`]).
     pub name: Option<String>,
-    /// A block comment shown before this instruction (`Roll surface, eq. 4.38`).
+    /// The block of the law this instruction belongs to: the unit the
+    /// scheduler moves whole. Blocks are numbered in the order lowering
+    /// opened them; comments play no part.
+    pub block: u32,
+    /// Documentation shown before this instruction (`Roll surface, eq.
+    /// 4.38`); text only, never read by a pass.
     pub comment: Option<String>,
 }
 
 /// A lowered controller: the whole control law as straight-line code.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Program {
-    /// Rust type name of the controller.
+    /// The controller's name (a type name, UpperCamelCase).
     pub name: String,
     pub source: SourceInfo,
-    /// The spec's options that shaped the law (named in the file header).
-    pub options: Options,
+    /// The float type the program computes in (only f64 is lowered today).
+    pub precision: Precision,
+    /// The spec's options that shaped the law, in spec syntax
+    /// ([`fsmc_dsl::describe::options`]), named in headers and listings.
+    pub options_text: String,
     pub consts: Vec<Const>,
     pub tables: Vec<Table>,
     pub memory: Vec<Slot>,
@@ -426,209 +501,40 @@ impl Program {
     pub fn slot(&self, id: SlotId) -> &Slot {
         &self.memory[id.0 as usize]
     }
-    /// Looks a constant up by name.
+    /// Looks a constant up by name (its exact value).
     pub fn const_named(&self, name: &str) -> Option<f64> {
         self.consts.iter().find(|c| c.name == name).map(|c| c.value)
     }
-}
-
-/// A readable listing of the program, for review and snapshot tests: the
-/// options, then constants, tables, memory slots and the instructions in
-/// order (`%N` is register N; constants and slots by name; literals and
-/// constant values in Rust's shortest round-trip form, so the listing is
-/// exact). An instruction's name, if any, follows it after `;`.
-impl std::fmt::Display for Program {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        writeln!(f, "program {}", self.name)?;
-        writeln!(
-            f,
-            "options: {}",
-            crate::emit::describe_options(&self.options)
-        )?;
-        writeln!(f, "\nconsts ({}):", self.consts.len())?;
-        for c in &self.consts {
-            writeln!(f, "  {} = {:?}  // {}", c.name, c.value, one_line(&c.doc))?;
-        }
-        writeln!(f, "\ntables ({}):", self.tables.len())?;
-        for t in &self.tables {
-            let data = match &t.data {
-                TableData::Numbers(v) => list(v.iter().map(|x| format!("{x:?}"))),
-                TableData::Triangles(v) => {
-                    list(v.iter().map(|[a, b, c]| format!("({a:?}, {b:?}, {c:?})")))
-                }
-            };
-            writeln!(f, "  {} = {data}  // {}", t.name, one_line(&t.doc))?;
-        }
-        writeln!(f, "\nmemory ({}):", self.memory.len())?;
-        for s in &self.memory {
-            writeln!(
-                f,
-                "  {}: {} = {:?}  // {}",
-                s.name,
-                ty(s.ty),
-                s.init,
-                one_line(&s.doc)
-            )?;
-        }
-        if !self.held.is_empty() {
-            let fields: Vec<String> = self
-                .held
-                .iter()
-                .map(|&(field, s)| format!("{} = {}", output_name(field), self.slot(s).name))
-                .collect();
-            writeln!(f, "\nheld command: {}", fields.join(", "))?;
-        }
-        writeln!(f, "\nstep ({} instructions):", self.insts.len())?;
-        for (i, inst) in self.insts.iter().enumerate() {
-            if let Some(c) = &inst.comment {
-                for line in c.lines() {
-                    writeln!(f, "  // {line}")?;
-                }
-            }
-            let def = match inst.ty {
-                Ty::Unit => String::new(),
-                Ty::F64 => format!("%{i} = "),
-                Ty::Bool => format!("%{i}: bool = "),
-            };
-            let text = format!("{def}{}", self.op_text(&inst.op));
-            match &inst.name {
-                Some(n) => writeln!(f, "  {text:<40} ; {n}")?,
-                None => writeln!(f, "  {text}")?,
-            }
-        }
-        Ok(())
+    /// An exact number of this program (literal, table entry, initial
+    /// value) rounded to its precision: [`Precision::round`].
+    pub fn rounded(&self, exact: f64) -> f64 {
+        self.precision.round(exact)
     }
-}
-
-impl Program {
-    fn operand_text(&self, o: Operand) -> String {
-        match o {
-            Operand::Reg(r) => format!("%{}", r.0),
-            Operand::Const(c) => self.constant(c).name.clone(),
-            Operand::Lit(x) => format!("{x:?}"),
+    /// A constant's value in the program's precision.
+    pub fn value(&self, id: ConstId) -> f64 {
+        self.rounded(self.constant(id).value)
+    }
+    /// A slot's initial value in the program's precision.
+    pub fn init(&self, id: SlotId) -> Value {
+        match self.slot(id).init {
+            Value::Float(x) => Value::Float(self.rounded(x)),
+            b => b,
         }
     }
-
-    fn op_text(&self, op: &Op) -> String {
-        let o = |x: Operand| self.operand_text(x);
-        let t = |id: TableId| self.table(id).name.clone();
-        match *op {
-            Op::Input(Input::State(s)) => format!("state.{}", s.name()),
-            Op::Input(Input::Reference(r)) => match r {
-                RefField::Position(i) => format!("reference.position[{i}]"),
-                RefField::Velocity(i) => format!("reference.velocity[{i}]"),
-                RefField::Acceleration(i) => format!("reference.acceleration[{i}]"),
-                RefField::Roll => "reference.roll".into(),
-            },
-            Op::Input(Input::Dt) => "dt".into(),
-            Op::Load(s) => format!("load {}", self.slot(s).name),
-            Op::Un(u, a) => format!("{} {}", un_name(u), o(a)),
-            Op::Bin(b, x, y) => format!("{} {}, {}", bin_name(b), o(x), o(y)),
-            Op::Clamp(a, lo, hi) => format!("clamp {}, {}, {}", o(a), o(lo), o(hi)),
-            Op::Select(c, a, b) => format!("select {}, {}, {}", o(c), o(a), o(b)),
-            Op::CachedExp(keep, prev, arg) => {
-                format!("cached_exp {}, {}, {}", o(keep), o(prev), o(arg))
-            }
-            Op::Fuzzy(call, a) => match call {
-                Fuzzy::Table {
-                    knots,
-                    values,
-                    slopes,
-                } => format!(
-                    "piecewise_linear {}, {}, {}, {}",
-                    o(a),
-                    t(knots),
-                    t(values),
-                    t(slopes)
-                ),
-                Fuzzy::CenterOfAverage { input, peaks } => {
-                    format!("center_of_average {}, {}, {}", o(a), t(input), t(peaks))
-                }
-                Fuzzy::ClosedForm { table } => format!("closed_form {}, {}", o(a), t(table)),
-                Fuzzy::Centroid {
-                    input,
-                    consequents,
-                    lo,
-                    hi,
-                } => format!(
-                    "centroid {}, {}, {}, {}, {}",
-                    o(a),
-                    t(input),
-                    t(consequents),
-                    self.constant(lo).name,
-                    self.constant(hi).name
-                ),
-            },
-            Op::SinCos(a) => format!("sin_cos {}", o(a)),
-            Op::CosOf(r) => format!("cos_of %{}", r.0),
-            Op::HoldUnless(a) => format!("hold_unless {}", o(a)),
-            Op::Store(s, a) => format!("store {}, {}", self.slot(s).name, o(a)),
-            Op::Output(field, a) => format!("output {}, {}", output_name(field), o(a)),
+    /// A table of numbers in the program's precision (empty for a table of
+    /// triangles).
+    pub fn numbers(&self, id: TableId) -> Vec<f64> {
+        match &self.table(id).data {
+            TableData::Numbers(v) => v.iter().map(|&x| self.rounded(x)).collect(),
+            TableData::Triangles(_) => Vec::new(),
         }
     }
-}
-
-/// A command field as the listing names it.
-fn output_name(field: OutputField) -> String {
-    match field {
-        OutputField::Thrust => "thrust".to_string(),
-        OutputField::DeltaA => "delta_a".into(),
-        OutputField::DeltaE => "delta_e".into(),
-        OutputField::DeltaR => "delta_r".into(),
-        OutputField::DeltaT => "delta_t".into(),
-        OutputField::Surface(c) => format!("surfaces[{}]", c.name()),
-        OutputField::AttitudeReference(i) => format!("attitude_reference[{i}]"),
-        OutputField::Held => "held".into(),
+    /// A table of triangles in the program's precision (empty for a table
+    /// of numbers).
+    pub fn triangles(&self, id: TableId) -> Vec<[f64; 3]> {
+        match &self.table(id).data {
+            TableData::Triangles(v) => v.iter().map(|t| t.map(|x| self.rounded(x))).collect(),
+            TableData::Numbers(_) => Vec::new(),
+        }
     }
-}
-
-fn un_name(u: UnOp) -> &'static str {
-    match u {
-        UnOp::Neg => "neg",
-        UnOp::Abs => "abs",
-        UnOp::Sqrt => "sqrt",
-        UnOp::Sin => "sin",
-        UnOp::Cos => "cos",
-        UnOp::Asin => "asin",
-        UnOp::Tanh => "tanh",
-        UnOp::Exp => "exp",
-        UnOp::Sign => "sign",
-        UnOp::WrapPi => "wrap_pi",
-        UnOp::IsFinite => "is_finite",
-        UnOp::Not => "not",
-    }
-}
-
-fn bin_name(b: BinOp) -> &'static str {
-    match b {
-        BinOp::Add => "add",
-        BinOp::Sub => "sub",
-        BinOp::Mul => "mul",
-        BinOp::Div => "div",
-        BinOp::Atan2 => "atan2",
-        BinOp::Min => "min",
-        BinOp::Max => "max",
-        BinOp::Lt => "lt",
-        BinOp::Le => "le",
-        BinOp::Ge => "ge",
-        BinOp::Eq => "eq",
-        BinOp::And => "and",
-        BinOp::Or => "or",
-    }
-}
-
-fn ty(t: Ty) -> &'static str {
-    match t {
-        Ty::F64 => "f64",
-        Ty::Bool => "bool",
-        Ty::Unit => "()",
-    }
-}
-
-fn one_line(doc: &str) -> String {
-    doc.split_whitespace().collect::<Vec<_>>().join(" ")
-}
-
-fn list(items: impl Iterator<Item = String>) -> String {
-    format!("[{}]", items.collect::<Vec<_>>().join(", "))
 }

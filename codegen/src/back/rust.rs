@@ -1,12 +1,12 @@
-//! Rust emitter: a [`Program`] becomes a `no_std`, allocation-free controller
+//! Rust backend: a [`Program`], laid out by the shared [`Plan`], becomes a `no_std`, allocation-free controller
 //! struct that depends only on `::fsmc_runtime` (or, for the macro route, on
 //! the runtime path the caller passes: [`tokens_with_runtime`]).
 //!
 //! Every instruction becomes the same Rust operation, in the same order, over
 //! the same kernels, so generated code and [`Interpreted`](crate::Interpreted)
 //! agree bit for bit (Rust neither reorders nor fuses float operations).
-//! Unnamed single-use values are inlined into their one use; that changes no
-//! result because every operation is pure.
+//! Unnamed single-use values are inlined into their one use (the plan says
+//! which); that changes no result because every operation is pure.
 //!
 //! Constants are emitted as shortest round-trip decimals (checked to parse
 //! back to the same bits; `f64::from_bits` otherwise). Comments cannot be
@@ -18,7 +18,14 @@ use std::collections::HashMap;
 use proc_macro2::{Span, TokenStream};
 use quote::{format_ident, quote};
 
+use super::plan::{Plan, Statement};
 use crate::ir::*;
+
+pub use fsmc_dsl::describe::options as describe_options;
+
+/// Names the step's Rust code uses itself (parameters, module paths,
+/// `self`): a value of the program named so is renamed by the plan.
+const RESERVED: [&str; 7] = ["x", "r", "dt", "math", "fuzzy", "self", "ok"];
 
 /// The marker macro name that [`file`] rewrites into `//` comments.
 const COMMENT_MARKER: &str = "__fsmc_comment";
@@ -77,60 +84,10 @@ pub fn file(prog: &Program, header: &Header) -> String {
     out.push_str(&format!("// spec: {}\n", header.spec_path));
     out.push_str(&format!("// sha256: {}\n", header.hash));
     out.push_str(&format!("// fsmc: {FSMC_VERSION}\n"));
-    out.push_str(&format!(
-        "// options: {}\n",
-        describe_options(&prog.options)
-    ));
+    out.push_str(&format!("// options: {}\n", prog.options_text));
     out.push_str("// Depends only on fsmc_runtime; no_std, no allocation.\n\n");
     out.push_str(&rewrite_markers(&body));
     out
-}
-
-/// The spec's `options { … }` in spec syntax, one line.
-pub fn describe_options(o: &fsmc_dsl::model::Options) -> String {
-    use fsmc_dsl::model::{Allocation, ReferenceDerivatives, RollReference};
-    let allocation = match o.allocation {
-        Allocation::Thesis => "thesis",
-        Allocation::Lift => "lift",
-    };
-    let compensate = match (o.compensate.position, o.compensate.attitude) {
-        (false, false) => "none",
-        (true, true) => "model",
-        (true, false) => "model(position)",
-        (false, true) => "model(attitude)",
-    };
-    let derivatives = match o.reference_derivatives {
-        ReferenceDerivatives::Zero => "zero".to_string(),
-        ReferenceDerivatives::Filter { omega: [r, p, y] } => {
-            let mut t = format!("filter(omega {r} rad/s");
-            for (name, w) in [("pitch", p), ("yaw", y)] {
-                if w != r {
-                    t.push_str(&format!(", {name} {w} rad/s"));
-                }
-            }
-            t + ")"
-        }
-    };
-    let roll = match o.roll_reference {
-        RollReference::Zero => "zero",
-        RollReference::Trajectory => "trajectory",
-        RollReference::CoordinatedTurn => "coordinated_turn",
-    };
-    let path = match o.flight_path {
-        fsmc_dsl::model::FlightPath::Ground => "",
-        fsmc_dsl::model::FlightPath::Air => ", flight_path air",
-    };
-    let smoothing = match o.allocation_filter {
-        Some(w) => format!(", allocation_filter {w} rad/s"),
-        None => String::new(),
-    };
-    let airspeed = match o.airspeed_filter {
-        Some(w) => format!(", airspeed_filter {w} rad/s"),
-        None => String::new(),
-    };
-    format!(
-        "allocation {allocation}, compensate {compensate}, reference_derivatives {derivatives}, roll_reference {roll}{path}{smoothing}{airspeed}"
-    )
 }
 
 /// Rewrites every (possibly line-wrapped) marker statement into a `//` line.
@@ -247,9 +204,8 @@ enum Prec {
 
 struct Emitter<'p> {
     prog: &'p Program,
+    plan: Plan<'p>,
     comments: bool,
-    inline: Vec<bool>,
-    names: Vec<String>,
     /// Emitted expression of each inlined register.
     exprs: HashMap<u32, (TokenStream, Prec)>,
     /// The path naming the runtime crate (`::fsmc_runtime` by default).
@@ -258,44 +214,17 @@ struct Emitter<'p> {
 
 impl<'p> Emitter<'p> {
     fn new(prog: &'p Program, comments: bool) -> Self {
-        let n = prog.insts.len();
-        let mut uses = vec![0u32; n];
-        for inst in &prog.insts {
-            for o in inst.op.operands() {
-                if let Operand::Reg(Reg(j)) = o {
-                    uses[j as usize] += 1;
-                }
-            }
-        }
-        let inline = prog
-            .insts
-            .iter()
-            .enumerate()
-            .map(|(i, inst)| match inst.op {
-                Op::Input(_) => true,
-                Op::Load(_)
-                | Op::HoldUnless(_)
-                | Op::Store(..)
-                | Op::Output(..)
-                | Op::SinCos(_)
-                | Op::CosOf(_) => false,
-                _ => inst.name.is_none() && uses[i] == 1,
-            })
-            .collect();
-        let names = prog
-            .insts
-            .iter()
-            .enumerate()
-            .map(|(i, inst)| inst.name.clone().unwrap_or_else(|| format!("t{i}")))
-            .collect();
         Emitter {
             prog,
+            plan: Plan::new(prog, &RESERVED),
             comments,
-            inline,
-            names,
             exprs: HashMap::new(),
             runtime: quote!(::fsmc_runtime),
         }
+    }
+
+    fn name(&self, i: usize) -> proc_macro2::Ident {
+        format_ident!("{}", self.plan.names[i])
     }
 
     fn comment(&self, text: &str) -> TokenStream {
@@ -312,7 +241,7 @@ impl<'p> Emitter<'p> {
         let mut out = TokenStream::new();
         for c in &self.prog.consts {
             let n = format_ident!("{}", c.name);
-            let v = f64_literal(c.value);
+            let v = f64_literal(self.prog.rounded(c.value));
             let d = format!(" {}", c.doc);
             out.extend(quote!(#[doc = #d] pub const #n: f64 = #v;));
         }
@@ -322,13 +251,13 @@ impl<'p> Emitter<'p> {
             match &t.data {
                 TableData::Numbers(v) => {
                     let len = proc_macro2::Literal::usize_unsuffixed(v.len());
-                    let items = v.iter().map(|x| f64_literal(*x));
+                    let items = v.iter().map(|x| f64_literal(self.prog.rounded(*x)));
                     out.extend(quote!(#[doc = #d] pub const #n: [f64; #len] = [#(#items),*];));
                 }
                 TableData::Triangles(v) => {
                     let len = proc_macro2::Literal::usize_unsuffixed(v.len());
-                    let items = v.iter().map(|[a, b, c]| {
-                        let (a, b, c) = (f64_literal(*a), f64_literal(*b), f64_literal(*c));
+                    let items = v.iter().map(|t| {
+                        let [a, b, c] = t.map(|x| f64_literal(self.prog.rounded(x)));
                         quote!([#a, #b, #c])
                     });
                     out.extend(quote!(#[doc = #d] pub const #n: [[f64; 3]; #len] = [#(#items),*];));
@@ -347,21 +276,15 @@ impl<'p> Emitter<'p> {
         );
         let fields = self.prog.memory.iter().map(|s| {
             let f = format_ident!("{}", s.name);
-            let ty = ty_tokens(s.ty);
+            let ty = ty_tokens(s.ty());
             let d = format!(" {}", s.doc);
             quote!(#[doc = #d] #f: #ty,)
         });
-        let inits = self.prog.memory.iter().map(|s| {
+        let inits = self.prog.memory.iter().enumerate().map(|(k, s)| {
             let f = format_ident!("{}", s.name);
-            let v = match s.ty {
-                Ty::Bool => {
-                    if s.init != 0.0 {
-                        quote!(true)
-                    } else {
-                        quote!(false)
-                    }
-                }
-                _ => f64_literal(s.init),
+            let v = match self.prog.init(SlotId(k as u32)) {
+                Value::Bool(b) => quote!(#b),
+                Value::Float(x) => f64_literal(x),
             };
             quote!(#f: #v,)
         });
@@ -423,12 +346,7 @@ impl<'p> Emitter<'p> {
         let rt = self.runtime.clone();
         let mut out = TokenStream::new();
         // Import only what the body calls, so generated code has no unused imports.
-        if self
-            .prog
-            .insts
-            .iter()
-            .any(|i| matches!(i.op, Op::Fuzzy(..)))
-        {
+        if self.plan.calls_fuzzy {
             out.extend(quote!(
                 use #rt::{fuzzy, math};
             ));
@@ -437,80 +355,78 @@ impl<'p> Emitter<'p> {
                 use #rt::math;
             ));
         }
-        let mut pending: Option<String> = None;
-        let mut outputs: Vec<(OutputField, TokenStream)> = Vec::new();
+        // Inlined values, in program order (each reads only earlier ones).
         for i in 0..self.prog.insts.len() {
-            let inst = &self.prog.insts[i];
-            if let Some(c) = &inst.comment {
-                pending = Some(c.clone());
-            }
-            if self.inline[i] {
+            if self.plan.inline[i] {
                 let e = self.expr_of(i);
                 self.exprs.insert(i as u32, e);
-                continue;
             }
-            let stmt = match inst.op {
-                Op::CosOf(_) => continue,
-                Op::SinCos(a) => {
-                    let sn = format_ident!("{}", self.names[i]);
-                    let cos = self
-                        .prog
-                        .insts
-                        .iter()
-                        .position(|x| x.op == Op::CosOf(Reg(i as u32)));
-                    let cn = match cos {
-                        Some(j) => {
-                            let n = format_ident!("{}", self.names[j]);
-                            quote!(#n)
-                        }
-                        None => quote!(_),
-                    };
-                    let a = self.arg(a);
-                    quote!(let (#sn, #cn) = math::sin_cos(#a);)
-                }
-                Op::HoldUnless(a) => {
-                    let good = self.sub(a, Prec::Unary);
-                    let held = self.held_command();
-                    quote!(if !#good { return #held; })
-                }
-                Op::Store(SlotId(s), a) => {
-                    let slot = &self.prog.memory[s as usize];
-                    let f = format_ident!("{}", slot.name);
-                    let e = self.typed(a, slot.ty);
-                    quote!(self.#f = #e;)
-                }
-                Op::Output(f, a) => {
-                    let ty = if f == OutputField::Held {
-                        Ty::Bool
-                    } else {
-                        Ty::F64
-                    };
-                    outputs.push((f, self.typed(a, ty)));
-                    continue;
-                }
-                _ => {
-                    let (e, _) = self.expr_of(i);
-                    let n = format_ident!("{}", self.names[i]);
-                    quote!(let #n = #e;)
-                }
-            };
-            if let Some(c) = pending.take() {
-                out.extend(self.comment(&c));
+        }
+        for (comment, statement) in &self.plan.statements {
+            if let Some(c) = comment {
+                out.extend(self.comment(c));
             }
-            out.extend(stmt);
+            out.extend(self.statement(statement));
         }
-        if let Some(c) = pending.take() {
-            out.extend(self.comment(&c));
+        if let Some(c) = &self.plan.trailing_comment {
+            out.extend(self.comment(c));
         }
+        let outputs: Vec<(OutputField, TokenStream)> = self
+            .plan
+            .outputs
+            .iter()
+            .map(|&(f, a)| (f, self.arg(a)))
+            .collect();
         out.extend(self.command(&outputs));
         out
+    }
+
+    fn statement(&self, statement: &Statement) -> TokenStream {
+        match *statement {
+            Statement::SinCos { sin, cos } => {
+                let sn = self.name(sin);
+                let cn = match cos {
+                    Some(j) => {
+                        let n = self.name(j);
+                        quote!(#n)
+                    }
+                    None => quote!(_),
+                };
+                let Op::SinCos(a) = self.prog.insts[sin].op else {
+                    unreachable!("the plan names a sin_cos")
+                };
+                let a = self.arg(a);
+                quote!(let (#sn, #cn) = math::sin_cos(#a);)
+            }
+            Statement::Hold(i) => {
+                let Op::HoldUnless(a) = self.prog.insts[i].op else {
+                    unreachable!("the plan names a hold")
+                };
+                let good = self.sub(a, Prec::Unary);
+                let held = self.held_command();
+                quote!(if !#good { return #held; })
+            }
+            Statement::Store(i) => {
+                let Op::Store(SlotId(s), a) = self.prog.insts[i].op else {
+                    unreachable!("the plan names a store")
+                };
+                let f = format_ident!("{}", self.prog.memory[s as usize].name);
+                let e = self.arg(a);
+                quote!(self.#f = #e;)
+            }
+            Statement::Let(i) => {
+                let (e, _) = self.expr_of(i);
+                let n = self.name(i);
+                quote!(let #n = #e;)
+            }
+        }
     }
 
     /// The command a holding step returns: each field from its slot.
     fn held_command(&self) -> TokenStream {
         let mut fields: Vec<(OutputField, TokenStream)> = self
-            .prog
-            .held
+            .plan
+            .held()
             .iter()
             .map(|&(f, SlotId(s))| {
                 let n = format_ident!("{}", self.prog.memory[s as usize].name);
@@ -571,23 +487,13 @@ impl<'p> Emitter<'p> {
         }
     }
 
-    /// An operand stored into a value of type `ty`: a literal into a bool
-    /// is `true`/`false`.
-    fn typed(&self, o: Operand, ty: Ty) -> TokenStream {
-        match (o, ty) {
-            (Operand::Lit(v), Ty::Bool) if v != 0.0 => quote!(true),
-            (Operand::Lit(_), Ty::Bool) => quote!(false),
-            _ => self.operand(o).0,
-        }
-    }
-
     fn operand(&self, o: Operand) -> (TokenStream, Prec) {
         match o {
             Operand::Reg(Reg(j)) => {
                 if let Some(e) = self.exprs.get(&j) {
                     e.clone()
                 } else {
-                    let n = format_ident!("{}", self.names[j as usize]);
+                    let n = self.name(j as usize);
                     (quote!(#n), Prec::Atom)
                 }
             }
@@ -596,6 +502,7 @@ impl<'p> Emitter<'p> {
                 (quote!(Self::#n), Prec::Atom)
             }
             Operand::Lit(v) => {
+                let v = self.plan.literal(v);
                 let p = if v.is_sign_negative() {
                     Prec::Unary
                 } else {
@@ -603,6 +510,7 @@ impl<'p> Emitter<'p> {
                 };
                 (f64_literal(v), p)
             }
+            Operand::Bool(b) => (quote!(#b), Prec::Atom),
         }
     }
 

@@ -34,8 +34,9 @@
 //! generated code, so the two agree bit for bit. A step allocates nothing.
 
 use fsmc_dsl::model::Model;
-use fsmc_runtime::{fuzzy, math, Command, Controller, Reference, State};
+use fsmc_runtime::{math, Command, Controller, Reference, State};
 
+use crate::ir::eval::Kernel;
 use crate::ir::*;
 use crate::lower::{lower, LowerError};
 
@@ -486,27 +487,6 @@ fn fuse_all(codes: &mut [Option<Code>], uses: &[u32]) {
     }
 }
 
-/// A fuzzy kernel with its tables resolved.
-#[derive(Clone, Debug)]
-enum Kernel {
-    Table {
-        knots: Vec<f64>,
-        values: Vec<f64>,
-        slopes: Vec<f64>,
-    },
-    CenterOfAverage {
-        input: Vec<[f64; 3]>,
-        peaks: Vec<f64>,
-    },
-    ClosedForm(Vec<f64>),
-    Centroid {
-        input: Vec<[f64; 3]>,
-        consequents: Vec<[f64; 3]>,
-        lo: f64,
-        hi: f64,
-    },
-}
-
 /// A controller that runs a [`Program`] directly.
 #[derive(Clone, Debug)]
 pub struct Interpreted {
@@ -528,6 +508,14 @@ pub struct Interpreted {
     outputs: [V; OUTPUTS],
     /// The same for a step that holds: the last good command.
     held: [V; OUTPUTS],
+}
+
+/// A value as the value file holds it (booleans as 0/1).
+fn number(v: Value) -> f64 {
+    match v {
+        Value::Float(x) => x,
+        Value::Bool(b) => f64::from(u8::from(b)),
+    }
 }
 
 fn input_index(i: Input) -> usize {
@@ -562,7 +550,9 @@ impl Interpreted {
 
     /// Prepares the interpreter for an already lowered program.
     pub fn from_program(program: Program) -> Self {
-        let mut vals: Vec<f64> = program.consts.iter().map(|c| c.value).collect();
+        let mut vals: Vec<f64> = (0..program.consts.len())
+            .map(|c| program.value(ConstId(c as u32)))
+            .collect();
         // Literals, one slot per distinct bit pattern; 0 and 1 always (the
         // fields no output sets, `held`).
         let mut lits: Vec<(u64, V)> = Vec::new();
@@ -571,7 +561,7 @@ impl Interpreted {
             .iter()
             .flat_map(|inst| inst.op.operands())
             .filter_map(|o| match o {
-                Operand::Lit(v) => Some(v),
+                Operand::Lit(v) => Some(program.rounded(v)),
                 _ => None,
             });
         for v in [0.0, 1.0].into_iter().chain(literals) {
@@ -590,7 +580,7 @@ impl Interpreted {
         let inputs_at = vals.len();
         vals.extend([0.0; INPUTS]);
         let memory_at = vals.len();
-        vals.extend(program.memory.iter().map(|s| s.init));
+        vals.extend((0..program.memory.len()).map(|s| number(program.init(SlotId(s as u32)))));
         // Register i's value index; a load's is its memory slot, a CosOf's
         // its SinCos's second destination.
         let n = program.insts.len();
@@ -621,7 +611,8 @@ impl Interpreted {
             match o {
                 Operand::Reg(Reg(i)) => reg[i as usize],
                 Operand::Const(ConstId(i)) => i,
-                Operand::Lit(v) => lit(v),
+                Operand::Lit(v) => lit(program.rounded(v)),
+                Operand::Bool(b) => lit(number(Value::Bool(b))),
             }
         };
         // Uses of each value index (stores, outputs and the hold count), to
@@ -632,15 +623,6 @@ impl Interpreted {
                 uses[val(o) as usize] += 1;
             }
         }
-        let tables = &program.tables;
-        let numbers = |t: TableId| match &tables[t.0 as usize].data {
-            TableData::Numbers(v) => v.clone(),
-            TableData::Triangles(_) => Vec::new(),
-        };
-        let triangles = |t: TableId| match &tables[t.0 as usize].data {
-            TableData::Triangles(v) => v.clone(),
-            TableData::Numbers(_) => Vec::new(),
-        };
         let mut code: Vec<Option<Code>> = Vec::with_capacity(n);
         let mut kernels = Vec::new();
         let mut stores = Vec::new();
@@ -703,33 +685,7 @@ impl Interpreted {
                     vec![d, cos_of[i].expect("allocated above"), val(a)],
                 ),
                 Op::Fuzzy(f, a) => {
-                    let k = match f {
-                        Fuzzy::Table {
-                            knots,
-                            values,
-                            slopes,
-                        } => Kernel::Table {
-                            knots: numbers(knots),
-                            values: numbers(values),
-                            slopes: numbers(slopes),
-                        },
-                        Fuzzy::CenterOfAverage { input, peaks } => Kernel::CenterOfAverage {
-                            input: triangles(input),
-                            peaks: numbers(peaks),
-                        },
-                        Fuzzy::ClosedForm { table } => Kernel::ClosedForm(numbers(table)),
-                        Fuzzy::Centroid {
-                            input,
-                            consequents,
-                            lo,
-                            hi,
-                        } => Kernel::Centroid {
-                            input: triangles(input),
-                            consequents: triangles(consequents),
-                            lo: program.consts[lo.0 as usize].value,
-                            hi: program.consts[hi.0 as usize].value,
-                        },
-                    };
+                    let k = Kernel::of(&program, f);
                     kernels.push(k);
                     (Kind::Fuzzy, vec![d, val(a), (kernels.len() - 1) as V])
                 }
@@ -987,23 +943,7 @@ impl Interpreted {
                 Kind::Fuzzy => {
                     let [d, a, k, ..] = c.v;
                     let x = r!(a);
-                    let f = match &self.kernels[k as usize] {
-                        Kernel::Table {
-                            knots,
-                            values,
-                            slopes,
-                        } => fuzzy::piecewise_linear(x, knots, values, slopes),
-                        Kernel::CenterOfAverage { input, peaks } => {
-                            fuzzy::center_of_average(x, input, peaks)
-                        }
-                        Kernel::ClosedForm(table) => fuzzy::closed_form(x, table),
-                        Kernel::Centroid {
-                            input,
-                            consequents,
-                            lo,
-                            hi,
-                        } => fuzzy::centroid(x, input, consequents, *lo, *hi),
-                    };
+                    let f = self.kernels[k as usize].eval_f64(x);
                     w!(d, f);
                 }
                 Kind::All => {
@@ -1050,443 +990,11 @@ impl Controller for Interpreted {
 
     fn reset(&mut self) {
         let at = self.memory_at;
-        for (m, s) in self.vals[at..].iter_mut().zip(&self.program.memory) {
-            *m = s.init;
+        for s in 0..self.program.memory.len() {
+            self.vals[at + s] = number(self.program.init(SlotId(s as u32)));
         }
     }
 }
 
 #[cfg(test)]
-mod tests {
-    //! Random straight-line programs, rich in the shapes the compilation
-    //! fuses (single-use chains, `&&` trees, sums of `x - x`, stores of
-    //! loaded values), against a plain evaluator of the IR.
-    use super::*;
-
-    /// xorshift64*: deterministic, no dependency.
-    struct Rng(u64);
-
-    impl Rng {
-        fn next(&mut self) -> u64 {
-            self.0 ^= self.0 >> 12;
-            self.0 ^= self.0 << 25;
-            self.0 ^= self.0 >> 27;
-            self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
-        }
-        fn below(&mut self, n: usize) -> usize {
-            (self.next() % n as u64) as usize
-        }
-        fn chance(&mut self, percent: u64) -> bool {
-            self.next() % 100 < percent
-        }
-    }
-
-    const SLOTS: u32 = 4;
-
-    /// Appends an instruction; its register.
-    fn push(insts: &mut Vec<Inst>, op: Op, ty: Ty) -> u32 {
-        insts.push(Inst {
-            op,
-            ty,
-            name: None,
-            comment: None,
-        });
-        (insts.len() - 1) as u32
-    }
-
-    /// The shapes each fused kind comes from, in prefix notation: `.` a
-    /// random leaf, `+ - * /` arithmetic, `c(x, hi)` = clamp(x, -1, hi),
-    /// `s(x, y)` = select(a comparison made here, x, y), `S(x, y)` =
-    /// select(an earlier boolean, x, y).
-    const SHAPES: [&str; 16] = [
-        "+(*(.,.),*(.,.))",
-        "-(*(.,.),*(.,.))",
-        "+(+(*(.,.),*(.,.)),*(.,.))",
-        "-(-(.,*(.,.)),*(.,.))",
-        "-(*(.,-(.,.)),*(.,.))",
-        "-(*(.,-(.,*(.,.))),*(.,.))",
-        "-(.,*(.,c(*(.,.),.)))",
-        "+(.,*(.,-(.,.)))",
-        "+(.,*(+(.,.),.))",
-        "*(-(.,*(.,.)),.)",
-        "*(+(.,*(.,.)),.)",
-        "*(-(*(.,.),.),.)",
-        "/(+(.,*(.,.)),.)",
-        "c(-(.,*(.,.)),.)",
-        "-(S(.,.),.)",
-        "s(*(.,.),-(.,.))",
-    ];
-
-    /// The expression `pattern[*at..]` over `leaves`; advances `at`.
-    fn expression(
-        rng: &mut Rng,
-        insts: &mut Vec<Inst>,
-        leaves: &[u32],
-        pattern: &[u8],
-        at: &mut usize,
-    ) -> Operand {
-        let op = pattern[*at];
-        *at += 1;
-        if op == b'.' {
-            return Operand::Reg(Reg(leaves[rng.below(leaves.len())]));
-        }
-        let mut args = Vec::new();
-        while pattern[*at] != b')' {
-            *at += 1; // '(' or ','
-            args.push(expression(rng, insts, leaves, pattern, at));
-        }
-        *at += 1;
-        let op = match op {
-            b'+' => Op::Bin(BinOp::Add, args[0], args[1]),
-            b'-' => Op::Bin(BinOp::Sub, args[0], args[1]),
-            b'*' => Op::Bin(BinOp::Mul, args[0], args[1]),
-            b'/' => Op::Bin(BinOp::Div, args[0], args[1]),
-            b'c' => Op::Clamp(args[0], Operand::Lit(-1.0), args[1]),
-            b's' => {
-                let l = Operand::Reg(Reg(leaves[rng.below(leaves.len())]));
-                let c = push(insts, Op::Bin(BinOp::Ge, l, Operand::Lit(0.5)), Ty::Bool);
-                Op::Select(Operand::Reg(Reg(c)), args[0], args[1])
-            }
-            _ => {
-                let l = Operand::Reg(Reg(leaves[rng.below(leaves.len())]));
-                let c = push(insts, Op::Bin(BinOp::Lt, l, Operand::Lit(0.5)), Ty::Bool);
-                let c = Operand::Reg(Reg(c));
-                let keep = Op::Bin(BinOp::And, c, c);
-                let k = push(insts, keep, Ty::Bool);
-                Op::Select(Operand::Reg(Reg(k)), args[0], args[1])
-            }
-        };
-        Operand::Reg(Reg(push(insts, op, Ty::F64)))
-    }
-
-    /// A random expression tree over `leaves` (each inner node used once,
-    /// by its parent): the shapes the fused kinds come from.
-    fn tree(rng: &mut Rng, insts: &mut Vec<Inst>, leaves: &[u32], depth: u32) -> Operand {
-        if depth == 0 || rng.chance(25) {
-            return match rng.below(6) {
-                0 => Operand::Const(ConstId(rng.below(6) as u32)),
-                _ => Operand::Reg(Reg(leaves[rng.below(leaves.len())])),
-            };
-        }
-        let x = tree(rng, insts, leaves, depth - 1);
-        let y = tree(rng, insts, leaves, depth - 1);
-        let op = match rng.below(10) {
-            0..=2 => Op::Bin(BinOp::Mul, x, y),
-            3 | 4 => Op::Bin(BinOp::Sub, x, y),
-            5 | 6 => Op::Bin(BinOp::Add, x, y),
-            7 => Op::Bin(BinOp::Div, x, y),
-            8 => Op::Clamp(x, Operand::Lit(-1.0), y),
-            _ => {
-                let cmp = [BinOp::Lt, BinOp::Ge][rng.below(2)];
-                let c = push(insts, Op::Bin(cmp, x, Operand::Lit(0.5)), Ty::Bool);
-                let z = tree(rng, insts, leaves, depth - 1);
-                Op::Select(Operand::Reg(Reg(c)), y, z)
-            }
-        };
-        Operand::Reg(Reg(push(insts, op, Ty::F64)))
-    }
-
-    /// A random program: inputs and loads, then arithmetic that mostly
-    /// feeds the latest unused value forward, `&&` chains of bounds tests,
-    /// a finiteness sum, the hold, stores (some of loaded values) and
-    /// outputs.
-    fn random_program(rng: &mut Rng, base: &Program) -> Program {
-        let mut insts: Vec<Inst> = Vec::new();
-        let mut f64s: Vec<u32> = Vec::new();
-        let mut bools: Vec<u32> = Vec::new();
-        for f in StateField::ALL.iter().take(6) {
-            f64s.push(push(&mut insts, Op::Input(Input::State(*f)), Ty::F64));
-        }
-        f64s.push(push(&mut insts, Op::Input(Input::Dt), Ty::F64));
-        let mut loads = Vec::new();
-        for s in 0..SLOTS {
-            let r = push(&mut insts, Op::Load(SlotId(s)), Ty::F64);
-            loads.push(r);
-            f64s.push(r);
-        }
-        let consts: [f64; 6] = [0.0, 1.0, -2.5, 0.5, 3.0, 1e300];
-        // An operand: the latest value (a chain), another value, a
-        // constant or a literal.
-        let pick = |rng: &mut Rng, pool: &[u32]| -> Operand {
-            match rng.below(10) {
-                0..=3 => Operand::Reg(Reg(pool[pool.len() - 1])),
-                4 | 5 => Operand::Reg(Reg(pool[pool.len() - 2])),
-                6 | 7 => Operand::Reg(Reg(pool[rng.below(pool.len())])),
-                8 => Operand::Const(ConstId(rng.below(consts.len()) as u32)),
-                _ => Operand::Lit([0.0, 1.0, -1.0, 0.25][rng.below(4)]),
-            }
-        };
-        for _ in 0..60 {
-            let (a, b, c) = (pick(rng, &f64s), pick(rng, &f64s), pick(rng, &f64s));
-            let op = match rng.below(16) {
-                0..=2 => Op::Bin(BinOp::Mul, a, b),
-                3 if rng.chance(50) => Op::Bin(BinOp::Mul, b, Operand::Const(ConstId(3))),
-                3 | 4 => Op::Bin(BinOp::Add, a, b),
-                5 | 6 => Op::Bin(BinOp::Sub, a, b),
-                7 => Op::Bin(BinOp::Div, a, b),
-                8 => Op::Clamp(a, Operand::Lit(-1.0), Operand::Const(ConstId(4))),
-                9 => Op::Un(UnOp::Neg, a),
-                10 => Op::Bin(BinOp::Max, a, b),
-                11 if !bools.is_empty() => {
-                    let cond = Operand::Reg(Reg(bools[rng.below(bools.len())]));
-                    Op::Select(cond, a, b)
-                }
-                12 => {
-                    let cmp = [BinOp::Lt, BinOp::Le, BinOp::Ge, BinOp::Eq][rng.below(4)];
-                    let r = push(&mut insts, Op::Bin(cmp, a, b), Ty::Bool);
-                    bools.push(r);
-                    Op::Select(Operand::Reg(Reg(r)), b, c)
-                }
-                13 => Op::Un(UnOp::Sqrt, a),
-                _ => Op::Bin(BinOp::Mul, a, Operand::Const(ConstId(2))),
-            };
-            f64s.push(push(&mut insts, op, Ty::F64));
-        }
-        for _ in 0..4 {
-            let pattern = SHAPES[rng.below(SHAPES.len())].as_bytes();
-            let leaves = f64s.clone();
-            if let Operand::Reg(Reg(r)) = expression(rng, &mut insts, &leaves, pattern, &mut 0) {
-                f64s.push(r);
-            }
-        }
-        for _ in 0..12 {
-            let depth = 1 + rng.below(4) as u32;
-            if let Operand::Reg(Reg(r)) = tree(rng, &mut insts, &f64s.clone(), depth) {
-                f64s.push(r);
-            }
-        }
-        // `&&` of bounds tests, finiteness tests and a comparison, in a
-        // random shape.
-        let mut tests: Vec<u32> = Vec::new();
-        for _ in 0..(2 + rng.below(6)) {
-            let x = Operand::Reg(Reg(f64s[rng.below(f64s.len())]));
-            let t = match rng.below(5) {
-                0 => {
-                    let m = push(&mut insts, Op::Un(UnOp::Abs, x), Ty::F64);
-                    let bound = Operand::Const(ConstId([4, 5, 5][rng.below(3)]));
-                    push(
-                        &mut insts,
-                        Op::Bin(BinOp::Le, Operand::Reg(Reg(m)), bound),
-                        Ty::Bool,
-                    )
-                }
-                1 | 2 => push(&mut insts, Op::Un(UnOp::IsFinite, x), Ty::Bool),
-                3 => push(
-                    &mut insts,
-                    Op::Bin(BinOp::Lt, Operand::Lit(-1e300), x),
-                    Ty::Bool,
-                ),
-                _ => push(
-                    &mut insts,
-                    Op::Bin(BinOp::Lt, Operand::Lit(0.0), x),
-                    Ty::Bool,
-                ),
-            };
-            tests.push(t);
-        }
-        // The hold's finiteness sum: Σ (x - x) == 0.
-        let mut terms: Vec<u32> = (0..(1 + rng.below(5)))
-            .map(|_| {
-                let x = Operand::Reg(Reg(f64s[rng.below(f64s.len())]));
-                push(&mut insts, Op::Bin(BinOp::Sub, x, x), Ty::F64)
-            })
-            .collect();
-        while terms.len() > 1 {
-            let (x, y) = (
-                terms.remove(rng.below(terms.len())),
-                terms.pop().expect("two"),
-            );
-            let sum = Op::Bin(BinOp::Add, Operand::Reg(Reg(x)), Operand::Reg(Reg(y)));
-            terms.push(push(&mut insts, sum, Ty::F64));
-        }
-        let finite = Op::Bin(BinOp::Eq, Operand::Reg(Reg(terms[0])), Operand::Lit(0.0));
-        tests.push(push(&mut insts, finite, Ty::Bool));
-        while tests.len() > 1 {
-            let (x, y) = (
-                tests.remove(rng.below(tests.len())),
-                tests.pop().expect("two"),
-            );
-            let and = Op::Bin(BinOp::And, Operand::Reg(Reg(x)), Operand::Reg(Reg(y)));
-            tests.push(push(&mut insts, and, Ty::Bool));
-        }
-        if rng.chance(80) {
-            push(
-                &mut insts,
-                Op::HoldUnless(Operand::Reg(Reg(tests[0]))),
-                Ty::Unit,
-            );
-        }
-        for s in 0..SLOTS {
-            // A loaded value now and then, which a store before may have
-            // overwritten already.
-            let v = if rng.chance(40) {
-                loads[rng.below(loads.len())]
-            } else {
-                f64s[rng.below(f64s.len())]
-            };
-            push(
-                &mut insts,
-                Op::Store(SlotId(s), Operand::Reg(Reg(v))),
-                Ty::Unit,
-            );
-        }
-        let fields = [
-            OutputField::Thrust,
-            OutputField::DeltaA,
-            OutputField::DeltaT,
-            OutputField::AttitudeReference(1),
-        ];
-        for f in fields {
-            let v = f64s[rng.below(f64s.len())];
-            push(&mut insts, Op::Output(f, Operand::Reg(Reg(v))), Ty::Unit);
-        }
-        Program {
-            consts: consts
-                .iter()
-                .map(|&value| Const {
-                    name: format!("C{}", value.to_bits()),
-                    value,
-                    doc: String::new(),
-                })
-                .collect(),
-            tables: Vec::new(),
-            memory: (0..SLOTS)
-                .map(|s| Slot {
-                    name: format!("s{s}"),
-                    ty: Ty::F64,
-                    init: s as f64 - 1.5,
-                    doc: String::new(),
-                })
-                .collect(),
-            held: vec![
-                (OutputField::Thrust, SlotId(0)),
-                (OutputField::DeltaE, SlotId(2)),
-            ],
-            insts,
-            ..base.clone()
-        }
-    }
-
-    /// The plain meaning of the IR subset `random_program` uses: one
-    /// instruction after another, stores in place.
-    fn reference_step(p: &Program, memory: &mut [f64], x: &State, dt: f64) -> [f64; OUTPUTS] {
-        let mut regs = vec![0.0; p.insts.len()];
-        let mut out = [0.0; OUTPUTS];
-        let b = |t: bool| if t { 1.0 } else { 0.0 };
-        for (i, inst) in p.insts.iter().enumerate() {
-            let o = |o: Operand| match o {
-                Operand::Reg(Reg(r)) => regs[r as usize],
-                Operand::Const(ConstId(c)) => p.consts[c as usize].value,
-                Operand::Lit(v) => v,
-            };
-            regs[i] = match inst.op {
-                Op::Input(Input::State(f)) => f.get(x),
-                Op::Input(_) => dt,
-                Op::Load(SlotId(s)) => memory[s as usize],
-                Op::Un(UnOp::Neg, a) => -o(a),
-                Op::Un(UnOp::Abs, a) => math::abs(o(a)),
-                Op::Un(UnOp::Sqrt, a) => math::sqrt(o(a)),
-                Op::Un(UnOp::IsFinite, a) => b(o(a).is_finite()),
-                Op::Bin(op, x, y) => {
-                    let (x, y) = (o(x), o(y));
-                    match op {
-                        BinOp::Add => x + y,
-                        BinOp::Sub => x - y,
-                        BinOp::Mul => x * y,
-                        BinOp::Div => x / y,
-                        BinOp::Max => math::max(x, y),
-                        BinOp::Lt => b(x < y),
-                        BinOp::Le => b(x <= y),
-                        BinOp::Ge => b(x >= y),
-                        BinOp::Eq => b(x == y),
-                        BinOp::And => b(x != 0.0 && y != 0.0),
-                        _ => unreachable!("not generated"),
-                    }
-                }
-                Op::Clamp(a, lo, hi) => math::clamp(o(a), o(lo), o(hi)),
-                Op::Select(c, a, e) => {
-                    if o(c) != 0.0 {
-                        o(a)
-                    } else {
-                        o(e)
-                    }
-                }
-                Op::HoldUnless(a) => {
-                    if o(a) == 0.0 {
-                        let mut held = [0.0; OUTPUTS];
-                        for &(f, SlotId(s)) in &p.held {
-                            held[output_index(f)] = memory[s as usize];
-                        }
-                        held[output_index(OutputField::Held)] = 1.0;
-                        return held;
-                    }
-                    0.0
-                }
-                Op::Store(SlotId(s), a) => {
-                    memory[s as usize] = o(a);
-                    0.0
-                }
-                Op::Output(f, a) => {
-                    out[output_index(f)] = o(a);
-                    0.0
-                }
-                _ => unreachable!("not generated"),
-            };
-        }
-        out
-    }
-
-    fn fields(c: &Command) -> [f64; OUTPUTS] {
-        let mut f = [0.0; OUTPUTS];
-        f[..5].copy_from_slice(&[c.thrust, c.delta_a, c.delta_e, c.delta_r, c.delta_t]);
-        f[5..11].copy_from_slice(&c.surfaces);
-        f[11..14].copy_from_slice(&c.attitude_reference);
-        f[14] = if c.held { 1.0 } else { 0.0 };
-        f
-    }
-
-    /// Equal bits, or both NaN: which NaN an operation on two NaNs returns
-    /// is the compiler's choice in generated code too.
-    fn same(x: f64, y: f64) -> bool {
-        x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan())
-    }
-
-    #[test]
-    fn random_programs_match_the_ir() {
-        let base = lower(&crate::fixture::aerosonde_fsmc()).expect("lowers");
-        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
-        let specials = [f64::NAN, f64::INFINITY, -0.0, 1e-310, 2e300];
-        for _ in 0..500 {
-            let p = random_program(&mut rng, &base);
-            let mut interp = Interpreted::from_program(p.clone());
-            let mut memory: Vec<f64> = p.memory.iter().map(|s| s.init).collect();
-            for step in 0..20 {
-                let mut value = || {
-                    if rng.chance(10) {
-                        specials[rng.below(specials.len())]
-                    } else {
-                        (rng.below(2001) as f64 - 1000.0) / 250.0
-                    }
-                };
-                let x = State {
-                    pn: value(),
-                    pe: value(),
-                    pd: value(),
-                    u: value(),
-                    v: value(),
-                    w: value(),
-                    ..State::default()
-                };
-                let dt = value();
-                let want = reference_step(&p, &mut memory, &x, dt);
-                let got = fields(&interp.run(&x, &Reference::default(), dt));
-                let agree = want.iter().zip(&got).all(|(&w, &g)| same(w, g))
-                    && memory
-                        .iter()
-                        .zip(interp.memory())
-                        .all(|(&w, &g)| same(w, g));
-                assert!(agree, "step {step}: {want:?} != {got:?}\n{p}");
-            }
-        }
-    }
-}
+mod tests;
