@@ -214,6 +214,11 @@ struct Emitter<'p> {
 
 impl<'p> Emitter<'p> {
     fn new(prog: &'p Program, comments: bool) -> Self {
+        assert_eq!(
+            prog.precision,
+            Precision::F64,
+            "the Rust backend writes f64 code only"
+        );
         Emitter {
             prog,
             plan: Plan::new(prog, &RESERVED),

@@ -1,5 +1,7 @@
 //! Interpreter of a lowered [`Program`]: flies any spec without compiling
-//! Rust, and is the oracle the generated code is tested against.
+//! Rust, fast. It is tested against the plain evaluator
+//! [`crate::ir::eval`] (random programs using every operation, and every
+//! spec: `codegen/tests/eval.rs`), and generated code against it.
 //!
 //! [`Interpreted::from_program`] compiles the program once into a short
 //! list of codes, so a step does little but arithmetic:
@@ -548,8 +550,14 @@ impl Interpreted {
         Ok(Self::from_program(lower(model)?))
     }
 
-    /// Prepares the interpreter for an already lowered program.
+    /// Prepares the interpreter for an already lowered program (an f64
+    /// one: the value file is f64).
     pub fn from_program(program: Program) -> Self {
+        assert_eq!(
+            program.precision,
+            Precision::F64,
+            "the interpreter runs f64 programs"
+        );
         let mut vals: Vec<f64> = (0..program.consts.len())
             .map(|c| program.value(ConstId(c as u32)))
             .collect();
