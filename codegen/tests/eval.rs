@@ -151,14 +151,22 @@ fn interpreter_equals_the_plain_evaluator() {
                 );
                 assert_eq!(
                     memory_bits(eval.memory()),
-                    interp.memory().iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+                    interp
+                        .memory()
+                        .iter()
+                        .map(|x| x.to_bits())
+                        .collect::<Vec<_>>(),
                     "{} sequence {seq} step {step}: memory",
                     path.display()
                 );
                 next_inputs(&mut rng, &mut x, &mut r, &mut dt);
             }
         }
-        assert!(held > 10, "{}: the hold path ran {held} times", path.display());
+        assert!(
+            held > 10,
+            "{}: the hold path ran {held} times",
+            path.display()
+        );
     }
 }
 

@@ -512,6 +512,39 @@ pub struct Interpreted {
     held: [V; OUTPUTS],
 }
 
+/// The step's inputs in value-file order ([`input_index`]).
+#[inline]
+fn inputs(x: &State, r: &Reference, dt: f64) -> [f64; INPUTS] {
+    [
+        x.pn,
+        x.pe,
+        x.pd,
+        x.u,
+        x.v,
+        x.w,
+        x.phi,
+        x.theta,
+        x.psi,
+        x.p,
+        x.q,
+        x.r,
+        x.va,
+        x.alpha,
+        x.beta,
+        r.position[0],
+        r.position[1],
+        r.position[2],
+        r.velocity[0],
+        r.velocity[1],
+        r.velocity[2],
+        r.acceleration[0],
+        r.acceleration[1],
+        r.acceleration[2],
+        r.roll,
+        dt,
+    ]
+}
+
 /// A value as the value file holds it (booleans as 0/1).
 fn number(v: Value) -> f64 {
     match v {
@@ -544,25 +577,30 @@ fn output_index(f: OutputField) -> usize {
     }
 }
 
-impl Interpreted {
-    /// Lowers `model` and prepares the interpreter.
-    pub fn new(model: &Model) -> Result<Self, LowerError> {
-        Ok(Self::from_program(lower(model)?))
-    }
+/// The value file being laid out: constants, literals, inputs, memory,
+/// then one value per register.
+struct ValueFile {
+    vals: Vec<f64>,
+    /// `(bits, index)` of each literal.
+    lits: Vec<(u64, V)>,
+    /// Constants and literals end here.
+    fixed: usize,
+    inputs_at: usize,
+    memory_at: usize,
+    /// Register i's value index; a load's is its memory slot, a CosOf's
+    /// its SinCos's second destination.
+    reg: Vec<V>,
+    /// The cos destination of each SinCos.
+    cos_of: Vec<Option<V>>,
+}
 
-    /// Prepares the interpreter for an already lowered program (an f64
-    /// one: the value file is f64).
-    pub fn from_program(program: Program) -> Self {
-        assert_eq!(
-            program.precision,
-            Precision::F64,
-            "the interpreter runs f64 programs"
-        );
+impl ValueFile {
+    fn new(program: &Program) -> Self {
         let mut vals: Vec<f64> = (0..program.consts.len())
             .map(|c| program.value(ConstId(c as u32)))
             .collect();
         // Literals, one slot per distinct bit pattern; 0 and 1 always (the
-        // fields no output sets, `held`).
+        // fields no output sets, `held`, booleans).
         let mut lits: Vec<(u64, V)> = Vec::new();
         let literals = program
             .insts
@@ -578,201 +616,281 @@ impl Interpreted {
                 vals.push(v);
             }
         }
-        let lit = |v: f64| -> V {
-            lits.iter()
-                .find(|&&(b, _)| b == v.to_bits())
-                .map(|&(_, k)| k)
-                .expect("every literal has a slot")
-        };
         let fixed = vals.len();
         let inputs_at = vals.len();
         vals.extend([0.0; INPUTS]);
         let memory_at = vals.len();
         vals.extend((0..program.memory.len()).map(|s| number(program.init(SlotId(s as u32)))));
-        // Register i's value index; a load's is its memory slot, a CosOf's
-        // its SinCos's second destination.
         let n = program.insts.len();
-        let mut reg = vec![0 as V; n];
-        let mut cos_of = vec![None::<V>; n];
+        let mut file = ValueFile {
+            vals,
+            lits,
+            fixed,
+            inputs_at,
+            memory_at,
+            reg: vec![0; n],
+            cos_of: vec![None; n],
+        };
         for (i, inst) in program.insts.iter().enumerate() {
-            reg[i] = match inst.op {
+            file.reg[i] = match inst.op {
                 Op::Input(f) => (inputs_at + input_index(f)) as V,
                 Op::Load(SlotId(s)) => (memory_at + s as usize) as V,
-                Op::CosOf(Reg(j)) => match cos_of[j as usize] {
+                Op::CosOf(Reg(j)) => match file.cos_of[j as usize] {
                     Some(v) => v,
-                    None => {
-                        vals.push(0.0);
-                        (vals.len() - 1) as V
-                    }
+                    None => file.push(),
                 },
-                _ => {
-                    vals.push(0.0);
-                    (vals.len() - 1) as V
-                }
+                _ => file.push(),
             };
             if let Op::SinCos(_) = inst.op {
-                vals.push(0.0);
-                cos_of[i] = Some((vals.len() - 1) as V);
+                file.cos_of[i] = Some(file.push());
             }
         }
-        let val = |o: Operand| -> V {
-            match o {
-                Operand::Reg(Reg(i)) => reg[i as usize],
-                Operand::Const(ConstId(i)) => i,
-                Operand::Lit(v) => lit(program.rounded(v)),
-                Operand::Bool(b) => lit(number(Value::Bool(b))),
-            }
-        };
-        // Uses of each value index (stores, outputs and the hold count), to
-        // fuse a code into its only user.
-        let mut uses = vec![0u32; vals.len()];
+        file
+    }
+
+    /// A new value, 0 until written.
+    fn push(&mut self) -> V {
+        self.vals.push(0.0);
+        (self.vals.len() - 1) as V
+    }
+
+    /// The index of a literal (every literal of the program has one).
+    fn lit(&self, v: f64) -> V {
+        self.lits
+            .iter()
+            .find(|&&(b, _)| b == v.to_bits())
+            .map(|&(_, k)| k)
+            .expect("every literal has a slot")
+    }
+
+    /// The value index an operand reads.
+    fn val(&self, program: &Program, o: Operand) -> V {
+        match o {
+            Operand::Reg(Reg(i)) => self.reg[i as usize],
+            Operand::Const(ConstId(i)) => i,
+            Operand::Lit(v) => self.lit(program.rounded(v)),
+            Operand::Bool(b) => self.lit(number(Value::Bool(b))),
+        }
+    }
+
+    /// Uses of each value index (stores, outputs and the hold count), to
+    /// fuse a code into its only user.
+    fn uses(&self, program: &Program) -> Vec<u32> {
+        let mut uses = vec![0u32; self.vals.len()];
         for inst in &program.insts {
             for o in inst.op.operands() {
-                uses[val(o) as usize] += 1;
+                uses[self.val(program, o) as usize] += 1;
             }
         }
-        let mut code: Vec<Option<Code>> = Vec::with_capacity(n);
-        let mut kernels = Vec::new();
-        let mut stores = Vec::new();
-        let mut outputs = [lit(0.0); OUTPUTS];
-        for (i, inst) in program.insts.iter().enumerate() {
-            let d = reg[i];
-            let (kind, ops): (Kind, Vec<V>) = match inst.op {
-                Op::Input(_) | Op::CosOf(_) | Op::Load(_) => continue,
-                Op::Store(SlotId(s), a) => {
-                    stores.push(((memory_at + s as usize) as V, val(a)));
-                    continue;
-                }
-                Op::Output(f, a) => {
-                    outputs[output_index(f)] = val(a);
-                    continue;
-                }
-                Op::HoldUnless(a) => (Kind::HoldUnless, vec![val(a)]),
-                Op::Un(u, a) => {
-                    let kind = match u {
-                        UnOp::Neg => Kind::Neg,
-                        UnOp::Abs => Kind::Abs,
-                        UnOp::Sqrt => Kind::Sqrt,
-                        UnOp::Sin => Kind::Sin,
-                        UnOp::Cos => Kind::Cos,
-                        UnOp::Asin => Kind::Asin,
-                        UnOp::Tanh => Kind::Tanh,
-                        UnOp::Exp => Kind::Exp,
-                        UnOp::Sign => Kind::Sign,
-                        UnOp::WrapPi => Kind::WrapPi,
-                        UnOp::IsFinite => Kind::IsFinite,
-                        UnOp::Not => Kind::Not,
-                    };
-                    (kind, vec![d, val(a)])
-                }
-                Op::Bin(op, a, b) => {
-                    let kind = match op {
-                        BinOp::Add => Kind::Add,
-                        BinOp::Sub => Kind::Sub,
-                        BinOp::Mul => Kind::Mul,
-                        BinOp::Div => Kind::Div,
-                        BinOp::Atan2 => Kind::Atan2,
-                        BinOp::Min => Kind::Min,
-                        BinOp::Max => Kind::Max,
-                        BinOp::Lt => Kind::Lt,
-                        BinOp::Le => Kind::Le,
-                        BinOp::Ge => Kind::Ge,
-                        BinOp::Eq => Kind::Eq,
-                        BinOp::And => Kind::And,
-                        BinOp::Or => Kind::Or,
-                    };
-                    (kind, vec![d, val(a), val(b)])
-                }
-                Op::Clamp(a, lo, hi) => (Kind::Clamp, vec![d, val(a), val(lo), val(hi)]),
-                Op::Select(c, a, b) => (Kind::Select, vec![d, val(c), val(a), val(b)]),
-                Op::CachedExp(keep, prev, a) => {
-                    (Kind::CachedExp, vec![d, val(keep), val(prev), val(a)])
-                }
-                Op::SinCos(a) => (
-                    Kind::SinCos,
-                    vec![d, cos_of[i].expect("allocated above"), val(a)],
-                ),
-                Op::Fuzzy(f, a) => {
-                    let k = Kernel::of(&program, f);
-                    kernels.push(k);
-                    (Kind::Fuzzy, vec![d, val(a), (kernels.len() - 1) as V])
-                }
-            };
-            code.push(Some(Code::new(kind, &ops)));
-        }
-        let mut lists = vec![Lists::default(); code.len()];
-        let zero = |x: V| (x as usize) < fixed && vals[x as usize] == 0.0;
-        finite_sums(&mut code, &mut lists, &uses, zero);
-        and_trees(&mut code, &mut lists, &uses);
-        fuse_all(&mut code, &uses);
-        // A store whose value is a memory slot that an earlier store
-        // overwrites reads a copy, taken at the end of the body.
-        let memory = memory_at as V..(memory_at + program.memory.len()) as V;
-        for k in 0..stores.len() {
-            let a = stores[k].1;
-            if memory.contains(&a) && stores[..k].iter().any(|&(s, _)| s == a) {
-                vals.push(0.0);
-                let copy = (vals.len() - 1) as V;
-                code.push(Some(Code::new(Kind::Copy, &[copy, a])));
-                lists.push(Lists::default());
-                stores[k].1 = copy;
+        uses
+    }
+}
+
+/// The program compiled one instruction at a time, before any rewriting.
+struct Compiled {
+    /// The body's codes (`None` once a rewrite has absorbed one).
+    code: Vec<Option<Code>>,
+    kernels: Vec<Kernel>,
+    /// `(memory value, value)`, in program order.
+    stores: Vec<(V, V)>,
+    outputs: [V; OUTPUTS],
+}
+
+/// The kind of a unary operation's code.
+fn un_kind(u: UnOp) -> Kind {
+    match u {
+        UnOp::Neg => Kind::Neg,
+        UnOp::Abs => Kind::Abs,
+        UnOp::Sqrt => Kind::Sqrt,
+        UnOp::Sin => Kind::Sin,
+        UnOp::Cos => Kind::Cos,
+        UnOp::Asin => Kind::Asin,
+        UnOp::Tanh => Kind::Tanh,
+        UnOp::Exp => Kind::Exp,
+        UnOp::Sign => Kind::Sign,
+        UnOp::WrapPi => Kind::WrapPi,
+        UnOp::IsFinite => Kind::IsFinite,
+        UnOp::Not => Kind::Not,
+    }
+}
+
+/// The kind of a binary operation's code.
+fn bin_kind(op: BinOp) -> Kind {
+    match op {
+        BinOp::Add => Kind::Add,
+        BinOp::Sub => Kind::Sub,
+        BinOp::Mul => Kind::Mul,
+        BinOp::Div => Kind::Div,
+        BinOp::Atan2 => Kind::Atan2,
+        BinOp::Min => Kind::Min,
+        BinOp::Max => Kind::Max,
+        BinOp::Lt => Kind::Lt,
+        BinOp::Le => Kind::Le,
+        BinOp::Ge => Kind::Ge,
+        BinOp::Eq => Kind::Eq,
+        BinOp::And => Kind::And,
+        BinOp::Or => Kind::Or,
+    }
+}
+
+/// One code per instruction that computes (inputs, loads and cos halves
+/// are values already; stores and outputs are collected apart).
+fn compile(program: &Program, file: &ValueFile) -> Compiled {
+    let val = |o: Operand| file.val(program, o);
+    let mut c = Compiled {
+        code: Vec::with_capacity(program.insts.len()),
+        kernels: Vec::new(),
+        stores: Vec::new(),
+        outputs: [file.lit(0.0); OUTPUTS],
+    };
+    for (i, inst) in program.insts.iter().enumerate() {
+        let d = file.reg[i];
+        let (kind, ops): (Kind, Vec<V>) = match inst.op {
+            Op::Input(_) | Op::CosOf(_) | Op::Load(_) => continue,
+            Op::Store(SlotId(s), a) => {
+                c.stores.push(((file.memory_at + s as usize) as V, val(a)));
+                continue;
             }
-        }
-        // The lists, flattened; an `All` code names its own.
-        let mut flat: Vec<V> = Vec::new();
-        let mut body = Vec::new();
-        for (c, l) in code.into_iter().zip(lists) {
-            let Some(mut c) = c else { continue };
-            if c.kind == Kind::All {
-                c.v[1..5].copy_from_slice(&[
-                    flat.len() as V,
-                    l.abs.len() as V,
-                    l.finite.len() as V,
-                    l.bools.len() as V,
-                ]);
-                flat.extend(l.abs.iter().flatten());
-                flat.extend(&l.finite);
-                flat.extend(&l.bools);
+            Op::Output(f, a) => {
+                c.outputs[output_index(f)] = val(a);
+                continue;
             }
-            body.push(c);
+            Op::HoldUnless(a) => (Kind::HoldUnless, vec![val(a)]),
+            Op::Un(u, a) => (un_kind(u), vec![d, val(a)]),
+            Op::Bin(op, a, b) => (bin_kind(op), vec![d, val(a), val(b)]),
+            Op::Clamp(a, lo, hi) => (Kind::Clamp, vec![d, val(a), val(lo), val(hi)]),
+            Op::Select(k, a, b) => (Kind::Select, vec![d, val(k), val(a), val(b)]),
+            Op::CachedExp(keep, prev, a) => {
+                (Kind::CachedExp, vec![d, val(keep), val(prev), val(a)])
+            }
+            Op::SinCos(a) => (
+                Kind::SinCos,
+                vec![d, file.cos_of[i].expect("allocated with the file"), val(a)],
+            ),
+            Op::Fuzzy(f, a) => {
+                c.kernels.push(Kernel::of(program, f));
+                (Kind::Fuzzy, vec![d, val(a), (c.kernels.len() - 1) as V])
+            }
+        };
+        c.code.push(Some(Code::new(kind, &ops)));
+    }
+    c
+}
+
+/// A store whose value is a memory slot that an earlier store overwrites
+/// reads a copy, taken at the end of the body.
+fn copy_overwritten_loads(
+    program: &Program,
+    file: &mut ValueFile,
+    c: &mut Compiled,
+    lists: &mut Vec<Lists>,
+) {
+    let memory = file.memory_at as V..(file.memory_at + program.memory.len()) as V;
+    for k in 0..c.stores.len() {
+        let a = c.stores[k].1;
+        if memory.contains(&a) && c.stores[..k].iter().any(|&(s, _)| s == a) {
+            let copy = file.push();
+            c.code.push(Some(Code::new(Kind::Copy, &[copy, a])));
+            lists.push(Lists::default());
+            c.stores[k].1 = copy;
         }
-        let mut held = [lit(0.0); OUTPUTS];
+    }
+}
+
+/// The body without the absorbed codes, and the lists flattened: an `All`
+/// code names its own.
+fn flatten(code: Vec<Option<Code>>, lists: Vec<Lists>) -> (Vec<Code>, Vec<V>) {
+    let mut flat: Vec<V> = Vec::new();
+    let mut body = Vec::new();
+    for (c, l) in code.into_iter().zip(lists) {
+        let Some(mut c) = c else { continue };
+        if c.kind == Kind::All {
+            c.v[1..5].copy_from_slice(&[
+                flat.len() as V,
+                l.abs.len() as V,
+                l.finite.len() as V,
+                l.bools.len() as V,
+            ]);
+            flat.extend(l.abs.iter().flatten());
+            flat.extend(&l.finite);
+            flat.extend(&l.bools);
+        }
+        body.push(c);
+    }
+    (body, flat)
+}
+
+impl Interpreted {
+    /// Lowers `model` and prepares the interpreter.
+    pub fn new(model: &Model) -> Result<Self, LowerError> {
+        Ok(Self::from_program(lower(model)?))
+    }
+
+    /// Prepares the interpreter for an already lowered program (an f64
+    /// one: the value file is f64): lays out the value file, compiles each
+    /// instruction to a code, rewrites `&&` trees and finiteness sums,
+    /// fuses single-use chains, and checks every index once, so `run` can
+    /// index without checks.
+    pub fn from_program(program: Program) -> Self {
+        assert_eq!(
+            program.precision,
+            Precision::F64,
+            "the interpreter runs f64 programs"
+        );
+        let mut file = ValueFile::new(&program);
+        let uses = file.uses(&program);
+        let mut c = compile(&program, &file);
+        let mut lists = vec![Lists::default(); c.code.len()];
+        let zero = |x: V| (x as usize) < file.fixed && file.vals[x as usize] == 0.0;
+        finite_sums(&mut c.code, &mut lists, &uses, zero);
+        and_trees(&mut c.code, &mut lists, &uses);
+        fuse_all(&mut c.code, &uses);
+        copy_overwritten_loads(&program, &mut file, &mut c, &mut lists);
+        let (body, flat) = flatten(c.code, lists);
+        let mut held = [file.lit(0.0); OUTPUTS];
         for &(f, SlotId(s)) in &program.held {
-            held[output_index(f)] = (memory_at + s as usize) as V;
+            held[output_index(f)] = (file.memory_at + s as usize) as V;
         }
-        held[output_index(OutputField::Held)] = lit(1.0);
-        // The invariant `run` relies on to index without checks: every
-        // value index is inside the value file (which never changes
-        // length).
-        let n_vals = vals.len() as V;
+        held[output_index(OutputField::Held)] = file.lit(1.0);
+        let interp = Interpreted {
+            vals: file.vals,
+            inputs_at: file.inputs_at,
+            memory_at: file.memory_at,
+            code: body,
+            lists: flat,
+            kernels: c.kernels,
+            stores: c.stores,
+            outputs: c.outputs,
+            held,
+            program,
+        };
+        interp.check_indices();
+        interp
+    }
+
+    /// The invariant `run` relies on to index without checks: every value
+    /// index is inside the value file (which never changes length).
+    fn check_indices(&self) {
+        let n_vals = self.vals.len() as V;
         let all_in = |xs: &[V]| xs.iter().all(|&i| i < n_vals);
+        let body = &self.code;
         assert!(body.iter().all(|c| all_in(c.dests()) && all_in(c.reads())));
-        assert!(all_in(&flat));
+        assert!(all_in(&self.lists));
         assert!(body.iter().all(|c| match c.kind {
-            Kind::Fuzzy => (c.v[2] as usize) < kernels.len(),
+            Kind::Fuzzy => (c.v[2] as usize) < self.kernels.len(),
             Kind::All => {
                 let [_, s, a, f, b, ..] = c.v.map(|x| x as usize);
-                s + 2 * a + f + b <= flat.len()
+                s + 2 * a + f + b <= self.lists.len()
             }
             _ => true,
         }));
-        assert!(stores
+        let memory = self.memory_at as V..(self.memory_at + self.program.memory.len()) as V;
+        assert!(self
+            .stores
             .iter()
             .all(|&(s, a)| memory.contains(&s) && a < n_vals));
-        assert!(all_in(&outputs) && all_in(&held));
-        assert!(inputs_at + INPUTS <= vals.len());
-        Interpreted {
-            program,
-            vals,
-            inputs_at,
-            memory_at,
-            code: body,
-            lists: flat,
-            kernels,
-            stores,
-            outputs,
-            held,
-        }
+        assert!(all_in(&self.outputs) && all_in(&self.held));
+        assert!(self.inputs_at + INPUTS <= self.vals.len());
     }
 
     /// The program being interpreted.
@@ -786,36 +904,15 @@ impl Interpreted {
     }
 
     /// One control step.
+    ///
+    /// The dispatch loop stays one function, over the ~60 kinds: each arm
+    /// is a few loads and stores through the raw pointer, inlined into the
+    /// one loop; splitting it into functions puts calls (or at best the
+    /// same code under more names) on the benchmarked hot path, so it is
+    /// the one function over ~150 lines the workspace keeps.
     pub fn run(&mut self, x: &State, r: &Reference, dt: f64) -> Command {
+        let inputs = inputs(x, r, dt);
         let v = &mut self.vals;
-        let inputs = [
-            x.pn,
-            x.pe,
-            x.pd,
-            x.u,
-            x.v,
-            x.w,
-            x.phi,
-            x.theta,
-            x.psi,
-            x.p,
-            x.q,
-            x.r,
-            x.va,
-            x.alpha,
-            x.beta,
-            r.position[0],
-            r.position[1],
-            r.position[2],
-            r.velocity[0],
-            r.velocity[1],
-            r.velocity[2],
-            r.acceleration[0],
-            r.acceleration[1],
-            r.acceleration[2],
-            r.roll,
-            dt,
-        ];
         v[self.inputs_at..self.inputs_at + INPUTS].copy_from_slice(&inputs);
         let p = v.as_mut_ptr();
         // SAFETY: `from_program` asserted that every value index of every
