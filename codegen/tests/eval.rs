@@ -9,7 +9,7 @@
 //! well typed in both precisions).
 mod common;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use fsmc_codegen::ir::eval::{Evaluator, Val};
 use fsmc_codegen::ir::Precision;
@@ -37,7 +37,7 @@ fn corpus() -> Vec<PathBuf> {
     files
 }
 
-fn program(path: &PathBuf) -> Program {
+fn program(path: &Path) -> Program {
     let model = match fsmc_dsl::load_file(path) {
         Ok(l) => l.model,
         Err(r) => panic!("{}:\n{}", path.display(), r.render(false)),
@@ -45,18 +45,17 @@ fn program(path: &PathBuf) -> Program {
     lower(&model).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
+/// Every field's bits, `held` last.
 fn bits(c: &Command) -> Vec<u64> {
-    let mut v = vec![
-        c.thrust.to_bits(),
-        c.delta_a.to_bits(),
-        c.delta_e.to_bits(),
-        c.delta_r.to_bits(),
-        c.delta_t.to_bits(),
-        c.held as u64,
-    ];
-    v.extend(c.surfaces.iter().map(|x| x.to_bits()));
-    v.extend(c.attitude_reference.iter().map(|x| x.to_bits()));
-    v
+    let scalars = [c.thrust, c.delta_a, c.delta_e, c.delta_r, c.delta_t];
+    let floats = scalars
+        .iter()
+        .chain(&c.surfaces)
+        .chain(&c.attitude_reference);
+    floats
+        .map(|x| x.to_bits())
+        .chain([u64::from(c.held)])
+        .collect()
 }
 
 fn memory_bits(m: &[Val<f64>]) -> Vec<u64> {
@@ -69,37 +68,55 @@ fn memory_bits(m: &[Val<f64>]) -> Vec<u64> {
         .collect()
 }
 
-/// A flight state near cruise with its reference, widened past the envelope.
+/// Level cruise at 20 m/s, 100 m up, every field then pushed by noise of
+/// its own scale (wide enough to leave the envelope), with a reference
+/// near it.
 fn random_inputs(rng: &mut StdRng) -> (State, Reference) {
-    let va: f64 = rng.gen_range(5.0..40.0);
-    let (alpha, beta): (f64, f64) = (rng.gen_range(-0.4..0.6), rng.gen_range(-0.3..0.3));
-    let x = State {
-        pn: rng.gen_range(-500.0..500.0),
-        pe: rng.gen_range(-500.0..500.0),
-        pd: rng.gen_range(-300.0..10.0),
-        u: va * alpha.cos() * beta.cos(),
-        v: va * beta.sin(),
-        w: va * alpha.sin() * beta.cos(),
-        phi: rng.gen_range(-1.2..1.2),
-        theta: rng.gen_range(-0.8..0.8),
-        psi: rng.gen_range(-12.0..12.0),
-        p: rng.gen_range(-2.0..2.0),
-        q: rng.gen_range(-2.0..2.0),
-        r: rng.gen_range(-2.0..2.0),
-        va: va + rng.gen_range(-1.0..1.0),
-        alpha,
-        beta,
+    let mut x = State {
+        u: 19.7,
+        w: 3.4,
+        theta: 0.17,
+        va: 20.0,
+        alpha: 0.17,
+        pd: -100.0,
+        ..State::default()
     };
-    let r = Reference {
-        position: [
-            x.pn + rng.gen_range(-50.0..50.0),
-            x.pe + rng.gen_range(-50.0..50.0),
-            x.pd + rng.gen_range(-20.0..20.0),
-        ],
-        velocity: [rng.gen_range(-25.0..25.0), rng.gen_range(-25.0..25.0), 0.0],
-        acceleration: [rng.gen_range(-5.0..5.0), 0.0, rng.gen_range(-2.0..2.0)],
-        roll: rng.gen_range(-0.5..0.5),
+    let scaled = [
+        (&mut x.pn, 500.0),
+        (&mut x.pe, 500.0),
+        (&mut x.pd, 100.0),
+        (&mut x.u, 15.0),
+        (&mut x.v, 5.0),
+        (&mut x.w, 5.0),
+        (&mut x.phi, 1.2),
+        (&mut x.theta, 0.6),
+        (&mut x.psi, 12.0),
+        (&mut x.p, 2.0),
+        (&mut x.q, 2.0),
+        (&mut x.r, 2.0),
+        (&mut x.va, 15.0),
+        (&mut x.alpha, 0.4),
+        (&mut x.beta, 0.3),
+    ];
+    for (field, scale) in scaled {
+        *field += rng.gen_range(-scale..scale);
+    }
+    let mut r = Reference {
+        position: [x.pn, x.pe, x.pd],
+        velocity: [20.0, 0.0, 0.0],
+        roll: 0.0,
+        ..Reference::default()
     };
+    for (field, scale) in r
+        .position
+        .iter_mut()
+        .map(|f| (f, 50.0))
+        .chain(r.velocity.iter_mut().map(|f| (f, 25.0)))
+        .chain(r.acceleration.iter_mut().map(|f| (f, 5.0)))
+        .chain([(&mut r.roll, 0.5)])
+    {
+        *field += rng.gen_range(-scale..scale);
+    }
     (x, r)
 }
 
