@@ -14,7 +14,8 @@
 //! temporary name and renamed.
 use std::path::{Path, PathBuf};
 
-use crate::{emit, load_spec, lower, Error};
+use crate::back::rust as emit;
+use crate::{load_spec, lower, Error};
 
 /// Compiles `.fsmc` specs into Rust files for `include!`.
 #[derive(Clone, Debug, Default)]

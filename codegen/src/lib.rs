@@ -147,7 +147,7 @@ pub fn macro_expansion_with_runtime(
     });
     match result {
         Ok((model, program)) => {
-            let code = emit::tokens_with_runtime(&program, runtime);
+            let code = back::rust::tokens_with_runtime(&program, runtime);
             let deps = track(&model.source.files);
             quote::quote!(#deps #code)
         }
@@ -173,7 +173,7 @@ pub struct Generated {
 pub fn generate_file(spec: &Path, header_path: &str) -> Result<Generated, Error> {
     let model = load_spec(spec)?;
     let program = lower(&model)?;
-    let code = emit::file(&program, &emit::Header::new(&program, header_path));
+    let code = back::rust::file(&program, &back::rust::Header::new(&program, header_path));
     Ok(Generated {
         model,
         program,
@@ -183,5 +183,5 @@ pub fn generate_file(spec: &Path, header_path: &str) -> Result<Generated, Error>
 
 /// The controller of a model as tokens (what `controller!` expands to).
 pub fn generate_tokens(model: &Model) -> Result<proc_macro2::TokenStream, Error> {
-    Ok(emit::tokens(&lower(model)?))
+    Ok(back::rust::tokens(&lower(model)?))
 }

@@ -50,7 +50,8 @@ use std::fmt::{self, Write as _};
 use fsmc_dsl::model::{Model, SwitchingLaw};
 use fsmc_runtime::{math, Channel, Command, Controller, Reference, State};
 
-use crate::{emit, Program};
+use crate::back::rust as emit;
+use crate::Program;
 
 // ---------------------------------------------------------------------------
 // Code

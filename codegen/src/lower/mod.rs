@@ -1,9 +1,14 @@
 //! Lowering: the control law of `docs/model.md` §3, written once, from a checked
 //! [`Model`] to a straight-line [`Program`].
 //!
-//! Design choices (documented here because both backends inherit them):
+//! Design choices (documented here because every backend inherits them):
 //! * Every plant-derived coefficient is folded at lowering time into a named
-//!   constant (exact f64); terms whose coefficient is exactly 0 are dropped.
+//!   constant (folded in f64 from the spec's numbers, kept exact in the IR
+//!   and rounded once to the program's precision when a backend reads it);
+//!   terms whose coefficient is exactly 0 are dropped.
+//! * The program names no target language: values get domain names (a
+//!   backend renames any its language reserves), blocks are explicit
+//!   (`Lw::block`), booleans are typed.
 //! * `Va` is clamped into the airspeed envelope before anything uses it
 //!   (§3.0), also for the throttle law.
 //! * Reference filters (§3.5) are critically damped, `ẍ = ω²(u − x) − 2ω ẋ`,
