@@ -1,6 +1,7 @@
-//! Rust backend: a [`Program`], laid out by the shared [`Plan`], becomes a `no_std`, allocation-free controller
-//! struct that depends only on `::fsmc_runtime` (or, for the macro route, on
-//! the runtime path the caller passes: [`tokens_with_runtime`]).
+//! Rust backend: a [`Program`], laid out by the shared [`Plan`], becomes a
+//! `no_std`, allocation-free controller struct that depends only on
+//! `::fsmc_runtime` (or, for the macro route, on the runtime path the caller
+//! passes: [`tokens_with_runtime`]).
 //!
 //! Every instruction becomes the same Rust operation, in the same order, over
 //! the same kernels, so generated code and [`Interpreted`](crate::Interpreted)

@@ -173,3 +173,44 @@ fn is_topological(prog: &Program) -> bool {
         })
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::{control_law, prune, Lw};
+    use super::*;
+
+    /// The lowered, pruned program of `m`, before scheduling.
+    fn unscheduled(m: &fsmc_dsl::model::Model) -> Program {
+        let mut lw = Lw::new(m);
+        control_law(&mut lw).expect("lowers");
+        let mut prog = lw.finish().expect("consistent");
+        prune(&mut prog);
+        prog
+    }
+
+    /// Comments are documentation: with every comment removed, or every
+    /// comment moved onto another instruction, the order is the same.
+    #[test]
+    fn the_order_does_not_depend_on_comments() {
+        for m in [
+            crate::fixture::aerosonde_fsmc(),
+            crate::fixture::spec("aerosonde_smc_thesis"),
+        ] {
+            let mut want = unscheduled(&m);
+            let mut bare = want.clone();
+            let mut moved = want.clone();
+            for inst in &mut bare.insts {
+                inst.comment = None;
+            }
+            for (i, inst) in moved.insts.iter_mut().enumerate() {
+                inst.comment = (i % 7 == 3).then(|| format!("note {i}"));
+            }
+            schedule(&mut want);
+            schedule(&mut bare);
+            schedule(&mut moved);
+            let ops = |p: &Program| p.insts.iter().map(|i| i.op).collect::<Vec<_>>();
+            assert_eq!(ops(&want), ops(&bare));
+            assert_eq!(ops(&want), ops(&moved));
+        }
+    }
+}
