@@ -569,3 +569,27 @@ fn random_programs_use_every_op() {
     // 12 unary, 13 binary, 4 kernels, 10 other kinds of op.
     assert_eq!(seen.len(), 12 + 13 + 4 + 10, "{seen:?}");
 }
+
+/// The same random programs evaluate in f32 too: every operation has an
+/// f32 meaning, and every number an f32 step returns is an f32.
+#[test]
+fn random_programs_evaluate_in_f32() {
+    let base = lower(&crate::fixture::aerosonde_fsmc()).expect("lowers");
+    let mut rng = Rng(0x5eed);
+    for _ in 0..100 {
+        let mut p = random_program(&mut rng, &base);
+        p.precision = Precision::F32;
+        let mut eval = Evaluator::<f32>::new(p);
+        for _ in 0..5 {
+            let x = State {
+                pn: (rng.below(2001) as f64 - 1000.0) / 250.0,
+                u: (rng.below(2001) as f64 - 1000.0) / 250.0,
+                ..State::default()
+            };
+            let c = eval.step(&x, &Reference::default(), 0.01);
+            for v in fields(&c) {
+                assert!(v.is_nan() || v as f32 as f64 == v, "{v} is not an f32");
+            }
+        }
+    }
+}
