@@ -9,9 +9,9 @@
 //! only the hold at the end needs the result; the airspeed block runs before
 //! the attitude trigonometry it does not feed.
 //!
-//! The pass works on *blocks*: an instruction with a comment starts one and
-//! it runs to the next commented instruction, so every comment keeps the
-//! code it describes. Then:
+//! The pass works on the law's *blocks* ([`Inst::block`], opened by the
+//! stages with `Lw::block`); comments are only carried along with the code
+//! they describe and never decide the order. Then:
 //! * input reads (`x.phi`, `dt`) are not instructions of any block: each is
 //!   placed right before its first use (generated code reads the field
 //!   there; a comment one of them carried moves to the next instruction);
@@ -36,6 +36,7 @@ pub(super) fn schedule(prog: &mut Program) {
     let mut blocks: Vec<Vec<usize>> = Vec::new();
     let mut carry: Option<String> = None;
     let mut inputs = Vec::new();
+    let mut current: Option<u32> = None;
     for i in 0..n {
         if matches!(prog.insts[i].op, Op::Input(_)) {
             if let Some(c) = prog.insts[i].comment.take() {
@@ -51,7 +52,8 @@ pub(super) fn schedule(prog: &mut Program) {
                 None => c,
             });
         }
-        if prog.insts[i].comment.is_some() || blocks.is_empty() {
+        if current != Some(prog.insts[i].block) {
+            current = Some(prog.insts[i].block);
             blocks.push(Vec::new());
         }
         blocks.last_mut().expect("pushed above").push(i);
@@ -170,4 +172,45 @@ fn is_topological(prog: &Program) -> bool {
             _ => true,
         })
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::{control_law, prune, Lw};
+    use super::*;
+
+    /// The lowered, pruned program of `m`, before scheduling.
+    fn unscheduled(m: &fsmc_dsl::model::Model) -> Program {
+        let mut lw = Lw::new(m);
+        control_law(&mut lw).expect("lowers");
+        let mut prog = lw.finish().expect("consistent");
+        prune(&mut prog);
+        prog
+    }
+
+    /// Comments are documentation: with every comment removed, or every
+    /// comment moved onto another instruction, the order is the same.
+    #[test]
+    fn the_order_does_not_depend_on_comments() {
+        for m in [
+            crate::fixture::aerosonde_fsmc(),
+            crate::fixture::spec("aerosonde_smc_thesis"),
+        ] {
+            let mut want = unscheduled(&m);
+            let mut bare = want.clone();
+            let mut moved = want.clone();
+            for inst in &mut bare.insts {
+                inst.comment = None;
+            }
+            for (i, inst) in moved.insts.iter_mut().enumerate() {
+                inst.comment = (i % 7 == 3).then(|| format!("note {i}"));
+            }
+            schedule(&mut want);
+            schedule(&mut bare);
+            schedule(&mut moved);
+            let ops = |p: &Program| p.insts.iter().map(|i| i.op).collect::<Vec<_>>();
+            assert_eq!(ops(&want), ops(&bare));
+            assert_eq!(ops(&want), ops(&moved));
+        }
+    }
 }

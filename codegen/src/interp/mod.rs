@@ -1,5 +1,7 @@
 //! Interpreter of a lowered [`Program`]: flies any spec without compiling
-//! Rust, and is the oracle the generated code is tested against.
+//! Rust, fast. It is tested against the plain evaluator
+//! [`crate::ir::eval`] (random programs using every operation, and every
+//! spec: `codegen/tests/eval.rs`), and generated code against it.
 //!
 //! [`Interpreted::from_program`] compiles the program once into a short
 //! list of codes, so a step does little but arithmetic:
@@ -34,8 +36,9 @@
 //! generated code, so the two agree bit for bit. A step allocates nothing.
 
 use fsmc_dsl::model::Model;
-use fsmc_runtime::{fuzzy, math, Command, Controller, Reference, State};
+use fsmc_runtime::{math, Command, Controller, Reference, State};
 
+use crate::ir::eval::Kernel;
 use crate::ir::*;
 use crate::lower::{lower, LowerError};
 
@@ -486,27 +489,6 @@ fn fuse_all(codes: &mut [Option<Code>], uses: &[u32]) {
     }
 }
 
-/// A fuzzy kernel with its tables resolved.
-#[derive(Clone, Debug)]
-enum Kernel {
-    Table {
-        knots: Vec<f64>,
-        values: Vec<f64>,
-        slopes: Vec<f64>,
-    },
-    CenterOfAverage {
-        input: Vec<[f64; 3]>,
-        peaks: Vec<f64>,
-    },
-    ClosedForm(Vec<f64>),
-    Centroid {
-        input: Vec<[f64; 3]>,
-        consequents: Vec<[f64; 3]>,
-        lo: f64,
-        hi: f64,
-    },
-}
-
 /// A controller that runs a [`Program`] directly.
 #[derive(Clone, Debug)]
 pub struct Interpreted {
@@ -528,6 +510,47 @@ pub struct Interpreted {
     outputs: [V; OUTPUTS],
     /// The same for a step that holds: the last good command.
     held: [V; OUTPUTS],
+}
+
+/// The step's inputs in value-file order ([`input_index`]).
+#[inline]
+fn inputs(x: &State, r: &Reference, dt: f64) -> [f64; INPUTS] {
+    [
+        x.pn,
+        x.pe,
+        x.pd,
+        x.u,
+        x.v,
+        x.w,
+        x.phi,
+        x.theta,
+        x.psi,
+        x.p,
+        x.q,
+        x.r,
+        x.va,
+        x.alpha,
+        x.beta,
+        r.position[0],
+        r.position[1],
+        r.position[2],
+        r.velocity[0],
+        r.velocity[1],
+        r.velocity[2],
+        r.acceleration[0],
+        r.acceleration[1],
+        r.acceleration[2],
+        r.roll,
+        dt,
+    ]
+}
+
+/// A value as the value file holds it (booleans as 0/1).
+fn number(v: Value) -> f64 {
+    match v {
+        Value::Float(x) => x,
+        Value::Bool(b) => f64::from(u8::from(b)),
+    }
 }
 
 fn input_index(i: Input) -> usize {
@@ -554,24 +577,37 @@ fn output_index(f: OutputField) -> usize {
     }
 }
 
-impl Interpreted {
-    /// Lowers `model` and prepares the interpreter.
-    pub fn new(model: &Model) -> Result<Self, LowerError> {
-        Ok(Self::from_program(lower(model)?))
-    }
+/// The value file being laid out: constants, literals, inputs, memory,
+/// then one value per register.
+struct ValueFile {
+    vals: Vec<f64>,
+    /// `(bits, index)` of each literal.
+    lits: Vec<(u64, V)>,
+    /// Constants and literals end here.
+    fixed: usize,
+    inputs_at: usize,
+    memory_at: usize,
+    /// Register i's value index; a load's is its memory slot, a CosOf's
+    /// its SinCos's second destination.
+    reg: Vec<V>,
+    /// The cos destination of each SinCos.
+    cos_of: Vec<Option<V>>,
+}
 
-    /// Prepares the interpreter for an already lowered program.
-    pub fn from_program(program: Program) -> Self {
-        let mut vals: Vec<f64> = program.consts.iter().map(|c| c.value).collect();
+impl ValueFile {
+    fn new(program: &Program) -> Self {
+        let mut vals: Vec<f64> = (0..program.consts.len())
+            .map(|c| program.value(ConstId(c as u32)))
+            .collect();
         // Literals, one slot per distinct bit pattern; 0 and 1 always (the
-        // fields no output sets, `held`).
+        // fields no output sets, `held`, booleans).
         let mut lits: Vec<(u64, V)> = Vec::new();
         let literals = program
             .insts
             .iter()
             .flat_map(|inst| inst.op.operands())
             .filter_map(|o| match o {
-                Operand::Lit(v) => Some(v),
+                Operand::Lit(v) => Some(program.rounded(v)),
                 _ => None,
             });
         for v in [0.0, 1.0].into_iter().chain(literals) {
@@ -580,235 +616,281 @@ impl Interpreted {
                 vals.push(v);
             }
         }
-        let lit = |v: f64| -> V {
-            lits.iter()
-                .find(|&&(b, _)| b == v.to_bits())
-                .map(|&(_, k)| k)
-                .expect("every literal has a slot")
-        };
         let fixed = vals.len();
         let inputs_at = vals.len();
         vals.extend([0.0; INPUTS]);
         let memory_at = vals.len();
-        vals.extend(program.memory.iter().map(|s| s.init));
-        // Register i's value index; a load's is its memory slot, a CosOf's
-        // its SinCos's second destination.
+        vals.extend((0..program.memory.len()).map(|s| number(program.init(SlotId(s as u32)))));
         let n = program.insts.len();
-        let mut reg = vec![0 as V; n];
-        let mut cos_of = vec![None::<V>; n];
+        let mut file = ValueFile {
+            vals,
+            lits,
+            fixed,
+            inputs_at,
+            memory_at,
+            reg: vec![0; n],
+            cos_of: vec![None; n],
+        };
         for (i, inst) in program.insts.iter().enumerate() {
-            reg[i] = match inst.op {
+            file.reg[i] = match inst.op {
                 Op::Input(f) => (inputs_at + input_index(f)) as V,
                 Op::Load(SlotId(s)) => (memory_at + s as usize) as V,
-                Op::CosOf(Reg(j)) => match cos_of[j as usize] {
+                Op::CosOf(Reg(j)) => match file.cos_of[j as usize] {
                     Some(v) => v,
-                    None => {
-                        vals.push(0.0);
-                        (vals.len() - 1) as V
-                    }
+                    None => file.push(),
                 },
-                _ => {
-                    vals.push(0.0);
-                    (vals.len() - 1) as V
-                }
+                _ => file.push(),
             };
             if let Op::SinCos(_) = inst.op {
-                vals.push(0.0);
-                cos_of[i] = Some((vals.len() - 1) as V);
+                file.cos_of[i] = Some(file.push());
             }
         }
-        let val = |o: Operand| -> V {
-            match o {
-                Operand::Reg(Reg(i)) => reg[i as usize],
-                Operand::Const(ConstId(i)) => i,
-                Operand::Lit(v) => lit(v),
-            }
-        };
-        // Uses of each value index (stores, outputs and the hold count), to
-        // fuse a code into its only user.
-        let mut uses = vec![0u32; vals.len()];
+        file
+    }
+
+    /// A new value, 0 until written.
+    fn push(&mut self) -> V {
+        self.vals.push(0.0);
+        (self.vals.len() - 1) as V
+    }
+
+    /// The index of a literal (every literal of the program has one).
+    fn lit(&self, v: f64) -> V {
+        self.lits
+            .iter()
+            .find(|&&(b, _)| b == v.to_bits())
+            .map(|&(_, k)| k)
+            .expect("every literal has a slot")
+    }
+
+    /// The value index an operand reads.
+    fn val(&self, program: &Program, o: Operand) -> V {
+        match o {
+            Operand::Reg(Reg(i)) => self.reg[i as usize],
+            Operand::Const(ConstId(i)) => i,
+            Operand::Lit(v) => self.lit(program.rounded(v)),
+            Operand::Bool(b) => self.lit(number(Value::Bool(b))),
+        }
+    }
+
+    /// Uses of each value index (stores, outputs and the hold count), to
+    /// fuse a code into its only user.
+    fn uses(&self, program: &Program) -> Vec<u32> {
+        let mut uses = vec![0u32; self.vals.len()];
         for inst in &program.insts {
             for o in inst.op.operands() {
-                uses[val(o) as usize] += 1;
+                uses[self.val(program, o) as usize] += 1;
             }
         }
-        let tables = &program.tables;
-        let numbers = |t: TableId| match &tables[t.0 as usize].data {
-            TableData::Numbers(v) => v.clone(),
-            TableData::Triangles(_) => Vec::new(),
+        uses
+    }
+}
+
+/// The program compiled one instruction at a time, before any rewriting.
+struct Compiled {
+    /// The body's codes (`None` once a rewrite has absorbed one).
+    code: Vec<Option<Code>>,
+    kernels: Vec<Kernel>,
+    /// `(memory value, value)`, in program order.
+    stores: Vec<(V, V)>,
+    outputs: [V; OUTPUTS],
+}
+
+/// The kind of a unary operation's code.
+fn un_kind(u: UnOp) -> Kind {
+    match u {
+        UnOp::Neg => Kind::Neg,
+        UnOp::Abs => Kind::Abs,
+        UnOp::Sqrt => Kind::Sqrt,
+        UnOp::Sin => Kind::Sin,
+        UnOp::Cos => Kind::Cos,
+        UnOp::Asin => Kind::Asin,
+        UnOp::Tanh => Kind::Tanh,
+        UnOp::Exp => Kind::Exp,
+        UnOp::Sign => Kind::Sign,
+        UnOp::WrapPi => Kind::WrapPi,
+        UnOp::IsFinite => Kind::IsFinite,
+        UnOp::Not => Kind::Not,
+    }
+}
+
+/// The kind of a binary operation's code.
+fn bin_kind(op: BinOp) -> Kind {
+    match op {
+        BinOp::Add => Kind::Add,
+        BinOp::Sub => Kind::Sub,
+        BinOp::Mul => Kind::Mul,
+        BinOp::Div => Kind::Div,
+        BinOp::Atan2 => Kind::Atan2,
+        BinOp::Min => Kind::Min,
+        BinOp::Max => Kind::Max,
+        BinOp::Lt => Kind::Lt,
+        BinOp::Le => Kind::Le,
+        BinOp::Ge => Kind::Ge,
+        BinOp::Eq => Kind::Eq,
+        BinOp::And => Kind::And,
+        BinOp::Or => Kind::Or,
+    }
+}
+
+/// One code per instruction that computes (inputs, loads and cos halves
+/// are values already; stores and outputs are collected apart).
+fn compile(program: &Program, file: &ValueFile) -> Compiled {
+    let val = |o: Operand| file.val(program, o);
+    let mut c = Compiled {
+        code: Vec::with_capacity(program.insts.len()),
+        kernels: Vec::new(),
+        stores: Vec::new(),
+        outputs: [file.lit(0.0); OUTPUTS],
+    };
+    for (i, inst) in program.insts.iter().enumerate() {
+        let d = file.reg[i];
+        let (kind, ops): (Kind, Vec<V>) = match inst.op {
+            Op::Input(_) | Op::CosOf(_) | Op::Load(_) => continue,
+            Op::Store(SlotId(s), a) => {
+                c.stores.push(((file.memory_at + s as usize) as V, val(a)));
+                continue;
+            }
+            Op::Output(f, a) => {
+                c.outputs[output_index(f)] = val(a);
+                continue;
+            }
+            Op::HoldUnless(a) => (Kind::HoldUnless, vec![val(a)]),
+            Op::Un(u, a) => (un_kind(u), vec![d, val(a)]),
+            Op::Bin(op, a, b) => (bin_kind(op), vec![d, val(a), val(b)]),
+            Op::Clamp(a, lo, hi) => (Kind::Clamp, vec![d, val(a), val(lo), val(hi)]),
+            Op::Select(k, a, b) => (Kind::Select, vec![d, val(k), val(a), val(b)]),
+            Op::CachedExp(keep, prev, a) => {
+                (Kind::CachedExp, vec![d, val(keep), val(prev), val(a)])
+            }
+            Op::SinCos(a) => (
+                Kind::SinCos,
+                vec![d, file.cos_of[i].expect("allocated with the file"), val(a)],
+            ),
+            Op::Fuzzy(f, a) => {
+                c.kernels.push(Kernel::of(program, f));
+                (Kind::Fuzzy, vec![d, val(a), (c.kernels.len() - 1) as V])
+            }
         };
-        let triangles = |t: TableId| match &tables[t.0 as usize].data {
-            TableData::Triangles(v) => v.clone(),
-            TableData::Numbers(_) => Vec::new(),
-        };
-        let mut code: Vec<Option<Code>> = Vec::with_capacity(n);
-        let mut kernels = Vec::new();
-        let mut stores = Vec::new();
-        let mut outputs = [lit(0.0); OUTPUTS];
-        for (i, inst) in program.insts.iter().enumerate() {
-            let d = reg[i];
-            let (kind, ops): (Kind, Vec<V>) = match inst.op {
-                Op::Input(_) | Op::CosOf(_) | Op::Load(_) => continue,
-                Op::Store(SlotId(s), a) => {
-                    stores.push(((memory_at + s as usize) as V, val(a)));
-                    continue;
-                }
-                Op::Output(f, a) => {
-                    outputs[output_index(f)] = val(a);
-                    continue;
-                }
-                Op::HoldUnless(a) => (Kind::HoldUnless, vec![val(a)]),
-                Op::Un(u, a) => {
-                    let kind = match u {
-                        UnOp::Neg => Kind::Neg,
-                        UnOp::Abs => Kind::Abs,
-                        UnOp::Sqrt => Kind::Sqrt,
-                        UnOp::Sin => Kind::Sin,
-                        UnOp::Cos => Kind::Cos,
-                        UnOp::Asin => Kind::Asin,
-                        UnOp::Tanh => Kind::Tanh,
-                        UnOp::Exp => Kind::Exp,
-                        UnOp::Sign => Kind::Sign,
-                        UnOp::WrapPi => Kind::WrapPi,
-                        UnOp::IsFinite => Kind::IsFinite,
-                        UnOp::Not => Kind::Not,
-                    };
-                    (kind, vec![d, val(a)])
-                }
-                Op::Bin(op, a, b) => {
-                    let kind = match op {
-                        BinOp::Add => Kind::Add,
-                        BinOp::Sub => Kind::Sub,
-                        BinOp::Mul => Kind::Mul,
-                        BinOp::Div => Kind::Div,
-                        BinOp::Atan2 => Kind::Atan2,
-                        BinOp::Min => Kind::Min,
-                        BinOp::Max => Kind::Max,
-                        BinOp::Lt => Kind::Lt,
-                        BinOp::Le => Kind::Le,
-                        BinOp::Ge => Kind::Ge,
-                        BinOp::Eq => Kind::Eq,
-                        BinOp::And => Kind::And,
-                        BinOp::Or => Kind::Or,
-                    };
-                    (kind, vec![d, val(a), val(b)])
-                }
-                Op::Clamp(a, lo, hi) => (Kind::Clamp, vec![d, val(a), val(lo), val(hi)]),
-                Op::Select(c, a, b) => (Kind::Select, vec![d, val(c), val(a), val(b)]),
-                Op::CachedExp(keep, prev, a) => {
-                    (Kind::CachedExp, vec![d, val(keep), val(prev), val(a)])
-                }
-                Op::SinCos(a) => (
-                    Kind::SinCos,
-                    vec![d, cos_of[i].expect("allocated above"), val(a)],
-                ),
-                Op::Fuzzy(f, a) => {
-                    let k = match f {
-                        Fuzzy::Table {
-                            knots,
-                            values,
-                            slopes,
-                        } => Kernel::Table {
-                            knots: numbers(knots),
-                            values: numbers(values),
-                            slopes: numbers(slopes),
-                        },
-                        Fuzzy::CenterOfAverage { input, peaks } => Kernel::CenterOfAverage {
-                            input: triangles(input),
-                            peaks: numbers(peaks),
-                        },
-                        Fuzzy::ClosedForm { table } => Kernel::ClosedForm(numbers(table)),
-                        Fuzzy::Centroid {
-                            input,
-                            consequents,
-                            lo,
-                            hi,
-                        } => Kernel::Centroid {
-                            input: triangles(input),
-                            consequents: triangles(consequents),
-                            lo: program.consts[lo.0 as usize].value,
-                            hi: program.consts[hi.0 as usize].value,
-                        },
-                    };
-                    kernels.push(k);
-                    (Kind::Fuzzy, vec![d, val(a), (kernels.len() - 1) as V])
-                }
-            };
-            code.push(Some(Code::new(kind, &ops)));
+        c.code.push(Some(Code::new(kind, &ops)));
+    }
+    c
+}
+
+/// A store whose value is a memory slot that an earlier store overwrites
+/// reads a copy, taken at the end of the body.
+fn copy_overwritten_loads(
+    program: &Program,
+    file: &mut ValueFile,
+    c: &mut Compiled,
+    lists: &mut Vec<Lists>,
+) {
+    let memory = file.memory_at as V..(file.memory_at + program.memory.len()) as V;
+    for k in 0..c.stores.len() {
+        let a = c.stores[k].1;
+        if memory.contains(&a) && c.stores[..k].iter().any(|&(s, _)| s == a) {
+            let copy = file.push();
+            c.code.push(Some(Code::new(Kind::Copy, &[copy, a])));
+            lists.push(Lists::default());
+            c.stores[k].1 = copy;
         }
-        let mut lists = vec![Lists::default(); code.len()];
-        let zero = |x: V| (x as usize) < fixed && vals[x as usize] == 0.0;
-        finite_sums(&mut code, &mut lists, &uses, zero);
-        and_trees(&mut code, &mut lists, &uses);
-        fuse_all(&mut code, &uses);
-        // A store whose value is a memory slot that an earlier store
-        // overwrites reads a copy, taken at the end of the body.
-        let memory = memory_at as V..(memory_at + program.memory.len()) as V;
-        for k in 0..stores.len() {
-            let a = stores[k].1;
-            if memory.contains(&a) && stores[..k].iter().any(|&(s, _)| s == a) {
-                vals.push(0.0);
-                let copy = (vals.len() - 1) as V;
-                code.push(Some(Code::new(Kind::Copy, &[copy, a])));
-                lists.push(Lists::default());
-                stores[k].1 = copy;
-            }
+    }
+}
+
+/// The body without the absorbed codes, and the lists flattened: an `All`
+/// code names its own.
+fn flatten(code: Vec<Option<Code>>, lists: Vec<Lists>) -> (Vec<Code>, Vec<V>) {
+    let mut flat: Vec<V> = Vec::new();
+    let mut body = Vec::new();
+    for (c, l) in code.into_iter().zip(lists) {
+        let Some(mut c) = c else { continue };
+        if c.kind == Kind::All {
+            c.v[1..5].copy_from_slice(&[
+                flat.len() as V,
+                l.abs.len() as V,
+                l.finite.len() as V,
+                l.bools.len() as V,
+            ]);
+            flat.extend(l.abs.iter().flatten());
+            flat.extend(&l.finite);
+            flat.extend(&l.bools);
         }
-        // The lists, flattened; an `All` code names its own.
-        let mut flat: Vec<V> = Vec::new();
-        let mut body = Vec::new();
-        for (c, l) in code.into_iter().zip(lists) {
-            let Some(mut c) = c else { continue };
-            if c.kind == Kind::All {
-                c.v[1..5].copy_from_slice(&[
-                    flat.len() as V,
-                    l.abs.len() as V,
-                    l.finite.len() as V,
-                    l.bools.len() as V,
-                ]);
-                flat.extend(l.abs.iter().flatten());
-                flat.extend(&l.finite);
-                flat.extend(&l.bools);
-            }
-            body.push(c);
-        }
-        let mut held = [lit(0.0); OUTPUTS];
+        body.push(c);
+    }
+    (body, flat)
+}
+
+impl Interpreted {
+    /// Lowers `model` and prepares the interpreter.
+    pub fn new(model: &Model) -> Result<Self, LowerError> {
+        Ok(Self::from_program(lower(model)?))
+    }
+
+    /// Prepares the interpreter for an already lowered program (an f64
+    /// one: the value file is f64): lays out the value file, compiles each
+    /// instruction to a code, rewrites `&&` trees and finiteness sums,
+    /// fuses single-use chains, and checks every index once, so `run` can
+    /// index without checks.
+    pub fn from_program(program: Program) -> Self {
+        assert_eq!(
+            program.precision,
+            Precision::F64,
+            "the interpreter runs f64 programs"
+        );
+        let mut file = ValueFile::new(&program);
+        let uses = file.uses(&program);
+        let mut c = compile(&program, &file);
+        let mut lists = vec![Lists::default(); c.code.len()];
+        let zero = |x: V| (x as usize) < file.fixed && file.vals[x as usize] == 0.0;
+        finite_sums(&mut c.code, &mut lists, &uses, zero);
+        and_trees(&mut c.code, &mut lists, &uses);
+        fuse_all(&mut c.code, &uses);
+        copy_overwritten_loads(&program, &mut file, &mut c, &mut lists);
+        let (body, flat) = flatten(c.code, lists);
+        let mut held = [file.lit(0.0); OUTPUTS];
         for &(f, SlotId(s)) in &program.held {
-            held[output_index(f)] = (memory_at + s as usize) as V;
+            held[output_index(f)] = (file.memory_at + s as usize) as V;
         }
-        held[output_index(OutputField::Held)] = lit(1.0);
-        // The invariant `run` relies on to index without checks: every
-        // value index is inside the value file (which never changes
-        // length).
-        let n_vals = vals.len() as V;
+        held[output_index(OutputField::Held)] = file.lit(1.0);
+        let interp = Interpreted {
+            vals: file.vals,
+            inputs_at: file.inputs_at,
+            memory_at: file.memory_at,
+            code: body,
+            lists: flat,
+            kernels: c.kernels,
+            stores: c.stores,
+            outputs: c.outputs,
+            held,
+            program,
+        };
+        interp.check_indices();
+        interp
+    }
+
+    /// The invariant `run` relies on to index without checks: every value
+    /// index is inside the value file (which never changes length).
+    fn check_indices(&self) {
+        let n_vals = self.vals.len() as V;
         let all_in = |xs: &[V]| xs.iter().all(|&i| i < n_vals);
+        let body = &self.code;
         assert!(body.iter().all(|c| all_in(c.dests()) && all_in(c.reads())));
-        assert!(all_in(&flat));
+        assert!(all_in(&self.lists));
         assert!(body.iter().all(|c| match c.kind {
-            Kind::Fuzzy => (c.v[2] as usize) < kernels.len(),
+            Kind::Fuzzy => (c.v[2] as usize) < self.kernels.len(),
             Kind::All => {
                 let [_, s, a, f, b, ..] = c.v.map(|x| x as usize);
-                s + 2 * a + f + b <= flat.len()
+                s + 2 * a + f + b <= self.lists.len()
             }
             _ => true,
         }));
-        assert!(stores
+        let memory = self.memory_at as V..(self.memory_at + self.program.memory.len()) as V;
+        assert!(self
+            .stores
             .iter()
             .all(|&(s, a)| memory.contains(&s) && a < n_vals));
-        assert!(all_in(&outputs) && all_in(&held));
-        assert!(inputs_at + INPUTS <= vals.len());
-        Interpreted {
-            program,
-            vals,
-            inputs_at,
-            memory_at,
-            code: body,
-            lists: flat,
-            kernels,
-            stores,
-            outputs,
-            held,
-        }
+        assert!(all_in(&self.outputs) && all_in(&self.held));
+        assert!(self.inputs_at + INPUTS <= self.vals.len());
     }
 
     /// The program being interpreted.
@@ -822,36 +904,15 @@ impl Interpreted {
     }
 
     /// One control step.
+    ///
+    /// The dispatch loop stays one function, over the ~60 kinds: each arm
+    /// is a few loads and stores through the raw pointer, inlined into the
+    /// one loop; splitting it into functions puts calls (or at best the
+    /// same code under more names) on the benchmarked hot path, so it is
+    /// the one function over ~150 lines the workspace keeps.
     pub fn run(&mut self, x: &State, r: &Reference, dt: f64) -> Command {
+        let inputs = inputs(x, r, dt);
         let v = &mut self.vals;
-        let inputs = [
-            x.pn,
-            x.pe,
-            x.pd,
-            x.u,
-            x.v,
-            x.w,
-            x.phi,
-            x.theta,
-            x.psi,
-            x.p,
-            x.q,
-            x.r,
-            x.va,
-            x.alpha,
-            x.beta,
-            r.position[0],
-            r.position[1],
-            r.position[2],
-            r.velocity[0],
-            r.velocity[1],
-            r.velocity[2],
-            r.acceleration[0],
-            r.acceleration[1],
-            r.acceleration[2],
-            r.roll,
-            dt,
-        ];
         v[self.inputs_at..self.inputs_at + INPUTS].copy_from_slice(&inputs);
         let p = v.as_mut_ptr();
         // SAFETY: `from_program` asserted that every value index of every
@@ -987,23 +1048,7 @@ impl Interpreted {
                 Kind::Fuzzy => {
                     let [d, a, k, ..] = c.v;
                     let x = r!(a);
-                    let f = match &self.kernels[k as usize] {
-                        Kernel::Table {
-                            knots,
-                            values,
-                            slopes,
-                        } => fuzzy::piecewise_linear(x, knots, values, slopes),
-                        Kernel::CenterOfAverage { input, peaks } => {
-                            fuzzy::center_of_average(x, input, peaks)
-                        }
-                        Kernel::ClosedForm(table) => fuzzy::closed_form(x, table),
-                        Kernel::Centroid {
-                            input,
-                            consequents,
-                            lo,
-                            hi,
-                        } => fuzzy::centroid(x, input, consequents, *lo, *hi),
-                    };
+                    let f = self.kernels[k as usize].eval_f64(x);
                     w!(d, f);
                 }
                 Kind::All => {
@@ -1050,443 +1095,11 @@ impl Controller for Interpreted {
 
     fn reset(&mut self) {
         let at = self.memory_at;
-        for (m, s) in self.vals[at..].iter_mut().zip(&self.program.memory) {
-            *m = s.init;
+        for s in 0..self.program.memory.len() {
+            self.vals[at + s] = number(self.program.init(SlotId(s as u32)));
         }
     }
 }
 
 #[cfg(test)]
-mod tests {
-    //! Random straight-line programs, rich in the shapes the compilation
-    //! fuses (single-use chains, `&&` trees, sums of `x - x`, stores of
-    //! loaded values), against a plain evaluator of the IR.
-    use super::*;
-
-    /// xorshift64*: deterministic, no dependency.
-    struct Rng(u64);
-
-    impl Rng {
-        fn next(&mut self) -> u64 {
-            self.0 ^= self.0 >> 12;
-            self.0 ^= self.0 << 25;
-            self.0 ^= self.0 >> 27;
-            self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
-        }
-        fn below(&mut self, n: usize) -> usize {
-            (self.next() % n as u64) as usize
-        }
-        fn chance(&mut self, percent: u64) -> bool {
-            self.next() % 100 < percent
-        }
-    }
-
-    const SLOTS: u32 = 4;
-
-    /// Appends an instruction; its register.
-    fn push(insts: &mut Vec<Inst>, op: Op, ty: Ty) -> u32 {
-        insts.push(Inst {
-            op,
-            ty,
-            name: None,
-            comment: None,
-        });
-        (insts.len() - 1) as u32
-    }
-
-    /// The shapes each fused kind comes from, in prefix notation: `.` a
-    /// random leaf, `+ - * /` arithmetic, `c(x, hi)` = clamp(x, -1, hi),
-    /// `s(x, y)` = select(a comparison made here, x, y), `S(x, y)` =
-    /// select(an earlier boolean, x, y).
-    const SHAPES: [&str; 16] = [
-        "+(*(.,.),*(.,.))",
-        "-(*(.,.),*(.,.))",
-        "+(+(*(.,.),*(.,.)),*(.,.))",
-        "-(-(.,*(.,.)),*(.,.))",
-        "-(*(.,-(.,.)),*(.,.))",
-        "-(*(.,-(.,*(.,.))),*(.,.))",
-        "-(.,*(.,c(*(.,.),.)))",
-        "+(.,*(.,-(.,.)))",
-        "+(.,*(+(.,.),.))",
-        "*(-(.,*(.,.)),.)",
-        "*(+(.,*(.,.)),.)",
-        "*(-(*(.,.),.),.)",
-        "/(+(.,*(.,.)),.)",
-        "c(-(.,*(.,.)),.)",
-        "-(S(.,.),.)",
-        "s(*(.,.),-(.,.))",
-    ];
-
-    /// The expression `pattern[*at..]` over `leaves`; advances `at`.
-    fn expression(
-        rng: &mut Rng,
-        insts: &mut Vec<Inst>,
-        leaves: &[u32],
-        pattern: &[u8],
-        at: &mut usize,
-    ) -> Operand {
-        let op = pattern[*at];
-        *at += 1;
-        if op == b'.' {
-            return Operand::Reg(Reg(leaves[rng.below(leaves.len())]));
-        }
-        let mut args = Vec::new();
-        while pattern[*at] != b')' {
-            *at += 1; // '(' or ','
-            args.push(expression(rng, insts, leaves, pattern, at));
-        }
-        *at += 1;
-        let op = match op {
-            b'+' => Op::Bin(BinOp::Add, args[0], args[1]),
-            b'-' => Op::Bin(BinOp::Sub, args[0], args[1]),
-            b'*' => Op::Bin(BinOp::Mul, args[0], args[1]),
-            b'/' => Op::Bin(BinOp::Div, args[0], args[1]),
-            b'c' => Op::Clamp(args[0], Operand::Lit(-1.0), args[1]),
-            b's' => {
-                let l = Operand::Reg(Reg(leaves[rng.below(leaves.len())]));
-                let c = push(insts, Op::Bin(BinOp::Ge, l, Operand::Lit(0.5)), Ty::Bool);
-                Op::Select(Operand::Reg(Reg(c)), args[0], args[1])
-            }
-            _ => {
-                let l = Operand::Reg(Reg(leaves[rng.below(leaves.len())]));
-                let c = push(insts, Op::Bin(BinOp::Lt, l, Operand::Lit(0.5)), Ty::Bool);
-                let c = Operand::Reg(Reg(c));
-                let keep = Op::Bin(BinOp::And, c, c);
-                let k = push(insts, keep, Ty::Bool);
-                Op::Select(Operand::Reg(Reg(k)), args[0], args[1])
-            }
-        };
-        Operand::Reg(Reg(push(insts, op, Ty::F64)))
-    }
-
-    /// A random expression tree over `leaves` (each inner node used once,
-    /// by its parent): the shapes the fused kinds come from.
-    fn tree(rng: &mut Rng, insts: &mut Vec<Inst>, leaves: &[u32], depth: u32) -> Operand {
-        if depth == 0 || rng.chance(25) {
-            return match rng.below(6) {
-                0 => Operand::Const(ConstId(rng.below(6) as u32)),
-                _ => Operand::Reg(Reg(leaves[rng.below(leaves.len())])),
-            };
-        }
-        let x = tree(rng, insts, leaves, depth - 1);
-        let y = tree(rng, insts, leaves, depth - 1);
-        let op = match rng.below(10) {
-            0..=2 => Op::Bin(BinOp::Mul, x, y),
-            3 | 4 => Op::Bin(BinOp::Sub, x, y),
-            5 | 6 => Op::Bin(BinOp::Add, x, y),
-            7 => Op::Bin(BinOp::Div, x, y),
-            8 => Op::Clamp(x, Operand::Lit(-1.0), y),
-            _ => {
-                let cmp = [BinOp::Lt, BinOp::Ge][rng.below(2)];
-                let c = push(insts, Op::Bin(cmp, x, Operand::Lit(0.5)), Ty::Bool);
-                let z = tree(rng, insts, leaves, depth - 1);
-                Op::Select(Operand::Reg(Reg(c)), y, z)
-            }
-        };
-        Operand::Reg(Reg(push(insts, op, Ty::F64)))
-    }
-
-    /// A random program: inputs and loads, then arithmetic that mostly
-    /// feeds the latest unused value forward, `&&` chains of bounds tests,
-    /// a finiteness sum, the hold, stores (some of loaded values) and
-    /// outputs.
-    fn random_program(rng: &mut Rng, base: &Program) -> Program {
-        let mut insts: Vec<Inst> = Vec::new();
-        let mut f64s: Vec<u32> = Vec::new();
-        let mut bools: Vec<u32> = Vec::new();
-        for f in StateField::ALL.iter().take(6) {
-            f64s.push(push(&mut insts, Op::Input(Input::State(*f)), Ty::F64));
-        }
-        f64s.push(push(&mut insts, Op::Input(Input::Dt), Ty::F64));
-        let mut loads = Vec::new();
-        for s in 0..SLOTS {
-            let r = push(&mut insts, Op::Load(SlotId(s)), Ty::F64);
-            loads.push(r);
-            f64s.push(r);
-        }
-        let consts: [f64; 6] = [0.0, 1.0, -2.5, 0.5, 3.0, 1e300];
-        // An operand: the latest value (a chain), another value, a
-        // constant or a literal.
-        let pick = |rng: &mut Rng, pool: &[u32]| -> Operand {
-            match rng.below(10) {
-                0..=3 => Operand::Reg(Reg(pool[pool.len() - 1])),
-                4 | 5 => Operand::Reg(Reg(pool[pool.len() - 2])),
-                6 | 7 => Operand::Reg(Reg(pool[rng.below(pool.len())])),
-                8 => Operand::Const(ConstId(rng.below(consts.len()) as u32)),
-                _ => Operand::Lit([0.0, 1.0, -1.0, 0.25][rng.below(4)]),
-            }
-        };
-        for _ in 0..60 {
-            let (a, b, c) = (pick(rng, &f64s), pick(rng, &f64s), pick(rng, &f64s));
-            let op = match rng.below(16) {
-                0..=2 => Op::Bin(BinOp::Mul, a, b),
-                3 if rng.chance(50) => Op::Bin(BinOp::Mul, b, Operand::Const(ConstId(3))),
-                3 | 4 => Op::Bin(BinOp::Add, a, b),
-                5 | 6 => Op::Bin(BinOp::Sub, a, b),
-                7 => Op::Bin(BinOp::Div, a, b),
-                8 => Op::Clamp(a, Operand::Lit(-1.0), Operand::Const(ConstId(4))),
-                9 => Op::Un(UnOp::Neg, a),
-                10 => Op::Bin(BinOp::Max, a, b),
-                11 if !bools.is_empty() => {
-                    let cond = Operand::Reg(Reg(bools[rng.below(bools.len())]));
-                    Op::Select(cond, a, b)
-                }
-                12 => {
-                    let cmp = [BinOp::Lt, BinOp::Le, BinOp::Ge, BinOp::Eq][rng.below(4)];
-                    let r = push(&mut insts, Op::Bin(cmp, a, b), Ty::Bool);
-                    bools.push(r);
-                    Op::Select(Operand::Reg(Reg(r)), b, c)
-                }
-                13 => Op::Un(UnOp::Sqrt, a),
-                _ => Op::Bin(BinOp::Mul, a, Operand::Const(ConstId(2))),
-            };
-            f64s.push(push(&mut insts, op, Ty::F64));
-        }
-        for _ in 0..4 {
-            let pattern = SHAPES[rng.below(SHAPES.len())].as_bytes();
-            let leaves = f64s.clone();
-            if let Operand::Reg(Reg(r)) = expression(rng, &mut insts, &leaves, pattern, &mut 0) {
-                f64s.push(r);
-            }
-        }
-        for _ in 0..12 {
-            let depth = 1 + rng.below(4) as u32;
-            if let Operand::Reg(Reg(r)) = tree(rng, &mut insts, &f64s.clone(), depth) {
-                f64s.push(r);
-            }
-        }
-        // `&&` of bounds tests, finiteness tests and a comparison, in a
-        // random shape.
-        let mut tests: Vec<u32> = Vec::new();
-        for _ in 0..(2 + rng.below(6)) {
-            let x = Operand::Reg(Reg(f64s[rng.below(f64s.len())]));
-            let t = match rng.below(5) {
-                0 => {
-                    let m = push(&mut insts, Op::Un(UnOp::Abs, x), Ty::F64);
-                    let bound = Operand::Const(ConstId([4, 5, 5][rng.below(3)]));
-                    push(
-                        &mut insts,
-                        Op::Bin(BinOp::Le, Operand::Reg(Reg(m)), bound),
-                        Ty::Bool,
-                    )
-                }
-                1 | 2 => push(&mut insts, Op::Un(UnOp::IsFinite, x), Ty::Bool),
-                3 => push(
-                    &mut insts,
-                    Op::Bin(BinOp::Lt, Operand::Lit(-1e300), x),
-                    Ty::Bool,
-                ),
-                _ => push(
-                    &mut insts,
-                    Op::Bin(BinOp::Lt, Operand::Lit(0.0), x),
-                    Ty::Bool,
-                ),
-            };
-            tests.push(t);
-        }
-        // The hold's finiteness sum: Σ (x - x) == 0.
-        let mut terms: Vec<u32> = (0..(1 + rng.below(5)))
-            .map(|_| {
-                let x = Operand::Reg(Reg(f64s[rng.below(f64s.len())]));
-                push(&mut insts, Op::Bin(BinOp::Sub, x, x), Ty::F64)
-            })
-            .collect();
-        while terms.len() > 1 {
-            let (x, y) = (
-                terms.remove(rng.below(terms.len())),
-                terms.pop().expect("two"),
-            );
-            let sum = Op::Bin(BinOp::Add, Operand::Reg(Reg(x)), Operand::Reg(Reg(y)));
-            terms.push(push(&mut insts, sum, Ty::F64));
-        }
-        let finite = Op::Bin(BinOp::Eq, Operand::Reg(Reg(terms[0])), Operand::Lit(0.0));
-        tests.push(push(&mut insts, finite, Ty::Bool));
-        while tests.len() > 1 {
-            let (x, y) = (
-                tests.remove(rng.below(tests.len())),
-                tests.pop().expect("two"),
-            );
-            let and = Op::Bin(BinOp::And, Operand::Reg(Reg(x)), Operand::Reg(Reg(y)));
-            tests.push(push(&mut insts, and, Ty::Bool));
-        }
-        if rng.chance(80) {
-            push(
-                &mut insts,
-                Op::HoldUnless(Operand::Reg(Reg(tests[0]))),
-                Ty::Unit,
-            );
-        }
-        for s in 0..SLOTS {
-            // A loaded value now and then, which a store before may have
-            // overwritten already.
-            let v = if rng.chance(40) {
-                loads[rng.below(loads.len())]
-            } else {
-                f64s[rng.below(f64s.len())]
-            };
-            push(
-                &mut insts,
-                Op::Store(SlotId(s), Operand::Reg(Reg(v))),
-                Ty::Unit,
-            );
-        }
-        let fields = [
-            OutputField::Thrust,
-            OutputField::DeltaA,
-            OutputField::DeltaT,
-            OutputField::AttitudeReference(1),
-        ];
-        for f in fields {
-            let v = f64s[rng.below(f64s.len())];
-            push(&mut insts, Op::Output(f, Operand::Reg(Reg(v))), Ty::Unit);
-        }
-        Program {
-            consts: consts
-                .iter()
-                .map(|&value| Const {
-                    name: format!("C{}", value.to_bits()),
-                    value,
-                    doc: String::new(),
-                })
-                .collect(),
-            tables: Vec::new(),
-            memory: (0..SLOTS)
-                .map(|s| Slot {
-                    name: format!("s{s}"),
-                    ty: Ty::F64,
-                    init: s as f64 - 1.5,
-                    doc: String::new(),
-                })
-                .collect(),
-            held: vec![
-                (OutputField::Thrust, SlotId(0)),
-                (OutputField::DeltaE, SlotId(2)),
-            ],
-            insts,
-            ..base.clone()
-        }
-    }
-
-    /// The plain meaning of the IR subset `random_program` uses: one
-    /// instruction after another, stores in place.
-    fn reference_step(p: &Program, memory: &mut [f64], x: &State, dt: f64) -> [f64; OUTPUTS] {
-        let mut regs = vec![0.0; p.insts.len()];
-        let mut out = [0.0; OUTPUTS];
-        let b = |t: bool| if t { 1.0 } else { 0.0 };
-        for (i, inst) in p.insts.iter().enumerate() {
-            let o = |o: Operand| match o {
-                Operand::Reg(Reg(r)) => regs[r as usize],
-                Operand::Const(ConstId(c)) => p.consts[c as usize].value,
-                Operand::Lit(v) => v,
-            };
-            regs[i] = match inst.op {
-                Op::Input(Input::State(f)) => f.get(x),
-                Op::Input(_) => dt,
-                Op::Load(SlotId(s)) => memory[s as usize],
-                Op::Un(UnOp::Neg, a) => -o(a),
-                Op::Un(UnOp::Abs, a) => math::abs(o(a)),
-                Op::Un(UnOp::Sqrt, a) => math::sqrt(o(a)),
-                Op::Un(UnOp::IsFinite, a) => b(o(a).is_finite()),
-                Op::Bin(op, x, y) => {
-                    let (x, y) = (o(x), o(y));
-                    match op {
-                        BinOp::Add => x + y,
-                        BinOp::Sub => x - y,
-                        BinOp::Mul => x * y,
-                        BinOp::Div => x / y,
-                        BinOp::Max => math::max(x, y),
-                        BinOp::Lt => b(x < y),
-                        BinOp::Le => b(x <= y),
-                        BinOp::Ge => b(x >= y),
-                        BinOp::Eq => b(x == y),
-                        BinOp::And => b(x != 0.0 && y != 0.0),
-                        _ => unreachable!("not generated"),
-                    }
-                }
-                Op::Clamp(a, lo, hi) => math::clamp(o(a), o(lo), o(hi)),
-                Op::Select(c, a, e) => {
-                    if o(c) != 0.0 {
-                        o(a)
-                    } else {
-                        o(e)
-                    }
-                }
-                Op::HoldUnless(a) => {
-                    if o(a) == 0.0 {
-                        let mut held = [0.0; OUTPUTS];
-                        for &(f, SlotId(s)) in &p.held {
-                            held[output_index(f)] = memory[s as usize];
-                        }
-                        held[output_index(OutputField::Held)] = 1.0;
-                        return held;
-                    }
-                    0.0
-                }
-                Op::Store(SlotId(s), a) => {
-                    memory[s as usize] = o(a);
-                    0.0
-                }
-                Op::Output(f, a) => {
-                    out[output_index(f)] = o(a);
-                    0.0
-                }
-                _ => unreachable!("not generated"),
-            };
-        }
-        out
-    }
-
-    fn fields(c: &Command) -> [f64; OUTPUTS] {
-        let mut f = [0.0; OUTPUTS];
-        f[..5].copy_from_slice(&[c.thrust, c.delta_a, c.delta_e, c.delta_r, c.delta_t]);
-        f[5..11].copy_from_slice(&c.surfaces);
-        f[11..14].copy_from_slice(&c.attitude_reference);
-        f[14] = if c.held { 1.0 } else { 0.0 };
-        f
-    }
-
-    /// Equal bits, or both NaN: which NaN an operation on two NaNs returns
-    /// is the compiler's choice in generated code too.
-    fn same(x: f64, y: f64) -> bool {
-        x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan())
-    }
-
-    #[test]
-    fn random_programs_match_the_ir() {
-        let base = lower(&crate::fixture::aerosonde_fsmc()).expect("lowers");
-        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
-        let specials = [f64::NAN, f64::INFINITY, -0.0, 1e-310, 2e300];
-        for _ in 0..500 {
-            let p = random_program(&mut rng, &base);
-            let mut interp = Interpreted::from_program(p.clone());
-            let mut memory: Vec<f64> = p.memory.iter().map(|s| s.init).collect();
-            for step in 0..20 {
-                let mut value = || {
-                    if rng.chance(10) {
-                        specials[rng.below(specials.len())]
-                    } else {
-                        (rng.below(2001) as f64 - 1000.0) / 250.0
-                    }
-                };
-                let x = State {
-                    pn: value(),
-                    pe: value(),
-                    pd: value(),
-                    u: value(),
-                    v: value(),
-                    w: value(),
-                    ..State::default()
-                };
-                let dt = value();
-                let want = reference_step(&p, &mut memory, &x, dt);
-                let got = fields(&interp.run(&x, &Reference::default(), dt));
-                let agree = want.iter().zip(&got).all(|(&w, &g)| same(w, g))
-                    && memory
-                        .iter()
-                        .zip(interp.memory())
-                        .all(|(&w, &g)| same(w, g));
-                assert!(agree, "step {step}: {want:?} != {got:?}\n{p}");
-            }
-        }
-    }
-}
+mod tests;
