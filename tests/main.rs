@@ -11,3 +11,4 @@ mod law_reference;
 mod readme_results;
 mod replay;
 mod snapshot_api;
+mod test_layout;

@@ -174,11 +174,7 @@ pub fn summary(m: &Model) -> String {
         p.envelope.alpha.min.to_degrees(),
         p.envelope.alpha.max.to_degrees()
     );
-    let _ = writeln!(
-        s,
-        "  options: {}",
-        fsmc_codegen::emit::describe_options(&m.options)
-    );
+    let _ = writeln!(s, "  options: {}", fsmc_dsl::describe::options(&m.options));
     let l = &m.limits;
     let _ = writeln!(
         s,

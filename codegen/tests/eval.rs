@@ -7,7 +7,7 @@
 //! eval = interpreter = generated code. The f32 evaluation of every program
 //! runs too (its values are issue 24's to bound; here: every program is
 //! well typed in both precisions).
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 

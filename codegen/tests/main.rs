@@ -4,4 +4,5 @@ mod builder;
 mod closed_form;
 mod common;
 mod emit_sanity;
+mod eval;
 mod lower_sanity;
