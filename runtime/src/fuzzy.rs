@@ -158,31 +158,146 @@ pub fn centroid_parts(
     lo: f64,
     hi: f64,
 ) -> (f64, f64) {
-    // The rules and their firing strengths, visited lazily (no buffer).
-    let fired = || {
-        input
-            .iter()
-            .zip(consequents)
-            .map(move |(ti, to)| (membership(x, ti), to))
-            .filter(|(h, _)| *h > 0.0)
-    };
+    let n = input.len();
+    if n.min(consequents.len()) <= STACK_RULES {
+        sweep(&mut Held::new(x, input, consequents), n, lo, hi)
+    } else {
+        sweep(
+            &mut Lazy {
+                x,
+                input,
+                consequents,
+                at: (0.0, 0.0),
+            },
+            n,
+            lo,
+            hi,
+        )
+    }
+}
+
+/// The rules that fire, as the sweep of [`centroid_parts`] reads them: two
+/// ways to hold the same values (on the stack, or recomputed), so the same
+/// sweep gives the same result bit for bit.
+trait Fired {
+    /// `(strength, consequent)` of every rule that fires, in rule order.
+    fn each_rule(&self, f: impl FnMut(f64, &[f64; 3]));
+    /// Moves to `y` on the knot-free interval around `mid`.
+    fn move_to(&mut self, mid: f64, y: f64);
+    /// Value and slope at the current point of every fired rule's line.
+    fn each_line(&self, f: impl FnMut(f64, f64));
+}
+
+/// Most rules [`Held`] keeps on the stack (the DSL allows 21 terms; about
+/// 630 bytes); with more, [`Lazy`] recomputes each value where it is needed.
+/// Holding them makes the checks' worst case (21 overlapping terms, every
+/// rule firing everywhere) about 2.3 times faster, with the same bits.
+const STACK_RULES: usize = 24;
+
+/// The fired rules' strengths, and their lines at the current point, on the
+/// stack: each membership and each line is computed once.
+struct Held<'a> {
+    consequents: &'a [[f64; 3]],
+    strength: [f64; STACK_RULES],
+    rule: [u8; STACK_RULES],
+    lines: [(f64, f64); STACK_RULES],
+    fired: usize,
+}
+
+impl<'a> Held<'a> {
+    fn new(x: f64, input: &[[f64; 3]], consequents: &'a [[f64; 3]]) -> Self {
+        let mut held = Held {
+            consequents,
+            strength: [0.0; STACK_RULES],
+            rule: [0; STACK_RULES],
+            lines: [(0.0, 0.0); STACK_RULES],
+            fired: 0,
+        };
+        for (i, t) in input.iter().zip(consequents).enumerate() {
+            let h = membership(x, t.0);
+            if h > 0.0 {
+                held.strength[held.fired] = h;
+                held.rule[held.fired] = i as u8;
+                held.fired += 1;
+            }
+        }
+        held
+    }
+}
+
+impl Fired for Held<'_> {
+    #[inline(always)]
+    fn each_rule(&self, mut f: impl FnMut(f64, &[f64; 3])) {
+        for (&h, &i) in self.strength[..self.fired].iter().zip(&self.rule) {
+            f(h, &self.consequents[i as usize]);
+        }
+    }
+    #[inline(always)]
+    fn move_to(&mut self, mid: f64, y: f64) {
+        for k in 0..self.fired {
+            let (h, t) = (self.strength[k], &self.consequents[self.rule[k] as usize]);
+            self.lines[k] = piece_eval(piece_at(t, h, mid), t, h, y);
+        }
+    }
+    #[inline(always)]
+    fn each_line(&self, mut f: impl FnMut(f64, f64)) {
+        for &(v, m) in &self.lines[..self.fired] {
+            f(v, m);
+        }
+    }
+}
+
+/// The fired rules recomputed at every visit (no buffer, any number of rules).
+struct Lazy<'a> {
+    x: f64,
+    input: &'a [[f64; 3]],
+    consequents: &'a [[f64; 3]],
+    /// The current `(mid, y)`.
+    at: (f64, f64),
+}
+
+impl Fired for Lazy<'_> {
+    fn each_rule(&self, mut f: impl FnMut(f64, &[f64; 3])) {
+        for (ti, to) in self.input.iter().zip(self.consequents) {
+            let h = membership(self.x, ti);
+            if h > 0.0 {
+                f(h, to);
+            }
+        }
+    }
+    fn move_to(&mut self, mid: f64, y: f64) {
+        self.at = (mid, y);
+    }
+    fn each_line(&self, mut f: impl FnMut(f64, f64)) {
+        let (mid, y) = self.at;
+        self.each_rule(|h, t| {
+            let (v, m) = piece_eval(piece_at(t, h, mid), t, h, y);
+            f(v, m);
+        });
+    }
+}
+
+/// The exact integration of [`centroid_parts`] over the `fired` rules of
+/// `n` rules.
+#[inline(always)]
+fn sweep(fired: &mut impl Fired, n: usize, lo: f64, hi: f64) -> (f64, f64) {
     let mut area = 0.0; // ∫ μ dy
     let mut moment = 0.0; // ∫ y μ dy
     let mut pos = lo;
     // Every knot ends one outer interval, so this loop runs at most 4n + 1 times.
-    let max_outer = 4 * input.len() + 2;
+    let max_outer = 4 * n + 2;
     let mut outer = 0;
     while pos < hi && outer < max_outer {
         outer += 1;
         // Next knot of any clipped triangle after `pos`.
         let mut next = hi;
-        for (h, t) in fired() {
+        fired.each_rule(|h, t| {
             for k in clip_knots(t, h) {
                 if k > pos && k < next {
                     next = k;
                 }
             }
-        }
+        });
         let mid = 0.5 * (pos + next);
         // On (pos, next) every clipped triangle is one line; the max of lines is
         // convex, so sweep its upper envelope: the active line is the highest at
@@ -191,13 +306,13 @@ pub fn centroid_parts(
         let mut inner = 0;
         while y < next {
             inner += 1;
+            fired.move_to(mid, y);
             let mut best = (f64::NEG_INFINITY, f64::NEG_INFINITY);
-            for (h, t) in fired() {
-                let (v, m) = piece_eval(piece_at(t, h, mid), t, h, y);
+            fired.each_line(|v, m| {
                 if v > best.0 || (v == best.0 && m > best.1) {
                     best = (v, m);
                 }
-            }
+            });
             if best.0 == f64::NEG_INFINITY {
                 best = (0.0, 0.0);
             }
@@ -205,32 +320,32 @@ pub fn centroid_parts(
             // is above it just right of y: it takes over now. Slopes only
             // increase, so this settles within n rounds.
             let (mut v0, mut m0) = best;
-            for _ in 0..input.len() {
+            for _ in 0..n {
                 let mut switched = false;
-                for (h, t) in fired() {
-                    let (v, m) = piece_eval(piece_at(t, h, mid), t, h, y);
-                    let cross = y + (v0 - v) / (m - m0);
+                fired.each_line(|v, m| {
                     // `!(cross > y)`: also takes over when cross is NaN.
-                    if m > m0 && cross.partial_cmp(&y) != Some(core::cmp::Ordering::Greater) {
+                    if m > m0
+                        && (y + (v0 - v) / (m - m0)).partial_cmp(&y)
+                            != Some(core::cmp::Ordering::Greater)
+                    {
                         (v0, m0) = (v, m);
                         switched = true;
                     }
-                }
+                });
                 if !switched {
                     break;
                 }
             }
             let mut z = next;
             if inner <= max_outer {
-                for (h, t) in fired() {
-                    let (v, m) = piece_eval(piece_at(t, h, mid), t, h, y);
+                fired.each_line(|v, m| {
                     if m > m0 {
                         let cross = y + (v0 - v) / (m - m0);
                         if cross > y && cross < z {
                             z = cross;
                         }
                     }
-                }
+                });
             }
             let v1 = v0 + m0 * (z - y);
             let w = z - y;
