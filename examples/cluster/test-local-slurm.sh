@@ -43,10 +43,23 @@ work=$(mktemp -d /tmp/fsmc-slurm.XXXXXX)
 conf="$work/slurm/slurm.conf"
 pids=()
 cleanup() {
+    local status=$? stopping=()
     for f in "${pids[@]}"; do
-        [ -f "$f" ] && kill "$(cat "$f")" 2>/dev/null || true
+        if [ -f "$f" ]; then
+            stopping+=("$(cat "$f")")
+            kill "${stopping[-1]}" 2>/dev/null || true
+        fi
     done
-    if [ -n "${KEEP:-}" ]; then echo "kept $work"; else rm -rf "$work"; fi
+    # The daemons write their state as they stop: wait (5 s at most) before
+    # removing the folder they write into.
+    for _ in $(seq 50); do
+        local alive=0
+        for p in "${stopping[@]}"; do kill -0 "$p" 2>/dev/null && alive=1; done
+        [ "$alive" = 0 ] && break
+        sleep 0.1
+    done
+    if [ -n "${KEEP:-}" ]; then echo "kept $work"; else rm -rf "$work" || rm -rf "$work" || true; fi
+    exit "$status"
 }
 trap cleanup EXIT
 
