@@ -3,7 +3,8 @@
 use serde::{Deserialize, Serialize};
 
 use fsmc_sim::{
-    env::{perturb::AERO_NAMES, Outcome, PlantFactors},
+    env::{Outcome, PlantFactors},
+    world::coefficients::aero_coefficients,
     FlightSummary, PlantKind,
 };
 
@@ -283,7 +284,8 @@ pub fn factor_names() -> Vec<String> {
         .iter()
         .map(|s| s.to_string())
         .collect();
-    names.extend(AERO_NAMES.iter().map(|s| s.to_string()));
+    // The campaign's column names, kept as data in the airframe's table.
+    names.extend(aero_coefficients().map(|(_, csv_name, _)| csv_name.to_string()));
     names
 }
 

@@ -264,27 +264,10 @@ impl Failure {
 
 /// The reference plant's parameters from a spec's plant block, so a spec for
 /// another airframe is flown on that airframe (the equations stay the sim's
-/// own). The two share their names and [`fsmc_runtime::Aero`]; the plant's
-/// name and envelope are the controller's alone.
+/// own): the block's airframe (`fsmc_sim::world::Airframe`); its name and envelope are the
+/// controller's alone.
 pub fn aircraft_of(p: &Plant) -> Aircraft {
-    Aircraft {
-        mass: p.mass,
-        gravity: p.gravity,
-        jx: p.jx,
-        jy: p.jy,
-        jz: p.jz,
-        jxz: p.jxz,
-        wing_area: p.wing_area,
-        span: p.span,
-        chord: p.chord,
-        rho: p.rho,
-        s_prop: p.s_prop,
-        c_prop: p.c_prop,
-        k_motor: p.k_motor,
-        k_tp: p.k_tp,
-        k_omega: p.k_omega,
-        aero: p.aero,
-    }
+    p.airframe
 }
 
 /// Largest wind component `--wind` takes [m/s] (a hurricane is ~70 m/s).

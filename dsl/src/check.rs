@@ -14,74 +14,37 @@ use crate::model::{self, Interval};
 use crate::units::{describe_dim, parse_unit, Kind};
 
 pub(crate) mod environment;
+mod names;
 
-/// Coefficients of a plant block: `(group, name, kind, required)`; group ""
-/// is the plant block itself.
-const PLANT_COEFFICIENTS: &[(&str, &str, Kind, bool)] = &[
-    ("", "mass", Kind::Mass, true),
-    ("", "gravity", Kind::Acceleration, true),
-    ("inertia", "Jx", Kind::Inertia, true),
-    ("inertia", "Jy", Kind::Inertia, true),
-    ("inertia", "Jz", Kind::Inertia, true),
-    ("inertia", "Jxz", Kind::Inertia, true),
-    ("geometry", "S", Kind::Area, true),
-    ("geometry", "b", Kind::Length, true),
-    ("geometry", "c", Kind::Length, true),
-    ("air", "rho", Kind::Density, true),
-    ("propeller", "S_prop", Kind::Area, true),
-    ("propeller", "C_prop", Kind::Dimensionless, true),
-    ("propeller", "k_motor", Kind::Speed, true),
-    ("propeller", "k_Tp", Kind::Dimensionless, true),
-    ("propeller", "k_Omega", Kind::Dimensionless, true),
-    ("longitudinal", "C_L_0", Kind::Dimensionless, true),
-    ("longitudinal", "C_L_alpha", Kind::Dimensionless, true),
-    ("longitudinal", "C_L_q", Kind::Dimensionless, true),
-    ("longitudinal", "C_L_delta_e", Kind::Dimensionless, true),
-    ("longitudinal", "C_D_0", Kind::Dimensionless, true),
-    ("longitudinal", "C_D_alpha", Kind::Dimensionless, true),
-    ("longitudinal", "C_D_q", Kind::Dimensionless, true),
-    ("longitudinal", "C_D_delta_e", Kind::Dimensionless, true),
-    // Table 3.2's parasitic drag; the linear model of docs/model.md §1 does not use it.
-    ("longitudinal", "C_D_p", Kind::Dimensionless, false),
-    ("longitudinal", "C_m_0", Kind::Dimensionless, true),
-    ("longitudinal", "C_m_alpha", Kind::Dimensionless, true),
-    ("longitudinal", "C_m_q", Kind::Dimensionless, true),
-    ("longitudinal", "C_m_delta_e", Kind::Dimensionless, true),
-    ("lateral", "C_Y_0", Kind::Dimensionless, true),
-    ("lateral", "C_Y_beta", Kind::Dimensionless, true),
-    ("lateral", "C_Y_p", Kind::Dimensionless, true),
-    ("lateral", "C_Y_r", Kind::Dimensionless, true),
-    ("lateral", "C_Y_delta_a", Kind::Dimensionless, true),
-    ("lateral", "C_Y_delta_r", Kind::Dimensionless, true),
-    ("lateral", "C_l_0", Kind::Dimensionless, true),
-    ("lateral", "C_l_beta", Kind::Dimensionless, true),
-    ("lateral", "C_l_p", Kind::Dimensionless, true),
-    ("lateral", "C_l_r", Kind::Dimensionless, true),
-    ("lateral", "C_l_delta_a", Kind::Dimensionless, true),
-    ("lateral", "C_l_delta_r", Kind::Dimensionless, true),
-    ("lateral", "C_n_0", Kind::Dimensionless, true),
-    ("lateral", "C_n_beta", Kind::Dimensionless, true),
-    ("lateral", "C_n_p", Kind::Dimensionless, true),
-    ("lateral", "C_n_r", Kind::Dimensionless, true),
-    ("lateral", "C_n_delta_a", Kind::Dimensionless, true),
-    ("lateral", "C_n_delta_r", Kind::Dimensionless, true),
-    ("envelope", "airspeed", Kind::Speed, true),
-    ("envelope", "alpha", Kind::Angle, true),
-];
+/// The parameters of a plant block are the airframe's one table
+/// (`fsmc_world::COEFFICIENTS`: name, group, unit, whether required); group
+/// "" is the plant block itself.
+use fsmc_world::{Coefficient, Unit, COEFFICIENTS as PLANT_COEFFICIENTS};
 
-const PLANT_GROUPS: &[&str] = &[
-    "inertia",
-    "geometry",
-    "air",
-    "propeller",
-    "longitudinal",
-    "lateral",
-    "envelope",
-];
+/// The unit kind the checker expects for a parameter of the table.
+fn kind_of(c: &Coefficient) -> Kind {
+    match c.unit {
+        Unit::Dimensionless => Kind::Dimensionless,
+        Unit::Mass => Kind::Mass,
+        Unit::Acceleration => Kind::Acceleration,
+        Unit::Inertia => Kind::Inertia,
+        Unit::Area => Kind::Area,
+        Unit::Length => Kind::Length,
+        Unit::Density => Kind::Density,
+        Unit::Speed => Kind::Speed,
+        Unit::Angle => Kind::Angle,
+    }
+}
 
-/// Coefficients that are ranges rather than numbers.
-fn is_range_coefficient(name: &str) -> bool {
-    matches!(name, "airspeed" | "alpha")
+/// The plant block's groups, in table order.
+fn plant_groups() -> Vec<&'static str> {
+    let mut groups: Vec<&str> = Vec::new();
+    for c in PLANT_COEFFICIENTS {
+        if !c.group.is_empty() && !groups.contains(&c.group) {
+            groups.push(c.group);
+        }
+    }
+    groups
 }
 
 const LIMITS: &[(&str, Kind)] = &[
@@ -563,7 +526,7 @@ impl<'r> Checker<'r> {
             match item {
                 PlantItem::Setting(s) => entries.push(("", s)),
                 PlantItem::Group(g) => {
-                    if !self.check_known(&g.name, PLANT_GROUPS, "plant group", "plant groups") {
+                    if !self.check_known(&g.name, &plant_groups(), "plant group", "plant groups") {
                         continue;
                     }
                     if let Some(first) = groups.get(g.name.name.as_str()) {
@@ -599,9 +562,10 @@ impl<'r> Checker<'r> {
         let seen = self.check_duplicate_settings(&settings, "coefficient");
         let mut values: HashMap<&str, (f64, Span)> = HashMap::new();
         let mut ranges: HashMap<&str, (Interval, Span)> = HashMap::new();
-        for &(_, name, kind, _) in PLANT_COEFFICIENTS {
+        for c in PLANT_COEFFICIENTS {
+            let (name, kind) = (c.name, kind_of(c));
             let Some(s) = seen.get(name) else { continue };
-            if is_range_coefficient(name) {
+            if c.is_range() {
                 if let Some(iv) = self.expect_range(s, kind) {
                     ranges.insert(name, (iv, s.value.span()));
                 }
@@ -618,31 +582,15 @@ impl<'r> Checker<'r> {
         {
             return None;
         }
-        let v = |n: &str| values.get(n).map(|x| x.0).unwrap_or(0.0);
-        let mut aero = model::Aero::default();
-        for &(group, name, _, _) in PLANT_COEFFICIENTS {
-            if group == "longitudinal" || group == "lateral" {
-                set_aero(&mut aero, name, v(name));
-            }
+        let mut airframe = model::Airframe::default();
+        for (name, (value, _)) in &values {
+            airframe
+                .set(name, *value)
+                .expect("the table names every number the checker accepted");
         }
         let plant = model::Plant {
             name: p.name.name.clone(),
-            mass: v("mass"),
-            gravity: v("gravity"),
-            jx: v("Jx"),
-            jy: v("Jy"),
-            jz: v("Jz"),
-            jxz: v("Jxz"),
-            wing_area: v("S"),
-            span: v("b"),
-            chord: v("c"),
-            rho: v("rho"),
-            s_prop: v("S_prop"),
-            c_prop: v("C_prop"),
-            k_motor: v("k_motor"),
-            k_tp: v("k_Tp"),
-            k_omega: v("k_Omega"),
-            aero,
+            airframe,
             envelope: model::Envelope {
                 airspeed: ranges["airspeed"].0,
                 alpha: ranges["alpha"].0,
@@ -718,7 +666,7 @@ impl<'r> Checker<'r> {
         let name = s.key.name.as_str();
         if PLANT_COEFFICIENTS
             .iter()
-            .any(|(g, n, _, _)| *g == group && *n == name)
+            .any(|c| c.group == group && c.name == name)
         {
             return true;
         }
@@ -729,7 +677,7 @@ impl<'r> Checker<'r> {
         };
         let mut d = Diag::error("E010", format!("unknown coefficient `{name}` in {here}"))
             .at(s.key.span, "not a coefficient of this group");
-        if let Some((g, _, _, _)) = PLANT_COEFFICIENTS.iter().find(|(_, n, _, _)| *n == name) {
+        if let Some(g) = fsmc_world::coefficients::coefficient(name).map(|c| c.group) {
             d = d.help(if g.is_empty() {
                 format!("`{name}` belongs directly in the plant block")
             } else {
@@ -738,10 +686,10 @@ impl<'r> Checker<'r> {
         } else {
             let in_group: Vec<&str> = PLANT_COEFFICIENTS
                 .iter()
-                .filter(|(g, _, _, _)| *g == group)
-                .map(|(_, n, _, _)| *n)
+                .filter(|c| c.group == group)
+                .map(|c| c.name)
                 .collect();
-            let all: Vec<&str> = PLANT_COEFFICIENTS.iter().map(|(_, n, _, _)| *n).collect();
+            let all: Vec<&str> = PLANT_COEFFICIENTS.iter().map(|c| c.name).collect();
             d = d.help(match suggest(name, &all) {
                 Some(sug) => format!("did you mean `{sug}`?"),
                 None => format!("coefficients of {here}: {}", list(&in_group)),
@@ -759,11 +707,11 @@ impl<'r> Checker<'r> {
         seen: &Seen<'_>,
     ) -> bool {
         let mut ok = true;
-        for group in std::iter::once("").chain(PLANT_GROUPS.iter().copied()) {
+        for group in std::iter::once("").chain(plant_groups()) {
             let missing: Vec<&str> = PLANT_COEFFICIENTS
                 .iter()
-                .filter(|(g, n, _, req)| *g == group && *req && !seen.contains_key(n))
-                .map(|(_, n, _, _)| *n)
+                .filter(|c| c.group == group && c.required && !seen.contains_key(c.name))
+                .map(|c| c.name)
                 .collect();
             if missing.is_empty() {
                 continue;
@@ -2286,9 +2234,24 @@ impl<'r> Checker<'r> {
         }
     }
 
+    /// E004: the controller's name is a type name in every backend's language.
+    fn check_controller_name(&mut self, name: &Ident) {
+        if let Some(why) = names::type_name_problem(&name.name) {
+            self.emit(
+                Diag::error(
+                    "E004",
+                    format!("controller name `{}` cannot be a type name", name.name),
+                )
+                .at(name.span, why)
+                .help("name the controller like a type, e.g. `controller AerosondeFsmc { … }`"),
+            );
+        }
+    }
+
     /// Checks a controller against its plant and builds the model.
     pub(crate) fn controller(&mut self, input: Input<'_>) -> Option<model::Model> {
         let c = input.controller;
+        self.check_controller_name(&c.name);
         self.check_sections(c);
         let plant = input.plant.and_then(|p| self.plant(p));
         let limits = self.limits(c, plant.as_ref());
@@ -2355,43 +2318,6 @@ fn even_terms(u: &UniverseAst, range: Interval) -> Vec<model::Term> {
             }
         })
         .collect()
-}
-
-fn set_aero(a: &mut model::Aero, name: &str, v: f64) {
-    let slot = match name {
-        "C_L_0" => &mut a.c_l_0,
-        "C_L_alpha" => &mut a.c_l_alpha,
-        "C_L_q" => &mut a.c_l_q,
-        "C_L_delta_e" => &mut a.c_l_delta_e,
-        "C_D_0" => &mut a.c_d_0,
-        "C_D_alpha" => &mut a.c_d_alpha,
-        "C_D_q" => &mut a.c_d_q,
-        "C_D_delta_e" => &mut a.c_d_delta_e,
-        "C_m_0" => &mut a.c_m_0,
-        "C_m_alpha" => &mut a.c_m_alpha,
-        "C_m_q" => &mut a.c_m_q,
-        "C_m_delta_e" => &mut a.c_m_delta_e,
-        "C_Y_0" => &mut a.c_y_0,
-        "C_Y_beta" => &mut a.c_y_beta,
-        "C_Y_p" => &mut a.c_y_p,
-        "C_Y_r" => &mut a.c_y_r,
-        "C_Y_delta_a" => &mut a.c_y_delta_a,
-        "C_Y_delta_r" => &mut a.c_y_delta_r,
-        "C_l_0" => &mut a.c_ell_0,
-        "C_l_beta" => &mut a.c_ell_beta,
-        "C_l_p" => &mut a.c_ell_p,
-        "C_l_r" => &mut a.c_ell_r,
-        "C_l_delta_a" => &mut a.c_ell_delta_a,
-        "C_l_delta_r" => &mut a.c_ell_delta_r,
-        "C_n_0" => &mut a.c_n_0,
-        "C_n_beta" => &mut a.c_n_beta,
-        "C_n_p" => &mut a.c_n_p,
-        "C_n_r" => &mut a.c_n_r,
-        "C_n_delta_a" => &mut a.c_n_delta_a,
-        "C_n_delta_r" => &mut a.c_n_delta_r,
-        _ => return, // C_D_p: accepted, unused by the linear model
-    };
-    *slot = v;
 }
 
 /// Extreme magnitudes in messages: scientific notation, not 300 digits.

@@ -4,19 +4,8 @@
 
 use crate::model::Plant;
 
-/// Inertia constants Γ, Γ1…Γ8 (docs/model.md §1).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Gammas {
-    pub gamma: f64,
-    pub g1: f64,
-    pub g2: f64,
-    pub g3: f64,
-    pub g4: f64,
-    pub g5: f64,
-    pub g6: f64,
-    pub g7: f64,
-    pub g8: f64,
-}
+/// The inertia constants are the airframe's (`fsmc-world`).
+pub use fsmc_world::Gammas;
 
 /// Combined lateral coefficients `C_p• = Γ3 C_ℓ• + Γ4 C_n•`,
 /// `C_r• = Γ4 C_ℓ• + Γ8 C_n•` (docs/model.md §2).
@@ -49,23 +38,6 @@ pub struct DesignGains {
 }
 
 impl Plant {
-    /// Γ constants from the inertia tensor.
-    pub fn gammas(&self) -> Gammas {
-        let (jx, jy, jz, jxz) = (self.jx, self.jy, self.jz, self.jxz);
-        let gamma = jx * jz - jxz * jxz;
-        Gammas {
-            gamma,
-            g1: jxz * (jx - jy + jz) / gamma,
-            g2: (jz * (jz - jy) + jxz * jxz) / gamma,
-            g3: jz / gamma,
-            g4: jxz / gamma,
-            g5: (jz - jx) / jy,
-            g6: jxz / jy,
-            g7: ((jx - jy) * jx + jxz * jxz) / gamma,
-            g8: jx / gamma,
-        }
-    }
-
     /// Combined lateral coefficients.
     pub fn lateral(&self) -> Lateral {
         let g = self.gammas();
@@ -125,19 +97,14 @@ impl Plant {
     }
 }
 
-/// The trimmed lift curve and level flight (docs/model.md §3.4).
+/// The trimmed lift curve and level flight (docs/model.md §3.4), on the
+/// airframe's one trimmed curve ([`fsmc_world::Trimmed`]).
 impl Plant {
     /// `C_L,trim(α) = C_L0 + C_Lα α + C_Lδe δe_bal(α)` with the elevator that
-    /// balances pitch, `δe_bal(α) = −(C_m0 + C_mα α) / C_mδe` (a linear
-    /// function of α; `C_mδe = 0` means no trim, and the plain curve).
+    /// balances pitch, `δe_bal(α) = −(C_m0 + C_mα α) / C_mδe` (`C_mδe = 0`
+    /// means no trim, and the plain curve).
     pub fn trimmed_lift(&self, alpha: f64) -> f64 {
-        let a = &self.aero;
-        let de = if a.c_m_delta_e != 0.0 {
-            -(a.c_m_0 + a.c_m_alpha * alpha) / a.c_m_delta_e
-        } else {
-            0.0
-        };
-        a.c_l_0 + a.c_l_alpha * alpha + a.c_l_delta_e * de
+        self.airframe.trimmed(alpha).c_l
     }
 
     /// The slowest level flight on the wing alone within the α envelope,
@@ -145,20 +112,17 @@ impl Plant {
     /// no positive lift at α_max.
     pub fn min_level_airspeed(&self) -> Option<f64> {
         let cl = self.trimmed_lift(self.envelope.alpha.max);
-        let v2 = 2.0 * self.mass * self.gravity / (self.rho * self.wing_area * cl);
-        (cl > 0.0 && v2.is_finite()).then(|| v2.sqrt())
+        let v = self.airframe.level_airspeed(cl);
+        (cl > 0.0 && v.is_finite()).then_some(v)
     }
 
     /// The α of level flight on the wing alone at airspeed `va` on the
     /// trimmed lift curve (possibly beyond the α envelope); `None` for a
     /// flat curve.
     pub fn trimmed_alpha(&self, va: f64) -> Option<f64> {
-        let (c0, c1) = (
-            self.trimmed_lift(0.0),
-            self.trimmed_lift(1.0) - self.trimmed_lift(0.0),
-        );
-        let need = 2.0 * self.mass * self.gravity / (self.rho * self.wing_area * va * va);
-        let alpha = (need - c0) / c1;
-        (c1 != 0.0 && alpha.is_finite()).then_some(alpha)
+        let alpha = self
+            .airframe
+            .trimmed_alpha_for(self.airframe.level_lift(va));
+        alpha.is_finite().then_some(alpha)
     }
 }

@@ -9,9 +9,10 @@
 
 use fsmc_runtime::Channel;
 
-/// The fixed-wing vocabulary is the runtime's (the simulator and the CLI use
-/// the same types).
-pub use fsmc_runtime::{Actuator, Aero, Interval, Limits};
+/// The fixed-wing vocabulary is the runtime's and the airframe's
+/// (`fsmc-world`): the simulator and the CLI use the same types.
+pub use fsmc_runtime::{Actuator, Interval, Limits};
+pub use fsmc_world::{Aero, Airframe, Envelope};
 
 /// Where the model came from, for the `@generated` header.
 #[derive(Clone, Debug, PartialEq, Default)]
@@ -47,43 +48,28 @@ impl Model {
     }
 }
 
-/// Fixed-wing plant coefficients (thesis Table 3.2), SI.
+/// A checked plant block: a named airframe (thesis Table 3.2, SI) and the
+/// flight envelope the controller is designed for. Reads as its
+/// [`Airframe`] (`plant.mass`, `plant.aero`), the struct the simulator flies.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Plant {
     /// Name of the plant block (`plant fixed_wing { … }`).
     pub name: String,
-    /// Mass m [kg].
-    pub mass: f64,
-    /// Gravity g [m/s²].
-    pub gravity: f64,
-    /// Inertia [kg m²].
-    pub jx: f64,
-    pub jy: f64,
-    pub jz: f64,
-    pub jxz: f64,
-    /// Wing area S [m²], span b [m], mean chord c [m].
-    pub wing_area: f64,
-    pub span: f64,
-    pub chord: f64,
-    /// Air density ρ [kg/m³].
-    pub rho: f64,
-    /// Propeller disc area S_prop [m²], C_prop, k_motor [m/s], k_Tp, k_Ω.
-    pub s_prop: f64,
-    pub c_prop: f64,
-    pub k_motor: f64,
-    pub k_tp: f64,
-    pub k_omega: f64,
-    pub aero: Aero,
+    pub airframe: Airframe,
     pub envelope: Envelope,
 }
 
-/// The flight envelope the controller is designed for.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Envelope {
-    /// Airspeed range [m/s]; measured `Va` is clamped into it (docs/model.md §3.0).
-    pub airspeed: Interval,
-    /// Angle-of-attack range [rad] (allocation `lift` clamps α_d into it).
-    pub alpha: Interval,
+impl std::ops::Deref for Plant {
+    type Target = Airframe;
+    fn deref(&self) -> &Airframe {
+        &self.airframe
+    }
+}
+
+impl std::ops::DerefMut for Plant {
+    fn deref_mut(&mut self) -> &mut Airframe {
+        &mut self.airframe
+    }
 }
 
 /// How fast each actuator may be commanded to move (`rate_limits { … }`):

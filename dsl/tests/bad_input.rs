@@ -531,3 +531,28 @@ fn huge_environment_files_are_rejected_quickly() {
         .as_bytes()
     ));
 }
+
+/// E004: a controller name the backends cannot use as a type name (a Rust
+/// or C keyword, a primitive type, a C-reserved name) is refused at the name,
+/// instead of the emitter falling back to raw tokens.
+#[test]
+fn controller_name_must_be_a_type_name_in_every_backend() {
+    let text = spec("aerosonde_fsmc.fsmc");
+    let at = text
+        .find("controller AerosondeFsmc")
+        .expect("controller line");
+    let line = text[..at].matches('\n').count() + 1;
+    for bad in ["fn", "struct", "f64", "int", "_Bool", "__fsmc", "Self"] {
+        let renamed = text.replacen("controller AerosondeFsmc", &format!("controller {bad}"), 1);
+        let r = fsmc_dsl::load_bytes("specs/renamed.fsmc", renamed.as_bytes(), &SpecsLoader)
+            .expect_err(bad);
+        assert_eq!(r.codes(), ["E004"], "{bad}: {}", r.render(false));
+        let shown = r.render(false);
+        assert!(
+            shown.contains(&format!("specs/renamed.fsmc:{line}:12")),
+            "{bad}: {shown}"
+        );
+    }
+    let fine = text.replacen("controller AerosondeFsmc", "controller aerosonde_v2", 1);
+    assert!(exercise(fine.as_bytes()));
+}

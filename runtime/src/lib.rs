@@ -7,8 +7,9 @@
 //!   in NED, and the roll reference.
 //! * [`Command`] — what it outputs: thrust and throttle, the three surface
 //!   deflections, and the six sliding-surface values for logging.
-//! * [`Actuator`], [`Limits`], [`Interval`], [`Aero`] — the fixed-wing
-//!   vocabulary the front end, the simulator and the CLI share.
+//! * [`Actuator`], [`Limits`], [`Interval`] — the fixed-wing vocabulary the
+//!   front end, the simulator and the CLI share (the airframe's parameters
+//!   are `fsmc-world`'s: no generated code needs them).
 //! * [`Controller`] — the one trait every controller implements, so a
 //!   simulator can fly generated and interpreted controllers alike.
 //! * [`math`] — the scalar kernels (over `libm`, never the platform libm) that
@@ -183,45 +184,6 @@ impl Limits {
             Actuator::Rudder => self.rudder,
         }
     }
-}
-
-/// Linear aerodynamic coefficients of a fixed-wing airframe (docs/model.md §1),
-/// dimensionless, per rad. One set of names for the spec's plant block and the
-/// reference simulator's aircraft (each keeps its own equations).
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub struct Aero {
-    pub c_l_0: f64,
-    pub c_l_alpha: f64,
-    pub c_l_q: f64,
-    pub c_l_delta_e: f64,
-    pub c_d_0: f64,
-    pub c_d_alpha: f64,
-    pub c_d_q: f64,
-    pub c_d_delta_e: f64,
-    pub c_m_0: f64,
-    pub c_m_alpha: f64,
-    pub c_m_q: f64,
-    pub c_m_delta_e: f64,
-    pub c_y_0: f64,
-    pub c_y_beta: f64,
-    pub c_y_p: f64,
-    pub c_y_r: f64,
-    pub c_y_delta_a: f64,
-    pub c_y_delta_r: f64,
-    /// Rolling moment C_ℓ (the thesis's lateral "C_l…" entries).
-    pub c_ell_0: f64,
-    pub c_ell_beta: f64,
-    pub c_ell_p: f64,
-    pub c_ell_r: f64,
-    pub c_ell_delta_a: f64,
-    pub c_ell_delta_r: f64,
-    pub c_n_0: f64,
-    pub c_n_beta: f64,
-    pub c_n_p: f64,
-    pub c_n_r: f64,
-    pub c_n_delta_a: f64,
-    pub c_n_delta_r: f64,
 }
 
 /// Measured aircraft state: the 12 states of `docs/model.md` §0 and the air data

@@ -39,25 +39,17 @@ pub struct FlightLimits {
     pub thrust_max: f64,
 }
 
-/// Trimmed (`C_m = 0`, q = 0) elevator, lift and drag coefficients at α.
-fn trimmed(a: &Aircraft, alpha: f64) -> (f64, f64, f64) {
-    let de = -(a.aero.c_m_0 + a.aero.c_m_alpha * alpha) / a.aero.c_m_delta_e;
-    let cl = a.aero.c_l_0 + a.aero.c_l_alpha * alpha + a.aero.c_l_delta_e * de;
-    let cd = a.aero.c_d_0 + a.aero.c_d_alpha * alpha + a.aero.c_d_delta_e * de;
-    (de, cl, cd)
-}
-
 impl FlightLimits {
     /// The limits of `aircraft` with the envelope's largest α and the
     /// controller's largest thrust. `None` when the airframe cannot fly
     /// level at all (no lift at `alpha_max`, or no level trim).
     pub fn of(aircraft: &Aircraft, alpha_max: f64, thrust_max: f64) -> Option<FlightLimits> {
         let a = aircraft;
-        let (_, c_l_max, _) = trimmed(a, alpha_max);
+        let c_l_max = a.trimmed(alpha_max).c_l;
         if !(c_l_max > 0.0 && alpha_max.is_finite()) {
             return None;
         }
-        let v_min = (2.0 * a.mass * a.gravity / (a.rho * a.wing_area * c_l_max)).sqrt();
+        let v_min = a.level_airspeed(c_l_max);
         // Fastest level trim within both throttle ≤ 1 and the thrust limit:
         // bisection on "trims" from the stall speed up.
         let plant = FullPlant::new(*a);
@@ -296,11 +288,8 @@ fn check_point(
         return Some((Limit::LoadFactor, n, n_max, "g", v));
     }
     // α for that lift on the trimmed lift curve, and its drag.
-    let (_, cl0, _) = trimmed(a, 0.0);
-    let (_, cl1, _) = trimmed(a, 1.0);
-    let alpha = (lift / qs - cl0) / (cl1 - cl0);
-    let (_, _, cd) = trimmed(a, alpha);
-    let drag = qs * cd;
+    let alpha = a.trimmed_alpha_for(lift / qs);
+    let drag = qs * a.trimmed(alpha).c_d;
     let thrust_max = a.thrust(1.0, v).min(lim.thrust_max);
     let thrust_min = a.thrust(0.0, v);
     let weight = a.mass * a.gravity;

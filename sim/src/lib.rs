@@ -3,7 +3,9 @@
 //!
 //! The plants here are the project's yardstick: they depend only on
 //! `fsmc-runtime` (for the controller's `State`/`Reference`/`Command`) and
-//! share no code with the controller or the language.
+//! `fsmc-world` (the airframe's parameters and its trimmed lift curve, plain
+//! data the language shares), and share no code with the controller or the
+//! language.
 pub mod csv;
 pub mod design;
 pub mod disturbance;
@@ -16,6 +18,9 @@ pub mod replay;
 pub mod rk4;
 pub mod scenario;
 pub mod trajectory;
+
+/// The airframe's vocabulary, for the simulator's users.
+pub use fsmc_world as world;
 
 pub use design::{DesignGains, DesignPlant};
 pub use disturbance::Disturbance;

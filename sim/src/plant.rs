@@ -2,146 +2,23 @@
 //! closed-loop verification), its air data, and the wings-level trim.
 //!
 //! Independent of the controller and of `fsmc-dsl` by design: the plant is
-//! the yardstick, so it shares no equations or code with what it measures.
-pub use fsmc_runtime::Aero;
+//! the yardstick, so it shares no equations with what it measures. It shares
+//! with the language only the airframe's data and the trimmed lift curve
+//! (`fsmc-world`), both plain statements of the airframe, not of the control law.
+pub use fsmc_world::{Aero, Gammas};
 use nalgebra::Matrix3;
 #[cfg(test)]
 use nalgebra::Vector3;
 
 use crate::rk4::rk4_step;
 
-/// Airframe, propulsion and environment parameters (docs/model.md §1, thesis
-/// Table 3.2), named as in a spec's plant block (`fsmc_dsl::model::Plant`, the
-/// same [`Aero`]), so a spec's plant becomes an aircraft field by field.
-/// `c_ell_*` are the rolling-moment coefficients (the table's lateral "C_l…").
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Aircraft {
-    /// Mass m [kg].
-    pub mass: f64,
-    /// Gravity [m/s²] (docs/model.md §0: 9.81).
-    pub gravity: f64,
-    /// Inertia [kg m²].
-    pub jx: f64,
-    pub jy: f64,
-    pub jz: f64,
-    pub jxz: f64,
-    /// Wing area S [m²].
-    pub wing_area: f64,
-    /// Span b [m].
-    pub span: f64,
-    /// Mean chord c [m].
-    pub chord: f64,
-    /// Air density ρ [kg/m³].
-    pub rho: f64,
-    /// Propeller disc area S_prop [m²], C_prop, k_motor [m/s], k_Tp, k_Ω.
-    pub s_prop: f64,
-    pub c_prop: f64,
-    pub k_motor: f64,
-    pub k_tp: f64,
-    pub k_omega: f64,
-    pub aero: Aero,
-}
-
-impl Aircraft {
-    /// The Aerosonde of thesis Table 3.2, g = 9.81 m/s²: the simulator's own
-    /// copy, so the yardstick does not read the controller's files
-    /// (`specs/aerosonde_plant.fsmc` is checked equal to it by the CLI's tests).
-    pub const fn aerosonde() -> Aircraft {
-        Aircraft {
-            mass: 13.5,
-            gravity: 9.81,
-            jx: 0.8244,
-            jy: 1.135,
-            jz: 1.759,
-            jxz: 0.1204,
-            wing_area: 0.55,
-            span: 2.8956,
-            chord: 0.18994,
-            rho: 1.2682,
-            s_prop: 0.2027,
-            c_prop: 1.0,
-            k_motor: 80.0,
-            k_tp: 0.0,
-            k_omega: 0.0,
-            aero: Aero {
-                c_l_0: 0.28,
-                c_l_alpha: 3.45,
-                c_l_q: 0.0,
-                c_l_delta_e: -0.36,
-                c_d_0: 0.03,
-                c_d_alpha: 0.3,
-                c_d_q: 0.0,
-                c_d_delta_e: 0.0,
-                c_m_0: -0.02338,
-                c_m_alpha: -0.38,
-                c_m_q: -3.6,
-                c_m_delta_e: -0.5,
-                c_y_0: 0.0,
-                c_y_beta: -0.98,
-                c_y_p: 0.0,
-                c_y_r: 0.0,
-                c_y_delta_a: 0.0,
-                c_y_delta_r: -0.17,
-                c_ell_0: 0.0,
-                c_ell_beta: -0.12,
-                c_ell_p: -0.26,
-                c_ell_r: 0.14,
-                c_ell_delta_a: 0.08,
-                c_ell_delta_r: 0.105,
-                c_n_0: 0.0,
-                c_n_beta: 0.25,
-                c_n_p: 0.022,
-                c_n_r: -0.35,
-                c_n_delta_a: 0.06,
-                c_n_delta_r: -0.032,
-            },
-        }
-    }
-
-    /// The inertia constants Γ, Γ1…Γ8 of docs/model.md §1.
-    pub fn gammas(&self) -> Gammas {
-        let (jx, jy, jz, jxz) = (self.jx, self.jy, self.jz, self.jxz);
-        let gamma = jx * jz - jxz * jxz;
-        Gammas {
-            gamma,
-            g1: jxz * (jx - jy + jz) / gamma,
-            g2: (jz * (jz - jy) + jxz * jxz) / gamma,
-            g3: jz / gamma,
-            g4: jxz / gamma,
-            g5: (jz - jx) / jy,
-            g6: jxz / jy,
-            g7: ((jx - jy) * jx + jxz * jxz) / gamma,
-            g8: jx / gamma,
-        }
-    }
-
-    /// Thrust of the first-edition propeller law at throttle `delta_t` and
-    /// airspeed `va` (docs/model.md §1).
-    pub fn thrust(&self, delta_t: f64, va: f64) -> f64 {
-        let k = self.k_motor * delta_t;
-        0.5 * self.rho * self.s_prop * self.c_prop * (k * k - va * va)
-    }
-
-    /// Inverse of [`Aircraft::thrust`]; `None` when no throttle ≥ 0 gives it.
-    pub fn throttle_for(&self, thrust: f64, va: f64) -> Option<f64> {
-        let sq = 2.0 * thrust / (self.rho * self.s_prop * self.c_prop) + va * va;
-        (sq >= 0.0 && self.k_motor > 0.0).then(|| sq.sqrt() / self.k_motor)
-    }
-}
-
-/// Inertia constants (docs/model.md §1), `gamma = Jx Jz − Jxz²`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Gammas {
-    pub gamma: f64,
-    pub g1: f64,
-    pub g2: f64,
-    pub g3: f64,
-    pub g4: f64,
-    pub g5: f64,
-    pub g6: f64,
-    pub g7: f64,
-    pub g8: f64,
-}
+/// Airframe, propulsion and air parameters (docs/model.md §1, thesis
+/// Table 3.2): the airframe a spec's plant block describes
+/// ([`fsmc_world::Airframe`], shared with the language as plain data), so a
+/// spec's plant is flown as written. `c_ell_*` are the rolling-moment
+/// coefficients (the table's lateral "C_l…"). The equations of motion below
+/// are the simulator's own.
+pub type Aircraft = fsmc_world::Airframe;
 
 /// The four plant inputs of docs/model.md §0.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -629,13 +506,11 @@ impl FullPlant {
             return Err(TrimError::BadAirspeed(va));
         }
         let qs = 0.5 * a.rho * a.wing_area * va * va;
-        // δe from pitch balance C_m = 0 (q = 0).
-        let de = |al: f64| -(a.aero.c_m_0 + a.aero.c_m_alpha * al) / a.aero.c_m_delta_e;
-        // Fz = 0 with θ = α (γ = 0), as a function of α alone.
+        // Fz = 0 with θ = α (γ = 0) on the trimmed curves (δe from pitch
+        // balance C_m = 0, q = 0), as a function of α alone.
         let fz = |al: f64| {
-            let cl = a.aero.c_l_0 + a.aero.c_l_alpha * al + a.aero.c_l_delta_e * de(al);
-            let cd = a.aero.c_d_0 + a.aero.c_d_alpha * al + a.aero.c_d_delta_e * de(al);
-            a.mass * a.gravity * al.cos() + qs * (-al.sin() * cd - al.cos() * cl)
+            let t = a.trimmed(al);
+            a.mass * a.gravity * al.cos() + qs * (-al.sin() * t.c_d - al.cos() * t.c_l)
         };
         let mut al = 0.1;
         let mut converged = false;
@@ -656,9 +531,11 @@ impl FullPlant {
         if !converged && (!al.is_finite() || fz(al).abs() >= 1e-9) {
             return Err(TrimError::NoConvergence(va));
         }
-        let delta_e = de(al);
-        let cl = a.aero.c_l_0 + a.aero.c_l_alpha * al + a.aero.c_l_delta_e * delta_e;
-        let cd = a.aero.c_d_0 + a.aero.c_d_alpha * al + a.aero.c_d_delta_e * delta_e;
+        let fsmc_world::Trimmed {
+            delta_e,
+            c_l: cl,
+            c_d: cd,
+        } = a.trimmed(al);
         let thrust = a.mass * a.gravity * al.sin() - qs * (-al.cos() * cd + al.sin() * cl);
         let delta_t = a
             .throttle_for(thrust, va)

@@ -455,15 +455,13 @@ impl Checker<'_> {
 
     /// E068: additive ranges name an aerodynamic coefficient of the plant file.
     fn check_additive_name(&mut self, key: &Ident) -> bool {
-        let aero: Vec<&str> = PLANT_COEFFICIENTS
-            .iter()
-            .filter(|(g, n, _, _)| (*g == "longitudinal" || *g == "lateral") && *n != "C_D_p")
-            .map(|(_, n, _, _)| *n)
+        let aero: Vec<&str> = fsmc_world::coefficients::aero_coefficients()
+            .map(|(name, _, _)| name)
             .collect();
         if aero.contains(&key.name.as_str()) {
             return true;
         }
-        let help = if PLANT_COEFFICIENTS.iter().any(|(_, n, _, _)| *n == key.name) {
+        let help = if PLANT_COEFFICIENTS.iter().any(|c| c.name == key.name) {
             format!(
                 "`{}` is not an aerodynamic coefficient; perturb mass and inertia with `mass ±x %` and `inertia ±x %`",
                 key.name

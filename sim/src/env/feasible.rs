@@ -98,14 +98,12 @@ fn sample_unflyable(
     let (mut n_lo, mut n_hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for i in 0..=steps {
         let al = alpha[0] + (alpha[1] - alpha[0]) * i as f64 / steps as f64;
-        let de = -(a.aero.c_m_0 + a.aero.c_m_alpha * al) / a.aero.c_m_delta_e;
-        let cl = a.aero.c_l_0 + a.aero.c_l_alpha * al + a.aero.c_l_delta_e * de;
-        let cd = a.aero.c_d_0 + a.aero.c_d_alpha * al + a.aero.c_d_delta_e * de;
-        let t = (f_par + qs * cd) / al.cos();
+        let trimmed = a.trimmed(al);
+        let t = (f_par + qs * trimmed.c_d) / al.cos();
         if t < t_min || t > t_max {
             continue;
         }
-        let n = qs * cl + t * al.sin();
+        let n = qs * trimmed.c_l + t * al.sin();
         n_lo = n_lo.min(n);
         n_hi = n_hi.max(n);
     }

@@ -14,6 +14,8 @@
 //! them is redrawn from the same stream (up to 1000 times, then the base
 //! inertia is kept): the inertia factors are uniform on the valid part of
 //! the box. Aerosonde at ±10 % breaks `Jx + Jy ≥ Jz` in a corner of the box.
+use fsmc_world::coefficients::aero_coefficients;
+
 use crate::plant::Aircraft;
 
 use super::rng::Rng;
@@ -57,76 +59,6 @@ pub enum Truth {
     Fixed(Aircraft),
 }
 
-/// Names of the aerodynamic coefficients, in [`PlantFactors::aero`] order.
-pub const AERO_NAMES: [&str; 30] = [
-    "C_L0",
-    "C_L_alpha",
-    "C_L_q",
-    "C_L_delta_e",
-    "C_D0",
-    "C_D_alpha",
-    "C_D_q",
-    "C_D_delta_e",
-    "C_m0",
-    "C_m_alpha",
-    "C_m_q",
-    "C_m_delta_e",
-    "C_Y0",
-    "C_Y_beta",
-    "C_Y_p",
-    "C_Y_r",
-    "C_Y_delta_a",
-    "C_Y_delta_r",
-    "C_ell0",
-    "C_ell_beta",
-    "C_ell_p",
-    "C_ell_r",
-    "C_ell_delta_a",
-    "C_ell_delta_r",
-    "C_n0",
-    "C_n_beta",
-    "C_n_p",
-    "C_n_r",
-    "C_n_delta_a",
-    "C_n_delta_r",
-];
-
-/// The aerodynamic coefficients of `a`, mutably, in [`AERO_NAMES`] order.
-pub fn aero_mut(a: &mut Aircraft) -> [&mut f64; 30] {
-    [
-        &mut a.aero.c_l_0,
-        &mut a.aero.c_l_alpha,
-        &mut a.aero.c_l_q,
-        &mut a.aero.c_l_delta_e,
-        &mut a.aero.c_d_0,
-        &mut a.aero.c_d_alpha,
-        &mut a.aero.c_d_q,
-        &mut a.aero.c_d_delta_e,
-        &mut a.aero.c_m_0,
-        &mut a.aero.c_m_alpha,
-        &mut a.aero.c_m_q,
-        &mut a.aero.c_m_delta_e,
-        &mut a.aero.c_y_0,
-        &mut a.aero.c_y_beta,
-        &mut a.aero.c_y_p,
-        &mut a.aero.c_y_r,
-        &mut a.aero.c_y_delta_a,
-        &mut a.aero.c_y_delta_r,
-        &mut a.aero.c_ell_0,
-        &mut a.aero.c_ell_beta,
-        &mut a.aero.c_ell_p,
-        &mut a.aero.c_ell_r,
-        &mut a.aero.c_ell_delta_a,
-        &mut a.aero.c_ell_delta_r,
-        &mut a.aero.c_n_0,
-        &mut a.aero.c_n_beta,
-        &mut a.aero.c_n_p,
-        &mut a.aero.c_n_r,
-        &mut a.aero.c_n_delta_a,
-        &mut a.aero.c_n_delta_r,
-    ]
-}
-
 /// What was drawn: factors (1 for zero coefficients) and offsets (0 for
 /// non-zero ones).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -134,7 +66,8 @@ pub struct PlantFactors {
     pub mass: f64,
     /// Jx, Jy, Jz, Jxz.
     pub inertia: [f64; 4],
-    /// In [`AERO_NAMES`] order.
+    /// In the order of the airframe's coefficient table
+    /// ([`fsmc_world::coefficients::aero_coefficients`]).
     pub aero: [f64; 30],
     pub aero_offset: [f64; 30],
 }
@@ -154,7 +87,8 @@ pub fn perturb(base: &Aircraft, p: &Perturbation, rng: &mut Rng) -> (Aircraft, P
         aero: [1.0; 30],
         aero_offset: [0.0; 30],
     };
-    for (i, c) in aero_mut(&mut a).into_iter().enumerate() {
+    for (i, (_, _, field)) in aero_coefficients().enumerate() {
+        let c = field(&mut a.aero);
         let u = rng.unit();
         if *c == 0.0 {
             let off = p.aero_zero * (2.0 * u - 1.0);

@@ -188,20 +188,16 @@ pub const STALL_RULE_TOLERANCE: f64 = 1e-9;
 fn thrust_and_alpha(lw: &mut Lw, cx: &Context, sp: &Split) -> Result<(V, V, V), LowerError> {
     lw.comment("Joint thrust / angle-of-attack solve on the trimmed lift curve, 3 iterations from U1 = 0 (docs/model.md §3.4)");
     let p = &lw.m.plant;
-    let aero = p.aero;
-    let cm_de = aero.c_m_delta_e;
-    if cm_de == 0.0 {
+    let Some(curve) = p.trimmed_curve() else {
         return Err(LowerError(
             "C_m_delta_e = 0: no pitch balance for the trimmed lift curve".into(),
         ));
-    }
-    let cl_trim0 = aero.c_l_0 - aero.c_l_delta_e * aero.c_m_0 / cm_de;
-    let cl_trima = aero.c_l_alpha - aero.c_l_delta_e * aero.c_m_alpha / cm_de;
+    };
+    let (cl_trim0, cl_trima) = (curve.c_l_0, curve.c_l_alpha);
     if cl_trima == 0.0 || !cl_trima.is_finite() {
         return Err(LowerError("the trimmed lift curve has zero slope".into()));
     }
-    let cd_trim0 = aero.c_d_0 - aero.c_d_delta_e * aero.c_m_0 / cm_de;
-    let cd_trima = aero.c_d_alpha - aero.c_d_delta_e * aero.c_m_alpha / cm_de;
+    let (cd_trim0, cd_trima) = (curve.c_d_0, curve.c_d_alpha);
     let (amin, amax) = (p.envelope.alpha.min, p.envelope.alpha.max);
     let inv_half_rho_s = 1.0 / (0.5 * p.rho * p.wing_area);
     let k_cl0 = lw.k(
