@@ -1,7 +1,10 @@
 //! The checked `environment NAME { … }` file (fsmc-dsl) as the flight loop's
 //! plain-data [`fsmc_sim::Environment`]. The two crates are independent (the
 //! sim knows no language), so this is the one place that maps one onto the
-//! other — and refuses, with the reason, what the flight loop cannot fly yet.
+//! other. The checker refuses everything the flight loop cannot fly (E065,
+//! E071, E072), so the mapping cannot fail on a checked environment; the one
+//! error left is a combination of command-line options (`--truth` with a
+//! perturbing environment).
 use fsmc_dsl::{environment as dsl, model::Interval, model::Model};
 use fsmc_sim::env::{
     Actuators, Dryden, Feasibility, GaussMarkov, Ground, Gust, Perturbation, SensorGroup, Sensors,
@@ -9,17 +12,13 @@ use fsmc_sim::env::{
 };
 use fsmc_sim::{Aircraft, Environment};
 
-/// The half-width of a symmetric range `[−h, h]`.
-fn symmetric(what: &str, i: Interval) -> Result<f64, String> {
-    if i.min == -i.max {
-        Ok(i.max.abs())
-    } else {
-        Err(format!(
-            "{what} [{}, {}] is not symmetric about 0; the flight loop draws factors from \
-             symmetric ranges ±x only",
-            i.min, i.max
-        ))
-    }
+/// The half-width of a range the checker made symmetric (E071).
+fn half_width(i: Interval) -> f64 {
+    debug_assert_eq!(
+        i.min, -i.max,
+        "the checker refuses asymmetric ranges (E071)"
+    );
+    i.max.abs()
 }
 
 fn surface(s: &dsl::SurfaceActuator) -> SurfaceActuator {
@@ -48,22 +47,12 @@ pub fn sim_environment(
     truth: Option<Aircraft>,
 ) -> Result<Environment, String> {
     let p = &env.plant;
-    if !p.additive.is_empty() {
-        return Err(format!(
-            "plant.additive ({}): per-coefficient additive ranges are not supported by the \
-             flight loop yet",
-            p.additive
-                .iter()
-                .map(|a| a.coefficient.as_str())
-                .collect::<Vec<_>>()
-                .join(", ")
-        ));
-    }
+    debug_assert!(p.additive.is_empty(), "refused by the checker (E072)");
     let perturbation = Perturbation {
-        aero: symmetric("plant.aero", p.aero)?,
+        aero: half_width(p.aero),
         aero_zero: 0.0,
-        mass: symmetric("plant.mass", p.mass)?,
-        inertia: symmetric("plant.inertia", p.inertia)?,
+        mass: half_width(p.mass),
+        inertia: half_width(p.inertia),
     };
     let truth = match truth {
         Some(a) if perturbation.is_none() => Truth::Fixed(a),
@@ -78,32 +67,17 @@ pub fn sim_environment(
         None => Truth::Perturbed(perturbation),
     };
     let a = &env.actuators;
-    if a.thrust.rate.is_some() {
-        return Err(
-            "actuators.thrust.rate: a thrust rate limit is not supported by the flight \
-                    loop yet (only its lag)"
-                .into(),
-        );
-    }
     let s = &env.sensors;
     let d = &s.drift;
-    if [d.velocity, d.attitude, d.rates, d.airspeed, d.alpha_beta]
-        .iter()
-        .any(Option::is_some)
-    {
-        return Err(
-            "sensors.drift: the flight loop models Gauss–Markov drift of the position \
-                    only"
-                .into(),
-        );
-    }
     let c = &env.controller;
-    if c.delay_samples > 1 {
-        return Err(format!(
-            "controller.delay {} samples: the flight loop delays by at most one sample",
-            c.delay_samples
-        ));
-    }
+    debug_assert!(
+        a.thrust.rate.is_none()
+            && [d.velocity, d.attitude, d.rates, d.airspeed, d.alpha_beta]
+                .iter()
+                .all(Option::is_none)
+            && c.delay_samples <= 1,
+        "refused by the checker (E072, E065)"
+    );
     let w = &env.wind;
     let direction = match w.direction {
         dsl::WindDirection::Any => WindDirection::Any,

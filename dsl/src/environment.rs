@@ -55,11 +55,14 @@ pub struct PlantPerturbation {
     pub aero: Interval,
     /// Mass.
     pub mass: Interval,
-    /// Jx, Jy, Jz, Jxz (one factor scales all four, which keeps Jx·Jz > Jxz²).
+    /// Jx, Jy, Jz, Jxz: four independent factors from this range, redrawn by
+    /// the simulator until the inertia is physically valid (docs/environment.md).
     pub inertia: Interval,
     /// Additive ranges: the coefficient becomes `c + x`, x from the range
     /// (for coefficients the plant has at zero). Names are the plant file's
-    /// (`C_L_q`, `C_n_0`, …), each at most once, in file order.
+    /// (`C_L_q`, `C_n_0`, …). The language reads them; the checker refuses
+    /// them (E072) while the flight loop cannot fly them, so a checked
+    /// environment has none.
     pub additive: Vec<AdditiveRange>,
 }
 

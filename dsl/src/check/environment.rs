@@ -1,7 +1,9 @@
 //! Checks of an environment file: AST → [`Environment`]. Like the rest of
-//! the checker, one `check_*` per rule with its own code (E060–E070, table
+//! the checker, one `check_*` per rule with its own code (E060–E072, table
 //! in `dsl/README.md`), every error reported at once, and the model built
-//! only from values that passed: finite, in range, in SI.
+//! only from values that passed: finite, in range, in SI, and flyable by
+//! the simulator's flight loop (E065, E071, E072), so that converting a
+//! checked environment for a flight cannot fail.
 
 use std::collections::HashMap;
 use std::f64::consts::PI;
@@ -69,8 +71,8 @@ const ADDITIVE: Field = field("additive", Kind::Dimensionless, 100.0, "100");
 const GROUND: Field = field("altitude", Kind::Length, 10_000.0, "10000 m");
 /// Controller rate bounds [Hz].
 const MIN_RATE_HZ: f64 = 1.0;
-/// Longest controller delay [samples].
-pub const MAX_DELAY: u32 = 10;
+/// Longest controller delay [samples]: the flight loop delays by at most one.
+pub const MAX_DELAY: u32 = 1;
 
 const SURFACES: &[&str] = &["aileron", "elevator", "rudder"];
 const DIRECTIONS: &[&str] = &["any", "headwind", "from"];
@@ -372,10 +374,13 @@ impl Checker<'_> {
         let mut get = |me: &mut Self, name: &str| -> Interval {
             match f.settings.get(name) {
                 None => Interval::new(0.0, 0.0),
-                Some(s) => me.percentage(s).unwrap_or_else(|| {
-                    ok = false;
-                    Interval::new(0.0, 0.0)
-                }),
+                Some(s) => me
+                    .percentage(s)
+                    .filter(|iv| me.check_symmetric(*iv, s))
+                    .unwrap_or_else(|| {
+                        ok = false;
+                        Interval::new(0.0, 0.0)
+                    }),
             }
         };
         let aero = get(self, "aero");
@@ -388,9 +393,18 @@ impl Checker<'_> {
                 .iter()
                 .filter(|s| self.check_additive_name(&s.key))
                 .collect();
-            ok &= named.len() == g.settings.len();
+            let all_named = named.len() == g.settings.len();
+            ok &= all_named;
             let seen = self.check_duplicate_settings(&named, "coefficient");
             ok &= seen.len() == named.len();
+            if all_named && !named.is_empty() {
+                self.not_flown(
+                    g.name.span,
+                    "additive coefficient ranges",
+                    "the simulator perturbs coefficients by factors only (`aero ±x %`)",
+                );
+                ok = false;
+            }
             // File order, first occurrence of each.
             for s in named {
                 if !std::ptr::eq(seen[s.key.name.as_str()], s) {
@@ -451,6 +465,40 @@ impl Checker<'_> {
             .help("write e.g. `±20 %` (a bare number is a fraction: `±0.2` is ±20 %)"),
         );
         false
+    }
+
+    /// E071: the flight loop draws each perturbation factor from a range
+    /// symmetric about 0 (`±x %`).
+    fn check_symmetric(&mut self, iv: Interval, s: &Setting) -> bool {
+        if iv.min == -iv.max {
+            return true;
+        }
+        let pct = |x: f64| plain((x * 1e8).round() / 1e6);
+        self.emit(
+            Diag::error(
+                "E071",
+                format!(
+                    "`{}` perturbation {} .. {} % is not symmetric about 0",
+                    s.key.name,
+                    pct(iv.min),
+                    pct(iv.max)
+                ),
+            )
+            .at(s.value.span(), "the flight loop draws factors from ±x only")
+            .help(format!("write `{} ±x %`", s.key.name)),
+        );
+        false
+    }
+
+    /// E072: a model the language describes but the simulator's flight loop
+    /// does not fly (yet); refused here so that no flight silently ignores it.
+    fn not_flown(&mut self, span: Span, what: &str, why: &str) {
+        self.emit(
+            Diag::error("E072", format!("{what}: not flown by the simulator"))
+                .at(span, "the flight loop has no model for this")
+                .note(why.to_string())
+                .help("remove it; docs/environment.md lists what the flight loop models"),
+        );
     }
 
     /// E068: additive ranges name an aerodynamic coefficient of the plant file.
@@ -865,6 +913,14 @@ impl Checker<'_> {
                     }
                 } else {
                     match self.gauss_markov(s, fd) {
+                        Some(_) if fd.name != "position" => {
+                            self.not_flown(
+                                s.key.span,
+                                &format!("`{}` drift", fd.name),
+                                "the flight loop models Gauss–Markov drift of the position only",
+                            );
+                            ok = false;
+                        }
                         Some(gm) => *slot(&mut out.drift, fd.name) = Some(gm),
                         None => ok = false,
                     }
@@ -1014,7 +1070,17 @@ impl Checker<'_> {
     fn thrust_actuator(&mut self, g: &Group) -> Option<ThrustActuator> {
         let seen = self.group_settings(g, &["lag", "rate"]);
         let lag = seen.get("lag").map(|s| self.lag(s));
-        let rate = seen.get("rate").map(|s| self.rate_limit(s, THRUST_RATE));
+        // A valid thrust rate is still refused (E072): `Some(None)` fails the block.
+        let rate = seen.get("rate").map(|s| {
+            if self.rate_limit(s, THRUST_RATE).is_some() {
+                self.not_flown(
+                    s.key.span,
+                    "a thrust rate limit",
+                    "the flight loop models the motor's lag only",
+                );
+            }
+            None::<f64>
+        });
         Some(ThrustActuator {
             lag: lag.unwrap_or(Some(0.0))?,
             rate: match rate {
@@ -1132,7 +1198,7 @@ impl Checker<'_> {
         None
     }
 
-    /// E065: the delay is a whole number of samples in 0 … 10.
+    /// E065: the delay is a whole number of samples in 0 … [`MAX_DELAY`].
     fn check_delay(&mut self, v: f64, span: Span) -> Option<u32> {
         if v.fract() == 0.0 && (0.0..=MAX_DELAY as f64).contains(&v) {
             return Some(v as u32);
@@ -1142,7 +1208,7 @@ impl Checker<'_> {
                 "E065",
                 format!("controller delay must be a whole number of samples in 0 … {MAX_DELAY}, found {}", plain(v)),
             )
-            .at(span, "not 0, 1, 2, … samples")
+            .at(span, "not 0 or 1 samples: the flight loop delays by at most one")
             .help("`delay 1 sample`: the command computed at one sample is applied at the next"),
         );
         None
