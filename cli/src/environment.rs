@@ -139,10 +139,7 @@ pub fn sim_environment(
     };
     if out != Environment::ideal() || !env.is_ideal() {
         let alpha = model.plant.envelope.alpha;
-        out.feasibility = Some(Feasibility {
-            alpha: [alpha.min, alpha.max],
-            ..Feasibility::aerosonde()
-        });
+        out.feasibility = Some(Feasibility::for_alpha([alpha.min, alpha.max]));
     }
     out.validate().map_err(|e| e.to_string())?;
     Ok(out)

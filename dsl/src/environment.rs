@@ -10,14 +10,16 @@
 
 use std::fmt::Write;
 
+use fsmc_world::environment::{DrydenParameters, DRYDEN_LIGHT, DRYDEN_MODERATE};
+
 use crate::model::{Interval, SourceInfo};
 
 /// The plant's integration rate (docs/scenarios.md: RK4 at 1 kHz); the
-/// controller rate must divide it.
-pub const PLANT_RATE_HZ: f64 = 1000.0;
+/// controller rate must divide it. The world's ([`fsmc_world::environment`]).
+pub const PLANT_RATE_HZ: f64 = fsmc_world::environment::PLANT_RATE_HZ as f64;
 
 /// Default tracking threshold: a flight tracks when its RMS e_tr ≤ 2 m (issue 8).
-pub const DEFAULT_MAX_RMS: f64 = 2.0;
+pub const DEFAULT_MAX_RMS: f64 = fsmc_world::environment::TRACKING_THRESHOLD;
 
 /// A checked environment file.
 #[derive(Clone, Debug, PartialEq)]
@@ -136,25 +138,21 @@ pub enum DrydenPreset {
 impl Dryden {
     /// Light turbulence at low altitude (issue 8; MIL-F-8785C): σ_u = σ_v = 1.06 m/s,
     /// σ_w = 0.7 m/s, L_u = L_v = 200 m, L_w = 50 m.
-    pub const LIGHT: Dryden = Dryden {
-        preset: Some(DrydenPreset::Light),
-        sigma_u: 1.06,
-        sigma_v: 1.06,
-        sigma_w: 0.7,
-        l_u: 200.0,
-        l_v: 200.0,
-        l_w: 50.0,
-    };
+    pub const LIGHT: Dryden = Dryden::preset(DrydenPreset::Light, DRYDEN_LIGHT);
     /// Moderate: σ_u = σ_v = 2.12 m/s, σ_w = 1.4 m/s, the same lengths.
-    pub const MODERATE: Dryden = Dryden {
-        preset: Some(DrydenPreset::Moderate),
-        sigma_u: 2.12,
-        sigma_v: 2.12,
-        sigma_w: 1.4,
-        l_u: 200.0,
-        l_v: 200.0,
-        l_w: 50.0,
-    };
+    pub const MODERATE: Dryden = Dryden::preset(DrydenPreset::Moderate, DRYDEN_MODERATE);
+
+    const fn preset(preset: DrydenPreset, p: DrydenParameters) -> Dryden {
+        Dryden {
+            preset: Some(preset),
+            sigma_u: p.sigma[0],
+            sigma_v: p.sigma[1],
+            sigma_w: p.sigma[2],
+            l_u: p.length[0],
+            l_v: p.length[1],
+            l_w: p.length[2],
+        }
+    }
 }
 
 /// `gust { start 30 s  length 2 s  u 0 m/s  v 3 m/s  w 0 m/s }`: a discrete
@@ -327,7 +325,40 @@ impl Environment {
         let mut s = String::new();
         let _ = writeln!(s, "{}: environment {} ✓", self.source.path, self.name);
         let _ = writeln!(s, "  tracking: RMS e_tr ≤ {} m", self.tracking.max_rms);
-        let p = &self.plant;
+        self.plant.summarize(&mut s);
+        self.wind.summarize(&mut s);
+        self.sensors.summarize(&mut s);
+        self.actuators.summarize(&mut s);
+        let c = &self.controller;
+        let _ = writeln!(
+            s,
+            "  controller: {} Hz (every {} plant steps), delay {} sample(s)",
+            c.rate_hz, c.steps_per_sample, c.delay_samples
+        );
+        let _ = writeln!(
+            s,
+            "  ground: {}",
+            self.ground.map_or("none".to_string(), |g| format!(
+                "crash below {} m",
+                g.altitude
+            ))
+        );
+        if !self.source.hash.is_empty() {
+            let _ = writeln!(
+                s,
+                "  source: {} (sha256 {})",
+                self.source.path,
+                &self.source.hash[..16]
+            );
+        }
+        s
+    }
+}
+
+/// The summary's lines, one component each.
+impl PlantPerturbation {
+    fn summarize(&self, s: &mut String) {
+        let p = self;
         let _ = write!(
             s,
             "  plant: aero {}, mass {}, inertia {}",
@@ -343,7 +374,12 @@ impl Environment {
             );
         }
         s.push('\n');
-        let w = &self.wind;
+    }
+}
+
+impl Wind {
+    fn summarize(&self, s: &mut String) {
+        let w = self;
         let dir = match w.direction {
             WindDirection::Any => "any direction".to_string(),
             WindDirection::Headwind { half_width } => format!(
@@ -385,7 +421,12 @@ impl Environment {
                 g.start, g.length, g.amplitude[0], g.amplitude[1], g.amplitude[2]
             );
         }
-        let n = &self.sensors.noise;
+    }
+}
+
+impl Sensors {
+    fn summarize(&self, s: &mut String) {
+        let n = &self.noise;
         let _ = writeln!(
             s,
             "  sensor noise σ: position {} m, velocity {} m/s, attitude {:.3} deg, rates {:.3} deg/s, airspeed {} m/s, α/β {:.3} deg",
@@ -396,33 +437,14 @@ impl Environment {
             n.airspeed,
             n.alpha_beta.to_degrees()
         );
+        let (b, d) = (&self.bias, &self.drift);
         let groups = [
-            (
-                "position",
-                self.sensors.bias.position,
-                self.sensors.drift.position,
-            ),
-            (
-                "velocity",
-                self.sensors.bias.velocity,
-                self.sensors.drift.velocity,
-            ),
-            (
-                "attitude",
-                self.sensors.bias.attitude,
-                self.sensors.drift.attitude,
-            ),
-            ("rates", self.sensors.bias.rates, self.sensors.drift.rates),
-            (
-                "airspeed",
-                self.sensors.bias.airspeed,
-                self.sensors.drift.airspeed,
-            ),
-            (
-                "alpha_beta",
-                self.sensors.bias.alpha_beta,
-                self.sensors.drift.alpha_beta,
-            ),
+            ("position", b.position, d.position),
+            ("velocity", b.velocity, d.velocity),
+            ("attitude", b.attitude, d.attitude),
+            ("rates", b.rates, d.rates),
+            ("airspeed", b.airspeed, d.airspeed),
+            ("alpha_beta", b.alpha_beta, d.alpha_beta),
         ];
         for (name, bias, drift) in groups {
             if bias.min != 0.0 || bias.max != 0.0 {
@@ -436,7 +458,12 @@ impl Environment {
                 );
             }
         }
-        let a = &self.actuators;
+    }
+}
+
+impl Actuators {
+    fn summarize(&self, s: &mut String) {
+        let a = self;
         for (name, x) in [
             ("aileron", a.aileron),
             ("elevator", a.elevator),
@@ -460,29 +487,6 @@ impl Environment {
                 .rate
                 .map_or("unlimited".to_string(), |r| format!("{r} N/s"))
         );
-        let c = &self.controller;
-        let _ = writeln!(
-            s,
-            "  controller: {} Hz (every {} plant steps), delay {} sample(s)",
-            c.rate_hz, c.steps_per_sample, c.delay_samples
-        );
-        let _ = writeln!(
-            s,
-            "  ground: {}",
-            self.ground.map_or("none".to_string(), |g| format!(
-                "crash below {} m",
-                g.altitude
-            ))
-        );
-        if !self.source.hash.is_empty() {
-            let _ = writeln!(
-                s,
-                "  source: {} (sha256 {})",
-                self.source.path,
-                &self.source.hash[..16]
-            );
-        }
-        s
     }
 }
 

@@ -246,6 +246,39 @@ fn rows_at(knots: &[Knot], t: f64) -> Option<(usize, usize)> {
 
 type Violation = (Limit, f64, f64, &'static str, f64);
 
+/// A force the path asks for, split along and across the air velocity: the
+/// point-mass decomposition both feasibility tests use (this one before a
+/// flight, [`crate::env::feasible`] per draw).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Split {
+    /// |v_air| [m/s] (NaN for a non-finite reference).
+    pub airspeed: f64,
+    /// v_air / |v_air|.
+    pub dir: [f64; 3],
+    /// The force along `dir` (signed), and the norm of the rest.
+    pub along: f64,
+    pub across: f64,
+}
+
+/// Splits `f` along and across `v_air` (f in whatever scale the caller
+/// works in: per unit mass or in newtons).
+pub(crate) fn split(v_air: [f64; 3], f: [f64; 3]) -> Split {
+    let v = (v_air[0] * v_air[0] + v_air[1] * v_air[1] + v_air[2] * v_air[2]).sqrt();
+    let dir = v_air.map(|c| c / v);
+    let along = f[0] * dir[0] + f[1] * dir[1] + f[2] * dir[2];
+    let p = [
+        f[0] - along * dir[0],
+        f[1] - along * dir[1],
+        f[2] - along * dir[2],
+    ];
+    Split {
+        airspeed: v,
+        dir,
+        along,
+        across: (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt(),
+    }
+}
+
 fn check_point(
     a: &Aircraft,
     lim: &FlightLimits,
@@ -259,7 +292,18 @@ fn check_point(
         r.velocity[1] - wind[1],
         r.velocity[2] - wind[2],
     ];
-    let v = (va[0] * va[0] + va[1] * va[1] + va[2] * va[2]).sqrt();
+    // Specific force the path needs: a − g (NED, g down).
+    let f = [
+        r.acceleration[0],
+        r.acceleration[1],
+        r.acceleration[2] - a.gravity,
+    ];
+    let Split {
+        airspeed: v,
+        dir,
+        along,
+        across,
+    } = split(va, f);
     // NaN (a non-finite reference) fails here too.
     if v.is_nan() || v < lim.v_min {
         return Some((Limit::MinAirspeed, v, lim.v_min, "m/s", v));
@@ -267,20 +311,7 @@ fn check_point(
     if v > lim.v_max {
         return Some((Limit::MaxAirspeed, v, lim.v_max, "m/s", v));
     }
-    let dir = [va[0] / v, va[1] / v, va[2] / v];
-    // Specific force the path needs: a − g (NED, g down).
-    let f = [
-        r.acceleration[0],
-        r.acceleration[1],
-        r.acceleration[2] - a.gravity,
-    ];
-    let along = f[0] * dir[0] + f[1] * dir[1] + f[2] * dir[2];
-    let across = [
-        f[0] - along * dir[0],
-        f[1] - along * dir[1],
-        f[2] - along * dir[2],
-    ];
-    let lift = a.mass * (across[0].powi(2) + across[1].powi(2) + across[2].powi(2)).sqrt();
+    let lift = a.mass * across;
     let qs = 0.5 * a.rho * v * v * a.wing_area;
     let n = lift / (a.mass * a.gravity);
     let n_max = qs * lim.c_l_max / (a.mass * a.gravity);

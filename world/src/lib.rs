@@ -9,11 +9,15 @@
 //!   lives in an [`Airframe`].
 //! * [`trimmed`] — the trimmed lift curve (docs/model.md §3.4), the one
 //!   formula the checker, the code generator and the simulator all use.
+//! * [`environment`] — the plant rate, the tracking threshold, the Dryden
+//!   presets and the bounds an environment's values must keep, shared by the
+//!   checker of environment files and the simulator's validation.
 //!
 //! Data and closed-form relations only: the equations of motion stay the
 //! simulator's, the control law the generator's.
 pub mod airframe;
 pub mod coefficients;
+pub mod environment;
 pub mod trimmed;
 
 pub use airframe::{Aero, Airframe, Envelope, Gammas};

@@ -8,6 +8,8 @@
 use std::collections::HashMap;
 use std::f64::consts::PI;
 
+use fsmc_world::environment::bounds;
+
 use super::{help_known, list, plain, suggest, Checker, Seen, PLANT_COEFFICIENTS};
 use crate::ast::*;
 use crate::diagnostics::Diag;
@@ -45,34 +47,40 @@ const fn field(name: &'static str, kind: Kind, max: f64, shown: &'static str) ->
     }
 }
 
-/// The sensor groups with their noise/bias/drift bounds.
+/// The sensor groups with their noise/bias/drift bounds (the shared
+/// [`bounds`], as the README and the message say them).
 const SENSORS: &[Field] = &[
-    field("position", Kind::Length, 1000.0, "1000 m"),
-    field("velocity", Kind::Speed, 100.0, "100 m/s"),
-    field("attitude", Kind::Angle, PI / 2.0, "90 deg"),
-    field("rates", Kind::AngularRate, 10.0, "10 rad/s"),
-    field("airspeed", Kind::Speed, 100.0, "100 m/s"),
-    field("alpha_beta", Kind::Angle, PI / 2.0, "90 deg"),
+    field("position", Kind::Length, bounds::SENSORS[0], "1000 m"),
+    field("velocity", Kind::Speed, bounds::SENSORS[1], "100 m/s"),
+    field("attitude", Kind::Angle, bounds::SENSORS[2], "90 deg"),
+    field("rates", Kind::AngularRate, bounds::SENSORS[3], "10 rad/s"),
+    field("airspeed", Kind::Speed, bounds::SENSORS[4], "100 m/s"),
+    field("alpha_beta", Kind::Angle, bounds::SENSORS[5], "90 deg"),
 ];
 
-const TRACKING_MAX_RMS: Field = field("max_rms", Kind::Length, 1000.0, "1000 m");
-const STEADY: Field = field("steady", Kind::Speed, 50.0, "50 m/s");
-const DRYDEN_SIGMA: f64 = 20.0;
-const DRYDEN_L: f64 = 10_000.0;
-const GUST_START: Field = field("start", Kind::Time, 3600.0, "3600 s");
-const GUST_LENGTH: Field = field("length", Kind::Time, 600.0, "600 s");
-const GUST_AMPLITUDE: f64 = 50.0;
-const LAG: Field = field("lag", Kind::Time, 10.0, "10 s");
-const SURFACE_RATE: Field = field("rate", Kind::AngularRate, 1000.0, "1000 rad/s");
-const SURFACE_LIMIT: Field = field("limit", Kind::Angle, PI / 2.0, "90 deg");
-const THRUST_RATE: Field = field("rate", Kind::ForceRate, 1e6, "1e6 N/s");
-const GM_TAU: f64 = 86_400.0;
-const ADDITIVE: Field = field("additive", Kind::Dimensionless, 100.0, "100");
-const GROUND: Field = field("altitude", Kind::Length, 10_000.0, "10000 m");
+const TRACKING_MAX_RMS: Field = field("max_rms", Kind::Length, bounds::TRACKING_MAX_RMS, "1000 m");
+const STEADY: Field = field("steady", Kind::Speed, bounds::STEADY_WIND, "50 m/s");
+const DRYDEN_SIGMA: f64 = bounds::DRYDEN_SIGMA;
+const DRYDEN_L: f64 = bounds::DRYDEN_LENGTH;
+const GUST_START: Field = field("start", Kind::Time, bounds::GUST_START, "3600 s");
+const GUST_LENGTH: Field = field("length", Kind::Time, bounds::GUST_LENGTH, "600 s");
+const GUST_AMPLITUDE: f64 = bounds::GUST_AMPLITUDE;
+const LAG: Field = field("lag", Kind::Time, bounds::LAG, "10 s");
+const SURFACE_RATE: Field = field(
+    "rate",
+    Kind::AngularRate,
+    bounds::SURFACE_RATE,
+    "1000 rad/s",
+);
+const SURFACE_LIMIT: Field = field("limit", Kind::Angle, bounds::SURFACE_LIMIT, "90 deg");
+const THRUST_RATE: Field = field("rate", Kind::ForceRate, bounds::THRUST_RATE, "1e6 N/s");
+const GM_TAU: f64 = bounds::DRIFT_TAU;
+const ADDITIVE: Field = field("additive", Kind::Dimensionless, bounds::ADDITIVE, "100");
+const GROUND: Field = field("altitude", Kind::Length, bounds::GROUND_ALTITUDE, "10000 m");
 /// Controller rate bounds [Hz].
-const MIN_RATE_HZ: f64 = 1.0;
+const MIN_RATE_HZ: f64 = fsmc_world::environment::MIN_CONTROLLER_RATE_HZ;
 /// Longest controller delay [samples]: the flight loop delays by at most one.
-pub const MAX_DELAY: u32 = 1;
+pub const MAX_DELAY: u32 = fsmc_world::environment::MAX_DELAY_SAMPLES;
 
 const SURFACES: &[&str] = &["aileron", "elevator", "rudder"];
 const DIRECTIONS: &[&str] = &["any", "headwind", "from"];

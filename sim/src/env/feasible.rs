@@ -27,6 +27,7 @@
 //! `tnl` at 15 m/s is below the level-flight minimum by design; phase
 //! joins step the acceleration), so a draw is **infeasible** only when the
 //! unflyable samples last `sustain` seconds in a row (default 3 s).
+use crate::feasibility::{split, Split};
 use crate::plant::Aircraft;
 use crate::scenario::Scenario;
 use fsmc_runtime::Limits;
@@ -43,13 +44,20 @@ pub struct Feasibility {
 }
 
 impl Feasibility {
-    /// The Aerosonde specs' envelope (−10° … 16°), 0.1 s samples, 3 s.
-    pub fn aerosonde() -> Feasibility {
+    /// The test for a spec's angle-of-attack envelope `[α_min, α_max]`
+    /// [rad]: 0.1 s samples, infeasible after 3 s unflyable in a row.
+    pub fn for_alpha(alpha: [f64; 2]) -> Feasibility {
         Feasibility {
-            alpha: [(-10f64).to_radians(), 16f64.to_radians()],
+            alpha,
             sample: 0.1,
             sustain: 3.0,
         }
+    }
+
+    /// [`Feasibility::for_alpha`] with the Aerosonde specs' envelope
+    /// (−10° … 16°): the presets', which have no spec.
+    pub fn aerosonde() -> Feasibility {
+        Feasibility::for_alpha([(-10f64).to_radians(), 16f64.to_radians()])
     }
 }
 
@@ -70,25 +78,20 @@ fn sample_unflyable(
     limits: &Limits,
     alpha: [f64; 2],
 ) -> Option<String> {
-    let va = (v_air[0] * v_air[0] + v_air[1] * v_air[1] + v_air[2] * v_air[2]).sqrt();
-    if va.is_nan() || va <= 1.0 {
-        return Some(format!("airspeed {va:.1} m/s"));
-    }
-    let vh = v_air.map(|c| c / va);
     let f = [
         a.mass * acc[0],
         a.mass * acc[1],
         a.mass * (acc[2] - a.gravity),
     ];
-    let f_par = f[0] * vh[0] + f[1] * vh[1] + f[2] * vh[2];
-    let f_perp = {
-        let p = [
-            f[0] - f_par * vh[0],
-            f[1] - f_par * vh[1],
-            f[2] - f_par * vh[2],
-        ];
-        (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt()
-    };
+    let Split {
+        airspeed: va,
+        along: f_par,
+        across: f_perp,
+        ..
+    } = split(v_air, f);
+    if va.is_nan() || va <= 1.0 {
+        return Some(format!("airspeed {va:.1} m/s"));
+    }
     let qs = 0.5 * a.rho * va * va * a.wing_area;
     let t_max = limits.thrust.max.min(a.thrust(1.0, va));
     let t_min = limits.thrust.min.max(a.thrust(0.0, va));

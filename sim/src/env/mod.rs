@@ -40,8 +40,9 @@ pub use turbulence::{Dryden, Gust};
 
 use rng::{stream_seed, Rng, Stream};
 
-/// The plant's rate [Hz] (docs/scenarios.md: 1 kHz).
-pub const PLANT_RATE_HZ: u32 = 1000;
+/// The plant's rate [Hz] (docs/scenarios.md: 1 kHz) and the default
+/// tracking threshold [m]: the world's, shared with the language.
+pub use fsmc_world::environment::{PLANT_RATE_HZ, TRACKING_THRESHOLD};
 
 /// When the controller runs.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -115,9 +116,6 @@ pub struct Environment {
     pub tracking_threshold: f64,
 }
 
-/// Default tracking threshold [m].
-pub const TRACKING_THRESHOLD: f64 = 2.0;
-
 /// Why an environment cannot be flown.
 #[derive(Clone, Debug, PartialEq)]
 pub enum EnvError {
@@ -179,9 +177,276 @@ fn finite_nonneg(field: &str, v: f64) -> Result<(), EnvError> {
     check(field, v, v.is_finite() && v >= 0.0, "finite and ≥ 0")
 }
 
-/// Largest physically sensible magnitudes (beyond: surely a typo).
-const MAX_SPEED: f64 = 100.0; // m/s of wind, gust or noise
-const MAX_TIME: f64 = 1.0e6; // s
+/// `v` finite and in `[0, max]`.
+fn in_range(
+    field: impl Into<String>,
+    v: f64,
+    max: f64,
+    must: &'static str,
+) -> Result<(), EnvError> {
+    check(field, v, v.is_finite() && (0.0..=max).contains(&v), must)
+}
+
+/// Longest time a model may state [s] where the language has no bound of
+/// its own (sim-only fields).
+const MAX_TIME: f64 = 1.0e6;
+
+/// The checks of [`Environment::validate`], one component each, against the
+/// bounds the language's checker uses ([`fsmc_world::environment::bounds`]),
+/// so every checked environment file validates.
+mod valid {
+    use super::*;
+    use fsmc_world::environment::{bounds, MAX_DELAY_SAMPLES};
+
+    pub(super) fn truth(truth: &Truth) -> Result<(), EnvError> {
+        let Truth::Perturbed(p) = truth else {
+            return Ok(());
+        };
+        for (n, v) in [
+            ("perturbation.aero", p.aero),
+            ("perturbation.mass", p.mass),
+            ("perturbation.inertia", p.inertia),
+        ] {
+            check(
+                n,
+                v,
+                v.is_finite() && (0.0..1.0).contains(&v),
+                "a fraction in [0, 1)",
+            )?;
+        }
+        in_range(
+            "perturbation.aero_zero",
+            p.aero_zero,
+            bounds::ADDITIVE,
+            "in [0, 100]",
+        )
+    }
+
+    pub(super) fn actuators(a: &Actuators) -> Result<(), EnvError> {
+        for (name, s) in [
+            ("aileron", &a.aileron),
+            ("elevator", &a.elevator),
+            ("rudder", &a.rudder),
+        ] {
+            in_range(
+                format!("actuators.{name}.tau"),
+                s.tau,
+                bounds::LAG,
+                "in [0, 10] s",
+            )?;
+            check(
+                format!("actuators.{name}.rate_limit"),
+                s.rate_limit,
+                s.rate_limit == f64::INFINITY
+                    || (s.rate_limit > 0.0 && s.rate_limit <= bounds::SURFACE_RATE),
+                "in (0, 1000] rad/s (∞: none)",
+            )?;
+            if let Some([lo, hi]) = s.position_limit {
+                let inside = |v: f64| v.is_finite() && v.abs() <= bounds::SURFACE_LIMIT;
+                check(
+                    format!("actuators.{name}.position_limit.min"),
+                    lo,
+                    inside(lo) && inside(hi) && lo < hi,
+                    "finite, |·| ≤ π/2 rad, below the max",
+                )?;
+            }
+        }
+        in_range(
+            "actuators.motor_tau",
+            a.motor_tau,
+            bounds::LAG,
+            "in [0, 10] s",
+        )
+    }
+
+    pub(super) fn sensors(sn: &Sensors) -> Result<(), EnvError> {
+        let names = [
+            "position",
+            "velocity",
+            "attitude",
+            "rates",
+            "airspeed",
+            "air_angles",
+        ];
+        for ((name, g), max) in names.iter().zip(sn.groups()).zip(bounds::SENSORS) {
+            in_range(
+                format!("sensors.{name}.noise"),
+                g.noise,
+                max,
+                "finite, in [0, the group's bound]",
+            )?;
+            let [lo, hi] = g.bias;
+            check(
+                format!("sensors.{name}.bias"),
+                lo,
+                lo.is_finite() && hi.is_finite() && lo <= hi && lo.abs() <= max && hi.abs() <= max,
+                "a finite range lo ≤ hi within the group's bound",
+            )?;
+        }
+        if let Some(d) = sn.position_drift {
+            in_range(
+                "sensors.position_drift.sigma",
+                d.sigma,
+                bounds::SENSORS[0],
+                "finite, in [0, 1000] m",
+            )?;
+            check(
+                "sensors.position_drift.tau",
+                d.tau,
+                d.tau.is_finite() && d.tau > 0.0 && d.tau <= bounds::DRIFT_TAU,
+                "in (0, 86400] s",
+            )?;
+        }
+        Ok(())
+    }
+
+    pub(super) fn timing(t: Timing) -> Result<(), EnvError> {
+        let r = t.rate_hz;
+        if r == 0 || PLANT_RATE_HZ % r != 0 {
+            return Err(EnvError::ControllerRate {
+                rate_hz: r,
+                plant_hz: PLANT_RATE_HZ as f64,
+            });
+        }
+        // `delay` is one sample or none: MAX_DELAY_SAMPLES = 1 by construction.
+        debug_assert_eq!(MAX_DELAY_SAMPLES, 1);
+        Ok(())
+    }
+
+    pub(super) fn wind(w: &Wind) -> Result<(), EnvError> {
+        let [lo, hi] = w.speed;
+        check(
+            "wind.speed.min",
+            lo,
+            lo.is_finite() && lo >= 0.0 && lo <= hi,
+            "finite, ≥ 0, ≤ the max",
+        )?;
+        check(
+            "wind.speed.max",
+            hi,
+            hi.is_finite() && hi <= bounds::STEADY_WIND,
+            "finite, ≤ 50 m/s",
+        )?;
+        match w.direction {
+            WindDirection::Any => Ok(()),
+            WindDirection::Headwind { half_width } => in_range(
+                "wind.direction.half_width",
+                half_width,
+                std::f64::consts::PI,
+                "in [0, π] rad",
+            ),
+            WindDirection::From(d) => check(
+                "wind.direction.from",
+                d,
+                d.is_finite() && d.abs() <= 100.0,
+                "finite",
+            ),
+        }
+    }
+
+    pub(super) fn turbulence(d: &Dryden) -> Result<(), EnvError> {
+        for i in 0..3 {
+            check(
+                format!("turbulence.length[{i}]"),
+                d.length[i],
+                d.length[i] > 0.0 && d.length[i] <= bounds::DRYDEN_LENGTH,
+                "in (0, 10000] m",
+            )?;
+            in_range(
+                format!("turbulence.sigma[{i}]"),
+                d.sigma[i],
+                bounds::DRYDEN_SIGMA,
+                "in [0, 20] m/s",
+            )?;
+        }
+        check(
+            "turbulence.airspeed",
+            d.airspeed,
+            d.airspeed.is_finite() && d.airspeed > 0.0 && d.airspeed <= 1000.0,
+            "finite, > 0 m/s",
+        )
+    }
+
+    pub(super) fn gust(i: usize, g: &Gust) -> Result<(), EnvError> {
+        in_range(
+            format!("gusts[{i}].start"),
+            g.start,
+            bounds::GUST_START,
+            "in [0, 3600] s",
+        )?;
+        check(
+            format!("gusts[{i}].duration"),
+            g.duration,
+            g.duration > 0.0 && g.duration <= bounds::GUST_LENGTH,
+            "in (0, 600] s",
+        )?;
+        for v in g.amplitude {
+            check(
+                format!("gusts[{i}].amplitude"),
+                v,
+                v.is_finite() && v.abs() <= bounds::GUST_AMPLITUDE,
+                "finite, |·| ≤ 50 m/s",
+            )?;
+        }
+        Ok(())
+    }
+
+    pub(super) fn ground(g: &Ground) -> Result<(), EnvError> {
+        check(
+            "ground.altitude",
+            g.altitude,
+            g.altitude.is_finite() && g.altitude.abs() <= bounds::GROUND_ALTITUDE,
+            "finite, |·| ≤ 10000 m",
+        )?;
+        check(
+            "ground.max_sink_rate",
+            g.max_sink_rate,
+            g.max_sink_rate > 0.0 && g.max_sink_rate <= 100.0,
+            "in (0, 100] m/s",
+        )?;
+        for (n, v) in [
+            ("ground.half_length", g.half_length),
+            ("ground.half_width", g.half_width),
+        ] {
+            check(n, v, v > 0.0 && v <= 1e5, "in (0, 1e5] m")?;
+        }
+        finite_nonneg("ground.flare_height", g.flare_height)
+    }
+
+    pub(super) fn feasibility(f: &Feasibility) -> Result<(), EnvError> {
+        check(
+            "feasibility.alpha.min",
+            f.alpha[0],
+            f.alpha[0].is_finite()
+                && f.alpha[1].is_finite()
+                && f.alpha[0] < f.alpha[1]
+                && f.alpha[0] > -1.5
+                && f.alpha[1] < 1.5,
+            "a range inside ±1.5 rad",
+        )?;
+        check(
+            "feasibility.sample",
+            f.sample,
+            f.sample.is_finite() && f.sample >= 0.001 && f.sample <= 10.0,
+            "in [0.001, 10] s",
+        )?;
+        check(
+            "feasibility.sustain",
+            f.sustain,
+            f.sustain.is_finite() && f.sustain >= 0.0 && f.sustain <= MAX_TIME,
+            "finite, ≥ 0 s",
+        )
+    }
+
+    pub(super) fn tracking(th: f64) -> Result<(), EnvError> {
+        check(
+            "tracking_threshold",
+            th,
+            th > 0.0 && th <= bounds::TRACKING_MAX_RMS,
+            "in (0, 1000] m",
+        )
+    }
+}
 
 impl Environment {
     /// Today's world (see the module docs).
@@ -264,247 +529,27 @@ impl Environment {
         self.wind.speed[1] > 0.0 || self.turbulence.is_some() || !self.gusts.is_empty()
     }
 
-    /// Checks every value (finite, in range, rate divides 1 kHz); never a
-    /// NaN flight from a bad environment.
+    /// Checks every value (finite, within the bounds the language checks,
+    /// rate divides 1 kHz); never a NaN flight from a bad environment.
     pub fn validate(&self) -> Result<(), EnvError> {
-        match &self.truth {
-            Truth::Nominal | Truth::Fixed(_) => {}
-            Truth::Perturbed(p) => {
-                for (n, v) in [
-                    ("perturbation.aero", p.aero),
-                    ("perturbation.mass", p.mass),
-                    ("perturbation.inertia", p.inertia),
-                ] {
-                    check(
-                        n,
-                        v,
-                        v.is_finite() && (0.0..1.0).contains(&v),
-                        "a fraction in [0, 1)",
-                    )?;
-                }
-                check(
-                    "perturbation.aero_zero",
-                    p.aero_zero,
-                    p.aero_zero.is_finite() && (0.0..=10.0).contains(&p.aero_zero),
-                    "in [0, 10]",
-                )?;
-            }
-        }
-        let a = &self.actuators;
-        for (name, s) in [
-            ("aileron", &a.aileron),
-            ("elevator", &a.elevator),
-            ("rudder", &a.rudder),
-        ] {
-            check(
-                format!("actuators.{name}.tau"),
-                s.tau,
-                s.tau.is_finite() && (0.0..=MAX_TIME).contains(&s.tau),
-                "finite, ≥ 0 s",
-            )?;
-            check(
-                format!("actuators.{name}.rate_limit"),
-                s.rate_limit,
-                s.rate_limit > 0.0
-                    && !s.rate_limit.is_nan()
-                    && (s.rate_limit == f64::INFINITY || s.rate_limit < 1e9),
-                "> 0 rad/s (∞: none)",
-            )?;
-            if let Some([lo, hi]) = s.position_limit {
-                check(
-                    format!("actuators.{name}.position_limit.min"),
-                    lo,
-                    lo.is_finite()
-                        && hi.is_finite()
-                        && lo < hi
-                        && lo.abs() < 10.0
-                        && hi.abs() < 10.0,
-                    "finite, |·| < 10 rad, below the max",
-                )?;
-            }
-        }
-        check(
-            "actuators.motor_tau",
-            a.motor_tau,
-            a.motor_tau.is_finite() && (0.0..=MAX_TIME).contains(&a.motor_tau),
-            "finite, ≥ 0 s",
-        )?;
-        let sn = &self.sensors;
-        for (name, g) in [
-            "position",
-            "velocity",
-            "attitude",
-            "rates",
-            "airspeed",
-            "air_angles",
-        ]
-        .iter()
-        .zip(sn.groups())
-        {
-            check(
-                format!("sensors.{name}.noise"),
-                g.noise,
-                g.noise.is_finite() && (0.0..=MAX_SPEED).contains(&g.noise),
-                "finite, in [0, 100]",
-            )?;
-            let [lo, hi] = g.bias;
-            check(
-                format!("sensors.{name}.bias"),
-                lo,
-                lo.is_finite()
-                    && hi.is_finite()
-                    && lo <= hi
-                    && lo.abs() <= MAX_SPEED
-                    && hi.abs() <= MAX_SPEED,
-                "a finite range lo ≤ hi, |·| ≤ 100",
-            )?;
-        }
-        if let Some(d) = sn.position_drift {
-            check(
-                "sensors.position_drift.sigma",
-                d.sigma,
-                d.sigma.is_finite() && (0.0..=1000.0).contains(&d.sigma),
-                "finite, in [0, 1000] m",
-            )?;
-            check(
-                "sensors.position_drift.tau",
-                d.tau,
-                d.tau.is_finite() && d.tau > 0.0 && d.tau <= MAX_TIME,
-                "finite, > 0 s",
-            )?;
-        }
-        let r = self.timing.rate_hz;
-        if r == 0 || PLANT_RATE_HZ % r != 0 {
-            return Err(EnvError::ControllerRate {
-                rate_hz: r,
-                plant_hz: PLANT_RATE_HZ as f64,
-            });
-        }
-        let [lo, hi] = self.wind.speed;
-        check(
-            "wind.speed.min",
-            lo,
-            lo.is_finite() && lo >= 0.0 && lo <= hi,
-            "finite, ≥ 0, ≤ the max",
-        )?;
-        check(
-            "wind.speed.max",
-            hi,
-            hi.is_finite() && hi <= MAX_SPEED,
-            "finite, ≤ 100 m/s",
-        )?;
-        match self.wind.direction {
-            WindDirection::Any => {}
-            WindDirection::Headwind { half_width } => check(
-                "wind.direction.half_width",
-                half_width,
-                half_width.is_finite() && (0.0..=std::f64::consts::PI).contains(&half_width),
-                "in [0, π] rad",
-            )?,
-            WindDirection::From(d) => check(
-                "wind.direction.from",
-                d,
-                d.is_finite() && d.abs() <= 100.0,
-                "finite",
-            )?,
-        }
+        valid::truth(&self.truth)?;
+        valid::actuators(&self.actuators)?;
+        valid::sensors(&self.sensors)?;
+        valid::timing(self.timing)?;
+        valid::wind(&self.wind)?;
         if let Some(d) = &self.turbulence {
-            for i in 0..3 {
-                check(
-                    format!("turbulence.length[{i}]"),
-                    d.length[i],
-                    d.length[i].is_finite() && d.length[i] > 0.0 && d.length[i] <= 1e5,
-                    "finite, in (0, 1e5] m",
-                )?;
-                check(
-                    format!("turbulence.sigma[{i}]"),
-                    d.sigma[i],
-                    d.sigma[i].is_finite() && (0.0..=MAX_SPEED).contains(&d.sigma[i]),
-                    "finite, in [0, 100] m/s",
-                )?;
-            }
-            check(
-                "turbulence.airspeed",
-                d.airspeed,
-                d.airspeed.is_finite() && d.airspeed > 0.0 && d.airspeed <= 1000.0,
-                "finite, > 0 m/s",
-            )?;
+            valid::turbulence(d)?;
         }
         for (i, g) in self.gusts.iter().enumerate() {
-            check(
-                format!("gusts[{i}].start"),
-                g.start,
-                g.start.is_finite() && g.start.abs() <= MAX_TIME,
-                "finite",
-            )?;
-            check(
-                format!("gusts[{i}].duration"),
-                g.duration,
-                g.duration.is_finite() && g.duration > 0.0 && g.duration <= MAX_TIME,
-                "finite, > 0 s",
-            )?;
-            for v in g.amplitude {
-                check(
-                    format!("gusts[{i}].amplitude"),
-                    v,
-                    v.is_finite() && v.abs() <= MAX_SPEED,
-                    "finite, |·| ≤ 100 m/s",
-                )?;
-            }
+            valid::gust(i, g)?;
         }
         if let Some(g) = &self.ground {
-            check(
-                "ground.altitude",
-                g.altitude,
-                g.altitude.is_finite() && g.altitude.abs() <= 1e5,
-                "finite",
-            )?;
-            check(
-                "ground.max_sink_rate",
-                g.max_sink_rate,
-                g.max_sink_rate > 0.0 && g.max_sink_rate <= MAX_SPEED,
-                "in (0, 100] m/s",
-            )?;
-            for (n, v) in [
-                ("ground.half_length", g.half_length),
-                ("ground.half_width", g.half_width),
-            ] {
-                check(n, v, v > 0.0 && v <= 1e5, "in (0, 1e5] m")?;
-            }
-            finite_nonneg("ground.flare_height", g.flare_height)?;
+            valid::ground(g)?;
         }
         if let Some(f) = &self.feasibility {
-            check(
-                "feasibility.alpha.min",
-                f.alpha[0],
-                f.alpha[0].is_finite()
-                    && f.alpha[1].is_finite()
-                    && f.alpha[0] < f.alpha[1]
-                    && f.alpha[0] > -1.5
-                    && f.alpha[1] < 1.5,
-                "a range inside ±1.5 rad",
-            )?;
-            check(
-                "feasibility.sample",
-                f.sample,
-                f.sample.is_finite() && f.sample >= 0.001 && f.sample <= 10.0,
-                "in [0.001, 10] s",
-            )?;
-            check(
-                "feasibility.sustain",
-                f.sustain,
-                f.sustain.is_finite() && f.sustain >= 0.0,
-                "finite, ≥ 0 s",
-            )?;
+            valid::feasibility(f)?;
         }
-        let th = self.tracking_threshold;
-        check(
-            "tracking_threshold",
-            th,
-            th.is_finite() && th > 0.0,
-            "finite, > 0 m",
-        )?;
-        Ok(())
+        valid::tracking(self.tracking_threshold)
     }
 
     /// Plant steps per controller step, for `scenario`'s plant step.

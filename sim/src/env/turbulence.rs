@@ -38,6 +38,8 @@
 //! The 1 − cos shape of MIL-F-8785C §3.7.4: a gust starting at `t₀` lasting `D`
 //! with peak body-axis velocity `A` is `A/2 · (1 − cos(2π (t − t₀)/D))` for
 //! `t₀ ≤ t ≤ t₀ + D`, zero elsewhere.
+use fsmc_world::environment::{DRYDEN_LIGHT, DRYDEN_MODERATE};
+
 use super::rng::Rng;
 
 /// Dryden turbulence parameters.
@@ -54,14 +56,14 @@ pub struct Dryden {
 impl Dryden {
     /// Light turbulence (low altitude).
     pub const LIGHT: Dryden = Dryden {
-        length: [200.0, 200.0, 50.0],
-        sigma: [1.06, 1.06, 0.7],
+        length: DRYDEN_LIGHT.length,
+        sigma: DRYDEN_LIGHT.sigma,
         airspeed: 20.0,
     };
     /// Moderate turbulence (low altitude).
     pub const MODERATE: Dryden = Dryden {
-        length: [200.0, 200.0, 50.0],
-        sigma: [2.12, 2.12, 1.4],
+        length: DRYDEN_MODERATE.length,
+        sigma: DRYDEN_MODERATE.sigma,
         airspeed: 20.0,
     };
 }
