@@ -39,25 +39,17 @@ pub struct FlightLimits {
     pub thrust_max: f64,
 }
 
-/// Trimmed (`C_m = 0`, q = 0) elevator, lift and drag coefficients at α.
-fn trimmed(a: &Aircraft, alpha: f64) -> (f64, f64, f64) {
-    let de = -(a.aero.c_m_0 + a.aero.c_m_alpha * alpha) / a.aero.c_m_delta_e;
-    let cl = a.aero.c_l_0 + a.aero.c_l_alpha * alpha + a.aero.c_l_delta_e * de;
-    let cd = a.aero.c_d_0 + a.aero.c_d_alpha * alpha + a.aero.c_d_delta_e * de;
-    (de, cl, cd)
-}
-
 impl FlightLimits {
     /// The limits of `aircraft` with the envelope's largest α and the
     /// controller's largest thrust. `None` when the airframe cannot fly
     /// level at all (no lift at `alpha_max`, or no level trim).
     pub fn of(aircraft: &Aircraft, alpha_max: f64, thrust_max: f64) -> Option<FlightLimits> {
         let a = aircraft;
-        let (_, c_l_max, _) = trimmed(a, alpha_max);
+        let c_l_max = a.trimmed(alpha_max).c_l;
         if !(c_l_max > 0.0 && alpha_max.is_finite()) {
             return None;
         }
-        let v_min = (2.0 * a.mass * a.gravity / (a.rho * a.wing_area * c_l_max)).sqrt();
+        let v_min = a.level_airspeed(c_l_max);
         // Fastest level trim within both throttle ≤ 1 and the thrust limit:
         // bisection on "trims" from the stall speed up.
         let plant = FullPlant::new(*a);
@@ -254,6 +246,39 @@ fn rows_at(knots: &[Knot], t: f64) -> Option<(usize, usize)> {
 
 type Violation = (Limit, f64, f64, &'static str, f64);
 
+/// A force the path asks for, split along and across the air velocity: the
+/// point-mass decomposition both feasibility tests use (this one before a
+/// flight, [`crate::env::feasible`] per draw).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Split {
+    /// |v_air| [m/s] (NaN for a non-finite reference).
+    pub airspeed: f64,
+    /// v_air / |v_air|.
+    pub dir: [f64; 3],
+    /// The force along `dir` (signed), and the norm of the rest.
+    pub along: f64,
+    pub across: f64,
+}
+
+/// Splits `f` along and across `v_air` (f in whatever scale the caller
+/// works in: per unit mass or in newtons).
+pub(crate) fn split(v_air: [f64; 3], f: [f64; 3]) -> Split {
+    let v = (v_air[0] * v_air[0] + v_air[1] * v_air[1] + v_air[2] * v_air[2]).sqrt();
+    let dir = v_air.map(|c| c / v);
+    let along = f[0] * dir[0] + f[1] * dir[1] + f[2] * dir[2];
+    let p = [
+        f[0] - along * dir[0],
+        f[1] - along * dir[1],
+        f[2] - along * dir[2],
+    ];
+    Split {
+        airspeed: v,
+        dir,
+        along,
+        across: (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt(),
+    }
+}
+
 fn check_point(
     a: &Aircraft,
     lim: &FlightLimits,
@@ -267,7 +292,18 @@ fn check_point(
         r.velocity[1] - wind[1],
         r.velocity[2] - wind[2],
     ];
-    let v = (va[0] * va[0] + va[1] * va[1] + va[2] * va[2]).sqrt();
+    // Specific force the path needs: a − g (NED, g down).
+    let f = [
+        r.acceleration[0],
+        r.acceleration[1],
+        r.acceleration[2] - a.gravity,
+    ];
+    let Split {
+        airspeed: v,
+        dir,
+        along,
+        across,
+    } = split(va, f);
     // NaN (a non-finite reference) fails here too.
     if v.is_nan() || v < lim.v_min {
         return Some((Limit::MinAirspeed, v, lim.v_min, "m/s", v));
@@ -275,20 +311,7 @@ fn check_point(
     if v > lim.v_max {
         return Some((Limit::MaxAirspeed, v, lim.v_max, "m/s", v));
     }
-    let dir = [va[0] / v, va[1] / v, va[2] / v];
-    // Specific force the path needs: a − g (NED, g down).
-    let f = [
-        r.acceleration[0],
-        r.acceleration[1],
-        r.acceleration[2] - a.gravity,
-    ];
-    let along = f[0] * dir[0] + f[1] * dir[1] + f[2] * dir[2];
-    let across = [
-        f[0] - along * dir[0],
-        f[1] - along * dir[1],
-        f[2] - along * dir[2],
-    ];
-    let lift = a.mass * (across[0].powi(2) + across[1].powi(2) + across[2].powi(2)).sqrt();
+    let lift = a.mass * across;
     let qs = 0.5 * a.rho * v * v * a.wing_area;
     let n = lift / (a.mass * a.gravity);
     let n_max = qs * lim.c_l_max / (a.mass * a.gravity);
@@ -296,11 +319,8 @@ fn check_point(
         return Some((Limit::LoadFactor, n, n_max, "g", v));
     }
     // α for that lift on the trimmed lift curve, and its drag.
-    let (_, cl0, _) = trimmed(a, 0.0);
-    let (_, cl1, _) = trimmed(a, 1.0);
-    let alpha = (lift / qs - cl0) / (cl1 - cl0);
-    let (_, _, cd) = trimmed(a, alpha);
-    let drag = qs * cd;
+    let alpha = a.trimmed_alpha_for(lift / qs);
+    let drag = qs * a.trimmed(alpha).c_d;
     let thrust_max = a.thrust(1.0, v).min(lim.thrust_max);
     let thrust_min = a.thrust(0.0, v);
     let weight = a.mass * a.gravity;

@@ -1,10 +1,14 @@
 //! Checks of an environment file: AST → [`Environment`]. Like the rest of
-//! the checker, one `check_*` per rule with its own code (E060–E070, table
+//! the checker, one `check_*` per rule with its own code (E060–E072, table
 //! in `dsl/README.md`), every error reported at once, and the model built
-//! only from values that passed: finite, in range, in SI.
+//! only from values that passed: finite, in range, in SI, and flyable by
+//! the simulator's flight loop (E065, E071, E072), so that converting a
+//! checked environment for a flight cannot fail.
 
 use std::collections::HashMap;
 use std::f64::consts::PI;
+
+use fsmc_world::environment::bounds;
 
 use super::{help_known, list, plain, suggest, Checker, Seen, PLANT_COEFFICIENTS};
 use crate::ast::*;
@@ -43,34 +47,40 @@ const fn field(name: &'static str, kind: Kind, max: f64, shown: &'static str) ->
     }
 }
 
-/// The sensor groups with their noise/bias/drift bounds.
+/// The sensor groups with their noise/bias/drift bounds (the shared
+/// [`bounds`], as the README and the message say them).
 const SENSORS: &[Field] = &[
-    field("position", Kind::Length, 1000.0, "1000 m"),
-    field("velocity", Kind::Speed, 100.0, "100 m/s"),
-    field("attitude", Kind::Angle, PI / 2.0, "90 deg"),
-    field("rates", Kind::AngularRate, 10.0, "10 rad/s"),
-    field("airspeed", Kind::Speed, 100.0, "100 m/s"),
-    field("alpha_beta", Kind::Angle, PI / 2.0, "90 deg"),
+    field("position", Kind::Length, bounds::SENSORS[0], "1000 m"),
+    field("velocity", Kind::Speed, bounds::SENSORS[1], "100 m/s"),
+    field("attitude", Kind::Angle, bounds::SENSORS[2], "90 deg"),
+    field("rates", Kind::AngularRate, bounds::SENSORS[3], "10 rad/s"),
+    field("airspeed", Kind::Speed, bounds::SENSORS[4], "100 m/s"),
+    field("alpha_beta", Kind::Angle, bounds::SENSORS[5], "90 deg"),
 ];
 
-const TRACKING_MAX_RMS: Field = field("max_rms", Kind::Length, 1000.0, "1000 m");
-const STEADY: Field = field("steady", Kind::Speed, 50.0, "50 m/s");
-const DRYDEN_SIGMA: f64 = 20.0;
-const DRYDEN_L: f64 = 10_000.0;
-const GUST_START: Field = field("start", Kind::Time, 3600.0, "3600 s");
-const GUST_LENGTH: Field = field("length", Kind::Time, 600.0, "600 s");
-const GUST_AMPLITUDE: f64 = 50.0;
-const LAG: Field = field("lag", Kind::Time, 10.0, "10 s");
-const SURFACE_RATE: Field = field("rate", Kind::AngularRate, 1000.0, "1000 rad/s");
-const SURFACE_LIMIT: Field = field("limit", Kind::Angle, PI / 2.0, "90 deg");
-const THRUST_RATE: Field = field("rate", Kind::ForceRate, 1e6, "1e6 N/s");
-const GM_TAU: f64 = 86_400.0;
-const ADDITIVE: Field = field("additive", Kind::Dimensionless, 100.0, "100");
-const GROUND: Field = field("altitude", Kind::Length, 10_000.0, "10000 m");
+const TRACKING_MAX_RMS: Field = field("max_rms", Kind::Length, bounds::TRACKING_MAX_RMS, "1000 m");
+const STEADY: Field = field("steady", Kind::Speed, bounds::STEADY_WIND, "50 m/s");
+const DRYDEN_SIGMA: f64 = bounds::DRYDEN_SIGMA;
+const DRYDEN_L: f64 = bounds::DRYDEN_LENGTH;
+const GUST_START: Field = field("start", Kind::Time, bounds::GUST_START, "3600 s");
+const GUST_LENGTH: Field = field("length", Kind::Time, bounds::GUST_LENGTH, "600 s");
+const GUST_AMPLITUDE: f64 = bounds::GUST_AMPLITUDE;
+const LAG: Field = field("lag", Kind::Time, bounds::LAG, "10 s");
+const SURFACE_RATE: Field = field(
+    "rate",
+    Kind::AngularRate,
+    bounds::SURFACE_RATE,
+    "1000 rad/s",
+);
+const SURFACE_LIMIT: Field = field("limit", Kind::Angle, bounds::SURFACE_LIMIT, "90 deg");
+const THRUST_RATE: Field = field("rate", Kind::ForceRate, bounds::THRUST_RATE, "1e6 N/s");
+const GM_TAU: f64 = bounds::DRIFT_TAU;
+const ADDITIVE: Field = field("additive", Kind::Dimensionless, bounds::ADDITIVE, "100");
+const GROUND: Field = field("altitude", Kind::Length, bounds::GROUND_ALTITUDE, "10000 m");
 /// Controller rate bounds [Hz].
-const MIN_RATE_HZ: f64 = 1.0;
-/// Longest controller delay [samples].
-pub const MAX_DELAY: u32 = 10;
+const MIN_RATE_HZ: f64 = fsmc_world::environment::MIN_CONTROLLER_RATE_HZ;
+/// Longest controller delay [samples]: the flight loop delays by at most one.
+pub const MAX_DELAY: u32 = fsmc_world::environment::MAX_DELAY_SAMPLES;
 
 const SURFACES: &[&str] = &["aileron", "elevator", "rudder"];
 const DIRECTIONS: &[&str] = &["any", "headwind", "from"];
@@ -372,10 +382,13 @@ impl Checker<'_> {
         let mut get = |me: &mut Self, name: &str| -> Interval {
             match f.settings.get(name) {
                 None => Interval::new(0.0, 0.0),
-                Some(s) => me.percentage(s).unwrap_or_else(|| {
-                    ok = false;
-                    Interval::new(0.0, 0.0)
-                }),
+                Some(s) => me
+                    .percentage(s)
+                    .filter(|iv| me.check_symmetric(*iv, s))
+                    .unwrap_or_else(|| {
+                        ok = false;
+                        Interval::new(0.0, 0.0)
+                    }),
             }
         };
         let aero = get(self, "aero");
@@ -388,9 +401,18 @@ impl Checker<'_> {
                 .iter()
                 .filter(|s| self.check_additive_name(&s.key))
                 .collect();
-            ok &= named.len() == g.settings.len();
+            let all_named = named.len() == g.settings.len();
+            ok &= all_named;
             let seen = self.check_duplicate_settings(&named, "coefficient");
             ok &= seen.len() == named.len();
+            if all_named && !named.is_empty() {
+                self.not_flown(
+                    g.name.span,
+                    "additive coefficient ranges",
+                    "the simulator perturbs coefficients by factors only (`aero ±x %`)",
+                );
+                ok = false;
+            }
             // File order, first occurrence of each.
             for s in named {
                 if !std::ptr::eq(seen[s.key.name.as_str()], s) {
@@ -453,17 +475,49 @@ impl Checker<'_> {
         false
     }
 
+    /// E071: the flight loop draws each perturbation factor from a range
+    /// symmetric about 0 (`±x %`).
+    fn check_symmetric(&mut self, iv: Interval, s: &Setting) -> bool {
+        if iv.min == -iv.max {
+            return true;
+        }
+        let pct = |x: f64| plain((x * 1e8).round() / 1e6);
+        self.emit(
+            Diag::error(
+                "E071",
+                format!(
+                    "`{}` perturbation {} .. {} % is not symmetric about 0",
+                    s.key.name,
+                    pct(iv.min),
+                    pct(iv.max)
+                ),
+            )
+            .at(s.value.span(), "the flight loop draws factors from ±x only")
+            .help(format!("write `{} ±x %`", s.key.name)),
+        );
+        false
+    }
+
+    /// E072: a model the language describes but the simulator's flight loop
+    /// does not fly (yet); refused here so that no flight silently ignores it.
+    fn not_flown(&mut self, span: Span, what: &str, why: &str) {
+        self.emit(
+            Diag::error("E072", format!("{what}: not flown by the simulator"))
+                .at(span, "the flight loop has no model for this")
+                .note(why.to_string())
+                .help("remove it; docs/environment.md lists what the flight loop models"),
+        );
+    }
+
     /// E068: additive ranges name an aerodynamic coefficient of the plant file.
     fn check_additive_name(&mut self, key: &Ident) -> bool {
-        let aero: Vec<&str> = PLANT_COEFFICIENTS
-            .iter()
-            .filter(|(g, n, _, _)| (*g == "longitudinal" || *g == "lateral") && *n != "C_D_p")
-            .map(|(_, n, _, _)| *n)
+        let aero: Vec<&str> = fsmc_world::coefficients::aero_coefficients()
+            .map(|(name, _, _)| name)
             .collect();
         if aero.contains(&key.name.as_str()) {
             return true;
         }
-        let help = if PLANT_COEFFICIENTS.iter().any(|(_, n, _, _)| *n == key.name) {
+        let help = if PLANT_COEFFICIENTS.iter().any(|c| c.name == key.name) {
             format!(
                 "`{}` is not an aerodynamic coefficient; perturb mass and inertia with `mass ±x %` and `inertia ±x %`",
                 key.name
@@ -867,6 +921,14 @@ impl Checker<'_> {
                     }
                 } else {
                     match self.gauss_markov(s, fd) {
+                        Some(_) if fd.name != "position" => {
+                            self.not_flown(
+                                s.key.span,
+                                &format!("`{}` drift", fd.name),
+                                "the flight loop models Gauss–Markov drift of the position only",
+                            );
+                            ok = false;
+                        }
                         Some(gm) => *slot(&mut out.drift, fd.name) = Some(gm),
                         None => ok = false,
                     }
@@ -1016,7 +1078,17 @@ impl Checker<'_> {
     fn thrust_actuator(&mut self, g: &Group) -> Option<ThrustActuator> {
         let seen = self.group_settings(g, &["lag", "rate"]);
         let lag = seen.get("lag").map(|s| self.lag(s));
-        let rate = seen.get("rate").map(|s| self.rate_limit(s, THRUST_RATE));
+        // A valid thrust rate is still refused (E072): `Some(None)` fails the block.
+        let rate = seen.get("rate").map(|s| {
+            if self.rate_limit(s, THRUST_RATE).is_some() {
+                self.not_flown(
+                    s.key.span,
+                    "a thrust rate limit",
+                    "the flight loop models the motor's lag only",
+                );
+            }
+            None::<f64>
+        });
         Some(ThrustActuator {
             lag: lag.unwrap_or(Some(0.0))?,
             rate: match rate {
@@ -1134,7 +1206,7 @@ impl Checker<'_> {
         None
     }
 
-    /// E065: the delay is a whole number of samples in 0 … 10.
+    /// E065: the delay is a whole number of samples in 0 … [`MAX_DELAY`].
     fn check_delay(&mut self, v: f64, span: Span) -> Option<u32> {
         if v.fract() == 0.0 && (0.0..=MAX_DELAY as f64).contains(&v) {
             return Some(v as u32);
@@ -1144,7 +1216,7 @@ impl Checker<'_> {
                 "E065",
                 format!("controller delay must be a whole number of samples in 0 … {MAX_DELAY}, found {}", plain(v)),
             )
-            .at(span, "not 0, 1, 2, … samples")
+            .at(span, "not 0 or 1 samples: the flight loop delays by at most one")
             .help("`delay 1 sample`: the command computed at one sample is applied at the next"),
         );
         None
