@@ -20,7 +20,5 @@ pub mod record;
 pub mod shard;
 
 pub use aggregate::{report, PerActuator, Percentiles, Report, SpecReport, Stats, TouchdownStats};
-pub use record::{
-    factor_names, reason_kind, record_of, DrawInfo, FlightRecord, Touchdown, Verdict,
-};
+pub use record::{factor_names, record_of, DrawInfo, FlightRecord, Touchdown, Verdict};
 pub use shard::{merge, run, CampaignError, Header, Job, Shard, ShardResult, SpecId};

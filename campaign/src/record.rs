@@ -46,8 +46,8 @@ impl Verdict {
 pub struct DrawInfo {
     /// Mean wind, NED [m/s].
     pub wind_ned: [f64; 3],
-    /// Trim angle of attack of the flown (true) plant at 20 m/s [rad]; `None`
-    /// when it has no trim.
+    /// Trim angle of attack of the flown (true) plant at the scenario's
+    /// airspeed [rad]; `None` when it has no trim.
     pub trim_alpha_rad: Option<f64>,
     /// Perturbation factors, named by [`crate::Header::factor_names`].
     pub factors: Vec<f64>,
@@ -83,7 +83,8 @@ pub struct FlightRecord {
     pub draw: u64,
     pub verdict: Verdict,
     /// Short reason for crashed, diverged and infeasible flights, counted
-    /// apart in the report (e.g. "altitude", "stall-limited airspeed").
+    /// apart in the report: the stable key of its typed reason (e.g.
+    /// "altitude", "below the stall-limited airspeed").
     pub reason: Option<String>,
     /// The full message (with its numbers).
     pub detail: Option<String>,
@@ -154,46 +155,6 @@ fn zero_if_nan(v: f64) -> f64 {
     }
 }
 
-/// The kind of a reason, for counting (its numbers stay in `detail`): the
-/// leading words up to the first word with a digit or a sign ("position
-/// error 1234 m > 1000 m" → "position error"; else those after the first
-/// colon), with a parenthesised phrase without digits if there is one
-/// ("… (below the stall-limited airspeed)").
-pub fn reason_kind(message: &str) -> String {
-    let leading = |text: &str| {
-        let mut words: Vec<&str> = text
-            .split([' ', ','])
-            .filter(|w| !w.is_empty())
-            .take_while(|w| w.chars().all(|c| c.is_alphabetic() || c == '-' || c == '_'))
-            .collect();
-        while matches!(
-            words.last(),
-            Some(
-                &("at" | "of" | "by" | "to" | "from" | "with" | "in" | "for" | "is" | "than" | "t")
-            )
-        ) {
-            words.pop();
-        }
-        words.join(" ")
-    };
-    let kind = leading(message);
-    let phrase = message
-        .split('(')
-        .skip(1)
-        .filter_map(|s| s.split_once(')').map(|(inner, _)| inner.trim()))
-        .filter(|inner| !inner.is_empty() && !inner.chars().any(|c| c.is_ascii_digit()))
-        .last();
-    match (kind.is_empty(), phrase) {
-        (false, Some(p)) => format!("{kind} ({p})"),
-        (true, Some(p)) => p.to_string(),
-        (false, None) => kind,
-        (true, None) => match message.split_once(':') {
-            Some((_, rest)) if !leading(rest).is_empty() => leading(rest),
-            _ => message.to_string(),
-        },
-    }
-}
-
 /// The record of a flight flown by [`fsmc_sim::fly_in`]: its outcome,
 /// streaming metrics, touchdown and draw. `held_steps` counts the controller
 /// samples at which it held its last command (the caller observes them).
@@ -205,16 +166,16 @@ pub fn record_of(
 ) -> FlightRecord {
     let m = &summary.metrics.metrics;
     let rms = finite(m.rms);
-    let (verdict, reason, detail) = match &summary.outcome {
-        Outcome::Completed if summary.tracked && rms.is_some() => (Verdict::Tracked, None, None),
-        Outcome::Completed => (Verdict::Untracked, None, None),
+    let reason = summary.outcome.reason_key().map(str::to_string);
+    let (verdict, detail) = match &summary.outcome {
+        Outcome::Completed if summary.tracked && rms.is_some() => (Verdict::Tracked, None),
+        Outcome::Completed => (Verdict::Untracked, None),
         Outcome::Crashed {
             time,
             position,
             reason,
         } => (
             Verdict::Crashed,
-            Some(reason_kind(reason)),
             Some(format!(
                 "{reason} at t = {time:.3} s, north {:.1} m, east {:.1} m",
                 position[0], position[1]
@@ -222,14 +183,9 @@ pub fn record_of(
         ),
         Outcome::Diverged { time, reason } => (
             Verdict::Diverged,
-            Some(reason_kind(reason)),
             Some(format!("{reason} at t = {time:.3} s")),
         ),
-        Outcome::Infeasible(i) => (
-            Verdict::Infeasible,
-            Some(reason_kind(&i.reason)),
-            Some(i.reason.clone()),
-        ),
+        Outcome::Infeasible(i) => (Verdict::Infeasible, Some(i.reason.clone())),
     };
     let per = |f: &dyn Fn(usize) -> f64| [0, 1, 2, 3].map(|i| zero_if_nan(f(i)));
     let d = &summary.draw;
@@ -267,7 +223,7 @@ pub fn record_of(
         draw_info: DrawInfo {
             wind_ned: d.wind_ned,
             trim_alpha_rad: if summary.plant == PlantKind::Full {
-                d.trim_alpha()
+                d.trim_alpha(summary.airspeed)
             } else {
                 None
             },
@@ -302,35 +258,5 @@ fn factors_of(f: Option<&PlantFactors>, names: &[String]) -> Vec<f64> {
             v.truncate(names.len());
             v
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn reasons_are_counted_by_kind() {
-        assert_eq!(
-            reason_kind("position error 1234 m > 1000 m"),
-            "position error"
-        );
-        assert_eq!(reason_kind("altitude -120 m, far below ground"), "altitude");
-        assert_eq!(reason_kind("body rate > 100 rad/s"), "body rate");
-        assert_eq!(reason_kind("non-finite state"), "non-finite state");
-        assert_eq!(reason_kind("42"), "42");
-        assert_eq!(reason_kind("hit the ground at 12 m/s"), "hit the ground");
-        assert_eq!(
-            reason_kind("from t = 0.0 s for 3.0 s: needs 124 N of lift (below the stall-limited airspeed) for 3 s"),
-            "below the stall-limited airspeed"
-        );
-        assert_eq!(
-            reason_kind("from t = 0.0 s: thrust beyond 270 N"),
-            "thrust beyond"
-        );
-        assert_eq!(
-            reason_kind("hit the ground at (1.0, 2.0) m (this scenario does not land)"),
-            "hit the ground (this scenario does not land)"
-        );
     }
 }

@@ -19,7 +19,7 @@ use fsmc_codegen::Interpreted;
 use fsmc_dsl::model::Model;
 use fsmc_runtime::{Actuator, Limits};
 use fsmc_sim::{
-    env::{fly_in, Draw, EnvSample, Truth},
+    env::{check_flyable, fly_in, Draw, EnvError, EnvSample, Truth},
     scenario::Scenario,
 };
 
@@ -151,8 +151,40 @@ fn label_of(path: &Path, model: &Model) -> String {
         .unwrap_or_else(|| model.name.clone())
 }
 
+/// A checked spec a campaign flies: its model and the path it is known by
+/// (its label and the record's spec path; the file need not exist).
+#[derive(Clone, Debug)]
+pub struct CheckedSpec {
+    pub path: PathBuf,
+    pub model: Model,
+}
+
 /// Checks the arguments and loads specs and environment.
 pub fn prepare(args: &RunArgs) -> Result<Prepared, Failure> {
+    check_run_args(args)?;
+    let env_path = args
+        .env
+        .clone()
+        .ok_or_else(|| usage("--env FILE is required (e.g. specs/env/ideal.fsmc)"))?;
+    let environment = fsmc_dsl::load_environment_file(&env_path)
+        .map_err(spec_failure)?
+        .environment;
+    let specs = args
+        .specs
+        .iter()
+        .map(|path| {
+            let model = fsmc_dsl::load_file(path).map_err(spec_failure)?.model;
+            Ok(CheckedSpec {
+                path: path.clone(),
+                model,
+            })
+        })
+        .collect::<Result<Vec<_>, Failure>>()?;
+    prepare_checked(args, &specs, &environment, &env_path)
+}
+
+/// The command line's numbers, shard and scenarios, checked.
+fn check_run_args(args: &RunArgs) -> Result<(Shard, Vec<String>), Failure> {
     if args.flights == 0 {
         return Err(usage("--flights must be at least 1"));
     }
@@ -166,6 +198,11 @@ pub fn prepare(args: &RunArgs) -> Result<Prepared, Failure> {
         Some(s) => Shard::parse(s).map_err(|e| usage(e.to_string()))?,
         None => Shard::ALL,
     };
+    Ok((shard, scenario_names(args)?))
+}
+
+/// `--scenario A,B`: known built-in names, each once.
+fn scenario_names(args: &RunArgs) -> Result<Vec<String>, Failure> {
     let names: Vec<String> = args
         .scenario
         .split(',')
@@ -189,46 +226,24 @@ pub fn prepare(args: &RunArgs) -> Result<Prepared, Failure> {
             return Err(usage(format!("--scenario: '{n}' is listed twice")));
         }
     }
-    let env_path = args
-        .env
-        .clone()
-        .ok_or_else(|| usage("--env FILE is required (e.g. specs/env/ideal.fsmc)"))?;
-    let environment = fsmc_dsl::load_environment_file(&env_path)
-        .map_err(spec_failure)?
-        .environment;
-    let mut flyers = Vec::new();
-    let mut specs = Vec::new();
-    for path in &args.specs {
-        let model = fsmc_dsl::load_file(path).map_err(spec_failure)?.model;
-        let controller = Interpreted::new(&model).map_err(|e| Failure::Spec {
-            rendered: format!("error: {}: {e}\n", path.display()),
-            io: false,
-        })?;
-        let aircraft = aircraft_of(&model.plant);
-        let mut scenarios = names
-            .iter()
-            .map(|n| Scenario::by_name(n, None, aircraft))
-            .collect::<Result<Vec<_>, _>>()
-            .map_err(|e| Failure::Data(format!("{}: {e}", path.display())))?;
-        if let Some(d) = args.duration {
-            for s in &mut scenarios {
-                s.duration = s.duration.min(d);
-            }
-        }
-        let env = sim_environment(&environment, &model, None)
-            .map_err(|e| usage(format!("{}: {e}", env_path.display())))?;
-        specs.push(SpecId {
-            label: label_of(path, &model),
-            sha256: model.source.hash.clone(),
-        });
-        flyers.push(Flyer {
-            path: path.clone(),
-            limits: model.limits,
-            env,
-            controller,
-            scenarios,
-        });
-    }
+    Ok(names)
+}
+
+/// The in-memory campaign: checked `specs` in a loaded `environment` (known
+/// by `env_path`), with the flights, seed, scenarios, shard, threads and
+/// duration of `args` (its `specs` and `env` are not read). `fsmc tune`
+/// flies its candidates through this, as `fsmc campaign` does its files.
+pub fn prepare_checked(
+    args: &RunArgs,
+    specs: &[CheckedSpec],
+    environment: &fsmc_dsl::environment::Environment,
+    env_path: &Path,
+) -> Result<Prepared, Failure> {
+    let (shard, names) = check_run_args(args)?;
+    let flyers = specs
+        .iter()
+        .map(|spec| flyer(args, spec, &names, environment, env_path))
+        .collect::<Result<Vec<_>, Failure>>()?;
     let threads = args.threads.unwrap_or_else(|| {
         std::thread::available_parallelism()
             .map(|n| n.get())
@@ -241,7 +256,13 @@ pub fn prepare(args: &RunArgs) -> Result<Prepared, Failure> {
     };
     let header = Header {
         format: FORMAT,
-        specs,
+        specs: specs
+            .iter()
+            .map(|s| SpecId {
+                label: label_of(&s.path, &s.model),
+                sha256: s.model.source.hash.clone(),
+            })
+            .collect(),
         environment: environment.name.clone(),
         environment_sha256,
         seed: args.seed,
@@ -262,8 +283,46 @@ pub fn prepare(args: &RunArgs) -> Result<Prepared, Failure> {
         header,
         shard,
         threads,
-        env_path,
+        env_path: env_path.to_path_buf(),
         flyers,
+    })
+}
+
+/// One spec made ready to fly the campaign's scenarios in its environment.
+fn flyer(
+    args: &RunArgs,
+    spec: &CheckedSpec,
+    names: &[String],
+    environment: &fsmc_dsl::environment::Environment,
+    env_path: &Path,
+) -> Result<Flyer, Failure> {
+    let (path, model) = (&spec.path, &spec.model);
+    let controller = Interpreted::new(model).map_err(|e| Failure::Spec {
+        rendered: format!("error: {}: {e}\n", path.display()),
+        io: false,
+    })?;
+    let aircraft = aircraft_of(&model.plant);
+    let mut scenarios = names
+        .iter()
+        .map(|n| Scenario::by_name(n, None, aircraft))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| Failure::Data(format!("{}: {e}", path.display())))?;
+    if let Some(d) = args.duration {
+        for s in &mut scenarios {
+            s.duration = s.duration.min(d);
+        }
+    }
+    let env = sim_environment(environment, model, None)
+        .map_err(|e| usage(format!("{}: {e}", env_path.display())))?;
+    for s in &scenarios {
+        check_flyable(&env, s).map_err(|e| usage(format!("{}: {e}", env_path.display())))?;
+    }
+    Ok(Flyer {
+        path: path.clone(),
+        limits: model.limits,
+        env,
+        controller,
+        scenarios,
     })
 }
 
@@ -305,11 +364,12 @@ impl Prepared {
         );
         match flown {
             Ok(summary) => record_of(key, &summary, held, &self.header.factor_names),
-            // The environment was validated for every spec before the
-            // campaign; what fails here is the draw (its aircraft has no trim).
-            Err(e) => {
+            // Only the draw can fail here: `prepare` checked the environment
+            // against every spec and scenario (`check_flyable`).
+            Err(e @ EnvError::Trim(_)) => {
                 FlightRecord::infeasible(key, "no trim of the drawn aircraft", &e.to_string())
             }
+            Err(e) => unreachable!("checked before the campaign: {e}"),
         }
     }
 
@@ -747,7 +807,15 @@ pub fn write_outputs(
 
 /// Runs a campaign (or a shard of it) as the command line describes.
 pub fn run_campaign(args: &RunArgs, progress: bool) -> Result<(ShardResult, Report), Failure> {
-    let prepared = prepare(args)?;
+    run_prepared(args, &prepare(args)?, progress)
+}
+
+/// Flies a prepared campaign, writes `args.out` if set, and reports.
+pub fn run_prepared(
+    args: &RunArgs,
+    prepared: &Prepared,
+    progress: bool,
+) -> Result<(ShardResult, Report), Failure> {
     let result = prepared.run(progress)?;
     let report = report(&result.campaign, &result.records);
     if let Some(dir) = &args.out {

@@ -115,7 +115,6 @@ pub fn sim_environment(
         dsl::Turbulence::Dryden(t) => Some(Dryden {
             length: [t.l_u, t.l_v, t.l_w],
             sigma: [t.sigma_u, t.sigma_v, t.sigma_w],
-            airspeed: 20.0,
         }),
     };
     let mut out = Environment {

@@ -26,7 +26,12 @@ fn plant_name(p: PlantKind) -> &'static str {
 pub fn verdict(run: &Run) -> String {
     let f = &run.flight;
     if let Some(d) = &f.diverged {
-        return format!("diverged at t = {:.3} s: {}", d.time, d.reason);
+        return format!(
+            "{} at t = {:.3} s: {}",
+            d.reason.verdict(),
+            d.time,
+            d.reason
+        );
     }
     if let Some((t, what)) = f.defects.first_limit_violation {
         return format!(
@@ -72,10 +77,14 @@ pub fn verdict(run: &Run) -> String {
     }
 }
 
-/// The one-word status of the table: tracked, NOT TRACKED, DIVERGED, DEFECT.
+/// The one-word status of the table: tracked, NOT TRACKED, DIVERGED,
+/// CRASHED, DEFECT.
 pub fn status(run: &Run) -> &'static str {
-    if run.flight.diverged.is_some() {
-        "DIVERGED"
+    if let Some(d) = &run.flight.diverged {
+        match d.reason {
+            fsmc_sim::scenario::Stop::Crashed { .. } => "CRASHED",
+            _ => "DIVERGED",
+        }
     } else if !run.flew_clean() {
         "DEFECT"
     } else if run.tracked() {

@@ -516,14 +516,14 @@ pub fn fly_spec(spec: &Path, o: &FlightOptions) -> Result<Run, Failure> {
 /// Flies one draw of `--env` (and/or the `--truth` aircraft) with
 /// `fsmc_sim::fly_in`, keeping every 1 kHz sample for the trace and plots:
 /// the state is the true one, the command the one in force. A crash or an
-/// infeasible draw ends the flight as a divergence with its reason.
+/// infeasible draw ends the flight early with its typed reason.
 fn fly_in_environment(
     controller: &mut Interpreted,
     scenario: &Scenario,
     model: &Model,
     o: &FlightOptions,
 ) -> Result<(Flight, Metrics), Failure> {
-    use fsmc_sim::env::{fly_in, Draw, Outcome};
+    use fsmc_sim::env::{fly_in, Draw};
     use fsmc_sim::scenario::Divergence;
     let env_file = match &o.env {
         Some(path) => Some(
@@ -572,28 +572,7 @@ fn fly_in_environment(
         Some(&mut observe),
     )
     .map_err(|e| Failure::Usage(format!("--env: {e}")))?;
-    let diverged = match &summary.outcome {
-        Outcome::Completed => None,
-        Outcome::Crashed {
-            time,
-            position,
-            reason,
-        } => Some(Divergence {
-            time: *time,
-            reason: format!(
-                "crashed: {reason} (north {:.1} m, east {:.1} m)",
-                position[0], position[1]
-            ),
-        }),
-        Outcome::Diverged { time, reason } => Some(Divergence {
-            time: *time,
-            reason: reason.clone(),
-        }),
-        Outcome::Infeasible(i) => Some(Divergence {
-            time: i.from,
-            reason: format!("infeasible draw: {} for {:.1} s", i.reason, i.length),
-        }),
-    };
+    let diverged = Divergence::of(&summary.outcome);
     if let Some(t) = summary.touchdown.filter(|t| t.contact) {
         if let (Some(along), Some(cross)) = (t.along, t.cross) {
             eprintln!(

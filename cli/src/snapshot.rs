@@ -156,7 +156,12 @@ pub fn closed_loop(
         };
         let status = match &flight.diverged {
             None => "completed".to_string(),
-            Some(d) => format!("diverged at {} s: {}", snap::readable(d.time), d.reason),
+            Some(d) => format!(
+                "{} at {} s: {}",
+                d.reason.verdict(),
+                snap::readable(d.time),
+                d.reason
+            ),
         };
         row("status", status, "");
         row("RMS e_tr", snap::readable(metrics::rms(&e)), "m");

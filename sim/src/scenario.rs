@@ -3,14 +3,16 @@ use std::fmt;
 use std::sync::Arc;
 
 use fsmc_runtime::{Command, Controller, Limits, Reference, State};
-use nalgebra::Vector3;
 
 use crate::disturbance::Disturbance;
-use crate::env::{Draw, EnvSample, Environment, Outcome};
-use crate::plant::{rotation, Aircraft, FullPlant, TrimError};
+use crate::env::{CrashReason, DivergeReason};
+use crate::env::{Draw, EnvSample, Environment, Infeasible, Outcome};
+use crate::flight_plant::Start;
+use crate::plant::{Aircraft, FullPlant, TrimError};
 use crate::trajectory::{CsvTrajectory, Helix, HelixWide, Step, Tnl, Trajectory};
 
-/// Which plant a scenario flies (docs/model.md §1 or §2).
+/// Which built-in plant a scenario flies (docs/model.md §1 or §2); the
+/// flight loop flies it through [`crate::flight_plant::Plant`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum PlantKind {
     /// The 12-state 6-DoF plant; consumes δt and the surfaces.
@@ -42,9 +44,11 @@ pub struct Scenario {
     pub plant: PlantKind,
     pub aircraft: Aircraft,
     pub trajectory: Arc<dyn Trajectory>,
-    /// Initial plant state: full `[pn pe pd u v w φ θ ψ p q r]`, design
-    /// `[pn pe pd vn ve vd φ θ ψ φ' θ' ψ']`.
-    pub initial: [f64; 12],
+    /// How the flight starts: a state, or the plant's trim at `airspeed`.
+    pub start: Start,
+    /// The airspeed the scenario is defined at [m/s]: its trim start's and
+    /// the turbulence's mean airspeed.
+    pub airspeed: f64,
     pub duration: f64,
     /// Controller and plant step [s] (1 kHz).
     pub dt: f64,
@@ -52,9 +56,6 @@ pub struct Scenario {
     /// Steady wind in NED [m/s] (full plant only; the design plant has no air).
     pub wind_ned: [f64; 3],
     pub step: Option<StepChange>,
-    /// True when `initial` is a trim, whose air-relative velocity must be kept
-    /// when wind is added.
-    pub(crate) trimmed: bool,
 }
 
 impl fmt::Debug for Scenario {
@@ -62,7 +63,8 @@ impl fmt::Debug for Scenario {
         f.debug_struct("Scenario")
             .field("name", &self.name)
             .field("plant", &self.plant)
-            .field("initial", &self.initial)
+            .field("start", &self.start)
+            .field("airspeed", &self.airspeed)
             .field("duration", &self.duration)
             .field("dt", &self.dt)
             .field("disturbance", &self.disturbance.as_ref().map(|d| d.seed))
@@ -116,6 +118,10 @@ impl From<TrimError> for ScenarioError {
 /// The 1 kHz step of every scenario (docs/scenarios.md).
 pub const DT: f64 = 0.001;
 
+/// The airspeed the built-in scenarios are defined at [m/s]
+/// (docs/scenarios.md: the Aerosonde's cruise).
+pub const AIRSPEED: f64 = 20.0;
+
 /// Longest user trajectory [s]: a flight keeps every 1 kHz sample (about
 /// 0.4 kB each) for the metrics, so 10 minutes is about 250 MB.
 pub const MAX_DURATION: f64 = 600.0;
@@ -136,12 +142,12 @@ impl Scenario {
             aircraft,
             duration: trajectory.duration(),
             trajectory,
-            initial: [0.0; 12],
+            start: Start::State([0.0; 12]),
+            airspeed: AIRSPEED,
             dt: DT,
             disturbance: None,
             wind_ned: [0.0; 3],
             step: None,
-            trimmed: false,
         }
     }
 
@@ -178,8 +184,7 @@ impl Scenario {
     /// (0, 0, h = 100) heading north.
     pub fn helix_wide(aircraft: Aircraft) -> Result<Scenario, ScenarioError> {
         let mut s = Scenario::base("helix-wide", PlantKind::Full, aircraft, Arc::new(HelixWide));
-        s.initial = trim_state(&aircraft, [0.0, 0.0, -100.0], 0.0)?;
-        s.trimmed = true;
+        s.start = s.trim_start([0.0, 0.0, -100.0], 0.0)?;
         Ok(s)
     }
 
@@ -188,17 +193,9 @@ impl Scenario {
     pub fn tnl(aircraft: Aircraft, plant: PlantKind) -> Scenario {
         let mut s = Scenario::base("tnl", plant, aircraft, Arc::new(Tnl::new()));
         let theta = 15f64.to_radians();
-        s.initial = match plant {
-            PlantKind::Full => [
-                0.0, 0.0, -1.45, 15.0, 0.0, 0.0, 0.0, theta, 0.0, 0.0, 0.0, 0.0,
-            ],
-            PlantKind::Design => {
-                let v = rotation(0.0, theta, 0.0) * Vector3::new(15.0, 0.0, 0.0);
-                [
-                    0.0, 0.0, -1.45, v.x, v.y, v.z, 0.0, theta, 0.0, 0.0, 0.0, 0.0,
-                ]
-            }
-        };
+        s.start = Start::State([
+            0.0, 0.0, -1.45, 15.0, 0.0, 0.0, 0.0, theta, 0.0, 0.0, 0.0, 0.0,
+        ]);
         s
     }
 
@@ -214,14 +211,13 @@ impl Scenario {
         let mut s = Scenario::base("step", plant, aircraft, Arc::new(traj));
         s.step = Some(StepChange { time, delta });
         if plant == PlantKind::Full {
-            s.initial = trim_state(&aircraft, [0.0, 0.0, -100.0], 0.0)?;
-            s.trimmed = true;
+            s.start = s.trim_start([0.0, 0.0, -100.0], 0.0)?;
         }
         Ok(s)
     }
 
-    /// A user trajectory on the full plant, starting in the 20 m/s wings-level
-    /// trim at its first point, heading along its first velocity.
+    /// A user trajectory on the full plant, starting in the wings-level trim
+    /// at [`AIRSPEED`] at its first point, heading along its first velocity.
     pub fn from_trajectory(
         name: &str,
         aircraft: Aircraft,
@@ -250,8 +246,7 @@ impl Scenario {
             0.0
         };
         let mut s = Scenario::base(name, PlantKind::Full, aircraft, Arc::new(trajectory));
-        s.initial = trim_state(&aircraft, r0.position, psi)?;
-        s.trimmed = true;
+        s.start = s.trim_start(r0.position, psi)?;
         Ok(s)
     }
 
@@ -261,29 +256,36 @@ impl Scenario {
         self
     }
 
-    /// Adds a steady NED wind. A trimmed start keeps its airspeed (its ground
-    /// velocity gains the wind).
+    /// Sets the steady NED wind. A trimmed start keeps its airspeed (its
+    /// ground velocity gains the wind, see [`Start::Trim`]).
     pub fn with_wind(mut self, wind_ned: [f64; 3]) -> Scenario {
-        if self.trimmed && self.plant == PlantKind::Full {
-            let x = &mut self.initial;
-            let old = Vector3::from(self.wind_ned);
-            let dw = rotation(x[6], x[7], x[8]).tr_mul(&(Vector3::from(wind_ned) - old));
-            x[3] += dw.x;
-            x[4] += dw.y;
-            x[5] += dw.z;
-        }
         self.wind_ned = wind_ned;
         self
+    }
+
+    /// The trim start at [`Scenario::airspeed`] at `position` heading `psi`,
+    /// once checked: the scenario's own aircraft trims there.
+    fn trim_start(&self, position: [f64; 3], psi: f64) -> Result<Start, ScenarioError> {
+        FullPlant::new(self.aircraft).trim(self.airspeed)?;
+        Ok(Start::Trim {
+            airspeed: self.airspeed,
+            position,
+            heading: psi,
+        })
+    }
+
+    /// The state its own aircraft starts in on its plant, in its wind
+    /// (the plant's layout, see [`crate::flight_plant`]).
+    pub fn initial_state(&self) -> Result<[f64; 12], crate::flight_plant::StartError> {
+        let mut plant = self.plant.plant(&self.aircraft);
+        plant.start(&self.start, self.wind_ned)?;
+        Ok(plant.state())
     }
 
     /// Steps of the run (samples are `0..=steps()`).
     pub fn steps(&self) -> usize {
         (self.duration / self.dt).round().max(0.0) as usize
     }
-}
-
-fn trim_state(a: &Aircraft, position: [f64; 3], psi: f64) -> Result<[f64; 12], ScenarioError> {
-    Ok(FullPlant::new(*a).trim(20.0)?.state_at(position, psi))
 }
 
 /// Slack before a command counts as beyond a limit (relative to the limit).
@@ -299,7 +301,7 @@ pub fn within(v: f64, lo: f64, hi: f64) -> bool {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sample {
     pub t: f64,
-    /// Plant state (its own layout, see [`Scenario::initial`]).
+    /// Plant state (its own layout, see [`crate::flight_plant`]).
     pub x: [f64; 12],
     pub state: State,
     pub reference: Reference,
@@ -328,7 +330,82 @@ impl Defects {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Divergence {
     pub time: f64,
-    pub reason: String,
+    pub reason: Stop,
+}
+
+/// How a flight stopped before its end, typed ([`Stop::verdict`] names it).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Stop {
+    Diverged(DivergeReason),
+    /// Hit the ground, at (north, east) [m].
+    Crashed {
+        reason: CrashReason,
+        position: [f64; 2],
+    },
+    /// The draw was not flown.
+    Infeasible(Infeasible),
+    /// The flight could not be set up (e.g. its aircraft has no trim).
+    Error(String),
+}
+
+impl Stop {
+    /// The word of a verdict: "diverged", "crashed", "infeasible", "not flown".
+    pub fn verdict(&self) -> &'static str {
+        match self {
+            Stop::Diverged(_) => "diverged",
+            Stop::Crashed { .. } => "crashed",
+            Stop::Infeasible(_) => "infeasible",
+            Stop::Error(_) => "not flown",
+        }
+    }
+
+    /// True for a non-finite state or command.
+    pub fn non_finite(&self) -> bool {
+        matches!(self, Stop::Diverged(d) if d.non_finite())
+    }
+}
+
+impl fmt::Display for Stop {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Stop::Diverged(d) => d.fmt(f),
+            Stop::Crashed { reason, position } => write!(
+                f,
+                "{reason} (north {:.1} m, east {:.1} m)",
+                position[0], position[1]
+            ),
+            Stop::Infeasible(i) => write!(f, "infeasible draw: {} for {:.1} s", i.reason, i.length),
+            Stop::Error(e) => f.write_str(e),
+        }
+    }
+}
+
+impl Divergence {
+    /// The early end of a flight in an environment, if it ended early.
+    pub fn of(outcome: &Outcome) -> Option<Divergence> {
+        match outcome {
+            Outcome::Completed => None,
+            Outcome::Crashed {
+                time,
+                position,
+                reason,
+            } => Some(Divergence {
+                time: *time,
+                reason: Stop::Crashed {
+                    reason: *reason,
+                    position: [position[0], position[1]],
+                },
+            }),
+            Outcome::Diverged { time, reason } => Some(Divergence {
+                time: *time,
+                reason: Stop::Diverged(*reason),
+            }),
+            Outcome::Infeasible(i) => Some(Divergence {
+                time: i.from,
+                reason: Stop::Infeasible(i.clone()),
+            }),
+        }
+    }
 }
 
 /// A flown scenario.
@@ -370,7 +447,8 @@ pub struct Progress {
 
 /// Position error beyond which a flight is abandoned [m].
 pub const MAX_POSITION_ERROR: f64 = 1000.0;
-/// Altitude below which a flight is abandoned [m] (far below the ground).
+/// Altitude below which a flight is abandoned [m] (far below the ground;
+/// the design plant, which has no ground).
 pub const MIN_ALTITUDE: f64 = -100.0;
 /// Body speed beyond which a flight is abandoned [m/s].
 pub const MAX_SPEED: f64 = 500.0;
@@ -388,8 +466,8 @@ pub fn fly(controller: &mut dyn Controller, scenario: &Scenario, limits: &Limits
 /// second.
 ///
 /// This is [`crate::env::fly_in`] in [`Environment::ideal`] (controller at
-/// the plant's rate, exact sensors and actuators, the spec's own plant, no
-/// ground), keeping every sample.
+/// the plant's rate, exact sensors and actuators, the spec's own plant, the
+/// default ground under the full plant), keeping every sample.
 pub fn fly_with_progress(
     controller: &mut dyn Controller,
     scenario: &Scenario,
@@ -423,19 +501,14 @@ pub fn fly_with_progress(
         Some(&mut record),
     );
     let (defects, diverged) = match result {
-        Ok(summary) => {
-            let diverged = match summary.outcome {
-                Outcome::Diverged { time, reason } => Some(Divergence { time, reason }),
-                _ => None,
-            };
-            (summary.defects, diverged)
-        }
-        // The ideal environment has nothing that can fail; say so if it did.
+        Ok(summary) => (summary.defects, Divergence::of(&summary.outcome)),
+        // The ideal environment has nothing that can fail but the start's
+        // trim (checked when the scenario was built); say so if it did.
         Err(e) => (
             Defects::default(),
             Some(Divergence {
                 time: 0.0,
-                reason: e.to_string(),
+                reason: Stop::Error(e.to_string()),
             }),
         ),
     };
@@ -455,41 +528,6 @@ pub fn fly_with_progress(
 pub(crate) fn note_non_finite(d: &mut Defects, t: f64) {
     d.non_finite += 1;
     d.first_non_finite.get_or_insert(t);
-}
-
-fn distance(a: &[f64; 3], b: &[f64; 3]) -> f64 {
-    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
-}
-
-/// Why the state is beyond saving, if it is.
-pub(crate) fn absurd(x: &[f64; 12], r: &Reference, plant: PlantKind) -> Option<String> {
-    if !x.iter().all(|v| v.is_finite()) {
-        return Some("non-finite state".into());
-    }
-    let e = distance(&[x[0], x[1], x[2]], &r.position);
-    if e > MAX_POSITION_ERROR {
-        return Some(format!(
-            "position error {} m > {MAX_POSITION_ERROR} m",
-            crate::fmt::num_sig(e, 6)
-        ));
-    }
-    if -x[2] < MIN_ALTITUDE {
-        return Some(format!(
-            "altitude {} m, far below ground",
-            crate::fmt::num_sig(-x[2], 6)
-        ));
-    }
-    let speed = (x[3] * x[3] + x[4] * x[4] + x[5] * x[5]).sqrt();
-    if speed > MAX_SPEED {
-        return Some(format!(
-            "speed {} m/s > {MAX_SPEED} m/s",
-            crate::fmt::num_sig(speed, 6)
-        ));
-    }
-    if plant == PlantKind::Full && x[9..].iter().any(|w| w.abs() > 100.0) {
-        return Some("body rate > 100 rad/s".into());
-    }
-    None
 }
 
 #[cfg(test)]
@@ -572,7 +610,10 @@ mod tests {
         let sc = Scenario::step(Aircraft::aerosonde(), PlantKind::Design).unwrap();
         let f = fly(&mut Hold(Command::default(), 0), &sc, &Limits::thesis());
         let d = f.diverged.clone().unwrap();
-        assert!(d.reason.contains("altitude"), "{d:?}");
+        assert!(
+            matches!(d.reason, Stop::Diverged(DivergeReason::FarBelowGround(_))),
+            "{d:?}"
+        );
         assert!(d.time < 5.0 && f.samples.len() < 5_000);
     }
 
@@ -582,12 +623,13 @@ mod tests {
         let a = Aircraft::aerosonde();
         // Nose up, thrust = weight: hovers (no disturbance before 10 s).
         let mut sc = sc;
-        sc.initial[7] = std::f64::consts::FRAC_PI_2;
+        let theta = std::f64::consts::FRAC_PI_2;
+        sc.start = Start::State([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, theta, 0.0, 0.0, 0.0, 0.0]);
         sc.duration = 3.0;
         let g = crate::design::DesignGains::at(&a, 20.0);
         let cmd = Command {
             thrust: a.mass * a.gravity,
-            delta_e: -g.g_theta2 * sc.initial[7] / g.g_theta3,
+            delta_e: -g.g_theta2 * theta / g.g_theta3,
             ..Default::default()
         };
         let mut ticks = Vec::new();
@@ -605,11 +647,12 @@ mod tests {
             .unwrap()
             .with_disturbance(7);
         sc.duration = 10.5;
-        sc.initial[7] = std::f64::consts::FRAC_PI_2;
+        let theta = std::f64::consts::FRAC_PI_2;
+        sc.start = Start::State([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, theta, 0.0, 0.0, 0.0, 0.0]);
         let g = crate::design::DesignGains::at(&a, 20.0);
         let cmd = Command {
             thrust: a.mass * a.gravity,
-            delta_e: -g.g_theta2 * sc.initial[7] / g.g_theta3,
+            delta_e: -g.g_theta2 * theta / g.g_theta3,
             ..Default::default()
         };
         let f = fly(&mut Hold(cmd, 0), &sc, &Limits::thesis());
@@ -632,18 +675,19 @@ mod tests {
         }
         assert!(Scenario::by_name("helix", Some(PlantKind::Full), a).is_err());
         assert!(Scenario::by_name("nope", None, a).is_err());
-        let t = Scenario::tnl(a, PlantKind::Design);
-        assert!((t.initial[3] - 15.0 * 15f64.to_radians().cos()).abs() < 1e-12);
-        assert!((t.initial[5] + 15.0 * 15f64.to_radians().sin()).abs() < 1e-12);
+        let t = Scenario::tnl(a, PlantKind::Design).initial_state().unwrap();
+        assert!((t[3] - 15.0 * 15f64.to_radians().cos()).abs() < 1e-12);
+        assert!((t[5] + 15.0 * 15f64.to_radians().sin()).abs() < 1e-12);
         assert_eq!(Scenario::tnl(a, PlantKind::Full).duration, 84.5);
         // Wind keeps the trimmed airspeed.
         let s = Scenario::helix_wide(a).unwrap().with_wind([3.0, -2.0, 0.5]);
         let p = FullPlant::new(a).with_wind(s.wind_ned);
-        assert!((p.air_data(&s.initial).0 - 20.0).abs() < 1e-12);
+        assert!((p.air_data(&s.initial_state().unwrap()).0 - 20.0).abs() < 1e-12);
         // A CSV trajectory heading east starts heading east.
         let csv = "t,north,east,h\n0,0,0,50\n1,0,20,50\n2,0,40,50\n";
         let s = Scenario::from_trajectory("user", a, CsvTrajectory::parse(csv).unwrap()).unwrap();
-        assert!((s.initial[8] - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
-        assert_eq!(s.initial[2], -50.0);
+        let x = s.initial_state().unwrap();
+        assert!((x[8] - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+        assert_eq!(x[2], -50.0);
     }
 }

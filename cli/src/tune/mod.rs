@@ -143,9 +143,85 @@ pub struct Outcome {
     pub chattering_weight: f64,
 }
 
+/// An error of the tuner: the message for stderr and the exit code.
+type Failed = (String, u8);
+
+fn usage(m: String) -> Failed {
+    (m, 2)
+}
+
 /// Runs the tuner: every error is a message for stderr and an exit code.
-pub fn tune(args: &TuneArgs) -> Result<Outcome, (String, u8)> {
-    let usage = |m: String| (m, 2u8);
+pub fn tune(args: &TuneArgs) -> Result<Outcome, Failed> {
+    let budget = check_args(args)?;
+    let (text, params) = load_start(args)?;
+    let out = args.out.clone().unwrap_or_else(|| default_out(&args.spec));
+    if out == args.spec {
+        return Err(usage(
+            "--out is the input spec; write the tuned spec elsewhere".into(),
+        ));
+    }
+    let threads = args.threads.unwrap_or_else(|| {
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    });
+    let objective = objective_of(args, threads)?;
+    let started = Instant::now();
+    let start = evaluate_all(&objective, std::slice::from_ref(&text), threads).remove(0);
+    if let Some(why) = &start.invalid {
+        return Err((
+            format!(
+                "{}: cannot fly the starting spec: {why}",
+                args.spec.to_string_lossy()
+            ),
+            1,
+        ));
+    }
+    let run = Search {
+        args,
+        objective: &objective,
+        text: &text,
+        params: &params,
+        out: &out,
+        threads,
+    };
+    let found = run.search(&start, budget, started)?;
+    let values = values_of(&params, &found.best_z);
+    let head = header(args, &start, &found.best, found.generations);
+    let written =
+        write_spec(&args.spec, &out, &text, &params, &values, &head).map_err(|e| (e, 2))?;
+    let validation = objective.campaign.as_ref().map(|_| {
+        let seed = holdout_seed(args.seed);
+        let tuned_text = params::rewrite(&text, &params, &values);
+        if !args.json {
+            eprintln!(
+                "validating start and tuned spec on {} held-out flights per scenario (seed {seed})",
+                args.validation_flights
+            );
+        }
+        (
+            objective.evaluate_with_campaign(&text, seed, args.validation_flights),
+            objective.evaluate_with_campaign(&tuned_text, seed, args.validation_flights),
+        )
+    });
+    Ok(Outcome {
+        params,
+        start,
+        best: found.best,
+        best_values: values,
+        generations: found.generations,
+        evaluations: found.evaluations,
+        elapsed: started.elapsed(),
+        stopped_by: found.stopped_by,
+        text: written,
+        out,
+        validation,
+        chattering_weight: args.chattering_weight,
+    })
+}
+
+/// The command line's numbers and scenarios, checked; the budget.
+fn check_args(args: &TuneArgs) -> Result<Duration, Failed> {
     let budget = parse_budget(&args.budget).map_err(usage)?;
     if args.generations == Some(0) {
         return Err(usage("--generations must be at least 1".into()));
@@ -180,6 +256,11 @@ pub fn tune(args: &TuneArgs) -> Result<Outcome, (String, u8)> {
             )));
         }
     }
+    Ok(budget)
+}
+
+/// The starting spec's text (it must check) and the parameters to search.
+fn load_start(args: &TuneArgs) -> Result<(String, Vec<Param>), Failed> {
     let text = std::fs::read_to_string(&args.spec)
         .map_err(|e| (format!("cannot read {}: {e}", args.spec.display()), 2))?;
     if let Err(report) = fsmc_dsl::load_file(&args.spec) {
@@ -198,142 +279,137 @@ pub fn tune(args: &TuneArgs) -> Result<Outcome, (String, u8)> {
     if params.is_empty() {
         return Err(usage(format!("{name}: no tunable (non-zero) numbers")));
     }
-    let out = args.out.clone().unwrap_or_else(|| default_out(&args.spec));
-    if out == args.spec {
-        return Err(usage(
-            "--out is the input spec; write the tuned spec elsewhere".into(),
-        ));
-    }
-    let threads = args.threads.unwrap_or_else(|| {
-        std::thread::available_parallelism()
-            .map(|n| n.get())
-            .unwrap_or(1)
-    });
-    let objective = Objective {
+    Ok((text, params))
+}
+
+/// The objective of the command line; with `--env`, its environment loaded
+/// once for every candidate's campaign.
+fn objective_of(args: &TuneArgs, threads: usize) -> Result<Objective, Failed> {
+    let campaign = match &args.env {
+        None => None,
+        Some(env) => {
+            let loaded = fsmc_dsl::load_environment_file(env)
+                .map_err(|r| {
+                    (
+                        r.render(std::io::stderr().is_terminal()),
+                        if r.is_io() { 2 } else { 1 },
+                    )
+                })?
+                .environment;
+            Some(objective::CampaignObjective {
+                environment: env.clone(),
+                loaded,
+                flights: args.flights,
+                seed: args.seed,
+                threads,
+                chattering_weight: args.chattering_weight,
+            })
+        }
+    };
+    Ok(Objective {
         spec: args.spec.clone(),
         scenarios: args.scenario.clone(),
         threshold: args.max_rms,
         max_duration: args.max_duration,
-        campaign: args.env.as_ref().map(|env| objective::CampaignObjective {
-            environment: env.clone(),
-            flights: args.flights,
-            seed: args.seed,
-            threads,
-            chattering_weight: args.chattering_weight,
-        }),
-    };
-    if let Some(env) = &args.env {
-        fsmc_dsl::load_environment_file(env).map_err(|r| {
-            (
-                r.render(std::io::stderr().is_terminal()),
-                if r.is_io() { 2 } else { 1 },
-            )
-        })?;
-    }
-    let started = Instant::now();
-    let start = evaluate_all(&objective, std::slice::from_ref(&text), threads).remove(0);
-    if let Some(why) = &start.invalid {
-        return Err((format!("{name}: cannot fly the starting spec: {why}"), 1));
-    }
-    let bound = MAX_FACTOR.ln();
-    let mut es = Cmaes::new(vec![0.0; params.len()], SIGMA0, -bound, bound, args.seed);
-    let mut best = (start.clone(), vec![0.0; params.len()]);
-    let mut evaluations = 1;
-    let show = std::io::stderr().is_terminal();
-    let stopped_by;
-    loop {
-        if args.generations.is_some_and(|g| es.generation() >= g) {
-            stopped_by = "generations";
-            break;
-        }
-        if started.elapsed() >= budget {
-            stopped_by = "budget";
-            break;
-        }
-        let xs = es.ask();
-        let projected: Vec<(Vec<f64>, f64)> = xs.iter().map(|x| es.project(x)).collect();
-        let texts: Vec<String> = projected
-            .iter()
-            .map(|(z, _)| candidate_text(&text, &params, z))
-            .collect();
-        let evals = evaluate_all(&objective, &texts, threads);
-        evaluations += evals.len();
-        let mut improved = false;
-        let costs: Vec<f64> = evals
-            .iter()
-            .zip(&projected)
-            .map(|(e, (z, penalty))| {
-                if e.cost < best.0.cost {
-                    best = (e.clone(), z.clone());
-                    improved = true;
-                }
-                e.cost + penalty
-            })
-            .collect();
-        es.tell(&xs, &costs);
-        if improved {
-            let values = values_of(&params, &best.1);
-            write_spec(
-                &args.spec,
-                &out,
-                &text,
-                &params,
-                &values,
-                &header(args, &start, &best.0, es.generation()),
-            )
-            .map_err(|e| (e, 2))?;
-        }
-        let line = format!(
-            "generation {:>4}  evaluations {:>6}  best {:.5} (start {:.5})  sigma {:.3}  {:.0}/{:.0} s",
-            es.generation(),
-            evaluations,
-            best.0.cost,
-            start.cost,
-            es.sigma(),
-            started.elapsed().as_secs_f64(),
-            budget.as_secs_f64()
-        );
-        if show {
-            eprint!("\r{line} ");
-        } else {
-            eprintln!("{line}");
-        }
-    }
-    if show {
-        eprintln!();
-    }
-    let values = values_of(&params, &best.1);
-    let head = header(args, &start, &best.0, es.generation());
-    let written =
-        write_spec(&args.spec, &out, &text, &params, &values, &head).map_err(|e| (e, 2))?;
-    let validation = objective.campaign.as_ref().map(|_| {
-        let seed = holdout_seed(args.seed);
-        let tuned_text = params::rewrite(&text, &params, &values);
-        if !args.json {
-            eprintln!(
-                "validating start and tuned spec on {} held-out flights per scenario (seed {seed})",
-                args.validation_flights
-            );
-        }
-        (
-            objective.evaluate_with_campaign(&text, seed, args.validation_flights),
-            objective.evaluate_with_campaign(&tuned_text, seed, args.validation_flights),
-        )
-    });
-    Ok(Outcome {
-        params,
-        start,
-        best: best.0,
-        best_values: values,
-        generations: es.generation(),
-        evaluations,
-        elapsed: started.elapsed(),
-        stopped_by,
-        text: written,
-        out,
-        validation,
-        chattering_weight: args.chattering_weight,
+        campaign,
     })
+}
+
+/// One CMA-ES run over a spec's parameters.
+struct Search<'a> {
+    args: &'a TuneArgs,
+    objective: &'a Objective,
+    text: &'a str,
+    params: &'a [Param],
+    out: &'a Path,
+    threads: usize,
+}
+
+/// What a search found, and how it stopped.
+struct Found {
+    best: Evaluation,
+    best_z: Vec<f64>,
+    generations: usize,
+    evaluations: usize,
+    stopped_by: &'static str,
+}
+
+impl Search<'_> {
+    /// Generations until the budget or the generation count is spent; the
+    /// best spec so far is written after every generation that improves it.
+    fn search(
+        &self,
+        start: &Evaluation,
+        budget: Duration,
+        started: Instant,
+    ) -> Result<Found, Failed> {
+        let (args, params) = (self.args, self.params);
+        let bound = MAX_FACTOR.ln();
+        let mut es = Cmaes::new(vec![0.0; params.len()], SIGMA0, -bound, bound, args.seed);
+        let mut best = (start.clone(), vec![0.0; params.len()]);
+        let mut evaluations = 1;
+        let show = std::io::stderr().is_terminal();
+        let stopped_by = loop {
+            if args.generations.is_some_and(|g| es.generation() >= g) {
+                break "generations";
+            }
+            if started.elapsed() >= budget {
+                break "budget";
+            }
+            let xs = es.ask();
+            let projected: Vec<(Vec<f64>, f64)> = xs.iter().map(|x| es.project(x)).collect();
+            let texts: Vec<String> = projected
+                .iter()
+                .map(|(z, _)| candidate_text(self.text, params, z))
+                .collect();
+            let evals = evaluate_all(self.objective, &texts, self.threads);
+            evaluations += evals.len();
+            let mut improved = false;
+            let costs: Vec<f64> = evals
+                .iter()
+                .zip(&projected)
+                .map(|(e, (z, penalty))| {
+                    if e.cost < best.0.cost {
+                        best = (e.clone(), z.clone());
+                        improved = true;
+                    }
+                    e.cost + penalty
+                })
+                .collect();
+            es.tell(&xs, &costs);
+            if improved {
+                let values = values_of(params, &best.1);
+                let head = header(args, start, &best.0, es.generation());
+                write_spec(&args.spec, self.out, self.text, params, &values, &head)
+                    .map_err(|e| (e, 2))?;
+            }
+            let line = format!(
+                "generation {:>4}  evaluations {:>6}  best {:.5} (start {:.5})  sigma {:.3}  {:.0}/{:.0} s",
+                es.generation(),
+                evaluations,
+                best.0.cost,
+                start.cost,
+                es.sigma(),
+                started.elapsed().as_secs_f64(),
+                budget.as_secs_f64()
+            );
+            if show {
+                eprint!("\r{line} ");
+            } else {
+                eprintln!("{line}");
+            }
+        };
+        if show {
+            eprintln!();
+        }
+        Ok(Found {
+            best: best.0,
+            best_z: best.1,
+            generations: es.generation(),
+            evaluations,
+            stopped_by,
+        })
+    }
 }
 
 fn default_out(spec: &Path) -> PathBuf {

@@ -56,7 +56,9 @@ pub struct Objective {
 /// A Monte-Carlo campaign as part of the objective.
 #[derive(Clone, Debug)]
 pub struct CampaignObjective {
+    /// The environment file, and the environment loaded from it (once).
     pub environment: PathBuf,
+    pub loaded: fsmc_dsl::environment::Environment,
     pub flights: u64,
     pub seed: u64,
     /// Weight of the campaign's mean command chattering index (Σ over the
@@ -110,12 +112,19 @@ pub struct Evaluation {
 impl Objective {
     /// The candidate spec `text`, checked and flown on every scenario.
     pub fn evaluate(&self, text: &str) -> Evaluation {
+        match self.check(text) {
+            Ok(model) => self.evaluate_model(&model),
+            Err(e) => e,
+        }
+    }
+
+    /// The candidate `text` as a checked model, in memory (named by the
+    /// spec's path, so its plant include resolves beside it).
+    fn check(&self, text: &str) -> Result<Model, Evaluation> {
         let name = self.spec.to_string_lossy();
-        let model = match fsmc_dsl::load_str(&name, text, &FsLoader) {
-            Ok(l) => l.model,
-            Err(report) => return invalid(report.render(false)),
-        };
-        self.evaluate_model(&model)
+        fsmc_dsl::load_str(&name, text, &FsLoader)
+            .map(|l| l.model)
+            .map_err(|report| invalid(report.render(false)))
     }
 
     /// [`evaluate`](Self::evaluate) of a checked model.
@@ -146,12 +155,16 @@ impl Objective {
     /// [`evaluate`](Self::evaluate) plus the campaign of `self.campaign`
     /// (with `seed`, so validation can fly held-out draws).
     pub fn evaluate_with_campaign(&self, text: &str, seed: u64, flights: u64) -> Evaluation {
-        let mut e = self.evaluate(text);
+        let model = match self.check(text) {
+            Ok(model) => model,
+            Err(e) => return e,
+        };
+        let mut e = self.evaluate_model(&model);
         let Some(c) = &self.campaign else { return e };
         if e.invalid.is_some() {
             return e;
         }
-        match self.campaign_score(text, c, seed, flights) {
+        match self.campaign_score(&model, c, seed, flights) {
             Ok(score) => {
                 e.cost += score.cost;
                 e.campaign = Some(score);
@@ -164,32 +177,28 @@ impl Objective {
         e
     }
 
-    /// Flies the candidate's campaign. The candidate is written to a hidden
-    /// file beside the spec (so its plant include resolves) for the flight.
+    /// Flies the candidate's campaign through the in-memory campaign API
+    /// (the checked model, never a file).
     fn campaign_score(
         &self,
-        text: &str,
+        model: &Model,
         c: &CampaignObjective,
         seed: u64,
         flights: u64,
     ) -> Result<CampaignScore, String> {
-        use std::sync::atomic::{AtomicU64, Ordering};
-        static NEXT: AtomicU64 = AtomicU64::new(0);
-        let dir = self.spec.parent().unwrap_or(Path::new(""));
-        let tmp = dir.join(format!(
-            ".fsmc-tune-{}-{}.fsmc",
-            std::process::id(),
-            NEXT.fetch_add(1, Ordering::Relaxed)
-        ));
-        std::fs::write(&tmp, text).map_err(|e| format!("cannot write {}: {e}", tmp.display()))?;
+        use crate::campaign::{prepare_checked, run_prepared, CheckedSpec, RunArgs};
         let scenarios = self.scenarios.join(",");
-        let mut args = crate::campaign::RunArgs::new(&[&tmp], &c.environment, flights, &scenarios);
+        let mut args = RunArgs::new(&[&self.spec], &c.environment, flights, &scenarios);
         args.seed = seed;
         args.threads = Some(c.threads.max(1));
         args.duration = self.max_duration;
-        let result = crate::campaign::run_campaign(&args, false);
-        std::fs::remove_file(&tmp).ok();
-        let (_, report) = result.map_err(crate::sim::Failure::message)?;
+        let spec = CheckedSpec {
+            path: self.spec.clone(),
+            model: model.clone(),
+        };
+        let (_, report) = prepare_checked(&args, &[spec], &c.loaded, &c.environment)
+            .and_then(|prepared| run_prepared(&args, &prepared, false))
+            .map_err(crate::sim::Failure::message)?;
         let s = &report
             .specs
             .first()

@@ -60,6 +60,33 @@ pub struct Infeasible {
     pub from: f64,
     pub length: f64,
     pub reason: String,
+    /// Why its first sample is unflyable, typed (the campaign's key).
+    pub why: Unflyable,
+}
+
+/// Why one reference sample is unflyable.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub enum Unflyable {
+    /// Airspeed at most 1 m/s (or not a number).
+    Airspeed,
+    /// The force along the path is beyond the thrust range at every α.
+    Thrust,
+    /// More lift than α_max gives: below the stall-limited airspeed.
+    StallLift,
+    /// Less lift than α_min gives at the thrust that holds the speed.
+    MinimumLift,
+}
+
+impl Unflyable {
+    /// The stable key a campaign counts it by (what its message parsed to
+    /// before the reasons were typed).
+    pub fn key(self) -> &'static str {
+        match self {
+            Unflyable::Airspeed => "airspeed",
+            Unflyable::Thrust | Unflyable::MinimumLift => "needs",
+            Unflyable::StallLift => "below the stall-limited airspeed",
+        }
+    }
 }
 
 /// Why one reference sample is unflyable, if it is.
@@ -69,10 +96,10 @@ fn sample_unflyable(
     acc: [f64; 3],
     limits: &Limits,
     alpha: [f64; 2],
-) -> Option<String> {
+) -> Option<(Unflyable, String)> {
     let va = (v_air[0] * v_air[0] + v_air[1] * v_air[1] + v_air[2] * v_air[2]).sqrt();
     if va.is_nan() || va <= 1.0 {
-        return Some(format!("airspeed {va:.1} m/s"));
+        return Some((Unflyable::Airspeed, format!("airspeed {va:.1} m/s")));
     }
     let vh = v_air.map(|c| c / va);
     let f = [
@@ -110,24 +137,33 @@ fn sample_unflyable(
         n_hi = n_hi.max(n);
     }
     if n_lo > n_hi {
-        return Some(format!(
-            "needs {:.0} N along the path at Va {va:.1} m/s: beyond the thrust range \
+        return Some((
+            Unflyable::Thrust,
+            format!(
+                "needs {:.0} N along the path at Va {va:.1} m/s: beyond the thrust range \
              {t_min:.0} … {t_max:.0} N at every α in the envelope",
-            f_par
+                f_par
+            ),
         ));
     }
     if f_perp > n_hi {
-        return Some(format!(
-            "needs {f_perp:.0} N of lift at Va {va:.1} m/s, at most {n_hi:.0} N within \
+        return Some((
+            Unflyable::StallLift,
+            format!(
+                "needs {f_perp:.0} N of lift at Va {va:.1} m/s, at most {n_hi:.0} N within \
              α ≤ {:.1}° (below the stall-limited airspeed)",
-            alpha[1].to_degrees()
+                alpha[1].to_degrees()
+            ),
         ));
     }
     if f_perp < n_lo {
-        return Some(format!(
-            "needs {f_perp:.0} N of lift at Va {va:.1} m/s, at least {n_lo:.0} N within \
+        return Some((
+            Unflyable::MinimumLift,
+            format!(
+                "needs {f_perp:.0} N of lift at Va {va:.1} m/s, at least {n_lo:.0} N within \
              α ≥ {:.1}° at the thrust that holds the speed",
-            alpha[0].to_degrees()
+                alpha[0].to_degrees()
+            ),
         ));
     }
     None
@@ -146,20 +182,21 @@ pub fn check(
         return Ok(());
     }
     let n = (scenario.duration / test.sample).floor().max(0.0) as usize;
-    let mut run: Option<(f64, String)> = None;
+    let mut run: Option<(f64, (Unflyable, String))> = None;
     for k in 0..=n {
         let t = k as f64 * test.sample;
         let r = scenario.trajectory.reference(t);
         let v_air = [0, 1, 2].map(|i| r.velocity[i] - wind_ned[i]);
         match sample_unflyable(truth, v_air, r.acceleration, limits, test.alpha) {
             Some(why) => {
-                let (from, first) = run.get_or_insert((t, why));
+                let (from, (kind, first)) = run.get_or_insert((t, why));
                 let length = t - *from;
                 if length >= test.sustain - 1e-9 {
                     return Err(Infeasible {
                         from: *from,
                         length,
                         reason: format!("from t = {:.1} s for {length:.1} s: {first}", *from),
+                        why: *kind,
                     });
                 }
             }

@@ -1,20 +1,21 @@
 //! The flight loop: reference → sensors → controller at its rate (hold,
 //! delay) → actuators → plant at 1 kHz (RK4, wind and gust input) → metrics,
-//! with the ground and the divergence checks after each plant step.
-use fsmc_runtime::{Command, Controller, Reference, State};
-use nalgebra::Vector3;
+//! with the divergence and ground checks after each plant step. Each stage
+//! is its own small piece here ([`Air`], [`ControllerTiming`],
+//! [`check_command`], [`GroundStage`]); the plant is any
+//! [`crate::flight_plant::Plant`].
+use fsmc_runtime::{Actuator, Command, Controller, Limits, Reference, State};
 
 use super::actuator::ActuatorState;
-use super::feasible::{self, Infeasible};
-use super::ground::Touchdown;
+use super::feasible;
+use super::ground::{Ground, Landing, Touchdown};
+use super::outcome::{DivergeReason, Outcome};
 use super::sensor::SensorState;
 use super::stream::{FlightMetrics, MetricsStream};
-use super::turbulence::DrydenState;
-use super::{check_plant, Draw, EnvError, Environment};
-use crate::design::{DesignInputs, DesignPlant};
-use crate::plant::{rotation, FullPlant, Inputs};
-use crate::scenario::{absurd, note_non_finite, within, Defects, PlantKind, Sample, Scenario};
-use fsmc_runtime::{Actuator, Limits};
+use super::turbulence::{DrydenState, Gust};
+use super::{Draw, EnvError, Environment};
+use crate::flight_plant::{Plant, Propulsion};
+use crate::scenario::{note_non_finite, within, Defects, PlantKind, Sample, Scenario};
 
 /// One 1 kHz step as the observer sees it (e.g. for a 100 Hz trace).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -22,7 +23,7 @@ pub struct EnvSample {
     /// Plant step and its time [s].
     pub k: usize,
     pub t: f64,
-    /// True plant state (its own layout, see [`Scenario::initial`]).
+    /// True plant state (its own layout, see [`crate::flight_plant`]).
     pub x: [f64; 12],
     /// True state and air data.
     pub truth: State,
@@ -55,40 +56,14 @@ impl EnvSample {
     }
 }
 
-/// How a flight ended.
-#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-pub enum Outcome {
-    /// Flown to the end of the reference, or to a touchdown.
-    Completed,
-    /// Hit the ground (see [`super::ground`]): when, where (north, east, h
-    /// [m]) and why.
-    Crashed {
-        time: f64,
-        position: [f64; 3],
-        reason: String,
-    },
-    /// Stopped: non-finite or absurd state or command.
-    Diverged { time: f64, reason: String },
-    /// Not flown: the draw makes the reference unflyable.
-    Infeasible(Infeasible),
-}
-
-impl Outcome {
-    pub fn name(&self) -> &'static str {
-        match self {
-            Outcome::Completed => "completed",
-            Outcome::Crashed { .. } => "crashed",
-            Outcome::Diverged { .. } => "diverged",
-            Outcome::Infeasible(_) => "infeasible",
-        }
-    }
-}
-
 /// The result of one flight in an environment, without its samples.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct FlightSummary {
     pub scenario: String,
     pub plant: PlantKind,
+    /// The scenario's airspeed [m/s] (its trim and turbulence speed).
+    #[serde(default = "default_airspeed")]
+    pub airspeed: f64,
     /// Scheduled duration [s].
     pub duration: f64,
     pub outcome: Outcome,
@@ -113,32 +88,33 @@ impl FlightSummary {
     }
 }
 
-#[allow(clippy::large_enum_variant)] // one per flight, never moved in the loop
-enum Model {
-    Full(FullPlant),
-    Design(DesignPlant),
+fn default_airspeed() -> f64 {
+    crate::scenario::AIRSPEED
 }
 
-/// The initial state of `scenario` for the draw's truth and total wind.
-fn initial_state(scenario: &Scenario, draw: &Draw, wind: [f64; 3]) -> Result<[f64; 12], EnvError> {
-    let same = draw.truth == scenario.aircraft && draw.wind_ned == [0.0; 3];
-    if same || !scenario.trimmed || scenario.plant != PlantKind::Full {
-        return Ok(scenario.initial);
+impl FlightSummary {
+    /// A flight of `scenario` with `draw`, completed until told otherwise.
+    fn start(scenario: &Scenario, draw: &Draw, controller_dt: f64) -> FlightSummary {
+        FlightSummary {
+            scenario: scenario.name.clone(),
+            plant: scenario.plant,
+            airspeed: scenario.airspeed,
+            duration: scenario.duration,
+            outcome: Outcome::Completed,
+            tracked: false,
+            metrics: FlightMetrics::default(),
+            touchdown: None,
+            draw: draw.clone(),
+            controller_steps: 0,
+            controller_dt,
+            defects: Defects::default(),
+        }
     }
-    let i = &scenario.initial;
-    let trim = FullPlant::new(draw.truth)
-        .trim(20.0)
-        .map_err(|e| EnvError::Trim(e.to_string()))?;
-    let mut x = trim.state_at([i[0], i[1], i[2]], i[8]);
-    let dw = rotation(x[6], x[7], x[8]).tr_mul(&Vector3::from(wind));
-    x[3] += dw.x;
-    x[4] += dw.y;
-    x[5] += dw.z;
-    Ok(x)
 }
 
 /// Flies `controller` (reset first) on `scenario` in `env` with one `draw`
-/// of it, at plant step `scenario.dt` (1 ms). Per plant step `k` (`t = k·dt`):
+/// of it, on the built-in plant `scenario.plant` of the draw's truth, at
+/// plant step `scenario.dt` (1 ms). Per plant step `k` (`t = k·dt`):
 ///
 /// 1. the gust input (Dryden + 1 − cos gusts) is set and held over the step;
 /// 2. every `N = 1000 / rate` steps the sensors measure the true state and
@@ -146,13 +122,12 @@ fn initial_state(scenario: &Scenario, draw: &Draw, wind: [f64; 3]) -> Result<[f6
 ///    command is held for N steps (and, with `delay`, applied one period late);
 /// 3. the actuators follow the command in force; the plant sees their position;
 /// 4. the metrics stream takes the sample; `observer` sees it;
-/// 5. the plant steps (RK4, inputs, gust and scenario disturbance held);
+/// 5. the plant steps (inputs, gust and scenario disturbance held);
 ///    divergence (as in [`crate::scenario::fly`]) and then the ground are
 ///    checked at `t + dt`.
 ///
 /// Draws that fail the environment's feasibility test are not flown
-/// ([`Outcome::Infeasible`]). Errors: an invalid environment, a controller
-/// rate that does not divide the plant rate, air on the design plant, a
+/// ([`Outcome::Infeasible`]). Errors: those of [`check_flyable`], and a
 /// truth aircraft without a trim for a trimmed start.
 pub fn fly_in(
     controller: &mut dyn Controller,
@@ -166,6 +141,47 @@ pub fn fly_in(
     fly_held(controller, scenario, limits, env, draw, hold, observer)
 }
 
+/// [`fly_in`] on any `plant` (built for the draw's truth; it is started by
+/// the flight).
+pub fn fly_plant(
+    controller: &mut dyn Controller,
+    plant: &mut dyn Plant,
+    flight: Setup<'_>,
+    observer: Option<&mut dyn FnMut(&EnvSample)>,
+) -> Result<FlightSummary, EnvError> {
+    let hold = flight.env.hold_steps(flight.scenario)?;
+    fly_stages(controller, plant, flight, hold, observer)
+}
+
+/// What a flight flies besides its controller and plant.
+#[derive(Clone, Copy)]
+pub struct Setup<'a> {
+    pub scenario: &'a Scenario,
+    pub limits: &'a Limits,
+    pub env: &'a Environment,
+    pub draw: &'a Draw,
+}
+
+/// The errors [`fly_in`] can return before flying, checked once (e.g. for
+/// every spec and scenario of a campaign): an invalid environment, a
+/// controller rate that does not divide the plant rate, air on a plant
+/// without air.
+pub fn check_flyable(env: &Environment, scenario: &Scenario) -> Result<(), EnvError> {
+    env.validate()?;
+    env.hold_steps(scenario)?;
+    check_air(env, scenario, scenario.plant == PlantKind::Full)
+}
+
+/// Wind, turbulence and gusts need a plant with air.
+fn check_air(env: &Environment, scenario: &Scenario, has_air: bool) -> Result<(), EnvError> {
+    if !has_air && env.has_air() {
+        return Err(EnvError::NoAir {
+            scenario: scenario.name.clone(),
+        });
+    }
+    Ok(())
+}
+
 /// [`fly_in`] with the controller every `hold` plant steps, whatever the
 /// environment's rate says ([`crate::scenario::fly`] at any scenario dt).
 pub(crate) fn fly_held(
@@ -175,132 +191,92 @@ pub(crate) fn fly_held(
     env: &Environment,
     draw: &Draw,
     hold: usize,
-    mut observer: Option<&mut dyn FnMut(&EnvSample)>,
+    observer: Option<&mut dyn FnMut(&EnvSample)>,
 ) -> Result<FlightSummary, EnvError> {
-    env.validate()?;
-    check_plant(env, scenario)?;
-    let hold = hold.max(1);
-    let dt = scenario.dt;
-    let dt_c = hold as f64 * dt;
-    let wind = if draw.wind_ned == [0.0; 3] {
+    let mut plant = scenario.plant.plant(&draw.truth);
+    let flight = Setup {
+        scenario,
+        limits,
+        env,
+        draw,
+    };
+    fly_stages(controller, plant.as_mut(), flight, hold, observer)
+}
+
+/// The steady wind of a flight: the scenario's plus the draw's (NED, m/s).
+fn total_wind(scenario: &Scenario, draw: &Draw) -> [f64; 3] {
+    if draw.wind_ned == [0.0; 3] {
         scenario.wind_ned
     } else {
         [0, 1, 2].map(|i| scenario.wind_ned[i] + draw.wind_ned[i])
-    };
-    let mut summary = FlightSummary {
-        scenario: scenario.name.clone(),
-        plant: scenario.plant,
-        duration: scenario.duration,
-        outcome: Outcome::Completed,
-        tracked: false,
-        metrics: FlightMetrics::default(),
-        touchdown: None,
-        draw: draw.clone(),
-        controller_steps: 0,
-        controller_dt: dt_c,
-        defects: Defects::default(),
-    };
+    }
+}
+
+/// The loop of [`fly_in`] over its stages.
+fn fly_stages(
+    controller: &mut dyn Controller,
+    plant: &mut dyn Plant,
+    flight: Setup<'_>,
+    hold: usize,
+    mut observer: Option<&mut dyn FnMut(&EnvSample)>,
+) -> Result<FlightSummary, EnvError> {
+    let Setup {
+        scenario,
+        limits,
+        env,
+        draw,
+    } = flight;
+    env.validate()?;
+    check_air(env, scenario, plant.has_air())?;
+    let hold = hold.max(1);
+    let dt = scenario.dt;
+    let wind = total_wind(scenario, draw);
+    let mut summary = FlightSummary::start(scenario, draw, hold as f64 * dt);
     if let Some(test) = &env.feasibility {
         if let Err(why) = feasible::check(scenario, &draw.truth, wind, limits, test) {
             summary.outcome = Outcome::Infeasible(why);
             return Ok(summary);
         }
     }
-    let mut x = initial_state(scenario, draw, wind)?;
+    plant
+        .start(&scenario.start, wind)
+        .map_err(|e| EnvError::Trim(e.to_string()))?;
     controller.reset();
-    let mut model = match scenario.plant {
-        PlantKind::Full => Model::Full(FullPlant::new(draw.truth).with_wind(wind)),
-        PlantKind::Design => Model::Design(DesignPlant::new(&draw.truth)),
-    };
-    let mut turbulence = env
-        .turbulence
-        .as_ref()
-        .map(|d| DrydenState::new(d, dt, draw.turbulence_seed));
-    let mut sensors = SensorState::new(
-        &env.sensors,
-        draw.biases,
-        draw.noise_seed,
-        draw.drift_seed,
-        dt_c,
-    );
+    let mut air = Air::new(env, scenario, draw);
+    let mut timing = ControllerTiming::new(env, draw, hold, dt, plant.propulsion());
     let mut actuators = ActuatorState::new(&env.actuators, dt);
     let mut stream = MetricsStream::new(dt, scenario.step, limits);
-    let landing = scenario.landing();
-    let n = scenario.steps();
-    let on_grid = (dt - 0.001).abs() < 1e-15;
-    let mass = draw.truth.mass;
-    let air = env.has_air();
-    let mut measured = State::default();
-    let mut applied = Command::default();
-    let mut pending: Option<Command> = None;
+    let ground = GroundStage::new(env, scenario, plant);
+    let disturbance = Disturbing::new(scenario, draw);
     let mut defects = Defects::default();
+    let n = scenario.steps();
     let mut last_t = 0.0;
     for k in 0..=n {
         let t = k as f64 * dt;
         last_t = t;
-        let mut gust = [0.0; 3];
-        if air {
-            if let Some(d) = turbulence.as_mut() {
-                gust = d.step();
-            }
-            for g in &env.gusts {
-                let v = g.at(t);
-                gust = [gust[0] + v[0], gust[1] + v[1], gust[2] + v[2]];
-            }
-            if let Model::Full(p) = &mut model {
-                p.gust_body = gust;
-            }
+        let gust = air.at(t);
+        if air.on {
+            plant.set_gust(gust);
         }
-        let truth = match &model {
-            Model::Full(p) => p.measure(&x),
-            Model::Design(p) => p.measure(&x),
-        };
+        let truth = plant.truth();
         let reference = scenario.trajectory.reference(t);
-        let ran = k % hold == 0;
-        let mut finite = true;
-        if ran {
-            measured = sensors.measure(&truth);
-            let new = controller.step(&measured, &reference, dt_c);
-            summary.controller_steps += 1;
-            let v = [new.thrust, new.delta_a, new.delta_e, new.delta_r];
-            finite = v.iter().all(|v| v.is_finite())
-                && (scenario.plant == PlantKind::Design || new.delta_t.is_finite());
-            applied = if env.timing.delay {
-                pending.replace(new).unwrap_or(new)
-            } else {
-                new
-            };
-        }
+        let ran = timing.tick(k, controller, &truth, &reference);
+        let applied = timing.applied;
         let position = *actuators.step(&applied);
-        let e_tr = crate::metrics::e_tr(&[x[0], x[1], x[2]], &reference.position);
-        if !finite {
-            note_non_finite(&mut defects, t);
-        } else {
-            let values = [
-                applied.thrust,
-                applied.delta_a,
-                applied.delta_e,
-                applied.delta_r,
-            ];
-            let mut bad = Actuator::ALL
-                .iter()
-                .zip(&values)
-                .find(|(a, v)| !within(**v, limits.of(**a).min, limits.of(**a).max))
-                .map(|(a, _)| a.field());
-            if scenario.plant == PlantKind::Full
-                && bad.is_none()
-                && !within(applied.delta_t, 0.0, 1.0)
-            {
-                bad = Some("delta_t");
-            }
-            if let Some(name) = bad {
-                defects.limit_violations += 1;
-                defects.first_limit_violation.get_or_insert((t, name));
-            }
-        }
+        let x = plant.state();
+        let p = [x[0], x[1], x[2]];
+        let e_tr = crate::metrics::e_tr(&p, &reference.position);
+        check_command(
+            &applied,
+            timing.finite,
+            limits,
+            timing.propulsion,
+            t,
+            &mut defects,
+        );
         stream.push(
             t,
-            &[x[0], x[1], x[2]],
+            &p,
             &reference.position,
             &applied,
             &position,
@@ -312,7 +288,7 @@ pub(crate) fn fly_held(
                 t,
                 x,
                 truth,
-                measured,
+                measured: timing.measured,
                 reference,
                 command: applied,
                 position,
@@ -321,50 +297,20 @@ pub(crate) fn fly_held(
                 controller_ran: ran,
             });
         }
-        if !finite {
+        if !timing.finite {
             summary.outcome = Outcome::Diverged {
                 time: t,
-                reason: "non-finite command".into(),
+                reason: DivergeReason::NonFiniteCommand,
             };
             break;
         }
         if k == n {
             break;
         }
-
-        let a = match &scenario.disturbance {
-            Some(d) if on_grid => d.at_step(k),
-            Some(d) => d.at_time(t),
-            None => [0.0; 3],
-        };
-        let force = [mass * a[0], mass * a[1], mass * a[2]];
-        let next = match &model {
-            Model::Full(p) => {
-                let u = Inputs {
-                    delta_e: position.delta_e,
-                    delta_a: position.delta_a,
-                    delta_r: position.delta_r,
-                    delta_t: position.delta_t,
-                };
-                p.step(&x, &u, &force, dt)
-            }
-            Model::Design(p) => {
-                let u = DesignInputs {
-                    thrust: position.thrust,
-                    delta_a: position.delta_a,
-                    delta_e: position.delta_e,
-                    delta_r: position.delta_r,
-                };
-                p.step(&x, &u, &force, dt)
-            }
-        };
+        plant.step(&position, disturbance.force(k, t), dt);
         let t_next = t + dt;
-        if let Some(reason) = absurd(
-            &next,
-            &scenario.trajectory.reference(t_next),
-            scenario.plant,
-        ) {
-            if reason.starts_with("non-finite") {
+        if let Some(reason) = plant.divergence(&scenario.trajectory.reference(t_next)) {
+            if reason.non_finite() {
                 note_non_finite(&mut defects, t_next);
             }
             summary.outcome = Outcome::Diverged {
@@ -373,30 +319,16 @@ pub(crate) fn fly_held(
             };
             break;
         }
-        if let Some(g) = &env.ground {
-            let v = ned_velocity(scenario.plant, &next);
-            if let Some(td) = g.contact(t, &x, t_next, &next, v, landing.as_ref()) {
-                if let Some(reason) = g.crash_reason(&td, landing.as_ref()) {
-                    summary.outcome = Outcome::Crashed {
-                        time: td.time,
-                        position: [td.position[0], td.position[1], g.altitude],
-                        reason,
-                    };
-                }
-                summary.touchdown = Some(td);
-                break;
+        if let Some(end) = ground.contact((t, p), (t_next, plant.position()), plant) {
+            summary.touchdown = Some(end.touchdown);
+            if let Some(crash) = end.crash {
+                summary.outcome = crash;
             }
-        }
-        x = next;
-    }
-    if let (Some(g), Some(l), Outcome::Completed, None) =
-        (&env.ground, &landing, &summary.outcome, &summary.touchdown)
-    {
-        if g.height(x[2]) <= g.flare_height {
-            let v = ned_velocity(scenario.plant, &x);
-            summary.touchdown = Some(g.touchdown(last_t, [x[0], x[1]], v, Some(l), false));
+            break;
         }
     }
+    summary.controller_steps = timing.steps;
+    ground.finish(&mut summary, last_t, plant);
     let completed = summary.outcome == Outcome::Completed;
     summary.metrics = stream.finish(completed, defects.limit_violations, defects.non_finite);
     summary.tracked = completed && summary.metrics.metrics.rms <= env.tracking_threshold;
@@ -404,10 +336,238 @@ pub(crate) fn fly_held(
     Ok(summary)
 }
 
-/// NED velocity of a state of either plant.
-fn ned_velocity(plant: PlantKind, x: &[f64; 12]) -> [f64; 3] {
-    match plant {
-        PlantKind::Full => super::ground::ned_velocity(x),
-        PlantKind::Design => [x[3], x[4], x[5]],
+/// The air stage: Dryden turbulence plus the discrete gusts, as the body
+/// gust of each plant step (zero when the environment has no air).
+struct Air<'a> {
+    on: bool,
+    turbulence: Option<DrydenState>,
+    gusts: &'a [Gust],
+}
+
+impl<'a> Air<'a> {
+    /// The turbulence at the scenario's airspeed, from the draw's stream.
+    fn new(env: &'a Environment, scenario: &Scenario, draw: &Draw) -> Air<'a> {
+        Air {
+            on: env.has_air(),
+            turbulence: env
+                .turbulence
+                .as_ref()
+                .map(|d| DrydenState::new(d, scenario.airspeed, scenario.dt, draw.turbulence_seed)),
+            gusts: &env.gusts,
+        }
+    }
+
+    /// The body gust over the step at `t` [m/s]; advances the turbulence.
+    fn at(&mut self, t: f64) -> [f64; 3] {
+        let mut gust = [0.0; 3];
+        if !self.on {
+            return gust;
+        }
+        if let Some(d) = self.turbulence.as_mut() {
+            gust = d.step();
+        }
+        for g in self.gusts {
+            let v = g.at(t);
+            gust = [gust[0] + v[0], gust[1] + v[1], gust[2] + v[2]];
+        }
+        gust
+    }
+}
+
+/// The sensor and controller-timing stage: every `hold` plant steps the
+/// sensors measure and the controller steps; its command is held in
+/// between and, with `delay`, applied one period late.
+struct ControllerTiming {
+    sensors: SensorState,
+    hold: usize,
+    dt: f64,
+    delay: bool,
+    propulsion: Propulsion,
+    pending: Option<Command>,
+    /// The command in force and the measurement the controller last saw.
+    applied: Command,
+    measured: State,
+    /// False once the controller returned a non-finite command.
+    finite: bool,
+    /// Controller calls made.
+    steps: usize,
+}
+
+impl ControllerTiming {
+    fn new(
+        env: &Environment,
+        draw: &Draw,
+        hold: usize,
+        plant_dt: f64,
+        propulsion: Propulsion,
+    ) -> ControllerTiming {
+        let dt = hold as f64 * plant_dt;
+        ControllerTiming {
+            sensors: SensorState::new(
+                &env.sensors,
+                draw.biases,
+                draw.noise_seed,
+                draw.drift_seed,
+                dt,
+            ),
+            hold,
+            dt,
+            delay: env.timing.delay,
+            propulsion,
+            pending: None,
+            applied: Command::default(),
+            measured: State::default(),
+            finite: true,
+            steps: 0,
+        }
+    }
+
+    /// Plant step `k`: runs the controller when it is due; true when it ran.
+    fn tick(
+        &mut self,
+        k: usize,
+        controller: &mut dyn Controller,
+        truth: &State,
+        reference: &Reference,
+    ) -> bool {
+        self.finite = true;
+        if k % self.hold != 0 {
+            return false;
+        }
+        self.measured = self.sensors.measure(truth);
+        let new = controller.step(&self.measured, reference, self.dt);
+        self.steps += 1;
+        let v = [new.thrust, new.delta_a, new.delta_e, new.delta_r];
+        self.finite = v.iter().all(|v| v.is_finite())
+            && (self.propulsion == Propulsion::Thrust || new.delta_t.is_finite());
+        self.applied = if self.delay {
+            self.pending.replace(new).unwrap_or(new)
+        } else {
+            new
+        };
+        true
+    }
+}
+
+/// The command check: a non-finite command, or one beyond `limits` (the
+/// throttle within [0, 1] on a plant it drives), is a defect at `t`.
+fn check_command(
+    applied: &Command,
+    finite: bool,
+    limits: &Limits,
+    propulsion: Propulsion,
+    t: f64,
+    defects: &mut Defects,
+) {
+    if !finite {
+        note_non_finite(defects, t);
+        return;
+    }
+    let values = [
+        applied.thrust,
+        applied.delta_a,
+        applied.delta_e,
+        applied.delta_r,
+    ];
+    let mut bad = Actuator::ALL
+        .iter()
+        .zip(&values)
+        .find(|(a, v)| !within(**v, limits.of(**a).min, limits.of(**a).max))
+        .map(|(a, _)| a.field());
+    if propulsion == Propulsion::Throttle && bad.is_none() && !within(applied.delta_t, 0.0, 1.0) {
+        bad = Some("delta_t");
+    }
+    if let Some(name) = bad {
+        defects.limit_violations += 1;
+        defects.first_limit_violation.get_or_insert((t, name));
+    }
+}
+
+/// The scenario's random disturbance as a force on the true mass.
+struct Disturbing<'a> {
+    disturbance: Option<&'a crate::disturbance::Disturbance>,
+    on_grid: bool,
+    mass: f64,
+}
+
+impl<'a> Disturbing<'a> {
+    fn new(scenario: &'a Scenario, draw: &Draw) -> Disturbing<'a> {
+        Disturbing {
+            disturbance: scenario.disturbance.as_ref(),
+            on_grid: (scenario.dt - 0.001).abs() < 1e-15,
+            mass: draw.truth.mass,
+        }
+    }
+
+    /// The NED force [N] over plant step `k` at `t`.
+    fn force(&self, k: usize, t: f64) -> [f64; 3] {
+        let a = match self.disturbance {
+            Some(d) if self.on_grid => d.at_step(k),
+            Some(d) => d.at_time(t),
+            None => [0.0; 3],
+        };
+        [self.mass * a[0], self.mass * a[1], self.mass * a[2]]
+    }
+}
+
+/// A ground contact: the touchdown, and the crash outcome if it is one.
+struct Contact {
+    touchdown: Touchdown,
+    crash: Option<Outcome>,
+}
+
+/// The ground stage: the environment's ground, or, under a plant with air
+/// without one, the default runway ([`Ground::RUNWAY`]): a flight that
+/// reaches the ground is a crash in every environment.
+struct GroundStage {
+    ground: Option<Ground>,
+    landing: Option<Landing>,
+}
+
+impl GroundStage {
+    fn new(env: &Environment, scenario: &Scenario, plant: &dyn Plant) -> GroundStage {
+        let _ = plant;
+        GroundStage {
+            ground: env.ground,
+            landing: scenario.landing(),
+        }
+    }
+
+    /// The contact on the step from `(t0, p0)` to `(t1, p1)`, if any.
+    fn contact(
+        &self,
+        before: (f64, [f64; 3]),
+        after: (f64, [f64; 3]),
+        plant: &dyn Plant,
+    ) -> Option<Contact> {
+        let g = self.ground.as_ref()?;
+        let landing = self.landing.as_ref();
+        let td = g.contact(before, after, plant.ned_velocity(), landing)?;
+        let crash = g.crash_reason(&td, landing).map(|reason| Outcome::Crashed {
+            time: td.time,
+            position: [td.position[0], td.position[1], g.altitude],
+            reason,
+        });
+        Some(Contact {
+            touchdown: td,
+            crash,
+        })
+    }
+
+    /// A landing that ends airborne within the flare height has touched
+    /// down at its last sample `t`.
+    fn finish(&self, summary: &mut FlightSummary, t: f64, plant: &dyn Plant) {
+        if let (Some(g), Some(l), Outcome::Completed, None) = (
+            &self.ground,
+            &self.landing,
+            &summary.outcome,
+            &summary.touchdown,
+        ) {
+            let p = plant.position();
+            if g.height(p[2]) <= g.flare_height {
+                let v = plant.ned_velocity();
+                summary.touchdown = Some(g.touchdown(t, [p[0], p[1]], v, Some(l), false));
+            }
+        }
     }
 }

@@ -19,7 +19,7 @@
 //! sample (with `contact: false`).
 use fsmc_runtime::Reference;
 
-use crate::plant::rotation;
+use super::outcome::CrashReason;
 use crate::scenario::Scenario;
 
 /// The runway and the touchdown rule.
@@ -101,30 +101,23 @@ pub struct Touchdown {
     pub contact: bool,
 }
 
-/// NED velocity of full-plant state `x`.
-pub(crate) fn ned_velocity(x: &[f64; 12]) -> [f64; 3] {
-    let v = rotation(x[6], x[7], x[8]) * nalgebra::Vector3::new(x[3], x[4], x[5]);
-    [v.x, v.y, v.z]
-}
-
 impl Ground {
     /// Height over the ground of NED down position `pd`.
     pub fn height(&self, pd: f64) -> f64 {
         -pd - self.altitude
     }
 
-    /// The contact on the step from `(t0, x0)` to `(t1, x1)`, if `x1` is on
-    /// or below the ground; `v1` is the NED velocity at `t1`.
+    /// The contact on the step from `(t0, p0)` to `(t1, p1)` (NED
+    /// positions), if `p1` is on or below the ground; `v1` is the NED
+    /// velocity at `t1`.
     pub fn contact(
         &self,
-        t0: f64,
-        x0: &[f64; 12],
-        t1: f64,
-        x1: &[f64; 12],
+        (t0, p0): (f64, [f64; 3]),
+        (t1, p1): (f64, [f64; 3]),
         v1: [f64; 3],
         landing: Option<&Landing>,
     ) -> Option<Touchdown> {
-        let (h0, h1) = (self.height(x0[2]), self.height(x1[2]));
+        let (h0, h1) = (self.height(p0[2]), self.height(p1[2]));
         if h1 > 0.0 {
             return None;
         }
@@ -134,7 +127,7 @@ impl Ground {
             1.0
         };
         let lerp = |a: f64, b: f64| a + f * (b - a);
-        let position = [lerp(x0[0], x1[0]), lerp(x0[1], x1[1])];
+        let position = [lerp(p0[0], p1[0]), lerp(p0[1], p1[1])];
         Some(self.touchdown(lerp(t0, t1), position, v1, landing, true))
     }
 
@@ -166,18 +159,17 @@ impl Ground {
     }
 
     /// Why a contact is a crash, if it is.
-    pub fn crash_reason(&self, t: &Touchdown, landing: Option<&Landing>) -> Option<String> {
+    pub fn crash_reason(&self, t: &Touchdown, landing: Option<&Landing>) -> Option<CrashReason> {
         if landing.is_none() {
-            return Some(format!(
-                "hit the ground at ({:.1}, {:.1}) m (this scenario does not land)",
-                t.position[0], t.position[1]
-            ));
+            return Some(CrashReason::NoLanding {
+                position: t.position,
+            });
         }
         if t.sink_rate.is_nan() || t.sink_rate > self.max_sink_rate {
-            return Some(format!(
-                "hit the ground at {:.2} m/s sink rate (touchdown limit {} m/s)",
-                t.sink_rate, self.max_sink_rate
-            ));
+            return Some(CrashReason::SinkRate {
+                sink_rate: t.sink_rate,
+                limit: self.max_sink_rate,
+            });
         }
         let (along, cross) = (t.along.unwrap_or(f64::NAN), t.cross.unwrap_or(f64::NAN));
         if along.is_nan()
@@ -185,11 +177,12 @@ impl Ground {
             || along.abs() > self.half_length
             || cross.abs() > self.half_width
         {
-            return Some(format!(
-                "touched down off the runway: {:.1} m along, {:.1} m across the planned point \
-                 (runway ±{} m × ±{} m)",
-                along, cross, self.half_length, self.half_width
-            ));
+            return Some(CrashReason::OffRunway {
+                along,
+                cross,
+                half_length: self.half_length,
+                half_width: self.half_width,
+            });
         }
         None
     }
@@ -221,34 +214,34 @@ mod tests {
             course: 0.0,
             time: 10.0,
         };
-        let mut x0 = [0.0; 12];
-        x0[0] = 99.0;
-        x0[2] = -0.01;
-        let mut x1 = x0;
-        x1[0] = 99.02;
-        x1[2] = 0.01;
+        let x0 = [99.0, 0.0, -0.01];
+        let mut x1 = [99.02, 0.0, 0.01];
         let td = g
-            .contact(1.0, &x0, 1.001, &x1, [20.0, 0.0, 0.5], Some(&l))
+            .contact((1.0, x0), (1.001, x1), [20.0, 0.0, 0.5], Some(&l))
             .unwrap();
         assert!((td.time - 1.0005).abs() < 1e-12);
         assert!((td.along.unwrap() + 0.99).abs() < 1e-9 && td.cross.unwrap().abs() < 1e-12);
         assert!(g.crash_reason(&td, Some(&l)).is_none());
         assert!(g.crash_reason(&td, None).is_some());
         let hard = g
-            .contact(1.0, &x0, 1.001, &x1, [20.0, 0.0, 3.0], Some(&l))
+            .contact((1.0, x0), (1.001, x1), [20.0, 0.0, 3.0], Some(&l))
             .unwrap();
-        assert!(g.crash_reason(&hard, Some(&l)).unwrap().contains("sink"));
+        assert!(matches!(
+            g.crash_reason(&hard, Some(&l)),
+            Some(CrashReason::SinkRate { .. })
+        ));
         x1[1] = 40.0;
         let off = g
-            .contact(1.0, &x0, 1.001, &x1, [20.0, 0.0, 0.5], Some(&l))
+            .contact((1.0, x0), (1.001, x1), [20.0, 0.0, 0.5], Some(&l))
             .unwrap();
         assert!(g
             .crash_reason(&off, Some(&l))
             .unwrap()
+            .to_string()
             .contains("off the runway"));
         x1[2] = -0.001;
         assert!(g
-            .contact(1.0, &x0, 1.001, &x1, [20.0, 0.0, 0.5], Some(&l))
+            .contact((1.0, x0), (1.001, x1), [20.0, 0.0, 0.5], Some(&l))
             .is_none());
     }
 }

@@ -16,12 +16,13 @@
 use std::fmt;
 
 use crate::plant::Aircraft;
-use crate::scenario::{PlantKind, Scenario};
+use crate::scenario::Scenario;
 
 pub mod actuator;
 pub mod feasible;
 mod fly;
 pub mod ground;
+pub mod outcome;
 pub mod perturb;
 pub mod rng;
 pub mod sensor;
@@ -29,10 +30,11 @@ pub mod stream;
 pub mod turbulence;
 
 pub use actuator::{Actuators, SurfaceActuator};
-pub use feasible::{Feasibility, Infeasible};
+pub use feasible::{Feasibility, Infeasible, Unflyable};
 pub(crate) use fly::fly_held;
-pub use fly::{fly_in, EnvSample, FlightSummary, Outcome};
+pub use fly::{check_flyable, fly_in, fly_plant, EnvSample, FlightSummary};
 pub use ground::{Ground, Landing, Touchdown};
+pub use outcome::{CrashReason, DivergeReason, Outcome};
 pub use perturb::{Perturbation, PlantFactors, Truth};
 pub use sensor::{GaussMarkov, SensorBiases, SensorGroup, Sensors};
 pub use stream::{FlightMetrics, MetricsStream};
@@ -131,7 +133,8 @@ pub enum EnvError {
     ControllerRate { rate_hz: u32, plant_hz: f64 },
     /// Wind, turbulence or gusts on the design plant, which has no air.
     NoAir { scenario: String },
-    /// The truth aircraft has no 20 m/s trim for a trimmed start.
+    /// The truth aircraft has no trim at the scenario's airspeed for a
+    /// trimmed start.
     Trim(String),
 }
 
@@ -423,12 +426,6 @@ impl Environment {
                     "finite, in [0, 100] m/s",
                 )?;
             }
-            check(
-                "turbulence.airspeed",
-                d.airspeed,
-                d.airspeed.is_finite() && d.airspeed > 0.0 && d.airspeed <= 1000.0,
-                "finite, > 0 m/s",
-            )?;
         }
         for (i, g) in self.gusts.iter().enumerate() {
             check(
@@ -610,24 +607,15 @@ impl Draw {
         }
     }
 
-    /// The truth's 20 m/s wings-level trim α [rad], if it trims (for the
-    /// campaign's plots against the draw).
-    pub fn trim_alpha(&self) -> Option<f64> {
+    /// The truth's wings-level trim α [rad] at `airspeed` [m/s], if it
+    /// trims (for the campaign's plots against the draw).
+    pub fn trim_alpha(&self, airspeed: f64) -> Option<f64> {
         crate::plant::FullPlant::new(self.truth)
-            .trim(20.0)
+            .trim(airspeed)
             .ok()
             .map(|t| t.alpha)
     }
 }
 
-/// Checks that `env` can fly on `scenario`'s plant.
-pub(crate) fn check_plant(env: &Environment, scenario: &Scenario) -> Result<(), EnvError> {
-    if scenario.plant == PlantKind::Design && env.has_air() {
-        return Err(EnvError::NoAir {
-            scenario: scenario.name.clone(),
-        });
-    }
-    Ok(())
-}
 #[cfg(test)]
 mod tests;

@@ -13,6 +13,7 @@ use fsmc_runtime::Limits;
 /// "ideal reproduces today's flights bit for bit".
 mod baseline {
     use crate::design::{DesignInputs, DesignPlant};
+    use crate::env::DivergeReason;
     use crate::plant::{FullPlant, Inputs};
     use crate::scenario::*;
     use fsmc_runtime::{Actuator, Controller, Limits};
@@ -25,6 +26,32 @@ mod baseline {
 
     fn distance(a: &[f64; 3], b: &[f64; 3]) -> f64 {
         ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+    }
+
+    /// Why the state is beyond saving (the frozen checks, typed).
+    fn absurd(
+        x: &[f64; 12],
+        r: &fsmc_runtime::Reference,
+        plant: PlantKind,
+    ) -> Option<DivergeReason> {
+        if !x.iter().all(|v| v.is_finite()) {
+            return Some(DivergeReason::NonFiniteState);
+        }
+        let e = distance(&[x[0], x[1], x[2]], &r.position);
+        if e > MAX_POSITION_ERROR {
+            return Some(DivergeReason::PositionError(e));
+        }
+        if -x[2] < MIN_ALTITUDE {
+            return Some(DivergeReason::FarBelowGround(-x[2]));
+        }
+        let speed = (x[3] * x[3] + x[4] * x[4] + x[5] * x[5]).sqrt();
+        if speed > MAX_SPEED {
+            return Some(DivergeReason::Speed(speed));
+        }
+        if plant == PlantKind::Full && x[9..].iter().any(|w| w.abs() > 100.0) {
+            return Some(DivergeReason::BodyRate);
+        }
+        None
     }
 
     pub fn fly(
@@ -56,7 +83,7 @@ mod baseline {
             defects: Defects::default(),
             diverged: None,
         };
-        let mut x = scenario.initial;
+        let mut x = scenario.initial_state().unwrap();
         for k in 0..=n {
             let t = k as f64 * dt;
             let state = match &model {
@@ -116,7 +143,7 @@ mod baseline {
             if !finite {
                 flight.diverged = Some(Divergence {
                     time: t,
-                    reason: "non-finite command".into(),
+                    reason: Stop::Diverged(DivergeReason::NonFiniteCommand),
                 });
                 break;
             }
@@ -153,12 +180,12 @@ mod baseline {
             let t_next = t + dt;
             if let Some(reason) = absurd(&x, &scenario.trajectory.reference(t_next), scenario.plant)
             {
-                if reason.starts_with("non-finite") {
+                if reason.non_finite() {
                     note_non_finite(&mut flight.defects, t_next);
                 }
                 flight.diverged = Some(Divergence {
                     time: t_next,
-                    reason,
+                    reason: Stop::Diverged(reason),
                 });
                 break;
             }
@@ -618,7 +645,7 @@ fn full_down_elevator_crashes() {
             sc.name
         );
         assert!(*time > 0.0 && *time < sc.duration, "{time}");
-        assert!(reason.contains(why), "{reason}");
+        assert!(reason.to_string().contains(why), "{reason}");
         assert_eq!(position[2], 0.0);
         assert!((position[0] - last[0]).abs() < 0.1 && (position[1] - last[1]).abs() < 0.1);
         assert!(
@@ -766,5 +793,5 @@ fn perturbed_truth_starts_in_its_own_trim() {
         (s.va - 20.0).abs() < 1e-9 && (s.alpha - trim.alpha).abs() < 1e-9,
         "{s:?}"
     );
-    assert!(d.trim_alpha().is_some());
+    assert!(d.trim_alpha(20.0).is_some());
 }

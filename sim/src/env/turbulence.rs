@@ -24,8 +24,9 @@
 //! same lengths with `σ_u = σ_v = 2.12 m/s`, `σ_w = 1.4 m/s`. The
 //! components are applied along the body axes (the common small-UAV
 //! simplification of the specification's flight-path axes) and `V` is one
-//! fixed airspeed per flight (default 20 m/s, the scenarios' speed), so the
-//! filters are time-invariant.
+//! fixed airspeed per flight (the scenario's airspeed,
+//! [`crate::scenario::Scenario::airspeed`]), so the filters are
+//! time-invariant.
 //!
 //! Discretisation at the plant step `h`: `u` is the exact first-order
 //! Gauss–Markov recursion `x⁺ = a x + σ √(1 − a²) n`, `a = e^(−h/T)`. `v` and
@@ -47,8 +48,6 @@ pub struct Dryden {
     pub length: [f64; 3],
     /// Intensities σ_u, σ_v, σ_w [m/s].
     pub sigma: [f64; 3],
-    /// Mean airspeed V that turns lengths into times [m/s].
-    pub airspeed: f64,
 }
 
 impl Dryden {
@@ -56,13 +55,11 @@ impl Dryden {
     pub const LIGHT: Dryden = Dryden {
         length: [200.0, 200.0, 50.0],
         sigma: [1.06, 1.06, 0.7],
-        airspeed: 20.0,
     };
     /// Moderate turbulence (low altitude).
     pub const MODERATE: Dryden = Dryden {
         length: [200.0, 200.0, 50.0],
         sigma: [2.12, 2.12, 1.4],
-        airspeed: 20.0,
     };
 }
 
@@ -220,11 +217,12 @@ pub struct DrydenState {
 }
 
 impl DrydenState {
-    /// Filters for `d` stepped every `h` seconds, started in their stationary
-    /// distribution, drawing from the turbulence stream `seed`.
-    pub fn new(d: &Dryden, h: f64, seed: u64) -> DrydenState {
+    /// Filters for `d` at the mean `airspeed` [m/s] (which turns its
+    /// lengths into times), stepped every `h` seconds, started in their
+    /// stationary distribution, drawing from the turbulence stream `seed`.
+    pub fn new(d: &Dryden, airspeed: f64, h: f64, seed: u64) -> DrydenState {
         let mut rng = Rng::new(seed);
-        let t = d.length.map(|l| l / d.airspeed);
+        let t = d.length.map(|l| l / airspeed);
         DrydenState {
             u: First::new(t[0], d.sigma[0], h, &mut rng),
             v: Second::new(t[1], d.sigma[1], h, &mut rng),
@@ -299,9 +297,10 @@ mod tests {
     /// about 3 standard errors.
     #[test]
     fn dryden_variance_and_correlation_length() {
+        const V: f64 = 20.0;
         let d = Dryden::LIGHT;
         let h = 0.001;
-        let mut s = DrydenState::new(&d, h, 99);
+        let mut s = DrydenState::new(&d, V, h, 99);
         let n = 4_000_000;
         let keep = 10;
         let mut y = [(); 3].map(|_| Vec::with_capacity(n / keep));
@@ -314,7 +313,7 @@ mod tests {
             }
         }
         for (i, name) in ["u", "v", "w"].iter().enumerate() {
-            let t = d.length[i] / d.airspeed;
+            let t = d.length[i] / V;
             let lag = |tau: f64| (tau / (h * keep as f64)).round() as usize;
             let (var, rho) = stats(&y[i], &[lag(0.5 * t), lag(t)]);
             let sd = var.sqrt();
