@@ -415,18 +415,20 @@ fn check_feasible(
             );
         }
     }
-    // Scenario::from_trajectory starts every user path in the 20 m/s trim.
+    // Scenario::from_trajectory starts every user path in the trim at the
+    // scenario's airspeed.
     let v0 = trajectory.reference(0.0).velocity;
     let va0 = ((v0[0] - scenario.wind_ned[0]).powi(2)
         + (v0[1] - scenario.wind_ned[1]).powi(2)
         + (v0[2] - scenario.wind_ned[2]).powi(2))
     .sqrt();
-    if (va0 - 20.0).abs() > 2.0 {
+    if (va0 - scenario.airspeed).abs() > 2.0 {
         eprintln!(
-            "warning: {}: the path starts at an airspeed of {} m/s, the flight in the 20 m/s \
+            "warning: {}: the path starts at an airspeed of {} m/s, the flight in the {} m/s \
              trim: expect a transient at the start",
             path.display(),
-            num(va0)
+            num(va0),
+            num(scenario.airspeed)
         );
     }
     Ok(())

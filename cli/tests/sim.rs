@@ -227,3 +227,20 @@ fn a_diverging_flight_exits_1_with_a_reason() {
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("diverged at t ="));
 }
+
+/// A flight that reaches the ground is a crash without `--env` too (the
+/// default ground under the full plant), not a divergence 100 m below it.
+#[test]
+fn a_flight_into_the_ground_is_a_crash_without_env() {
+    let out = fsmc(&[
+        "sim",
+        "specs/aerosonde_smc.fsmc",
+        "--scenario",
+        "helix-wide",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("crashed at t ="), "{stderr}");
+    assert!(stderr.contains("hit the ground"), "{stderr}");
+    assert!(String::from_utf8_lossy(&out.stdout).contains("CRASHED"));
+}

@@ -369,6 +369,11 @@ impl fmt::Display for Stop {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Stop::Diverged(d) => d.fmt(f),
+            // A landing's reasons say where relative to the runway; add the place.
+            Stop::Crashed {
+                reason: reason @ CrashReason::NoLanding { .. },
+                ..
+            } => reason.fmt(f),
             Stop::Crashed { reason, position } => write!(
                 f,
                 "{reason} (north {:.1} m, east {:.1} m)",

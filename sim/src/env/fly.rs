@@ -526,9 +526,9 @@ struct GroundStage {
 
 impl GroundStage {
     fn new(env: &Environment, scenario: &Scenario, plant: &dyn Plant) -> GroundStage {
-        let _ = plant;
+        let default = plant.has_air().then_some(Ground::RUNWAY);
         GroundStage {
-            ground: env.ground,
+            ground: env.ground.or(default),
             landing: scenario.landing(),
         }
     }

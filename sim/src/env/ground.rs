@@ -1,5 +1,9 @@
 //! The ground: a flat runway at a given altitude. The aircraft is a point
 //! (its centre of gravity); its height over the ground is `h_g = −pd − altitude`.
+//! An environment without a ground flies a plant with air (the full plant)
+//! over the default one, [`Ground::RUNWAY`]: a flight that reaches the
+//! ground is a crash in every environment (the design plant, the thesis's
+//! abstract model, has none).
 //!
 //! **Contact** is the first plant step at whose end `h_g ≤ 0`; its time,
 //! place and velocity are interpolated linearly within that 1 ms step to

@@ -4,7 +4,8 @@
 //! ([`Draw`]), and the flight loop that composes them ([`fly_in`]).
 //!
 //! [`Environment::ideal`] is today's world: the controller's own plant, exact
-//! actuators and sensors, the controller at 1 kHz, still air, no ground.
+//! actuators and sensors, the controller at 1 kHz, still air, the default
+//! ground ([`ground`]).
 //! With it [`fly_in`] reproduces [`crate::scenario::fly`] bit for bit (which
 //! is itself a thin call of it).
 //!

@@ -592,7 +592,8 @@ fn rate_limit_never_exceeded_in_the_trace() {
 /// Full-down elevator off tnl's catapult: into the ground hard, short of the
 /// runway, a crash with its time and place; a gentle dive from helix-wide's
 /// trim hits the ground in a scenario that does not land. Without a ground
-/// (ideal) the flights go on below it, as today.
+/// in the environment (ideal) the full plant flies over the default one:
+/// the same crash.
 #[test]
 fn full_down_elevator_crashes() {
     struct Dive(Command);
@@ -664,12 +665,7 @@ fn full_down_elevator_crashes() {
             None,
         )
         .unwrap();
-        assert!(
-            ideal.metrics.metrics.flown > time + 0.5,
-            "{}: {:?}",
-            sc.name,
-            ideal.outcome
-        );
+        assert_eq!(ideal.outcome, s.outcome, "{}", sc.name);
     }
 }
 
