@@ -114,17 +114,17 @@ impl Objective {
     pub fn evaluate(&self, text: &str) -> Evaluation {
         match self.check(text) {
             Ok(model) => self.evaluate_model(&model),
-            Err(e) => e,
+            Err(why) => invalid(why),
         }
     }
 
     /// The candidate `text` as a checked model, in memory (named by the
     /// spec's path, so its plant include resolves beside it).
-    fn check(&self, text: &str) -> Result<Model, Evaluation> {
+    fn check(&self, text: &str) -> Result<Model, String> {
         let name = self.spec.to_string_lossy();
         fsmc_dsl::load_str(&name, text, &FsLoader)
             .map(|l| l.model)
-            .map_err(|report| invalid(report.render(false)))
+            .map_err(|report| report.render(false))
     }
 
     /// [`evaluate`](Self::evaluate) of a checked model.
@@ -157,7 +157,7 @@ impl Objective {
     pub fn evaluate_with_campaign(&self, text: &str, seed: u64, flights: u64) -> Evaluation {
         let model = match self.check(text) {
             Ok(model) => model,
-            Err(e) => return e,
+            Err(why) => return invalid(why),
         };
         let mut e = self.evaluate_model(&model);
         let Some(c) = &self.campaign else { return e };
