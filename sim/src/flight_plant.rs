@@ -93,16 +93,23 @@ pub enum Propulsion {
     Thrust,
 }
 
+/// What a plant is, as the flight loop needs to know it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Profile {
+    /// Which built-in plant it is (or stands for), for the flight's record.
+    pub kind: PlantKind,
+    /// Which command it consumes besides the three surfaces.
+    pub propulsion: Propulsion,
+    /// True when wind, turbulence and gusts act on it (and it has a ground).
+    pub air: bool,
+    /// What the plant perturbation can change in it.
+    pub perturbable: Perturbable,
+}
+
 /// A plant the flight loop can fly.
 pub trait Plant {
-    /// Which built-in plant this is (or stands for), for the flight's record.
-    fn kind(&self) -> PlantKind;
-    /// Which command it consumes besides the three surfaces.
-    fn propulsion(&self) -> Propulsion;
-    /// True when wind, turbulence and gusts act on it.
-    fn has_air(&self) -> bool;
-    /// What the plant perturbation can change in it.
-    fn perturbable(&self) -> Perturbable;
+    /// What it is (kind, propulsion, air, what can be perturbed).
+    fn profile(&self) -> Profile;
     /// Puts it at `start` in the steady wind `wind_ned` [m/s] (NED), the
     /// wind it then flies in. Errors: a trim start it cannot trim at.
     fn start(&mut self, start: &Start, wind_ned: [f64; 3]) -> Result<(), StartError>;
@@ -185,20 +192,13 @@ impl PlantKind {
 pub const MAX_BODY_RATE: f64 = 100.0;
 
 impl Plant for InFlight<FullPlant> {
-    fn kind(&self) -> PlantKind {
-        PlantKind::Full
-    }
-
-    fn propulsion(&self) -> Propulsion {
-        Propulsion::Throttle
-    }
-
-    fn has_air(&self) -> bool {
-        true
-    }
-
-    fn perturbable(&self) -> Perturbable {
-        Perturbable::ALL
+    fn profile(&self) -> Profile {
+        Profile {
+            kind: PlantKind::Full,
+            propulsion: Propulsion::Throttle,
+            air: true,
+            perturbable: Perturbable::ALL,
+        }
     }
 
     fn start(&mut self, start: &Start, wind_ned: [f64; 3]) -> Result<(), StartError> {
@@ -271,21 +271,14 @@ fn euler_rates(phi: f64, theta: f64, p: f64, q: f64, r: f64) -> [f64; 3] {
 }
 
 impl Plant for InFlight<DesignPlant> {
-    fn kind(&self) -> PlantKind {
-        PlantKind::Design
-    }
-
-    fn propulsion(&self) -> Propulsion {
-        Propulsion::Thrust
-    }
-
-    /// The design plant has no air (docs/model.md §2, d = 0).
-    fn has_air(&self) -> bool {
-        false
-    }
-
-    fn perturbable(&self) -> Perturbable {
-        Perturbable::ALL
+    /// No air (docs/model.md §2, d = 0), thrust directly.
+    fn profile(&self) -> Profile {
+        Profile {
+            kind: PlantKind::Design,
+            propulsion: Propulsion::Thrust,
+            air: false,
+            perturbable: Perturbable::ALL,
+        }
     }
 
     /// A state start in its layout `[pn pe pd vn ve vd φ θ ψ φ' θ' ψ']`

@@ -227,7 +227,7 @@ fn fly_stages(
         draw,
     } = flight;
     env.validate()?;
-    check_air(env, scenario, plant.has_air())?;
+    check_air(env, scenario, plant.profile().air)?;
     let hold = hold.max(1);
     let dt = scenario.dt;
     let wind = total_wind(scenario, draw);
@@ -243,7 +243,7 @@ fn fly_stages(
         .map_err(|e| EnvError::Trim(e.to_string()))?;
     controller.reset();
     let mut air = Air::new(env, scenario, draw);
-    let mut timing = ControllerTiming::new(env, draw, hold, dt, plant.propulsion());
+    let mut timing = ControllerTiming::new(env, draw, hold, dt, plant.profile().propulsion);
     let mut actuators = ActuatorState::new(&env.actuators, dt);
     let mut stream = MetricsStream::new(dt, scenario.step, limits);
     let ground = GroundStage::new(env, scenario, plant);
@@ -526,7 +526,7 @@ struct GroundStage {
 
 impl GroundStage {
     fn new(env: &Environment, scenario: &Scenario, plant: &dyn Plant) -> GroundStage {
-        let default = plant.has_air().then_some(Ground::RUNWAY);
+        let default = plant.profile().air.then_some(Ground::RUNWAY);
         GroundStage {
             ground: env.ground.or(default),
             landing: scenario.landing(),
