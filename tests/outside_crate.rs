@@ -4,9 +4,10 @@
 //! who copies them gets a crate that compiles.
 //!
 //! The snippets are the README's `<!-- route NAME: FILE -->` code blocks,
-//! written verbatim; the only change is that each `fsmc-… = "0.1"`
+//! written verbatim; the only changes are that each `fsmc-… = "0.1"`
 //! requirement becomes a path to this checkout (the crates are not on a
-//! registry here). Cargo runs `--offline` with a copy of this workspace's
+//! registry here) and that each crate's package is named after its folder
+//! (see [`unique_name`]). Cargo runs `--offline` with a copy of this workspace's
 //! `Cargo.lock`, so dependency versions are the workspace's.
 //!
 //! Slow only the first time (it compiles the generator's dependencies once
@@ -102,12 +103,30 @@ fn write_crate(dir: &Path, route: &str, files: &[(String, String, String)]) {
             continue;
         }
         let body = if file == "Cargo.toml" {
-            localise(body)
+            unique_name(&localise(body), dir)
         } else {
             body.clone()
         };
         write_if_changed(&dir.join(file), &body);
     }
+}
+
+/// The package named after its folder (`uav` → `uav-macro`, …): the crates
+/// share one target directory, and cargo keys a root package's build by its
+/// name and version, not its folder, so two crates of one name and manifest
+/// would pass for each other (a case that must fail would reuse another
+/// crate's successful build).
+fn unique_name(manifest: &str, dir: &Path) -> String {
+    let folder = dir.file_name().unwrap().to_string_lossy();
+    manifest
+        .lines()
+        .map(|l| match l.strip_prefix("name = ") {
+            Some(name) => format!("name = \"{}-{folder}\"", name.trim_matches('"')),
+            None => l.to_string(),
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+        + "\n"
 }
 
 /// Keeps mtimes (and so cargo's fingerprints) of unchanged files.
