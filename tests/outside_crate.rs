@@ -240,7 +240,17 @@ fn controller_macro_errors_outside_the_workspace() {
     for case in &cases {
         let name = case.file_stem().unwrap().to_string_lossy().into_owned();
         let dir = crates_dir().join(format!("macro-ui-{name}"));
-        write_crate(&dir, "macro", &files);
+        // The macro route with the case as its `src/lib.rs`, written once (so
+        // an unchanged case keeps its mtime and its build stays fresh).
+        let source = std::fs::read_to_string(case).unwrap();
+        let lib = format!("#![allow(dead_code)]\n{source}");
+        let mut case_files = files.clone();
+        for (route, file, body) in &mut case_files {
+            if route == "macro" && file == "src/lib.rs" {
+                *body = lib.clone();
+            }
+        }
+        write_crate(&dir, "macro", &case_files);
         for e in std::fs::read_dir(&ui).unwrap().flatten() {
             let p = e.path();
             if p.extension().is_some_and(|x| x == "fsmc") {
@@ -248,11 +258,6 @@ fn controller_macro_errors_outside_the_workspace() {
                 write_if_changed(&dir.join(p.file_name().unwrap()), &body);
             }
         }
-        let source = std::fs::read_to_string(case).unwrap();
-        write_if_changed(
-            &dir.join("src/lib.rs"),
-            &format!("#![allow(dead_code)]\n{source}"),
-        );
         let expected = std::fs::read_to_string(case.with_extension("stderr"))
             .unwrap()
             .replace(&format!("tests/ui/{name}.rs:1:"), "src/lib.rs:2:")

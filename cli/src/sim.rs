@@ -61,8 +61,9 @@ impl ScenarioArg {
 
 /// Default of `--max-rms`: the RMS e_tr [m] up to which a flight counts as
 /// tracked (about a wing chord's worth of the Aerosonde's 2.9 m span; the
-/// shipped FSMC stays under 0.5 m, a drifting sign-SMC is at 5.8 m).
-pub const DEFAULT_MAX_RMS: f64 = 2.0;
+/// shipped FSMC stays under 0.5 m, a drifting sign-SMC is at 5.8 m), the
+/// environment's default tracking threshold.
+pub use fsmc_dsl::environment::DEFAULT_MAX_RMS;
 
 /// Options shared by `sim` and `compare`.
 #[derive(clap::Args, Clone, Debug)]

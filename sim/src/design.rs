@@ -140,6 +140,15 @@ pub fn body_rates(phi: f64, theta: f64, phi_d: f64, theta_d: f64, psi_d: f64) ->
     ]
 }
 
+/// Euler-angle rates from body rates (the kinematics of docs/model.md §1;
+/// the inverse of [`body_rates`]).
+pub fn euler_rates(phi: f64, theta: f64, p: f64, q: f64, r: f64) -> [f64; 3] {
+    let (sf, cf) = phi.sin_cos();
+    let (tt, ct) = (theta.tan(), theta.cos());
+    let qr = q * sf + r * cf;
+    [p + qr * tt, q * cf - r * sf, qr / ct]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

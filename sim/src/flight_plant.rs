@@ -13,7 +13,7 @@
 use fsmc_runtime::{Command, Reference, State};
 use nalgebra::Vector3;
 
-use crate::design::{DesignInputs, DesignPlant};
+use crate::design::{euler_rates, DesignInputs, DesignPlant};
 use crate::env::outcome::DivergeReason;
 use crate::plant::{rotation, Aircraft, FullPlant, Inputs, TrimError};
 
@@ -259,15 +259,6 @@ impl Plant for InFlight<FullPlant> {
                 .then_some(DivergeReason::BodyRate)
         })
     }
-}
-
-/// Euler-angle rates from body rates (the kinematics of docs/model.md §1;
-/// the inverse of [`body_rates`]).
-fn euler_rates(phi: f64, theta: f64, p: f64, q: f64, r: f64) -> [f64; 3] {
-    let (sf, cf) = phi.sin_cos();
-    let (tt, ct) = (theta.tan(), theta.cos());
-    let qr = q * sf + r * cf;
-    [p + qr * tt, q * cf - r * sf, qr / ct]
 }
 
 impl Plant for InFlight<DesignPlant> {
