@@ -739,26 +739,17 @@ pub fn flights_csv(result: &ShardResult, out: &mut dyn std::io::Write) -> std::i
     Ok(())
 }
 
-/// Writes `path` through a hidden temporary file beside it, renamed into
-/// place once complete: a failed write leaves no partial or empty file.
+/// Writes `path` through a buffered file, whole ([`crate::write_whole`]).
 fn write_whole(
     path: &Path,
     write: impl FnOnce(&mut BufWriter<std::fs::File>) -> std::io::Result<()>,
 ) -> Result<(), Failure> {
-    let name = path
-        .file_name()
-        .map_or_else(Default::default, |n| n.to_string_lossy());
-    let partial = path.with_file_name(format!(".{name}.partial"));
-    let written = std::fs::File::create(&partial).and_then(|file| {
-        let mut w = BufWriter::new(file);
+    crate::write_whole(path, |partial| {
+        let mut w = BufWriter::new(std::fs::File::create(partial)?);
         write(&mut w)?;
-        w.flush()?;
-        std::fs::rename(&partial, path)
-    });
-    written.map_err(|e| {
-        let _ = std::fs::remove_file(&partial);
-        usage(format!("cannot write {}: {e}", path.display()))
+        w.flush()
     })
+    .map_err(|e: std::io::Error| usage(format!("cannot write {}: {e}", path.display())))
 }
 
 fn write_json<T: serde::Serialize>(path: &Path, value: &T, pretty: bool) -> Result<(), Failure> {

@@ -12,6 +12,29 @@ pub mod sim;
 pub mod snapshot;
 pub mod tune;
 
+/// Writes `path` whole: `write` fills a hidden `.<stem>.partial.<ext>` beside
+/// it (same extension, for writers that pick a format by it), which is then
+/// renamed into place; on any error it is removed, so a failed write leaves
+/// neither a partial nor an empty file.
+pub(crate) fn write_whole<E: From<std::io::Error>>(
+    path: &std::path::Path,
+    write: impl FnOnce(&std::path::Path) -> Result<(), E>,
+) -> Result<(), E> {
+    let stem = path
+        .file_stem()
+        .map_or_else(Default::default, |n| n.to_string_lossy());
+    let partial = match path.extension() {
+        Some(ext) => format!(".{stem}.partial.{}", ext.to_string_lossy()),
+        None => format!(".{stem}.partial"),
+    };
+    let partial = path.with_file_name(partial);
+    let written = write(&partial).and_then(|()| Ok(std::fs::rename(&partial, path)?));
+    if written.is_err() {
+        let _ = std::fs::remove_file(&partial);
+    }
+    written
+}
+
 /// Standard output that never panics: a closed pipe (`fsmc … | head`) ends
 /// the process quietly, any other write error exits 2 with a message.
 pub mod out {

@@ -137,30 +137,13 @@ pub(crate) fn write_png_svg(
     crisp::register_font();
     let png = stem.with_extension("png");
     let svg = stem.with_extension("svg");
-    whole(&png, |tmp| {
+    crate::write_whole(&png, |tmp| {
         figure.draw(Crisp::new(tmp, size).into_drawing_area())
     })?;
-    whole(&svg, |tmp| {
+    crate::write_whole(&svg, |tmp| {
         figure.draw(SVGBackend::new(tmp, size).into_drawing_area())
     })?;
     Ok([png, svg])
-}
-
-/// Runs `draw` on `.<name>.partial.<ext>` beside `path` (the backends pick
-/// the format by the extension), then renames it to `path`.
-fn whole(path: &Path, draw: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
-    let name = path
-        .file_stem()
-        .map_or_else(Default::default, |n| n.to_string_lossy());
-    let ext = path
-        .extension()
-        .map_or_else(Default::default, |e| e.to_string_lossy());
-    let tmp = path.with_file_name(format!(".{name}.partial.{ext}"));
-    let drawn = draw(&tmp).and_then(|()| Ok(std::fs::rename(&tmp, path)?));
-    if drawn.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    drawn
 }
 
 /// Writes `<stem>.png` and `<stem>.svg` of stacked panels.

@@ -470,10 +470,8 @@ fn write_spec(
         std::fs::create_dir_all(to_dir)
             .map_err(|e| format!("cannot create {}: {e}", to_dir.display()))?;
     }
-    let tmp = out.with_extension("fsmc.tmp");
-    std::fs::write(&tmp, &full)
-        .and_then(|()| std::fs::rename(&tmp, out))
-        .map_err(|e| format!("cannot write {}: {e}", out.display()))?;
+    crate::write_whole(out, |partial| std::fs::write(partial, &full))
+        .map_err(|e: std::io::Error| format!("cannot write {}: {e}", out.display()))?;
     Ok(full)
 }
 
