@@ -329,6 +329,20 @@ fn flyer(
 }
 
 impl Prepared {
+    /// The worst of `records` ([`worst`]) flown again, with its path for
+    /// the `worst_path` plot.
+    fn fly_worst(&self, records: &[FlightRecord]) -> Option<(FlightRecord, WorstPath)> {
+        let w = worst(records)?;
+        let job = Job {
+            spec: w.spec as usize,
+            scenario: w.scenario as usize,
+            draw: w.draw,
+        };
+        let mut path = WorstPath::default();
+        self.fly_observed(job, Some(&mut path));
+        Some((w.clone(), path))
+    }
+
     /// Flies one job; `path` collects the flown and reference positions
     /// at 100 Hz (for the worst flight's plot).
     fn fly_observed(&self, job: Job, mut path: Option<&mut WorstPath>) -> FlightRecord {
@@ -827,16 +841,7 @@ pub fn run_prepared(
     let result = prepared.run(progress)?;
     let report = report(&result.campaign, &result.records);
     if let Some(dir) = &args.out {
-        let worst = worst(&result.records).map(|w| {
-            let mut path = WorstPath::default();
-            let job = Job {
-                spec: w.spec as usize,
-                scenario: w.scenario as usize,
-                draw: w.draw,
-            };
-            prepared.fly_observed(job, Some(&mut path));
-            (w.clone(), path)
-        });
+        let worst = prepared.fly_worst(&result.records);
         write_outputs(dir, &result, &report, worst.as_ref().map(|(r, f)| (r, f)))?;
     }
     Ok((result, report))
@@ -895,9 +900,9 @@ pub fn merge_paths(paths: &[PathBuf]) -> Result<(ShardResult, Report), Failure> 
 /// when those files no longer make the same campaign (another folder, an
 /// edited spec): the plot would show another flight.
 fn fly_worst_again(merged: &ShardResult) -> Result<Option<(FlightRecord, WorstPath)>, String> {
-    let Some(w) = worst(&merged.records) else {
+    if worst(&merged.records).is_none() {
         return Ok(None);
-    };
+    }
     let h = &merged.campaign;
     let specs: Vec<&Path> = merged.spec_paths.iter().map(Path::new).collect();
     let env = Path::new(&merged.environment_path);
@@ -917,14 +922,7 @@ fn fly_worst_again(merged: &ShardResult) -> Result<Option<(FlightRecord, WorstPa
     if prepared.header != *h {
         return Err(why("they are no longer those of this campaign".into()));
     }
-    let job = Job {
-        spec: w.spec as usize,
-        scenario: w.scenario as usize,
-        draw: w.draw,
-    };
-    let mut path = WorstPath::default();
-    prepared.fly_observed(job, Some(&mut path));
-    Ok(Some((w.clone(), path)))
+    Ok(prepared.fly_worst(&merged.records))
 }
 
 fn print(report: &Report, json: bool) {
