@@ -3,17 +3,36 @@
 //! file by itself: this test fails when a file in a `tests/` folder is
 //! neither a module of its `main.rs` nor a `[[test]]` of its own.
 use fsmc_tests::repo_root;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
-/// The `tests/` folders of the workspace's crates, and this crate's own
-/// folder (whose test files sit at its root).
-const TEST_FOLDERS: [(&str, &str); 5] = [
-    ("dsl", "dsl/tests"),
-    ("cli", "cli/tests"),
-    ("codegen", "codegen/tests"),
-    ("sim", "sim/tests"),
-    ("tests", "tests"),
-];
+/// The workspace's crates whose integration tests are not auto-discovered
+/// (`autotests = false`), with the folder their test files sit in: `tests/`,
+/// or the crate's own folder when that holds its `main.rs` (this crate).
+fn test_folders(root: &Path) -> Vec<(PathBuf, PathBuf)> {
+    let manifest = std::fs::read_to_string(root.join("Cargo.toml")).unwrap();
+    let members = manifest
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("members = "))
+        .expect("the workspace lists its members");
+    members
+        .split('"')
+        .skip(1)
+        .step_by(2)
+        .map(|m| root.join(m))
+        .filter(|dir| {
+            std::fs::read_to_string(dir.join("Cargo.toml"))
+                .is_ok_and(|t| t.lines().any(|l| l.trim() == "autotests = false"))
+        })
+        .map(|dir| {
+            let folder = if dir.join("main.rs").exists() {
+                dir.clone()
+            } else {
+                dir.join("tests")
+            };
+            (dir, folder)
+        })
+        .collect()
+}
 
 fn declared(crate_dir: &Path, folder: &Path, file: &str) -> bool {
     let stem = file.trim_end_matches(".rs");
@@ -32,9 +51,9 @@ fn declared(crate_dir: &Path, folder: &Path, file: &str) -> bool {
 fn every_test_file_is_compiled() {
     let root = repo_root();
     let mut missing = Vec::new();
-    for (krate, folder) in TEST_FOLDERS {
-        let crate_dir = root.join(krate);
-        let folder = root.join(folder);
+    let folders = test_folders(&root);
+    assert!(folders.len() >= 5, "crates without autotests: {folders:?}");
+    for (crate_dir, folder) in folders {
         for e in std::fs::read_dir(&folder).unwrap().flatten() {
             let name = e.file_name().to_string_lossy().into_owned();
             if name.ends_with(".rs") && !declared(&crate_dir, &folder, &name) {
