@@ -1250,3 +1250,40 @@ fn slot<'a, T>(p: &'a mut PerSensor<T>, name: &str) -> &'a mut T {
         _ => &mut p.alpha_beta,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Each bound as the messages and the README say it is the shared
+    /// bound: the text is written beside the number, so check they agree.
+    #[test]
+    fn shown_bounds_are_the_shared_bounds() {
+        let named = [
+            TRACKING_MAX_RMS,
+            STEADY,
+            GUST_START,
+            GUST_LENGTH,
+            LAG,
+            SURFACE_RATE,
+            SURFACE_LIMIT,
+            THRUST_RATE,
+            ADDITIVE,
+            GROUND,
+        ];
+        for f in SENSORS.iter().chain(&named) {
+            let (number, unit) = f.shown.split_once(' ').unwrap_or((f.shown, "1"));
+            let number: f64 = number.parse().unwrap();
+            let (factor, _) = crate::units::parse_unit(unit)
+                .unwrap_or_else(|| panic!("{}: unit `{unit}`", f.name));
+            let shown = number * factor;
+            assert!(
+                (shown - f.max).abs() <= 1e-12 * f.max,
+                "{}: shown {} = {shown}, bound {}",
+                f.name,
+                f.shown,
+                f.max
+            );
+        }
+    }
+}

@@ -126,7 +126,7 @@ pub enum EnvError {
     Invalid {
         field: String,
         value: f64,
-        must: &'static str,
+        must: String,
     },
     /// The controller rate does not divide the plant rate.
     ControllerRate { rate_hz: u32, plant_hz: f64 },
@@ -164,7 +164,7 @@ fn check(
     field: impl Into<String>,
     value: f64,
     ok: bool,
-    must: &'static str,
+    must: impl Into<String>,
 ) -> Result<(), EnvError> {
     if ok {
         Ok(())
@@ -172,7 +172,7 @@ fn check(
         Err(EnvError::Invalid {
             field: field.into(),
             value,
-            must,
+            must: must.into(),
         })
     }
 }
@@ -186,7 +186,7 @@ fn in_range(
     field: impl Into<String>,
     v: f64,
     max: f64,
-    must: &'static str,
+    must: impl Into<String>,
 ) -> Result<(), EnvError> {
     check(field, v, v.is_finite() && (0.0..=max).contains(&v), must)
 }
@@ -222,7 +222,7 @@ mod valid {
             "perturbation.aero_zero",
             p.aero_zero,
             bounds::ADDITIVE,
-            "in [0, 100]",
+            format!("in [0, {}]", bounds::ADDITIVE),
         )
     }
 
@@ -236,14 +236,14 @@ mod valid {
                 format!("actuators.{name}.tau"),
                 s.tau,
                 bounds::LAG,
-                "in [0, 10] s",
+                format!("in [0, {}] s", bounds::LAG),
             )?;
             check(
                 format!("actuators.{name}.rate_limit"),
                 s.rate_limit,
                 s.rate_limit == f64::INFINITY
                     || (s.rate_limit > 0.0 && s.rate_limit <= bounds::SURFACE_RATE),
-                "in (0, 1000] rad/s (∞: none)",
+                format!("in (0, {}] rad/s (∞: none)", bounds::SURFACE_RATE),
             )?;
             if let Some([lo, hi]) = s.position_limit {
                 let inside = |v: f64| v.is_finite() && v.abs() <= bounds::SURFACE_LIMIT;
@@ -259,7 +259,7 @@ mod valid {
             "actuators.motor_tau",
             a.motor_tau,
             bounds::LAG,
-            "in [0, 10] s",
+            format!("in [0, {}] s", bounds::LAG),
         )
     }
 
@@ -292,13 +292,13 @@ mod valid {
                 "sensors.position_drift.sigma",
                 d.sigma,
                 bounds::SENSORS[0],
-                "finite, in [0, 1000] m",
+                format!("finite, in [0, {}] m", bounds::SENSORS[0]),
             )?;
             check(
                 "sensors.position_drift.tau",
                 d.tau,
                 d.tau.is_finite() && d.tau > 0.0 && d.tau <= bounds::DRIFT_TAU,
-                "in (0, 86400] s",
+                format!("in (0, {}] s", bounds::DRIFT_TAU),
             )?;
         }
         Ok(())
@@ -329,7 +329,7 @@ mod valid {
             "wind.speed.max",
             hi,
             hi.is_finite() && hi <= bounds::STEADY_WIND,
-            "finite, ≤ 50 m/s",
+            format!("finite, ≤ {} m/s", bounds::STEADY_WIND),
         )?;
         match w.direction {
             WindDirection::Any => Ok(()),
@@ -354,13 +354,13 @@ mod valid {
                 format!("turbulence.length[{i}]"),
                 d.length[i],
                 d.length[i] > 0.0 && d.length[i] <= bounds::DRYDEN_LENGTH,
-                "in (0, 10000] m",
+                format!("in (0, {}] m", bounds::DRYDEN_LENGTH),
             )?;
             in_range(
                 format!("turbulence.sigma[{i}]"),
                 d.sigma[i],
                 bounds::DRYDEN_SIGMA,
-                "in [0, 20] m/s",
+                format!("in [0, {}] m/s", bounds::DRYDEN_SIGMA),
             )?;
         }
         Ok(())
@@ -371,20 +371,20 @@ mod valid {
             format!("gusts[{i}].start"),
             g.start,
             bounds::GUST_START,
-            "in [0, 3600] s",
+            format!("in [0, {}] s", bounds::GUST_START),
         )?;
         check(
             format!("gusts[{i}].duration"),
             g.duration,
             g.duration > 0.0 && g.duration <= bounds::GUST_LENGTH,
-            "in (0, 600] s",
+            format!("in (0, {}] s", bounds::GUST_LENGTH),
         )?;
         for v in g.amplitude {
             check(
                 format!("gusts[{i}].amplitude"),
                 v,
                 v.is_finite() && v.abs() <= bounds::GUST_AMPLITUDE,
-                "finite, |·| ≤ 50 m/s",
+                format!("finite, |·| ≤ {} m/s", bounds::GUST_AMPLITUDE),
             )?;
         }
         Ok(())
@@ -395,7 +395,7 @@ mod valid {
             "ground.altitude",
             g.altitude,
             g.altitude.is_finite() && g.altitude.abs() <= bounds::GROUND_ALTITUDE,
-            "finite, |·| ≤ 10000 m",
+            format!("finite, |·| ≤ {} m", bounds::GROUND_ALTITUDE),
         )?;
         check(
             "ground.max_sink_rate",
@@ -442,7 +442,7 @@ mod valid {
             "tracking_threshold",
             th,
             th > 0.0 && th <= bounds::TRACKING_MAX_RMS,
-            "in (0, 1000] m",
+            format!("in (0, {}] m", bounds::TRACKING_MAX_RMS),
         )
     }
 }
