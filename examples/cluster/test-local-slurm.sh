@@ -145,10 +145,10 @@ export FSMC FLIGHTS=4 SHARDS=2
 # 100-task campaign's 4 CPUs and 1 GB: sbatch options override #SBATCH.
 small=(--cpus-per-task=1 --mem=200M)
 
-step "1. submit.sh: array of 2 shards, afterany merge"
+step "1. submit.sh: array of 2 shards, one afterany merge"
 ok="$work/ok"
 checkout "$ok"
-submitted=$(cd "$ok" && examples/cluster/submit.sh --array=0-1 "${small[@]}")
+submitted=$(cd "$ok" && examples/cluster/submit.sh "${small[@]}")
 echo "$submitted"
 merge=$(echo "$submitted" | sed -n 's/.*merge: job \([0-9]*\).*/\1/p')
 array=$(echo "$submitted" | sed -n 's/.*array job \([0-9]*\).*/\1/p')
@@ -167,6 +167,11 @@ done
 (cd "$ok" && "$FSMC" campaign specs/aerosonde_fsmc.fsmc specs/aerosonde_smc.fsmc \
     --env specs/env/realistic.fsmc --flights "$FLIGHTS" --seed 2026 \
     --scenario tnl,helix-wide --threads 1 --out unsharded >/dev/null)
+merges=$(ls "$ok"/campaign-out/slurm-merge-*.log | wc -l)
+[ "$merges" = 1 ] || fail "$merges merge jobs ran, not one"
+if (cd "$ok" && examples/cluster/submit.sh --array=0-3 2>/dev/null); then
+    fail "submit.sh accepted an --array of its own"
+fi
 diff -r "$ok/unsharded" "$ok/campaign-out/merged" || fail "merged output differs from the unsharded run"
 [ -f "$ok/campaign-out/merged/worst_path.svg" ] || fail "no worst_path plot"
 echo "merged = unsharded: $(ls "$ok/campaign-out/merged" | tr '\n' ' ')"
