@@ -19,6 +19,7 @@
 
 pub mod fuzzy;
 pub mod math;
+pub mod math32;
 
 /// Index of each sliding-surface channel, in the order used by [`Command::surfaces`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
