@@ -9,19 +9,28 @@
 //! Callers clamp the input to the input universe first (`docs/model.md` §3.7: end
 //! triangles stop firing beyond it). No kernel allocates or panics; a point
 //! where no rule fires evaluates to 0.
+//!
+//! Every kernel is generic over the float type ([`Real`]: `f64` or `f32`)
+//! and performs the same IEEE operations, in the order written, in either:
+//! `+ − × ÷` and comparisons only (no elementary function, no FMA, no
+//! conversion but a table header's `as usize`). The f64 instances are the
+//! kernels as they were before f32 existed, bit for bit; the f32 instances
+//! compute in f32 alone, and the C backend transliterates them as written.
+
+use crate::Real;
 
 /// Membership of `x` in the triangle `t = [a, b, c]`.
 #[inline]
-pub fn membership(x: f64, t: &[f64; 3]) -> f64 {
+pub fn membership<F: Real>(x: F, t: &[F; 3]) -> F {
     let [a, b, c] = *t;
     if x == b {
-        1.0
+        F::ONE
     } else if x > a && x < b {
         (x - a) / (b - a)
     } else if x > b && x < c {
         (c - x) / (c - b)
     } else {
-        0.0
+        F::ZERO
     }
 }
 
@@ -29,25 +38,25 @@ pub fn membership(x: f64, t: &[f64; 3]) -> f64 {
 /// antecedent of rule i, `peaks[i]` the peak of its consequent. Zero when no
 /// rule fires.
 #[inline]
-pub fn center_of_average(x: f64, input: &[[f64; 3]], peaks: &[f64]) -> f64 {
+pub fn center_of_average<F: Real>(x: F, input: &[[F; 3]], peaks: &[F]) -> F {
     let (num, den) = center_of_average_parts(x, input, peaks);
-    if den > 0.0 {
+    if den > F::ZERO {
         num / den
     } else {
-        0.0
+        F::ZERO
     }
 }
 
 /// Numerator `Σ c_i μ_i` and denominator `Σ μ_i` of [`center_of_average`]
 /// (the closed form is fitted to them).
 #[inline]
-pub fn center_of_average_parts(x: f64, input: &[[f64; 3]], peaks: &[f64]) -> (f64, f64) {
-    let mut num = 0.0;
-    let mut den = 0.0;
+pub fn center_of_average_parts<F: Real>(x: F, input: &[[F; 3]], peaks: &[F]) -> (F, F) {
+    let mut num = F::ZERO;
+    let mut den = F::ZERO;
     for (t, c) in input.iter().zip(peaks) {
         let mu = membership(x, t);
-        if mu > 0.0 {
-            num += c * mu;
+        if mu > F::ZERO {
+            num += *c * mu;
             den += mu;
         }
     }
@@ -64,10 +73,10 @@ pub fn center_of_average_parts(x: f64, input: &[[f64; 3]], peaks: &[f64]) -> (f6
 /// (identity rules) the result is exactly `x` for evenly spaced knots with one
 /// at 0 (`x − knot` is then exact by Sterbenz's lemma and the slope is exactly 1).
 #[inline]
-pub fn piecewise_linear(x: f64, knots: &[f64], values: &[f64], slopes: &[f64]) -> f64 {
+pub fn piecewise_linear<F: Real>(x: F, knots: &[F], values: &[F], slopes: &[F]) -> F {
     let n = knots.len().min(values.len());
     if n == 0 {
-        return 0.0;
+        return F::ZERO;
     }
     if x <= knots[0] {
         return values[0];
@@ -104,13 +113,13 @@ enum Piece {
 /// The knots of `min(h, tri(t))`: where it leaves 0, reaches `h`, leaves `h`
 /// and returns to 0.
 #[inline]
-fn clip_knots(t: &[f64; 3], h: f64) -> [f64; 4] {
+fn clip_knots<F: Real>(t: &[F; 3], h: F) -> [F; 4] {
     let [a, b, c] = *t;
     [a, a + h * (b - a), c - h * (c - b), c]
 }
 
 #[inline]
-fn piece_at(t: &[f64; 3], h: f64, mid: f64) -> Piece {
+fn piece_at<F: Real>(t: &[F; 3], h: F, mid: F) -> Piece {
     let k = clip_knots(t, h);
     if mid <= k[0] || mid >= k[3] {
         Piece::Zero
@@ -125,13 +134,13 @@ fn piece_at(t: &[f64; 3], h: f64, mid: f64) -> Piece {
 
 /// Value and slope at `y` of one piece.
 #[inline]
-fn piece_eval(p: Piece, t: &[f64; 3], h: f64, y: f64) -> (f64, f64) {
+fn piece_eval<F: Real>(p: Piece, t: &[F; 3], h: F, y: F) -> (F, F) {
     let [a, b, c] = *t;
     match p {
-        Piece::Zero => (0.0, 0.0),
-        Piece::Flat => (h, 0.0),
-        Piece::Rise => ((y - a) / (b - a), 1.0 / (b - a)),
-        Piece::Fall => ((c - y) / (c - b), -1.0 / (c - b)),
+        Piece::Zero => (F::ZERO, F::ZERO),
+        Piece::Flat => (h, F::ZERO),
+        Piece::Rise => ((y - a) / (b - a), F::ONE / (b - a)),
+        Piece::Fall => ((c - y) / (c - b), -F::ONE / (c - b)),
     }
 }
 
@@ -140,24 +149,24 @@ fn piece_eval(p: Piece, t: &[f64; 3], h: f64, y: f64) -> (f64, f64) {
 /// aggregate is piecewise linear, so it is integrated in closed form between
 /// its breakpoints (the knots of every clipped triangle and the crossings of
 /// their pieces), with no sampling. Zero when the aggregate has no area.
-pub fn centroid(x: f64, input: &[[f64; 3]], consequents: &[[f64; 3]], lo: f64, hi: f64) -> f64 {
+pub fn centroid<F: Real>(x: F, input: &[[F; 3]], consequents: &[[F; 3]], lo: F, hi: F) -> F {
     let (area, moment) = centroid_parts(x, input, consequents, lo, hi);
-    if area > 0.0 {
+    if area > F::ZERO {
         moment / area
     } else {
-        0.0
+        F::ZERO
     }
 }
 
 /// Area `∫ μ dy` and moment `∫ y μ dy` of the aggregate of [`centroid`] (the
 /// closed form is fitted to them).
-pub fn centroid_parts(
-    x: f64,
-    input: &[[f64; 3]],
-    consequents: &[[f64; 3]],
-    lo: f64,
-    hi: f64,
-) -> (f64, f64) {
+pub fn centroid_parts<F: Real>(
+    x: F,
+    input: &[[F; 3]],
+    consequents: &[[F; 3]],
+    lo: F,
+    hi: F,
+) -> (F, F) {
     let n = input.len();
     if n.min(consequents.len()) <= STACK_RULES {
         sweep(&mut Held::new(x, input, consequents), n, lo, hi)
@@ -167,7 +176,7 @@ pub fn centroid_parts(
                 x,
                 input,
                 consequents,
-                at: (0.0, 0.0),
+                at: (F::ZERO, F::ZERO),
             },
             n,
             lo,
@@ -179,13 +188,13 @@ pub fn centroid_parts(
 /// The rules that fire, as the sweep of [`centroid_parts`] reads them: two
 /// ways to hold the same values (on the stack, or recomputed), so the same
 /// sweep gives the same result bit for bit.
-trait Fired {
+trait Fired<F> {
     /// `(strength, consequent)` of every rule that fires, in rule order.
-    fn each_rule(&self, f: impl FnMut(f64, &[f64; 3]));
+    fn each_rule(&self, f: impl FnMut(F, &[F; 3]));
     /// Moves to `y` on the knot-free interval around `mid`.
-    fn move_to(&mut self, mid: f64, y: f64);
+    fn move_to(&mut self, mid: F, y: F);
     /// Value and slope at the current point of every fired rule's line.
-    fn each_line(&self, f: impl FnMut(f64, f64));
+    fn each_line(&self, f: impl FnMut(F, F));
 }
 
 /// Most rules [`Held`] keeps on the stack (the DSL allows 21 terms; about
@@ -196,26 +205,26 @@ const STACK_RULES: usize = 24;
 
 /// The fired rules' strengths, and their lines at the current point, on the
 /// stack: each membership and each line is computed once.
-struct Held<'a> {
-    consequents: &'a [[f64; 3]],
-    strength: [f64; STACK_RULES],
+struct Held<'a, F> {
+    consequents: &'a [[F; 3]],
+    strength: [F; STACK_RULES],
     rule: [u8; STACK_RULES],
-    lines: [(f64, f64); STACK_RULES],
+    lines: [(F, F); STACK_RULES],
     fired: usize,
 }
 
-impl<'a> Held<'a> {
-    fn new(x: f64, input: &[[f64; 3]], consequents: &'a [[f64; 3]]) -> Self {
+impl<'a, F: Real> Held<'a, F> {
+    fn new(x: F, input: &[[F; 3]], consequents: &'a [[F; 3]]) -> Self {
         let mut held = Held {
             consequents,
-            strength: [0.0; STACK_RULES],
+            strength: [F::ZERO; STACK_RULES],
             rule: [0; STACK_RULES],
-            lines: [(0.0, 0.0); STACK_RULES],
+            lines: [(F::ZERO, F::ZERO); STACK_RULES],
             fired: 0,
         };
         for (i, t) in input.iter().zip(consequents).enumerate() {
             let h = membership(x, t.0);
-            if h > 0.0 {
+            if h > F::ZERO {
                 held.strength[held.fired] = h;
                 held.rule[held.fired] = i as u8;
                 held.fired += 1;
@@ -225,22 +234,22 @@ impl<'a> Held<'a> {
     }
 }
 
-impl Fired for Held<'_> {
+impl<F: Real> Fired<F> for Held<'_, F> {
     #[inline(always)]
-    fn each_rule(&self, mut f: impl FnMut(f64, &[f64; 3])) {
+    fn each_rule(&self, mut f: impl FnMut(F, &[F; 3])) {
         for (&h, &i) in self.strength[..self.fired].iter().zip(&self.rule) {
             f(h, &self.consequents[i as usize]);
         }
     }
     #[inline(always)]
-    fn move_to(&mut self, mid: f64, y: f64) {
+    fn move_to(&mut self, mid: F, y: F) {
         for k in 0..self.fired {
             let (h, t) = (self.strength[k], &self.consequents[self.rule[k] as usize]);
             self.lines[k] = piece_eval(piece_at(t, h, mid), t, h, y);
         }
     }
     #[inline(always)]
-    fn each_line(&self, mut f: impl FnMut(f64, f64)) {
+    fn each_line(&self, mut f: impl FnMut(F, F)) {
         for &(v, m) in &self.lines[..self.fired] {
             f(v, m);
         }
@@ -248,27 +257,27 @@ impl Fired for Held<'_> {
 }
 
 /// The fired rules recomputed at every visit (no buffer, any number of rules).
-struct Lazy<'a> {
-    x: f64,
-    input: &'a [[f64; 3]],
-    consequents: &'a [[f64; 3]],
+struct Lazy<'a, F> {
+    x: F,
+    input: &'a [[F; 3]],
+    consequents: &'a [[F; 3]],
     /// The current `(mid, y)`.
-    at: (f64, f64),
+    at: (F, F),
 }
 
-impl Fired for Lazy<'_> {
-    fn each_rule(&self, mut f: impl FnMut(f64, &[f64; 3])) {
+impl<F: Real> Fired<F> for Lazy<'_, F> {
+    fn each_rule(&self, mut f: impl FnMut(F, &[F; 3])) {
         for (ti, to) in self.input.iter().zip(self.consequents) {
             let h = membership(self.x, ti);
-            if h > 0.0 {
+            if h > F::ZERO {
                 f(h, to);
             }
         }
     }
-    fn move_to(&mut self, mid: f64, y: f64) {
+    fn move_to(&mut self, mid: F, y: F) {
         self.at = (mid, y);
     }
-    fn each_line(&self, mut f: impl FnMut(f64, f64)) {
+    fn each_line(&self, mut f: impl FnMut(F, F)) {
         let (mid, y) = self.at;
         self.each_rule(|h, t| {
             let (v, m) = piece_eval(piece_at(t, h, mid), t, h, y);
@@ -280,9 +289,9 @@ impl Fired for Lazy<'_> {
 /// The exact integration of [`centroid_parts`] over the `fired` rules of
 /// `n` rules.
 #[inline(always)]
-fn sweep(fired: &mut impl Fired, n: usize, lo: f64, hi: f64) -> (f64, f64) {
-    let mut area = 0.0; // ∫ μ dy
-    let mut moment = 0.0; // ∫ y μ dy
+fn sweep<F: Real>(fired: &mut impl Fired<F>, n: usize, lo: F, hi: F) -> (F, F) {
+    let mut area = F::ZERO; // ∫ μ dy
+    let mut moment = F::ZERO; // ∫ y μ dy
     let mut pos = lo;
     // Every knot ends one outer interval, so this loop runs at most 4n + 1 times.
     let max_outer = 4 * n + 2;
@@ -298,7 +307,7 @@ fn sweep(fired: &mut impl Fired, n: usize, lo: f64, hi: f64) -> (f64, f64) {
                 }
             }
         });
-        let mid = 0.5 * (pos + next);
+        let mid = F::HALF * (pos + next);
         // On (pos, next) every clipped triangle is one line; the max of lines is
         // convex, so sweep its upper envelope: the active line is the highest at
         // y (ties: the steepest), until a steeper line overtakes it.
@@ -307,14 +316,14 @@ fn sweep(fired: &mut impl Fired, n: usize, lo: f64, hi: f64) -> (f64, f64) {
         while y < next {
             inner += 1;
             fired.move_to(mid, y);
-            let mut best = (f64::NEG_INFINITY, f64::NEG_INFINITY);
+            let mut best = (F::NEG_INFINITY, F::NEG_INFINITY);
             fired.each_line(|v, m| {
                 if v > best.0 || (v == best.0 && m > best.1) {
                     best = (v, m);
                 }
             });
-            if best.0 == f64::NEG_INFINITY {
-                best = (0.0, 0.0);
+            if best.0 == F::NEG_INFINITY {
+                best = (F::ZERO, F::ZERO);
             }
             // A steeper line that meets the active one at y (up to rounding)
             // is above it just right of y: it takes over now. Slopes only
@@ -350,8 +359,8 @@ fn sweep(fired: &mut impl Fired, n: usize, lo: f64, hi: f64) -> (f64, f64) {
             let v1 = v0 + m0 * (z - y);
             let w = z - y;
             // Exact for a linear μ: trapezoid for the area, Simpson for y·μ.
-            area += 0.5 * w * (v0 + v1);
-            moment += w / 6.0 * (y * (2.0 * v0 + v1) + z * (v0 + 2.0 * v1));
+            area += F::HALF * w * (v0 + v1);
+            moment += w / F::SIX * (y * (F::TWO * v0 + v1) + z * (v0 + F::TWO * v1));
             y = z;
         }
         pos = next;
@@ -389,18 +398,18 @@ pub const CLOSED_FORM_COEFFS: usize = 8;
 /// Callers clamp `x` to `[x_0, x_n]` first, as for the other kernels. A
 /// malformed table returns 0; it never panics.
 #[inline(always)]
-pub fn closed_form(x: f64, table: &[f64]) -> f64 {
+pub fn closed_form<F: Real>(x: F, table: &[F]) -> F {
     let h = CLOSED_FORM_HEADER;
     if table.len() < h {
-        return 0.0;
+        return F::ZERO;
     }
-    let n = table[0] as usize;
-    let (deg_p, deg_q) = (table[1] as usize, table[2] as usize);
+    let n = table[0].to_index();
+    let (deg_p, deg_q) = (table[1].to_index(), table[2].to_index());
     let knots_at = h;
     let values_at = knots_at + n + 1;
     let coeffs_at = values_at + n + 1;
     if table.len() != coeffs_at + (n + 1) * CLOSED_FORM_COEFFS {
-        return 0.0;
+        return F::ZERO;
     }
     let knots = &table[knots_at..values_at];
     // The largest k ≤ n with x_k ≤ x; 0 below x_0 and for NaN.
@@ -424,9 +433,9 @@ pub fn closed_form(x: f64, table: &[f64]) -> f64 {
 /// degree 1/1 when the table says so (its higher coefficients are then 0),
 /// else 3/2. The table builder verifies its pieces with this same function.
 #[inline(always)]
-pub fn closed_form_piece(c: &[f64], t: f64, deg_p: usize, deg_q: usize) -> f64 {
+pub fn closed_form_piece<F: Real>(c: &[F], t: F, deg_p: usize, deg_q: usize) -> F {
     if c.len() < CLOSED_FORM_COEFFS {
-        return 0.0;
+        return F::ZERO;
     }
     if deg_p <= 1 && deg_q <= 1 {
         (c[0] + t * c[1]) / (c[4] + t * c[5])
@@ -477,5 +486,61 @@ mod tests {
         assert_eq!(center_of_average(-1.0, &t, &[1.0]), 0.0);
         assert_eq!(centroid(-1.0, &t, &t, -1.0, 1.0), 0.0);
         assert_eq!(piecewise_linear(0.3, &[], &[], &[]), 0.0);
+    }
+}
+
+/// The f32 instances against the f64 ones on the same (rounded) tables: the
+/// error bound `docs/precision.md` derives, a few ulp of the output range.
+#[cfg(test)]
+mod f32_tests {
+    use super::*;
+
+    fn seven<F: Real>() -> ([[F; 3]; 7], [F; 7]) {
+        let mut t = [[F::ZERO; 3]; 7];
+        let mut p = [F::ZERO; 7];
+        for i in 0..7 {
+            let b = -1.0 + i as f64 / 3.0;
+            t[i] = [b - 1.0 / 3.0, b, b + 1.0 / 3.0].map(F::from_f64);
+            p[i] = F::from_f64(b);
+        }
+        (t, p)
+    }
+
+    /// Largest |f32 − f64| over a sweep of [−1, 1], the f64 kernel given the
+    /// f32 tables widened (so only the arithmetic differs).
+    fn worst(f32k: impl Fn(f32) -> f32, f64k: impl Fn(f64) -> f64) -> f64 {
+        let mut w: f64 = 0.0;
+        for k in 0..=20_000 {
+            let x = -1.0 + k as f32 / 10_000.0;
+            w = w.max((f32k(x) as f64 - f64k(x as f64)).abs());
+        }
+        w
+    }
+
+    #[test]
+    fn f32_kernels_stay_within_a_few_ulp_of_f64() {
+        let (t32, p32) = seven::<f32>();
+        let t64 = t32.map(|t| t.map(|v| v as f64));
+        let p64 = p32.map(|v| v as f64);
+        let ulp = f32::EPSILON as f64; // one ulp at 1, the output range's end
+        let coa = worst(
+            |x| center_of_average(x, &t32, &p32),
+            |x| center_of_average(x, &t64, &p64),
+        );
+        assert!(coa <= 2.0 * ulp, "center_of_average {coa:e}");
+        let cen = worst(
+            |x| centroid(x, &t32, &t32, -1.0, 1.0),
+            |x| centroid(x, &t64, &t64, -1.0, 1.0),
+        );
+        assert!(cen <= 8.0 * ulp, "centroid {cen:e}");
+        let knots = p32;
+        let slopes = [1.0f32; 6];
+        let (k64, s64) = (p64, [1.0f64; 6]);
+        let pwl = worst(
+            |x| piecewise_linear(x, &knots, &knots, &slopes),
+            |x| piecewise_linear(x, &k64, &k64, &s64),
+        );
+        assert!(pwl <= ulp, "piecewise_linear {pwl:e}");
+        assert!(centroid(1.0f32, &t32, &t32, -1.0, 1.0) > 0.88);
     }
 }

@@ -20,6 +20,9 @@
 pub mod fuzzy;
 pub mod math;
 pub mod math32;
+mod real;
+
+pub use real::Real;
 
 /// Index of each sliding-surface channel, in the order used by [`Command::surfaces`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]

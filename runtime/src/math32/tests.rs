@@ -17,7 +17,11 @@ pub(crate) fn ulps(a: f32, b: f32) -> u32 {
         }
     }
     if a.is_nan() || b.is_nan() {
-        return if a.is_nan() && b.is_nan() { 0 } else { u32::MAX };
+        return if a.is_nan() && b.is_nan() {
+            0
+        } else {
+            u32::MAX
+        };
     }
     (line(a) - line(b)).unsigned_abs().min(u32::MAX as u64) as u32
 }
@@ -71,13 +75,19 @@ fn sin_cos_within_1_ulp_over_two_pi() {
     let two_pi = 2.0 * PI;
     let (s, xs) = worst(points(-two_pi, two_pi, N, 1), sin, libm::sin);
     let (c, xc) = worst(points(-two_pi, two_pi, N, 2), cos, libm::cos);
-    assert!(s <= 1 && c <= 1, "sin {s} ulp at {xs:e}, cos {c} ulp at {xc:e}");
+    assert!(
+        s <= 1 && c <= 1,
+        "sin {s} ulp at {xs:e}, cos {c} ulp at {xc:e}"
+    );
 }
 
 #[test]
 fn sin_cos_within_1_ulp_to_100() {
     // Zeros included: the four-part reduction keeps r's relative error small.
-    for (f, r) in [(sin as fn(f32) -> f32, libm::sin as fn(f64) -> f64), (cos, libm::cos)] {
+    for (f, r) in [
+        (sin as fn(f32) -> f32, libm::sin as fn(f64) -> f64),
+        (cos, libm::cos),
+    ] {
         let mut w = 0;
         for x in points(-100.0, 100.0, N, 3) {
             let exact = r(x as f64);
