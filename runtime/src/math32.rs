@@ -87,7 +87,7 @@ pub fn min(x: f32, y: f32) -> f32 {
 /// an integer already (and NaN, ±∞ are returned as they are).
 #[inline]
 fn floor(v: f32) -> f32 {
-    if !(abs(v) < 8_388_608.0) {
+    if abs(v) >= 8_388_608.0 || v.is_nan() {
         return v;
     }
     let t = v as i32 as f32;
@@ -266,11 +266,11 @@ pub fn atan2(y: f32, x: f32) -> f32 {
 #[inline]
 pub fn asin(x: f32) -> f32 {
     let a = abs(x);
-    if !(a <= 1.0) {
+    if a > 1.0 || a.is_nan() {
         return f32::NAN;
     }
     let poly = |z: f32| {
-        (((4.216_32e-2 * z + 2.418_131_1e-2) * z + 4.547_002_6e-2) * z + 7.495_300_3e-2) * z
+        (((4.216_32e-2 * z + 2.418_131e-2) * z + 4.547_002_6e-2) * z + 7.495_300_3e-2) * z
             + 1.666_675_2e-1
     };
     let r = if a == 1.0 {
@@ -319,7 +319,6 @@ fn scale(y: f32, k: i32) -> f32 {
 /// over [−87, 88] (normal results; a dense sweep and random points).
 #[inline]
 pub fn exp(x: f32) -> f32 {
-    const LOG2_E: f32 = 1.442_695;
     const C1: f32 = 0.693_359_4;
     const C2: f32 = -2.121_944_4e-4;
     if x.is_nan() {
@@ -331,14 +330,14 @@ pub fn exp(x: f32) -> f32 {
     if x < -103.972_08 {
         return 0.0;
     }
-    let k = round_to_i32(x * LOG2_E);
+    let k = round_to_i32(x * core::f32::consts::LOG2_E);
     let kf = k as f32;
     let r = (x - kf * C1) - kf * C2;
     let z = r * r;
     let p = ((((1.987_569_2e-4 * r + 1.398_2e-3) * r + 8.333_452e-3) * r + 4.166_579_6e-2) * r
         + 1.666_666_5e-1)
         * r
-        + 5.000_000_1e-1;
+        + 0.5;
     let y = (p * z + r) + 1.0;
     scale(y, k)
 }
@@ -356,10 +355,9 @@ pub fn tanh(x: f32) -> f32 {
     }
     let r = if a < 0.625 {
         let z = a * a;
-        let p = (((-5.704_988_7e-3 * z + 2.063_908_9e-2) * z - 5.373_971_6e-2) * z
-            + 1.333_144_2e-1)
+        let p = (((-5.704_988_7e-3 * z + 2.063_909e-2) * z - 5.373_971_6e-2) * z + 1.333_144_2e-1)
             * z
-            - 3.333_328_2e-1;
+            - 3.333_328e-1;
         a + p * z * a
     } else if a < 9.02 {
         1.0 - 2.0 / (exp(a + a) + 1.0)
