@@ -193,42 +193,42 @@ impl Limits {
 /// Measured aircraft state: the 12 states of `docs/model.md` §0 and the air data
 /// of §3.0. SI units, angles in radians.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct State {
+pub struct State<F = f64> {
     /// North position [m].
-    pub pn: f64,
+    pub pn: F,
     /// East position [m].
-    pub pe: f64,
+    pub pe: F,
     /// Down position [m] (altitude is `-pd`).
-    pub pd: f64,
+    pub pd: F,
     /// Body-x ground velocity [m/s].
-    pub u: f64,
+    pub u: F,
     /// Body-y ground velocity [m/s].
-    pub v: f64,
+    pub v: F,
     /// Body-z ground velocity [m/s].
-    pub w: f64,
+    pub w: F,
     /// Roll φ [rad].
-    pub phi: f64,
+    pub phi: F,
     /// Pitch θ [rad].
-    pub theta: f64,
+    pub theta: F,
     /// Yaw ψ [rad].
-    pub psi: f64,
+    pub psi: F,
     /// Body roll rate [rad/s].
-    pub p: f64,
+    pub p: F,
     /// Body pitch rate [rad/s].
-    pub q: f64,
+    pub q: F,
     /// Body yaw rate [rad/s].
-    pub r: f64,
+    pub r: F,
     /// Airspeed `Va` [m/s] (pitot-static). Wind included on the full plant.
-    pub va: f64,
+    pub va: F,
     /// Angle of attack α [rad] (vane).
-    pub alpha: f64,
+    pub alpha: F,
     /// Sideslip β [rad] (vane).
-    pub beta: f64,
+    pub beta: F,
 }
 
-impl State {
+impl<F: Real> State<F> {
     /// The 12 plant states in `docs/model.md` order `pn pe pd u v w φ θ ψ p q r`.
-    pub const fn to_array(&self) -> [f64; 12] {
+    pub const fn to_array(&self) -> [F; 12] {
         [
             self.pn, self.pe, self.pd, self.u, self.v, self.w, self.phi, self.theta, self.psi,
             self.p, self.q, self.r,
@@ -236,7 +236,7 @@ impl State {
     }
 
     /// Builds a state from the 12 plant states and the air data.
-    pub const fn from_array(x: [f64; 12], va: f64, alpha: f64, beta: f64) -> State {
+    pub const fn from_array(x: [F; 12], va: F, alpha: F, beta: F) -> State<F> {
         State {
             pn: x[0],
             pe: x[1],
@@ -269,18 +269,18 @@ impl State {
 /// acceleration (the trajectory's analytic derivatives) and the roll reference
 /// used by `roll_reference zero`-style allocations.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Reference {
+pub struct Reference<F = f64> {
     /// Desired position `[north, east, down]` [m].
-    pub position: [f64; 3],
+    pub position: [F; 3],
     /// Desired velocity `[north, east, down]` [m/s].
-    pub velocity: [f64; 3],
+    pub velocity: [F; 3],
     /// Desired acceleration `[north, east, down]` [m/s²].
-    pub acceleration: [f64; 3],
+    pub acceleration: [F; 3],
     /// Desired roll φ_d [rad] (thesis: 0).
-    pub roll: f64,
+    pub roll: F,
 }
 
-impl Reference {
+impl<F: Real> Reference<F> {
     /// True when every field is finite.
     pub fn is_finite(&self) -> bool {
         self.position
@@ -294,23 +294,23 @@ impl Reference {
 
 /// One actuator command, already saturated to the spec's limits.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Command {
+pub struct Command<F = f64> {
     /// Thrust `U1` [N] (consumed by the design plant).
-    pub thrust: f64,
+    pub thrust: F,
     /// Aileron δa [rad].
-    pub delta_a: f64,
+    pub delta_a: F,
     /// Elevator δe [rad].
-    pub delta_e: f64,
+    pub delta_e: F,
     /// Rudder δr [rad].
-    pub delta_r: f64,
+    pub delta_r: F,
     /// Throttle δt ∈ [0, 1] (consumed by the full plant), from thrust by the
     /// inverse propeller law (`docs/model.md` §3.6).
-    pub delta_t: f64,
+    pub delta_t: F,
     /// Sliding-surface values `s` in [`Channel`] order, for logging.
-    pub surfaces: [f64; 6],
+    pub surfaces: [F; 6],
     /// Attitude reference `[φ_d, θ_d, ψ_d]` [rad] the inner loop tracked this
     /// step (after the reference filter), for logging and plots.
-    pub attitude_reference: [f64; 3],
+    pub attitude_reference: [F; 3],
     /// True when this step's input was not usable (non-finite or absurd) and
     /// the controller held its last good command instead.
     pub held: bool,
@@ -319,19 +319,86 @@ pub struct Command {
 /// A trajectory-tracking controller: measured state and reference in,
 /// saturated actuator command out. Implementations must not allocate, and
 /// must return finite commands within their limits for every input.
-pub trait Controller {
+///
+/// `F` is the float type it computes in (`f64`, or `f32` for a controller
+/// generated with `precision f32`: `docs/precision.md`); [`Widened`] flies
+/// an f32 controller where an f64 one is expected.
+pub trait Controller<F = f64> {
     /// One control step of length `dt` [s].
-    fn step(&mut self, state: &State, reference: &Reference, dt: f64) -> Command;
+    fn step(&mut self, state: &State<F>, reference: &Reference<F>, dt: F) -> Command<F>;
     /// Forget all memory (filters, previous command), as after `new()`.
     fn reset(&mut self);
 }
 
-impl<C: Controller + ?Sized> Controller for &mut C {
-    fn step(&mut self, state: &State, reference: &Reference, dt: f64) -> Command {
+impl<F, C: Controller<F> + ?Sized> Controller<F> for &mut C {
+    fn step(&mut self, state: &State<F>, reference: &Reference<F>, dt: F) -> Command<F> {
         (**self).step(state, reference, dt)
     }
     fn reset(&mut self) {
         (**self).reset()
+    }
+}
+
+/// Each field of `F` as a `G`: rounded to nearest when narrowing (f64 →
+/// f32), exact when widening.
+#[inline]
+fn cast<F: Real, G: Real>(x: F) -> G {
+    G::from_f64(x.to_f64())
+}
+
+impl<F: Real> State<F> {
+    /// The state in another precision ([`cast`]: f64 → f32 rounds each
+    /// field to nearest once, f32 → f64 is exact).
+    pub fn cast<G: Real>(&self) -> State<G> {
+        let x = self.to_array().map(cast);
+        State::from_array(x, cast(self.va), cast(self.alpha), cast(self.beta))
+    }
+}
+
+impl<F: Real> Reference<F> {
+    /// The reference in another precision (as [`State::cast`]).
+    pub fn cast<G: Real>(&self) -> Reference<G> {
+        Reference {
+            position: self.position.map(cast),
+            velocity: self.velocity.map(cast),
+            acceleration: self.acceleration.map(cast),
+            roll: cast(self.roll),
+        }
+    }
+}
+
+impl<F: Real> Command<F> {
+    /// The command in another precision (as [`State::cast`]).
+    pub fn cast<G: Real>(&self) -> Command<G> {
+        Command {
+            thrust: cast(self.thrust),
+            delta_a: cast(self.delta_a),
+            delta_e: cast(self.delta_e),
+            delta_r: cast(self.delta_r),
+            delta_t: cast(self.delta_t),
+            surfaces: self.surfaces.map(cast),
+            attitude_reference: self.attitude_reference.map(cast),
+            held: self.held,
+        }
+    }
+}
+
+/// An f32 controller flown where an f64 one is expected (the simulator,
+/// the campaign): each step rounds the f64 state, reference and `dt` to
+/// f32 once, to nearest — what an autopilot's f32 sensor interface hands
+/// over — runs the f32 step, and widens its command exactly. So the f64
+/// side sees precisely the f32 controller's outputs (`docs/precision.md`).
+#[derive(Clone, Debug, Default)]
+pub struct Widened<C>(pub C);
+
+impl<C: Controller<f32>> Controller for Widened<C> {
+    fn step(&mut self, state: &State, reference: &Reference, dt: f64) -> Command {
+        self.0
+            .step(&state.cast(), &reference.cast(), dt as f32)
+            .cast()
+    }
+    fn reset(&mut self) {
+        self.0.reset()
     }
 }
 
