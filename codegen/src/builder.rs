@@ -15,7 +15,9 @@
 use std::path::{Path, PathBuf};
 
 use crate::back::rust as emit;
-use crate::{load_spec, lower, Error};
+use crate::ir::Precision;
+use crate::lower::lower_in;
+use crate::{load_spec, Error};
 
 /// Compiles `.fsmc` specs into Rust files for `include!`.
 #[derive(Clone, Debug, Default)]
@@ -23,6 +25,7 @@ pub struct Builder {
     specs: Vec<PathBuf>,
     out_dir: Option<PathBuf>,
     cargo_directives: bool,
+    precision: Option<Precision>,
 }
 
 impl Builder {
@@ -31,7 +34,15 @@ impl Builder {
             specs: Vec::new(),
             out_dir: None,
             cargo_directives: true,
+            precision: None,
         }
+    }
+
+    /// The float type of the generated controllers (default f64; `F32`
+    /// writes f32 controllers over `fsmc_runtime::math32`, docs/precision.md).
+    pub fn precision(&mut self, precision: Precision) -> &mut Self {
+        self.precision = Some(precision);
+        self
     }
 
     /// Adds a spec; relative paths resolve against `CARGO_MANIFEST_DIR` when
@@ -85,7 +96,7 @@ impl Builder {
                     println!("cargo:rerun-if-changed={f}");
                 }
             }
-            let program = lower(&model)?;
+            let program = lower_in(&model, self.precision.unwrap_or(Precision::F64))?;
             let code = emit::file(
                 &program,
                 &emit::Header::new(&program, &spec.to_string_lossy()),

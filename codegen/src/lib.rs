@@ -128,6 +128,17 @@ pub fn macro_expansion_with_runtime(
     rel: &str,
     runtime: proc_macro2::TokenStream,
 ) -> proc_macro2::TokenStream {
+    macro_expansion_in(manifest_dir, rel, runtime, ir::Precision::F64)
+}
+
+/// [`macro_expansion_with_runtime`] in `precision`
+/// (`controller!("spec.fsmc", precision = f32)`).
+pub fn macro_expansion_in(
+    manifest_dir: &Path,
+    rel: &str,
+    runtime: proc_macro2::TokenStream,
+    precision: ir::Precision,
+) -> proc_macro2::TokenStream {
     let track = |files: &[String]| {
         let items = files.iter().filter_map(|f| {
             let p = manifest_dir.join(f);
@@ -142,7 +153,7 @@ pub fn macro_expansion_with_runtime(
         quote::quote!(#(#items)*)
     };
     let result = load_spec_at(manifest_dir, rel).and_then(|model| {
-        let program = lower(&model)?;
+        let program = lower::lower_in(&model, precision)?;
         Ok((model, program))
     });
     match result {
@@ -171,8 +182,17 @@ pub struct Generated {
 /// Loads, lowers and emits `spec` as a formatted source file whose header
 /// names the spec as `header_path` (keep it relative for reproducible files).
 pub fn generate_file(spec: &Path, header_path: &str) -> Result<Generated, Error> {
+    generate_file_in(spec, header_path, ir::Precision::F64)
+}
+
+/// [`generate_file`] in `precision`.
+pub fn generate_file_in(
+    spec: &Path,
+    header_path: &str,
+    precision: ir::Precision,
+) -> Result<Generated, Error> {
     let model = load_spec(spec)?;
-    let program = lower(&model)?;
+    let program = lower::lower_in(&model, precision)?;
     let code = back::rust::file(&program, &back::rust::Header::new(&program, header_path));
     Ok(Generated {
         model,

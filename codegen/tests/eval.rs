@@ -4,17 +4,17 @@
 //! inputs (NaN, ±∞, absurd values, bad dt) so the hold path runs.
 //! `tests/codegen_equivalence.rs` checks the generated Rust against the
 //! interpreter on the same controllers, which closes the chain
-//! eval = interpreter = generated code. The f32 evaluation of every program
-//! runs too (its values are issue 24's to bound; here: every program is
-//! well typed in both precisions).
+//! eval = interpreter = generated code, in f64 and in f32 (each program
+//! lowered in f32, the f32 interpreter against the f32 evaluator).
 use crate::common;
 
 use std::path::{Path, PathBuf};
 
 use fsmc_codegen::ir::eval::{Evaluator, Val};
 use fsmc_codegen::ir::Precision;
-use fsmc_codegen::{lower, Interpreted, Program};
-use fsmc_runtime::{Command, Controller, Reference, State};
+use fsmc_codegen::lower::lower_in;
+use fsmc_codegen::{Interpreted, Program};
+use fsmc_runtime::{Command, Controller, Reference, State, Widened};
 use rand::{rngs::StdRng, Rng, SeedableRng};
 
 /// Every controller spec: `specs/` (not the plant files), the feature specs
@@ -38,11 +38,15 @@ fn corpus() -> Vec<PathBuf> {
 }
 
 fn program(path: &Path) -> Program {
+    program_in(path, Precision::F64)
+}
+
+fn program_in(path: &Path, precision: Precision) -> Program {
     let model = match fsmc_dsl::load_file(path) {
         Ok(l) => l.model,
         Err(r) => panic!("{}:\n{}", path.display(), r.render(false)),
     };
-    lower(&model).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+    lower_in(&model, precision).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
 /// Every field's bits, `held` last.
@@ -187,18 +191,52 @@ fn interpreter_equals_the_plain_evaluator() {
     }
 }
 
+/// The same in f32: each program lowered in f32, the f32 interpreter (fed
+/// through `Widened`, as the simulator flies it: inputs rounded once, the
+/// command widened exactly) against the f32 evaluator, which rounds and
+/// widens the same way.
 #[test]
-fn every_program_evaluates_in_f32() {
+fn f32_interpreter_equals_the_plain_evaluator() {
     for path in corpus() {
-        let mut p = program(&path);
-        p.precision = Precision::F32;
+        let p = program_in(&path, Precision::F32);
+        let mut interp = Widened(Interpreted::<f32>::compile(p.clone()));
         let mut eval = Evaluator::<f32>::new(p);
-        let mut rng = StdRng::seed_from_u64(3);
-        let (mut x, mut r) = random_inputs(&mut rng);
-        let mut dt = 0.01;
-        for _ in 0..20 {
-            eval.step(&x, &r, dt);
-            next_inputs(&mut rng, &mut x, &mut r, &mut dt);
+        let mut rng = StdRng::seed_from_u64(0xF32 ^ path.as_os_str().len() as u64);
+        let mut held = 0;
+        for seq in 0..20 {
+            if seq % 3 != 0 {
+                interp.reset();
+                Controller::reset(&mut eval);
+            }
+            let (mut x, mut r) = random_inputs(&mut rng);
+            let mut dt = 0.01;
+            for step in 0..50 {
+                let want = eval.step(&x, &r, dt);
+                let got = interp.step(&x, &r, dt);
+                held += usize::from(want.held);
+                assert_eq!(
+                    bits(&want),
+                    bits(&got),
+                    "{} sequence {seq} step {step}: eval {want:?}, interpreter {got:?}",
+                    path.display()
+                );
+                let memory = eval.memory().iter().map(|v| match *v {
+                    Val::Float(x) => x.to_bits(),
+                    Val::Bool(b) => f32::from(u8::from(b)).to_bits(),
+                    Val::Unit => panic!("a slot holds a value"),
+                });
+                assert!(
+                    memory.eq(interp.0.memory().iter().map(|x| x.to_bits())),
+                    "{} sequence {seq} step {step}: memory",
+                    path.display()
+                );
+                next_inputs(&mut rng, &mut x, &mut r, &mut dt);
+            }
         }
+        assert!(
+            held > 5,
+            "{}: the hold path ran {held} times",
+            path.display()
+        );
     }
 }

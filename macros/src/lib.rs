@@ -12,6 +12,10 @@
 //! let mut c = AerosondeFsmc::new();
 //! let cmd = c.step(&state, &reference, 0.001); // fsmc_macros::{State, Reference, Command}
 //! ```
+//! `controller!("specs/aerosonde_fsmc.fsmc", precision = f32)` generates
+//! the f32 controller (`State<f32>` in, `Command<f32>` out, the `math32`
+//! kernels; `docs/precision.md`); the default is f64.
+//!
 //! The path is relative to the calling crate's `CARGO_MANIFEST_DIR`. The
 //! expansion `include_str!`s every file read, so cargo rebuilds when the spec
 //! or its plant file changes; an invalid spec becomes `compile_error!`
@@ -42,10 +46,12 @@ pub mod __private {
 }
 
 /// Expands to the controller struct generated from a `.fsmc` spec (path
-/// relative to the calling crate's `CARGO_MANIFEST_DIR`).
+/// relative to the calling crate's `CARGO_MANIFEST_DIR`), in f64 or, with
+/// `precision = f32`, in f32.
 ///
 /// ```ignore
 /// fsmc_macros::controller!("specs/aerosonde_fsmc.fsmc");
+/// fsmc_macros::controller!("specs/aerosonde_smc.fsmc", precision = f32);
 /// ```
 #[macro_export]
 macro_rules! controller {

@@ -26,7 +26,7 @@ pub use fsmc_dsl::describe::options as describe_options;
 
 /// Names the step's Rust code uses itself (parameters, module paths,
 /// `self`): a value of the program named so is renamed by the plan.
-const RESERVED: [&str; 7] = ["x", "r", "dt", "math", "fuzzy", "self", "ok"];
+const RESERVED: [&str; 8] = ["x", "r", "dt", "math", "math32", "fuzzy", "self", "ok"];
 
 /// The marker macro name that [`file`] rewrites into `//` comments.
 const COMMENT_MARKER: &str = "__fsmc_comment";
@@ -86,6 +86,12 @@ pub fn file(prog: &Program, header: &Header) -> String {
     out.push_str(&format!("// sha256: {}\n", header.hash));
     out.push_str(&format!("// fsmc: {FSMC_VERSION}\n"));
     out.push_str(&format!("// options: {}\n", prog.options_text));
+    if prog.precision != Precision::F64 {
+        let p = prog.precision.name();
+        out.push_str(&format!(
+            "// precision: {p} (State<{p}> in, Command<{p}> out; docs/precision.md)\n"
+        ));
+    }
     out.push_str("// Depends only on fsmc_runtime; no_std, no allocation.\n\n");
     out.push_str(&rewrite_markers(&body));
     out
@@ -160,6 +166,44 @@ fn unescape(s: &str) -> String {
     out
 }
 
+/// An exact literal of `v` (already rounded to `precision`) in that
+/// precision: [`f64_literal`], or [`f32_literal`].
+pub fn float_literal(v: f64, precision: Precision) -> TokenStream {
+    match precision {
+        Precision::F64 => f64_literal(v),
+        Precision::F32 => f32_literal(v as f32),
+    }
+}
+
+/// An exact f32 literal: the shortest decimal that parses back (as an f32)
+/// to the same bits, or `f32::from_bits(..)` when that is impossible.
+pub fn f32_literal(v: f32) -> TokenStream {
+    if !v.is_finite() {
+        let bits = v.to_bits();
+        return quote!(f32::from_bits(#bits));
+    }
+    let mag = v.abs();
+    let mut s = format!("{mag:?}");
+    if !s.contains(['.', 'e', 'E']) {
+        s.push_str(".0");
+    }
+    let lit = match s.parse::<f32>() {
+        Ok(p) if p.to_bits() == mag.to_bits() => {
+            let l = syn::LitFloat::new(&s, Span::call_site());
+            quote!(#l)
+        }
+        _ => {
+            let bits = mag.to_bits();
+            quote!(f32::from_bits(#bits))
+        }
+    };
+    if v.is_sign_negative() {
+        quote!(-#lit)
+    } else {
+        lit
+    }
+}
+
 /// An exact f64 literal: the shortest decimal that parses back to the same
 /// bits, or `f64::from_bits(..)` when that is impossible.
 pub fn f64_literal(v: f64) -> TokenStream {
@@ -211,21 +255,49 @@ struct Emitter<'p> {
     exprs: HashMap<u32, (TokenStream, Prec)>,
     /// The path naming the runtime crate (`::fsmc_runtime` by default).
     runtime: TokenStream,
+    /// The float type (`f64`, `f32`).
+    float: TokenStream,
+    /// The kernels' module: `math` (f64) or `math32` (f32).
+    math: proc_macro2::Ident,
 }
 
 impl<'p> Emitter<'p> {
     fn new(prog: &'p Program, comments: bool) -> Self {
-        assert_eq!(
-            prog.precision,
-            Precision::F64,
-            "the Rust backend writes f64 code only"
-        );
+        let (float, math) = match prog.precision {
+            Precision::F64 => (quote!(f64), format_ident!("math")),
+            Precision::F32 => (quote!(f32), format_ident!("math32")),
+        };
         Emitter {
             prog,
             plan: Plan::new(prog, &RESERVED),
             comments,
             exprs: HashMap::new(),
             runtime: quote!(::fsmc_runtime),
+            float,
+            math,
+        }
+    }
+
+    fn ty_tokens(&self, t: Ty) -> TokenStream {
+        match t {
+            Ty::Bool => quote!(bool),
+            _ => self.float.clone(),
+        }
+    }
+
+    /// A number of the program (rounded already) as a literal of its precision.
+    fn literal(&self, v: f64) -> TokenStream {
+        float_literal(v, self.prog.precision)
+    }
+
+    /// The runtime type `name` (`State`, …) in the program's precision:
+    /// `State` for f64, as before precisions existed; `State<f32>` for f32.
+    fn rt_type(&self, name: &str) -> TokenStream {
+        let rt = &self.runtime;
+        let n = format_ident!("{}", name);
+        match self.prog.precision {
+            Precision::F64 => quote!(#rt::#n),
+            Precision::F32 => quote!(#rt::#n<f32>),
         }
     }
 
@@ -245,11 +317,12 @@ impl<'p> Emitter<'p> {
     /// outside; two controllers in one module cannot clash).
     fn assoc_consts(&self) -> TokenStream {
         let mut out = TokenStream::new();
+        let float = &self.float;
         for c in &self.prog.consts {
             let n = format_ident!("{}", c.name);
-            let v = f64_literal(self.prog.rounded(c.value));
+            let v = self.literal(self.prog.rounded(c.value));
             let d = format!(" {}", c.doc);
-            out.extend(quote!(#[doc = #d] pub const #n: f64 = #v;));
+            out.extend(quote!(#[doc = #d] pub const #n: #float = #v;));
         }
         for t in &self.prog.tables {
             let n = format_ident!("{}", t.name);
@@ -257,16 +330,18 @@ impl<'p> Emitter<'p> {
             match &t.data {
                 TableData::Numbers(v) => {
                     let len = proc_macro2::Literal::usize_unsuffixed(v.len());
-                    let items = v.iter().map(|x| f64_literal(self.prog.rounded(*x)));
-                    out.extend(quote!(#[doc = #d] pub const #n: [f64; #len] = [#(#items),*];));
+                    let items = v.iter().map(|x| self.literal(self.prog.rounded(*x)));
+                    out.extend(quote!(#[doc = #d] pub const #n: [#float; #len] = [#(#items),*];));
                 }
                 TableData::Triangles(v) => {
                     let len = proc_macro2::Literal::usize_unsuffixed(v.len());
                     let items = v.iter().map(|t| {
-                        let [a, b, c] = t.map(|x| f64_literal(self.prog.rounded(x)));
+                        let [a, b, c] = t.map(|x| self.literal(self.prog.rounded(x)));
                         quote!([#a, #b, #c])
                     });
-                    out.extend(quote!(#[doc = #d] pub const #n: [[f64; 3]; #len] = [#(#items),*];));
+                    out.extend(
+                        quote!(#[doc = #d] pub const #n: [[#float; 3]; #len] = [#(#items),*];),
+                    );
                 }
             }
         }
@@ -282,20 +357,32 @@ impl<'p> Emitter<'p> {
         );
         let fields = self.prog.memory.iter().map(|s| {
             let f = format_ident!("{}", s.name);
-            let ty = ty_tokens(s.ty());
+            let ty = self.ty_tokens(s.ty());
             let d = format!(" {}", s.doc);
             quote!(#[doc = #d] #f: #ty,)
         });
+        let fields: Vec<TokenStream> = fields.collect();
         let inits = self.prog.memory.iter().enumerate().map(|(k, s)| {
             let f = format_ident!("{}", s.name);
             let v = match self.prog.init(SlotId(k as u32)) {
                 Value::Bool(b) => quote!(#b),
-                Value::Float(x) => f64_literal(x),
+                Value::Float(x) => self.literal(x),
             };
             quote!(#f: #v,)
         });
+        let inits: Vec<TokenStream> = inits.collect();
         let body = self.step_body();
         let consts = self.assoc_consts();
+        let (state, reference, command) = (
+            self.rt_type("State"),
+            self.rt_type("Reference"),
+            self.rt_type("Command"),
+        );
+        let float = self.float.clone();
+        let controller = match self.prog.precision {
+            Precision::F64 => quote!(#rt::Controller),
+            Precision::F32 => quote!(#rt::Controller<f32>),
+        };
         quote! {
             #[doc = #doc]
             #[derive(Clone, Debug, PartialEq)]
@@ -317,10 +404,10 @@ impl<'p> Emitter<'p> {
                 #[allow(unused_parens, clippy::eq_op)]
                 pub fn step(
                     &mut self,
-                    x: &#rt::State,
-                    r: &#rt::Reference,
-                    dt: f64,
-                ) -> #rt::Command {
+                    x: &#state,
+                    r: &#reference,
+                    dt: #float,
+                ) -> #command {
                     #body
                 }
             }
@@ -331,13 +418,13 @@ impl<'p> Emitter<'p> {
                 }
             }
 
-            impl #rt::Controller for #name {
+            impl #controller for #name {
                 fn step(
                     &mut self,
-                    state: &#rt::State,
-                    reference: &#rt::Reference,
-                    dt: f64,
-                ) -> #rt::Command {
+                    state: &#state,
+                    reference: &#reference,
+                    dt: #float,
+                ) -> #command {
                     #name::step(self, state, reference, dt)
                 }
 
@@ -352,13 +439,14 @@ impl<'p> Emitter<'p> {
         let rt = self.runtime.clone();
         let mut out = TokenStream::new();
         // Import only what the body calls, so generated code has no unused imports.
+        let math = &self.math;
         if self.plan.calls_fuzzy {
             out.extend(quote!(
-                use #rt::{fuzzy, math};
+                use #rt::{fuzzy, #math};
             ));
         } else {
             out.extend(quote!(
-                use #rt::math;
+                use #rt::#math;
             ));
         }
         // Inlined values, in program order (each reads only earlier ones).
@@ -402,7 +490,8 @@ impl<'p> Emitter<'p> {
                     unreachable!("the plan names a sin_cos")
                 };
                 let a = self.arg(a);
-                quote!(let (#sn, #cn) = math::sin_cos(#a);)
+                let math = &self.math;
+                quote!(let (#sn, #cn) = #math::sin_cos(#a);)
             }
             Statement::Hold(i) => {
                 let Op::HoldUnless(a) = self.prog.insts[i].op else {
@@ -514,7 +603,7 @@ impl<'p> Emitter<'p> {
                 } else {
                     Prec::Atom
                 };
-                (f64_literal(v), p)
+                (self.literal(v), p)
             }
             Operand::Bool(b) => (quote!(#b), Prec::Atom),
         }
@@ -573,7 +662,8 @@ impl<'p> Emitter<'p> {
                 let call = |f: &str| {
                     let f = format_ident!("{}", f);
                     let a = self.arg(a);
-                    (quote!(math::#f(#a)), Prec::Atom)
+                    let math = &self.math;
+                    (quote!(#math::#f(#a)), Prec::Atom)
                 };
                 match u {
                     UnOp::Neg => {
@@ -611,7 +701,8 @@ impl<'p> Emitter<'p> {
                 let call2 = |f: &str| {
                     let f = format_ident!("{}", f);
                     let (x, y) = (self.arg(a), self.arg(b));
-                    (quote!(math::#f(#x, #y)), Prec::Atom)
+                    let math = &self.math;
+                    (quote!(#math::#f(#x, #y)), Prec::Atom)
                 };
                 match op {
                     BinOp::Add => infix(quote!(+), Prec::Sum),
@@ -633,7 +724,8 @@ impl<'p> Emitter<'p> {
             }
             Op::Clamp(a, lo, hi) => {
                 let (a, lo, hi) = (self.arg(a), self.arg(lo), self.arg(hi));
-                (quote!(math::clamp(#a, #lo, #hi)), Prec::Atom)
+                let math = &self.math;
+                (quote!(#math::clamp(#a, #lo, #hi)), Prec::Atom)
             }
             Op::Select(c, a, b) => {
                 let (c, a, b) = (self.arg(c), self.arg(a), self.arg(b));
@@ -641,8 +733,9 @@ impl<'p> Emitter<'p> {
             }
             Op::CachedExp(keep, prev, a) => {
                 let (keep, prev, a) = (self.arg(keep), self.arg(prev), self.arg(a));
+                let math = &self.math;
                 (
-                    quote!(if #keep { #prev } else { math::exp(#a) }),
+                    quote!(if #keep { #prev } else { #math::exp(#a) }),
                     Prec::Select,
                 )
             }
@@ -683,13 +776,6 @@ impl<'p> Emitter<'p> {
                 (TokenStream::new(), Prec::Atom)
             }
         }
-    }
-}
-
-fn ty_tokens(t: Ty) -> TokenStream {
-    match t {
-        Ty::Bool => quote!(bool),
-        _ => quote!(f64),
     }
 }
 

@@ -36,11 +36,11 @@
 //! generated code, so the two agree bit for bit. A step allocates nothing.
 
 use fsmc_dsl::model::Model;
-use fsmc_runtime::{math, Command, Controller, Reference, State};
+use fsmc_runtime::{Command, Controller, Real, Reference, State};
 
-use crate::ir::eval::Kernel;
+use crate::ir::eval::{Float, Kernel};
 use crate::ir::*;
-use crate::lower::{lower, LowerError};
+use crate::lower::{lower, lower_in, LowerError};
 
 /// Index into the value file.
 type V = u32;
@@ -489,12 +489,14 @@ fn fuse_all(codes: &mut [Option<Code>], uses: &[u32]) {
     }
 }
 
-/// A controller that runs a [`Program`] directly.
+/// A controller that runs a [`Program`] directly, in the program's
+/// precision `F` (f64 by default; `Interpreted<f32>` runs an f32 program
+/// with the f32 kernels, bit for bit the generated f32 code).
 #[derive(Clone, Debug)]
-pub struct Interpreted {
+pub struct Interpreted<F = f64> {
     program: Program,
     /// Constants, literals, inputs, memory, registers (booleans as 0/1).
-    vals: Vec<f64>,
+    vals: Vec<F>,
     /// Where the inputs start in `vals`.
     inputs_at: usize,
     /// Where the memory starts in `vals` ([`Program::memory`] order).
@@ -503,7 +505,7 @@ pub struct Interpreted {
     code: Vec<Code>,
     /// The lists of the [`Kind::All`] codes.
     lists: Vec<V>,
-    kernels: Vec<Kernel>,
+    kernels: Vec<Kernel<F>>,
     /// `(memory value, value)`: stores, run after the body, in program order.
     stores: Vec<(V, V)>,
     /// The value of each command field, in [`output_index`] order.
@@ -514,7 +516,7 @@ pub struct Interpreted {
 
 /// The step's inputs in value-file order ([`input_index`]).
 #[inline]
-fn inputs(x: &State, r: &Reference, dt: f64) -> [f64; INPUTS] {
+fn inputs<F: Real>(x: &State<F>, r: &Reference<F>, dt: F) -> [F; INPUTS] {
     [
         x.pn,
         x.pe,
@@ -821,21 +823,34 @@ fn flatten(code: Vec<Option<Code>>, lists: Vec<Lists>) -> (Vec<Code>, Vec<V>) {
 }
 
 impl Interpreted {
-    /// Lowers `model` and prepares the interpreter.
+    /// Lowers `model` (in f64) and prepares the interpreter.
     pub fn new(model: &Model) -> Result<Self, LowerError> {
         Ok(Self::from_program(lower(model)?))
     }
 
-    /// Prepares the interpreter for an already lowered program (an f64
-    /// one: the value file is f64): lays out the value file, compiles each
+    /// Prepares the interpreter for an already lowered f64 program
+    /// ([`Interpreted::compile`]).
+    pub fn from_program(program: Program) -> Self {
+        Self::compile(program)
+    }
+}
+
+impl<F: Float> Interpreted<F> {
+    /// Lowers `model` in `F`'s precision and prepares the interpreter.
+    pub fn new_in(model: &Model) -> Result<Self, LowerError> {
+        Ok(Self::compile(lower_in(model, F::PRECISION)?))
+    }
+
+    /// Prepares the interpreter for an already lowered program, whose
+    /// precision must be `F`'s: lays out the value file, compiles each
     /// instruction to a code, rewrites `&&` trees and finiteness sums,
     /// fuses single-use chains, and checks every index once, so `run` can
     /// index without checks.
-    pub fn from_program(program: Program) -> Self {
+    pub fn compile(program: Program) -> Self {
         assert_eq!(
             program.precision,
-            Precision::F64,
-            "the interpreter runs f64 programs"
+            F::PRECISION,
+            "the interpreter runs a program in its own precision"
         );
         let mut file = ValueFile::new(&program);
         let uses = file.uses(&program);
@@ -853,12 +868,13 @@ impl Interpreted {
         }
         held[output_index(OutputField::Held)] = file.lit(1.0);
         let interp = Interpreted {
-            vals: file.vals,
+            // Exact: every number of the file is rounded to F already.
+            vals: file.vals.iter().map(|&x| F::from_f64(x)).collect(),
             inputs_at: file.inputs_at,
             memory_at: file.memory_at,
             code: body,
             lists: flat,
-            kernels: c.kernels,
+            kernels: c.kernels.iter().map(Kernel::cast).collect(),
             stores: c.stores,
             outputs: c.outputs,
             held,
@@ -899,7 +915,7 @@ impl Interpreted {
     }
 
     /// The current memory, in [`Program::memory`] order (booleans as 0/1).
-    pub fn memory(&self) -> &[f64] {
+    pub fn memory(&self) -> &[F] {
         &self.vals[self.memory_at..self.memory_at + self.program.memory.len()]
     }
 
@@ -910,7 +926,7 @@ impl Interpreted {
     /// one loop; splitting it into functions puts calls (or at best the
     /// same code under more names) on the benchmarked hot path, so it is
     /// the one function over ~150 lines the workspace keeps.
-    pub fn run(&mut self, x: &State, r: &Reference, dt: f64) -> Command {
+    pub fn run(&mut self, x: &State<F>, r: &Reference<F>, dt: F) -> Command<F> {
         let inputs = inputs(x, r, dt);
         let v = &mut self.vals;
         v[self.inputs_at..self.inputs_at + INPUTS].copy_from_slice(&inputs);
@@ -941,11 +957,11 @@ impl Interpreted {
                     delta_t: r!(f[4]),
                     surfaces: [r!(f[5]), r!(f[6]), r!(f[7]), r!(f[8]), r!(f[9]), r!(f[10])],
                     attitude_reference: [r!(f[11]), r!(f[12]), r!(f[13])],
-                    held: r!(f[14]) != 0.0,
+                    held: r!(f[14]) != F::ZERO,
                 }
             }};
         }
-        let bit = |t: bool| if t { 1.0 } else { 0.0 };
+        let bit = |t: bool| if t { F::ONE } else { F::ZERO };
         for c in &self.code {
             // `d = expr` of the slots named, so each arm reads only those.
             macro_rules! set {
@@ -956,31 +972,31 @@ impl Interpreted {
             }
             match c.kind {
                 Kind::Neg => set!(|d, a| -r!(a)),
-                Kind::Abs => set!(|d, a| math::abs(r!(a))),
-                Kind::Sqrt => set!(|d, a| math::sqrt(r!(a))),
-                Kind::Sin => set!(|d, a| math::sin(r!(a))),
-                Kind::Cos => set!(|d, a| math::cos(r!(a))),
-                Kind::Asin => set!(|d, a| math::asin(r!(a))),
-                Kind::Tanh => set!(|d, a| math::tanh(r!(a))),
-                Kind::Exp => set!(|d, a| math::exp(r!(a))),
-                Kind::Sign => set!(|d, a| math::sign(r!(a))),
-                Kind::WrapPi => set!(|d, a| math::wrap_pi(r!(a))),
+                Kind::Abs => set!(|d, a| F::abs(r!(a))),
+                Kind::Sqrt => set!(|d, a| F::sqrt(r!(a))),
+                Kind::Sin => set!(|d, a| F::sin(r!(a))),
+                Kind::Cos => set!(|d, a| F::cos(r!(a))),
+                Kind::Asin => set!(|d, a| F::asin(r!(a))),
+                Kind::Tanh => set!(|d, a| F::tanh(r!(a))),
+                Kind::Exp => set!(|d, a| F::exp(r!(a))),
+                Kind::Sign => set!(|d, a| F::sign(r!(a))),
+                Kind::WrapPi => set!(|d, a| F::wrap_pi(r!(a))),
                 Kind::IsFinite => set!(|d, a| bit(r!(a).is_finite())),
-                Kind::Not => set!(|d, a| bit(r!(a) == 0.0)),
+                Kind::Not => set!(|d, a| bit(r!(a) == F::ZERO)),
                 Kind::Copy => set!(|d, a| r!(a)),
                 Kind::Add => set!(|d, a, b| r!(a) + r!(b)),
                 Kind::Sub => set!(|d, a, b| r!(a) - r!(b)),
                 Kind::Mul => set!(|d, a, b| r!(a) * r!(b)),
                 Kind::Div => set!(|d, a, b| r!(a) / r!(b)),
-                Kind::Atan2 => set!(|d, a, b| math::atan2(r!(a), r!(b))),
-                Kind::Min => set!(|d, a, b| math::min(r!(a), r!(b))),
-                Kind::Max => set!(|d, a, b| math::max(r!(a), r!(b))),
+                Kind::Atan2 => set!(|d, a, b| F::atan2(r!(a), r!(b))),
+                Kind::Min => set!(|d, a, b| F::min(r!(a), r!(b))),
+                Kind::Max => set!(|d, a, b| F::max(r!(a), r!(b))),
                 Kind::Lt => set!(|d, a, b| bit(r!(a) < r!(b))),
                 Kind::Le => set!(|d, a, b| bit(r!(a) <= r!(b))),
                 Kind::Ge => set!(|d, a, b| bit(r!(a) >= r!(b))),
                 Kind::Eq => set!(|d, a, b| bit(r!(a) == r!(b))),
-                Kind::And => set!(|d, a, b| bit((r!(a) != 0.0) & (r!(b) != 0.0))),
-                Kind::Or => set!(|d, a, b| bit((r!(a) != 0.0) | (r!(b) != 0.0))),
+                Kind::And => set!(|d, a, b| bit((r!(a) != F::ZERO) & (r!(b) != F::ZERO))),
+                Kind::Or => set!(|d, a, b| bit((r!(a) != F::ZERO) | (r!(b) != F::ZERO))),
                 Kind::AddaddL => set!(|d, a, b, c| (r!(a) + r!(b)) + r!(c)),
                 Kind::AddaddR => set!(|d, a, b, c| r!(c) + (r!(a) + r!(b))),
                 Kind::AddsubL => set!(|d, a, b, c| (r!(a) + r!(b)) - r!(c)),
@@ -1002,7 +1018,7 @@ impl Interpreted {
                 Kind::Mul2add => set!(|d, a, b, c, e| r!(a) * r!(b) + r!(c) * r!(e)),
                 Kind::Mul2sub => set!(|d, a, b, c, e| r!(a) * r!(b) - r!(c) * r!(e)),
                 Kind::MulClamp => {
-                    set!(|d, a, b, lo, hi| math::clamp(r!(a) * r!(b), r!(lo), r!(hi)))
+                    set!(|d, a, b, lo, hi| F::clamp(r!(a) * r!(b), r!(lo), r!(hi)))
                 }
                 Kind::Mul3add => {
                     set!(|d, a, b, c, e, f, g| (r!(a) * r!(b) + r!(c) * r!(e)) + r!(f) * r!(g))
@@ -1023,32 +1039,34 @@ impl Interpreted {
                 Kind::MulsubLmul => set!(|d, a, b, c, e| (r!(a) * r!(b) - r!(c)) * r!(e)),
                 Kind::MuladdRdiv => set!(|d, a, b, c, e| (r!(c) + r!(a) * r!(b)) / r!(e)),
                 Kind::MulsubRclamp => {
-                    set!(|d, a, b, c, lo, hi| math::clamp(r!(c) - r!(a) * r!(b), r!(lo), r!(hi)))
+                    set!(|d, a, b, c, lo, hi| F::clamp(r!(c) - r!(a) * r!(b), r!(lo), r!(hi)))
                 }
-                Kind::MulClampSub => set!(|d, a, b, lo, hi, k, c| r!(c)
-                    - r!(k) * math::clamp(r!(a) * r!(b), r!(lo), r!(hi))),
+                Kind::MulClampSub => {
+                    set!(|d, a, b, lo, hi, k, c| r!(c)
+                        - r!(k) * F::clamp(r!(a) * r!(b), r!(lo), r!(hi)))
+                }
                 Kind::SelectSub => {
-                    set!(|d, c, a, b, e| (if r!(c) != 0.0 { r!(a) } else { r!(b) }) - r!(e))
+                    set!(|d, c, a, b, e| (if r!(c) != F::ZERO { r!(a) } else { r!(b) }) - r!(e))
                 }
                 Kind::GeSelect => set!(|d, a, b, x, y| if r!(a) >= r!(b) { r!(x) } else { r!(y) }),
                 Kind::LtSelect => set!(|d, a, b, x, y| if r!(a) < r!(b) { r!(x) } else { r!(y) }),
-                Kind::Clamp => set!(|d, a, lo, hi| math::clamp(r!(a), r!(lo), r!(hi))),
-                Kind::Select => set!(|d, c, a, b| if r!(c) != 0.0 { r!(a) } else { r!(b) }),
-                Kind::CachedExp => set!(|d, keep, prev, a| if r!(keep) != 0.0 {
+                Kind::Clamp => set!(|d, a, lo, hi| F::clamp(r!(a), r!(lo), r!(hi))),
+                Kind::Select => set!(|d, c, a, b| if r!(c) != F::ZERO { r!(a) } else { r!(b) }),
+                Kind::CachedExp => set!(|d, keep, prev, a| if r!(keep) != F::ZERO {
                     r!(prev)
                 } else {
-                    math::exp(r!(a))
+                    F::exp(r!(a))
                 }),
                 Kind::SinCos => {
                     let [d, dc, a, ..] = c.v;
-                    let (s, c) = math::sin_cos(r!(a));
+                    let (s, c) = F::sin_cos(r!(a));
                     w!(d, s);
                     w!(dc, c);
                 }
                 Kind::Fuzzy => {
                     let [d, a, k, ..] = c.v;
                     let x = r!(a);
-                    let f = self.kernels[k as usize].eval_f64(x);
+                    let f = self.kernels[k as usize].eval(x);
                     w!(d, f);
                 }
                 Kind::All => {
@@ -1058,21 +1076,21 @@ impl Interpreted {
                     let (finite, bools) = rest.split_at(n_fin);
                     let mut ok = true;
                     for t in abs.chunks_exact(2) {
-                        ok &= math::abs(r!(t[0])) <= r!(t[1]);
+                        ok &= F::abs(r!(t[0])) <= r!(t[1]);
                     }
                     // x - x is 0 for finite x, NaN otherwise; so is the sum.
-                    let mut z = 0.0;
+                    let mut z = F::ZERO;
                     for &x in finite {
                         z += r!(x) - r!(x);
                     }
-                    ok &= z == 0.0;
+                    ok &= z == F::ZERO;
                     for &x in bools {
-                        ok &= r!(x) != 0.0;
+                        ok &= r!(x) != F::ZERO;
                     }
                     w!(d, bit(ok));
                 }
                 Kind::HoldUnless => {
-                    if r!(c.v[0]) == 0.0 {
+                    if r!(c.v[0]) == F::ZERO {
                         return command!(self.held);
                     }
                 }
@@ -1088,15 +1106,15 @@ impl Interpreted {
     }
 }
 
-impl Controller for Interpreted {
-    fn step(&mut self, state: &State, reference: &Reference, dt: f64) -> Command {
+impl<F: Float> Controller<F> for Interpreted<F> {
+    fn step(&mut self, state: &State<F>, reference: &Reference<F>, dt: F) -> Command<F> {
         self.run(state, reference, dt)
     }
 
     fn reset(&mut self) {
         let at = self.memory_at;
         for s in 0..self.program.memory.len() {
-            self.vals[at + s] = number(self.program.init(SlotId(s as u32)));
+            self.vals[at + s] = F::from_f64(number(self.program.init(SlotId(s as u32))));
         }
     }
 }

@@ -7,64 +7,54 @@
 //! It evaluates in either precision ([`Float`] for `f32` and `f64`): the
 //! program's numbers are read through [`Program::value`] and
 //! [`Program::rounded`] (rounded once, to the program's precision) and
-//! converted to the evaluation type. In f64 every operation is the
-//! `fsmc_runtime` kernel generated code calls, so the evaluator agrees with
-//! it bit for bit; in f32 the elementary functions are `libm`'s f32 ones and
-//! the fuzzy kernels the f64 ones on the widened input, rounded once, until
-//! f32 kernels of their own exist.
-use fsmc_runtime::{fuzzy, math, Command, Controller, Reference, State};
+//! converted to the evaluation type. Every operation is the `fsmc_runtime`
+//! kernel generated code of that precision calls ([`Real`]: `math` for f64,
+//! `math32` for f32; the generic `fuzzy` kernels), so the evaluator agrees
+//! with it bit for bit in either precision.
+use fsmc_runtime::{fuzzy, Command, Controller, Real, Reference, State};
 
 use super::*;
 
-/// A float type the IR can be evaluated in: the operations of [`Op`] on it.
-pub trait Float:
-    Copy
-    + PartialOrd
-    + std::fmt::Debug
-    + std::ops::Add<Output = Self>
-    + std::ops::Sub<Output = Self>
-    + std::ops::Mul<Output = Self>
-    + std::ops::Div<Output = Self>
-    + std::ops::Neg<Output = Self>
-{
+/// A float type the IR can be evaluated in: a [`Real`] (its kernels are
+/// the ones generated code of that precision calls) of a known precision.
+pub trait Float: Real {
     /// The precision this type is.
     const PRECISION: Precision;
-    /// `x` rounded to this type (exact for the program's own numbers, which
-    /// [`Precision::round`] has rounded already; the rounding of an input).
-    fn from_f64(x: f64) -> Self;
-    /// The value, widened exactly.
-    fn to_f64(self) -> f64;
-    fn un(op: UnOp, a: Self) -> Self;
-    fn bin(op: BinOp, a: Self, b: Self) -> Self;
-    fn clamp(x: Self, lo: Self, hi: Self) -> Self;
-    fn sin_cos(x: Self) -> (Self, Self);
-    fn fuzzy(call: &Kernel, x: Self) -> Self;
+}
+
+impl Float for f64 {
+    const PRECISION: Precision = Precision::F64;
+}
+
+impl Float for f32 {
+    const PRECISION: Precision = Precision::F32;
 }
 
 /// A fuzzy kernel call with its tables read (rounded to the program's
 /// precision, held as f64).
 #[derive(Clone, Debug, PartialEq)]
-pub enum Kernel {
+pub enum Kernel<T = f64> {
     Table {
-        knots: Vec<f64>,
-        values: Vec<f64>,
-        slopes: Vec<f64>,
+        knots: Vec<T>,
+        values: Vec<T>,
+        slopes: Vec<T>,
     },
     CenterOfAverage {
-        input: Vec<[f64; 3]>,
-        peaks: Vec<f64>,
+        input: Vec<[T; 3]>,
+        peaks: Vec<T>,
     },
-    ClosedForm(Vec<f64>),
+    ClosedForm(Vec<T>),
     Centroid {
-        input: Vec<[f64; 3]>,
-        consequents: Vec<[f64; 3]>,
-        lo: f64,
-        hi: f64,
+        input: Vec<[T; 3]>,
+        consequents: Vec<[T; 3]>,
+        lo: T,
+        hi: T,
     },
 }
 
 impl Kernel {
-    /// The kernel of `call` in `prog`.
+    /// The kernel of `call` in `prog` (its tables rounded to the program's
+    /// precision, held as f64; [`Kernel::cast`] gives them in that type).
     pub fn of(prog: &Program, call: Fuzzy) -> Kernel {
         match call {
             Fuzzy::Table {
@@ -95,9 +85,51 @@ impl Kernel {
         }
     }
 
-    /// The f64 kernel (`fsmc_runtime::fuzzy`).
+    /// The kernel with its tables in `T` (exact when `T` is the program's
+    /// precision: they are rounded to it already).
+    pub fn cast<T: Real>(&self) -> Kernel<T> {
+        let v = |t: &[f64]| t.iter().map(|&x| T::from_f64(x)).collect::<Vec<T>>();
+        let tri = |t: &[[f64; 3]]| t.iter().map(|t| t.map(T::from_f64)).collect::<Vec<_>>();
+        match self {
+            Kernel::Table {
+                knots,
+                values,
+                slopes,
+            } => Kernel::Table {
+                knots: v(knots),
+                values: v(values),
+                slopes: v(slopes),
+            },
+            Kernel::CenterOfAverage { input, peaks } => Kernel::CenterOfAverage {
+                input: tri(input),
+                peaks: v(peaks),
+            },
+            Kernel::ClosedForm(table) => Kernel::ClosedForm(v(table)),
+            Kernel::Centroid {
+                input,
+                consequents,
+                lo,
+                hi,
+            } => Kernel::Centroid {
+                input: tri(input),
+                consequents: tri(consequents),
+                lo: T::from_f64(*lo),
+                hi: T::from_f64(*hi),
+            },
+        }
+    }
+
+    /// The f64 kernel (`fsmc_runtime::fuzzy`), on the tables as they are.
     #[inline]
     pub fn eval_f64(&self, x: f64) -> f64 {
+        self.eval(x)
+    }
+}
+
+impl<T: Real> Kernel<T> {
+    /// The kernel (`fsmc_runtime::fuzzy`) in precision `T`.
+    #[inline]
+    pub fn eval(&self, x: T) -> T {
         match self {
             Kernel::Table {
                 knots,
@@ -116,126 +148,34 @@ impl Kernel {
     }
 }
 
-/// The comparisons and arithmetic every precision shares; `None` for the
-/// transcendental operations each precision defines itself.
-fn common<T: Float>(op: BinOp, a: T, b: T) -> Option<T> {
-    Some(match op {
+/// A float-valued unary operation, by the kernel of `T`.
+fn un<T: Float>(op: UnOp, a: T) -> T {
+    match op {
+        UnOp::Neg => -a,
+        UnOp::Abs => T::abs(a),
+        UnOp::Sqrt => T::sqrt(a),
+        UnOp::Sin => T::sin(a),
+        UnOp::Cos => T::cos(a),
+        UnOp::Asin => T::asin(a),
+        UnOp::Tanh => T::tanh(a),
+        UnOp::Exp => T::exp(a),
+        UnOp::Sign => T::sign(a),
+        UnOp::WrapPi => T::wrap_pi(a),
+        UnOp::IsFinite | UnOp::Not => unreachable!("boolean results: see Evaluator::un"),
+    }
+}
+
+/// A float-valued binary operation, by the kernel of `T`.
+fn bin<T: Float>(op: BinOp, a: T, b: T) -> T {
+    match op {
         BinOp::Add => a + b,
         BinOp::Sub => a - b,
         BinOp::Mul => a * b,
         BinOp::Div => a / b,
-        _ => return None,
-    })
-}
-
-impl Float for f64 {
-    const PRECISION: Precision = Precision::F64;
-    fn from_f64(x: f64) -> Self {
-        x
-    }
-    fn to_f64(self) -> f64 {
-        self
-    }
-    fn un(op: UnOp, a: f64) -> f64 {
-        match op {
-            UnOp::Neg => -a,
-            UnOp::Abs => math::abs(a),
-            UnOp::Sqrt => math::sqrt(a),
-            UnOp::Sin => math::sin(a),
-            UnOp::Cos => math::cos(a),
-            UnOp::Asin => math::asin(a),
-            UnOp::Tanh => math::tanh(a),
-            UnOp::Exp => math::exp(a),
-            UnOp::Sign => math::sign(a),
-            UnOp::WrapPi => math::wrap_pi(a),
-            UnOp::IsFinite | UnOp::Not => unreachable!("boolean results: see Evaluator::un"),
-        }
-    }
-    fn bin(op: BinOp, a: f64, b: f64) -> f64 {
-        common(op, a, b).unwrap_or_else(|| match op {
-            BinOp::Atan2 => math::atan2(a, b),
-            BinOp::Min => math::min(a, b),
-            BinOp::Max => math::max(a, b),
-            _ => unreachable!("boolean results: see Evaluator::bin"),
-        })
-    }
-    fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
-        math::clamp(x, lo, hi)
-    }
-    fn sin_cos(x: f64) -> (f64, f64) {
-        math::sin_cos(x)
-    }
-    fn fuzzy(call: &Kernel, x: f64) -> f64 {
-        call.eval_f64(x)
-    }
-}
-
-impl Float for f32 {
-    const PRECISION: Precision = Precision::F32;
-    fn from_f64(x: f64) -> Self {
-        x as f32
-    }
-    fn to_f64(self) -> f64 {
-        self as f64
-    }
-    fn un(op: UnOp, a: f32) -> f32 {
-        use std::f32::consts::PI;
-        match op {
-            UnOp::Neg => -a,
-            UnOp::Abs => libm::fabsf(a),
-            UnOp::Sqrt => libm::sqrtf(a),
-            UnOp::Sin => libm::sinf(a),
-            UnOp::Cos => libm::cosf(a),
-            UnOp::Asin => libm::asinf(a),
-            UnOp::Tanh => libm::tanhf(a),
-            UnOp::Exp => libm::expf(a),
-            UnOp::Sign => {
-                if a > 0.0 {
-                    1.0
-                } else if a < 0.0 {
-                    -1.0
-                } else {
-                    0.0
-                }
-            }
-            // Into (−π, π], as `fsmc_runtime::math::wrap_pi`.
-            UnOp::WrapPi => {
-                if a > -PI && a <= PI {
-                    return a;
-                }
-                let two_pi = 2.0 * PI;
-                let y = a - two_pi * libm::floorf((a + PI) / two_pi);
-                if y <= -PI {
-                    y + two_pi
-                } else {
-                    y
-                }
-            }
-            UnOp::IsFinite | UnOp::Not => unreachable!("boolean results: see Evaluator::un"),
-        }
-    }
-    fn bin(op: BinOp, a: f32, b: f32) -> f32 {
-        common(op, a, b).unwrap_or_else(|| match op {
-            BinOp::Atan2 => libm::atan2f(a, b),
-            BinOp::Min => libm::fminf(a, b),
-            BinOp::Max => libm::fmaxf(a, b),
-            _ => unreachable!("boolean results: see Evaluator::bin"),
-        })
-    }
-    fn clamp(x: f32, lo: f32, hi: f32) -> f32 {
-        if x >= hi {
-            hi
-        } else if x >= lo {
-            x
-        } else {
-            lo
-        }
-    }
-    fn sin_cos(x: f32) -> (f32, f32) {
-        (libm::sinf(x), libm::cosf(x))
-    }
-    fn fuzzy(call: &Kernel, x: f32) -> f32 {
-        call.eval_f64(x as f64) as f32
+        BinOp::Atan2 => T::atan2(a, b),
+        BinOp::Min => T::min(a, b),
+        BinOp::Max => T::max(a, b),
+        _ => unreachable!("boolean results: see Evaluator::bin"),
     }
 }
 
@@ -325,9 +265,9 @@ impl<T: Float> Evaluator<T> {
 
     fn un(op: UnOp, a: Val<T>) -> Val<T> {
         match op {
-            UnOp::IsFinite => Val::Bool(a.float().to_f64().is_finite()),
+            UnOp::IsFinite => Val::Bool(a.float().is_finite()),
             UnOp::Not => Val::Bool(!a.bool()),
-            _ => Val::Float(T::un(op, a.float())),
+            _ => Val::Float(un(op, a.float())),
         }
     }
 
@@ -339,7 +279,7 @@ impl<T: Float> Evaluator<T> {
             BinOp::Eq => Val::Bool(a.float() == b.float()),
             BinOp::And => Val::Bool(a.bool() && b.bool()),
             BinOp::Or => Val::Bool(a.bool() || b.bool()),
-            _ => Val::Float(T::bin(op, a.float(), b.float())),
+            _ => Val::Float(bin(op, a.float(), b.float())),
         }
     }
 
@@ -385,12 +325,12 @@ impl<T: Float> Evaluator<T> {
                     if o(keep).bool() {
                         o(prev)
                     } else {
-                        Val::Float(T::un(UnOp::Exp, o(a).float()))
+                        Val::Float(T::exp(o(a).float()))
                     }
                 }
                 Op::Fuzzy(call, a) => {
                     let kernel = Kernel::of(&self.program, call);
-                    Val::Float(T::fuzzy(&kernel, o(a).float()))
+                    Val::Float(kernel.cast::<T>().eval(o(a).float()))
                 }
                 Op::SinCos(a) => {
                     let (s, c) = T::sin_cos(o(a).float());
@@ -456,8 +396,8 @@ mod tests {
     #[test]
     fn f32_evaluation_rounds_constants_once() {
         let p = crate::lower::lower(&crate::fixture::aerosonde_fsmc()).expect("lowers");
-        let mut f32_prog = p.clone();
-        f32_prog.precision = Precision::F32;
+        let f32_prog = crate::lower::lower_in(&crate::fixture::aerosonde_fsmc(), Precision::F32)
+            .expect("lowers");
         let c = ConstId(0);
         assert_eq!(f32_prog.value(c), p.value(c) as f32 as f64);
         let e = Evaluator::<f32>::new(f32_prog.clone());
@@ -480,8 +420,8 @@ mod tests {
             ..Reference::default()
         };
         let a = Evaluator::<f64>::new(p.clone()).step(&x, &r, 0.01);
-        let mut p32 = p;
-        p32.precision = Precision::F32;
+        let p32 = crate::lower::lower_in(&crate::fixture::aerosonde_fsmc(), Precision::F32)
+            .expect("lowers");
         let b = Evaluator::<f32>::new(p32).step(&x, &r, 0.01);
         assert!(!a.held && !b.held);
         assert!((a.thrust - b.thrust).abs() <= 1e-3 * a.thrust.abs().max(1.0));

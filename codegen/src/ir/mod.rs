@@ -42,6 +42,15 @@ pub enum Precision {
 }
 
 impl Precision {
+    /// Both, in the order help texts list them.
+    pub const ALL: [Precision; 2] = [Precision::F32, Precision::F64];
+
+    /// The precision named `f32` or `f64` (as `fsmc gen --precision`,
+    /// `controller!(…, precision = f32)` and `Builder::precision` spell it).
+    pub fn from_name(name: &str) -> Option<Precision> {
+        Precision::ALL.into_iter().find(|p| p.name() == name)
+    }
+
     /// The type's name (`f32`, `f64`), as listings print it.
     pub const fn name(self) -> &'static str {
         match self {
@@ -476,7 +485,7 @@ pub struct Program {
     /// The controller's name (a type name, UpperCamelCase).
     pub name: String,
     pub source: SourceInfo,
-    /// The float type the program computes in (only f64 is lowered today).
+    /// The float type the program computes in (`lower::lower_in`).
     pub precision: Precision,
     /// The spec's options that shaped the law, in spec syntax
     /// ([`fsmc_dsl::describe::options`]), named in headers and listings.

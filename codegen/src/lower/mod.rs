@@ -125,30 +125,43 @@ impl fmt::Display for LowerError {
 
 impl std::error::Error for LowerError {}
 
-/// Lowers a checked model to its control-law program.
+/// Lowers a checked model to its control-law program, in f64.
 pub fn lower(model: &Model) -> Result<Program, LowerError> {
+    lower_in(model, Precision::F64)
+}
+
+/// Lowers a checked model to its control-law program in `precision`. The
+/// law is the same instruction for instruction; only the numbers differ,
+/// each rounded once from its exact (f64-folded) value when a backend
+/// reads it (`docs/precision.md`).
+pub fn lower_in(model: &Model, precision: Precision) -> Result<Program, LowerError> {
     check(model)?;
     let mut lw = Lw::new(model);
+    lw.prog.precision = precision;
     control_law(&mut lw)?;
     let mut prog = lw.finish()?;
     prune(&mut prog);
     schedule::schedule(&mut prog);
     // A valid spec can still fold to an overflow (e.g. `Jx 1e300` makes Γ
     // infinite, `omega 1e300` makes ω² infinite): such a controller could only
-    // ever hold its command, so refuse it here, with the constant's name.
-    if let Some(c) = prog.consts.iter().find(|c| !c.value.is_finite()) {
+    // ever hold its command, so refuse it here, with the constant's name. The
+    // test is on the number as the program's precision holds it: f32
+    // overflows above 3.4e38, so `Jx 1e20` is refused in f32 only.
+    let prec = precision.name();
+    let finite = |x: f64| precision.round(x).is_finite();
+    if let Some(c) = prog.consts.iter().find(|c| !finite(c.value)) {
         return Err(LowerError(format!(
-            "constant {} = {} is not finite: the spec's numbers overflow ({})",
+            "constant {} = {} is not finite in {prec}: the spec's numbers overflow ({})",
             c.name, c.value, c.doc
         )));
     }
-    let finite = |t: &Table| match &t.data {
-        TableData::Numbers(v) => v.iter().all(|x| x.is_finite()),
-        TableData::Triangles(v) => v.iter().flatten().all(|x| x.is_finite()),
+    let finite_table = |t: &Table| match &t.data {
+        TableData::Numbers(v) => v.iter().all(|&x| finite(x)),
+        TableData::Triangles(v) => v.iter().flatten().all(|&x| finite(x)),
     };
-    if let Some(t) = prog.tables.iter().find(|t| !finite(t)) {
+    if let Some(t) = prog.tables.iter().find(|t| !finite_table(t)) {
         return Err(LowerError(format!(
-            "table {} has a non-finite entry: the spec's numbers overflow",
+            "table {} has an entry not finite in {prec}: the spec's numbers overflow",
             t.name
         )));
     }

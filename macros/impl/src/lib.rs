@@ -6,13 +6,14 @@
 use proc_macro::TokenStream;
 use syn::parse::{Parse, ParseStream};
 
-/// `runtime_path; "spec.fsmc"`: the path through which the generated code
-/// names `fsmc-runtime` (`fsmc_macros::controller!` passes
-/// `$crate::runtime`; kept as tokens, since `$crate` is no ordinary path
-/// segment), then the spec path.
+/// `runtime_path; "spec.fsmc" [, precision = f32 | f64]`: the path through
+/// which the generated code names `fsmc-runtime` (`fsmc_macros::controller!`
+/// passes `$crate::runtime`; kept as tokens, since `$crate` is no ordinary
+/// path segment), then the spec path and the options.
 struct Input {
     runtime: proc_macro2::TokenStream,
     spec: syn::LitStr,
+    precision: fsmc_codegen::ir::Precision,
 }
 
 impl Parse for Input {
@@ -23,10 +24,35 @@ impl Parse for Input {
         }
         input.parse::<syn::Token![;]>()?;
         let spec = input.parse::<syn::LitStr>()?;
-        if !input.is_empty() {
-            return Err(input.error("expected only the spec path, a string literal"));
+        let mut precision = fsmc_codegen::ir::Precision::F64;
+        while !input.is_empty() {
+            input.parse::<syn::Token![,]>()?;
+            if input.is_empty() {
+                break;
+            }
+            let key = input.parse::<syn::Ident>().map_err(|e| {
+                syn::Error::new(e.span(), "expected an option: `precision = f32` or `f64`")
+            })?;
+            if key != "precision" {
+                return Err(syn::Error::new(
+                    key.span(),
+                    format!("unknown option `{key}`: the one option is `precision = f32` or `f64`"),
+                ));
+            }
+            input.parse::<syn::Token![=]>()?;
+            let value = input.parse::<syn::Ident>()?;
+            precision = fsmc_codegen::ir::Precision::from_name(&value.to_string()).ok_or_else(|| {
+                syn::Error::new(
+                    value.span(),
+                    format!("unknown precision `{value}`: expected `f32` or `f64` (docs/precision.md)"),
+                )
+            })?;
         }
-        Ok(Input { runtime, spec })
+        Ok(Input {
+            runtime,
+            spec,
+            precision,
+        })
     }
 }
 
@@ -40,10 +66,11 @@ pub fn controller_with_runtime(input: TokenStream) -> TokenStream {
         Err(e) => return e.to_compile_error().into(),
     };
     let dir = std::env::var("CARGO_MANIFEST_DIR").unwrap_or_default();
-    fsmc_codegen::macro_expansion_with_runtime(
+    fsmc_codegen::macro_expansion_in(
         std::path::Path::new(&dir),
         &input.spec.value(),
         input.runtime,
+        input.precision,
     )
     .into()
 }
