@@ -5,7 +5,7 @@
 //! give finite commands within limits.
 use fsmc_codegen::Interpreted;
 use fsmc_dsl::model::Model;
-use fsmc_runtime::{Command, Controller, Reference, State};
+use fsmc_runtime::{Command, Controller, Reference, State, Widened};
 use fsmc_tests::repo_root;
 use proptest::prelude::*;
 use rand::{rngs::StdRng, Rng, SeedableRng};
@@ -41,7 +41,85 @@ mod features {
     fsmc_macros::controller!("ui/specs/features.fsmc");
 }
 
+/// The same specs generated in f32 (`precision = f32`).
+mod in_f32 {
+    pub mod fsmc {
+        fsmc_macros::controller!("../specs/aerosonde_fsmc.fsmc", precision = f32);
+    }
+    pub mod smc {
+        fsmc_macros::controller!("../specs/aerosonde_smc.fsmc", precision = f32);
+    }
+    pub mod smc_tanh {
+        fsmc_macros::controller!("../specs/aerosonde_smc_tanh.fsmc", precision = f32);
+    }
+    pub mod fsmc_thesis {
+        fsmc_macros::controller!("../specs/aerosonde_fsmc_thesis.fsmc", precision = f32);
+    }
+    pub mod smc_thesis {
+        fsmc_macros::controller!("../specs/aerosonde_smc_thesis.fsmc", precision = f32);
+    }
+    pub mod smc_tanh_thesis {
+        fsmc_macros::controller!("../specs/aerosonde_smc_tanh_thesis.fsmc", precision = f32);
+    }
+    pub mod ultrastick {
+        fsmc_macros::controller!("../specs/ultrastick_fsmc.fsmc", precision = f32);
+    }
+    pub mod compensated {
+        fsmc_macros::controller!("ui/specs/compensated.fsmc", precision = f32);
+    }
+    pub mod features {
+        fsmc_macros::controller!("ui/specs/features.fsmc", precision = f32);
+    }
+}
+
 type Make = fn() -> Box<dyn Controller>;
+
+/// [`specs`] generated in f32, each flown through `Widened` (inputs rounded
+/// to f32 once, the command widened exactly), in the same order.
+fn specs_f32() -> Vec<(&'static str, Make)> {
+    use in_f32::*;
+    let list: Vec<(&'static str, Make)> = vec![
+        ("aerosonde_fsmc", || {
+            Box::new(Widened(fsmc::AerosondeFsmc::new()))
+        }),
+        ("aerosonde_fsmc_thesis", || {
+            Box::new(Widened(fsmc_thesis::AerosondeFsmcThesis::new()))
+        }),
+        ("aerosonde_smc", || {
+            Box::new(Widened(smc::AerosondeSmc::new()))
+        }),
+        ("aerosonde_smc_tanh", || {
+            Box::new(Widened(smc_tanh::AerosondeSmcTanh::new()))
+        }),
+        ("aerosonde_smc_tanh_thesis", || {
+            Box::new(Widened(smc_tanh_thesis::AerosondeSmcTanhThesis::new()))
+        }),
+        ("aerosonde_smc_thesis", || {
+            Box::new(Widened(smc_thesis::AerosondeSmcThesis::new()))
+        }),
+        ("ultrastick_fsmc", || {
+            Box::new(Widened(ultrastick::UltrastickFsmc::new()))
+        }),
+        ("tests/ui/specs/compensated.fsmc", || {
+            Box::new(Widened(compensated::CompensatedVariant::new()))
+        }),
+        ("tests/ui/specs/features.fsmc", || {
+            Box::new(Widened(features::FeaturesVariant::new()))
+        }),
+    ];
+    let stems: Vec<&str> = specs().iter().map(|(s, _)| *s).collect();
+    assert_eq!(
+        stems,
+        list.iter().map(|(s, _)| *s).collect::<Vec<_>>(),
+        "every spec of specs() in f32 too"
+    );
+    list
+}
+
+/// The f32 interpreter of a spec, flown as an f64 controller.
+fn interpreted_f32(m: &Model) -> Widened<Interpreted<f32>> {
+    Widened(Interpreted::<f32>::new_in(m).unwrap())
+}
 
 /// Every shipped controller spec (by stem) and the test-only variants (by
 /// path from the repository root), each with its generated code.
@@ -190,10 +268,33 @@ fn spoil(rng: &mut StdRng, x: &mut State, r: &mut Reference, dt: &mut f64) {
 fn generated_equals_interpreter_bit_for_bit() {
     for (stem, make) in specs() {
         let m = model(stem);
-        let mut interp = Interpreted::new(&m).unwrap();
-        let mut gen = make();
-        let mut rng = StdRng::seed_from_u64(0xF5AC ^ stem.len() as u64);
-        let (sequences, length) = (1000, 120);
+        let interp = Interpreted::new(&m).unwrap();
+        random_sequences(stem, Box::new(interp), make(), 1000, 0xF5AC);
+    }
+}
+
+/// The same in f32: generated f32 code ≡ the f32 interpreter (a third of
+/// the sequences: the f64 test above covers the sequence generator).
+#[test]
+fn generated_f32_equals_f32_interpreter_bit_for_bit() {
+    for (stem, make) in specs_f32() {
+        let m = model(stem);
+        random_sequences(stem, Box::new(interpreted_f32(&m)), make(), 300, 0xF32);
+    }
+}
+
+/// `sequences` random stateful sequences of 120 steps (with spoiled inputs
+/// so the hold path runs), `interp` and `gen` compared bit for bit.
+fn random_sequences(
+    stem: &str,
+    mut interp: Box<dyn Controller>,
+    mut gen: Box<dyn Controller>,
+    sequences: usize,
+    seed: u64,
+) {
+    {
+        let mut rng = StdRng::seed_from_u64(seed ^ stem.len() as u64);
+        let length = 120;
         let (mut steps, mut held) = (0usize, 0usize);
         for seq in 0..sequences {
             interp.reset();
@@ -225,9 +326,9 @@ fn generated_equals_interpreter_bit_for_bit() {
                 held += a.held as usize;
             }
         }
-        assert!(steps >= 100_000);
+        assert!(steps >= sequences * length);
         assert!(
-            held > 100 && held < steps / 10,
+            held > sequences / 10 && held < steps / 10,
             "{stem}: hold path exercised {held} times"
         );
     }
@@ -237,7 +338,7 @@ fn generated_equals_interpreter_bit_for_bit() {
 /// records the first difference.
 struct Twin {
     gen: Box<dyn Controller>,
-    interp: Interpreted,
+    interp: Box<dyn Controller>,
     steps: usize,
     first_diff: Option<(usize, Command, Command)>,
 }
@@ -260,14 +361,28 @@ impl Controller for Twin {
 
 #[test]
 fn closed_loop_flight_is_bit_identical() {
+    for (stem, make) in specs() {
+        let interp = Interpreted::new(&model(stem)).unwrap();
+        closed_loop_twin(stem, Box::new(interp), make());
+    }
+}
+
+#[test]
+fn closed_loop_f32_flight_is_bit_identical() {
+    for (stem, make) in specs_f32() {
+        closed_loop_twin(stem, Box::new(interpreted_f32(&model(stem))), make());
+    }
+}
+
+/// A tnl flight on the full plant with `interp` and `gen` side by side.
+fn closed_loop_twin(stem: &str, interp: Box<dyn Controller>, gen: Box<dyn Controller>) {
     use fsmc_runtime::Limits;
     use fsmc_sim::plant::Aircraft;
     use fsmc_sim::scenario::{fly, Scenario};
-    for (stem, make) in specs() {
-        let m = model(stem);
+    {
         let mut twin = Twin {
-            gen: make(),
-            interp: Interpreted::new(&m).unwrap(),
+            gen,
+            interp,
             steps: 0,
             first_diff: None,
         };
@@ -295,8 +410,19 @@ fn any_f64() -> impl Strategy<Value = f64> {
     ]
 }
 
-fn within(c: &Command, m: &Model) -> bool {
-    let l = &m.limits;
+/// Finite and within the spec's limits; an f32 controller's limits are the
+/// f32 roundings of the spec's (`0.92` is 0.92000001 in f32: a command at
+/// the limit is the rounded limit, docs/precision.md), widened.
+fn within(c: &Command, m: &Model, f32: bool) -> bool {
+    let r = |x: f64| if f32 { x as f32 as f64 } else { x };
+    let l = m.limits;
+    let i = |v: fsmc_runtime::Interval| fsmc_runtime::Interval::new(r(v.min), r(v.max));
+    let l = fsmc_runtime::Limits {
+        thrust: i(l.thrust),
+        aileron: i(l.aileron),
+        elevator: i(l.elevator),
+        rudder: i(l.rudder),
+    };
     let all_finite = [c.thrust, c.delta_a, c.delta_e, c.delta_r, c.delta_t]
         .iter()
         .chain(&c.surfaces)
@@ -352,7 +478,30 @@ proptest! {
             let a = interp.step(&x, &r, dt);
             let b = gen.step(&x, &r, dt);
             prop_assert_eq!(bits(&a), bits(&b));
-            prop_assert!(within(&a, m), "{}: {:?}", stem, a);
+            prop_assert!(within(&a, m, false), "{}: {:?}", stem, a);
+        }
+    }
+
+    #[test]
+    fn garbage_in_finite_and_limited_out_f32(
+        xs in proptest::collection::vec(any_f64(), 15),
+        rs in proptest::collection::vec(any_f64(), 10),
+        dts in proptest::collection::vec(any_f64(), 3),
+        which in 0usize..7,
+    ) {
+        let (stem, make) = specs_f32()[which];
+        let (m, _) = &checked_and_lowered()[which];
+        let mut gen = make();
+        let x = State::from_array(xs[..12].try_into().unwrap(), xs[12], xs[13], xs[14]);
+        let r = Reference {
+            position: [rs[0], rs[1], rs[2]],
+            velocity: [rs[3], rs[4], rs[5]],
+            acceleration: [rs[6], rs[7], rs[8]],
+            roll: rs[9],
+        };
+        for &dt in &dts {
+            let c = gen.step(&x, &r, dt);
+            prop_assert!(within(&c, m, true), "{}: {:?}", stem, c);
         }
     }
 }
