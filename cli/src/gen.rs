@@ -3,6 +3,7 @@
 //! Exit codes: 0 success, 1 invalid spec (diagnostics on stderr), 2 I/O error.
 use std::{io::Write, path::PathBuf, process::ExitCode};
 
+use fsmc_codegen::ir::Precision;
 use fsmc_codegen::Error;
 
 #[derive(clap::Args)]
@@ -12,10 +13,15 @@ pub struct GenArgs {
     /// Output file (stdout when absent); written only when its content changes.
     #[arg(long, short = 'o', visible_alias = "output", value_name = "FILE")]
     pub out: Option<PathBuf>,
+    /// Float type of the generated controller: f64, or f32 for a
+    /// single-precision FPU (State<f32> in, Command<f32> out; docs/precision.md).
+    #[arg(long, value_parser = crate::parse_precision, default_value = "f64", value_name = "f32|f64")]
+    pub precision: Precision,
 }
 
 pub fn run(args: GenArgs) -> ExitCode {
-    let generated = match fsmc_codegen::generate_file(&args.spec, &args.spec.to_string_lossy()) {
+    let header = args.spec.to_string_lossy();
+    let generated = match fsmc_codegen::generate_file_in(&args.spec, &header, args.precision) {
         Ok(g) => g,
         Err(e) => return fail(&e),
     };

@@ -12,6 +12,13 @@ pub mod sim;
 pub mod snapshot;
 pub mod tune;
 
+/// `--precision f32|f64` (docs/precision.md): the one parser every
+/// subcommand's flag uses.
+pub fn parse_precision(s: &str) -> Result<fsmc_codegen::ir::Precision, String> {
+    fsmc_codegen::ir::Precision::from_name(s)
+        .ok_or_else(|| format!("unknown precision '{s}': expected f32 or f64 (docs/precision.md)"))
+}
+
 /// Writes `path` whole: `write` fills a hidden `.<stem>.partial.<ext>` beside
 /// it (same extension, for writers that pick a format by it), which is then
 /// renamed into place; on any error it is removed, so a failed write leaves

@@ -7,7 +7,8 @@ use std::{
     time::Instant,
 };
 
-use fsmc_codegen::Interpreted;
+use fsmc_codegen::ir::Precision;
+use fsmc_codegen::AnyPrecision;
 use fsmc_dsl::model::{Model, Plant};
 use fsmc_sim::{
     feasibility::{self, FlightLimits, Knot},
@@ -115,6 +116,10 @@ pub struct FlightOptions {
     /// mismatched plant); the controller still uses the spec's.
     #[arg(long, value_name = "PLANT.fsmc")]
     pub truth: Option<PathBuf>,
+    /// Fly the controller in f32 (the interpreter in single precision, bit
+    /// for bit the `fsmc gen --precision f32` code; docs/precision.md).
+    #[arg(long, value_parser = crate::parse_precision, default_value = "f64", value_name = "f32|f64")]
+    pub precision: Precision,
 }
 
 impl FlightOptions {
@@ -144,6 +149,7 @@ impl FlightOptions {
             env: None,
             draw: None,
             truth: None,
+            precision: Precision::F64,
         }
     }
 }
@@ -441,7 +447,7 @@ pub fn fly_spec(spec: &Path, o: &FlightOptions) -> Result<Run, Failure> {
             rendered: r.render(std::io::stderr().is_terminal()),
             io: r.is_io(),
         })?;
-    let mut controller = Interpreted::new(&model).map_err(|e| Failure::Spec {
+    let mut controller = AnyPrecision::new(&model, o.precision).map_err(|e| Failure::Spec {
         rendered: format!("error: {}: {e}\n", spec.display()),
         io: false,
     })?;
@@ -504,7 +510,7 @@ pub fn fly_spec(spec: &Path, o: &FlightOptions) -> Result<Run, Failure> {
 /// the state is the true one, the command the one in force. A crash or an
 /// infeasible draw ends the flight early with its typed reason.
 fn fly_in_environment(
-    controller: &mut Interpreted,
+    controller: &mut AnyPrecision,
     scenario: &Scenario,
     model: &Model,
     o: &FlightOptions,

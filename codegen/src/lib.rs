@@ -26,7 +26,7 @@ pub mod snapshot;
 /// The Rust backend under its historical name (`fsmc_codegen::emit::file`).
 pub use back::rust as emit;
 pub use builder::Builder;
-pub use interp::Interpreted;
+pub use interp::{AnyPrecision, Interpreted};
 pub use ir::Program;
 pub use lower::{lower, LowerError};
 

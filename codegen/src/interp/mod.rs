@@ -36,7 +36,7 @@
 //! generated code, so the two agree bit for bit. A step allocates nothing.
 
 use fsmc_dsl::model::Model;
-use fsmc_runtime::{Command, Controller, Real, Reference, State};
+use fsmc_runtime::{Command, Controller, Real, Reference, State, Widened};
 
 use crate::ir::eval::{Float, Kernel};
 use crate::ir::*;
@@ -1115,6 +1115,52 @@ impl<F: Float> Controller<F> for Interpreted<F> {
         let at = self.memory_at;
         for s in 0..self.program.memory.len() {
             self.vals[at + s] = F::from_f64(number(self.program.init(SlotId(s as u32))));
+        }
+    }
+}
+
+/// An interpreted controller in either precision, flown as an f64 one:
+/// what `fsmc sim|compare|campaign --precision` fly. The f32 one goes
+/// through [`Widened`] (each step's inputs rounded to f32 once, the command
+/// widened exactly), so it is bit for bit the generated f32 code flown the
+/// same way.
+#[derive(Clone, Debug)]
+pub enum AnyPrecision {
+    F64(Interpreted),
+    F32(Widened<Interpreted<f32>>),
+}
+
+impl AnyPrecision {
+    /// Lowers `model` in `precision` and prepares the interpreter.
+    pub fn new(model: &Model, precision: Precision) -> Result<Self, LowerError> {
+        Ok(match precision {
+            Precision::F64 => AnyPrecision::F64(Interpreted::new(model)?),
+            Precision::F32 => AnyPrecision::F32(Widened(Interpreted::<f32>::new_in(model)?)),
+        })
+    }
+
+    /// The program being interpreted.
+    pub fn program(&self) -> &Program {
+        match self {
+            AnyPrecision::F64(c) => c.program(),
+            AnyPrecision::F32(c) => c.0.program(),
+        }
+    }
+}
+
+impl Controller for AnyPrecision {
+    #[inline]
+    fn step(&mut self, state: &State, reference: &Reference, dt: f64) -> Command {
+        match self {
+            AnyPrecision::F64(c) => c.run(state, reference, dt),
+            AnyPrecision::F32(c) => c.step(state, reference, dt),
+        }
+    }
+
+    fn reset(&mut self) {
+        match self {
+            AnyPrecision::F64(c) => c.reset(),
+            AnyPrecision::F32(c) => c.reset(),
         }
     }
 }

@@ -70,6 +70,32 @@ impl Precision {
             Precision::F32 => exact as f32 as f64,
         }
     }
+
+    /// `exact` rounded to this precision toward the inside of a limit: down
+    /// for an upper bound, up for a lower one, so a value clamped to the
+    /// rounded limit never lies outside the exact one (`0.92` is
+    /// 0.9200000166 to nearest in f32, 0.9199999571 inward;
+    /// docs/precision.md). Exact in f64.
+    pub fn round_inward(self, exact: f64, upper: bool) -> f64 {
+        let r = self.round(exact);
+        if r == exact || !r.is_finite() {
+            return r;
+        }
+        let outside = if upper { r > exact } else { r < exact };
+        if !outside {
+            return r;
+        }
+        // The neighbouring f32 toward the inside (r is a nonzero f32 here:
+        // zero is exact).
+        let f = r as f32;
+        let away_from_zero = (f > 0.0) != upper;
+        let bits = if away_from_zero {
+            f.to_bits() + 1
+        } else {
+            f.to_bits() - 1
+        };
+        f32::from_bits(bits) as f64
+    }
 }
 
 /// The type of a register or memory slot.
@@ -545,5 +571,42 @@ impl Program {
             TableData::Triangles(v) => v.iter().map(|t| t.map(|x| self.rounded(x))).collect(),
             TableData::Numbers(_) => Vec::new(),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn limits_round_inward() {
+        let p = Precision::F32;
+        for &(v, upper) in &[
+            (0.92, true),
+            (-0.92, false),
+            (270.0, true),
+            (-40.0, false),
+            (0.1, true),
+            (-0.1, true),
+            (0.1, false),
+            (-0.3, false),
+        ] {
+            let r = p.round_inward(v, upper);
+            assert_eq!(r as f32 as f64, r, "{v} rounds to an f32");
+            assert!(
+                if upper { r <= v } else { r >= v },
+                "{v} upper {upper}: {r}"
+            );
+            // The nearest such f32: one ulp from the nearest f32 at most.
+            assert!(
+                (r - v).abs() <= 2.0 * (v.abs() * f32::EPSILON as f64),
+                "{v}: {r}"
+            );
+        }
+        assert_eq!(Precision::F64.round_inward(0.92, true), 0.92);
+        assert_eq!(p.round_inward(0.0, true), 0.0);
+        assert_eq!(p.round_inward(0.5, false), 0.5);
+        assert_eq!(Precision::from_name("f32"), Some(Precision::F32));
+        assert_eq!(Precision::from_name("f16"), None);
     }
 }

@@ -46,9 +46,28 @@ impl Lw<'_> {
     /// Thrust limits [N] (Table 4.2).
     pub fn thrust_limits(&mut self) -> (V, V) {
         let t = self.m.limits.thrust;
-        let lo = self.k("THRUST_MIN", t.min, "Thrust limit, lower [N] (Table 4.2).");
-        let hi = self.k("THRUST_MAX", t.max, "Thrust limit, upper [N] (Table 4.2).");
+        let lo = self.limit(
+            "THRUST_MIN",
+            t.min,
+            false,
+            "Thrust limit, lower [N] (Table 4.2).",
+        );
+        let hi = self.limit(
+            "THRUST_MAX",
+            t.max,
+            true,
+            "Thrust limit, upper [N] (Table 4.2).",
+        );
         (lo, hi)
+    }
+
+    /// An actuator limit (`upper` or lower), rounded toward the inside in
+    /// the program's precision ([`Precision::round_inward`]): a command
+    /// clamped to it is within the spec's limit in f32 too. In f64 it is
+    /// the limit itself.
+    pub fn limit(&mut self, name: &str, value: f64, upper: bool, doc: &str) -> V {
+        let v = self.prog.precision.round_inward(value, upper);
+        self.k(name, v, doc)
     }
 
     /// ½ ρ S [kg/m], the dynamic pressure times wing area over Va².

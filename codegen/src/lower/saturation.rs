@@ -44,14 +44,16 @@ pub fn lower(
     let mut surfaces = [ZERO; 3];
     for (i, ch) in CHANNELS.iter().enumerate() {
         let lim = (ch.limits)(&lw.m.limits);
-        let lo = lw.k(
+        let lo = lw.limit(
             &format!("{}_MIN", ch.limit),
             lim.min,
+            false,
             "Deflection limit, lower [rad].",
         );
-        let hi = lw.k(
+        let hi = lw.limit(
             &format!("{}_MAX", ch.limit),
             lim.max,
+            true,
             "Deflection limit, upper [rad].",
         );
         let x = lw.clamp(inner.raw[i], lo, hi);
