@@ -15,7 +15,8 @@ use fsmc_campaign::{
     factor_names, merge, record_of, report, run, shard::sha256_hex, shard::FORMAT, FlightRecord,
     Header, Job, PerActuator, Report, Shard, ShardResult, SpecId, Stats,
 };
-use fsmc_codegen::Interpreted;
+use fsmc_codegen::ir::Precision;
+use fsmc_codegen::AnyPrecision;
 use fsmc_dsl::model::Model;
 use fsmc_runtime::{Actuator, Limits};
 use fsmc_sim::{
@@ -80,6 +81,10 @@ pub struct RunArgs {
     /// JSON and the plots here.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Fly the controllers in f32 (the interpreter in single precision;
+    /// labels become `spec@f32`; docs/precision.md).
+    #[arg(long, value_parser = crate::parse_precision, default_value = "f64", value_name = "f32|f64")]
+    pub precision: Precision,
 }
 
 impl RunArgs {
@@ -96,6 +101,7 @@ impl RunArgs {
             duration: None,
             json: false,
             out: None,
+            precision: Precision::F64,
         }
     }
 }
@@ -119,7 +125,7 @@ pub struct MergeArgs {
 /// scenarios and its limits.
 struct Flyer {
     path: PathBuf,
-    controller: Interpreted,
+    controller: AnyPrecision,
     limits: Limits,
     /// The environment as the flight loop flies it for this spec.
     env: fsmc_sim::Environment,
@@ -147,10 +153,35 @@ fn spec_failure(r: fsmc_dsl::Report) -> Failure {
     }
 }
 
-fn label_of(path: &Path, model: &Model) -> String {
-    path.file_stem()
+fn label_of(path: &Path, model: &Model, precision: Precision) -> String {
+    let stem = path
+        .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| model.name.clone())
+        .unwrap_or_else(|| model.name.clone());
+    match precision {
+        Precision::F64 => stem,
+        // Part of the campaign's identity: f32 and f64 shards never merge.
+        p => format!("{stem}{}{}", PRECISION_MARK, p.name()),
+    }
+}
+
+/// Between a spec's label and the precision it flies in, when not f64
+/// (`aerosonde_fsmc@f32`).
+const PRECISION_MARK: char = '@';
+
+/// The precision a campaign's labels name (`merge` flies its worst flight
+/// again in it).
+fn precision_of(header: &Header) -> Precision {
+    let named = |s: &SpecId| {
+        s.label
+            .rsplit_once(PRECISION_MARK)
+            .and_then(|(_, p)| Precision::from_name(p))
+    };
+    header
+        .specs
+        .first()
+        .and_then(named)
+        .unwrap_or(Precision::F64)
 }
 
 /// A checked spec a campaign flies: its model and the path it is known by
@@ -261,7 +292,7 @@ pub fn prepare_checked(
         specs: specs
             .iter()
             .map(|s| SpecId {
-                label: label_of(&s.path, &s.model),
+                label: label_of(&s.path, &s.model, args.precision),
                 sha256: s.model.source.hash.clone(),
             })
             .collect(),
@@ -299,7 +330,7 @@ fn flyer(
     env_path: &Path,
 ) -> Result<Flyer, Failure> {
     let (path, model) = (&spec.path, &spec.model);
-    let controller = Interpreted::new(model).map_err(|e| Failure::Spec {
+    let controller = AnyPrecision::new(model, args.precision).map_err(|e| Failure::Spec {
         rendered: format!("error: {}: {e}\n", path.display()),
         io: false,
     })?;
@@ -909,6 +940,7 @@ fn fly_worst_again(merged: &ShardResult) -> Result<Option<(FlightRecord, WorstPa
     let mut args = RunArgs::new(&specs, env, h.flights, &h.scenarios.join(","));
     args.seed = h.seed;
     args.duration = h.duration_s;
+    args.precision = precision_of(h);
     let why = |what: String| {
         format!(
             "merge flies the worst flight again from the specs and environment the shards \
