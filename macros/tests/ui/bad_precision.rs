@@ -1,0 +1,3 @@
+fsmc_macros::controller!("ui_invalid.fsmc", precision = f16);
+
+fn main() {}
