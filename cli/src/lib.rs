@@ -7,6 +7,7 @@ pub mod environment;
 pub mod gen;
 pub mod plant;
 pub mod plot;
+pub mod precision;
 pub mod report;
 pub mod sim;
 pub mod snapshot;

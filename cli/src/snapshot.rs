@@ -34,6 +34,12 @@ pub struct SnapshotArgs {
     /// Only the behavioural fingerprint (canonical cases and closed-loop figures).
     #[arg(long)]
     pub behaviour: bool,
+    /// `f32`: instead, how far the f32 controller is from the f64 one — every
+    /// command field's largest difference over the canonical cases and whole
+    /// flights against its derived bound, and the closed-loop RMS e_tr of
+    /// both (docs/precision.md); exit 1 when a bound does not hold.
+    #[arg(long, value_parser = crate::parse_precision, value_name = "f32", conflicts_with_all = ["code", "behaviour"])]
+    pub precision: Option<fsmc_codegen::ir::Precision>,
 }
 
 /// Why a snapshot could not be taken.
@@ -216,6 +222,23 @@ pub fn run(args: SnapshotArgs) -> ExitCode {
         Ok(m) => m,
         Err(e) => return fail(&e.into()),
     };
+    if let Some(p) = args.precision {
+        if p != fsmc_codegen::ir::Precision::F32 {
+            eprintln!("error: --precision compares f32 with f64: give --precision f32");
+            return ExitCode::from(2);
+        }
+        return match crate::precision::report(&model) {
+            Ok((text, ok)) => {
+                crate::out::write(&text);
+                if ok {
+                    ExitCode::SUCCESS
+                } else {
+                    ExitCode::from(1)
+                }
+            }
+            Err(e) => fail(&e),
+        };
+    }
     let both = !args.code && !args.behaviour;
     let mut text = String::new();
     if args.code || both {

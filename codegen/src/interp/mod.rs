@@ -1139,6 +1139,14 @@ impl AnyPrecision {
         })
     }
 
+    /// The current memory, widened exactly ([`Interpreted::memory`]).
+    pub fn memory_f64(&self) -> Vec<f64> {
+        match self {
+            AnyPrecision::F64(c) => c.memory().to_vec(),
+            AnyPrecision::F32(c) => c.0.memory().iter().map(|&x| x as f64).collect(),
+        }
+    }
+
     /// The program being interpreted.
     pub fn program(&self) -> &Program {
         match self {

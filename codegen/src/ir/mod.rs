@@ -17,6 +17,7 @@
 use fsmc_dsl::model::SourceInfo;
 use fsmc_runtime::Channel;
 
+pub mod error;
 pub mod eval;
 mod listing;
 
