@@ -27,6 +27,10 @@ pub const FIELDS: [&str; 14] = [
     "s_yaw", "phi_d", "theta_d", "psi_d",
 ];
 
+/// Largest relative difference of the f32 flights' RMS e_tr from the f64
+/// ones' (issue 24), for flights that track.
+pub const RMS_TOLERANCE: f64 = 0.02;
+
 /// Scenarios whose whole flights are compared (full plant).
 pub const FLIGHTS: [&str; 2] = ["tnl", "helix-wide"];
 
@@ -239,18 +243,26 @@ pub fn report(model: &Model) -> Result<(String, bool), SnapshotError> {
             rms_e_tr(model, name, Precision::F32)?,
         );
         let rel = (b - a) / a;
+        // Only a flight that tracks is a trajectory to compare: an untracked
+        // one (the sign law crashing on tnl) is chaotic in either precision.
+        let tracked = a <= crate::sim::DEFAULT_MAX_RMS;
         let _ = writeln!(
             t,
-            "  {name:<11} f64 {a:.6}  f32 {b:.6}  ({:+.3} %)",
-            100.0 * rel
+            "  {name:<11} f64 {a:.6}  f32 {b:.6}  ({:+.3} %){}",
+            100.0 * rel,
+            if tracked {
+                ""
+            } else {
+                "  not tracked in f64: not held to 2 %"
+            }
         );
-        ok &= rel.abs() <= 0.02;
+        ok &= !tracked || rel.abs() <= RMS_TOLERANCE;
     }
     let _ = writeln!(
         t,
         "\n{}",
         if ok {
-            "within the bound on every field, closed-loop RMS within 2 %"
+            "within the bound on every field, closed-loop RMS within 2 % (tracked flights)"
         } else {
             "NOT within the bound (see `over`) or the closed-loop RMS differs by more than 2 %"
         }

@@ -4,6 +4,7 @@ mod campaign;
 mod check;
 mod common;
 mod newcomer;
+mod precision;
 mod sim;
 mod snapshot;
 mod tune;
