@@ -189,8 +189,8 @@ impl AerosondeFsmc {
     pub const ALPHA_MAX: f32 = 0.27925268;
     /// 1/sin α_max.
     pub const INV_SIN_ALPHA_MAX: f32 = 3.6279552;
-    /// α_max − 1e-9 rad: from here on α_d counts as at α_max (stall-thrust rule).
-    pub const ALPHA_AT_MAX: f32 = 0.27925268;
+    /// α_max − 1.9073486328125e-6 rad (64 f32 ulp): from here on α_d counts as at α_max (stall-thrust rule).
+    pub const ALPHA_AT_MAX: f32 = 0.27925077;
     /// C_L,trim(α_max).
     pub const C_L_TRIM_AT_ALPHA_MAX: f32 = 1.3366588;
     /// Thrust limit, lower [N] (Table 4.2).

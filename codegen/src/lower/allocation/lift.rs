@@ -179,8 +179,30 @@ fn air_path(lw: &mut Lw, cx: &Context) -> Vec3 {
     lw.mat_vec3(&cx.kin.rot, [u, sb, w], ["v_hat_n", "v_hat_e", "v_hat_d"])
 }
 
-/// How close to α_max [rad] a raw α_d counts as at α_max (docs/model.md §3.4).
+/// How close to α_max [rad] a raw α_d counts as at α_max (docs/model.md §3.4),
+/// in f64.
 pub const STALL_RULE_TOLERANCE: f64 = 1e-9;
+
+/// The same margin for an f32 program, in ulp of α_max: 1e-9 rad is below
+/// half an f32 ulp at any α_max above 0.017 rad, so α_max − 1e-9 would round
+/// to α_max and the rule would be decided by the last bit after all. The
+/// iterate that lands on α_max comes out of about ten f32 operations, each
+/// within ½ ulp; 64 ulp (1.9e-6 rad at α_max = 0.27) is well above that
+/// and still far below any physical resolution (docs/precision.md).
+pub const STALL_RULE_TOLERANCE_F32_ULP: f64 = 64.0;
+
+/// The stall rule's margin in `precision`: [`STALL_RULE_TOLERANCE`] in f64,
+/// [`STALL_RULE_TOLERANCE_F32_ULP`] ulp of `amax` in f32.
+pub fn stall_rule_tolerance(precision: Precision, amax: f64) -> f64 {
+    match precision {
+        Precision::F64 => STALL_RULE_TOLERANCE,
+        Precision::F32 => {
+            let a = amax.abs() as f32;
+            let ulp = (f32::from_bits(a.to_bits() + 1) - a) as f64;
+            STALL_RULE_TOLERANCE_F32_ULP * ulp
+        }
+    }
+}
 
 /// The joint thrust / angle-of-attack solve on the trimmed lift curve: three
 /// fixed-point iterations from U1 = 0. Returns U1 and sin, cos of α_d.
@@ -227,13 +249,20 @@ fn thrust_and_alpha(lw: &mut Lw, cx: &Context, sp: &Split) -> Result<(V, V, V), 
     );
     let k_samax = lw.k("INV_SIN_ALPHA_MAX", 1.0 / amax.sin(), "1/sin α_max.");
     // The stall-thrust rule applies once α_d reaches α_max. The stall thrust
-    // itself puts the next iterate exactly on α_max, so the test allows 1e-9
-    // rad: the branch must not be decided by the last bit of rounding.
-    let k_at_max = lw.k(
-        "ALPHA_AT_MAX",
-        amax - STALL_RULE_TOLERANCE,
-        "α_max − 1e-9 rad: from here on α_d counts as at α_max (stall-thrust rule).",
-    );
+    // itself puts the next iterate exactly on α_max, so the test allows a
+    // margin (1e-9 rad in f64, 64 ulp in f32): the branch must not be
+    // decided by the last bit of rounding.
+    let tolerance = stall_rule_tolerance(lw.prog.precision, amax);
+    let at_max_doc = match lw.prog.precision {
+        Precision::F64 => {
+            "α_max − 1e-9 rad: from here on α_d counts as at α_max (stall-thrust rule).".to_string()
+        }
+        Precision::F32 => format!(
+            "α_max − {tolerance:e} rad ({STALL_RULE_TOLERANCE_F32_ULP} f32 ulp): from here on α_d \
+             counts as at α_max (stall-thrust rule)."
+        ),
+    };
+    let k_at_max = lw.k("ALPHA_AT_MAX", amax - tolerance, &at_max_doc);
     let k_clmax = lw.k(
         "C_L_TRIM_AT_ALPHA_MAX",
         cl_trim0 + cl_trima * amax,
