@@ -136,7 +136,8 @@ impl Shadow {
                     if d > 0.0 {
                         f.worst_ratio = f.worst_ratio.max(d / e);
                     }
-                    if !(d <= e) {
+                    // NaN counts as over.
+                    if d.is_nan() || d > e {
                         f.violations += 1;
                     }
                 }

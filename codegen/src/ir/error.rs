@@ -455,8 +455,8 @@ fn un(op: UnOp, a: Bounded) -> Bounded {
     }
     let (x, e) = a.float();
     if op == UnOp::IsFinite {
-        // A finite value within a finite bound is finite in f32 too (the
-        // bound keeps it below f32's overflow only if it says so: checked).
+        // Finite in f32 too when the value plus its bound is below f32's
+        // overflow; a non-finite f64 value is taken to be non-finite in f32.
         let f32_finite = (x.abs() + e) < f32::MAX as f64;
         return Bounded::Bool {
             b: x.is_finite(),
@@ -539,7 +539,7 @@ fn bin(op: BinOp, a: Bounded, b: Bounded) -> Bounded {
     }
     let ((x, ex), (y, ey)) = (a.float(), b.float());
     // NaN operands compare alike in both programs (f32(NaN) is NaN).
-    let decided = |margin: f64| !(margin <= ex + ey);
+    let decided = |margin: f64| margin.is_nan() || margin > ex + ey || (ex + ey).is_nan();
     match op {
         BinOp::Add => rounded(x + y, ex + ey),
         BinOp::Sub => rounded(x - y, ex + ey),
