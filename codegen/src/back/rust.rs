@@ -178,55 +178,68 @@ pub fn float_literal(v: f64, precision: Precision) -> TokenStream {
 /// An exact f32 literal: the shortest decimal that parses back (as an f32)
 /// to the same bits, or `f32::from_bits(..)` when that is impossible.
 pub fn f32_literal(v: f32) -> TokenStream {
-    if !v.is_finite() {
-        let bits = v.to_bits();
-        return quote!(f32::from_bits(#bits));
-    }
     let mag = v.abs();
-    let mut s = format!("{mag:?}");
-    if !s.contains(['.', 'e', 'E']) {
-        s.push_str(".0");
-    }
-    let lit = match s.parse::<f32>() {
-        Ok(p) if p.to_bits() == mag.to_bits() => {
-            let l = syn::LitFloat::new(&s, Span::call_site());
-            quote!(#l)
-        }
-        _ => {
-            let bits = mag.to_bits();
-            quote!(f32::from_bits(#bits))
-        }
-    };
-    if v.is_sign_negative() {
-        quote!(-#lit)
-    } else {
-        lit
-    }
+    let bits = mag.to_bits();
+    let text = format!("{mag:?}");
+    let parses_back = |s: &str| s.parse::<f32>().is_ok_and(|p| p.to_bits() == bits);
+    exact_literal(
+        v.is_finite(),
+        &text,
+        parses_back,
+        quote!(f32::from_bits(#bits)),
+        {
+            let b = v.to_bits();
+            quote!(f32::from_bits(#b))
+        },
+        v.is_sign_negative(),
+    )
 }
 
 /// An exact f64 literal: the shortest decimal that parses back to the same
 /// bits, or `f64::from_bits(..)` when that is impossible.
 pub fn f64_literal(v: f64) -> TokenStream {
-    if !v.is_finite() {
-        let bits = v.to_bits();
-        return quote!(f64::from_bits(#bits));
-    }
     let mag = v.abs();
-    let mut s = format!("{mag:?}");
+    let bits = mag.to_bits();
+    let text = format!("{mag:?}");
+    let parses_back = |s: &str| s.parse::<f64>().is_ok_and(|p| p.to_bits() == bits);
+    exact_literal(
+        v.is_finite(),
+        &text,
+        parses_back,
+        quote!(f64::from_bits(#bits)),
+        {
+            let b = v.to_bits();
+            quote!(f64::from_bits(#b))
+        },
+        v.is_sign_negative(),
+    )
+}
+
+/// The literal of a magnitude printed as `text` (`.0` appended to an
+/// integer), or `mag_bits` when it does not parse back exactly; the sign
+/// in front; `all_bits` for a non-finite value.
+fn exact_literal(
+    finite: bool,
+    text: &str,
+    parses_back: impl Fn(&str) -> bool,
+    mag_bits: TokenStream,
+    all_bits: TokenStream,
+    negative: bool,
+) -> TokenStream {
+    if !finite {
+        return all_bits;
+    }
+    let mut s = text.to_string();
     if !s.contains(['.', 'e', 'E']) {
         s.push_str(".0");
     }
-    let lit = match s.parse::<f64>() {
-        Ok(p) if p.to_bits() == mag.to_bits() => {
-            let l = syn::LitFloat::new(&s, Span::call_site());
-            quote!(#l)
-        }
-        _ => {
-            let bits = mag.to_bits();
-            quote!(f64::from_bits(#bits))
-        }
+    let lit = if parses_back(&s) {
+        let l = syn::LitFloat::new(&s, Span::call_site());
+        quote!(#l)
+    } else {
+        mag_bits
     };
-    if v.is_sign_negative() {
+    if negative {
         quote!(-#lit)
     } else {
         lit

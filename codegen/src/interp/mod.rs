@@ -1106,18 +1106,34 @@ impl<F: Float> Interpreted<F> {
     }
 }
 
-impl<F: Float> Controller<F> for Interpreted<F> {
-    fn step(&mut self, state: &State<F>, reference: &Reference<F>, dt: F) -> Command<F> {
-        self.run(state, reference, dt)
-    }
+/// One impl per precision, not a generic one: each `run` is then compiled
+/// in this crate, as the f64 one was before precisions existed (a generic
+/// impl is instantiated in each calling crate, and there the f64 step ran
+/// 3.7 % more instructions; README's callgrind commands).
+macro_rules! controller_in {
+    ($t:ty) => {
+        impl Controller<$t> for Interpreted<$t> {
+            fn step(
+                &mut self,
+                state: &State<$t>,
+                reference: &Reference<$t>,
+                dt: $t,
+            ) -> Command<$t> {
+                self.run(state, reference, dt)
+            }
 
-    fn reset(&mut self) {
-        let at = self.memory_at;
-        for s in 0..self.program.memory.len() {
-            self.vals[at + s] = F::from_f64(number(self.program.init(SlotId(s as u32))));
+            fn reset(&mut self) {
+                let at = self.memory_at;
+                for s in 0..self.program.memory.len() {
+                    self.vals[at + s] = <$t>::from_f64(number(self.program.init(SlotId(s as u32))));
+                }
+            }
         }
-    }
+    };
 }
+
+controller_in!(f64);
+controller_in!(f32);
 
 /// An interpreted controller in either precision, flown as an f64 one:
 /// what `fsmc sim|compare|campaign --precision` fly. The f32 one goes
