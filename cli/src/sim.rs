@@ -501,7 +501,10 @@ pub fn fly_spec(spec: &Path, o: &FlightOptions) -> Result<Run, Failure> {
         metrics,
         held_steps,
         max_rms: o.max_rms,
-        environment: environment_of(&scenario),
+        environment: match o.precision {
+            Precision::F64 => environment_of(&scenario),
+            p => format!("{}, controller in {}", environment_of(&scenario), p.name()),
+        },
     })
 }
 
