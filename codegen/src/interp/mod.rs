@@ -1107,9 +1107,10 @@ impl<F: Float> Interpreted<F> {
 }
 
 /// One impl per precision, not a generic one: each `run` is then compiled
-/// in this crate, as the f64 one was before precisions existed (a generic
-/// impl is instantiated in each calling crate, and there the f64 step ran
-/// 3.7 % more instructions; README's callgrind commands).
+/// in this crate, as the f64 one was before precisions existed. (A generic
+/// impl is instantiated in each calling crate; there the f64 step ran
+/// 4 372 instructions, here 4 334, against 4 214 before the interpreter was
+/// generic: README's callgrind commands, docs/precision.md.)
 macro_rules! controller_in {
     ($t:ty) => {
         impl Controller<$t> for Interpreted<$t> {
