@@ -56,3 +56,20 @@ fn builder_writes_once_and_nothing_on_error() {
     assert!(!out2.exists());
     let _ = std::fs::remove_dir_all(&out);
 }
+
+#[test]
+fn builder_writes_f32_code_when_asked() {
+    let out = std::env::temp_dir().join(format!("fsmc-builder-f32-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let files = Builder::new()
+        .spec(root().join("specs/aerosonde_fsmc.fsmc"))
+        .out_dir(&out)
+        .precision(fsmc_codegen::ir::Precision::F32)
+        .emit_rerun_if_changed(false)
+        .compile()
+        .unwrap();
+    let text = std::fs::read_to_string(&files[0]).unwrap();
+    assert!(text.contains("// precision: f32") && text.contains("math32::sin_cos"));
+    assert!(text.contains("dt: f32") && !text.contains("f64"));
+    let _ = std::fs::remove_dir_all(&out);
+}
