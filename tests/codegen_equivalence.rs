@@ -10,154 +10,72 @@ use fsmc_tests::repo_root;
 use proptest::prelude::*;
 use rand::{rngs::StdRng, Rng, SeedableRng};
 
-mod fsmc {
-    fsmc_macros::controller!("../specs/aerosonde_fsmc.fsmc");
-}
-mod smc {
-    fsmc_macros::controller!("../specs/aerosonde_smc.fsmc");
-}
-mod smc_tanh {
-    fsmc_macros::controller!("../specs/aerosonde_smc_tanh.fsmc");
-}
-mod fsmc_thesis {
-    fsmc_macros::controller!("../specs/aerosonde_fsmc_thesis.fsmc");
-}
-mod smc_thesis {
-    fsmc_macros::controller!("../specs/aerosonde_smc_thesis.fsmc");
-}
-mod smc_tanh_thesis {
-    fsmc_macros::controller!("../specs/aerosonde_smc_tanh_thesis.fsmc");
-}
-mod ultrastick {
-    fsmc_macros::controller!("../specs/ultrastick_fsmc.fsmc");
-}
-/// Test-only: model compensation, trajectory roll, raw references, centroid, sat.
-mod compensated {
-    fsmc_macros::controller!("ui/specs/compensated.fsmc");
+/// Each spec's generated controller, in f64 (module `$m`) and in f32
+/// (module `in_f32::$m`, `precision = f32`), and [`specs`] / [`specs_f32`]:
+/// (stem or path, constructor) of each, in the order listed (the shipped
+/// specs first, in `fsmc_tests::controller_specs` order, then the test-only
+/// ones).
+macro_rules! generated {
+    ($($m:ident $path:tt $stem:tt $ty:ident;)*) => {
+        $(mod $m {
+            fsmc_macros::controller!($path);
+        })*
+        mod in_f32 {
+            $(pub mod $m {
+                fsmc_macros::controller!($path, precision = f32);
+            })*
+        }
+
+        fn all_specs() -> Vec<(&'static str, Make)> {
+            vec![$(($stem, || Box::new($m::$ty::new()))),*]
+        }
+
+        /// Every spec of [`specs`] generated in f32, each flown through
+        /// `Widened` (inputs rounded to f32 once, the command widened
+        /// exactly), in the same order.
+        fn specs_f32() -> Vec<(&'static str, Make)> {
+            vec![$(($stem, || Box::new(Widened(in_f32::$m::$ty::new())))),*]
+        }
+    };
 }
 
-/// Test-only: integral surfaces, input filters and rate limits on the thesis allocation.
-mod features {
-    fsmc_macros::controller!("ui/specs/features.fsmc");
-}
-
-/// The same specs generated in f32 (`precision = f32`).
-mod in_f32 {
-    pub mod fsmc {
-        fsmc_macros::controller!("../specs/aerosonde_fsmc.fsmc", precision = f32);
-    }
-    pub mod smc {
-        fsmc_macros::controller!("../specs/aerosonde_smc.fsmc", precision = f32);
-    }
-    pub mod smc_tanh {
-        fsmc_macros::controller!("../specs/aerosonde_smc_tanh.fsmc", precision = f32);
-    }
-    pub mod fsmc_thesis {
-        fsmc_macros::controller!("../specs/aerosonde_fsmc_thesis.fsmc", precision = f32);
-    }
-    pub mod smc_thesis {
-        fsmc_macros::controller!("../specs/aerosonde_smc_thesis.fsmc", precision = f32);
-    }
-    pub mod smc_tanh_thesis {
-        fsmc_macros::controller!("../specs/aerosonde_smc_tanh_thesis.fsmc", precision = f32);
-    }
-    pub mod ultrastick {
-        fsmc_macros::controller!("../specs/ultrastick_fsmc.fsmc", precision = f32);
-    }
-    pub mod compensated {
-        fsmc_macros::controller!("ui/specs/compensated.fsmc", precision = f32);
-    }
-    pub mod features {
-        fsmc_macros::controller!("ui/specs/features.fsmc", precision = f32);
-    }
+generated! {
+    fsmc "../specs/aerosonde_fsmc.fsmc" "aerosonde_fsmc" AerosondeFsmc;
+    fsmc_thesis "../specs/aerosonde_fsmc_thesis.fsmc" "aerosonde_fsmc_thesis" AerosondeFsmcThesis;
+    smc "../specs/aerosonde_smc.fsmc" "aerosonde_smc" AerosondeSmc;
+    smc_tanh "../specs/aerosonde_smc_tanh.fsmc" "aerosonde_smc_tanh" AerosondeSmcTanh;
+    smc_tanh_thesis "../specs/aerosonde_smc_tanh_thesis.fsmc" "aerosonde_smc_tanh_thesis" AerosondeSmcTanhThesis;
+    smc_thesis "../specs/aerosonde_smc_thesis.fsmc" "aerosonde_smc_thesis" AerosondeSmcThesis;
+    ultrastick "../specs/ultrastick_fsmc.fsmc" "ultrastick_fsmc" UltrastickFsmc;
+    // Test-only: model compensation, trajectory roll, raw references, centroid, sat.
+    compensated "ui/specs/compensated.fsmc" "tests/ui/specs/compensated.fsmc" CompensatedVariant;
+    // Test-only: integral surfaces, input filters and rate limits on the thesis allocation.
+    features "ui/specs/features.fsmc" "tests/ui/specs/features.fsmc" FeaturesVariant;
 }
 
 type Make = fn() -> Box<dyn Controller>;
 
-/// [`specs`] generated in f32, each flown through `Widened` (inputs rounded
-/// to f32 once, the command widened exactly), in the same order.
-fn specs_f32() -> Vec<(&'static str, Make)> {
-    use in_f32::*;
-    let list: Vec<(&'static str, Make)> = vec![
-        ("aerosonde_fsmc", || {
-            Box::new(Widened(fsmc::AerosondeFsmc::new()))
-        }),
-        ("aerosonde_fsmc_thesis", || {
-            Box::new(Widened(fsmc_thesis::AerosondeFsmcThesis::new()))
-        }),
-        ("aerosonde_smc", || {
-            Box::new(Widened(smc::AerosondeSmc::new()))
-        }),
-        ("aerosonde_smc_tanh", || {
-            Box::new(Widened(smc_tanh::AerosondeSmcTanh::new()))
-        }),
-        ("aerosonde_smc_tanh_thesis", || {
-            Box::new(Widened(smc_tanh_thesis::AerosondeSmcTanhThesis::new()))
-        }),
-        ("aerosonde_smc_thesis", || {
-            Box::new(Widened(smc_thesis::AerosondeSmcThesis::new()))
-        }),
-        ("ultrastick_fsmc", || {
-            Box::new(Widened(ultrastick::UltrastickFsmc::new()))
-        }),
-        ("tests/ui/specs/compensated.fsmc", || {
-            Box::new(Widened(compensated::CompensatedVariant::new()))
-        }),
-        ("tests/ui/specs/features.fsmc", || {
-            Box::new(Widened(features::FeaturesVariant::new()))
-        }),
-    ];
-    let stems: Vec<&str> = specs().iter().map(|(s, _)| *s).collect();
-    assert_eq!(
-        stems,
-        list.iter().map(|(s, _)| *s).collect::<Vec<_>>(),
-        "every spec of specs() in f32 too"
-    );
+/// Every shipped controller spec (by stem) and the test-only variants (by
+/// path from the repository root), each with its generated code.
+fn specs() -> Vec<(&'static str, Make)> {
+    let list = all_specs();
+    // Fail when a spec is shipped without being covered here.
+    let shipped: Vec<String> = fsmc_tests::controller_specs()
+        .into_iter()
+        .map(|(s, _)| s)
+        .collect();
+    let covered: Vec<String> = list
+        .iter()
+        .map(|(s, _)| s.to_string())
+        .filter(|s| !s.ends_with(".fsmc"))
+        .collect();
+    assert_eq!(shipped, covered, "add every shipped spec to this test");
     list
 }
 
 /// The f32 interpreter of a spec, flown as an f64 controller.
 fn interpreted_f32(m: &Model) -> Widened<Interpreted<f32>> {
     Widened(Interpreted::<f32>::new_in(m).unwrap())
-}
-
-/// Every shipped controller spec (by stem) and the test-only variants (by
-/// path from the repository root), each with its generated code.
-fn specs() -> Vec<(&'static str, Make)> {
-    let shipped_list: Vec<(&'static str, Make)> = vec![
-        ("aerosonde_fsmc", || Box::new(fsmc::AerosondeFsmc::new())),
-        ("aerosonde_fsmc_thesis", || {
-            Box::new(fsmc_thesis::AerosondeFsmcThesis::new())
-        }),
-        ("aerosonde_smc", || Box::new(smc::AerosondeSmc::new())),
-        ("aerosonde_smc_tanh", || {
-            Box::new(smc_tanh::AerosondeSmcTanh::new())
-        }),
-        ("aerosonde_smc_tanh_thesis", || {
-            Box::new(smc_tanh_thesis::AerosondeSmcTanhThesis::new())
-        }),
-        ("aerosonde_smc_thesis", || {
-            Box::new(smc_thesis::AerosondeSmcThesis::new())
-        }),
-        ("ultrastick_fsmc", || {
-            Box::new(ultrastick::UltrastickFsmc::new())
-        }),
-    ];
-    // Fail when a spec is shipped without being covered here.
-    let shipped: Vec<String> = fsmc_tests::controller_specs()
-        .into_iter()
-        .map(|(s, _)| s)
-        .collect();
-    let covered: Vec<String> = shipped_list.iter().map(|(s, _)| s.to_string()).collect();
-    assert_eq!(shipped, covered, "add every shipped spec to this test");
-    let mut list = shipped_list;
-    list.push(("tests/ui/specs/compensated.fsmc", || {
-        Box::new(compensated::CompensatedVariant::new())
-    }));
-    list.push(("tests/ui/specs/features.fsmc", || {
-        Box::new(features::FeaturesVariant::new())
-    }));
-    list
 }
 
 fn model(stem: &str) -> Model {
@@ -292,46 +210,44 @@ fn random_sequences(
     sequences: usize,
     seed: u64,
 ) {
-    {
-        let mut rng = StdRng::seed_from_u64(seed ^ stem.len() as u64);
-        let length = 120;
-        let (mut steps, mut held) = (0usize, 0usize);
-        for seq in 0..sequences {
-            interp.reset();
-            gen.reset();
-            let mut x = random_state(&mut rng);
-            let mut r = random_reference(&mut rng, &x);
-            for k in 0..length {
-                let mut dt = if rng.gen_bool(0.5) {
-                    0.001
-                } else {
-                    rng.gen_range(1e-4..0.2)
-                };
-                drift(&mut rng, &mut x, dt);
-                if k % 10 == 0 {
-                    r = random_reference(&mut rng, &x);
-                }
-                let (mut xs, mut rs) = (x, r);
-                if rng.gen_bool(0.03) {
-                    spoil(&mut rng, &mut xs, &mut rs, &mut dt);
-                }
-                let a = interp.step(&xs, &rs, dt);
-                let b = gen.step(&xs, &rs, dt);
-                assert_eq!(
-                    bits(&a),
-                    bits(&b),
-                    "{stem}: sequence {seq} step {k} differs\ninterp {a:?}\ngen    {b:?}\nstate {xs:?}\nref {rs:?} dt {dt}"
-                );
-                steps += 1;
-                held += a.held as usize;
+    let mut rng = StdRng::seed_from_u64(seed ^ stem.len() as u64);
+    let length = 120;
+    let (mut steps, mut held) = (0usize, 0usize);
+    for seq in 0..sequences {
+        interp.reset();
+        gen.reset();
+        let mut x = random_state(&mut rng);
+        let mut r = random_reference(&mut rng, &x);
+        for k in 0..length {
+            let mut dt = if rng.gen_bool(0.5) {
+                0.001
+            } else {
+                rng.gen_range(1e-4..0.2)
+            };
+            drift(&mut rng, &mut x, dt);
+            if k % 10 == 0 {
+                r = random_reference(&mut rng, &x);
             }
+            let (mut xs, mut rs) = (x, r);
+            if rng.gen_bool(0.03) {
+                spoil(&mut rng, &mut xs, &mut rs, &mut dt);
+            }
+            let a = interp.step(&xs, &rs, dt);
+            let b = gen.step(&xs, &rs, dt);
+            assert_eq!(
+                bits(&a),
+                bits(&b),
+                "{stem}: sequence {seq} step {k} differs\ninterp {a:?}\ngen    {b:?}\nstate {xs:?}\nref {rs:?} dt {dt}"
+            );
+            steps += 1;
+            held += a.held as usize;
         }
-        assert!(steps >= sequences * length);
-        assert!(
-            held > sequences / 10 && held < steps / 10,
-            "{stem}: hold path exercised {held} times"
-        );
     }
+    assert!(steps >= sequences * length);
+    assert!(
+        held > sequences / 10 && held < steps / 10,
+        "{stem}: hold path exercised {held} times"
+    );
 }
 
 /// Runs generated and interpreted side by side inside a closed loop and
@@ -379,23 +295,21 @@ fn closed_loop_twin(stem: &str, interp: Box<dyn Controller>, gen: Box<dyn Contro
     use fsmc_runtime::Limits;
     use fsmc_sim::plant::Aircraft;
     use fsmc_sim::scenario::{fly, Scenario};
-    {
-        let mut twin = Twin {
-            gen,
-            interp,
-            steps: 0,
-            first_diff: None,
-        };
-        let scenario = Scenario::by_name("tnl", None, Aircraft::aerosonde()).unwrap();
-        let flight = fly(&mut twin, &scenario, &Limits::thesis());
-        assert!(twin.steps > 1000, "{stem}: only {} steps flown", twin.steps);
-        assert!(twin.first_diff.is_none(), "{stem}: {:?}", twin.first_diff);
-        eprintln!(
-            "{stem}: {} closed-loop steps identical (completed: {})",
-            twin.steps,
-            flight.completed()
-        );
-    }
+    let mut twin = Twin {
+        gen,
+        interp,
+        steps: 0,
+        first_diff: None,
+    };
+    let scenario = Scenario::by_name("tnl", None, Aircraft::aerosonde()).unwrap();
+    let flight = fly(&mut twin, &scenario, &Limits::thesis());
+    assert!(twin.steps > 1000, "{stem}: only {} steps flown", twin.steps);
+    assert!(twin.first_diff.is_none(), "{stem}: {:?}", twin.first_diff);
+    eprintln!(
+        "{stem}: {} closed-loop steps identical (completed: {})",
+        twin.steps,
+        flight.completed()
+    );
 }
 
 fn any_f64() -> impl Strategy<Value = f64> {
@@ -410,19 +324,10 @@ fn any_f64() -> impl Strategy<Value = f64> {
     ]
 }
 
-/// Finite and within the spec's limits; an f32 controller's limits are the
-/// f32 roundings of the spec's (`0.92` is 0.92000001 in f32: a command at
-/// the limit is the rounded limit, docs/precision.md), widened.
-fn within(c: &Command, m: &Model, f32: bool) -> bool {
-    let r = |x: f64| if f32 { x as f32 as f64 } else { x };
-    let l = m.limits;
-    let i = |v: fsmc_runtime::Interval| fsmc_runtime::Interval::new(r(v.min), r(v.max));
-    let l = fsmc_runtime::Limits {
-        thrust: i(l.thrust),
-        aileron: i(l.aileron),
-        elevator: i(l.elevator),
-        rudder: i(l.rudder),
-    };
+/// Finite and within the spec's limits (an f32 controller's too: its
+/// limits are rounded inward, docs/precision.md).
+fn within(c: &Command, m: &Model) -> bool {
+    let l = &m.limits;
     let all_finite = [c.thrust, c.delta_a, c.delta_e, c.delta_r, c.delta_t]
         .iter()
         .chain(&c.surfaces)
@@ -478,7 +383,7 @@ proptest! {
             let a = interp.step(&x, &r, dt);
             let b = gen.step(&x, &r, dt);
             prop_assert_eq!(bits(&a), bits(&b));
-            prop_assert!(within(&a, m, false), "{}: {:?}", stem, a);
+            prop_assert!(within(&a, m), "{}: {:?}", stem, a);
         }
     }
 
@@ -501,7 +406,7 @@ proptest! {
         };
         for &dt in &dts {
             let c = gen.step(&x, &r, dt);
-            prop_assert!(within(&c, m, true), "{}: {:?}", stem, c);
+            prop_assert!(within(&c, m), "{}: {:?}", stem, c);
         }
     }
 }

@@ -67,75 +67,75 @@ macro_rules! real {
             const SIX: Self = 6.0;
             const NEG_INFINITY: Self = <$t>::NEG_INFINITY;
             const NAME: &'static str = stringify!($t);
-            #[inline(always)]
+            #[inline]
             fn from_f64(x: f64) -> Self {
                 x as $t
             }
-            #[inline(always)]
+            #[inline]
             fn to_f64(self) -> f64 {
                 self as f64
             }
-            #[inline(always)]
+            #[inline]
             fn to_index(self) -> usize {
                 self as usize
             }
-            #[inline(always)]
+            #[inline]
             fn is_finite(self) -> bool {
                 <$t>::is_finite(self)
             }
-            #[inline(always)]
+            #[inline]
             fn abs(x: Self) -> Self {
                 $m::abs(x)
             }
-            #[inline(always)]
+            #[inline]
             fn sqrt(x: Self) -> Self {
                 $m::sqrt(x)
             }
-            #[inline(always)]
+            #[inline]
             fn sin_cos(x: Self) -> (Self, Self) {
                 $m::sin_cos(x)
             }
-            #[inline(always)]
+            #[inline]
             fn sin(x: Self) -> Self {
                 $m::sin(x)
             }
-            #[inline(always)]
+            #[inline]
             fn cos(x: Self) -> Self {
                 $m::cos(x)
             }
-            #[inline(always)]
+            #[inline]
             fn atan2(y: Self, x: Self) -> Self {
                 $m::atan2(y, x)
             }
-            #[inline(always)]
+            #[inline]
             fn asin(x: Self) -> Self {
                 $m::asin(x)
             }
-            #[inline(always)]
+            #[inline]
             fn tanh(x: Self) -> Self {
                 $m::tanh(x)
             }
-            #[inline(always)]
+            #[inline]
             fn exp(x: Self) -> Self {
                 $m::exp(x)
             }
-            #[inline(always)]
+            #[inline]
             fn sign(x: Self) -> Self {
                 $m::sign(x)
             }
-            #[inline(always)]
+            #[inline]
             fn wrap_pi(x: Self) -> Self {
                 $m::wrap_pi(x)
             }
-            #[inline(always)]
+            #[inline]
             fn max(x: Self, y: Self) -> Self {
                 $m::max(x, y)
             }
-            #[inline(always)]
+            #[inline]
             fn min(x: Self, y: Self) -> Self {
                 $m::min(x, y)
             }
-            #[inline(always)]
+            #[inline]
             fn clamp(x: Self, lo: Self, hi: Self) -> Self {
                 $m::clamp(x, lo, hi)
             }
