@@ -371,6 +371,8 @@ proptest! {
         let (m, prototype) = &checked_and_lowered()[which];
         let mut interp = prototype.clone();
         let mut gen = make();
+        // The same spec in f32: finite and within the exact limits too.
+        let mut gen32 = specs_f32()[which].1();
         let x = State::from_array(xs[..12].try_into().unwrap(), xs[12], xs[13], xs[14]);
         let r = Reference {
             position: [rs[0], rs[1], rs[2]],
@@ -384,29 +386,8 @@ proptest! {
             let b = gen.step(&x, &r, dt);
             prop_assert_eq!(bits(&a), bits(&b));
             prop_assert!(within(&a, m), "{}: {:?}", stem, a);
-        }
-    }
-
-    #[test]
-    fn garbage_in_finite_and_limited_out_f32(
-        xs in proptest::collection::vec(any_f64(), 15),
-        rs in proptest::collection::vec(any_f64(), 10),
-        dts in proptest::collection::vec(any_f64(), 3),
-        which in 0usize..7,
-    ) {
-        let (stem, make) = specs_f32()[which];
-        let (m, _) = &checked_and_lowered()[which];
-        let mut gen = make();
-        let x = State::from_array(xs[..12].try_into().unwrap(), xs[12], xs[13], xs[14]);
-        let r = Reference {
-            position: [rs[0], rs[1], rs[2]],
-            velocity: [rs[3], rs[4], rs[5]],
-            acceleration: [rs[6], rs[7], rs[8]],
-            roll: rs[9],
-        };
-        for &dt in &dts {
-            let c = gen.step(&x, &r, dt);
-            prop_assert!(within(&c, m), "{}: {:?}", stem, c);
+            let c = gen32.step(&x, &r, dt);
+            prop_assert!(within(&c, m), "{} in f32: {:?}", stem, c);
         }
     }
 }
