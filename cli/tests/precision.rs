@@ -89,3 +89,51 @@ fn gen_writes_f32_code_and_refuses_other_precisions() {
     let bad = fsmc(&["sim", "specs/aerosonde_fsmc.fsmc", "--precision", "double"]);
     assert_eq!(bad.status.code(), Some(2));
 }
+
+/// An f32 campaign is another campaign: its spec is labelled `spec@f32`, so
+/// its shards never merge with f64 ones.
+#[test]
+fn f32_and_f64_campaign_shards_do_not_merge() {
+    let dir = std::env::temp_dir().join(format!("fsmc-precision-shards-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    for (k, precision) in [(1, "f32"), (2, "f64")] {
+        let out = dir.join(precision);
+        let run = fsmc(&[
+            "campaign",
+            "specs/aerosonde_fsmc.fsmc",
+            "--env",
+            "specs/env/realistic.fsmc",
+            "--flights",
+            "2",
+            "--scenario",
+            "tnl",
+            "--duration",
+            "0.5",
+            "--precision",
+            precision,
+            "--shard",
+            &format!("{k}/2"),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(
+            run.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+    }
+    let merge = fsmc(&[
+        "campaign",
+        "merge",
+        dir.join("f32").to_str().unwrap(),
+        dir.join("f64").to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&merge.stderr);
+    assert_ne!(merge.status.code(), Some(0));
+    assert!(
+        err.contains("aerosonde_fsmc@f32 vs aerosonde_fsmc"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
