@@ -8,7 +8,9 @@
 //! ```
 //! The control law (`docs/model.md` §3) lives in [`lower`] only; every
 //! backend executes its [`Program`] operation for operation, so generated
-//! code, the interpreter and [`ir::eval`] agree bit for bit. [`snapshot`] pins a controller's code and
+//! code, the interpreter and [`ir::eval`] agree bit for bit, in f64 and in
+//! f32 ([`ir::Precision`], [`lower::lower_in`]; [`ir::error`] bounds how far
+//! the f32 controller is from the f64 one, docs/precision.md). [`snapshot`] pins a controller's code and
 //! behaviour for snapshot tests of users' own specs.
 use std::fmt;
 use std::path::{Path, PathBuf};

@@ -34,6 +34,12 @@
 //!
 //! It calls the same `fsmc_runtime` kernels, with the same operands, as
 //! generated code, so the two agree bit for bit. A step allocates nothing.
+//!
+//! It runs in the program's precision: `Interpreted` (f64) or
+//! `Interpreted<f32>`, whose value file is f32 and whose kernels are
+//! `math32` and the f32 fuzzy kernels, bit for bit the generated f32 code;
+//! [`AnyPrecision`] holds either and flies it as an f64 controller
+//! (docs/precision.md).
 
 use fsmc_dsl::model::Model;
 use fsmc_runtime::{Command, Controller, Real, Reference, State, Widened};
