@@ -10,7 +10,7 @@ use crate::common;
 
 use std::path::{Path, PathBuf};
 
-use fsmc_codegen::ir::eval::{Evaluator, Val};
+use fsmc_codegen::ir::eval::{Evaluator, Float, Val};
 use fsmc_codegen::ir::Precision;
 use fsmc_codegen::lower::lower_in;
 use fsmc_codegen::{Interpreted, Program};
@@ -62,10 +62,11 @@ fn bits(c: &Command) -> Vec<u64> {
         .collect()
 }
 
-fn memory_bits(m: &[Val<f64>]) -> Vec<u64> {
+/// Each slot's bits, widened exactly to f64 (booleans as 0/1).
+fn memory_bits<T: Float>(m: &[Val<T>]) -> Vec<u64> {
     m.iter()
         .map(|v| match *v {
-            Val::Float(x) => x.to_bits(),
+            Val::Float(x) => x.to_f64().to_bits(),
             Val::Bool(b) => f64::from(u8::from(b)).to_bits(),
             Val::Unit => panic!("a slot holds a value"),
         })
@@ -149,45 +150,9 @@ fn next_inputs(rng: &mut StdRng, x: &mut State, r: &mut Reference, dt: &mut f64)
 fn interpreter_equals_the_plain_evaluator() {
     for path in corpus() {
         let p = program(&path);
-        let mut interp = Interpreted::from_program(p.clone());
-        let mut eval = Evaluator::<f64>::new(p);
-        let mut rng = StdRng::seed_from_u64(0xE7A1 ^ path.as_os_str().len() as u64);
-        let mut held = 0;
-        for seq in 0..40 {
-            if seq % 3 != 0 {
-                interp.reset();
-                Controller::reset(&mut eval);
-            }
-            let (mut x, mut r) = random_inputs(&mut rng);
-            let mut dt = 0.01;
-            for step in 0..50 {
-                let want = eval.step(&x, &r, dt);
-                let got = interp.step(&x, &r, dt);
-                held += usize::from(want.held);
-                assert_eq!(
-                    bits(&want),
-                    bits(&got),
-                    "{} sequence {seq} step {step}: eval {want:?}, interpreter {got:?}",
-                    path.display()
-                );
-                assert_eq!(
-                    memory_bits(eval.memory()),
-                    interp
-                        .memory()
-                        .iter()
-                        .map(|x| x.to_bits())
-                        .collect::<Vec<_>>(),
-                    "{} sequence {seq} step {step}: memory",
-                    path.display()
-                );
-                next_inputs(&mut rng, &mut x, &mut r, &mut dt);
-            }
-        }
-        assert!(
-            held > 10,
-            "{}: the hold path ran {held} times",
-            path.display()
-        );
+        let interp = Interpreted::from_program(p.clone());
+        let memory = |c: &Interpreted| c.memory().to_vec();
+        equal_to_evaluator::<f64, _>(&path, p, interp, memory, 40, 0xE7A1, 10);
     }
 }
 
@@ -199,44 +164,59 @@ fn interpreter_equals_the_plain_evaluator() {
 fn f32_interpreter_equals_the_plain_evaluator() {
     for path in corpus() {
         let p = program_in(&path, Precision::F32);
-        let mut interp = Widened(Interpreted::<f32>::compile(p.clone()));
-        let mut eval = Evaluator::<f32>::new(p);
-        let mut rng = StdRng::seed_from_u64(0xF32 ^ path.as_os_str().len() as u64);
-        let mut held = 0;
-        for seq in 0..20 {
-            if seq % 3 != 0 {
-                interp.reset();
-                Controller::reset(&mut eval);
-            }
-            let (mut x, mut r) = random_inputs(&mut rng);
-            let mut dt = 0.01;
-            for step in 0..50 {
-                let want = eval.step(&x, &r, dt);
-                let got = interp.step(&x, &r, dt);
-                held += usize::from(want.held);
-                assert_eq!(
-                    bits(&want),
-                    bits(&got),
-                    "{} sequence {seq} step {step}: eval {want:?}, interpreter {got:?}",
-                    path.display()
-                );
-                let memory = eval.memory().iter().map(|v| match *v {
-                    Val::Float(x) => x.to_bits(),
-                    Val::Bool(b) => f32::from(u8::from(b)).to_bits(),
-                    Val::Unit => panic!("a slot holds a value"),
-                });
-                assert!(
-                    memory.eq(interp.0.memory().iter().map(|x| x.to_bits())),
-                    "{} sequence {seq} step {step}: memory",
-                    path.display()
-                );
-                next_inputs(&mut rng, &mut x, &mut r, &mut dt);
-            }
-        }
-        assert!(
-            held > 5,
-            "{}: the hold path ran {held} times",
-            path.display()
-        );
+        let interp = Widened(Interpreted::<f32>::compile(p.clone()));
+        let memory =
+            |c: &Widened<Interpreted<f32>>| c.0.memory().iter().map(|&x| x as f64).collect();
+        equal_to_evaluator::<f32, _>(&path, p, interp, memory, 20, 0xF32, 5);
     }
+}
+
+/// `interp` (reading its memory, widened, through `memory`) against the
+/// evaluator of `p` in `T`, bit for bit, command and memory, over
+/// `sequences` stateful sequences of 50 steps (reset at two of three) with
+/// spoiled inputs, so the hold path runs more than `min_held` times.
+fn equal_to_evaluator<T: Float, C: Controller>(
+    path: &Path,
+    p: Program,
+    mut interp: C,
+    memory: impl Fn(&C) -> Vec<f64>,
+    sequences: usize,
+    seed: u64,
+    min_held: usize,
+) {
+    let mut eval = Evaluator::<T>::new(p);
+    let mut rng = StdRng::seed_from_u64(seed ^ path.as_os_str().len() as u64);
+    let mut held = 0;
+    for seq in 0..sequences {
+        if seq % 3 != 0 {
+            interp.reset();
+            Controller::reset(&mut eval);
+        }
+        let (mut x, mut r) = random_inputs(&mut rng);
+        let mut dt = 0.01;
+        for step in 0..50 {
+            let want = eval.step(&x, &r, dt);
+            let got = interp.step(&x, &r, dt);
+            held += usize::from(want.held);
+            assert_eq!(
+                bits(&want),
+                bits(&got),
+                "{} sequence {seq} step {step}: eval {want:?}, interpreter {got:?}",
+                path.display()
+            );
+            let m: Vec<u64> = memory(&interp).iter().map(|x| x.to_bits()).collect();
+            assert_eq!(
+                memory_bits(eval.memory()),
+                m,
+                "{} sequence {seq} step {step}: memory",
+                path.display()
+            );
+            next_inputs(&mut rng, &mut x, &mut r, &mut dt);
+        }
+    }
+    assert!(
+        held > min_held,
+        "{}: the hold path ran {held} times",
+        path.display()
+    );
 }
