@@ -1,20 +1,58 @@
-//! `fsmc gen`: the generated Rust controller of a spec, to stdout or a file.
+//! `fsmc gen`: the generated Rust controller of a spec, to stdout or a file;
+//! with `--lang c`, its C99 header and source and the C runtime, into a
+//! directory (docs/c-backend.md).
 //!
 //! Exit codes: 0 success, 1 invalid spec (diagnostics on stderr), 2 I/O error.
 use std::{io::Write, path::PathBuf, process::ExitCode};
 
-use fsmc_codegen::Error;
+use fsmc_codegen::{back::c, ir::Precision, Error};
 
 #[derive(clap::Args)]
 pub struct GenArgs {
     /// Spec file.
     pub spec: PathBuf,
-    /// Output file (stdout when absent); written only when its content changes.
-    #[arg(long, short = 'o', visible_alias = "output", value_name = "FILE")]
+    /// Output file for Rust (stdout when absent); the output directory for
+    /// C. Files are written only when their content changes.
+    #[arg(long, short = 'o', visible_alias = "output", value_name = "FILE|DIR")]
     pub out: Option<PathBuf>,
+    /// Target language: Rust, or C99 (`DIR/<stem>.h`, `DIR/<stem>.c`,
+    /// `DIR/fsmc_runtime.{h,c}`; docs/c-backend.md).
+    #[arg(long, value_enum, default_value_t = Lang::Rust)]
+    pub lang: Lang,
+    /// Float type of the generated C (f32 files are `<stem>_f32.{h,c}`).
+    #[arg(long, value_enum, default_value_t = PrecisionArg::F64)]
+    pub precision: PrecisionArg,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Lang {
+    Rust,
+    C,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum PrecisionArg {
+    F32,
+    F64,
+}
+
+impl PrecisionArg {
+    fn precision(self) -> Precision {
+        match self {
+            PrecisionArg::F32 => Precision::F32,
+            PrecisionArg::F64 => Precision::F64,
+        }
+    }
 }
 
 pub fn run(args: GenArgs) -> ExitCode {
+    if args.lang == Lang::C {
+        return run_c(&args);
+    }
+    if args.precision != PrecisionArg::F64 {
+        eprintln!("error: the Rust backend writes f64 code only; `--precision f32` needs `--lang c`");
+        return ExitCode::from(2);
+    }
     let generated = match fsmc_codegen::generate_file(&args.spec, &args.spec.to_string_lossy()) {
         Ok(g) => g,
         Err(e) => return fail(&e),
@@ -38,6 +76,33 @@ pub fn run(args: GenArgs) -> ExitCode {
             }
         }
     }
+}
+
+/// `--lang c`: the controller's two files and the runtime's into `-o DIR`.
+fn run_c(args: &GenArgs) -> ExitCode {
+    let Some(dir) = &args.out else {
+        eprintln!("error: `--lang c` writes several files: name their directory with `-o DIR`");
+        return ExitCode::from(2);
+    };
+    let precision = args.precision.precision();
+    let generated =
+        match fsmc_codegen::generate_c(&args.spec, &args.spec.to_string_lossy(), precision) {
+            Ok(g) => g,
+            Err(e) => return fail(&e),
+        };
+    let f = &generated.files;
+    let outputs = [
+        (f.header_name.as_str(), f.header.as_str()),
+        (f.source_name.as_str(), f.source.as_str()),
+        ("fsmc_runtime.h", c::RUNTIME_H),
+        ("fsmc_runtime.c", c::RUNTIME_C),
+    ];
+    for (name, text) in outputs {
+        if let Err(e) = fsmc_codegen::builder::write_if_changed(&dir.join(name), text) {
+            return fail(&e);
+        }
+    }
+    ExitCode::SUCCESS
 }
 
 fn fail(e: &Error) -> ExitCode {

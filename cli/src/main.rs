@@ -25,7 +25,7 @@ enum Command {
     Check(check::CheckArgs),
     /// Print a spec in canonical form.
     Fmt(check::FmtArgs),
-    /// Generate the Rust controller of a spec.
+    /// Generate the controller of a spec: Rust, or C99 with `--lang c`.
     Gen(gen::GenArgs),
     /// The reference plant on its own: trim, open-loop replay.
     #[command(subcommand)]

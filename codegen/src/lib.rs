@@ -181,6 +181,33 @@ pub fn generate_file(spec: &Path, header_path: &str) -> Result<Generated, Error>
     })
 }
 
+/// A spec turned into C99 files (docs/c-backend.md).
+#[derive(Clone, Debug)]
+pub struct GeneratedC {
+    pub program: Program,
+    /// The controller's header and source.
+    pub files: back::c::CFiles,
+}
+
+/// Loads and lowers `spec` and emits it as C99 in `precision`
+/// (`fsmc gen --lang c`), the header naming the spec as `header_path`. The
+/// law is lowered once and read in `precision`: every constant, table entry
+/// and literal rounded once to it ([`ir::Precision::round`]).
+pub fn generate_c(
+    spec: &Path,
+    header_path: &str,
+    precision: ir::Precision,
+) -> Result<GeneratedC, Error> {
+    let mut program = lower(&load_spec(spec)?)?;
+    program.precision = precision;
+    let stem = spec
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| back::c::snake_case(&program.name));
+    let files = back::c::files(&program, &back::rust::Header::new(&program, header_path), &stem);
+    Ok(GeneratedC { program, files })
+}
+
 /// The controller of a model as tokens (what `controller!` expands to).
 pub fn generate_tokens(model: &Model) -> Result<proc_macro2::TokenStream, Error> {
     Ok(back::rust::tokens(&lower(model)?))
