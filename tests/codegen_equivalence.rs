@@ -41,11 +41,11 @@ mod features {
     fsmc_macros::controller!("ui/specs/features.fsmc");
 }
 
-type Make = fn() -> Box<dyn Controller>;
+pub(crate) type Make = fn() -> Box<dyn Controller>;
 
 /// Every shipped controller spec (by stem) and the test-only variants (by
 /// path from the repository root), each with its generated code.
-fn specs() -> Vec<(&'static str, Make)> {
+pub(crate) fn specs() -> Vec<(&'static str, Make)> {
     let shipped_list: Vec<(&'static str, Make)> = vec![
         ("aerosonde_fsmc", || Box::new(fsmc::AerosondeFsmc::new())),
         ("aerosonde_fsmc_thesis", || {
@@ -82,7 +82,7 @@ fn specs() -> Vec<(&'static str, Make)> {
     list
 }
 
-fn model(stem: &str) -> Model {
+pub(crate) fn model(stem: &str) -> Model {
     let rel = if stem.ends_with(".fsmc") {
         stem.to_string()
     } else {
@@ -91,7 +91,7 @@ fn model(stem: &str) -> Model {
     fsmc_codegen::load_spec_at(&repo_root(), &rel).unwrap()
 }
 
-fn bits(c: &Command) -> Vec<u64> {
+pub(crate) fn bits(c: &Command) -> Vec<u64> {
     let mut v = vec![
         c.thrust.to_bits(),
         c.delta_a.to_bits(),
@@ -107,7 +107,7 @@ fn bits(c: &Command) -> Vec<u64> {
 
 /// A plausible flight state around 20 m/s cruise, widened to the envelope
 /// edges and beyond.
-fn random_state(rng: &mut StdRng) -> State {
+pub(crate) fn random_state(rng: &mut StdRng) -> State {
     let va: f64 = rng.gen_range(5.0..40.0);
     let alpha: f64 = rng.gen_range(-0.4..0.6);
     let beta: f64 = rng.gen_range(-0.3..0.3);
@@ -130,7 +130,7 @@ fn random_state(rng: &mut StdRng) -> State {
     }
 }
 
-fn random_reference(rng: &mut StdRng, x: &State) -> Reference {
+pub(crate) fn random_reference(rng: &mut StdRng, x: &State) -> Reference {
     Reference {
         position: [
             x.pn + rng.gen_range(-50.0..50.0),
@@ -152,7 +152,7 @@ fn random_reference(rng: &mut StdRng, x: &State) -> Reference {
 }
 
 /// Small random walk of the state, so filters and memory see a trajectory.
-fn drift(rng: &mut StdRng, x: &mut State, dt: f64) {
+pub(crate) fn drift(rng: &mut StdRng, x: &mut State, dt: f64) {
     x.pn += x.u * dt;
     x.pd += rng.gen_range(-0.05..0.05);
     x.phi += x.p * dt;
@@ -165,7 +165,7 @@ fn drift(rng: &mut StdRng, x: &mut State, dt: f64) {
 }
 
 /// Occasionally spoil one input (NaN, ±inf, absurd, bad dt).
-fn spoil(rng: &mut StdRng, x: &mut State, r: &mut Reference, dt: &mut f64) {
+pub(crate) fn spoil(rng: &mut StdRng, x: &mut State, r: &mut Reference, dt: &mut f64) {
     let bad = [
         f64::NAN,
         f64::INFINITY,

@@ -3,6 +3,7 @@
 //! Run one with `cargo test -p fsmc-tests --test integration <module>`.
 mod closed_loop;
 mod codegen_alloc;
+mod codegen_c;
 mod codegen_equivalence;
 mod codegen_fresh;
 mod codegen_fuzzy;

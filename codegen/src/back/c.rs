@@ -202,9 +202,10 @@ fn comment_text(s: &str) -> String {
 #[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 enum Prec {
     Select = 0,
-    /// `|` and `&` (their operands are always parenthesized unless atoms,
-    /// as `-Wparentheses` asks).
-    Bits = 2,
+    /// `||`; its operands parenthesized unless comparisons or tighter
+    /// (`-Wparentheses` asks for `&&` within `||` to be).
+    Or = 2,
+    And = 3,
     Cmp = 5,
     Sum = 7,
     Product = 8,
@@ -589,11 +590,15 @@ impl<'p> Emitter<'p> {
             Op::Bin(op, a, b) => self.binary(op, a, b, exprs),
             Op::Clamp(a, lo, hi) => self.call("clamp", &[a, lo, hi], exprs),
             Op::Select(c, a, b) => {
-                let [c, a, b] = [c, a, b].map(|o| self.sub(o, Prec::Bits, exprs));
+                // The condition parenthesized unless an atom (clang's
+                // -Wbitwise-conditional-parentheses on `a & b ? …`).
+                let c = self.sub(c, Prec::Unary, exprs);
+                let [a, b] = [a, b].map(|o| self.sub(o, Prec::Or, exprs));
                 (format!("{c} ? {a} : {b}"), Prec::Select)
             }
             Op::CachedExp(keep, prev, a) => {
-                let [keep, prev] = [keep, prev].map(|o| self.sub(o, Prec::Bits, exprs));
+                let keep = self.sub(keep, Prec::Unary, exprs);
+                let prev = self.sub(prev, Prec::Or, exprs);
                 let (e, _) = self.call("exp", &[a], exprs);
                 (format!("{keep} ? {prev} : {e}"), Prec::Select)
             }
@@ -639,8 +644,7 @@ impl<'p> Emitter<'p> {
         exprs: &[Option<(String, Prec)>],
     ) -> (String, Prec) {
         let infix = |tok: &str, p: Prec| {
-            // `&` and `|` take only atoms and unary operands unparenthesized.
-            let min = if p == Prec::Bits { Prec::Unary } else { p };
+            let min = if p == Prec::Or { Prec::Cmp } else { p };
             let l = self.sub(a, min, exprs);
             // A right operand of equal precedence keeps its parentheses:
             // a − (b − c) ≠ a − b − c.
@@ -657,9 +661,11 @@ impl<'p> Emitter<'p> {
             BinOp::Le => infix("<=", Prec::Cmp),
             BinOp::Ge => infix(">=", Prec::Cmp),
             BinOp::Eq => infix("==", Prec::Cmp),
-            // Non-short-circuit, as in Rust: every operand is pure.
-            BinOp::And => infix("&", Prec::Bits),
-            BinOp::Or => infix("|", Prec::Bits),
+            // Rust writes the non-short-circuit `&`, `|`; every operand is
+            // pure, so C's `&&`, `||` give the same value (and clang warns
+            // on `&` between booleans).
+            BinOp::And => infix("&&", Prec::And),
+            BinOp::Or => infix("||", Prec::Or),
             BinOp::Atan2 => self.call("atan2", &[a, b], exprs),
             BinOp::Min => self.call("min", &[a, b], exprs),
             BinOp::Max => self.call("max", &[a, b], exprs),

@@ -1,0 +1,603 @@
+//! The C backend (docs/c-backend.md) ≡ the interpreter, bit for bit: the C
+//! of every shipped, feature and test-only spec is compiled by the system
+//! compiler under `-std=c99 -Wall -Wextra -Werror -pedantic
+//! -ffp-contract=off` (all specs and the runtime in one invocation, so
+//! several controllers link into one program), and a small driver steps
+//! it over the equivalence corpus of `codegen_equivalence` (stateful
+//! sequences, resets, spoiled inputs that take the hold path). Clang, when
+//! installed, builds it too, and on an FMA-capable x86-64 a build with
+//! `-mfma -ffp-contract=fast` must give the same bits (the files switch
+//! contraction off themselves). The C kernels are compared with the Rust
+//! ones on dense grids, random bit patterns and special values, and the f32
+//! C is compiled under `-Wdouble-promotion` (by `arm-none-eabi-gcc` for a
+//! Cortex-M4F when installed).
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+use fsmc_codegen::back::c;
+use fsmc_codegen::ir::Precision;
+use fsmc_codegen::Interpreted;
+use fsmc_runtime::{fuzzy, math, Controller, Reference, State};
+use fsmc_tests::repo_root;
+use rand::{rngs::StdRng, Rng, SeedableRng};
+
+use crate::codegen_equivalence::{bits, drift, model, random_reference, random_state, spoil};
+
+const WARNINGS: [&str; 6] = [
+    "-std=c99",
+    "-Wall",
+    "-Wextra",
+    "-Werror",
+    "-pedantic",
+    "-ffp-contract=off",
+];
+
+/// Every spec the equivalence test covers, and the test-only `survive`.
+fn spec_paths() -> Vec<String> {
+    let mut v: Vec<String> = crate::codegen_equivalence::specs()
+        .into_iter()
+        .map(|(s, _)| {
+            if s.ends_with(".fsmc") {
+                s.to_string()
+            } else {
+                format!("specs/{s}.fsmc")
+            }
+        })
+        .collect();
+    v.push("tests/ui/specs/survive.fsmc".into());
+    v
+}
+
+/// A C compiler that answers `--version`, if any.
+fn compiler(name: &str) -> Option<String> {
+    Command::new(name)
+        .arg("--version")
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|_| name.to_string())
+}
+
+/// The C of every spec in `precision`, with the runtime, in `dir`; the
+/// controllers' `(type name, function prefix)` and source file names.
+fn write_c(dir: &Path, precision: Precision) -> Vec<(c::CNames, String)> {
+    std::fs::create_dir_all(dir).unwrap();
+    std::fs::write(dir.join("fsmc_runtime.h"), c::RUNTIME_H).unwrap();
+    std::fs::write(dir.join("fsmc_runtime.c"), c::RUNTIME_C).unwrap();
+    spec_paths()
+        .iter()
+        .map(|rel| {
+            let g = fsmc_codegen::generate_c(&repo_root().join(rel), rel, precision).unwrap();
+            let f = &g.files;
+            std::fs::write(dir.join(&f.header_name), &f.header).unwrap();
+            std::fs::write(dir.join(&f.source_name), &f.source).unwrap();
+            (c::CNames::new(&g.program), f.source_name.clone())
+        })
+        .collect()
+}
+
+/// The driver: `ctrl` mode reads records `[op u8][index u8][26 f64]` (op
+/// 0 resets controller `index`, 1 steps it and writes the command's 15
+/// numbers); `kernel` and `fuzzy` modes evaluate the runtime's kernels.
+fn driver(names: &[(c::CNames, String)], headers: &[String]) -> String {
+    let mut s = String::from(
+        "#include <stdio.h>\n#include <string.h>\n#include \"fsmc_runtime.h\"\n",
+    );
+    for h in headers {
+        s.push_str(&format!("#include \"{h}\"\n"));
+    }
+    for (k, (n, _)) in names.iter().enumerate() {
+        s.push_str(&format!("static {} c{k};\n", n.type_name));
+    }
+    s.push_str(
+        "static fsmc_command step(int k, const fsmc_state *x, const fsmc_reference *r, double dt)\n{\n    (void)x;\n    (void)r;\n    (void)dt;\n    switch (k) {\n",
+    );
+    for (k, (n, _)) in names.iter().enumerate() {
+        s.push_str(&format!(
+            "    case {k}: return {}_step(&c{k}, x, r, dt);\n",
+            n.prefix
+        ));
+    }
+    s.push_str("    default: { fsmc_command z; memset(&z, 0, sizeof z); return z; }\n    }\n}\n");
+    s.push_str("static void reset(int k)\n{\n    switch (k) {\n");
+    for (k, (n, _)) in names.iter().enumerate() {
+        s.push_str(&format!("    case {k}: {}_init(&c{k}); break;\n", n.prefix));
+    }
+    s.push_str("    default: break;\n    }\n}\n");
+    s.push_str(DRIVER_MAIN);
+    s
+}
+
+const DRIVER_MAIN: &str = r#"
+static double buf[4][1 << 14];
+static unsigned read_doubles(double *to) {
+    unsigned n = 0;
+    if (fread(&n, sizeof n, 1, stdin) != 1 || n > (1u << 14)) return 0;
+    if (fread(to, sizeof(double), n, stdin) != n) return 0;
+    return n;
+}
+int main(int argc, char **argv)
+{
+    if (argc > 1 && strcmp(argv[1], "kernel") == 0) {
+        unsigned char id;
+        double a[3], out[2];
+        while (fread(&id, 1, 1, stdin) == 1 && fread(a, sizeof(double), 3, stdin) == 3) {
+            out[1] = 0.0;
+            switch (id) {
+            case 0: out[0] = fsmc_abs(a[0]); break;
+            case 1: out[0] = fsmc_sqrt(a[0]); break;
+            case 2: out[0] = fsmc_sin(a[0]); break;
+            case 3: out[0] = fsmc_cos(a[0]); break;
+            case 4: fsmc_sin_cos(a[0], &out[0], &out[1]); break;
+            case 5: out[0] = fsmc_asin(a[0]); break;
+            case 6: out[0] = fsmc_atan2(a[0], a[1]); break;
+            case 7: out[0] = fsmc_tanh(a[0]); break;
+            case 8: out[0] = fsmc_exp(a[0]); break;
+            case 9: out[0] = fsmc_sign(a[0]); break;
+            case 10: out[0] = fsmc_wrap_pi(a[0]); break;
+            case 11: out[0] = fsmc_clamp(a[0], a[1], a[2]); break;
+            case 12: out[0] = fsmc_max(a[0], a[1]); break;
+            case 13: out[0] = fsmc_min(a[0], a[1]); break;
+            default: out[0] = fsmc_is_finite(a[0]) ? 1.0 : 0.0; break;
+            }
+            fwrite(out, sizeof(double), 2, stdout);
+        }
+        return 0;
+    }
+    if (argc > 1 && strcmp(argv[1], "fuzzy") == 0) {
+        unsigned char kind;
+        double lohi[2];
+        while (fread(&kind, 1, 1, stdin) == 1) {
+            unsigned n[4];
+            for (int i = 0; i < 4; i++) n[i] = read_doubles(buf[i]);
+            if (fread(lohi, sizeof(double), 2, stdin) != 2) return 1;
+            for (unsigned i = 0; i < n[3]; i++) {
+                double x = buf[3][i], y;
+                const double (*t0)[3] = (const double (*)[3])buf[0];
+                const double (*t1)[3] = (const double (*)[3])buf[1];
+                switch (kind) {
+                case 0: y = fsmc_piecewise_linear(x, buf[0], n[0], buf[1], n[1], buf[2], n[2]); break;
+                case 1: y = fsmc_center_of_average(x, t0, n[0] / 3, buf[1], n[1]); break;
+                case 2: y = fsmc_closed_form(x, buf[0], n[0]); break;
+                default: y = fsmc_centroid(x, t0, n[0] / 3, t1, n[1] / 3, lohi[0], lohi[1]); break;
+                }
+                fwrite(&y, sizeof y, 1, stdout);
+            }
+        }
+        return 0;
+    }
+    unsigned char head[2];
+    double v[26];
+    while (fread(head, 1, 2, stdin) == 2 && fread(v, sizeof(double), 26, stdin) == 26) {
+        if (head[0] == 0) {
+            reset(head[1]);
+            continue;
+        }
+        fsmc_state x = { v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7],
+                         v[8], v[9], v[10], v[11], v[12], v[13], v[14] };
+        fsmc_reference r = { { v[15], v[16], v[17] }, { v[18], v[19], v[20] },
+                             { v[21], v[22], v[23] }, v[24] };
+        fsmc_command c = step(head[1], &x, &r, v[25]);
+        double out[15] = { c.thrust, c.delta_a, c.delta_e, c.delta_r, c.delta_t,
+                           c.surfaces[0], c.surfaces[1], c.surfaces[2], c.surfaces[3],
+                           c.surfaces[4], c.surfaces[5], c.attitude_reference[0],
+                           c.attitude_reference[1], c.attitude_reference[2], c.held ? 1.0 : 0.0 };
+        fwrite(out, sizeof(double), 15, stdout);
+    }
+    return 0;
+}
+"#;
+
+/// Compiles the driver with every controller and the runtime in one
+/// invocation of `cc` with `extra` flags; the executable.
+fn build(cc: &str, dir: &Path, sources: &[String], extra: &[&str], exe: &str) -> PathBuf {
+    let out = dir.join(exe);
+    let o = Command::new(cc)
+        .current_dir(dir)
+        .args(WARNINGS)
+        .args(extra)
+        .arg("driver.c")
+        .arg("fsmc_runtime.c")
+        .args(sources)
+        .arg("-o")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "{cc} {extra:?} failed:\n{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    out
+}
+
+/// Runs `exe mode` on `input`; its stdout.
+fn run(exe: &Path, mode: &str, input: Vec<u8>) -> Vec<u8> {
+    let mut child = Command::new(exe)
+        .arg(mode)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    let writer = std::thread::spawn(move || stdin.write_all(&input).unwrap());
+    let out = child.wait_with_output().unwrap();
+    writer.join().unwrap();
+    assert!(out.status.success(), "{} {mode} failed", exe.display());
+    out.stdout
+}
+
+fn doubles(bytes: &[u8]) -> Vec<f64> {
+    bytes
+        .chunks_exact(8)
+        .map(|c| f64::from_ne_bytes(c.try_into().unwrap()))
+        .collect()
+}
+
+fn push(buf: &mut Vec<u8>, xs: &[f64]) {
+    for x in xs {
+        buf.extend_from_slice(&x.to_ne_bytes());
+    }
+}
+
+fn record(buf: &mut Vec<u8>, op: u8, k: u8, x: &State, r: &Reference, dt: f64) {
+    buf.extend_from_slice(&[op, k]);
+    push(buf, &x.to_array());
+    push(buf, &[x.va, x.alpha, x.beta]);
+    push(buf, &r.position);
+    push(buf, &r.velocity);
+    push(buf, &r.acceleration);
+    push(buf, &[r.roll, dt]);
+}
+
+/// The corpus of `codegen_equivalence` for each controller (fewer steps:
+/// 200 sequences of 60), with the interpreter's commands as the expected
+/// output.
+fn corpus(paths: &[String]) -> (Vec<u8>, Vec<Vec<u64>>, usize) {
+    let (mut input, mut expected, mut held) = (Vec::new(), Vec::new(), 0);
+    for (k, rel) in paths.iter().enumerate() {
+        let mut interp = Interpreted::new(&model(rel)).unwrap();
+        let mut rng = StdRng::seed_from_u64(0xC0DE ^ k as u64);
+        for _ in 0..200 {
+            interp.reset();
+            let mut x = random_state(&mut rng);
+            let mut r = random_reference(&mut rng, &x);
+            record(&mut input, 0, k as u8, &x, &r, 0.0);
+            for step in 0..60 {
+                let mut dt = if rng.gen_bool(0.5) {
+                    0.001
+                } else {
+                    rng.gen_range(1e-4..0.2)
+                };
+                drift(&mut rng, &mut x, dt);
+                if step % 10 == 0 {
+                    r = random_reference(&mut rng, &x);
+                }
+                let (mut xs, mut rs) = (x, r);
+                if rng.gen_bool(0.03) {
+                    spoil(&mut rng, &mut xs, &mut rs, &mut dt);
+                }
+                record(&mut input, 1, k as u8, &xs, &rs, dt);
+                let a = interp.step(&xs, &rs, dt);
+                held += a.held as usize;
+                expected.push(bits(&a));
+            }
+        }
+    }
+    (input, expected, held)
+}
+
+/// The C command's bits in the order of [`bits`].
+fn c_bits(v: &[f64]) -> Vec<u64> {
+    let mut b: Vec<u64> = v[..5].iter().map(|x| x.to_bits()).collect();
+    b.push((v[14] != 0.0) as u64);
+    b.extend(v[5..14].iter().map(|x| x.to_bits()));
+    b
+}
+
+#[test]
+fn generated_c_equals_interpreter_bit_for_bit() {
+    let Some(cc) = compiler("cc") else {
+        eprintln!("note: no C compiler (`cc`) installed: the C backend test is skipped");
+        return;
+    };
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("codegen_c/f64");
+    let names = write_c(&dir, Precision::F64);
+    let headers: Vec<String> = names
+        .iter()
+        .map(|(_, s)| s.replace(".c", ".h"))
+        .collect();
+    std::fs::write(dir.join("driver.c"), driver(&names, &headers)).unwrap();
+    let sources: Vec<String> = names.iter().map(|(_, s)| s.clone()).collect();
+    let paths = spec_paths();
+    // Builds in parallel with the corpus (the interpreter's side).
+    let (exes, (input, expected, held)) = std::thread::scope(|s| {
+        let mut builds = vec![s.spawn(|| build(&cc, &dir, &sources, &["-O2"], "gcc-O2"))];
+        if let Some(clang) = compiler("clang") {
+            let (dir, sources) = (&dir, &sources);
+            builds.push(s.spawn(move || build(&clang, dir, sources, &["-O2"], "clang-O2")));
+        } else {
+            eprintln!("note: clang not installed: the C is checked with `cc` only");
+        }
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("fma") {
+            builds.push(s.spawn(|| {
+                let fast = ["-O3", "-mfma", "-ffp-contract=fast"];
+                build(&cc, &dir, &sources, &fast, "gcc-fma")
+            }));
+        }
+        let corpus = corpus(&paths);
+        let exes: Vec<PathBuf> = builds.into_iter().map(|b| b.join().unwrap()).collect();
+        (exes, corpus)
+    });
+    assert!(held > 100 && held < expected.len() / 10, "hold path run {held} times");
+    for exe in &exes {
+        let out = doubles(&run(exe, "ctrl", input.clone()));
+        assert_eq!(out.len(), 15 * expected.len(), "{}", exe.display());
+        for (k, (want, got)) in expected.iter().zip(out.chunks_exact(15)).enumerate() {
+            let which = &paths[k / 12_000];
+            assert_eq!(
+                want,
+                &c_bits(got),
+                "{}: {which}, step {} differs from the interpreter",
+                exe.display(),
+                k % 12_000
+            );
+        }
+        eprintln!(
+            "{}: {} steps of {} controllers identical ({held} held)",
+            exe.display(),
+            expected.len(),
+            paths.len()
+        );
+    }
+}
+
+/// Inputs for the one-argument kernels: specials, a dense grid over the
+/// flight range, every binade by random bit patterns, the edges of the
+/// kernels' branches.
+fn arguments(rng: &mut StdRng) -> Vec<f64> {
+    let mut v = vec![
+        0.0,
+        -0.0,
+        1.0,
+        -1.0,
+        0.5,
+        -0.5,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NAN,
+        f64::MIN_POSITIVE,
+        5e-324,
+        -5e-324,
+        f64::MAX,
+        f64::MIN,
+        core::f64::consts::PI,
+        -core::f64::consts::PI,
+        core::f64::consts::FRAC_PI_2,
+        core::f64::consts::FRAC_PI_4,
+        3.0 * core::f64::consts::FRAC_PI_2,
+        2.0 * core::f64::consts::PI,
+        709.782712893383973096,
+        709.79,
+        -708.39641853226410622,
+        -745.13321910194110842,
+        -745.14,
+        -740.0,
+        20.0,
+        20.000001,
+        1e6,
+        -1e6,
+        1647099.0,
+        1e10,
+        1e300,
+    ];
+    for k in 0..=20_000 {
+        v.push(-12.0 + 24.0 * k as f64 / 20_000.0);
+    }
+    for k in 0..=4000 {
+        v.push(-1.0 + 2.0 * k as f64 / 4000.0);
+    }
+    for _ in 0..20_000 {
+        v.push(f64::from_bits(rng.gen()));
+        let m: f64 = rng.gen_range(-1.0..1.0);
+        v.push(m * 2f64.powi(rng.gen_range(-60..40)));
+    }
+    // Around the branch points (± a few ulps).
+    let edges: Vec<f64> = v[..33].to_vec();
+    for e in edges.into_iter().filter(|e| e.is_finite()) {
+        for d in -3i64..=3 {
+            v.push(f64::from_bits(e.to_bits().wrapping_add(d as u64)));
+        }
+    }
+    v
+}
+
+/// The high word of 2^20 π/2: from it on sin and cos need the
+/// large-argument reduction.
+const LARGE_ANGLE: u64 = 0x4139_21fb;
+
+fn same(a: f64, b: f64) -> bool {
+    a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())
+}
+
+#[test]
+fn c_kernels_equal_the_rust_kernels() {
+    let Some(cc) = compiler("cc") else {
+        eprintln!("note: no C compiler (`cc`) installed: the C kernel test is skipped");
+        return;
+    };
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("codegen_c/kernels");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("fsmc_runtime.h"), c::RUNTIME_H).unwrap();
+    std::fs::write(dir.join("fsmc_runtime.c"), c::RUNTIME_C).unwrap();
+    std::fs::write(dir.join("driver.c"), driver(&[], &[])).unwrap();
+    let exe = build(&cc, &dir, &[], &["-O2"], "kernels");
+    let mut rng = StdRng::seed_from_u64(0x4b45_524e);
+    let args = arguments(&mut rng);
+    type Rust = fn(f64, f64, f64) -> (f64, f64);
+    let kernels: [(&str, Rust); 15] = [
+        ("abs", |a, _, _| (math::abs(a), 0.0)),
+        ("sqrt", |a, _, _| (math::sqrt(a), 0.0)),
+        ("sin", |a, _, _| (math::sin(a), 0.0)),
+        ("cos", |a, _, _| (math::cos(a), 0.0)),
+        ("sin_cos", |a, _, _| math::sin_cos(a)),
+        ("asin", |a, _, _| (math::asin(a), 0.0)),
+        ("atan2", |a, b, _| (math::atan2(a, b), 0.0)),
+        ("tanh", |a, _, _| (math::tanh(a), 0.0)),
+        ("exp", |a, _, _| (math::exp(a), 0.0)),
+        ("sign", |a, _, _| (math::sign(a), 0.0)),
+        ("wrap_pi", |a, _, _| (math::wrap_pi(a), 0.0)),
+        ("clamp", |a, b, c| (math::clamp(a, b.min(c), b.max(c)), 0.0)),
+        ("max", |a, b, _| (math::max(a, b), 0.0)),
+        ("min", |a, b, _| (math::min(a, b), 0.0)),
+        ("is_finite", |a, _, _| (a.is_finite() as u8 as f64, 0.0)),
+    ];
+    let mut input = Vec::new();
+    let mut cases = Vec::new();
+    for (id, (_, f)) in kernels.iter().enumerate() {
+        let two = matches!(id, 6 | 11 | 12 | 13);
+        for (i, &a) in args.iter().enumerate() {
+            // Not yet in C: the reduction of sin/cos arguments beyond
+            // 2^20 π/2 (docs/c-backend.md, "Limits").
+            if (2..=4).contains(&id) && a.is_finite() && (a.abs().to_bits() >> 32) >= LARGE_ANGLE {
+                continue;
+            }
+            // Two-argument kernels: a with a partner drawn from the same set.
+            let b = if two { args[(i * 7919 + 13) % args.len()] } else { 0.0 };
+            let c = if id == 11 { args[(i * 104_729 + 1) % args.len()] } else { 0.0 };
+            let (lo, hi) = (b.min(c), b.max(c));
+            let (b, c) = if id == 11 { (lo, hi) } else { (b, c) };
+            input.push(id as u8);
+            push(&mut input, &[a, b, c]);
+            cases.push((id, [a, b, c], f(a, b, c)));
+        }
+        // atan2 and asin over their whole planes / domains, densely.
+        if id == 6 || id == 5 {
+            for _ in 0..20_000 {
+                let (a, b) = (rng.gen_range(-3.0..3.0), rng.gen_range(-3.0..3.0));
+                input.push(id as u8);
+                push(&mut input, &[a, b, 0.0]);
+                cases.push((id, [a, b, 0.0], f(a, b, 0.0)));
+            }
+        }
+    }
+    let out = doubles(&run(&exe, "kernel", input));
+    assert_eq!(out.len(), 2 * cases.len());
+    for ((id, a, want), got) in cases.iter().zip(out.chunks_exact(2)) {
+        assert!(
+            same(want.0, got[0]) && same(want.1, got[1]),
+            "{}({:e}, {:e}, {:e}): Rust {want:?}, C ({:e}, {:e})",
+            kernels[*id].0,
+            a[0],
+            a[1],
+            a[2],
+            got[0],
+            got[1]
+        );
+    }
+    eprintln!("{} kernel evaluations identical", cases.len());
+    fuzzy_kernels_equal(&exe, &mut rng);
+}
+
+/// The fuzzy kernels on the tables of every spec that calls one, and on
+/// synthetic partitions, over dense and random x.
+fn fuzzy_kernels_equal(exe: &Path, rng: &mut StdRng) {
+    use fsmc_codegen::ir::{Fuzzy, Op};
+    let seven: Vec<[f64; 3]> = (0..7)
+        .map(|i| {
+            let b = -1.0 + i as f64 / 3.0;
+            [b - 1.0 / 3.0, b, b + 1.0 / 3.0]
+        })
+        .collect();
+    let overlapping: Vec<[f64; 3]> = (0..9)
+        .map(|i| {
+            let b = -1.0 + i as f64 / 4.0;
+            [b - 0.6, b, b + 0.45]
+        })
+        .collect();
+    let shoulders = vec![[-1.0, -1.0, 0.0], [-1.0, 0.0, 1.0], [0.0, 1.0, 1.0]];
+    // (kind, a, b, c, lo, hi) as the driver's fuzzy mode reads them.
+    let mut calls: Vec<(u8, Vec<f64>, Vec<f64>, Vec<f64>, f64, f64)> = Vec::new();
+    let flat = |t: &[[f64; 3]]| t.iter().flatten().copied().collect::<Vec<f64>>();
+    for t in [&seven, &overlapping, &shoulders] {
+        let peaks: Vec<f64> = t.iter().map(|x| x[1] * 0.8).collect();
+        calls.push((1, flat(t), peaks, vec![], 0.0, 0.0));
+        calls.push((3, flat(t), flat(&seven), vec![], -1.0, 1.0));
+        calls.push((3, flat(t), flat(t), vec![], -1.2, 1.1));
+    }
+    let knots: Vec<f64> = (0..7).map(|i| -1.0 + i as f64 / 3.0).collect();
+    let values: Vec<f64> = knots.iter().map(|k| k * k * k).collect();
+    let slopes: Vec<f64> = (0..6)
+        .map(|i| (values[i + 1] - values[i]) / (knots[i + 1] - knots[i]))
+        .collect();
+    calls.push((0, knots, values, slopes, 0.0, 0.0));
+    for rel in spec_paths() {
+        let p = fsmc_codegen::lower(&model(&rel)).unwrap();
+        for inst in &p.insts {
+            let Op::Fuzzy(f, _) = inst.op else { continue };
+            calls.push(match f {
+                Fuzzy::Table {
+                    knots,
+                    values,
+                    slopes,
+                } => (0, p.numbers(knots), p.numbers(values), p.numbers(slopes), 0.0, 0.0),
+                Fuzzy::CenterOfAverage { input, peaks } => {
+                    (1, flat(&p.triangles(input)), p.numbers(peaks), vec![], 0.0, 0.0)
+                }
+                Fuzzy::ClosedForm { table } => (2, p.numbers(table), vec![], vec![], 0.0, 0.0),
+                Fuzzy::Centroid {
+                    input,
+                    consequents,
+                    lo,
+                    hi,
+                } => (
+                    3,
+                    flat(&p.triangles(input)),
+                    flat(&p.triangles(consequents)),
+                    vec![],
+                    p.value(lo),
+                    p.value(hi),
+                ),
+            });
+        }
+    }
+    let mut xs: Vec<f64> = (0..=4000).map(|k| -1.2 + 2.4 * k as f64 / 4000.0).collect();
+    xs.extend((0..2000).map(|_| rng.gen_range(-1.1..1.1)));
+    xs.extend([0.0, -0.0, 1.0, -1.0, f64::NAN, 1.0 / 3.0, -2.0 / 3.0]);
+    let mut input = Vec::new();
+    let mut want = Vec::new();
+    let tri = |v: &[f64]| -> Vec<[f64; 3]> {
+        v.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect()
+    };
+    for (kind, a, b, c, lo, hi) in &calls {
+        input.push(*kind);
+        for t in [a, b, c, &xs] {
+            input.extend_from_slice(&(t.len() as u32).to_ne_bytes());
+            push(&mut input, t);
+        }
+        push(&mut input, &[*lo, *hi]);
+        for &x in &xs {
+            want.push(match kind {
+                0 => fuzzy::piecewise_linear(x, a, b, c),
+                1 => fuzzy::center_of_average(x, &tri(a), b),
+                2 => fuzzy::closed_form(x, a),
+                _ => fuzzy::centroid(x, &tri(a), &tri(b), *lo, *hi),
+            });
+        }
+    }
+    let got = doubles(&run(exe, "fuzzy", input));
+    assert_eq!(got.len(), want.len());
+    for (k, (w, g)) in want.iter().zip(&got).enumerate() {
+        let call = &calls[k / xs.len()];
+        assert!(
+            same(*w, *g),
+            "fuzzy kind {} (call {}) at x = {:e}: Rust {w:e}, C {g:e}",
+            call.0,
+            k / xs.len(),
+            xs[k % xs.len()]
+        );
+    }
+    eprintln!("{} fuzzy evaluations ({} calls) identical", want.len(), calls.len());
+}
