@@ -601,3 +601,54 @@ fn fuzzy_kernels_equal(exe: &Path, rng: &mut StdRng) {
     }
     eprintln!("{} fuzzy evaluations ({} calls) identical", want.len(), calls.len());
 }
+
+/// The f32 C of every spec compiles without a warning under
+/// `-Wdouble-promotion` (no double anywhere in an f32 step), with the
+/// system compiler and, when installed, `arm-none-eabi-gcc` for a
+/// Cortex-M4F (CI installs it). Compiled, not linked: the C runtime's f32
+/// kernels are not written yet (docs/c-backend.md, "Limits").
+#[test]
+fn f32_c_compiles_without_double_promotion() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("codegen_c/f32");
+    let names = write_c(&dir, Precision::F32);
+    let sources: Vec<String> = names.iter().map(|(_, s)| s.clone()).collect();
+    let m4 = [
+        "-mcpu=cortex-m4",
+        "-mfpu=fpv4-sp-d16",
+        "-mfloat-abi=hard",
+        "-mthumb",
+    ];
+    let mut compilers: Vec<(String, Vec<&str>)> = Vec::new();
+    match compiler("cc") {
+        Some(cc) => compilers.push((cc, vec![])),
+        None => eprintln!("note: no C compiler (`cc`) installed: f32 C not compiled on the host"),
+    }
+    match compiler("arm-none-eabi-gcc") {
+        Some(arm) => compilers.push((arm, m4.to_vec())),
+        None => eprintln!(
+            "note: arm-none-eabi-gcc not installed (apt install gcc-arm-none-eabi): \
+             the Cortex-M4F build of the f32 C is skipped"
+        ),
+    }
+    std::thread::scope(|s| {
+        for (cc, target) in &compilers {
+            let (dir, sources) = (&dir, &sources);
+            s.spawn(move || {
+                let o = Command::new(cc)
+                    .current_dir(dir)
+                    .args(WARNINGS)
+                    .args(["-Wdouble-promotion", "-O2", "-c"])
+                    .args(target)
+                    .args(sources)
+                    .output()
+                    .unwrap();
+                assert!(
+                    o.status.success(),
+                    "{cc} -Wdouble-promotion failed:\n{}",
+                    String::from_utf8_lossy(&o.stderr)
+                );
+                eprintln!("{cc}: the f32 C of {} specs compiles", sources.len());
+            });
+        }
+    });
+}

@@ -80,6 +80,36 @@ double fsmc_centroid(double x, const double (*input)[3], size_t n_input,
                      const double (*consequents)[3], size_t n_consequents,
                      double lo, double hi);
 
+/* ---- f32 kernels: the project's own single-precision kernels
+ * (fsmc_runtime::math32); declared for the f32 controllers, whose
+ * definitions are not yet in fsmc_runtime.c (docs/c-backend.md, "Limits"). */
+
+float fsmc_abs_f32(float x);
+float fsmc_sqrt_f32(float x);
+float fsmc_sin_f32(float x);
+float fsmc_cos_f32(float x);
+void fsmc_sin_cos_f32(float x, float *s, float *c);
+float fsmc_asin_f32(float x);
+float fsmc_atan2_f32(float y, float x);
+float fsmc_tanh_f32(float x);
+float fsmc_exp_f32(float x);
+float fsmc_sign_f32(float x);
+float fsmc_wrap_pi_f32(float x);
+float fsmc_clamp_f32(float x, float lo, float hi);
+float fsmc_max_f32(float x, float y);
+float fsmc_min_f32(float x, float y);
+bool fsmc_is_finite_f32(float x);
+
+float fsmc_piecewise_linear_f32(float x, const float *knots, size_t n_knots,
+                                const float *values, size_t n_values,
+                                const float *slopes, size_t n_slopes);
+float fsmc_center_of_average_f32(float x, const float (*input)[3], size_t n_input,
+                                 const float *peaks, size_t n_peaks);
+float fsmc_closed_form_f32(float x, const float *table, size_t n_table);
+float fsmc_centroid_f32(float x, const float (*input)[3], size_t n_input,
+                        const float (*consequents)[3], size_t n_consequents,
+                        float lo, float hi);
+
 #ifdef __cplusplus
 }
 #endif
