@@ -391,13 +391,22 @@ fn arguments(rng: &mut StdRng) -> Vec<f64> {
         -1e6,
         1647099.0,
         1e10,
+        1e22,
         1e300,
+        2.0f64.powi(1000),
+        5.0e15,
+        1.0e19,
     ];
+    let specials = v.len();
     for k in 0..=20_000 {
         v.push(-12.0 + 24.0 * k as f64 / 20_000.0);
     }
     for k in 0..=4000 {
         v.push(-1.0 + 2.0 * k as f64 / 4000.0);
+    }
+    // Large angles, for the Payne–Hanek reduction of sin and cos.
+    for _ in 0..5_000 {
+        v.push(rng.gen_range(1.6e6..1e9) * if rng.gen_bool(0.5) { 1.0 } else { -1.0 });
     }
     for _ in 0..20_000 {
         v.push(f64::from_bits(rng.gen()));
@@ -405,7 +414,7 @@ fn arguments(rng: &mut StdRng) -> Vec<f64> {
         v.push(m * 2f64.powi(rng.gen_range(-60..40)));
     }
     // Around the branch points (± a few ulps).
-    let edges: Vec<f64> = v[..33].to_vec();
+    let edges: Vec<f64> = v[..specials].to_vec();
     for e in edges.into_iter().filter(|e| e.is_finite()) {
         for d in -3i64..=3 {
             v.push(f64::from_bits(e.to_bits().wrapping_add(d as u64)));
@@ -413,10 +422,6 @@ fn arguments(rng: &mut StdRng) -> Vec<f64> {
     }
     v
 }
-
-/// The high word of 2^20 π/2: from it on sin and cos need the
-/// large-argument reduction.
-const LARGE_ANGLE: u64 = 0x4139_21fb;
 
 fn same(a: f64, b: f64) -> bool {
     a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())
@@ -459,11 +464,6 @@ fn c_kernels_equal_the_rust_kernels() {
     for (id, (_, f)) in kernels.iter().enumerate() {
         let two = matches!(id, 6 | 11 | 12 | 13);
         for (i, &a) in args.iter().enumerate() {
-            // Not yet in C: the reduction of sin/cos arguments beyond
-            // 2^20 π/2 (docs/c-backend.md, "Limits").
-            if (2..=4).contains(&id) && a.is_finite() && (a.abs().to_bits() >> 32) >= LARGE_ANGLE {
-                continue;
-            }
             // Two-argument kernels: a with a partner drawn from the same set.
             let b = if two { args[(i * 7919 + 13) % args.len()] } else { 0.0 };
             let c = if id == 11 { args[(i * 104_729 + 1) % args.len()] } else { 0.0 };

@@ -1123,9 +1123,190 @@ double fsmc_centroid(double x, const double (*input)[3], size_t n_input,
     return area > 0.0 ? moment / area : 0.0;
 }
 
-/* Placeholder until the large reduction is written: see docs/c-backend.md. */
+/* 2/π in 24-bit chunks, most significant first: bits 24 i + 1 … 24 i + 24
+ * of its binary expansion (computed from π by Machin's formula; 66
+ * chunks reach every double's exponent). */
+static const int32_t TWO_OVER_PI[66] = {
+    0xA2F983, 0x6E4E44, 0x1529FC, 0x2757D1, 0xF534DD, 0xC0DB62,
+    0x95993C, 0x439041, 0xFE5163, 0xABDEBB, 0xC561B7, 0x246E3A,
+    0x424DD2, 0xE00649, 0x2EEA09, 0xD1921C, 0xFE1DEB, 0x1CB129,
+    0xA73EE8, 0x8235F5, 0x2EBB44, 0x84E99C, 0x7026B4, 0x5F7E41,
+    0x3991D6, 0x398353, 0x39F49C, 0x845F8B, 0xBDF928, 0x3B1FF8,
+    0x97FFDE, 0x05980F, 0xEF2F11, 0x8B5A0A, 0x6D1F6D, 0x367ECF,
+    0x27CB09, 0xB74F46, 0x3F669E, 0x5FEA2D, 0x7527BA, 0xC7EBE5,
+    0xF17B3D, 0x0739F7, 0x8A5292, 0xEA6BFB, 0x5FB11F, 0x8D5D08,
+    0x560330, 0x46FC7B, 0x6BABF0, 0xCFBC20, 0x9AF436, 0x1DA9E3,
+    0x91615E, 0xE61B08, 0x659985, 0x5F14A0, 0x68408D, 0xFFD880,
+    0x4D7327, 0x310606, 0x1556CA, 0x73A8C9, 0x60E27B, 0xC08C6B,
+};
+
+/* π/2 in 24-bit pieces: PIO2_CHUNKS[k] holds bits 24 k + 1 … 24 k + 24. */
+static const double PIO2_CHUNKS[5] = {
+    0x1.921fb4p+0, 0x1.4442dp-24, 0x1.846988p-48, 0x1.8cc516p-72, 0x1.01b838p-96,
+};
+
+/* The large-argument reduction of msun's k_rem_pio2.c (Payne and Hanek),
+ * for one double in two parts: the 24-bit chunks `tx` of |x| (x = Σ tx[i]
+ * 2^(e0 − 24 i)) times just enough chunks of 2/π, the integer part taken
+ * mod 8, the fraction converted back to a sum of doubles and multiplied by
+ * π/2. Chunks are added until the fraction is not lost to cancellation. */
+static int reduce_chunks(const double *tx, int nx, int e0, double *y0, double *y1)
+{
+    const double two_24 = 0x1p24, two_m24 = 0x1p-24;
+    enum { JK = 4, JP = 4 };
+    double f[20] = { 0.0 }, fq[20] = { 0.0 }, q[20] = { 0.0 }, fw, z;
+    int32_t iq[20] = { 0 };
+    int jx = nx - 1, jv = (e0 - 3) / 24, n, ih, jz, i, j, k;
+    if (jv < 0) {
+        jv = 0;
+    }
+    int q0 = e0 - 24 * (jv + 1);
+    /* f[0 … jx + JK] = TWO_OVER_PI[jv − jx …] (0 before the start) */
+    for (i = 0, j = jv - jx; i <= jx + JK; i++, j++) {
+        f[i] = j < 0 ? 0.0 : (double)TWO_OVER_PI[j];
+    }
+    for (i = 0; i <= JK; i++) {
+        for (j = 0, fw = 0.0; j <= jx; j++) {
+            fw += tx[j] * f[jx + i - j];
+        }
+        q[i] = fw;
+    }
+    jz = JK;
+    for (;;) {
+        /* q[] into 24-bit integers iq[], least significant first */
+        for (i = 0, j = jz, z = q[jz]; j > 0; i++, j--) {
+            fw = (double)(int32_t)(two_m24 * z);
+            iq[i] = (int32_t)(z - two_24 * fw);
+            z = q[j - 1] + fw;
+        }
+        z = scale_by_power_of_two(z, q0);
+        z -= 8.0 * floor_exact(z * 0.125); /* the integer part mod 8 */
+        n = (int32_t)z;
+        z -= n;
+        ih = 0;
+        if (q0 > 0) { /* iq[jz − 1] holds bits of n */
+            i = iq[jz - 1] >> (24 - q0);
+            n += i;
+            iq[jz - 1] -= i << (24 - q0);
+            ih = iq[jz - 1] >> (23 - q0);
+        } else if (q0 == 0) {
+            ih = iq[jz - 1] >> 23;
+        } else if (z >= 0.5) {
+            ih = 2;
+        }
+        if (ih > 0) { /* fraction > 1/2: take 1 − fraction, n + 1 */
+            int carry = 0;
+            n += 1;
+            for (i = 0; i < jz; i++) {
+                j = iq[i];
+                if (carry == 0) {
+                    if (j != 0) {
+                        carry = 1;
+                        iq[i] = 0x1000000 - j;
+                    }
+                } else {
+                    iq[i] = 0xffffff - j;
+                }
+            }
+            if (q0 == 1) {
+                iq[jz - 1] &= 0x7fffff;
+            } else if (q0 == 2) {
+                iq[jz - 1] &= 0x3fffff;
+            }
+            if (ih == 2) {
+                z = 1.0 - z;
+                if (carry != 0) {
+                    z -= scale_by_power_of_two(1.0, q0);
+                }
+            }
+        }
+        if (z != 0.0) {
+            break;
+        }
+        for (i = jz - 1, j = 0; i >= JK; i--) {
+            j |= iq[i];
+        }
+        if (j != 0) {
+            break;
+        }
+        /* the fraction cancelled: more chunks of 2/π */
+        for (k = 1; iq[JK - k] == 0; k++) {
+        }
+        for (i = jz + 1; i <= jz + k; i++) {
+            f[jx + i] = (double)TWO_OVER_PI[jv + i];
+            for (j = 0, fw = 0.0; j <= jx; j++) {
+                fw += tx[j] * f[jx + i - j];
+            }
+            q[i] = fw;
+        }
+        jz += k;
+    }
+    if (z == 0.0) { /* drop zero chunks */
+        jz -= 1;
+        q0 -= 24;
+        while (iq[jz] == 0) {
+            jz--;
+            q0 -= 24;
+        }
+    } else { /* the rest of z as one or two chunks */
+        z = scale_by_power_of_two(z, -q0);
+        if (z >= two_24) {
+            fw = (double)(int32_t)(two_m24 * z);
+            iq[jz] = (int32_t)(z - two_24 * fw);
+            jz++;
+            q0 += 24;
+            iq[jz] = (int32_t)fw;
+        } else {
+            iq[jz] = (int32_t)z;
+        }
+    }
+    /* chunks back to doubles, then times π/2 */
+    fw = scale_by_power_of_two(1.0, q0);
+    for (i = jz; i >= 0; i--) {
+        q[i] = fw * (double)iq[i];
+        fw *= two_m24;
+    }
+    for (i = jz; i >= 0; i--) {
+        for (fw = 0.0, k = 0; k <= JP && k <= jz - i; k++) {
+            fw += PIO2_CHUNKS[k] * q[i + k];
+        }
+        fq[jz - i] = fw;
+    }
+    /* the sum in two parts */
+    for (fw = 0.0, i = jz; i >= 0; i--) {
+        fw += fq[i];
+    }
+    *y0 = ih == 0 ? fw : -fw;
+    fw = fq[0] - fw;
+    for (i = 1; i <= jz; i++) {
+        fw += fq[i];
+    }
+    *y1 = ih == 0 ? fw : -fw;
+    return n & 7;
+}
+
+/* |x| >= 2^20 π/2: |x| split into three 24-bit chunks for reduce_chunks. */
 static int reduce_large(double x, double *y0, double *y1)
 {
-    *y0 = *y1 = x - x;
-    return 0;
+    uint64_t u = to_bits(x);
+    uint32_t ix = (uint32_t)(u >> 32) & 0x7fffffff;
+    /* z = |x| scaled to [2^23, 2^24) */
+    double z = from_bits((u & 0x000fffffffffffffu) | ((uint64_t)(0x3ff + 23) << 52));
+    double tx[3];
+    for (int i = 0; i < 2; i++) {
+        tx[i] = (double)(int32_t)z;
+        z = (z - tx[i]) * 0x1p24;
+    }
+    tx[2] = z;
+    int nx = 3;
+    while (nx > 1 && tx[nx - 1] == 0.0) {
+        nx--;
+    }
+    int n = reduce_chunks(tx, nx, (int)(ix >> 20) - (0x3ff + 23), y0, y1);
+    if (u >> 63) {
+        *y0 = -*y0;
+        *y1 = -*y1;
+        return -n;
+    }
+    return n;
 }
