@@ -882,246 +882,254 @@ double fsmc_wrap_pi(double x)
 /* ------------------------------------------------------------------ */
 /* Fuzzy kernels (fsmc_runtime::fuzzy; docs/model.md §3.7).            */
 
-static double membership(double x, const double t[3])
-{
-    double a = t[0], b = t[1], c = t[2];
-    if (x == b) {
-        return 1.0;
-    } else if (x > a && x < b) {
-        return (x - a) / (b - a);
-    } else if (x > b && x < c) {
-        return (c - x) / (c - b);
-    }
-    return 0.0;
-}
-
-double fsmc_center_of_average(double x, const double (*input)[3], size_t n_input,
-                              const double *peaks, size_t n_peaks)
-{
-    double num = 0.0, den = 0.0;
-    size_t n = n_input < n_peaks ? n_input : n_peaks;
-    for (size_t i = 0; i < n; i++) {
-        double mu = membership(x, input[i]);
-        if (mu > 0.0) {
-            num += peaks[i] * mu;
-            den += mu;
-        }
-    }
-    return den > 0.0 ? num / den : 0.0;
-}
-
-double fsmc_piecewise_linear(double x, const double *knots, size_t n_knots,
-                             const double *values, size_t n_values,
-                             const double *slopes, size_t n_slopes)
-{
-    size_t n = n_knots < n_values ? n_knots : n_values;
-    if (n == 0) {
-        return 0.0;
-    }
-    if (x <= knots[0]) {
-        return values[0];
-    }
-    if (x >= knots[n - 1]) {
-        return values[n - 1];
-    }
-    size_t i = 0;
-    while (i + 2 < n && x > knots[i + 1]) {
-        i++;
-    }
-    if (i >= n_slopes) {
-        return values[i];
-    }
-    double lo = knots[i], hi = knots[i + 1];
-    if (x - lo <= hi - x) {
-        return values[i] + (x - lo) * slopes[i];
-    }
-    return values[i + 1] - (hi - x) * slopes[i];
-}
-
 /* Layout of a closed-form table: [n, deg P, deg Q], n + 1 knots, n + 1
  * values, n + 1 pieces of 8 coefficients (fsmc_runtime::fuzzy::closed_form). */
 enum { CLOSED_FORM_HEADER = 3, CLOSED_FORM_COEFFS = 8 };
 
-/* A table entry read as a count, saturating as Rust's `as usize` does. */
-static size_t table_count(double v)
-{
-    if (!(v >= 1.0)) {
-        return 0;
-    }
-    if (v >= 1e9) {
-        return (size_t)1e9;
-    }
-    return (size_t)v;
-}
+/* The fuzzy kernels are written once, for a float type T, the suffix S
+ * of their names and T's −∞; instantiated for double and for float below.
+ * Each performs the same IEEE operations in either type (+ − × ÷ and
+ * comparisons only), as the generic kernels of fsmc_runtime::fuzzy. */
+#define FSMC_FUZZY_KERNELS(T, S, MINUS_INFINITY) \
+static T membership##S(T x, const T t[3])                                             \
+{                                                                                     \
+    T a = t[0], b = t[1], c = t[2];                                                   \
+    if (x == b) {                                                                     \
+        return (T)1.0;                                                                \
+    } else if (x > a && x < b) {                                                      \
+        return (x - a) / (b - a);                                                     \
+    } else if (x > b && x < c) {                                                      \
+        return (c - x) / (c - b);                                                     \
+    }                                                                                 \
+    return (T)0.0;                                                                    \
+}                                                                                     \
+                                                                                      \
+T fsmc_center_of_average##S(T x, const T (*input)[3], size_t n_input,                 \
+                              const T *peaks, size_t n_peaks)                         \
+{                                                                                     \
+    T num = (T)0.0, den = (T)0.0;                                                     \
+    size_t n = n_input < n_peaks ? n_input : n_peaks;                                 \
+    for (size_t i = 0; i < n; i++) {                                                  \
+        T mu = membership##S(x, input[i]);                                            \
+        if (mu > (T)0.0) {                                                            \
+            num += peaks[i] * mu;                                                     \
+            den += mu;                                                                \
+        }                                                                             \
+    }                                                                                 \
+    return den > (T)0.0 ? num / den : (T)0.0;                                         \
+}                                                                                     \
+                                                                                      \
+T fsmc_piecewise_linear##S(T x, const T *knots, size_t n_knots,                       \
+                             const T *values, size_t n_values,                        \
+                             const T *slopes, size_t n_slopes)                        \
+{                                                                                     \
+    size_t n = n_knots < n_values ? n_knots : n_values;                               \
+    if (n == 0) {                                                                     \
+        return (T)0.0;                                                                \
+    }                                                                                 \
+    if (x <= knots[0]) {                                                              \
+        return values[0];                                                             \
+    }                                                                                 \
+    if (x >= knots[n - 1]) {                                                          \
+        return values[n - 1];                                                         \
+    }                                                                                 \
+    size_t i = 0;                                                                     \
+    while (i + 2 < n && x > knots[i + 1]) {                                           \
+        i++;                                                                          \
+    }                                                                                 \
+    if (i >= n_slopes) {                                                              \
+        return values[i];                                                             \
+    }                                                                                 \
+    T lo = knots[i], hi = knots[i + 1];                                               \
+    if (x - lo <= hi - x) {                                                           \
+        return values[i] + (x - lo) * slopes[i];                                      \
+    }                                                                                 \
+    return values[i + 1] - (hi - x) * slopes[i];                                      \
+}                                                                                     \
+                                                                                      \
+/* A table entry read as a count, saturating as Rust's `as usize` does. */            \
+static size_t table_count##S(T v)                                                     \
+{                                                                                     \
+    if (!(v >= (T)1.0)) {                                                             \
+        return 0;                                                                     \
+    }                                                                                 \
+    if (v >= (T)1e9) {                                                                 \
+        return 1000000000u;                                                           \
+    }                                                                                 \
+    return (size_t)v;                                                                 \
+}                                                                                     \
+                                                                                      \
+T fsmc_closed_form##S(T x, const T *table, size_t n_table)                            \
+{                                                                                     \
+    if (n_table < CLOSED_FORM_HEADER) {                                               \
+        return (T)0.0;                                                                \
+    }                                                                                 \
+    size_t n = table_count##S(table[0]);                                              \
+    size_t deg_p = table_count##S(table[1]), deg_q = table_count##S(table[2]);        \
+    size_t knots_at = CLOSED_FORM_HEADER;                                             \
+    size_t values_at = knots_at + n + 1;                                              \
+    size_t coeffs_at = values_at + n + 1;                                             \
+    if (n_table != coeffs_at + (n + 1) * CLOSED_FORM_COEFFS) {                        \
+        return (T)0.0;                                                                \
+    }                                                                                 \
+    const T *knots = table + knots_at;                                                \
+    size_t k = 0, len = n + 1;                                                        \
+    while (len > 1) {                                                                 \
+        size_t half = len / 2;                                                        \
+        k = x >= knots[k + half] ? k + half : k;                                      \
+        len -= half;                                                                  \
+    }                                                                                 \
+    const T *c = table + coeffs_at + k * CLOSED_FORM_COEFFS;                          \
+    T t = x - knots[k];                                                               \
+    T v;                                                                              \
+    if (deg_p <= 1 && deg_q <= 1) {                                                   \
+        v = (c[0] + t * c[1]) / (c[4] + t * c[5]);                                    \
+    } else {                                                                          \
+        T p = c[0] + t * (c[1] + t * (c[2] + t * c[3]));                              \
+        T q = c[4] + t * (c[5] + t * c[6]);                                           \
+        v = p / q;                                                                    \
+    }                                                                                 \
+    return x == knots[k] ? table[values_at + k] : v;                                  \
+}                                                                                     \
+                                                                                      \
+/* The knots of min(h, tri(t)): where it leaves 0, reaches h, leaves h and            \
+ * returns to 0. */                                                                   \
+static void clip_knots##S(const T t[3], T h, T k[4])                                  \
+{                                                                                     \
+    k[0] = t[0];                                                                      \
+    k[1] = t[0] + h * (t[1] - t[0]);                                                  \
+    k[2] = t[2] - h * (t[2] - t[1]);                                                  \
+    k[3] = t[2];                                                                      \
+}                                                                                     \
+                                                                                      \
+/* Value and slope at y of the piece of min(h, tri(t)) holding on the                 \
+ * knot-free interval around mid. */                                                  \
+static void clipped_line##S(const T t[3], T h, T mid, T y,                            \
+                         T *value, T *slope)                                          \
+{                                                                                     \
+    T k[4];                                                                           \
+    clip_knots##S(t, h, k);                                                           \
+    if (mid <= k[0] || mid >= k[3]) {                                                 \
+        *value = (T)0.0;                                                              \
+        *slope = (T)0.0;                                                              \
+    } else if (mid < k[1]) {                                                          \
+        *value = (y - t[0]) / (t[1] - t[0]);                                          \
+        *slope = (T)1.0 / (t[1] - t[0]);                                              \
+    } else if (mid > k[2]) {                                                          \
+        *value = (t[2] - y) / (t[2] - t[1]);                                          \
+        *slope = -(T)1.0 / (t[2] - t[1]);                                             \
+    } else {                                                                          \
+        *value = h;                                                                   \
+        *slope = (T)0.0;                                                              \
+    }                                                                                 \
+}                                                                                     \
+                                                                                      \
+/* Exact centroid over [lo, hi] of the max of the clipped consequents                 \
+ * (eq. (T)4.51), integrated in closed form between breakpoints: the sweep of         \
+ * fsmc_runtime::fuzzy::centroid_parts, with each fired rule's strength               \
+ * recomputed where it is needed (the Rust `Lazy` form; the same values in            \
+ * the same order as its stack-held form, so the same bits). */                       \
+T fsmc_centroid##S(T x, const T (*input)[3], size_t n_input,                          \
+                     const T (*consequents)[3], size_t n_consequents,                 \
+                     T lo, T hi)                                                      \
+{                                                                                     \
+    const T minus_infinity = MINUS_INFINITY;                                          \
+    size_t n = n_input;                                                               \
+    size_t rules = n_input < n_consequents ? n_input : n_consequents;                 \
+    T area = (T)0.0, moment = (T)0.0, pos = lo;                                       \
+    /* Every knot ends one outer interval: at most 4n + 1 of them. */                 \
+    size_t max_outer = 4 * n + 2, outer = 0;                                          \
+    while (pos < hi && outer < max_outer) {                                           \
+        outer++;                                                                      \
+        /* The next knot of any clipped triangle after pos. */                        \
+        T next = hi;                                                                  \
+        for (size_t i = 0; i < rules; i++) {                                          \
+            T h = membership##S(x, input[i]);                                         \
+            if (h > (T)0.0) {                                                         \
+                T k[4];                                                               \
+                clip_knots##S(consequents[i], h, k);                                  \
+                for (int j = 0; j < 4; j++) {                                         \
+                    if (k[j] > pos && k[j] < next) {                                  \
+                        next = k[j];                                                  \
+                    }                                                                 \
+                }                                                                     \
+            }                                                                         \
+        }                                                                             \
+        T mid = (T)0.5 * (pos + next);                                                \
+        /* On (pos, next) each clipped triangle is one line; sweep the upper          \
+         * envelope: the highest line at y (ties: the steepest) until a               \
+         * steeper one overtakes it. */                                               \
+        T y = pos;                                                                    \
+        size_t inner = 0;                                                             \
+        while (y < next) {                                                            \
+            inner++;                                                                  \
+            T v0 = minus_infinity, m0 = minus_infinity;                               \
+            for (size_t i = 0; i < rules; i++) {                                      \
+                T h = membership##S(x, input[i]);                                     \
+                if (h > (T)0.0) {                                                     \
+                    T v, m;                                                           \
+                    clipped_line##S(consequents[i], h, mid, y, &v, &m);               \
+                    if (v > v0 || (v == v0 && m > m0)) {                              \
+                        v0 = v;                                                       \
+                        m0 = m;                                                       \
+                    }                                                                 \
+                }                                                                     \
+            }                                                                         \
+            if (v0 == minus_infinity) {                                               \
+                v0 = (T)0.0;                                                          \
+                m0 = (T)0.0;                                                          \
+            }                                                                         \
+            /* A steeper line meeting the active one at y (up to rounding,            \
+             * or NaN) takes over now; slopes only grow, so this settles              \
+             * within n rounds. */                                                    \
+            for (size_t round = 0; round < n; round++) {                              \
+                bool switched = false;                                                \
+                for (size_t i = 0; i < rules; i++) {                                  \
+                    T h = membership##S(x, input[i]);                                 \
+                    if (h > (T)0.0) {                                                 \
+                        T v, m;                                                       \
+                        clipped_line##S(consequents[i], h, mid, y, &v, &m);           \
+                        if (m > m0 && !(y + (v0 - v) / (m - m0) > y)) {               \
+                            v0 = v;                                                   \
+                            m0 = m;                                                   \
+                            switched = true;                                          \
+                        }                                                             \
+                    }                                                                 \
+                }                                                                     \
+                if (!switched) {                                                      \
+                    break;                                                            \
+                }                                                                     \
+            }                                                                         \
+            T z = next;                                                               \
+            if (inner <= max_outer) {                                                 \
+                for (size_t i = 0; i < rules; i++) {                                  \
+                    T h = membership##S(x, input[i]);                                 \
+                    if (h > (T)0.0) {                                                 \
+                        T v, m;                                                       \
+                        clipped_line##S(consequents[i], h, mid, y, &v, &m);           \
+                        if (m > m0) {                                                 \
+                            T cross = y + (v0 - v) / (m - m0);                        \
+                            if (cross > y && cross < z) {                             \
+                                z = cross;                                            \
+                            }                                                         \
+                        }                                                             \
+                    }                                                                 \
+                }                                                                     \
+            }                                                                         \
+            T v1 = v0 + m0 * (z - y);                                                 \
+            T w = z - y;                                                              \
+            /* Exact for a linear μ: trapezoid for the area, Simpson for y μ. */      \
+            area += (T)0.5 * w * (v0 + v1);                                           \
+            moment += w / (T)6.0 * (y * ((T)2.0 * v0 + v1) + z * (v0 + (T)2.0 * v1)); \
+            y = z;                                                                    \
+        }                                                                             \
+        pos = next;                                                                   \
+    }                                                                                 \
+    return area > (T)0.0 ? moment / area : (T)0.0;                                    \
+}                                                                                     \
+                                                                                      
 
-double fsmc_closed_form(double x, const double *table, size_t n_table)
-{
-    if (n_table < CLOSED_FORM_HEADER) {
-        return 0.0;
-    }
-    size_t n = table_count(table[0]);
-    size_t deg_p = table_count(table[1]), deg_q = table_count(table[2]);
-    size_t knots_at = CLOSED_FORM_HEADER;
-    size_t values_at = knots_at + n + 1;
-    size_t coeffs_at = values_at + n + 1;
-    if (n_table != coeffs_at + (n + 1) * CLOSED_FORM_COEFFS) {
-        return 0.0;
-    }
-    const double *knots = table + knots_at;
-    size_t k = 0, len = n + 1;
-    while (len > 1) {
-        size_t half = len / 2;
-        k = x >= knots[k + half] ? k + half : k;
-        len -= half;
-    }
-    const double *c = table + coeffs_at + k * CLOSED_FORM_COEFFS;
-    double t = x - knots[k];
-    double v;
-    if (deg_p <= 1 && deg_q <= 1) {
-        v = (c[0] + t * c[1]) / (c[4] + t * c[5]);
-    } else {
-        double p = c[0] + t * (c[1] + t * (c[2] + t * c[3]));
-        double q = c[4] + t * (c[5] + t * c[6]);
-        v = p / q;
-    }
-    return x == knots[k] ? table[values_at + k] : v;
-}
-
-/* The knots of min(h, tri(t)): where it leaves 0, reaches h, leaves h and
- * returns to 0. */
-static void clip_knots(const double t[3], double h, double k[4])
-{
-    k[0] = t[0];
-    k[1] = t[0] + h * (t[1] - t[0]);
-    k[2] = t[2] - h * (t[2] - t[1]);
-    k[3] = t[2];
-}
-
-/* Value and slope at y of the piece of min(h, tri(t)) holding on the
- * knot-free interval around mid. */
-static void clipped_line(const double t[3], double h, double mid, double y,
-                         double *value, double *slope)
-{
-    double k[4];
-    clip_knots(t, h, k);
-    if (mid <= k[0] || mid >= k[3]) {
-        *value = 0.0;
-        *slope = 0.0;
-    } else if (mid < k[1]) {
-        *value = (y - t[0]) / (t[1] - t[0]);
-        *slope = 1.0 / (t[1] - t[0]);
-    } else if (mid > k[2]) {
-        *value = (t[2] - y) / (t[2] - t[1]);
-        *slope = -1.0 / (t[2] - t[1]);
-    } else {
-        *value = h;
-        *slope = 0.0;
-    }
-}
-
-/* Exact centroid over [lo, hi] of the max of the clipped consequents
- * (eq. 4.51), integrated in closed form between breakpoints: the sweep of
- * fsmc_runtime::fuzzy::centroid_parts, with each fired rule's strength
- * recomputed where it is needed (the Rust `Lazy` form; the same values in
- * the same order as its stack-held form, so the same bits). */
-double fsmc_centroid(double x, const double (*input)[3], size_t n_input,
-                     const double (*consequents)[3], size_t n_consequents,
-                     double lo, double hi)
-{
-    const double minus_infinity = from_bits(0xfff0000000000000u);
-    size_t n = n_input;
-    size_t rules = n_input < n_consequents ? n_input : n_consequents;
-    double area = 0.0, moment = 0.0, pos = lo;
-    /* Every knot ends one outer interval: at most 4n + 1 of them. */
-    size_t max_outer = 4 * n + 2, outer = 0;
-    while (pos < hi && outer < max_outer) {
-        outer++;
-        /* The next knot of any clipped triangle after pos. */
-        double next = hi;
-        for (size_t i = 0; i < rules; i++) {
-            double h = membership(x, input[i]);
-            if (h > 0.0) {
-                double k[4];
-                clip_knots(consequents[i], h, k);
-                for (int j = 0; j < 4; j++) {
-                    if (k[j] > pos && k[j] < next) {
-                        next = k[j];
-                    }
-                }
-            }
-        }
-        double mid = 0.5 * (pos + next);
-        /* On (pos, next) each clipped triangle is one line; sweep the upper
-         * envelope: the highest line at y (ties: the steepest) until a
-         * steeper one overtakes it. */
-        double y = pos;
-        size_t inner = 0;
-        while (y < next) {
-            inner++;
-            double v0 = minus_infinity, m0 = minus_infinity;
-            for (size_t i = 0; i < rules; i++) {
-                double h = membership(x, input[i]);
-                if (h > 0.0) {
-                    double v, m;
-                    clipped_line(consequents[i], h, mid, y, &v, &m);
-                    if (v > v0 || (v == v0 && m > m0)) {
-                        v0 = v;
-                        m0 = m;
-                    }
-                }
-            }
-            if (v0 == minus_infinity) {
-                v0 = 0.0;
-                m0 = 0.0;
-            }
-            /* A steeper line meeting the active one at y (up to rounding,
-             * or NaN) takes over now; slopes only grow, so this settles
-             * within n rounds. */
-            for (size_t round = 0; round < n; round++) {
-                bool switched = false;
-                for (size_t i = 0; i < rules; i++) {
-                    double h = membership(x, input[i]);
-                    if (h > 0.0) {
-                        double v, m;
-                        clipped_line(consequents[i], h, mid, y, &v, &m);
-                        if (m > m0 && !(y + (v0 - v) / (m - m0) > y)) {
-                            v0 = v;
-                            m0 = m;
-                            switched = true;
-                        }
-                    }
-                }
-                if (!switched) {
-                    break;
-                }
-            }
-            double z = next;
-            if (inner <= max_outer) {
-                for (size_t i = 0; i < rules; i++) {
-                    double h = membership(x, input[i]);
-                    if (h > 0.0) {
-                        double v, m;
-                        clipped_line(consequents[i], h, mid, y, &v, &m);
-                        if (m > m0) {
-                            double cross = y + (v0 - v) / (m - m0);
-                            if (cross > y && cross < z) {
-                                z = cross;
-                            }
-                        }
-                    }
-                }
-            }
-            double v1 = v0 + m0 * (z - y);
-            double w = z - y;
-            /* Exact for a linear μ: trapezoid for the area, Simpson for y μ. */
-            area += 0.5 * w * (v0 + v1);
-            moment += w / 6.0 * (y * (2.0 * v0 + v1) + z * (v0 + 2.0 * v1));
-            y = z;
-        }
-        pos = next;
-    }
-    return area > 0.0 ? moment / area : 0.0;
-}
+FSMC_FUZZY_KERNELS(double, , from_bits(0xfff0000000000000u))
 
 /* 2/π in 24-bit chunks, most significant first: bits 24 i + 1 … 24 i + 24
  * of its binary expansion (computed from π by Machin's formula; 66
@@ -1310,3 +1318,380 @@ static int reduce_large(double x, double *y0, double *y1)
     }
     return n;
 }
+
+/* ================================================================== */
+/* f32 kernels: fsmc_runtime::math32 transliterated. Pure binary32: no  */
+/* double anywhere (-Wdouble-promotion clean), the same operations in   */
+/* the same order; polynomials are Cephes' single-precision fits.       */
+
+typedef union {
+    float f;
+    uint32_t u;
+} f32_bits;
+
+static uint32_t to_bits32(float x)
+{
+    f32_bits b;
+    b.f = x;
+    return b.u;
+}
+
+static float from_bits32(uint32_t u)
+{
+    f32_bits b;
+    b.u = u;
+    return b.f;
+}
+
+static bool is_nan_f32(float x)
+{
+    return (to_bits32(x) & 0x7fffffffu) > 0x7f800000u;
+}
+
+bool fsmc_is_finite_f32(float x)
+{
+    return (to_bits32(x) & 0x7fffffffu) < 0x7f800000u;
+}
+
+/* π, π/2, π/4 rounded to float, and what each misses. */
+static const float PI_F32 = 0x1.921fb6p+1f;
+static const float PI_2_F32 = 0x1.921fb6p+0f;
+static const float PI_4_F32 = 0x1.921fb6p-1f;
+static const float PI_LO_F32 = -8.742278e-8f;
+static const float PI_2_LO_F32 = -4.371139e-8f;
+static const float PI_4_LO_F32 = -2.1855694e-8f;
+
+float fsmc_abs_f32(float x)
+{
+    return from_bits32(to_bits32(x) & 0x7fffffffu);
+}
+
+/* Correctly rounded, digit by digit as fsmc_sqrt (25 result bits, then
+ * round to nearest with the remainder as sticky bit): equal to any IEEE
+ * sqrtf, hardware VSQRT.F32 included. */
+float fsmc_sqrt_f32(float x)
+{
+    uint32_t u = to_bits32(x);
+    if (u << 1 == 0) {
+        return x;
+    }
+    if (u & 0x80000000u) {
+        return is_nan_f32(x) ? x + x : (x - x) / (x - x);
+    }
+    if (u >= 0x7f800000u) {
+        return x + x;
+    }
+    int e = (int)(u >> 23);
+    uint32_t m = u & 0x007fffffu;
+    if (e == 0) {
+        while (!(m & 0x00800000u)) {
+            m <<= 1;
+            e -= 1;
+        }
+        e += 1;
+    } else {
+        m |= 0x00800000u;
+    }
+    e -= 127;
+    if (e & 1) {
+        m <<= 1;
+        e -= 1;
+    }
+    m <<= 1;
+    uint32_t q = 0, s = 0, bit = (uint32_t)1 << 24;
+    while (bit != 0) {
+        uint32_t t = s + bit;
+        if (t <= m) {
+            s = t + bit;
+            m -= t;
+            q += bit;
+        }
+        m <<= 1;
+        bit >>= 1;
+    }
+    if (m != 0) {
+        q += q & 1;
+    }
+    q >>= 1;
+    return from_bits32(((uint32_t)(e / 2 + 126) << 23) + q);
+}
+
+float fsmc_clamp_f32(float x, float lo, float hi)
+{
+    if (x >= hi) {
+        return hi;
+    } else if (x >= lo) {
+        return x;
+    } else {
+        return lo;
+    }
+}
+
+float fsmc_sign_f32(float x)
+{
+    if (x > 0.0f) {
+        return 1.0f;
+    } else if (x < 0.0f) {
+        return -1.0f;
+    } else {
+        return 0.0f;
+    }
+}
+
+float fsmc_max_f32(float x, float y)
+{
+    return (is_nan_f32(x) || x < y) ? y : x;
+}
+
+float fsmc_min_f32(float x, float y)
+{
+    return (is_nan_f32(x) || y < x) ? y : x;
+}
+
+static float floor_f32(float v)
+{
+    if (fsmc_abs_f32(v) >= 8388608.0f || is_nan_f32(v)) {
+        return v;
+    }
+    float t = (float)(int32_t)v;
+    return t > v ? t - 1.0f : t;
+}
+
+/* float to int32 as Rust's `as i32`: toward zero, saturating, NaN to 0. */
+static int32_t saturate_i32(float v)
+{
+    if (is_nan_f32(v)) {
+        return 0;
+    }
+    if (v >= 2147483648.0f) {
+        return INT32_MAX;
+    }
+    if (v < -2147483648.0f) {
+        return INT32_MIN;
+    }
+    return (int32_t)v;
+}
+
+/* Round half away from zero to an integer. */
+static int32_t round_to_i32(float v)
+{
+    return v >= 0.0f ? saturate_i32(v + 0.5f) : saturate_i32(v - 0.5f);
+}
+
+float fsmc_wrap_pi_f32(float x)
+{
+    const float two_pi = 2.0f * PI_F32;
+    if (x > -PI_F32 && x <= PI_F32) {
+        return x;
+    }
+    float y = x - two_pi * floor_f32((x + PI_F32) / two_pi);
+    if (y <= -PI_F32) {
+        y += two_pi;
+    }
+    return y;
+}
+
+/* sin and cos on [−π/4, π/4]: Cephes' odd degree-7 and even degree-8 fits,
+ * the cos leading 1 − r²/2 added in two parts. */
+static void sin_cos_reduced_f32(float r, float *s, float *c)
+{
+    float z = r * r;
+    float p = (-1.9515296e-4f * z + 8.332161e-3f) * z - 1.6666655e-1f;
+    *s = r + r * z * p;
+    float q = (2.4433157e-5f * z - 1.3887316e-3f) * z + 4.1666646e-2f;
+    float hz = 0.5f * z;
+    float w = 1.0f - hz;
+    *c = w + (((1.0f - w) - hz) + z * z * q);
+}
+
+/* Beyond this |x| the four-part reduction is inexact (math32::sin_cos). */
+static const float SIN_COS_RANGE_F32 = 6433.0f;
+
+void fsmc_sin_cos_f32(float x, float *s, float *c)
+{
+    const float p1 = 1.5703125f, p2 = 4.837513e-4f, p3 = 7.5495336e-8f, p4 = 2.563344e-12f;
+    const float two_over_pi = 0.63661975f;
+    float sr, cr;
+    if (fsmc_abs_f32(x) <= PI_4_F32) {
+        if (x == 0.0f) {
+            *s = x;
+            *c = 1.0f;
+            return;
+        }
+        sin_cos_reduced_f32(x, s, c);
+        return;
+    }
+    if (!fsmc_is_finite_f32(x)) {
+        *s = *c = from_bits32(0x7fc00000u);
+        return;
+    }
+    int32_t k = round_to_i32(x * two_over_pi);
+    float kf = (float)k;
+    float r = (((x - kf * p1) - kf * p2) - kf * p3) - kf * p4;
+    if (fsmc_abs_f32(x) > SIN_COS_RANGE_F32) {
+        r = fsmc_clamp_f32(r, -PI_4_F32, PI_4_F32);
+    }
+    sin_cos_reduced_f32(r, &sr, &cr);
+    switch (k & 3) {
+    case 0:
+        *s = sr;
+        *c = cr;
+        break;
+    case 1:
+        *s = cr;
+        *c = -sr;
+        break;
+    case 2:
+        *s = -sr;
+        *c = -cr;
+        break;
+    default:
+        *s = -cr;
+        *c = sr;
+        break;
+    }
+}
+
+float fsmc_sin_f32(float x)
+{
+    float s, c;
+    fsmc_sin_cos_f32(x, &s, &c);
+    return s;
+}
+
+float fsmc_cos_f32(float x)
+{
+    float s, c;
+    fsmc_sin_cos_f32(x, &s, &c);
+    return c;
+}
+
+/* atan on [0, 1]: above tan(π/8) from atan t = π/4 + atan((t−1)/(t+1)). */
+static float atan_unit_f32(float t)
+{
+    float u, hi, lo;
+    if (t > 0.41421357f) {
+        u = (t - 1.0f) / (t + 1.0f);
+        hi = PI_4_F32;
+        lo = PI_4_LO_F32;
+    } else {
+        u = t;
+        hi = 0.0f;
+        lo = 0.0f;
+    }
+    float z = u * u;
+    float p = ((8.053745e-2f * z - 1.3877686e-1f) * z + 1.9977711e-1f) * z - 3.333295e-1f;
+    float a = u + p * z * u;
+    return hi + (a + lo);
+}
+
+float fsmc_atan2_f32(float y, float x)
+{
+    if (is_nan_f32(x) || is_nan_f32(y)) {
+        return x + y;
+    }
+    float ax = fsmc_abs_f32(x), ay = fsmc_abs_f32(y), a;
+    if (ax == ay) {
+        a = ax == 0.0f ? 0.0f : PI_4_F32;
+    } else if (ay < ax) {
+        a = atan_unit_f32(ay / ax);
+    } else {
+        a = PI_2_F32 - (atan_unit_f32(ax / ay) - PI_2_LO_F32);
+    }
+    if (to_bits32(x) & 0x80000000u) {
+        a = PI_F32 - (a - PI_LO_F32);
+    }
+    return (to_bits32(y) & 0x80000000u) ? -a : a;
+}
+
+static float asin_poly_f32(float z)
+{
+    return (((4.21632e-2f * z + 2.418131e-2f) * z + 4.5470026e-2f) * z + 7.4953003e-2f) * z
+        + 1.6666752e-1f;
+}
+
+float fsmc_asin_f32(float x)
+{
+    float a = fsmc_abs_f32(x), r;
+    if (a > 1.0f || is_nan_f32(a)) {
+        return from_bits32(0x7fc00000u);
+    }
+    if (a == 1.0f) {
+        r = PI_2_F32;
+    } else if (a > 0.5f) {
+        /* s = √z = w + c, w its top 12 bits (w² exact) */
+        float z = 0.5f * (1.0f - a);
+        float s = fsmc_sqrt_f32(z);
+        float w = from_bits32(to_bits32(s) & 0xfffff000u);
+        float c = (z - w * w) / (s + w);
+        float p = 2.0f * s * (z * asin_poly_f32(z)) - (PI_2_LO_F32 - 2.0f * c);
+        float q = PI_4_F32 - 2.0f * w;
+        r = PI_4_F32 - (p - q);
+    } else {
+        float z = a * a;
+        r = a + a * z * asin_poly_f32(z);
+    }
+    return (to_bits32(x) & 0x80000000u) ? -r : r;
+}
+
+static float pow2_f32(int32_t e)
+{
+    return from_bits32((uint32_t)(e + 127) << 23);
+}
+
+static float scale_f32(float y, int32_t k)
+{
+    if (k > 127) {
+        return y * pow2_f32(127) * pow2_f32(k - 127);
+    } else if (k < -126) {
+        return y * pow2_f32(-126) * pow2_f32(k + 126);
+    }
+    return y * pow2_f32(k);
+}
+
+float fsmc_exp_f32(float x)
+{
+    const float c1 = 0.6933594f, c2 = -2.1219444e-4f;
+    const float log2_e = 0x1.715476p+0f;
+    if (is_nan_f32(x)) {
+        return x;
+    }
+    if (x > 88.72284f) {
+        return from_bits32(0x7f800000u);
+    }
+    if (x < -103.97208f) {
+        return 0.0f;
+    }
+    int32_t k = round_to_i32(x * log2_e);
+    float kf = (float)k;
+    float r = (x - kf * c1) - kf * c2;
+    float z = r * r;
+    float p = ((((1.9875692e-4f * r + 1.3982e-3f) * r + 8.333452e-3f) * r + 4.1665796e-2f) * r
+                  + 1.6666665e-1f)
+            * r
+        + 0.5f;
+    float y = (p * z + r) + 1.0f;
+    return scale_f32(y, k);
+}
+
+float fsmc_tanh_f32(float x)
+{
+    float a = fsmc_abs_f32(x), r;
+    if (is_nan_f32(x)) {
+        return x;
+    }
+    if (a < 0.625f) {
+        float z = a * a;
+        float p = (((-5.7049887e-3f * z + 2.063909e-2f) * z - 5.3739716e-2f) * z + 1.3331442e-1f)
+                * z
+            - 3.333328e-1f;
+        r = a + p * z * a;
+    } else if (a < 9.02f) {
+        r = 1.0f - 2.0f / (fsmc_exp_f32(a + a) + 1.0f);
+    } else {
+        r = 1.0f;
+    }
+    return (to_bits32(x) & 0x80000000u) ? -r : r;
+}
+
+FSMC_FUZZY_KERNELS(float, _f32, from_bits32(0xff800000u))
