@@ -602,16 +602,17 @@ fn fuzzy_kernels_equal(exe: &Path, rng: &mut StdRng) {
     eprintln!("{} fuzzy evaluations ({} calls) identical", want.len(), calls.len());
 }
 
-/// The f32 C of every spec compiles without a warning under
+/// The f32 C of every spec and the runtime compile without a warning under
 /// `-Wdouble-promotion` (no double anywhere in an f32 step), with the
 /// system compiler and, when installed, `arm-none-eabi-gcc` for a
-/// Cortex-M4F (CI installs it). Compiled, not linked: the C runtime's f32
-/// kernels are not written yet (docs/c-backend.md, "Limits").
+/// Cortex-M4F (CI installs it); on the host, every f32 and f64 controller
+/// links into one program, and each steps to a finite command.
 #[test]
 fn f32_c_compiles_without_double_promotion() {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("codegen_c/f32");
     let names = write_c(&dir, Precision::F32);
-    let sources: Vec<String> = names.iter().map(|(_, s)| s.clone()).collect();
+    let mut sources: Vec<String> = names.iter().map(|(_, s)| s.clone()).collect();
+    sources.push("fsmc_runtime.c".into());
     let m4 = [
         "-mcpu=cortex-m4",
         "-mfpu=fpv4-sp-d16",
@@ -632,7 +633,7 @@ fn f32_c_compiles_without_double_promotion() {
     }
     std::thread::scope(|s| {
         for (cc, target) in &compilers {
-            let (dir, sources) = (&dir, &sources);
+            let (dir, sources, count) = (&dir, &sources, names.len());
             s.spawn(move || {
                 let o = Command::new(cc)
                     .current_dir(dir)
@@ -647,8 +648,52 @@ fn f32_c_compiles_without_double_promotion() {
                     "{cc} -Wdouble-promotion failed:\n{}",
                     String::from_utf8_lossy(&o.stderr)
                 );
-                eprintln!("{cc}: the f32 C of {} specs compiles", sources.len());
+                eprintln!("{cc}: the f32 C of {count} specs compiles");
             });
         }
     });
+    if let Some(cc) = compiler("cc") {
+        both_precisions_link(&cc, &dir, &names);
+    }
+}
+
+/// Every controller in f64 and in f32 in one program: one good step each.
+fn both_precisions_link(cc: &str, dir: &Path, f32_names: &[(c::CNames, String)]) {
+    let f64_names = write_c(dir, Precision::F64);
+    let mut main = String::from("#include <stdio.h>\n");
+    let all: Vec<&(c::CNames, String)> = f64_names.iter().chain(f32_names).collect();
+    for (_, src) in &all {
+        main.push_str(&format!("#include \"{}\"\n", src.replace(".c", ".h")));
+    }
+    main.push_str("int main(void)\n{\n    int bad = 0;\n");
+    for (k, (n, src)) in all.iter().enumerate() {
+        let rt = if src.ends_with("_f32.c") { "_f32" } else { "" };
+        main.push_str(&format!(
+            "    {{\n        {t} c;\n        fsmc_state{rt} x = {{ 0, 0, -30, 20, 0, 1, 0, 0.05f, 0, 0, 0, 0, 20, 0.05f, 0 }};\n        \
+             fsmc_reference{rt} r = {{ {{ 1, 0, -30 }}, {{ 20, 0, 0 }}, {{ 0, 0, 0 }}, 0 }};\n        \
+             {p}_init(&c);\n        fsmc_command{rt} u = {p}_step(&c, &x, &r, 0.01f);\n        \
+             if (u.held || !(u.thrust == u.thrust)) {{ printf(\"{k} {p}\\n\"); bad = 1; }}\n    }}\n",
+            t = n.type_name,
+            p = n.prefix,
+        ));
+    }
+    main.push_str("    return bad;\n}\n");
+    std::fs::write(dir.join("both.c"), main).unwrap();
+    let mut sources: Vec<String> = all.iter().map(|(_, s)| s.clone()).collect();
+    sources.push("fsmc_runtime.c".into());
+    let o = Command::new(cc)
+        .current_dir(dir)
+        .args(WARNINGS)
+        .args(["-O2", "both.c", "-o", "both"])
+        .args(&sources)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let run = Command::new(dir.join("both")).output().unwrap();
+    assert!(
+        run.status.success(),
+        "a controller held or gave NaN:\n{}",
+        String::from_utf8_lossy(&run.stdout)
+    );
+    eprintln!("{} controllers (f64 and f32) linked into one program", all.len());
 }

@@ -80,9 +80,8 @@ double fsmc_centroid(double x, const double (*input)[3], size_t n_input,
                      const double (*consequents)[3], size_t n_consequents,
                      double lo, double hi);
 
-/* ---- f32 kernels: the project's own single-precision kernels
- * (fsmc_runtime::math32); declared for the f32 controllers, whose
- * definitions are not yet in fsmc_runtime.c (docs/c-backend.md, "Limits"). */
+/* ---- f32 kernels: bit for bit fsmc_runtime::math32 and the f32
+ * instances of fsmc_runtime::fuzzy; float only, no double anywhere. ---- */
 
 float fsmc_abs_f32(float x);
 float fsmc_sqrt_f32(float x);
