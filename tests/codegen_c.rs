@@ -81,9 +81,8 @@ fn write_c(dir: &Path, precision: Precision) -> Vec<(c::CNames, String)> {
 /// 0 resets controller `index`, 1 steps it and writes the command's 15
 /// numbers); `kernel` and `fuzzy` modes evaluate the runtime's kernels.
 fn driver(names: &[(c::CNames, String)], headers: &[String]) -> String {
-    let mut s = String::from(
-        "#include <stdio.h>\n#include <string.h>\n#include \"fsmc_runtime.h\"\n",
-    );
+    let mut s =
+        String::from("#include <stdio.h>\n#include <string.h>\n#include \"fsmc_runtime.h\"\n");
     for h in headers {
         s.push_str(&format!("#include \"{h}\"\n"));
     }
@@ -304,10 +303,7 @@ fn generated_c_equals_interpreter_bit_for_bit() {
     };
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("codegen_c/f64");
     let names = write_c(&dir, Precision::F64);
-    let headers: Vec<String> = names
-        .iter()
-        .map(|(_, s)| s.replace(".c", ".h"))
-        .collect();
+    let headers: Vec<String> = names.iter().map(|(_, s)| s.replace(".c", ".h")).collect();
     std::fs::write(dir.join("driver.c"), driver(&names, &headers)).unwrap();
     let sources: Vec<String> = names.iter().map(|(_, s)| s.clone()).collect();
     let paths = spec_paths();
@@ -331,7 +327,10 @@ fn generated_c_equals_interpreter_bit_for_bit() {
         let exes: Vec<PathBuf> = builds.into_iter().map(|b| b.join().unwrap()).collect();
         (exes, corpus)
     });
-    assert!(held > 100 && held < expected.len() / 10, "hold path run {held} times");
+    assert!(
+        held > 100 && held < expected.len() / 10,
+        "hold path run {held} times"
+    );
     for exe in &exes {
         let out = doubles(&run(exe, "ctrl", input.clone()));
         assert_eq!(out.len(), 15 * expected.len(), "{}", exe.display());
@@ -379,10 +378,10 @@ fn arguments(rng: &mut StdRng) -> Vec<f64> {
         core::f64::consts::FRAC_PI_4,
         3.0 * core::f64::consts::FRAC_PI_2,
         2.0 * core::f64::consts::PI,
-        709.782712893383973096,
+        f64::from_bits(0x4086_2e42_fefa_39ef), // exp's overflow threshold
         709.79,
-        -708.39641853226410622,
-        -745.13321910194110842,
+        -708.396_418_532_264_1,
+        f64::from_bits(0xc087_4910_d52d_3051), // exp's underflow threshold
         -745.14,
         -740.0,
         20.0,
@@ -465,8 +464,16 @@ fn c_kernels_equal_the_rust_kernels() {
         let two = matches!(id, 6 | 11 | 12 | 13);
         for (i, &a) in args.iter().enumerate() {
             // Two-argument kernels: a with a partner drawn from the same set.
-            let b = if two { args[(i * 7919 + 13) % args.len()] } else { 0.0 };
-            let c = if id == 11 { args[(i * 104_729 + 1) % args.len()] } else { 0.0 };
+            let b = if two {
+                args[(i * 7919 + 13) % args.len()]
+            } else {
+                0.0
+            };
+            let c = if id == 11 {
+                args[(i * 104_729 + 1) % args.len()]
+            } else {
+                0.0
+            };
             let (lo, hi) = (b.min(c), b.max(c));
             let (b, c) = if id == 11 { (lo, hi) } else { (b, c) };
             input.push(id as u8);
@@ -501,6 +508,9 @@ fn c_kernels_equal_the_rust_kernels() {
     fuzzy_kernels_equal(&exe, &mut rng);
 }
 
+/// One fuzzy kernel call for the driver: `(kind, a, b, c, lo, hi)`.
+type FuzzyCall = (u8, Vec<f64>, Vec<f64>, Vec<f64>, f64, f64);
+
 /// The fuzzy kernels on the tables of every spec that calls one, and on
 /// synthetic partitions, over dense and random x.
 fn fuzzy_kernels_equal(exe: &Path, rng: &mut StdRng) {
@@ -518,8 +528,7 @@ fn fuzzy_kernels_equal(exe: &Path, rng: &mut StdRng) {
         })
         .collect();
     let shoulders = vec![[-1.0, -1.0, 0.0], [-1.0, 0.0, 1.0], [0.0, 1.0, 1.0]];
-    // (kind, a, b, c, lo, hi) as the driver's fuzzy mode reads them.
-    let mut calls: Vec<(u8, Vec<f64>, Vec<f64>, Vec<f64>, f64, f64)> = Vec::new();
+    let mut calls: Vec<FuzzyCall> = Vec::new();
     let flat = |t: &[[f64; 3]]| t.iter().flatten().copied().collect::<Vec<f64>>();
     for t in [&seven, &overlapping, &shoulders] {
         let peaks: Vec<f64> = t.iter().map(|x| x[1] * 0.8).collect();
@@ -542,10 +551,22 @@ fn fuzzy_kernels_equal(exe: &Path, rng: &mut StdRng) {
                     knots,
                     values,
                     slopes,
-                } => (0, p.numbers(knots), p.numbers(values), p.numbers(slopes), 0.0, 0.0),
-                Fuzzy::CenterOfAverage { input, peaks } => {
-                    (1, flat(&p.triangles(input)), p.numbers(peaks), vec![], 0.0, 0.0)
-                }
+                } => (
+                    0,
+                    p.numbers(knots),
+                    p.numbers(values),
+                    p.numbers(slopes),
+                    0.0,
+                    0.0,
+                ),
+                Fuzzy::CenterOfAverage { input, peaks } => (
+                    1,
+                    flat(&p.triangles(input)),
+                    p.numbers(peaks),
+                    vec![],
+                    0.0,
+                    0.0,
+                ),
                 Fuzzy::ClosedForm { table } => (2, p.numbers(table), vec![], vec![], 0.0, 0.0),
                 Fuzzy::Centroid {
                     input,
@@ -568,9 +589,8 @@ fn fuzzy_kernels_equal(exe: &Path, rng: &mut StdRng) {
     xs.extend([0.0, -0.0, 1.0, -1.0, f64::NAN, 1.0 / 3.0, -2.0 / 3.0]);
     let mut input = Vec::new();
     let mut want = Vec::new();
-    let tri = |v: &[f64]| -> Vec<[f64; 3]> {
-        v.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect()
-    };
+    let tri =
+        |v: &[f64]| -> Vec<[f64; 3]> { v.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect() };
     for (kind, a, b, c, lo, hi) in &calls {
         input.push(*kind);
         for t in [a, b, c, &xs] {
@@ -599,7 +619,11 @@ fn fuzzy_kernels_equal(exe: &Path, rng: &mut StdRng) {
             xs[k % xs.len()]
         );
     }
-    eprintln!("{} fuzzy evaluations ({} calls) identical", want.len(), calls.len());
+    eprintln!(
+        "{} fuzzy evaluations ({} calls) identical",
+        want.len(),
+        calls.len()
+    );
 }
 
 /// The f32 C of every spec and the runtime compile without a warning under
@@ -695,5 +719,8 @@ fn both_precisions_link(cc: &str, dir: &Path, f32_names: &[(c::CNames, String)])
         "a controller held or gave NaN:\n{}",
         String::from_utf8_lossy(&run.stdout)
     );
-    eprintln!("{} controllers (f64 and f32) linked into one program", all.len());
+    eprintln!(
+        "{} controllers (f64 and f32) linked into one program",
+        all.len()
+    );
 }

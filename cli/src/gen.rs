@@ -50,7 +50,9 @@ pub fn run(args: GenArgs) -> ExitCode {
         return run_c(&args);
     }
     if args.precision != PrecisionArg::F64 {
-        eprintln!("error: the Rust backend writes f64 code only; `--precision f32` needs `--lang c`");
+        eprintln!(
+            "error: the Rust backend writes f64 code only; `--precision f32` needs `--lang c`"
+        );
         return ExitCode::from(2);
     }
     let generated = match fsmc_codegen::generate_file(&args.spec, &args.spec.to_string_lossy()) {

@@ -204,7 +204,11 @@ pub fn generate_c(
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| back::c::snake_case(&program.name));
-    let files = back::c::files(&program, &back::rust::Header::new(&program, header_path), &stem);
+    let files = back::c::files(
+        &program,
+        &back::rust::Header::new(&program, header_path),
+        &stem,
+    );
     Ok(GeneratedC { program, files })
 }
 

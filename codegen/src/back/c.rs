@@ -33,11 +33,49 @@ pub const RUNTIME_C: &str = include_str!("../../c/fsmc_runtime.c");
 /// Names the step's C code uses itself (parameters, locals, helpers, C99
 /// keywords and `stdbool.h` macros): a value named so is renamed.
 const RESERVED: &[&str] = &[
-    "c", "x", "r", "dt", "cmd", "held_command", "auto", "break", "case", "char", "const",
-    "continue", "default", "do", "double", "else", "enum", "extern", "float", "for", "goto",
-    "if", "inline", "int", "long", "register", "restrict", "return", "short", "signed",
-    "sizeof", "static", "struct", "switch", "typedef", "union", "unsigned", "void",
-    "volatile", "while", "bool", "true", "false",
+    "c",
+    "x",
+    "r",
+    "dt",
+    "cmd",
+    "held_command",
+    "auto",
+    "break",
+    "case",
+    "char",
+    "const",
+    "continue",
+    "default",
+    "do",
+    "double",
+    "else",
+    "enum",
+    "extern",
+    "float",
+    "for",
+    "goto",
+    "if",
+    "inline",
+    "int",
+    "long",
+    "register",
+    "restrict",
+    "return",
+    "short",
+    "signed",
+    "sizeof",
+    "static",
+    "struct",
+    "switch",
+    "typedef",
+    "union",
+    "unsigned",
+    "void",
+    "volatile",
+    "while",
+    "bool",
+    "true",
+    "false",
 ];
 
 /// The files of one controller.
@@ -67,7 +105,11 @@ impl CNames {
         let f32 = prog.precision == Precision::F32;
         CNames {
             type_name: format!("{}{}", prog.name, if f32 { "F32" } else { "" }),
-            prefix: format!("{}{}", snake_case(&prog.name), if f32 { "_f32" } else { "" }),
+            prefix: format!(
+                "{}{}",
+                snake_case(&prog.name),
+                if f32 { "_f32" } else { "" }
+            ),
         }
     }
 }
@@ -172,7 +214,11 @@ fn hex_float(v: f64) -> String {
     let sign = if v.is_sign_negative() { "-" } else { "" };
     let exp = ((bits >> 52) & 0x7ff) as i64;
     let mant = bits & ((1u64 << 52) - 1);
-    let (lead, e) = if exp == 0 { (0, -1022) } else { (1, exp - 1023) };
+    let (lead, e) = if exp == 0 {
+        (0, -1022)
+    } else {
+        (1, exp - 1023)
+    };
     let mut digits = format!("{mant:013x}");
     while digits.ends_with('0') {
         digits.pop();
@@ -279,7 +325,12 @@ impl<'p> Emitter<'p> {
                 Ty::Bool => "bool",
                 _ => self.sp.float,
             };
-            let _ = writeln!(out, "    /* {} */\n    {ty} {};", comment_text(&s.doc), s.name);
+            let _ = writeln!(
+                out,
+                "    /* {} */\n    {ty} {};",
+                comment_text(&s.doc),
+                s.name
+            );
         }
         let _ = write!(
             out,
@@ -450,7 +501,11 @@ impl<'p> Emitter<'p> {
             let _ = writeln!(out, "        .{n} = {},", e.unwrap_or(&zero));
         }
         let _ = writeln!(out, "        .surfaces = {{ {} }},", surfaces.join(", "));
-        let _ = writeln!(out, "        .attitude_reference = {{ {} }},", att.join(", "));
+        let _ = writeln!(
+            out,
+            "        .attitude_reference = {{ {} }},",
+            att.join(", ")
+        );
         let _ = writeln!(out, "        .held = {},", scalars[5].unwrap_or("false"));
         out.push_str("    };\n");
         out
@@ -585,7 +640,10 @@ impl<'p> Emitter<'p> {
                 },
                 Prec::Atom,
             ),
-            Op::Load(SlotId(s)) => (format!("c->{}", self.prog.memory[s as usize].name), Prec::Atom),
+            Op::Load(SlotId(s)) => (
+                format!("c->{}", self.prog.memory[s as usize].name),
+                Prec::Atom,
+            ),
             Op::Un(u, a) => self.unary(u, a, exprs),
             Op::Bin(op, a, b) => self.binary(op, a, b, exprs),
             Op::Clamp(a, lo, hi) => self.call("clamp", &[a, lo, hi], exprs),
@@ -649,7 +707,11 @@ impl<'p> Emitter<'p> {
             // A right operand of equal precedence keeps its parentheses:
             // a − (b − c) ≠ a − b − c.
             let (re, rp) = self.operand(b, exprs);
-            let r = if rp <= p || rp < min { format!("({re})") } else { re };
+            let r = if rp <= p || rp < min {
+                format!("({re})")
+            } else {
+                re
+            };
             (format!("{l} {tok} {r}"), p)
         };
         match op {
@@ -730,7 +792,10 @@ mod tests {
         assert_eq!(literal(0.1, sp), "0x1.999999999999ap-4");
         assert_eq!(literal(f64::MIN_POSITIVE / 4.0, sp), "0x0.4p-1022");
         assert_eq!(literal(1e300, sp), hex_float(1e300));
-        assert_eq!(literal(0.1f32 as f64, Spelling::of(Precision::F32)), "0x1.99999ap-4f");
+        assert_eq!(
+            literal(0.1f32 as f64, Spelling::of(Precision::F32)),
+            "0x1.99999ap-4f"
+        );
         assert_eq!(snake_case("AerosondeFsmcThesis"), "aerosonde_fsmc_thesis");
     }
 }
