@@ -244,6 +244,39 @@ fn comment_text(s: &str) -> String {
     s.replace("*/", "* /").replace(['\n', '\r'], " ")
 }
 
+/// Lines longer than this are broken before their top-level `&&`, `||`,
+/// `?` and `:`.
+const LINE_WIDTH: usize = 100;
+
+/// `line` and a newline; a long line broken before each `&&`, `||`, `?` and
+/// `:` outside parentheses (the input validation's 26 checks, one a line).
+fn wrap_line(line: String) -> String {
+    if line.len() <= LINE_WIDTH {
+        return line + "\n";
+    }
+    let bytes = line.as_bytes();
+    let (mut out, mut start, mut depth) = (String::new(), 0, 0i32);
+    for i in 0..bytes.len() {
+        match bytes[i] {
+            b'(' => depth += 1,
+            b')' => depth -= 1,
+            b' ' if depth == 0
+                && [" && ", " || ", " ? ", " : "]
+                    .iter()
+                    .any(|t| line[i..].starts_with(t)) =>
+            {
+                out.push_str(&line[start..i]);
+                out.push_str("\n       ");
+                start = i;
+            }
+            _ => {}
+        }
+    }
+    out.push_str(&line[start..]);
+    out.push('\n');
+    out
+}
+
 /// Operator precedence of an emitted C expression (higher binds tighter).
 #[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 enum Prec {
@@ -584,7 +617,7 @@ impl<'p> Emitter<'p> {
                     _ => fl,
                 };
                 let (e, _) = self.expr_of(i, exprs);
-                format!("    const {ty} {} = {e};\n", self.plan.names[i])
+                wrap_line(format!("    const {ty} {} = {e};", self.plan.names[i]))
             }
         }
     }
