@@ -16,6 +16,8 @@ use crate::units::{describe_dim, parse_unit, Kind};
 pub(crate) mod environment;
 mod names;
 
+pub use names::C_KEYWORDS;
+
 /// The parameters of a plant block are the airframe's one table
 /// (`fsmc_world::COEFFICIENTS`: name, group, unit, whether required); group
 /// "" is the plant block itself.

@@ -23,60 +23,17 @@ use std::fmt::Write as _;
 
 use super::plan::{Plan, Statement};
 use super::rust::{Header, FSMC_VERSION};
-use crate::ir::*;
+use crate::ir::{listing, *};
 
 /// The C runtime header every generated file includes.
 pub const RUNTIME_H: &str = include_str!("../../c/fsmc_runtime.h");
 /// The C runtime's kernels (compile and link it once per program).
 pub const RUNTIME_C: &str = include_str!("../../c/fsmc_runtime.c");
 
-/// Names the step's C code uses itself (parameters, locals, helpers, C99
-/// keywords and `stdbool.h` macros): a value named so is renamed.
-const RESERVED: &[&str] = &[
-    "c",
-    "x",
-    "r",
-    "dt",
-    "cmd",
-    "held_command",
-    "auto",
-    "break",
-    "case",
-    "char",
-    "const",
-    "continue",
-    "default",
-    "do",
-    "double",
-    "else",
-    "enum",
-    "extern",
-    "float",
-    "for",
-    "goto",
-    "if",
-    "inline",
-    "int",
-    "long",
-    "register",
-    "restrict",
-    "return",
-    "short",
-    "signed",
-    "sizeof",
-    "static",
-    "struct",
-    "switch",
-    "typedef",
-    "union",
-    "unsigned",
-    "void",
-    "volatile",
-    "while",
-    "bool",
-    "true",
-    "false",
-];
+/// Names the step's C code uses itself (parameters, locals, helpers); a
+/// value named so, or a C keyword ([`fsmc_dsl::check::C_KEYWORDS`]), is
+/// renamed.
+const RESERVED: [&str; 6] = ["c", "x", "r", "dt", "cmd", "held_command"];
 
 /// The files of one controller.
 #[derive(Clone, Debug, PartialEq)]
@@ -303,7 +260,7 @@ impl<'p> Emitter<'p> {
     fn new(prog: &'p Program) -> Self {
         Emitter {
             prog,
-            plan: Plan::new(prog, RESERVED),
+            plan: Plan::new(prog, &[&RESERVED[..], fsmc_dsl::check::C_KEYWORDS].concat()),
             sp: Spelling::of(prog.precision),
             names: CNames::new(prog),
         }
@@ -713,16 +670,9 @@ impl<'p> Emitter<'p> {
                 let op = if u == UnOp::Neg { "-" } else { "!" };
                 return (format!("{op}{e}"), Prec::Unary);
             }
-            UnOp::IsFinite => "is_finite",
-            UnOp::Abs => "abs",
-            UnOp::Sqrt => "sqrt",
-            UnOp::Sin => "sin",
-            UnOp::Cos => "cos",
-            UnOp::Asin => "asin",
-            UnOp::Tanh => "tanh",
-            UnOp::Exp => "exp",
-            UnOp::Sign => "sign",
-            UnOp::WrapPi => "wrap_pi",
+            // The runtime's kernels are named as the listing names the
+            // operation: `fsmc_abs`, `fsmc_wrap_pi`, `fsmc_is_finite`.
+            _ => listing::un_name(u),
         };
         self.call(f, &[a], exprs)
     }
@@ -761,9 +711,9 @@ impl<'p> Emitter<'p> {
             // on `&` between booleans).
             BinOp::And => infix("&&", Prec::And),
             BinOp::Or => infix("||", Prec::Or),
-            BinOp::Atan2 => self.call("atan2", &[a, b], exprs),
-            BinOp::Min => self.call("min", &[a, b], exprs),
-            BinOp::Max => self.call("max", &[a, b], exprs),
+            BinOp::Atan2 | BinOp::Min | BinOp::Max => {
+                self.call(listing::bin_name(op), &[a, b], exprs)
+            }
         }
     }
 

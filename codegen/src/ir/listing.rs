@@ -150,7 +150,9 @@ fn output_name(field: OutputField) -> String {
     }
 }
 
-fn un_name(u: UnOp) -> &'static str {
+/// The operation's name, as the listing prints it (and the C runtime's
+/// kernel of that name, `fsmc_abs`).
+pub(crate) fn un_name(u: UnOp) -> &'static str {
     match u {
         UnOp::Neg => "neg",
         UnOp::Abs => "abs",
@@ -167,7 +169,8 @@ fn un_name(u: UnOp) -> &'static str {
     }
 }
 
-fn bin_name(b: BinOp) -> &'static str {
+/// The operation's name, as the listing prints it (`fsmc_atan2` in C).
+pub(crate) fn bin_name(b: BinOp) -> &'static str {
     match b {
         BinOp::Add => "add",
         BinOp::Sub => "sub",

@@ -18,7 +18,7 @@ use fsmc_dsl::model::SourceInfo;
 use fsmc_runtime::Channel;
 
 pub mod eval;
-mod listing;
+pub(crate) mod listing;
 
 /// A register: the value defined by instruction `Reg.0`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]

@@ -18,8 +18,9 @@ const RUST_PRIMITIVES: &[&str] = &[
     "u128", "usize", "f16", "f32", "f64", "f128",
 ];
 
-/// C's keywords, C89 to C23.
-const C_KEYWORDS: &[&str] = &[
+/// C's keywords, C89 to C23 (no spec name may be one; the C backend
+/// renames a value so named).
+pub const C_KEYWORDS: &[&str] = &[
     "auto",
     "break",
     "case",
