@@ -11,6 +11,10 @@
 //! ones on dense grids, random bit patterns and special values, and the f32
 //! C is compiled under `-Wdouble-promotion` (by `arm-none-eabi-gcc` for a
 //! Cortex-M4F when installed).
+//!
+//! About 20 s on two cores, nearly all of it C compilation (the 10
+//! controllers by up to three compilers, one invocation each, in parallel
+//! with the interpreter's side); the steps and kernels take a second.
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};

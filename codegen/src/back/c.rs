@@ -781,4 +781,25 @@ mod tests {
         );
         assert_eq!(snake_case("AerosondeFsmcThesis"), "aerosonde_fsmc_thesis");
     }
+
+    #[test]
+    fn values_named_as_c_keywords_or_parameters_are_renamed() {
+        let mut p = crate::lower::lower(&crate::fixture::aerosonde_fsmc()).expect("lowers");
+        let named: Vec<usize> = (0..p.insts.len())
+            .filter(|&i| p.insts[i].name.is_some() && matches!(p.insts[i].op, Op::Bin(..)))
+            .take(2)
+            .collect();
+        p.insts[named[0]].name = Some("int".into());
+        p.insts[named[1]].name = Some("dt".into());
+        let f = files(
+            &p,
+            &Header::new(&p, "specs/aerosonde_fsmc.fsmc"),
+            "aerosonde_fsmc",
+        );
+        assert!(f.source.contains(" int_2 = "), "a keyword is renamed");
+        assert!(f.source.contains(" dt_2 = "), "a parameter is renamed");
+        assert!(f
+            .header
+            .contains("fsmc_command aerosonde_fsmc_step(AerosondeFsmc *c,"));
+    }
 }
