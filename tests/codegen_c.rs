@@ -634,7 +634,8 @@ fn fuzzy_kernels_equal(exe: &Path, rng: &mut StdRng) {
 /// `-Wdouble-promotion` (no double anywhere in an f32 step), with the
 /// system compiler and, when installed, `arm-none-eabi-gcc` for a
 /// Cortex-M4F (CI installs it); on the host, every f32 and f64 controller
-/// links into one program, and each steps to a finite command.
+/// links into one program, each steps to a finite command, and the headers
+/// compile as C++11.
 #[test]
 fn f32_c_compiles_without_double_promotion() {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("codegen_c/f32");
@@ -727,4 +728,31 @@ fn both_precisions_link(cc: &str, dir: &Path, f32_names: &[(c::CNames, String)])
         "{} controllers (f64 and f32) linked into one program",
         all.len()
     );
+    // The headers are C++ too (`extern "C"`).
+    if let Some(cxx) = compiler("c++") {
+        let includes: String = all
+            .iter()
+            .map(|(_, s)| format!("#include \"{}\"\n", s.replace(".c", ".h")))
+            .collect();
+        std::fs::write(
+            dir.join("headers.cpp"),
+            includes + "int main() { return 0; }\n",
+        )
+        .unwrap();
+        let o = Command::new(cxx)
+            .current_dir(dir)
+            .args([
+                "-std=c++11",
+                "-Wall",
+                "-Wextra",
+                "-Werror",
+                "-pedantic",
+                "-c",
+            ])
+            .args(["headers.cpp", "-o", "headers.o"])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        eprintln!("the headers compile as C++11");
+    }
 }
