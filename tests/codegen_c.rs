@@ -148,6 +148,16 @@ int main(int argc, char **argv)
         }
         return 0;
     }
+    if (argc > 1 && strcmp(argv[1], "kernel32") == 0) {
+        float a, out[3];
+        while (fread(&a, sizeof a, 1, stdin) == 1) {
+            out[0] = fsmc_sqrt_f32(a);
+            out[1] = fsmc_abs_f32(a);
+            out[2] = fsmc_is_finite_f32(a) ? 1.0f : 0.0f;
+            fwrite(out, sizeof(float), 3, stdout);
+        }
+        return 0;
+    }
     if (argc > 1 && strcmp(argv[1], "fuzzy") == 0) {
         unsigned char kind;
         double lohi[2];
@@ -510,6 +520,44 @@ fn c_kernels_equal_the_rust_kernels() {
     }
     eprintln!("{} kernel evaluations identical", cases.len());
     fuzzy_kernels_equal(&exe, &mut rng);
+    exact_f32_kernels_equal(&exe, &mut rng);
+}
+
+/// The f32 kernels whose result IEEE fixes (square root, |x|, finiteness)
+/// against Rust's f32 operations: every exponent with its edge
+/// significands, and random bit patterns. (The f32 transcendental kernels
+/// transliterate `fsmc_runtime::math32`; docs/c-backend.md, "Limits".)
+fn exact_f32_kernels_equal(exe: &Path, rng: &mut StdRng) {
+    let mut xs: Vec<f32> = Vec::new();
+    for e in 0..256u32 {
+        for m in [0u32, 1, 2, 0x3f_ffff, 0x40_0000, 0x7f_fffe, 0x7f_ffff] {
+            for sign in [0, 1u32 << 31] {
+                xs.push(f32::from_bits(sign | e << 23 | m));
+            }
+        }
+    }
+    xs.extend((0..1_000_000).map(|_| f32::from_bits(rng.gen())));
+    let mut input = Vec::new();
+    for x in &xs {
+        input.extend_from_slice(&x.to_ne_bytes());
+    }
+    let out = run(exe, "kernel32", input);
+    let got: Vec<f32> = out
+        .chunks_exact(4)
+        .map(|c| f32::from_ne_bytes(c.try_into().unwrap()))
+        .collect();
+    assert_eq!(got.len(), 3 * xs.len());
+    for (x, g) in xs.iter().zip(got.chunks_exact(3)) {
+        let want = [x.sqrt(), x.abs(), x.is_finite() as u8 as f32];
+        for (w, g) in want.iter().zip(g) {
+            assert!(
+                w.to_bits() == g.to_bits() || (w.is_nan() && g.is_nan()),
+                "f32 kernel at {x:e} ({:#x}): Rust {want:?}, C {g:?}",
+                x.to_bits()
+            );
+        }
+    }
+    eprintln!("{} f32 sqrt/abs/is_finite evaluations identical", xs.len());
 }
 
 /// One fuzzy kernel call for the driver: `(kind, a, b, c, lo, hi)`.
