@@ -53,11 +53,11 @@ generated! {
     features "ui/specs/features.fsmc" "tests/ui/specs/features.fsmc" FeaturesVariant;
 }
 
-type Make = fn() -> Box<dyn Controller>;
+pub(crate) type Make = fn() -> Box<dyn Controller>;
 
 /// Every shipped controller spec (by stem) and the test-only variants (by
 /// path from the repository root), each with its generated code.
-fn specs() -> Vec<(&'static str, Make)> {
+pub(crate) fn specs() -> Vec<(&'static str, Make)> {
     let list = all_specs();
     // Fail when a spec is shipped without being covered here.
     let shipped: Vec<String> = fsmc_tests::controller_specs()
@@ -78,7 +78,7 @@ fn interpreted_f32(m: &Model) -> Widened<Interpreted<f32>> {
     Widened(Interpreted::<f32>::new_in(m).unwrap())
 }
 
-fn model(stem: &str) -> Model {
+pub(crate) fn model(stem: &str) -> Model {
     let rel = if stem.ends_with(".fsmc") {
         stem.to_string()
     } else {
@@ -87,7 +87,7 @@ fn model(stem: &str) -> Model {
     fsmc_codegen::load_spec_at(&repo_root(), &rel).unwrap()
 }
 
-fn bits(c: &Command) -> Vec<u64> {
+pub(crate) fn bits(c: &Command) -> Vec<u64> {
     let mut v = vec![
         c.thrust.to_bits(),
         c.delta_a.to_bits(),
@@ -103,7 +103,7 @@ fn bits(c: &Command) -> Vec<u64> {
 
 /// A plausible flight state around 20 m/s cruise, widened to the envelope
 /// edges and beyond.
-fn random_state(rng: &mut StdRng) -> State {
+pub(crate) fn random_state(rng: &mut StdRng) -> State {
     let va: f64 = rng.gen_range(5.0..40.0);
     let alpha: f64 = rng.gen_range(-0.4..0.6);
     let beta: f64 = rng.gen_range(-0.3..0.3);
@@ -126,7 +126,7 @@ fn random_state(rng: &mut StdRng) -> State {
     }
 }
 
-fn random_reference(rng: &mut StdRng, x: &State) -> Reference {
+pub(crate) fn random_reference(rng: &mut StdRng, x: &State) -> Reference {
     Reference {
         position: [
             x.pn + rng.gen_range(-50.0..50.0),
@@ -148,7 +148,7 @@ fn random_reference(rng: &mut StdRng, x: &State) -> Reference {
 }
 
 /// Small random walk of the state, so filters and memory see a trajectory.
-fn drift(rng: &mut StdRng, x: &mut State, dt: f64) {
+pub(crate) fn drift(rng: &mut StdRng, x: &mut State, dt: f64) {
     x.pn += x.u * dt;
     x.pd += rng.gen_range(-0.05..0.05);
     x.phi += x.p * dt;
@@ -161,7 +161,7 @@ fn drift(rng: &mut StdRng, x: &mut State, dt: f64) {
 }
 
 /// Occasionally spoil one input (NaN, ±inf, absurd, bad dt).
-fn spoil(rng: &mut StdRng, x: &mut State, r: &mut Reference, dt: &mut f64) {
+pub(crate) fn spoil(rng: &mut StdRng, x: &mut State, r: &mut Reference, dt: &mut f64) {
     let bad = [
         f64::NAN,
         f64::INFINITY,

@@ -19,7 +19,7 @@ use fsmc_runtime::Channel;
 
 pub mod error;
 pub mod eval;
-mod listing;
+pub(crate) mod listing;
 
 /// A register: the value defined by instruction `Reg.0`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
