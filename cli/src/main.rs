@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use fsmc::{campaign, check, gen, plant, sim, snapshot, tune};
+use fsmc::{campaign, check, gen, pil, plant, sim, snapshot, tune};
 
 #[derive(Parser)]
 #[command(
@@ -37,6 +37,9 @@ enum Command {
     /// Monte-Carlo flights of specs in an environment (paired, parallel,
     /// shardable); `campaign merge DIR...` combines shards.
     Campaign(campaign::CampaignArgs),
+    /// Processor-in-the-loop: fly the generated controller on an emulated
+    /// Cortex-M4F and measure it (docs/pil.md).
+    Pil(pil::PilArgs),
     /// Snapshot of a spec for review: generated code (version, hash redacted) and behaviour.
     Snapshot(snapshot::SnapshotArgs),
     /// Search a spec's slopes, gains and widths for the best objective (CMA-ES).
@@ -53,6 +56,7 @@ fn main() -> ExitCode {
         Command::Sim(a) => sim::run_sim(a),
         Command::Compare(a) => sim::run_compare(a),
         Command::Campaign(a) => campaign::run_cli(a),
+        Command::Pil(a) => pil::run(a),
         Command::Snapshot(a) => snapshot::run(a),
         Command::Tune(a) => tune::run(a),
     }

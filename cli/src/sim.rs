@@ -503,8 +503,8 @@ pub fn fly_spec(spec: &Path, o: &FlightOptions) -> Result<Run, Failure> {
 /// `fsmc_sim::fly_in`, keeping every 1 kHz sample for the trace and plots:
 /// the state is the true one, the command the one in force. A crash or an
 /// infeasible draw ends the flight early with its typed reason.
-fn fly_in_environment(
-    controller: &mut Interpreted,
+pub(crate) fn fly_in_environment(
+    controller: &mut dyn fsmc_runtime::Controller,
     scenario: &Scenario,
     model: &Model,
     o: &FlightOptions,
