@@ -264,7 +264,13 @@ pub fn pil(args: &PilArgs) -> Result<Report, Failure> {
         .map_err(|e| Failure::Usage(format!("{}: {e}", args.spec.display())))?;
     let dirs = Dirs::new(&args.spec, args.precision)?;
     let runner = dirs.write_runner()?;
-    probe_emulator(&runner)?;
+    let missing = missing_tools(&runner);
+    if !missing.is_empty() {
+        return Err(Failure::Usage(format!(
+            "fsmc pil cannot run: {}",
+            missing.join("; ")
+        )));
+    }
     let elf = build_image(&dirs, &generated.code, &generated.model.name, args.precision)?;
     let (emulator, text_bytes) = Emulator::start(&runner, &elf, args.precision)?;
     let mut pil = Pil::new(host, emulator);
@@ -371,25 +377,53 @@ fn write(path: &Path, content: &str) -> Result<(), Failure> {
         .map_err(|e| Failure::Usage(format!("cannot write the PIL image: {e}")))
 }
 
-/// Checks that the runner's Python and its packages are there.
-fn probe_emulator(runner: &Path) -> Result<(), Failure> {
-    let out = crate::python::command()
-        .arg(runner)
-        .arg("--probe")
-        .output()
-        .map_err(|e| Failure::Usage(crate::python::not_found(&e)))?;
-    if out.status.success() {
-        return Ok(());
+/// What is missing to build and run the image, each with what to install:
+/// the runner's Python and its packages, rustc with the target, cargo.
+fn missing_tools(runner: &Path) -> Vec<String> {
+    let mut missing = Vec::new();
+    match crate::python::command().arg(runner).arg("--probe").output() {
+        Err(e) => missing.push(crate::python::not_found(&e)),
+        Ok(out) if !out.status.success() => {
+            let stderr = String::from_utf8_lossy(&out.stderr);
+            missing.push(match stderr.lines().last() {
+                Some(line) if out.status.code() == Some(2) => line.to_string(),
+                _ => format!(
+                    "the PIL runner does not start under {} ({}): {INSTALL_EMULATOR}",
+                    crate::python::program().to_string_lossy(),
+                    stderr.trim()
+                ),
+            });
+        }
+        Ok(_) => {}
     }
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    Err(Failure::Usage(match stderr.lines().last() {
-        Some(line) if out.status.code() == Some(2) => line.to_string(),
-        _ => format!(
-            "the PIL runner cannot start under {}: {}; {INSTALL_EMULATOR}",
-            crate::python::program().to_string_lossy(),
-            stderr.trim()
-        ),
-    }))
+    match Command::new(rustc()).args(["--print", "sysroot"]).output() {
+        Err(e) => missing.push(format!(
+            "cannot run rustc ({e}): install Rust (rustup), then {INSTALL_TARGET}"
+        )),
+        Ok(out) => {
+            let sysroot = PathBuf::from(String::from_utf8_lossy(&out.stdout).trim());
+            if !sysroot.join("lib/rustlib").join(TARGET).is_dir() {
+                missing.push(format!(
+                    "the Rust target {TARGET} is not installed: {INSTALL_TARGET}"
+                ));
+            }
+        }
+    }
+    if let Err(e) = Command::new(cargo()).arg("--version").output() {
+        missing.push(format!("cannot run cargo ({e}): install Rust with cargo (rustup)"));
+    }
+    missing
+}
+
+/// The cargo that builds the image: `$CARGO` (the one running us, under
+/// `cargo run`/`cargo test`), else `cargo` on PATH.
+fn cargo() -> std::ffi::OsString {
+    std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into())
+}
+
+/// The rustc whose sysroot must hold the target: `$RUSTC`, else `rustc`.
+fn rustc() -> std::ffi::OsString {
+    std::env::var_os("RUSTC").unwrap_or_else(|| "rustc".into())
 }
 
 /// Writes the image crate and builds it with cargo; the ELF's path.
@@ -399,27 +433,6 @@ fn build_image(
     controller: &str,
     precision: Precision,
 ) -> Result<PathBuf, Failure> {
-    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let rustc = std::env::var_os("RUSTC").unwrap_or_else(|| "rustc".into());
-    let sysroot = Command::new(&rustc)
-        .args(["--print", "sysroot"])
-        .output()
-        .map_err(|e| {
-            Failure::Usage(format!(
-                "cannot run rustc ({e}): install Rust (rustup), then {INSTALL_TARGET}"
-            ))
-        })?;
-    let sysroot = PathBuf::from(String::from_utf8_lossy(&sysroot.stdout).trim());
-    if !sysroot.join("lib/rustlib").join(TARGET).is_dir() {
-        return Err(Failure::Usage(format!(
-            "the Rust target {TARGET} is not installed: {INSTALL_TARGET}"
-        )));
-    }
-    if let Err(e) = Command::new(&cargo).arg("--version").output() {
-        return Err(Failure::Usage(format!(
-            "cannot run cargo ({e}): install Rust with cargo (rustup)"
-        )));
-    }
     let dir = &dirs.image;
     let runtime = std::path::absolute(source_tree().join("runtime"))
         .map_err(|e| Failure::Usage(e.to_string()))?;
@@ -458,7 +471,7 @@ fn build_image(
             write(&lock, &text)?;
         }
     }
-    let mut build = Command::new(&cargo);
+    let mut build = Command::new(cargo());
     build
         .args(["build", "--release", "--quiet", "--target", TARGET])
         .current_dir(dir)

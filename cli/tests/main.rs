@@ -4,6 +4,7 @@ mod campaign;
 mod check;
 mod common;
 mod newcomer;
+mod pil;
 mod sim;
 mod snapshot;
 mod tune;

@@ -36,7 +36,7 @@ try:
     from capstone import arm_const as csa
 except ImportError as e:  # pragma: no cover - reported to the host
     print(
-        "fsmc pil needs the Python packages unicorn and capstone (%s): %s"
+        "the Python packages unicorn and capstone are missing (%s): %s"
         % (e, PROBE_HINT),
         file=sys.stderr,
     )
