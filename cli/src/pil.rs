@@ -25,8 +25,8 @@ use fsmc_sim::{
     scenario::{fly_with_progress, Flight, Progress},
 };
 
-use crate::sim::{FlightOptions, PlantArg, ScenarioArg};
 use crate::sim::{Failure, DEFAULT_MAX_RMS};
+use crate::sim::{FlightOptions, PlantArg, ScenarioArg};
 
 /// The bare-metal target of the image.
 pub const TARGET: &str = "thumbv7em-none-eabihf";
@@ -233,8 +233,8 @@ impl Report {
 
 /// Runs `fsmc pil` up to its report.
 pub fn pil(args: &PilArgs) -> Result<Report, Failure> {
-    let generated = fsmc_codegen::generate_file(&args.spec, &args.spec.to_string_lossy())
-        .map_err(|e| match e {
+    let generated = fsmc_codegen::generate_file(&args.spec, &args.spec.to_string_lossy()).map_err(
+        |e| match e {
             fsmc_codegen::Error::Spec { rendered, io } => Failure::Spec {
                 rendered: format!("{}\n", rendered.trim_end()),
                 io,
@@ -244,7 +244,8 @@ pub fn pil(args: &PilArgs) -> Result<Report, Failure> {
                 io: false,
             },
             e @ fsmc_codegen::Error::Io { .. } => Failure::Usage(e.to_string()),
-        })?;
+        },
+    )?;
     if args.precision == Precision::F32 {
         return Err(Failure::Usage(
             "--precision f32: not yet — this build generates f64 controllers only (the f32 route, \
@@ -271,7 +272,12 @@ pub fn pil(args: &PilArgs) -> Result<Report, Failure> {
             missing.join("; ")
         )));
     }
-    let elf = build_image(&dirs, &generated.code, &generated.model.name, args.precision)?;
+    let elf = build_image(
+        &dirs,
+        &generated.code,
+        &generated.model.name,
+        args.precision,
+    )?;
     let (emulator, text_bytes) = Emulator::start(&runner, &elf, args.precision)?;
     let mut pil = Pil::new(host, emulator);
     let (flight, metrics) = fly(args, &generated.model, &mut pil)?;
@@ -300,7 +306,11 @@ pub fn pil(args: &PilArgs) -> Result<Report, Failure> {
 }
 
 /// Flies the scenario (or one draw of `--env`) with the PIL controller.
-fn fly(args: &PilArgs, model: &fsmc_dsl::model::Model, pil: &mut Pil) -> Result<(Flight, Metrics), Failure> {
+fn fly(
+    args: &PilArgs,
+    model: &fsmc_dsl::model::Model,
+    pil: &mut Pil,
+) -> Result<(Flight, Metrics), Failure> {
     let mut o = FlightOptions::new(args.scenario.name(), PlantArg::Full);
     o.plant = args.plant;
     o.env = args.env.clone();
@@ -410,7 +420,9 @@ fn missing_tools(runner: &Path) -> Vec<String> {
         }
     }
     if let Err(e) = Command::new(cargo()).arg("--version").output() {
-        missing.push(format!("cannot run cargo ({e}): install Rust with cargo (rustup)"));
+        missing.push(format!(
+            "cannot run cargo ({e}): install Rust with cargo (rustup)"
+        ));
     }
     missing
 }
@@ -478,7 +490,10 @@ fn build_image(
         .env("CARGO_TARGET_DIR", dir.join("target"));
     for (key, _) in std::env::vars_os() {
         let key = key.to_string_lossy();
-        if key.contains("RUSTFLAGS") || key.starts_with("CARGO_BUILD_") || key.starts_with("CARGO_PROFILE_") {
+        if key.contains("RUSTFLAGS")
+            || key.starts_with("CARGO_BUILD_")
+            || key.starts_with("CARGO_PROFILE_")
+        {
             build.env_remove(&*key);
         }
     }
@@ -492,7 +507,10 @@ fn build_image(
             String::from_utf8_lossy(&out.stderr).trim_end()
         )));
     }
-    Ok(dir.join("target").join(TARGET).join("release/fsmc-pil-image"))
+    Ok(dir
+        .join("target")
+        .join(TARGET)
+        .join("release/fsmc-pil-image"))
 }
 
 /// One step's answer from the emulator.
@@ -557,9 +575,32 @@ impl Emulator {
 
     fn step(&mut self, x: &State, r: &Reference, dt: f64) -> std::io::Result<Stepped> {
         let values = [
-            x.pn, x.pe, x.pd, x.u, x.v, x.w, x.phi, x.theta, x.psi, x.p, x.q, x.r, x.va, x.alpha,
-            x.beta, r.position[0], r.position[1], r.position[2], r.velocity[0], r.velocity[1],
-            r.velocity[2], r.acceleration[0], r.acceleration[1], r.acceleration[2], r.roll, dt,
+            x.pn,
+            x.pe,
+            x.pd,
+            x.u,
+            x.v,
+            x.w,
+            x.phi,
+            x.theta,
+            x.psi,
+            x.p,
+            x.q,
+            x.r,
+            x.va,
+            x.alpha,
+            x.beta,
+            r.position[0],
+            r.position[1],
+            r.position[2],
+            r.velocity[0],
+            r.velocity[1],
+            r.velocity[2],
+            r.acceleration[0],
+            r.acceleration[1],
+            r.acceleration[2],
+            r.roll,
+            dt,
         ];
         let mut request = Vec::with_capacity(1 + values.len() * 8);
         request.push(b'S');
@@ -583,7 +624,8 @@ impl Emulator {
             };
         }
         let tail = &reply[14 * n..];
-        let word = |k: usize| u32::from_le_bytes(tail[4 * k..4 * k + 4].try_into().expect("4 bytes"));
+        let word =
+            |k: usize| u32::from_le_bytes(tail[4 * k..4 * k + 4].try_into().expect("4 bytes"));
         Ok(Stepped {
             command,
             held: word(0) != 0,

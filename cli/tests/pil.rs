@@ -36,7 +36,10 @@ fn unavailable(out: &Output) -> bool {
 #[test]
 fn pil_flight_is_bit_identical_to_the_host_and_measured() {
     // 0.3 s of the take-off: 301 steps, a few seconds of emulation.
-    let out = pil(&[SPEC, "--scenario", "tnl", "--duration", "0.3", "--json"], &[]);
+    let out = pil(
+        &[SPEC, "--scenario", "tnl", "--duration", "0.3", "--json"],
+        &[],
+    );
     if unavailable(&out) {
         return;
     }
@@ -58,17 +61,32 @@ fn pil_flight_is_bit_identical_to_the_host_and_measured() {
     );
     assert_eq!(v["max_abs_diff_vs_host"].as_f64(), Some(0.0));
     let get = |k: &str, f: &str| v[k][f].as_f64().unwrap();
-    let (i_mean, i_max) = (get("instructions_per_step", "mean"), get("instructions_per_step", "max"));
-    let (c_mean, c_max) = (get("cycles_per_step", "mean"), get("cycles_per_step", "max"));
-    assert!(i_mean > 100.0 && i_mean <= i_max, "instructions {i_mean} / {i_max}");
-    assert!(c_mean >= i_mean && c_max >= i_max, "cycles {c_mean} / {c_max}");
+    let (i_mean, i_max) = (
+        get("instructions_per_step", "mean"),
+        get("instructions_per_step", "max"),
+    );
+    let (c_mean, c_max) = (
+        get("cycles_per_step", "mean"),
+        get("cycles_per_step", "max"),
+    );
+    assert!(
+        i_mean > 100.0 && i_mean <= i_max,
+        "instructions {i_mean} / {i_max}"
+    );
+    assert!(
+        c_mean >= i_mean && c_max >= i_max,
+        "cycles {c_mean} / {c_max}"
+    );
     let stack = v["stack_bytes"].as_u64().unwrap();
     assert!(stack > 0 && stack < 16 * 1024, "stack {stack}");
     assert!(v["text_bytes"].as_u64().unwrap() > 1000);
     let share = v["tick_share"].as_f64().unwrap();
-    assert!((share - c_max / 168_000.0).abs() < 1e-12, "tick share {share}");
+    assert!(
+        (share - c_max / 168_000.0).abs() < 1e-12,
+        "tick share {share}"
+    );
     let rms = v["rms_e_tr"].as_f64().unwrap();
-    assert!(rms.is_finite() && rms >= 0.0 && rms < 2.0, "rms {rms}");
+    assert!((0.0..2.0).contains(&rms), "rms {rms}");
 }
 
 #[test]
@@ -103,9 +121,18 @@ fn pil_without_its_tools_says_what_to_install_and_exits_2() {
     let no_target = script("rustc-no-target", "echo /nonexistent-sysroot");
     let cases = [
         (vec![("FSMC_PYTHON", "/nonexistent/python3")], "FSMC_PYTHON"),
-        (vec![("FSMC_PYTHON", no_site.as_str())], "pip install unicorn capstone"),
-        (vec![("RUSTC", no_target.as_str())], "rustup target add thumbv7em-none-eabihf"),
-        (vec![("CARGO", "/nonexistent/cargo")], "install Rust with cargo"),
+        (
+            vec![("FSMC_PYTHON", no_site.as_str())],
+            "pip install unicorn capstone",
+        ),
+        (
+            vec![("RUSTC", no_target.as_str())],
+            "rustup target add thumbv7em-none-eabihf",
+        ),
+        (
+            vec![("CARGO", "/nonexistent/cargo")],
+            "install Rust with cargo",
+        ),
     ];
     for (env, hint) in cases {
         let out = pil(&[SPEC, "--duration", "0.01"], &env);
