@@ -574,35 +574,14 @@ impl Emulator {
     }
 
     fn step(&mut self, x: &State, r: &Reference, dt: f64) -> std::io::Result<Stepped> {
-        let values = [
-            x.pn,
-            x.pe,
-            x.pd,
-            x.u,
-            x.v,
-            x.w,
-            x.phi,
-            x.theta,
-            x.psi,
-            x.p,
-            x.q,
-            x.r,
-            x.va,
-            x.alpha,
-            x.beta,
-            r.position[0],
-            r.position[1],
-            r.position[2],
-            r.velocity[0],
-            r.velocity[1],
-            r.velocity[2],
-            r.acceleration[0],
-            r.acceleration[1],
-            r.acceleration[2],
-            r.roll,
-            dt,
-        ];
-        let mut request = Vec::with_capacity(1 + values.len() * 8);
+        // The shim's order: state (15), reference (10), dt.
+        let values = (x.to_array().into_iter())
+            .chain([x.va, x.alpha, x.beta])
+            .chain(r.position)
+            .chain(r.velocity)
+            .chain(r.acceleration)
+            .chain([r.roll, dt]);
+        let mut request = Vec::with_capacity(1 + 26 * 8);
         request.push(b'S');
         for v in values {
             match self.precision {
