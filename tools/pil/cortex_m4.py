@@ -80,6 +80,8 @@ BRANCH = {"b", "bl", "bx", "blx", "cbz", "cbnz", "tbb", "tbh"}
 FP1 = {
     "vadd", "vsub", "vmul", "vnmul", "vabs", "vneg", "vcmp", "vcmpe", "vcvt",
     "vcvtr", "vcvtb", "vcvtt", "vmrs", "vmsr", "vsel", "vmaxnm", "vminnm",
+    # capstone's names for VMRS APSR_nzcv, FPSCR and VMOV.F32/F64 #imm
+    "fmstat", "fconsts", "fconstd",
 }
 FP3 = {"vmla", "vmls", "vnmla", "vnmls", "vfma", "vfms", "vfnma", "vfnms"}
 FP14 = {"vdiv", "vsqrt"}
