@@ -381,10 +381,33 @@ fn source_tree() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
 }
 
+/// Writes `path` when its content differs, through a temporary file named
+/// after this process: several `fsmc pil` runs (parallel tests, a CI
+/// matrix) may write the same runner or image at once, and each renames a
+/// whole file into place.
 fn write(path: &Path, content: &str) -> Result<(), Failure> {
-    fsmc_codegen::builder::write_if_changed(path, content)
-        .map(|_| ())
-        .map_err(|e| Failure::Usage(format!("cannot write the PIL image: {e}")))
+    if std::fs::read_to_string(path).is_ok_and(|old| old == content) {
+        return Ok(());
+    }
+    let fail = |e: std::io::Error| {
+        Failure::Usage(format!(
+            "cannot write the PIL image: {}: {e}",
+            path.display()
+        ))
+    };
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir).map_err(fail)?;
+    }
+    let name = path
+        .file_name()
+        .map_or_else(Default::default, |n| n.to_string_lossy());
+    let tmp = path.with_file_name(format!(".{name}.{}.partial", std::process::id()));
+    std::fs::write(&tmp, content)
+        .and_then(|()| std::fs::rename(&tmp, path))
+        .map_err(|e| {
+            let _ = std::fs::remove_file(&tmp);
+            fail(e)
+        })
 }
 
 /// What is missing to build and run the image, each with what to install:
