@@ -685,22 +685,30 @@ impl Pil {
 
     /// Compares the emulator's command with the host's, field by field.
     fn compare(&mut self, target: &Stepped, host: &fsmc_runtime::Command) {
-        let h = flat(host);
-        let mut differs = target.held != host.held;
-        let mut diff: f64 = if differs { 1.0 } else { 0.0 };
-        for (t, h) in target.command.iter().zip(h) {
-            if t.to_bits() != h.to_bits() {
-                differs = true;
-                diff = diff.max(if t.is_nan() || h.is_nan() {
-                    f64::INFINITY
-                } else {
-                    (t - h).abs()
-                });
-            }
+        if let Some(diff) = difference(&target.command, target.held, host) {
+            self.max_abs_diff = self.max_abs_diff.max(diff);
+            self.differing_steps += 1;
         }
-        self.max_abs_diff = self.max_abs_diff.max(diff);
-        self.differing_steps += usize::from(differs);
     }
+}
+
+/// `None` when the emulated command (`command`, `held`) equals the host's
+/// bit for bit; else the largest |difference| of a field (`held` as 0/1; a
+/// NaN on one side is infinitely far; +0 and −0 differ by 0 yet differ).
+fn difference(command: &[f64; 14], held: bool, host: &fsmc_runtime::Command) -> Option<f64> {
+    let mut differs = held != host.held;
+    let mut diff: f64 = if differs { 1.0 } else { 0.0 };
+    for (t, h) in command.iter().zip(flat(host)) {
+        if t.to_bits() != h.to_bits() {
+            differs = true;
+            diff = diff.max(if t.is_nan() || h.is_nan() {
+                f64::INFINITY
+            } else {
+                (t - h).abs()
+            });
+        }
+    }
+    differs.then_some(diff)
 }
 
 /// A command's fields in the shim's order (tools/pil/image/main.rs).
@@ -752,5 +760,47 @@ impl Controller for Pil {
                 self.error = Some(format!("the runner stopped ({e}); its message is above"));
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn command() -> fsmc_runtime::Command {
+        fsmc_runtime::Command {
+            thrust: 12.0,
+            delta_a: -0.1,
+            surfaces: [1.0, 2.0, 3.0, 4.0, 5.0, 6.0],
+            attitude_reference: [0.1, 0.2, 0.3],
+            ..Default::default()
+        }
+    }
+
+    /// Bit for bit or not: a sign of zero, a NaN, `held` all count.
+    #[test]
+    fn difference_is_none_only_when_every_bit_agrees() {
+        let host = command();
+        let same = flat(&host);
+        assert_eq!(difference(&same, false, &host), None);
+        let mut off = same;
+        off[1] += 0.25;
+        assert_eq!(difference(&off, false, &host), Some(0.25));
+        let mut zero = same;
+        zero[2] = -0.0; // the host's δe is +0
+        assert_eq!(difference(&zero, false, &host), Some(0.0));
+        let mut nan = same;
+        nan[13] = f64::NAN;
+        assert_eq!(difference(&nan, false, &host), Some(f64::INFINITY));
+        assert_eq!(difference(&same, true, &host), Some(1.0));
+    }
+
+    #[test]
+    fn summary_and_tick_share() {
+        let s = Summary::of(&[10, 30, 20]);
+        assert_eq!((s.mean, s.max), (20.0, 30));
+        assert_eq!(Summary::of(&[]), Summary::default());
+        // 168,000 cycles fill a 1 kHz tick at 168 MHz.
+        assert_eq!(CLOCK_HZ * TICK_S, 168_000.0);
     }
 }
