@@ -45,7 +45,9 @@ pub const INSTALL_EMULATOR: &str = "pip install unicorn capstone";
 /// What to run when the target's standard library is missing.
 pub const INSTALL_TARGET: &str = "rustup target add thumbv7em-none-eabihf";
 
-/// The float type of the generated controller.
+/// The float type of the generated controller. Spelled as the f32 route's
+/// `fsmc_codegen::ir::Precision` (`name()`), which replaces it when that
+/// route is merged (docs/pil.md).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum Precision {
     F64,
@@ -53,20 +55,20 @@ pub enum Precision {
 }
 
 impl Precision {
-    /// The Rust type (and the name the runner takes).
-    pub fn rust_type(self) -> &'static str {
+    /// The type's name (`f64`, `f32`), as the runner and reports take it.
+    pub const fn name(self) -> &'static str {
         match self {
             Precision::F64 => "f64",
             Precision::F32 => "f32",
         }
     }
+}
 
-    /// Bytes of one value on the wire.
-    fn size(self) -> usize {
-        match self {
-            Precision::F64 => 8,
-            Precision::F32 => 4,
-        }
+/// Bytes of one value of `precision` on the wire.
+fn size(precision: Precision) -> usize {
+    match precision {
+        Precision::F64 => 8,
+        Precision::F32 => 4,
     }
 }
 
@@ -213,7 +215,7 @@ impl Report {
              \x20 image         {}\n",
             self.spec.display(),
             self.controller,
-            self.precision.rust_type(),
+            self.precision.name(),
             self.scenario,
             self.steps,
             self.instructions.mean,
@@ -364,7 +366,7 @@ impl Dirs {
             .file_stem()
             .map_or_else(|| "spec".into(), |s| s.to_string_lossy().into_owned());
         let key = std::hash::Hasher::finish(&hasher) & 0xffff_ffff;
-        let image = root.join(format!("{stem}-{}-{key:08x}", precision.rust_type()));
+        let image = root.join(format!("{stem}-{}-{key:08x}", precision.name()));
         Ok(Dirs { root, image })
     }
 
@@ -494,7 +496,7 @@ fn build_image(
     write(
         &dir.join("src/main.rs"),
         &IMAGE_MAIN
-            .replace("{{FLOAT}}", precision.rust_type())
+            .replace("{{FLOAT}}", precision.name())
             .replace("{{TYPES}}", types)
             .replace("{{CONTROLLER}}", controller),
     )?;
@@ -560,7 +562,7 @@ impl Emulator {
         let mut child = crate::python::command()
             .arg(runner)
             .arg(elf)
-            .arg(format!("--precision={}", precision.rust_type()))
+            .arg(format!("--precision={}", precision.name()))
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
             .stderr(Stdio::inherit())
@@ -614,7 +616,7 @@ impl Emulator {
         }
         self.input.write_all(&request)?;
         self.input.flush()?;
-        let n = self.precision.size();
+        let n = size(self.precision);
         let mut reply = vec![0u8; 14 * n + 24];
         self.output.read_exact(&mut reply)?;
         let mut command = [0.0; 14];
