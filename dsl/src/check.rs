@@ -588,16 +588,110 @@ impl<'r> Checker<'r> {
                 .set(name, *value)
                 .expect("the table names every number the checker accepted");
         }
+        let envelope = model::Envelope {
+            airspeed: ranges["airspeed"].0,
+            alpha: ranges["alpha"].0,
+        };
+        let stall_ok = self.stall(&mut airframe, &envelope, &values, groups.get("stall"));
         let plant = model::Plant {
             name: p.name.name.clone(),
             airframe,
-            envelope: model::Envelope {
-                airspeed: ranges["airspeed"].0,
-                alpha: ranges["alpha"].0,
-            },
+            envelope,
         };
-        self.check_envelope_feasible(&plant, ranges["airspeed"].1, allow_w005)
+        (self.check_envelope_feasible(&plant, ranges["airspeed"].1, allow_w005) && stall_ok)
             .then_some(plant)
+    }
+
+    /// The `stall { … }` group (docs/model.md §1.1): what it leaves out
+    /// defaults to [`fsmc_world::Stall::beyond`] the α envelope. E058: the
+    /// onsets straddle α = 0 and the width and C_N_90 are positive; W006: an
+    /// onset inside the α envelope (the controller would fly into the stall).
+    fn stall(
+        &mut self,
+        airframe: &mut model::Airframe,
+        envelope: &model::Envelope,
+        values: &HashMap<&str, (f64, Span)>,
+        group: Option<&&Group>,
+    ) -> bool {
+        if group.is_none() {
+            // Interim: a plant without `stall { … }` stays linear.
+            airframe.stall = fsmc_world::Stall::NONE;
+            return true;
+        }
+        let default = fsmc_world::Stall::beyond(envelope.alpha);
+        let given = |name: &str| values.get(name).map(|&(v, span)| (v, span));
+        let s = &mut airframe.stall;
+        for (name, slot, d) in [
+            ("alpha_max", &mut s.alpha_max, default.alpha_max),
+            ("alpha_min", &mut s.alpha_min, default.alpha_min),
+            ("width", &mut s.width, default.width),
+            ("C_N_90", &mut s.c_n_90, default.c_n_90),
+        ] {
+            *slot = given(name).map_or(d, |(v, _)| v);
+        }
+        let s = airframe.stall;
+        let span_of = |name: &str| given(name).map(|(_, sp)| sp).or(group.map(|g| g.name.span));
+        let mut ok = true;
+        let deg = |a: f64| format!("{:.1}°", a.to_degrees());
+        let mut bad = |this: &mut Self, name: &str, what: String, help: &str| {
+            ok = false;
+            let d = Diag::error("E058", format!("invalid stall: {what}"));
+            let d = match span_of(name) {
+                Some(sp) => d.at(sp, "here"),
+                None => d,
+            };
+            this.emit(d.help(help.to_string()));
+        };
+        if s.alpha_max <= 0.0 {
+            let what = format!(
+                "the positive onset alpha_max = {} is not above 0",
+                deg(s.alpha_max)
+            );
+            bad(self, "alpha_max", what, "the wing stalls at a positive α above its envelope, e.g. `alpha_max 18 deg` (docs/model.md §1.1)");
+        }
+        if s.alpha_min >= 0.0 {
+            let what = format!(
+                "the negative onset alpha_min = {} is not below 0",
+                deg(s.alpha_min)
+            );
+            bad(self, "alpha_min", what, "the wing stalls at a negative α below its envelope, e.g. `alpha_min -12 deg` (docs/model.md §1.1)");
+        }
+        if s.width <= 0.0 {
+            let what = format!("the blend width {} is not positive", deg(s.width));
+            bad(self, "width", what, "the cubic blend from onset to full stall needs a width > 0, e.g. `width 8 deg` (docs/model.md §1.1)");
+        }
+        if s.c_n_90 <= 0.0 {
+            let what = format!("C_N_90 = {} is not positive", s.c_n_90);
+            bad(
+                self,
+                "C_N_90",
+                what,
+                "a flat plate broadside to the flow has C_N_90 ≈ 1.98 (docs/model.md §1.1)",
+            );
+        }
+        let a = envelope.alpha;
+        for (name, onset, inside) in [
+            ("alpha_max", s.alpha_max, s.alpha_max < a.max),
+            ("alpha_min", s.alpha_min, s.alpha_min > a.min),
+        ] {
+            if ok && inside {
+                let d = Diag::warning(
+                    "W006",
+                    format!(
+                        "the stall onset `{name}` {} is inside the α envelope {} .. {}",
+                        deg(onset),
+                        deg(a.min),
+                        deg(a.max)
+                    ),
+                );
+                let d = match span_of(name) {
+                    Some(sp) => d.at(sp, "inside the envelope"),
+                    None => d,
+                };
+                self.emit(d.help("the controller flies α up to its envelope: put the onset beyond it, or narrow the envelope's `alpha` (docs/model.md §1.1)"));
+            }
+        }
+        ok
     }
 
     /// E057 / W005, envelope feasibility (docs/model.md §3.4): level flight on

@@ -272,6 +272,7 @@ pub const CODES: &[(&str, &str)] = &[
     ("E055", "surface `integral` or `integral_limit` not positive"),
     ("E056", "a `rate_limits` entry not positive"),
     ("E057", "no airspeed of the envelope flies level on the trimmed lift curve within the α envelope"),
+    ("E058", "invalid stall: an onset not beyond α = 0 (alpha_max ≤ 0 or alpha_min ≥ 0), a width or C_N_90 not positive"),
     ("E060", "environment: a standard deviation σ < 0 (sensor noise, bias drift, turbulence)"),
     ("E061", "environment: an actuator rate limit ≤ 0"),
     ("E062", "environment: a lag time constant τ < 0, or a Gauss–Markov correlation time τ ≤ 0"),
@@ -290,4 +291,5 @@ pub const CODES: &[(&str, &str)] = &[
     ("W003", "warning: a bare angle beyond ±90° (read as radians; did you mean deg?)"),
     ("W004", "warning: position compensation with `allocation lift`, which ignores it"),
     ("W005", "warning: the envelope's lowest airspeed is below the slowest level flight on the wing alone (reports V_min); `allow W005` in the plant block acknowledges it"),
+    ("W006", "warning: a stall onset inside the α envelope (the controller would fly into the stall)"),
 ];

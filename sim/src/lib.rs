@@ -18,6 +18,7 @@ pub mod plant;
 pub mod replay;
 pub mod rk4;
 pub mod scenario;
+pub mod stall;
 pub mod trajectory;
 
 /// The airframe's vocabulary, for the simulator's users.

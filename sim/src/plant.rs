@@ -11,6 +11,7 @@ use nalgebra::Matrix3;
 use nalgebra::Vector3;
 
 use crate::rk4::rk4_step;
+use crate::stall;
 
 /// Airframe, propulsion and air parameters (docs/model.md §1, thesis
 /// Table 3.2): the airframe a spec's plant block describes
@@ -165,6 +166,9 @@ struct Precomputed {
     g5: f64,
     g6: f64,
     g7: f64,
+    /// ½ρS/m and ½ρSc/Jy, the scales of the stall's coefficient changes.
+    qs_m: f64,
+    qsc_jy: f64,
 }
 
 impl Precomputed {
@@ -256,6 +260,8 @@ impl Precomputed {
             g5: gm.g5,
             g6: gm.g6,
             g7: gm.g7,
+            qs_m,
+            qsc_jy: qs * a.chord / a.jy,
         }
     }
 }
@@ -448,6 +454,19 @@ impl FullPlant {
         let pitch0 = va2 * h.pitch + k.pitch.q * vq;
         let pitch_a = va2 * k.pitch.angle;
 
+        let mut q_dot = (k.g5 * p * r - k.g6 * (p * p - r * r) + pitch0) + pitch_a * alpha;
+        // Beyond the stall onset only (docs/model.md §1.1): inside it the
+        // linear plant's operations are untouched, bit for bit.
+        let (ax, az) = match stall::excess(&self.aircraft.aero, &self.aircraft.stall, alpha, sa, ca)
+        {
+            None => (ax, az),
+            Some([dl, dd, dm]) => {
+                let (dl, dd) = (va2 * k.qs_m * dl, va2 * k.qs_m * dd);
+                q_dot += va2 * k.qsc_jy * dm;
+                (ax + (sa * dl - ca * dd), az + (sa * dd + ca * dl))
+            }
+        };
+
         let pos = rot.mul([u, v, w]);
         let inv_ct = 1.0 / ct;
         let qr = q * sf + r * cf;
@@ -462,7 +481,7 @@ impl FullPlant {
             q * cf - r * sf,
             qr * inv_ct,
             (k.g1 * p * q - k.g2 * q * r + (roll0 - h.torque_p)) + roll_b * beta,
-            (k.g5 * p * r - k.g6 * (p * p - r * r) + pitch0) + pitch_a * alpha,
+            q_dot,
             (k.g7 * p * q - k.g1 * q * r + (yaw0 - h.torque_r)) + yaw_b * beta,
         ]
     }
@@ -509,7 +528,7 @@ impl FullPlant {
         // Fz = 0 with θ = α (γ = 0) on the trimmed curves (δe from pitch
         // balance C_m = 0, q = 0), as a function of α alone.
         let fz = |al: f64| {
-            let t = a.trimmed(al);
+            let t = self.trimmed(al);
             a.mass * a.gravity * al.cos() + qs * (-al.sin() * t.c_d - al.cos() * t.c_l)
         };
         let mut al = 0.1;
@@ -535,7 +554,7 @@ impl FullPlant {
             delta_e,
             c_l: cl,
             c_d: cd,
-        } = a.trimmed(al);
+        } = self.trimmed(al);
         let thrust = a.mass * a.gravity * al.sin() - qs * (-al.cos() * cd + al.sin() * cl);
         let delta_t = a
             .throttle_for(thrust, va)
@@ -579,6 +598,33 @@ impl FullPlant {
             state,
             residual,
         })
+    }
+}
+
+impl FullPlant {
+    /// The trimmed elevator, lift and drag at α [rad] on this plant's
+    /// curves: [`Aircraft::trimmed`] inside the stall onsets, and beyond
+    /// them with the stall's changes (docs/model.md §1.1), the elevator
+    /// balancing the stalled moment too.
+    pub fn trimmed(&self, alpha: f64) -> fsmc_world::Trimmed {
+        let a = &self.aircraft;
+        let t = a.trimmed(alpha);
+        let (sa, ca) = alpha.sin_cos();
+        match stall::excess(&a.aero, &a.stall, alpha, sa, ca) {
+            None => t,
+            Some([dl, dd, dm]) => {
+                let de = if a.aero.c_m_delta_e != 0.0 {
+                    -dm / a.aero.c_m_delta_e
+                } else {
+                    0.0
+                };
+                fsmc_world::Trimmed {
+                    delta_e: t.delta_e + de,
+                    c_l: t.c_l + dl + a.aero.c_l_delta_e * de,
+                    c_d: t.c_d + dd + a.aero.c_d_delta_e * de,
+                }
+            }
+        }
     }
 }
 

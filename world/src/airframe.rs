@@ -73,7 +73,72 @@ pub struct Airframe {
     pub k_tp: f64,
     pub k_omega: f64,
     pub aero: Aero,
+    /// Where the wing stalls (docs/model.md §1.1); [`Stall::NONE`] keeps
+    /// the coefficients linear at every α (thesis Table 3.2).
+    pub stall: Stall,
 }
+
+/// The stall of the full plant (docs/model.md §1.1): below `alpha_max`
+/// and above `alpha_min` the coefficients are exactly linear; beyond, a
+/// cubic blend over `width` takes lift, drag and pitching moment to a flat
+/// plate whose normal-force coefficient at 90° is `c_n_90`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Stall {
+    /// Positive stall onset α_s+ [rad].
+    pub alpha_max: f64,
+    /// Negative stall onset α_s− [rad].
+    pub alpha_min: f64,
+    /// Blend width Δα from the onset to full stall [rad].
+    pub width: f64,
+    /// Flat-plate normal-force coefficient at α = 90° (Hoerner: 1.98).
+    pub c_n_90: f64,
+}
+
+impl Stall {
+    /// No stall: linear coefficients at every α (onsets at ±∞).
+    pub const NONE: Stall = Stall {
+        alpha_max: f64::INFINITY,
+        alpha_min: f64::NEG_INFINITY,
+        width: STALL_WIDTH,
+        c_n_90: FLAT_PLATE_C_N_90,
+    };
+
+    /// The default stall of a plant block without `stall { … }`: the onsets
+    /// [`STALL_MARGIN`] beyond the α envelope, so a controller that keeps α
+    /// inside its envelope never meets the stall (docs/model.md §1.1).
+    pub fn beyond(alpha: Interval) -> Stall {
+        Stall {
+            alpha_max: alpha.max + STALL_MARGIN,
+            alpha_min: alpha.min - STALL_MARGIN,
+            ..Stall::NONE
+        }
+    }
+
+    /// Is this the linear plant ([`Stall::NONE`]'s onsets)?
+    pub fn is_none(&self) -> bool {
+        self.alpha_max == f64::INFINITY && self.alpha_min == f64::NEG_INFINITY
+    }
+
+    /// Is α [rad] beyond an onset (outside the exactly linear range)?
+    pub fn is_beyond(&self, alpha: f64) -> bool {
+        alpha > self.alpha_max || alpha < self.alpha_min
+    }
+}
+
+impl Default for Stall {
+    fn default() -> Stall {
+        Stall::NONE
+    }
+}
+
+/// The default margin of the stall onsets beyond the α envelope: 2° [rad].
+pub const STALL_MARGIN: f64 = 2.0 * core::f64::consts::PI / 180.0;
+/// The default blend width from onset to full stall: 8° [rad].
+pub const STALL_WIDTH: f64 = 8.0 * core::f64::consts::PI / 180.0;
+/// Normal-force coefficient of a flat plate broadside to the flow
+/// (Hoerner, *Fluid-Dynamic Drag*, 1965, ch. 3).
+pub const FLAT_PLATE_C_N_90: f64 = 1.98;
 
 /// The flight envelope a controller is designed for.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -151,6 +216,7 @@ impl Airframe {
                 c_n_delta_a: 0.06,
                 c_n_delta_r: -0.032,
             },
+            stall: Stall::NONE,
         }
     }
 

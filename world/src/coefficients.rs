@@ -414,7 +414,49 @@ pub const COEFFICIENTS: &[Coefficient] = &[
         meaning: "angle-of-attack envelope [rad]",
         slot: Slot::Range(|e| &mut e.alpha),
     },
+    stall(
+        "alpha_max",
+        Unit::Angle,
+        "positive stall onset α_s+ [rad] (default: envelope α_max + 2°)",
+        |a| &mut a.stall.alpha_max,
+    ),
+    stall(
+        "alpha_min",
+        Unit::Angle,
+        "negative stall onset α_s− [rad] (default: envelope α_min − 2°)",
+        |a| &mut a.stall.alpha_min,
+    ),
+    stall(
+        "width",
+        Unit::Angle,
+        "blend width from onset to full stall [rad] (default 8°)",
+        |a| &mut a.stall.width,
+    ),
+    stall(
+        "C_N_90",
+        Unit::Dimensionless,
+        "flat-plate normal-force coefficient at 90° (default 1.98)",
+        |a| &mut a.stall.c_n_90,
+    ),
 ];
+
+/// An optional number of the `stall { … }` group (docs/model.md §1.1);
+/// the checker defaults what a plant block leaves out.
+const fn stall(
+    name: &'static str,
+    unit: Unit,
+    meaning: &'static str,
+    field: fn(&mut Airframe) -> &mut f64,
+) -> Coefficient {
+    Coefficient {
+        group: "stall",
+        name,
+        unit,
+        required: false,
+        meaning,
+        slot: Slot::Number(field),
+    }
+}
 
 /// The parameter a spec calls `name`.
 pub fn coefficient(name: &str) -> Option<&'static Coefficient> {

@@ -20,6 +20,6 @@ pub mod coefficients;
 pub mod environment;
 pub mod trimmed;
 
-pub use airframe::{Aero, Airframe, Envelope, Gammas};
+pub use airframe::{Aero, Airframe, Envelope, Gammas, Stall};
 pub use coefficients::{Coefficient, Slot, Unit, UnknownCoefficient, COEFFICIENTS};
 pub use trimmed::{Trimmed, TrimmedCurve};
