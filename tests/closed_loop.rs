@@ -368,7 +368,6 @@ fn commands_never_move_faster_than_the_spec_rate_limits() {
 #[test]
 fn realistic_campaign_on_fixed_draws() {
     use fsmc::campaign::{run_campaign, RunArgs};
-    use fsmc_campaign::record::Verdict;
     let root = repo_root();
     let fsmc_spec = root.join("specs/aerosonde_fsmc.fsmc");
     let smc_spec = root.join("specs/aerosonde_smc.fsmc");
@@ -381,16 +380,16 @@ fn realistic_campaign_on_fixed_draws() {
         Err(e) => panic!("campaign: {}", e.message()),
     };
     let (fsmc, smc) = (&report.specs[0].overall, &report.specs[1].overall);
-    let feasible = fsmc.flights - fsmc.infeasible;
     assert_eq!(
-        fsmc.crashed + fsmc.diverged,
+        fsmc.crashed + fsmc.diverged + fsmc.stalled,
         0,
         "FSMC lost flights: {fsmc:?}"
     );
     assert!(
         fsmc.tracked >= FSMC_TRACKED_AT_LEAST,
-        "FSMC tracked {} of {feasible} (measured {FSMC_TRACKED_AT_LEAST})",
-        fsmc.tracked
+        "FSMC tracked {} of all {} (measured {FSMC_TRACKED_AT_LEAST})",
+        fsmc.tracked,
+        fsmc.flights
     );
     assert!(
         smc.tracked < fsmc.tracked,
@@ -399,11 +398,7 @@ fn realistic_campaign_on_fixed_draws() {
         fsmc.tracked
     );
     let mean_ci = |spec: u32| {
-        let flown: Vec<_> = result
-            .records
-            .iter()
-            .filter(|r| r.spec == spec && r.verdict != Verdict::Infeasible)
-            .collect();
+        let flown: Vec<_> = result.records.iter().filter(|r| r.spec == spec).collect();
         let mut ci = [0.0f64; 4];
         for r in &flown {
             for (c, x) in ci.iter_mut().zip(r.chattering_command) {

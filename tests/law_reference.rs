@@ -418,7 +418,21 @@ impl<'m> Law<'m> {
                 }
                 u1 = clamp(u1, m.limits.thrust);
             }
-            let (sa, ca) = al.sin_cos();
+            let (mut sa, mut ca) = al.sin_cos();
+            // §3.4 envelope protection: the measured α beyond the envelope
+            // turns the attitude away from the stall; above α_max, thrust.
+            // sin, cos of α_p = α_d − k e_α by the difference formulas.
+            if let Some(k) = o.alpha_protection {
+                let led = match o.alpha_protection_lead {
+                    Some(tau) => x.alpha + tau * x.q,
+                    None => x.alpha,
+                };
+                let above = (led - env.max).max(0.0);
+                let below = (env.min - led).max(0.0);
+                let (sb, cb) = (k * (above - below)).sin_cos();
+                (sa, ca) = (sa * cb - ca * sb, ca * cb + sa * sb);
+                u1 = clamp(u1 + k * (p.mass * p.gravity) * above, m.limits.thrust);
+            }
             let xb = [0, 1, 2].map(|i| ca * vh[i] + sa * w[i]);
             let zb = [0, 1, 2].map(|i| sa * vh[i] - ca * w[i]);
             let yb_d = zb[0] * xb[1] - zb[1] * xb[0];
@@ -770,6 +784,8 @@ fn interpreter_is_the_law_of_model_md_section_3() {
                                 flight_path: FlightPath::Ground,
                                 allocation_filter: None,
                                 airspeed_filter: None,
+                                alpha_protection: None,
+                                alpha_protection_lead: None,
                             };
                             for s in m.surfaces.iter_mut() {
                                 s.law = laws(&seven, s.channel.is_position())[li].1.clone();
@@ -939,6 +955,7 @@ fn surface_and_actuator_features_are_the_law() {
         "rate_limits",
         "allocation_filter",
         "air",
+        "protection",
         "all",
     ];
     let mut rng = StdRng::seed_from_u64(0x5eed_0012);
@@ -947,7 +964,8 @@ fn surface_and_actuator_features_are_the_law() {
     for feature in features {
         for alloc in [Allocation::Thesis, Allocation::Lift] {
             let air = feature == "air" || feature == "all";
-            if air && alloc == Allocation::Thesis {
+            let protection = feature == "protection" || feature == "all";
+            if (air || protection) && alloc == Allocation::Thesis {
                 continue;
             }
             for rd in [
@@ -964,6 +982,10 @@ fn surface_and_actuator_features_are_the_law() {
                     m.options.reference_derivatives = rd;
                     if air {
                         m.options.flight_path = FlightPath::Air;
+                    }
+                    if protection {
+                        m.options.alpha_protection = Some(2.0);
+                        m.options.alpha_protection_lead = Some(0.3);
                     }
                     let integral = feature.contains("integral") || feature == "all";
                     let filter = feature.contains("filter") || feature == "all";
@@ -1004,8 +1026,8 @@ fn surface_and_actuator_features_are_the_law() {
             }
         }
     }
-    // (5 features × 2 allocations + 2 lift-only) × 2 derivatives × laws
-    assert_eq!(combos, (5 * 2 + 2) * 2 * 7, "every feature combination ran");
+    // (5 features × 2 allocations + 3 lift-only) × 2 derivatives × laws
+    assert_eq!(combos, (5 * 2 + 3) * 2 * 7, "every feature combination ran");
     stats.report(combos);
 }
 
@@ -1023,5 +1045,7 @@ fn plain_base(root: &std::path::Path) -> Model {
     m.options.flight_path = FlightPath::Ground;
     m.options.allocation_filter = None;
     m.options.airspeed_filter = None;
+    m.options.alpha_protection = None;
+    m.options.alpha_protection_lead = None;
     m
 }

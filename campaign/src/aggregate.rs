@@ -2,11 +2,13 @@
 //! a pure function of the header and the sorted records.
 //!
 //! Rules (the README's "Monte-Carlo campaigns" repeats them):
-//! - `infeasible` flights are counted apart and enter no other figure;
-//!   `tracked_fraction = tracked / (flights − infeasible)`.
-//! - `rms_m.{median,p95,max}` are exact nearest-rank percentiles over the
-//!   feasible flights, where a flight that did not complete (crashed,
-//!   diverged) ranks above every completed one: the value is `null` when the
+//! - Every draw is flown and counted: `tracked_fraction = tracked / flights`.
+//!   `infeasible` counts the flights labelled infeasible on the wing alone
+//!   (flown all the same, each also under its verdict);
+//!   `tracked_fraction_of_feasible` is the share tracked of the others.
+//! - `rms_m.{median,p95,max}` are exact nearest-rank percentiles over all
+//!   flights, where a flight that did not complete (crashed, diverged,
+//!   stalled) ranks above every completed one: the value is `null` when the
 //!   percentile falls on such a flight.
 //! - `max_e_tr_m`, chattering, saturation and rate-limited fractions are over
 //!   the completed flights (max, and means).
@@ -98,18 +100,26 @@ pub struct TouchdownStats {
 pub struct Stats {
     pub flights: u64,
     pub tracked: u64,
-    /// `tracked / (flights − infeasible)`; `None` when no flight was feasible.
+    /// `tracked / flights`, of every draw; `None` when there are none.
     pub tracked_fraction: Option<f64>,
+    /// Tracked of the flights not labelled infeasible on the wing alone
+    /// (the old headline, named for what it is); `None` when all are.
+    pub tracked_fraction_of_feasible: Option<f64>,
     /// Completed, RMS above the threshold.
     pub untracked: u64,
     pub crashed: u64,
     pub diverged: u64,
+    /// Beyond the stall onset too long (docs/model.md §1.1).
+    pub stalled: u64,
+    /// Flights labelled infeasible on the wing alone (flown and counted
+    /// under their verdicts too), and how many of them tracked.
     pub infeasible: u64,
-    /// Infeasible draws by reason.
+    pub infeasible_tracked: u64,
+    /// The infeasible labels by reason.
     pub infeasible_reasons: BTreeMap<String, u64>,
-    /// Crashed and diverged flights by reason.
+    /// Crashed, diverged and stalled flights by reason.
     pub failure_reasons: BTreeMap<String, u64>,
-    /// Feasible flights with a command beyond a limit or a held command.
+    /// Flights with a command beyond a limit or a held command.
     pub defective: u64,
     pub rms_m: Percentiles,
     pub max_e_tr_m: Option<f64>,
@@ -135,24 +145,28 @@ impl Stats {
         let count = |v: Verdict| records.iter().filter(|r| r.verdict == v).count() as u64;
         let (tracked, untracked) = (count(Verdict::Tracked), count(Verdict::Untracked));
         let (crashed, diverged) = (count(Verdict::Crashed), count(Verdict::Diverged));
-        let infeasible = count(Verdict::Infeasible);
+        let stalled = count(Verdict::Stalled);
         let flights = records.len() as u64;
+        let labelled = |r: &&&FlightRecord| r.infeasible.is_some();
+        let infeasible = records.iter().filter(labelled).count() as u64;
+        let infeasible_tracked = records
+            .iter()
+            .filter(|r| labelled(r) && r.verdict == Verdict::Tracked)
+            .count() as u64;
         let mut infeasible_reasons = BTreeMap::new();
         let mut failure_reasons = BTreeMap::new();
         for r in &records {
-            let reason = r.reason.clone().unwrap_or_else(|| "unspecified".into());
-            match r.verdict {
-                Verdict::Infeasible => *infeasible_reasons.entry(reason).or_insert(0) += 1,
-                Verdict::Crashed | Verdict::Diverged => {
-                    *failure_reasons.entry(reason).or_insert(0) += 1
-                }
-                _ => {}
+            if let Some(why) = &r.infeasible {
+                *infeasible_reasons.entry(why.clone()).or_insert(0) += 1;
+            }
+            if !r.verdict.completed() {
+                let reason = r.reason.clone().unwrap_or_else(|| "unspecified".into());
+                *failure_reasons.entry(reason).or_insert(0) += 1;
             }
         }
         let feasible = flights - infeasible;
         let rms: Vec<f64> = records
             .iter()
-            .filter(|r| r.verdict != Verdict::Infeasible)
             .map(|r| match (r.verdict.completed(), r.rms_m) {
                 (true, Some(v)) => v,
                 _ => f64::INFINITY,
@@ -192,17 +206,18 @@ impl Stats {
         Stats {
             flights,
             tracked,
-            tracked_fraction: (feasible > 0).then(|| tracked as f64 / feasible as f64),
+            tracked_fraction: (flights > 0).then(|| tracked as f64 / flights as f64),
+            tracked_fraction_of_feasible: (feasible > 0)
+                .then(|| (tracked - infeasible_tracked) as f64 / feasible as f64),
             untracked,
             crashed,
             diverged,
+            stalled,
             infeasible,
+            infeasible_tracked,
             infeasible_reasons,
             failure_reasons,
-            defective: records
-                .iter()
-                .filter(|r| r.verdict != Verdict::Infeasible && r.defective())
-                .count() as u64,
+            defective: records.iter().filter(|r| r.defective()).count() as u64,
             rms_m: Percentiles::of(rms),
             max_e_tr_m: completed
                 .iter()

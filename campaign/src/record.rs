@@ -20,9 +20,9 @@ pub enum Verdict {
     Crashed,
     /// Stopped early: non-finite or absurd state (docs/scenarios.md).
     Diverged,
-    /// The draw makes the reference physically unflyable; not flown to a
-    /// verdict and counted apart, never among failures or successes.
-    Infeasible,
+    /// Stopped: beyond the stall onset longer than
+    /// [`fsmc_sim::env::outcome::STALL_TIME`] in a row (docs/model.md §1.1).
+    Stalled,
 }
 
 impl Verdict {
@@ -32,7 +32,7 @@ impl Verdict {
             Verdict::Untracked => "untracked",
             Verdict::Crashed => "crashed",
             Verdict::Diverged => "diverged",
-            Verdict::Infeasible => "infeasible",
+            Verdict::Stalled => "stalled",
         }
     }
 
@@ -83,9 +83,8 @@ pub struct FlightRecord {
     /// Draw (flight) index: the same draw for every spec.
     pub draw: u64,
     pub verdict: Verdict,
-    /// Short reason for crashed, diverged and infeasible flights, counted
-    /// apart in the report: the stable key of its typed reason (e.g.
-    /// "altitude", "below the stall-limited airspeed").
+    /// Short reason for crashed, diverged and stalled flights: the stable
+    /// key of its typed reason (e.g. "altitude", "beyond stall").
     pub reason: Option<String>,
     /// The full message (with its numbers).
     pub detail: Option<String>,
@@ -109,21 +108,34 @@ pub struct FlightRecord {
     pub limit_violations: u64,
     pub held_steps: u64,
     pub draw_info: DrawInfo,
+    /// The label of a draw the wing alone cannot fly (the point-mass test,
+    /// or no trim of its aircraft): its stable key (e.g. "below the
+    /// stall-limited airspeed"). The draw was flown and counts like any other.
+    #[serde(default)]
+    pub infeasible: Option<String>,
+    /// That label's full message.
+    #[serde(default)]
+    pub infeasible_detail: Option<String>,
+    /// Time flown beyond the stall onset [s].
+    #[serde(default)]
+    pub beyond_stall_s: f64,
 }
 
 impl FlightRecord {
-    /// A draw that could not be flown at all (e.g. its aircraft has no trim).
-    pub fn infeasible(
+    /// A draw whose plant could not be started at all (e.g. an external
+    /// plant without a trim): counted, as a failure of kind `not flown`,
+    /// and labelled with `infeasible`.
+    pub fn not_flown(
         (spec, scenario, draw): (u32, u32, u64),
-        reason: &str,
+        infeasible: &str,
         detail: &str,
     ) -> FlightRecord {
         FlightRecord {
             spec,
             scenario,
             draw,
-            verdict: Verdict::Infeasible,
-            reason: Some(reason.to_string()),
+            verdict: Verdict::Diverged,
+            reason: Some("not flown".to_string()),
             detail: Some(detail.to_string()),
             flown_s: 0.0,
             rms_m: None,
@@ -136,6 +148,9 @@ impl FlightRecord {
             limit_violations: 0,
             held_steps: 0,
             draw_info: DrawInfo::default(),
+            infeasible: Some(infeasible.to_string()),
+            infeasible_detail: Some(detail.to_string()),
+            beyond_stall_s: 0.0,
         }
     }
 
@@ -186,7 +201,10 @@ pub fn record_of(
             Verdict::Diverged,
             Some(format!("{reason} at t = {time:.3} s")),
         ),
-        Outcome::Infeasible(i) => (Verdict::Infeasible, Some(i.reason.clone())),
+        Outcome::Stalled { time, beyond } => (
+            Verdict::Stalled,
+            Some(format!("beyond stall for {beyond:.2} s at t = {time:.3} s")),
+        ),
     };
     let per = |f: &dyn Fn(usize) -> f64| [0, 1, 2, 3].map(|i| zero_if_nan(f(i)));
     let d = &summary.draw;
@@ -230,6 +248,9 @@ pub fn record_of(
             },
             factors: factors_of(d.factors.as_ref(), factor_names),
         },
+        infeasible: summary.wing_alone.as_ref().map(|i| i.why.key().to_string()),
+        infeasible_detail: summary.wing_alone.as_ref().map(|i| i.reason.clone()),
+        beyond_stall_s: summary.beyond_stall_s,
     }
 }
 

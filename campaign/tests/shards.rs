@@ -46,7 +46,7 @@ fn synthetic(seed: u64) -> impl Fn(Job) -> FlightRecord + Sync {
         let [a, b, c, d] = uniforms(seed, job);
         let rms = a * 4.0 * (1.0 + job.spec as f64);
         let verdict = if b < 0.05 {
-            Verdict::Infeasible
+            Verdict::Stalled
         } else if b < 0.15 {
             Verdict::Diverged
         } else if b < 0.2 {
@@ -57,7 +57,7 @@ fn synthetic(seed: u64) -> impl Fn(Job) -> FlightRecord + Sync {
             Verdict::Untracked
         };
         let reason = match verdict {
-            Verdict::Infeasible => Some("stall-limited airspeed".to_string()),
+            Verdict::Stalled => Some("beyond stall".to_string()),
             Verdict::Diverged => Some("position error".to_string()),
             Verdict::Crashed => Some("ground".to_string()),
             _ => None,
@@ -87,6 +87,14 @@ fn synthetic(seed: u64) -> impl Fn(Job) -> FlightRecord + Sync {
                 wind_ned: [c, d, 0.0],
                 trim_alpha_rad: Some(0.05 + a * 0.01),
                 factors: vec![0.9 + 0.2 * c],
+            },
+            // Labelled on the wing alone, and flown all the same.
+            infeasible: (c < 0.1).then(|| "below the stall-limited airspeed".to_string()),
+            infeasible_detail: None,
+            beyond_stall_s: if verdict == Verdict::Stalled {
+                2.5
+            } else {
+                0.0
             },
         }
     }
@@ -148,7 +156,7 @@ fn merged_shards_are_the_unsharded_report() {
     let s = &r.specs[0].scenarios["tnl"];
     assert_eq!(s.flights, 101);
     assert_eq!(
-        s.tracked + s.untracked + s.crashed + s.diverged + s.infeasible,
+        s.tracked + s.untracked + s.crashed + s.diverged + s.stalled,
         101
     );
     assert_eq!(s.infeasible_reasons.values().sum::<u64>(), s.infeasible);
@@ -161,7 +169,9 @@ fn merged_shards_are_the_unsharded_report() {
         "tracked_fraction",
         "crashed",
         "diverged",
+        "stalled",
         "infeasible",
+        "infeasible_tracked",
     ] {
         assert!(
             v["specs"][1]["scenarios"]["helix-wide"][key].is_number(),

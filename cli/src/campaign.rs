@@ -383,7 +383,7 @@ impl Prepared {
             // Only the draw can fail here: `prepare` checked the environment
             // against every spec and scenario (`check_flyable`).
             Err(e @ EnvError::Trim(_)) => {
-                FlightRecord::infeasible(key, "no trim of the drawn aircraft", &e.to_string())
+                FlightRecord::not_flown(key, "no trim of the drawn aircraft", &e.to_string())
             }
             Err(e) => unreachable!("checked before the campaign: {e}"),
         }
@@ -549,16 +549,20 @@ pub fn table(r: &Report) -> String {
             }
             let _ = writeln!(out);
         };
+        let pct = |f: Option<f64>| f.map_or("—".into(), |f| format!("{:.1} %", f * 100.0));
         row("flights", &|s| s.flights.to_string());
-        row("tracked fraction", &|s| {
-            s.tracked_fraction
-                .map_or("—".into(), |f| format!("{:.1} %", f * 100.0))
-        });
+        row("tracked fraction (of all)", &|s| pct(s.tracked_fraction));
         row("tracked", &|s| s.tracked.to_string());
         row("untracked (completed)", &|s| s.untracked.to_string());
         row("crashed", &|s| s.crashed.to_string());
         row("diverged", &|s| s.diverged.to_string());
-        row("infeasible (counted apart)", &|s| s.infeasible.to_string());
+        row("stalled", &|s| s.stalled.to_string());
+        row("infeasible on the wing alone", &|s| {
+            format!("{} ({} tracked)", s.infeasible, s.infeasible_tracked)
+        });
+        row("tracked of the others", &|s| {
+            pct(s.tracked_fraction_of_feasible)
+        });
         row("defective (limit/held)", &|s| s.defective.to_string());
         row("RMS e_tr median [m]", &|s| opt(s.rms_m.median, 3));
         row("RMS e_tr p95 [m]", &|s| opt(s.rms_m.p95, 3));
@@ -693,6 +697,9 @@ pub fn flights_csv(result: &ShardResult, out: &mut dyn std::io::Write) -> std::i
             "limit_violations",
             "held_steps",
             "detail",
+            "beyond_stall_s",
+            "infeasible",
+            "infeasible_detail",
             "fly_again",
         ]
         .iter()
@@ -739,6 +746,9 @@ pub fn flights_csv(result: &ShardResult, out: &mut dyn std::io::Write) -> std::i
         row.push(r.limit_violations.to_string());
         row.push(r.held_steps.to_string());
         row.push(csv_field(r.detail.as_deref().unwrap_or("")));
+        row.push(r.beyond_stall_s.to_string());
+        row.push(csv_field(r.infeasible.as_deref().unwrap_or("")));
+        row.push(csv_field(r.infeasible_detail.as_deref().unwrap_or("")));
         let again = format!(
             "fsmc sim {} --scenario {} --env {} --draw {} --seed {}",
             shell_word(&spec_path),
@@ -777,22 +787,19 @@ fn write_json<T: serde::Serialize>(path: &Path, value: &T, pretty: bool) -> Resu
     })
 }
 
-/// The worst completed-or-not flight: the highest RMS among feasible
-/// flights, a failed flight (crashed, diverged) before any completed one.
+/// The worst completed-or-not flight: the highest RMS among all flights, a
+/// failed flight (crashed, diverged, stalled) before any completed one.
 pub fn worst(records: &[FlightRecord]) -> Option<&FlightRecord> {
-    records
-        .iter()
-        .filter(|r| r.verdict != fsmc_campaign::Verdict::Infeasible)
-        .max_by(|a, b| {
-            let key = |r: &FlightRecord| {
-                if r.verdict.completed() {
-                    r.rms_m.unwrap_or(f64::INFINITY)
-                } else {
-                    f64::INFINITY
-                }
-            };
-            key(a).total_cmp(&key(b)).then(b.draw.cmp(&a.draw))
-        })
+    records.iter().filter(|r| r.flown_s > 0.0).max_by(|a, b| {
+        let key = |r: &FlightRecord| {
+            if r.verdict.completed() {
+                r.rms_m.unwrap_or(f64::INFINITY)
+            } else {
+                f64::INFINITY
+            }
+        };
+        key(a).total_cmp(&key(b)).then(b.draw.cmp(&a.draw))
+    })
 }
 
 /// Writes `DIR/shard-K-of-N.json` (for merge), `DIR/flights[-K-of-N].csv`,

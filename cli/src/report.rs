@@ -77,11 +77,12 @@ pub fn verdict(run: &Run) -> String {
 }
 
 /// The one-word status of the table: tracked, NOT TRACKED, DIVERGED,
-/// CRASHED, DEFECT.
+/// CRASHED, STALLED, DEFECT.
 pub fn status(run: &Run) -> &'static str {
     if let Some(d) = &run.flight.diverged {
         match d.reason {
             fsmc_sim::scenario::Stop::Crashed { .. } => "CRASHED",
+            fsmc_sim::scenario::Stop::Stalled { .. } => "STALLED",
             _ => "DIVERGED",
         }
     } else if !run.flew_clean() {

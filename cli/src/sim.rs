@@ -697,13 +697,22 @@ mod tests {
 
     /// Table 3.2 is typed in the plant file and, for the simulator that must
     /// not read the controller's files, in `Aircraft::aerosonde()`: the two
-    /// agree to the bit, through the one bridge.
+    /// agree to the bit, through the one bridge. The file's plant also
+    /// stalls, by default 2° beyond its α envelope (docs/model.md §1.1);
+    /// Table 3.2 itself is linear.
     #[test]
     fn shipped_plant_file_is_the_simulators_aerosonde() {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../specs/aerosonde_plant.fsmc");
         let plant = fsmc_dsl::load_plant_file(&path)
             .unwrap_or_else(|r| panic!("{}", r.render(false)))
             .plant;
-        assert_eq!(aircraft_of(&plant), Aircraft::aerosonde());
+        let stall = fsmc_sim::world::Stall::beyond(plant.envelope.alpha);
+        assert_eq!(
+            aircraft_of(&plant),
+            Aircraft {
+                stall,
+                ..Aircraft::aerosonde()
+            }
+        );
     }
 }

@@ -40,7 +40,7 @@ fn shipped_specs_check_with_a_summary() {
     // The surface and actuator features of the summary.
     for line in [
         "rate limits: aileron 5 rad/s, elevator 5 rad/s, rudder 5 rad/s",
-        "integral c_i = 13.18 1/s², |c_i ∫e| ≤ 1.845 rad/s",
+        "integral c_i = 8 1/s², |c_i ∫e| ≤ 1.845 rad/s",
         "input filter ω = 8.499 rad/s",
         "flight_path air, allocation_filter 7.801 rad/s",
     ] {

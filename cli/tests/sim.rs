@@ -214,8 +214,11 @@ fn bad_input_is_a_clear_error_not_a_panic() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// The thesis architecture cannot fly the full plant: off the catapult it
+/// pulls into the stall (docs/model.md §1.1) and stays there, a failure of
+/// its own with its reason.
 #[test]
-fn a_diverging_flight_exits_1_with_a_reason() {
+fn a_failing_flight_exits_1_with_a_reason() {
     let out = fsmc(&[
         "sim",
         "specs/aerosonde_fsmc_thesis.fsmc",
@@ -225,7 +228,12 @@ fn a_diverging_flight_exits_1_with_a_reason() {
         "full",
     ]);
     assert_eq!(out.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("diverged at t ="));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("stalled at t =") && stderr.contains("beyond stall for"),
+        "{stderr}"
+    );
+    assert!(String::from_utf8_lossy(&out.stdout).contains("STALLED"));
 }
 
 /// A flight that reaches the ground is a crash without `--env` too (the

@@ -93,6 +93,8 @@ const OPTIONS: &[&str] = &[
     "flight_path",
     "allocation_filter",
     "airspeed_filter",
+    "alpha_protection",
+    "alpha_protection_lead",
 ];
 
 /// The closest candidate to a misspelt name, if any is close.
@@ -613,11 +615,6 @@ impl<'r> Checker<'r> {
         values: &HashMap<&str, (f64, Span)>,
         group: Option<&&Group>,
     ) -> bool {
-        if group.is_none() {
-            // Interim: a plant without `stall { … }` stays linear.
-            airframe.stall = fsmc_world::Stall::NONE;
-            return true;
-        }
         let default = fsmc_world::Stall::beyond(envelope.alpha);
         let given = |name: &str| values.get(name).map(|&(v, span)| (v, span));
         let s = &mut airframe.stall;
@@ -1749,6 +1746,61 @@ impl<'r> Checker<'r> {
         }
     }
 
+    /// `alpha_protection k` and `alpha_protection_lead τ` (docs/model.md
+    /// §3.4): positive (E053), with the lift allocation and the lead only
+    /// with the protection (E054).
+    fn alpha_protection(
+        &mut self,
+        seen: &Seen<'_>,
+        allocation: model::Allocation,
+    ) -> Result<(Option<f64>, Option<f64>), ()> {
+        let mut ok = true;
+        let mut positive = |this: &mut Self, key: &str, kind: Kind| match seen.get(key) {
+            None => None,
+            Some(s) => match this.expect_number(s, kind) {
+                Some(v) if this.check_law_parameter(key, v, s.value.span()) => Some(v),
+                _ => {
+                    ok = false;
+                    None
+                }
+            },
+        };
+        let gain = positive(self, "alpha_protection", Kind::Dimensionless);
+        let lead = positive(self, "alpha_protection_lead", Kind::Time);
+        if let (Some(s), None) = (
+            seen.get("alpha_protection_lead"),
+            seen.get("alpha_protection"),
+        ) {
+            ok = false;
+            self.emit(
+                Diag::error("E054", "conflicting options: a lead without protection")
+                    .at(s.value.span(), "leads `alpha_protection`, which is off")
+                    .help("add `alpha_protection k` or drop `alpha_protection_lead`"),
+            );
+        }
+        if let (model::Allocation::Thesis, Some(ap)) = (allocation, seen.get("alpha_protection")) {
+            ok = false;
+            let mut d = Diag::error(
+                "E054",
+                "conflicting options: allocation and alpha protection",
+            )
+            .at(
+                ap.value.span(),
+                "only the lift allocation has an α to protect",
+            );
+            if let Some(a) = seen.get("allocation") {
+                d = d.also(a.value.span(), "allocation chosen here");
+            }
+            self.emit(d.help("use `allocation lift`, or drop `alpha_protection`"));
+        }
+
+        if ok {
+            Ok((gain, lead))
+        } else {
+            Err(())
+        }
+    }
+
     /// `integral c_i` and `integral_limit B` (docs/model.md §3.1): both or
     /// neither (E018), c_i > 0 and B > 0 (E055). `Some(None)` = no integral.
     fn integral(
@@ -2099,6 +2151,12 @@ impl<'r> Checker<'r> {
                     None
                 })
             });
+        let (alpha_protection, alpha_protection_lead) = self
+            .alpha_protection(&seen, allocation)
+            .unwrap_or_else(|()| {
+                ok = false;
+                (None, None)
+            });
         let roll_reference = match seen.get("roll_reference") {
             Some(s) => match self.check_keyword(s, &["zero", "trajectory", "coordinated_turn"]) {
                 Some("zero") => model::RollReference::Zero,
@@ -2136,6 +2194,8 @@ impl<'r> Checker<'r> {
             flight_path,
             allocation_filter,
             airspeed_filter,
+            alpha_protection,
+            alpha_protection_lead,
         })
     }
 

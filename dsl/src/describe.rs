@@ -43,7 +43,12 @@ pub fn options(o: &Options) -> String {
         Some(w) => format!(", airspeed_filter {w} rad/s"),
         None => String::new(),
     };
+    let protection = match (o.alpha_protection, o.alpha_protection_lead) {
+        (Some(k), Some(t)) => format!(", alpha_protection {k}, alpha_protection_lead {t} s"),
+        (Some(k), None) => format!(", alpha_protection {k}"),
+        _ => String::new(),
+    };
     format!(
-        "allocation {allocation}, compensate {compensate}, reference_derivatives {derivatives}, roll_reference {roll}{path}{smoothing}{airspeed}"
+        "allocation {allocation}, compensate {compensate}, reference_derivatives {derivatives}, roll_reference {roll}{path}{smoothing}{airspeed}{protection}"
     )
 }

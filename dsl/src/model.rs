@@ -189,6 +189,13 @@ pub struct Options {
     /// Low-pass corner ω [rad/s] of the measured airspeed before the
     /// controller uses it (docs/model.md §3.0); `None` = as measured.
     pub airspeed_filter: Option<f64>,
+    /// Envelope protection of the lift allocation (docs/model.md §3.4):
+    /// the gain k_α [1] of the measured α beyond the α envelope, fed back
+    /// into the attitude demand, and the thrust that buys back airspeed;
+    /// `None` = off.
+    pub alpha_protection: Option<f64>,
+    /// Its lead τ [s]: the protected α is `α + τ q`; `None` = no lead.
+    pub alpha_protection_lead: Option<f64>,
 }
 
 /// Which velocity the lift allocation splits the force demand along

@@ -136,7 +136,7 @@ fn fsmc_spec_means_what_it_says() {
     assert_eq!(
         pitch.integral,
         Some(Integral {
-            gain: 13.18,
+            gain: 8.0,
             limit: 1.845
         })
     );

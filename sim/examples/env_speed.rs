@@ -80,20 +80,20 @@ fn main() {
                 };
                 simulated += s.metrics.metrics.flown;
                 tracked += s.tracked as usize;
-                if let Outcome::Infeasible(why) = &s.outcome {
-                    println!("  draw {i} infeasible: {}", why.reason);
+                if let Some(why) = &s.wing_alone {
+                    println!("  draw {i} infeasible on the wing alone: {}", why.reason);
                 }
                 counts[match s.outcome {
                     Outcome::Completed => 0,
                     Outcome::Crashed { .. } => 1,
                     Outcome::Diverged { .. } => 2,
-                    Outcome::Infeasible(_) => 3,
+                    Outcome::Stalled { .. } => 3,
                 }] += 1;
             }
             let wall = started.elapsed().as_secs_f64();
             println!(
                 "{env_name:9} {:10}: {:6.2} flights/s, {:6.0} simulated s per s; \
-                 tracked {tracked}, completed {}, crashed {}, diverged {}, infeasible {}",
+                 tracked {tracked}, completed {}, crashed {}, diverged {}, stalled {}",
                 sc.name,
                 flights as f64 / wall,
                 simulated / wall,

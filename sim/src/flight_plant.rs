@@ -165,6 +165,22 @@ pub fn kinematic_divergence(
     None
 }
 
+/// A wings-level state at the origin heading north (a trim's), placed at
+/// `position` (NED) heading `heading`; in the wind `wind_ned` it keeps its
+/// air-relative velocity (its ground velocity gains the wind).
+pub fn placed(state: [f64; 12], position: [f64; 3], heading: f64, wind_ned: [f64; 3]) -> [f64; 12] {
+    let mut x = state;
+    x[0..3].copy_from_slice(&position);
+    x[8] = heading;
+    if wind_ned != [0.0; 3] {
+        let dw = rotation(x[6], x[7], x[8]).tr_mul(&Vector3::from(wind_ned));
+        x[3] += dw.x;
+        x[4] += dw.y;
+        x[5] += dw.z;
+    }
+    x
+}
+
 /// A built-in plant in flight: its parameters and its state.
 #[derive(Clone, Copy, Debug)]
 pub struct InFlight<P> {
@@ -209,16 +225,12 @@ impl Plant for InFlight<FullPlant> {
                 airspeed,
                 position,
                 heading,
-            } => {
-                let mut x = self.plant.trim(airspeed)?.state_at(position, heading);
-                if wind_ned != [0.0; 3] {
-                    let dw = rotation(x[6], x[7], x[8]).tr_mul(&Vector3::from(wind_ned));
-                    x[3] += dw.x;
-                    x[4] += dw.y;
-                    x[5] += dw.z;
-                }
-                x
-            }
+            } => placed(
+                self.plant.trim(airspeed)?.state,
+                position,
+                heading,
+                wind_ned,
+            ),
         };
         Ok(())
     }

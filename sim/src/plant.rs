@@ -602,6 +602,28 @@ impl FullPlant {
 }
 
 impl FullPlant {
+    /// The wings-level state at airspeed `va` [m/s] (origin, heading north)
+    /// of an aircraft released there: its trim's when it trims; otherwise
+    /// level flight at the α the linear trimmed lift curve would need,
+    /// clamped inside the stall onsets (and ±0.5 rad) — it cannot hold level
+    /// flight, and the controller flies it from there.
+    pub fn release(&self, va: f64) -> [f64; 12] {
+        if let Ok(t) = self.trim(va) {
+            return t.state;
+        }
+        let a = &self.aircraft;
+        let wanted = a.trimmed_alpha_for(a.level_lift(va));
+        let s = &a.stall;
+        let alpha = if wanted.is_finite() {
+            wanted.clamp(s.alpha_min.max(-0.5), s.alpha_max.min(0.5))
+        } else {
+            0.0
+        };
+        let mut x = [0.0; 12];
+        (x[3], x[5], x[7]) = (va * alpha.cos(), va * alpha.sin(), alpha);
+        x
+    }
+
     /// The trimmed elevator, lift and drag at α [rad] on this plant's
     /// curves: [`Aircraft::trimmed`] inside the stall onsets, and beyond
     /// them with the stall's changes (docs/model.md §1.1), the elevator

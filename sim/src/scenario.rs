@@ -6,7 +6,7 @@ use fsmc_runtime::{Command, Controller, Limits, Reference, State};
 
 use crate::disturbance::Disturbance;
 use crate::env::{CrashReason, DivergeReason};
-use crate::env::{Draw, EnvSample, Environment, Infeasible, Outcome};
+use crate::env::{Draw, EnvSample, Environment, Outcome};
 use crate::flight_plant::Start;
 use crate::plant::{Aircraft, FullPlant, TrimError};
 use crate::trajectory::{CsvTrajectory, Helix, HelixWide, Step, Tnl, Trajectory};
@@ -342,19 +342,21 @@ pub enum Stop {
         reason: CrashReason,
         position: [f64; 2],
     },
-    /// The draw was not flown.
-    Infeasible(Infeasible),
+    /// Beyond the stall onset for `beyond` [s] in a row (docs/model.md §1.1).
+    Stalled {
+        beyond: f64,
+    },
     /// The flight could not be set up (e.g. its aircraft has no trim).
     Error(String),
 }
 
 impl Stop {
-    /// The word of a verdict: "diverged", "crashed", "infeasible", "not flown".
+    /// The word of a verdict: "diverged", "crashed", "stalled", "not flown".
     pub fn verdict(&self) -> &'static str {
         match self {
             Stop::Diverged(_) => "diverged",
             Stop::Crashed { .. } => "crashed",
-            Stop::Infeasible(_) => "infeasible",
+            Stop::Stalled { .. } => "stalled",
             Stop::Error(_) => "not flown",
         }
     }
@@ -379,7 +381,11 @@ impl fmt::Display for Stop {
                 "{reason} (north {:.1} m, east {:.1} m)",
                 position[0], position[1]
             ),
-            Stop::Infeasible(i) => write!(f, "infeasible draw: {} for {:.1} s", i.reason, i.length),
+            Stop::Stalled { beyond } => write!(
+                f,
+                "beyond stall for {beyond:.2} s (more than {} s in a row)",
+                crate::env::outcome::STALL_TIME
+            ),
             Stop::Error(e) => f.write_str(e),
         }
     }
@@ -405,9 +411,9 @@ impl Divergence {
                 time: *time,
                 reason: Stop::Diverged(*reason),
             }),
-            Outcome::Infeasible(i) => Some(Divergence {
-                time: i.from,
-                reason: Stop::Infeasible(i.clone()),
+            Outcome::Stalled { time, beyond } => Some(Divergence {
+                time: *time,
+                reason: Stop::Stalled { beyond: *beyond },
             }),
         }
     }

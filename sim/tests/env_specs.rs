@@ -83,7 +83,8 @@ fn realistic_draw_flies_to_a_verdict() {
         s.metrics.positions[2].chattering_index,
         s.touchdown
     );
-    assert!(s.metrics.metrics.samples > 0 || matches!(s.outcome, Outcome::Infeasible(_)));
+    // Every draw is flown (docs/environment.md).
+    assert!(s.metrics.metrics.samples > 0, "{:?}", s.outcome);
     assert_eq!(s.controller_dt, 0.005);
     assert_eq!(s.draw, d);
     // Same draw, same flight.

@@ -4,7 +4,7 @@
 //! rules of [`super`].
 use std::path::{Path, PathBuf};
 
-use fsmc_campaign::{FlightRecord, Header, ShardResult, Verdict};
+use fsmc_campaign::{FlightRecord, Header, ShardResult};
 use fsmc_runtime::Actuator;
 use plotters::{coord::Shift, prelude::*};
 
@@ -388,12 +388,11 @@ fn cdf_panels(result: &ShardResult) -> Vec<CdfPanel> {
                         .filter_map(|r| r.rms_m)
                         .collect();
                     v.sort_by(f64::total_cmp);
-                    let feasible = of(result, i, j)
-                        .filter(|r| r.verdict != Verdict::Infeasible)
-                        .count();
+                    // Of every draw: a failed flight is a CDF that never arrives.
+                    let flights = of(result, i, j).count();
                     SpecSeries {
                         label: s.label.clone(),
-                        data: (v, feasible),
+                        data: (v, flights),
                     }
                 })
                 .collect(),
@@ -402,14 +401,14 @@ fn cdf_panels(result: &ShardResult) -> Vec<CdfPanel> {
 }
 
 /// Per actuator, per spec: the chattering of commands and of positions over
-/// every feasible flight (all scenarios).
+/// every flight (all scenarios).
 fn box_panels(result: &ShardResult) -> Vec<BoxPanel> {
     let h = &result.campaign;
     let values = |spec: usize, a: usize, position: bool| {
         result
             .records
             .iter()
-            .filter(|r| r.spec as usize == spec && r.verdict != Verdict::Infeasible)
+            .filter(|r| r.spec as usize == spec)
             .map(|r| {
                 if position {
                     r.chattering_position[a]

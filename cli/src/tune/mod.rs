@@ -565,6 +565,7 @@ fn campaign_json(e: &Evaluation) -> serde_json::Value {
             "tracked_fraction": c.tracked_fraction,
             "crashed": c.crashed,
             "diverged": c.diverged,
+            "stalled": c.stalled,
             "infeasible": c.infeasible,
             "rms_m": { "median": c.median_rms_m, "p95": c.p95_rms_m },
         }),
@@ -637,13 +638,14 @@ pub fn report(o: &Outcome) -> String {
     let campaign_line = |what: &str, e: &Evaluation| {
         match &e.campaign {
         Some(c) => format!(
-            "{what:<22} tracked {:>5.1} % ({}/{}), not tracked {}, crashed {}, diverged {}, infeasible {}, p95 RMS {}\n",
+            "{what:<22} tracked {:>5.1} % of all ({}/{}), not tracked {}, crashed {}, diverged {}, stalled {}, infeasible on the wing alone {} (flown), p95 RMS {}\n",
             100.0 * c.tracked_fraction,
             c.tracked,
             c.flights,
-            c.flights.saturating_sub(c.tracked + c.crashed + c.diverged + c.infeasible),
+            c.flights.saturating_sub(c.tracked + c.crashed + c.diverged + c.stalled),
             c.crashed,
             c.diverged,
+            c.stalled,
             c.infeasible,
             c.p95_rms_m.map(|v| format!("{v:.3} m")).unwrap_or_else(|| "failed".into())
         ),

@@ -72,9 +72,12 @@ pub struct CampaignObjective {
 pub struct CampaignScore {
     pub flights: u64,
     pub tracked: u64,
+    /// Tracked of every draw (the campaign's `tracked_fraction`).
     pub tracked_fraction: f64,
     pub crashed: u64,
     pub diverged: u64,
+    pub stalled: u64,
+    /// Flights labelled infeasible on the wing alone (flown and counted).
     pub infeasible: u64,
     /// `None`: the 95th percentile is a failed flight.
     pub p95_rms_m: Option<f64>,
@@ -219,6 +222,7 @@ impl Objective {
             tracked_fraction: fraction,
             crashed: s.crashed,
             diverged: s.diverged,
+            stalled: s.stalled,
             infeasible: s.infeasible,
             p95_rms_m: p95,
             median_rms_m: s.rms_m.median,

@@ -83,6 +83,9 @@ pub enum Unflyable {
     StallLift,
     /// Less lift than α_min gives at the thrust that holds the speed.
     MinimumLift,
+    /// The true aircraft has no wings-level trim at the start's airspeed
+    /// (it is released there anyway, docs/model.md §1.1).
+    NoTrim,
 }
 
 impl Unflyable {
@@ -93,6 +96,7 @@ impl Unflyable {
             Unflyable::Airspeed => "airspeed",
             Unflyable::Thrust | Unflyable::MinimumLift => "needs",
             Unflyable::StallLift => "below the stall-limited airspeed",
+            Unflyable::NoTrim => "no trim of the drawn aircraft",
         }
     }
 }

@@ -7,14 +7,14 @@
 use fsmc_runtime::{Actuator, Command, Controller, Limits, Reference, State};
 
 use super::actuator::ActuatorState;
-use super::feasible;
+use super::feasible::{self, Infeasible, Unflyable};
 use super::ground::{Ground, Landing, Touchdown};
-use super::outcome::{DivergeReason, Outcome};
+use super::outcome::{DivergeReason, Outcome, STALL_TIME};
 use super::sensor::SensorState;
 use super::stream::{FlightMetrics, MetricsStream};
 use super::turbulence::{DrydenState, Gust};
 use super::{Draw, EnvError, Environment};
-use crate::flight_plant::{Plant, Propulsion};
+use crate::flight_plant::{Plant, Propulsion, Start, StartError};
 use crate::scenario::{note_non_finite, within, Defects, PlantKind, Sample, Scenario};
 
 /// One 1 kHz step as the observer sees it (e.g. for a 100 Hz trace).
@@ -80,6 +80,14 @@ pub struct FlightSummary {
     /// Limit violations and non-finite values (counts also in `metrics`).
     #[serde(skip)]
     pub defects: Defects,
+    /// The label of a draw the wing alone cannot fly (the point-mass test
+    /// of [`feasible`], or no trim of the true aircraft at the start): the
+    /// draw is flown all the same, and counted with every other.
+    #[serde(default)]
+    pub wing_alone: Option<Infeasible>,
+    /// Time flown beyond the true aircraft's stall onset [s] (docs/model.md §1.1).
+    #[serde(default)]
+    pub beyond_stall_s: f64,
 }
 
 impl FlightSummary {
@@ -108,6 +116,8 @@ impl FlightSummary {
             controller_steps: 0,
             controller_dt,
             defects: Defects::default(),
+            wing_alone: None,
+            beyond_stall_s: 0.0,
         }
     }
 }
@@ -126,9 +136,13 @@ impl FlightSummary {
 ///    divergence (as in [`crate::scenario::fly`]) and then the ground are
 ///    checked at `t + dt`.
 ///
-/// Draws that fail the environment's feasibility test are not flown
-/// ([`Outcome::Infeasible`]). Errors: those of [`check_flyable`], and a
-/// truth aircraft without a trim for a trimmed start.
+/// Every draw is flown. One that fails the environment's feasibility test
+/// is labelled ([`FlightSummary::wing_alone`]), as is a truth aircraft
+/// without a trim at a trimmed start, which is then released wings-level at
+/// the start's airspeed ([`crate::plant::FullPlant::release`]). A flight
+/// beyond the truth's stall onset for more than [`STALL_TIME`] in a row is
+/// [`Outcome::Stalled`]. Errors: those of [`check_flyable`], and a plant
+/// that cannot start.
 pub fn fly_in(
     controller: &mut dyn Controller,
     scenario: &Scenario,
@@ -233,14 +247,12 @@ fn fly_stages(
     let wind = total_wind(scenario, draw);
     let mut summary = FlightSummary::start(scenario, draw, hold as f64 * dt);
     if let Some(test) = &env.feasibility {
-        if let Err(why) = feasible::check(scenario, &draw.truth, wind, limits, test) {
-            summary.outcome = Outcome::Infeasible(why);
-            return Ok(summary);
-        }
+        summary.wing_alone = feasible::check(scenario, &draw.truth, wind, limits, test).err();
     }
-    plant
-        .start(&scenario.start, wind)
-        .map_err(|e| EnvError::Trim(e.to_string()))?;
+    start(plant, &scenario.start, draw, wind, &mut summary)?;
+    let stall = draw.truth.stall;
+    let stalls = plant.profile().air && !stall.is_none();
+    let mut beyond_since: Option<f64> = None;
     controller.reset();
     let mut air = Air::new(env, scenario, draw);
     let mut timing = ControllerTiming::new(env, draw, hold, dt, plant.profile().propulsion);
@@ -297,6 +309,19 @@ fn fly_stages(
                 controller_ran: ran,
             });
         }
+        if stalls && stall.is_beyond(truth.alpha) {
+            summary.beyond_stall_s += dt;
+            let since = *beyond_since.get_or_insert(t);
+            if t - since > STALL_TIME {
+                summary.outcome = Outcome::Stalled {
+                    time: t,
+                    beyond: t - since,
+                };
+                break;
+            }
+        } else {
+            beyond_since = None;
+        }
         if !timing.finite {
             summary.outcome = Outcome::Diverged {
                 time: t,
@@ -334,6 +359,42 @@ fn fly_stages(
     summary.tracked = completed && summary.metrics.metrics.rms <= env.tracking_threshold;
     summary.defects = defects;
     Ok(summary)
+}
+
+/// Starts `plant` at `start`. A trimmed start the true aircraft cannot
+/// trim at is labelled ([`Unflyable::NoTrim`]) and released wings-level at
+/// the start's airspeed instead (docs/model.md §1.1): every draw is flown.
+fn start(
+    plant: &mut dyn Plant,
+    start: &Start,
+    draw: &Draw,
+    wind: [f64; 3],
+    summary: &mut FlightSummary,
+) -> Result<(), EnvError> {
+    let err = |e: StartError| EnvError::Trim(e.to_string());
+    match (plant.start(start, wind), *start) {
+        (Ok(()), _) => Ok(()),
+        (
+            Err(StartError::Trim(e)),
+            Start::Trim {
+                airspeed,
+                position,
+                heading,
+            },
+        ) => {
+            let released = crate::plant::FullPlant::new(draw.truth).release(airspeed);
+            let x = crate::flight_plant::placed(released, position, heading, wind);
+            plant.start(&Start::State(x), wind).map_err(err)?;
+            summary.wing_alone.get_or_insert(Infeasible {
+                from: 0.0,
+                length: 0.0,
+                reason: format!("released untrimmed: {e}"),
+                why: Unflyable::NoTrim,
+            });
+            Ok(())
+        }
+        (Err(e), _) => Err(err(e)),
+    }
 }
 
 /// The air stage: Dryden turbulence plus the discrete gusts, as the body

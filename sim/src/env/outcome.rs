@@ -3,7 +3,6 @@
 //! campaign counts flights by, so no caller parses an English message.
 use std::fmt;
 
-use super::feasible::Infeasible;
 use crate::fmt::num_sig;
 use crate::scenario::{MAX_POSITION_ERROR, MAX_SPEED};
 
@@ -139,9 +138,19 @@ pub enum Outcome {
     },
     /// Stopped: non-finite or absurd state or command.
     Diverged { time: f64, reason: DivergeReason },
-    /// Not flown: the draw makes the reference unflyable.
-    Infeasible(Infeasible),
+    /// Stopped at `time` [s]: beyond the true aircraft's stall onset for
+    /// `beyond` [s] in a row, more than [`STALL_TIME`] (docs/model.md §1.1).
+    Stalled { time: f64, beyond: f64 },
 }
+
+/// The longest stretch a flight may spend beyond the stall onset before it
+/// is a failure of its own, [`Outcome::Stalled`] [s]: long enough for a gust
+/// or a pull-up to pass through the stall and recover, short enough that a
+/// flight held in it is not counted as flown.
+pub const STALL_TIME: f64 = 2.0;
+
+/// The stable key of a stalled flight.
+pub const STALLED_KEY: &str = "beyond stall";
 
 impl Outcome {
     pub fn name(&self) -> &'static str {
@@ -149,7 +158,7 @@ impl Outcome {
             Outcome::Completed => "completed",
             Outcome::Crashed { .. } => "crashed",
             Outcome::Diverged { .. } => "diverged",
-            Outcome::Infeasible(_) => "infeasible",
+            Outcome::Stalled { .. } => "stalled",
         }
     }
 
@@ -159,7 +168,7 @@ impl Outcome {
             Outcome::Completed => None,
             Outcome::Crashed { reason, .. } => Some(reason.key()),
             Outcome::Diverged { reason, .. } => Some(reason.key()),
-            Outcome::Infeasible(i) => Some(i.why.key()),
+            Outcome::Stalled { .. } => Some(STALLED_KEY),
         }
     }
 }

@@ -729,10 +729,10 @@ fn bad_environments_are_errors() {
     assert!(fly_env(&windy, &sc).is_ok());
 }
 
-/// A draw whose tailwind puts tnl's glide below the stall limit is not
-/// flown: it is reported infeasible with the reason.
+/// A draw whose tailwind puts tnl's glide below the stall limit is flown
+/// all the same, and labelled infeasible on the wing alone with the reason.
 #[test]
-fn infeasible_draw_is_not_flown() {
+fn infeasible_draw_is_flown_and_labelled() {
     let a = Aircraft::aerosonde();
     let sc = Scenario::tnl(a, PlantKind::Full);
     let mut env = Environment::ideal();
@@ -744,12 +744,14 @@ fn infeasible_draw_is_not_flown() {
     let d = Draw::new(&env, &a, &sc, 1, 0);
     let mut c = Probe::new();
     let s = fly_in(&mut c, &sc, &Limits::thesis(), &env, &d, None).unwrap();
-    let Outcome::Infeasible(why) = &s.outcome else {
-        panic!("{:?}", s.outcome)
-    };
+    let why = s.wing_alone.as_ref().expect("labelled");
     assert!(why.reason.contains("stall"), "{why:?}");
-    assert_eq!((c.calls, s.metrics.metrics.samples), (0, 0));
-    assert!(!s.tracked);
+    assert_eq!(why.why, Unflyable::StallLift);
+    assert!(
+        c.calls > 0 && s.metrics.metrics.samples > 0,
+        "{:?}",
+        s.outcome
+    );
 }
 
 /// A perturbed truth starts from its own trim: a trim hold on the truth
@@ -790,4 +792,88 @@ fn perturbed_truth_starts_in_its_own_trim() {
         "{s:?}"
     );
     assert!(d.trim_alpha(20.0).is_some());
+}
+
+/// The Aerosonde as a plant file flies it: stalling 2° beyond its α
+/// envelope (docs/model.md §1.1).
+fn stalling_aerosonde() -> Aircraft {
+    Aircraft {
+        stall: fsmc_world::Stall::beyond(fsmc_runtime::Interval::new(
+            (-10f64).to_radians(),
+            16f64.to_radians(),
+        )),
+        ..Aircraft::aerosonde()
+    }
+}
+
+/// Full nose-up elevator held from the 20 m/s trim: beyond the stall onset
+/// for more than STALL_TIME in a row is a failure of its own, `stalled`;
+/// the linear aircraft under the same commands never stalls.
+#[test]
+fn a_flight_held_beyond_stall_is_stalled() {
+    struct Pull(Command);
+    impl Controller for Pull {
+        fn step(&mut self, _s: &State, _r: &Reference, _dt: f64) -> Command {
+            self.0
+        }
+        fn reset(&mut self) {}
+    }
+    let lim = Limits::thesis();
+    let pull = Command {
+        thrust: 100.0,
+        delta_e: -0.6,
+        delta_t: 0.6,
+        ..Default::default()
+    };
+    for (a, stalls) in [(stalling_aerosonde(), true), (Aircraft::aerosonde(), false)] {
+        let sc = short(Scenario::helix_wide(a).unwrap(), 8.0);
+        let env = Environment::ideal();
+        let s = fly_in(&mut Pull(pull), &sc, &lim, &env, &Draw::nominal(&a), None).unwrap();
+        match (&s.outcome, stalls) {
+            (Outcome::Stalled { time, beyond }, true) => {
+                assert!(
+                    *beyond > outcome::STALL_TIME && *time > *beyond,
+                    "{:?}",
+                    s.outcome
+                );
+                assert_eq!(s.outcome.reason_key(), Some(outcome::STALLED_KEY));
+                assert!(s.beyond_stall_s > outcome::STALL_TIME && !s.tracked);
+            }
+            (o, false) => {
+                assert!(!matches!(o, Outcome::Stalled { .. }), "{o:?}");
+                assert_eq!(s.beyond_stall_s, 0.0);
+            }
+            (o, true) => panic!("not stalled: {o:?}"),
+        }
+    }
+}
+
+/// A truth too heavy to trim at the start's 20 m/s on its stalling wing is
+/// not skipped: it is released wings-level, flown, and labelled.
+#[test]
+fn an_untrimmable_truth_is_released_and_flown() {
+    let a = stalling_aerosonde();
+    let heavy = Aircraft {
+        mass: 2.0 * a.mass,
+        ..a
+    };
+    assert!(FullPlant::new(heavy).trim(20.0).is_err());
+    let sc = short(Scenario::helix_wide(a).unwrap(), 1.0);
+    let mut env = Environment::ideal();
+    env.truth = Truth::Fixed(heavy);
+    let d = Draw::new(&env, &a, &sc, 1, 0);
+    let mut c = Probe::new();
+    let s = fly_in(&mut c, &sc, &Limits::thesis(), &env, &d, None).unwrap();
+    let why = s.wing_alone.as_ref().expect("labelled");
+    assert_eq!(why.why, Unflyable::NoTrim);
+    assert_eq!(why.why.key(), "no trim of the drawn aircraft");
+    assert!(
+        c.calls > 0 && s.metrics.metrics.samples > 0,
+        "{:?}",
+        s.outcome
+    );
+    // Released level at the onset's α, at the start's airspeed.
+    let x = FullPlant::new(heavy).release(20.0);
+    assert!((x[7] - heavy.stall.alpha_max).abs() < 1e-12);
+    assert!(((x[3] * x[3] + x[5] * x[5]).sqrt() - 20.0).abs() < 1e-12);
 }

@@ -48,6 +48,10 @@ impl AllocationLaw for Lift {
     fn lower(&self, lw: &mut Lw, cx: &Context) -> Result<Allocated, LowerError> {
         let split = self.split(lw, cx);
         let (u1, sin_a, cos_a) = thrust_and_alpha(lw, cx, &split)?;
+        let (u1, sin_a, cos_a) = match lw.m.options.alpha_protection {
+            None => (u1, sin_a, cos_a),
+            Some(k) => protect(lw, cx, k, u1, (sin_a, cos_a)),
+        };
         lw.block("Desired body axes x_b = cα v̂ + sα ŵ, z_b = sα v̂ − cα ŵ, y_b = z_b × x_b → θ_d, ψ_d, φ_d");
         let mut xb = [ZERO; 3];
         let mut zb = [ZERO; 3];
@@ -177,6 +181,81 @@ fn air_path(lw: &mut Lw, cx: &Context) -> Vec3 {
     let u = lw.mul(ca, cb);
     let w = lw.mul(sa, cb);
     lw.mat_vec3(&cx.kin.rot, [u, sb, w], ["v_hat_n", "v_hat_e", "v_hat_d"])
+}
+
+/// Envelope protection (`alpha_protection k`, docs/model.md §3.4): the
+/// measured α (led by `alpha_protection_lead τ`: α + τ q) beyond the
+/// envelope, `e_α = max(0, α − α_max) − max(0, α_min − α)`,
+/// turns the attitude demand away from the stall, `α_p = α_d − k e_α`, and
+/// above α_max buys airspeed with thrust, `U1 + k m g max(0, α − α_max)`
+/// (clamped to the thrust limits): path error traded for energy.
+/// Returns U1 and sin, cos of α_p, from those of α_d and of `k e_α` by the
+/// difference formulas (exactly α_d's when `e_α = 0`).
+fn protect(lw: &mut Lw, cx: &Context, k: f64, u1: V, (sin_d, cos_d): (V, V)) -> (V, V, V) {
+    lw.block("Envelope protection (docs/model.md §3.4): α_p = α_d − k e_α, U1 += k m g max(0, α_led − α_max)");
+    let p = &lw.m.plant;
+    let (amin, amax, weight) = (
+        p.envelope.alpha.min,
+        p.envelope.alpha.max,
+        p.mass * p.gravity,
+    );
+    let k_amax = lw.k(
+        "ALPHA_MAX",
+        amax,
+        "Angle-of-attack envelope, upper end [rad].",
+    );
+    let k_amin = lw.k(
+        "ALPHA_MIN",
+        amin,
+        "Angle-of-attack envelope, lower end [rad].",
+    );
+    let k_gain = lw.k(
+        "ALPHA_PROTECTION",
+        k,
+        "Envelope-protection gain k_α on the measured α beyond the envelope [1].",
+    );
+    let k_thrust = lw.k(
+        "ALPHA_PROTECTION_THRUST",
+        k * weight,
+        "k_α m g: thrust per rad of measured α above α_max [N/rad].",
+    );
+    let alpha_m = match lw.m.options.alpha_protection_lead {
+        None => cx.kin.alpha,
+        Some(tau) => {
+            let k_tau = lw.k(
+                "ALPHA_PROTECTION_LEAD",
+                tau,
+                "Lead τ of the protected α, α + τ q [s]: the protection acts before the overshoot.",
+            );
+            let lead = lw.mul(k_tau, cx.kin.rate[1]);
+            let a = lw.add(cx.kin.alpha, lead);
+            lw.name(a, "alpha_led")
+        }
+    };
+    let above = lw.sub(alpha_m, k_amax);
+    let above = lw.bin(BinOp::Max, above, ZERO);
+    let above = lw.name(above, "alpha_above_max");
+    let below = lw.sub(k_amin, alpha_m);
+    let below = lw.bin(BinOp::Max, below, ZERO);
+    let excess = lw.sub(above, below);
+    let excess = lw.name(excess, "alpha_excess");
+    let back = lw.mul(k_gain, excess);
+    let back = lw.name(back, "alpha_back");
+    let (sb, cb) = lw.sincos(back, "alpha_back");
+    let a = lw.mul(sin_d, cb);
+    let b = lw.mul(cos_d, sb);
+    let sin_a = lw.sub(a, b);
+    let sin_a = lw.name(sin_a, "s_alpha_p");
+    let a = lw.mul(cos_d, cb);
+    let b = lw.mul(sin_d, sb);
+    let cos_a = lw.add(a, b);
+    let cos_a = lw.name(cos_a, "c_alpha_p");
+    let boost = lw.mul(k_thrust, above);
+    let u1 = lw.add(u1, boost);
+    let (k_tmin, k_tmax) = lw.thrust_limits();
+    let u1 = lw.clamp(u1, k_tmin, k_tmax);
+    let u1 = lw.name(u1, "u1_protected");
+    (u1, sin_a, cos_a)
 }
 
 /// How close to α_max [rad] a raw α_d counts as at α_max (docs/model.md §3.4).
