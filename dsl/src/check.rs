@@ -1758,8 +1758,17 @@ impl<'r> Checker<'r> {
         let mut positive = |this: &mut Self, key: &str, kind: Kind| match seen.get(key) {
             None => None,
             Some(s) => match this.expect_number(s, kind) {
-                Some(v) if this.check_law_parameter(key, v, s.value.span()) => Some(v),
-                _ => {
+                Some(v) if v > 0.0 => Some(v),
+                Some(v) => {
+                    ok = false;
+                    this.emit(
+                        Diag::error("E053", format!("`{key}` must be positive, found {v}"))
+                            .at(s.value.span(), "not positive")
+                            .help(format!("a gain or lead ≤ 0 protects nothing: leave `{key}` out instead (docs/model.md §3.4)")),
+                    );
+                    None
+                }
+                None => {
                     ok = false;
                     None
                 }
