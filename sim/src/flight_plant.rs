@@ -15,6 +15,7 @@ use nalgebra::Vector3;
 
 use crate::design::{euler_rates, DesignInputs, DesignPlant};
 use crate::env::outcome::DivergeReason;
+use crate::env::{Dryden, PlantFactors};
 use crate::plant::{rotation, Aircraft, FullPlant, Inputs, TrimError};
 
 use crate::scenario::{PlantKind, MAX_POSITION_ERROR, MAX_SPEED, MIN_ALTITUDE};
@@ -37,12 +38,15 @@ pub enum Start {
 }
 
 /// Why a plant could not be started.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum StartError {
     /// Its trim at the start's airspeed failed.
     Trim(TrimError),
     /// It has no trim at all (the design plant has no aerodynamics).
     NoTrim { plant: &'static str },
+    /// An external plant refused the start, in its own words (e.g. JSBSim's
+    /// trim failure, docs/jsbsim.md).
+    Refused(String),
 }
 
 impl std::fmt::Display for StartError {
@@ -53,6 +57,7 @@ impl std::fmt::Display for StartError {
                 f,
                 "the {plant} plant has no trim (no aerodynamics, docs/model.md §2)"
             ),
+            StartError::Refused(why) => f.write_str(why),
         }
     }
 }
@@ -130,6 +135,17 @@ pub trait Plant {
     /// One plant step of `dt` [s] with the actuator `position`s and the
     /// extra NED force [N] held over it.
     fn step(&mut self, position: &Command, force_ned: [f64; 3], dt: f64);
+    /// Takes the environment's turbulence into the plant's own model
+    /// (seeded `seed`) for the coming flight; true when it did, and the loop
+    /// then adds no Dryden gust of its own (docs/environment.md). The
+    /// default, false: the plant only sees [`Plant::set_gust`].
+    fn own_turbulence(&mut self, _dryden: &Dryden, _airspeed: f64, _seed: u64) -> bool {
+        false
+    }
+    /// Applies a drawn plant perturbation for the coming flight, as far as
+    /// [`Profile::perturbable`] says it can. The default does nothing: a
+    /// built-in plant is built from the drawn aircraft itself.
+    fn perturb(&mut self, _factors: &PlantFactors) {}
     /// Why its state is beyond saving against `reference`, if it is.
     fn divergence(&self, reference: &Reference) -> Option<DivergeReason> {
         kinematic_divergence(&self.state(), self.position(), reference)

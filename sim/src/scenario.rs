@@ -256,6 +256,75 @@ impl Scenario {
         self
     }
 
+    /// The scenario flown at airspeed `v` [m/s] instead of its
+    /// [`Scenario::airspeed`] (docs/scenarios.md "At another airspeed"):
+    /// with `k = v / airspeed`, time × k, positions (the start's too) and the
+    /// step's size × k², the start's velocity × k; the disturbance keeps its
+    /// times. At its own airspeed it is returned unchanged, bit for bit.
+    pub fn at_airspeed(mut self, v: f64) -> Result<Scenario, ScenarioError> {
+        if v == self.airspeed {
+            return Ok(self);
+        }
+        if !(v.is_finite() && v > 0.0) {
+            return Err(ScenarioError::BadTrajectory(format!(
+                "airspeed {} m/s must be a positive number",
+                crate::fmt::num(v)
+            )));
+        }
+        let k = v / self.airspeed;
+        let k2 = k * k;
+        let trajectory = crate::trajectory::AtSpeed {
+            inner: self.trajectory.clone(),
+            k,
+        };
+        if self.duration * k > MAX_DURATION {
+            return Err(ScenarioError::BadTrajectory(format!(
+                "at {} m/s '{}' lasts {} s, longer than the {MAX_DURATION} s a flight may last",
+                crate::fmt::num(v),
+                self.name,
+                crate::fmt::num(self.duration * k)
+            )));
+        }
+        self.duration = trajectory.duration();
+        self.trajectory = Arc::new(trajectory);
+        self.airspeed = v;
+        self.start = match self.start {
+            Start::Trim {
+                position, heading, ..
+            } => Start::Trim {
+                airspeed: v,
+                position: position.map(|p| k2 * p),
+                heading,
+            },
+            Start::State(mut x) => {
+                for (i, s) in x.iter_mut().enumerate().take(6) {
+                    *s *= if i < 3 { k2 } else { k };
+                }
+                Start::State(x)
+            }
+        };
+        if let Some(step) = self.step.as_mut() {
+            step.time *= k;
+            step.delta = step.delta.map(|d| k2 * d);
+        }
+        Ok(self)
+    }
+
+    /// The scenario started in the trim at its airspeed, at its start's
+    /// position and heading, whatever its start was (a take-off's catapult
+    /// release becomes a trimmed pass over the same point): for a plant
+    /// that is flown from the air only (JSBSim, docs/jsbsim.md).
+    pub fn airborne(mut self) -> Scenario {
+        if let Start::State(x) = self.start {
+            self.start = Start::Trim {
+                airspeed: self.airspeed,
+                position: [x[0], x[1], x[2]],
+                heading: x[8],
+            };
+        }
+        self
+    }
+
     /// Sets the steady NED wind. A trimmed start keeps its airspeed (its
     /// ground velocity gains the wind, see [`Start::Trim`]).
     pub fn with_wind(mut self, wind_ned: [f64; 3]) -> Scenario {

@@ -238,11 +238,20 @@ fn fly_stages(
             return Ok(summary);
         }
     }
+    if let Some(factors) = &draw.factors {
+        plant.perturb(factors);
+    }
+    let own_turbulence = env.turbulence.as_ref().is_some_and(|d| {
+        plant.own_turbulence(d, scenario.airspeed, draw.turbulence_seed)
+    });
     plant
         .start(&scenario.start, wind)
         .map_err(|e| EnvError::Trim(e.to_string()))?;
     controller.reset();
     let mut air = Air::new(env, scenario, draw);
+    if own_turbulence {
+        air.turbulence = None;
+    }
     let mut timing = ControllerTiming::new(env, draw, hold, dt, plant.profile().propulsion);
     let mut actuators = ActuatorState::new(&env.actuators, dt);
     let mut stream = MetricsStream::new(dt, scenario.step, limits);

@@ -33,7 +33,7 @@ pub mod turbulence;
 pub use actuator::{Actuators, SurfaceActuator};
 pub use feasible::{Feasibility, Infeasible, Unflyable};
 pub(crate) use fly::fly_held;
-pub use fly::{check_flyable, fly_in, fly_plant, EnvSample, FlightSummary};
+pub use fly::{check_flyable, fly_in, fly_plant, EnvSample, FlightSummary, Setup};
 pub use ground::{Ground, Landing, Touchdown};
 pub use outcome::{CrashReason, DivergeReason, Outcome};
 pub use perturb::{Perturbation, PlantFactors, Truth};

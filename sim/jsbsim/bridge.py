@@ -1,0 +1,284 @@
+"""fsmc's JSBSim bridge (docs/jsbsim.md): one JSBSim aircraft driven over pipes.
+
+Started as `python3 bridge.py AIRCRAFT`; it answers one text line, `ready
+<json>` (the aircraft's mass, surface travel, engines) or `error <message>`
+(`nojsbsim` when the module is missing, `unknown <matches>` for an unknown
+aircraft), then speaks a binary protocol of little-endian f64 frames:
+
+  request  = op (1 byte) + N f64, N fixed per op
+  'I' (start, 26 f64): trim flag, airspeed [m/s], north, east, down [m],
+      heading [rad], wind n, e, d [m/s], mass change [kg], turbulence σ_w
+      [m/s] (0: none), severity index, seed, dt [s], 12-state start
+      (pn pe pd u v w φ θ ψ p q r) used when the trim flag is 0
+  'S' (step, 8 f64): δe, δa, δr [rad], δt [0, 1], gust n, e, d [m/s],
+      number of JSBSim steps
+  'Q' (quit, 0 f64)
+  reply    = status f64 (0 ok, 1 non-finite state, 2 error: a text line
+      follows) + 22 f64: pn pe pd u v w φ θ ψ p q r Va α β vn ve vd and the
+      surfaces δe δa δr [rad] and the throttle as JSBSim holds them.
+
+Units and frames are the project's (docs/model.md §1): SI, NED position from
+the start point on a flat tangent plane, body velocities over the ground,
+Euler angles and body rates relative to the rotating Earth.
+"""
+import json
+import math
+import os
+import struct
+import sys
+
+FT = 0.3048
+LB = 0.45359237
+STATE = 22
+# WGS84, JSBSim's default planet.
+A_WGS84 = 6378137.0
+E2_WGS84 = 6.69437999014e-3
+SURFACES = {
+    "elevator": ["fcs/elevator-pos-rad"],
+    "aileron": ["fcs/left-aileron-pos-rad", "fcs/right-aileron-pos-rad"],
+    "rudder": ["fcs/rudder-pos-rad"],
+}
+TRIMS = ["fcs/pitch-trim-cmd-norm", "fcs/roll-trim-cmd-norm", "fcs/yaw-trim-cmd-norm"]
+
+
+def quiet():
+    """JSBSim prints to fd 1 and 2; the protocol gets a private copy of fd 1."""
+    proto = os.fdopen(os.dup(1), "wb", buffering=0)
+    null = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(null, 1)
+    os.dup2(null, 2)
+    return proto
+
+
+class Bridge:
+    def __init__(self, jsbsim, name):
+        self.jsbsim = jsbsim
+        self.name = name
+        self.fdm = None
+        self.new_fdm()
+        self.engines = self.fdm.get_propulsion().get_num_engines()
+        self.base_weight = self.fdm["inertia/weight-lbs"]
+        self.points = self.fdm.get_property_manager().hasNode("inertia/pointmass-weight-lbs")
+        self.point0 = self.fdm["inertia/pointmass-weight-lbs"] if self.points else 0.0
+        self.travel = self.probe_travel()
+
+    def new_fdm(self):
+        fdm = self.jsbsim.FGFDMExec(None)
+        fdm.set_debug_level(0)
+        fdm.disable_output()
+        if not fdm.load_model(self.name):
+            raise RuntimeError(f"JSBSim could not load aircraft '{self.name}'")
+        self.fdm = fdm
+
+    def set(self, name, value):
+        self.fdm[name] = value
+
+    def surface(self, axis):
+        props = SURFACES[axis]
+        if len(props) == 2:
+            return 0.5 * (self.fdm[props[0]] - self.fdm[props[1]])
+        return self.fdm[props[0]]
+
+    def probe_travel(self):
+        """Each surface's travel [rad] at cmd-norm −1 and +1 (its FCS output)."""
+        fdm = self.fdm
+        self.set("ic/h-sl-ft", 1000.0)
+        self.set("ic/vt-fps", 60.0)
+        fdm.run_ic()
+        travel = {}
+        for axis in SURFACES:
+            ends = []
+            for v in (-1.0, 1.0):
+                self.set(f"fcs/{axis}-cmd-norm", v)
+                for _ in range(200):
+                    fdm.run()
+                ends.append(abs(self.surface(axis)))
+                self.set(f"fcs/{axis}-cmd-norm", 0.0)
+            travel[axis] = ends
+        return travel
+
+    def info(self):
+        return {
+            "aircraft": self.name,
+            "mass": self.base_weight * LB,
+            "engines": self.engines,
+            "travel": self.travel,
+            "point_mass": self.points,
+        }
+
+    def norm(self, axis, rad):
+        lo, hi = self.travel[axis]
+        n = rad / hi if rad >= 0.0 else rad / lo if lo > 0.0 else 0.0
+        return max(-1.0, min(1.0, n))
+
+    def command(self, de, da, dr, dt):
+        self.set("fcs/elevator-cmd-norm", self.norm("elevator", de))
+        self.set("fcs/aileron-cmd-norm", self.norm("aileron", da))
+        self.set("fcs/rudder-cmd-norm", self.norm("rudder", dr))
+        for i in range(self.engines):
+            self.set(f"fcs/throttle-cmd-norm[{i}]", max(0.0, min(1.0, dt)))
+
+    def start(self, f):
+        trim, va, n, e, d, psi = f[0:6]
+        wind = f[6:9]
+        dmass, sigma_w, severity, seed, dt = f[9:14]
+        x = f[14:26]
+        self.new_fdm()
+        fdm = self.fdm
+        fdm.set_dt(dt)
+        self.set("simulation/randomseed", int(seed) % 2147483647)
+        self.lat0, self.lon0, self.h0 = 0.0, 0.0, -d
+        s2 = math.sin(self.lat0) ** 2
+        self.rm = A_WGS84 * (1 - E2_WGS84) / (1 - E2_WGS84 * s2) ** 1.5
+        self.rn = A_WGS84 / math.sqrt(1 - E2_WGS84 * s2)
+        self.n0, self.e0 = n, e
+        # The ground is the project's (docs/jsbsim.md): JSBSim's terrain far below.
+        self.set("ic/terrain-elevation-ft", -3000.0)
+        self.set("ic/lat-geod-deg", 0.0)
+        self.set("ic/long-gc-deg", 0.0)
+        self.set("ic/h-sl-ft", -d / FT)
+        self.set("atmosphere/wind-north-fps", wind[0] / FT)
+        self.set("atmosphere/wind-east-fps", wind[1] / FT)
+        self.set("atmosphere/wind-down-fps", wind[2] / FT)
+        if dmass != 0.0:
+            if not self.points:
+                raise RuntimeError("the aircraft has no point mass to change its mass by")
+            self.set("inertia/pointmass-weight-lbs", self.point0 + dmass / LB)
+        if trim:
+            self.set("ic/psi-true-deg", math.degrees(psi))
+            self.set("ic/vt-fps", va / FT)
+            self.set("ic/gamma-deg", 0.0)
+        else:
+            self.set("ic/psi-true-deg", math.degrees(x[8]))
+            self.set("ic/theta-deg", math.degrees(x[7]))
+            self.set("ic/phi-deg", math.degrees(x[6]))
+            for k, v in zip(["u", "v", "w"], x[3:6]):
+                self.set(f"ic/{k}-fps", v / FT)
+            for k, v in zip(["p", "q", "r"], x[9:12]):
+                self.set(f"ic/{k}-rad_sec", v)
+        fdm.run_ic()
+        self.set("propulsion/set-running", -1)
+        for i in range(self.engines):
+            self.set(f"fcs/mixture-cmd-norm[{i}]", 1.0)
+        if trim:
+            try:
+                fdm.do_trim(1)
+            except Exception as err:
+                raise RuntimeError(
+                    f"JSBSim's trim of {self.name} at {va:g} m/s, {-d:g} m failed ({err})"
+                )
+        if sigma_w > 0.0:
+            # MIL-F-8785C low altitude: σ_w = 0.1 W20; JSBSim's Dryden (turb-type 3).
+            self.set("atmosphere/turb-type", 3)
+            self.set("atmosphere/turbulence/milspec/windspeed_at_20ft_AGL-fps", 10.0 * sigma_w / FT)
+            self.set("atmosphere/turbulence/milspec/severity", severity)
+        self.trimmed = [
+            self.surface("elevator"),
+            self.surface("aileron"),
+            self.surface("rudder"),
+            fdm["fcs/throttle-cmd-norm"],
+        ]
+        # The trim's offsets must not stay under the controller's command.
+        for t in TRIMS:
+            self.set(t, 0.0)
+        return self.state()
+
+    def step(self, f):
+        de, da, dr, dt, gn, ge, gd, n = f
+        self.command(de, da, dr, dt)
+        self.set("atmosphere/gust-north-fps", gn / FT)
+        self.set("atmosphere/gust-east-fps", ge / FT)
+        self.set("atmosphere/gust-down-fps", gd / FT)
+        for _ in range(int(n)):
+            self.fdm.run()
+        return self.state()
+
+    def state(self):
+        g = self.fdm.get_property_value
+        lat = g("position/lat-geod-rad")
+        lon = g("position/long-gc-rad")
+        h = g("position/h-sl-meters")
+        x = [
+            self.n0 + (lat - self.lat0) * (self.rm + self.h0),
+            self.e0 + (lon - self.lon0) * (self.rn + self.h0) * math.cos(self.lat0),
+            -h,
+            g("velocities/u-fps") * FT,
+            g("velocities/v-fps") * FT,
+            g("velocities/w-fps") * FT,
+            g("attitude/phi-rad"),
+            g("attitude/theta-rad"),
+            g("attitude/psi-rad"),
+            g("velocities/p-rad_sec"),
+            g("velocities/q-rad_sec"),
+            g("velocities/r-rad_sec"),
+            g("velocities/vt-fps") * FT,
+            g("aero/alpha-rad"),
+            g("aero/beta-rad"),
+            g("velocities/v-north-fps") * FT,
+            g("velocities/v-east-fps") * FT,
+            g("velocities/v-down-fps") * FT,
+            self.surface("elevator"),
+            self.surface("aileron"),
+            self.surface("rudder"),
+            g("fcs/throttle-pos-norm"),
+        ]
+        return x
+
+
+def main():
+    proto = quiet()
+    name = sys.argv[1] if len(sys.argv) > 1 else ""
+
+    def line(text):
+        proto.write((text + "\n").encode())
+
+    try:
+        import jsbsim
+    except ImportError:
+        line("error nojsbsim")
+        return
+    root = jsbsim.get_default_root_dir()
+    known = sorted(
+        d for d in os.listdir(os.path.join(root, "aircraft"))
+        if os.path.isfile(os.path.join(root, "aircraft", d, d + ".xml"))
+    )
+    if name not in known:
+        low = name.lower()
+        near = [k for k in known if low and (low in k.lower() or k.lower() in low)]
+        line("error unknown " + json.dumps({"matches": near or known}))
+        return
+    try:
+        bridge = Bridge(jsbsim, name)
+    except Exception as err:
+        line("error load " + str(err).replace("\n", " "))
+        return
+    line("ready " + json.dumps(bridge.info()))
+    inp = sys.stdin.buffer
+    sizes = {b"I": 26, b"S": 8, b"Q": 0}
+    while True:
+        op = inp.read(1)
+        if not op or op == b"Q":
+            return
+        n = sizes.get(op)
+        if n is None:
+            line_err = f"unknown request {op!r}"
+            proto.write(struct.pack("<d", 2.0) + (line_err + "\n").encode())
+            return
+        raw = inp.read(8 * n)
+        if len(raw) < 8 * n:
+            return
+        f = struct.unpack(f"<{n}d", raw)
+        try:
+            x = bridge.start(f) if op == b"I" else bridge.step(f)
+        except Exception as err:
+            msg = str(err).replace("\n", " ")
+            proto.write(struct.pack("<d", 2.0) + (msg + "\n").encode())
+            continue
+        status = 0.0 if all(math.isfinite(v) for v in x) else 1.0
+        if op == b"I":
+            x = x + bridge.trimmed
+        proto.write(struct.pack(f"<{len(x) + 1}d", status, *x))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,421 @@
+//! A JSBSim aircraft as a [`Plant`] (docs/jsbsim.md): the bridge
+//! `sim/jsbsim/bridge.py`, shipped inside the binary and written to a cache
+//! file ([`crate::python::script`]), runs one aircraft of the installed
+//! `jsbsim` package in a Python process; this side drives it over its
+//! stdin/stdout in lockstep, one binary round trip per plant step.
+//!
+//! - Commands in radians are mapped through the model's own surface travel
+//!   (`fcs/*-cmd-norm` ∈ [−1, 1] to `fcs/*-pos-rad`, probed at load, each
+//!   side its own), the throttle to every engine's `throttle-cmd-norm`.
+//! - JSBSim's trim leaves its result in `fcs/pitch-trim-cmd-norm` (and the
+//!   roll and yaw trims); the bridge zeroes them after the trim, so the
+//!   controller's command is the whole command.
+//! - The state comes back in the project's units and frames: NED position
+//!   from the start point on the tangent plane, body velocity over the
+//!   ground, Euler angles and body rates relative to the (round, rotating)
+//!   Earth; ψ is unwrapped here to stay continuous like the built-in plants'.
+//! - Every step's state is checked: a non-finite one (JSBSim diverges into
+//!   NaN silently) or a dead bridge is a [`DivergeReason::NonFiniteState`].
+use std::io::{BufRead, BufReader, BufWriter, Read, Write};
+use std::process::{Child, ChildStdin, ChildStdout, Command as Process, Stdio};
+
+use fsmc_runtime::{Command, Reference, State};
+use nalgebra::Vector3;
+
+use crate::env::{Dryden, DivergeReason, PlantFactors};
+use crate::flight_plant::{
+    kinematic_divergence, Perturbable, Plant, Profile, Propulsion, Start, StartError,
+    MAX_BODY_RATE,
+};
+use crate::plant::rotation;
+use crate::scenario::{PlantKind, DT};
+
+/// The bridge's source (docs/jsbsim.md describes its protocol).
+pub const BRIDGE: &str = include_str!("../jsbsim/bridge.py");
+
+/// Values of a bridge state reply (after its status).
+const STATE_LEN: usize = 22;
+/// Values of a start request.
+const START_LEN: usize = 26;
+
+/// Why a JSBSim aircraft cannot be flown.
+#[derive(Clone, Debug, PartialEq)]
+pub enum JsbsimError {
+    /// The interpreter did not start.
+    Python { python: String, error: String },
+    /// The interpreter has no `jsbsim` module.
+    NotInstalled { python: String },
+    /// No installed aircraft has this name; those whose names match.
+    UnknownAircraft { name: String, matches: Vec<String> },
+    /// The bridge failed (its own words).
+    Bridge(String),
+}
+
+impl std::fmt::Display for JsbsimError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            JsbsimError::Python { python, error } => write!(
+                f,
+                "cannot run Python '{python}' for JSBSim ({error}); install Python 3 and \
+                 `pip install jsbsim`, or point FSMC_PYTHON at a Python that has it"
+            ),
+            JsbsimError::NotInstalled { python } => write!(
+                f,
+                "JSBSim is not installed for '{python}': pip install jsbsim"
+            ),
+            JsbsimError::UnknownAircraft { name, matches } => write!(
+                f,
+                "no JSBSim aircraft '{name}' is installed; installed ones that match: {}",
+                matches.join(", ")
+            ),
+            JsbsimError::Bridge(e) => write!(f, "JSBSim bridge: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for JsbsimError {}
+
+/// What the bridge reports of a loaded aircraft.
+#[derive(Clone, Debug, PartialEq, serde::Deserialize)]
+pub struct JsbsimInfo {
+    pub aircraft: String,
+    /// Its mass as loaded [kg].
+    pub mass: f64,
+    pub engines: u32,
+    /// Surface travel [rad] at `cmd-norm` −1 and +1 (magnitudes).
+    pub travel: Travel,
+    /// True when it has a point mass through which its mass can change.
+    pub point_mass: bool,
+}
+
+/// Surface travel [rad], `[at −1, at +1]` (magnitudes).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize)]
+pub struct Travel {
+    pub elevator: [f64; 2],
+    pub aileron: [f64; 2],
+    pub rudder: [f64; 2],
+}
+
+/// JSBSim's Dryden (MIL-F-8785C) set for the coming flight: σ_w [m/s] (its
+/// W20 = 10 σ_w) and the severity index for high altitude.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Turbulence {
+    sigma_w: f64,
+    severity: f64,
+    seed: u64,
+}
+
+/// A JSBSim aircraft in flight, behind its bridge process.
+pub struct JsbsimPlant {
+    info: JsbsimInfo,
+    child: Child,
+    input: BufWriter<ChildStdin>,
+    output: BufReader<ChildStdout>,
+    /// The last reply: pn pe pd u v w φ θ ψ p q r Va α β vn ve vd δe δa δr δt.
+    x: [f64; STATE_LEN],
+    /// Whole turns added to JSBSim's ψ ∈ [0, 2π) to keep it continuous.
+    turns: f64,
+    /// JSBSim's trim: δe, δa, δr [rad], δt, of the last trimmed start.
+    trimmed: [f64; 4],
+    gust_body: [f64; 3],
+    turbulence: Option<Turbulence>,
+    mass_change: f64,
+    /// Why the bridge stopped answering, if it did.
+    failure: Option<String>,
+}
+
+impl JsbsimPlant {
+    /// Starts the bridge on `aircraft` (a directory name of the package's
+    /// `aircraft/`, e.g. `J3Cub`) with [`crate::python::interpreter`].
+    pub fn open(aircraft: &str) -> Result<JsbsimPlant, JsbsimError> {
+        let python = crate::python::interpreter();
+        let shown = python.to_string_lossy().into_owned();
+        let script = crate::python::script("fsmc-jsbsim-bridge", BRIDGE)
+            .map_err(|e| JsbsimError::Bridge(format!("cannot write the bridge script: {e}")))?;
+        let mut child = Process::new(&python)
+            .arg(&script)
+            .arg(aircraft)
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .map_err(|e| JsbsimError::Python {
+                python: shown.clone(),
+                error: e.to_string(),
+            })?;
+        let (Some(stdin), Some(stdout)) = (child.stdin.take(), child.stdout.take()) else {
+            return Err(JsbsimError::Bridge("no pipes to the bridge".into()));
+        };
+        let mut output = BufReader::new(stdout);
+        let mut line = String::new();
+        let read = output.read_line(&mut line);
+        let hello = match read {
+            Ok(n) if n > 0 => hello(line.trim_end(), aircraft, &shown),
+            _ => Err(JsbsimError::Python {
+                python: shown,
+                error: "it exited before the bridge answered".into(),
+            }),
+        };
+        let info = match hello {
+            Ok(info) => info,
+            Err(e) => {
+                let _ = child.kill();
+                let _ = child.wait();
+                return Err(e);
+            }
+        };
+        Ok(JsbsimPlant {
+            info,
+            child,
+            input: BufWriter::new(stdin),
+            output,
+            x: [0.0; STATE_LEN],
+            turns: 0.0,
+            trimmed: [0.0; 4],
+            gust_body: [0.0; 3],
+            turbulence: None,
+            mass_change: 0.0,
+            failure: None,
+        })
+    }
+
+    /// The loaded aircraft.
+    pub fn info(&self) -> &JsbsimInfo {
+        &self.info
+    }
+
+    /// JSBSim's trim of the last trimmed start: δe, δa, δr [rad], δt.
+    pub fn trimmed(&self) -> [f64; 4] {
+        self.trimmed
+    }
+
+    /// Why the bridge stopped, if it did during a flight.
+    pub fn failure(&self) -> Option<&str> {
+        self.failure.as_deref()
+    }
+
+    /// Sends `op` with `values`; reads the status and the state (and, for
+    /// a start, the trim). Errors: the bridge's message, or a broken pipe.
+    fn request(&mut self, op: u8, values: &[f64], extra: usize) -> Result<Vec<f64>, String> {
+        let mut frame = Vec::with_capacity(1 + 8 * values.len());
+        frame.push(op);
+        for v in values {
+            frame.extend_from_slice(&v.to_le_bytes());
+        }
+        let io = |e: std::io::Error| format!("the bridge stopped answering ({e})");
+        self.input.write_all(&frame).map_err(io)?;
+        self.input.flush().map_err(io)?;
+        let status = read_f64s(&mut self.output, 1).map_err(io)?[0];
+        if status == 2.0 {
+            let mut line = String::new();
+            self.output.read_line(&mut line).map_err(io)?;
+            return Err(line.trim_end().to_string());
+        }
+        read_f64s(&mut self.output, STATE_LEN + extra).map_err(io)
+    }
+
+    /// Takes a state reply; ψ continued from the last one.
+    fn take(&mut self, reply: &[f64]) {
+        let psi = reply[8];
+        let before = self.x[8];
+        let mut x = [0.0; STATE_LEN];
+        x.copy_from_slice(&reply[..STATE_LEN]);
+        if psi.is_finite() && before.is_finite() {
+            let tau = std::f64::consts::TAU;
+            self.turns = ((before - psi) / tau).round();
+            x[8] = psi + self.turns * tau;
+        }
+        self.x = x;
+    }
+}
+
+/// Reads `n` little-endian f64.
+fn read_f64s(r: &mut impl Read, n: usize) -> std::io::Result<Vec<f64>> {
+    let mut buf = vec![0u8; 8 * n];
+    r.read_exact(&mut buf)?;
+    Ok(buf
+        .chunks_exact(8)
+        .map(|c| f64::from_le_bytes(c.try_into().unwrap_or([0; 8])))
+        .collect())
+}
+
+/// The bridge's first line: `ready <json>` or `error <what>`.
+fn hello(line: &str, aircraft: &str, python: &str) -> Result<JsbsimInfo, JsbsimError> {
+    if let Some(json) = line.strip_prefix("ready ") {
+        return serde_json::from_str(json)
+            .map_err(|e| JsbsimError::Bridge(format!("bad greeting {json}: {e}")));
+    }
+    let what = line.strip_prefix("error ").unwrap_or(line);
+    if what == "nojsbsim" {
+        return Err(JsbsimError::NotInstalled {
+            python: python.into(),
+        });
+    }
+    if let Some(json) = what.strip_prefix("unknown ") {
+        #[derive(serde::Deserialize)]
+        struct Matches {
+            matches: Vec<String>,
+        }
+        let m: Matches = serde_json::from_str(json)
+            .map_err(|e| JsbsimError::Bridge(format!("bad answer {json}: {e}")))?;
+        return Err(JsbsimError::UnknownAircraft {
+            name: aircraft.into(),
+            matches: m.matches,
+        });
+    }
+    Err(JsbsimError::Bridge(
+        what.strip_prefix("load ").unwrap_or(what).to_string(),
+    ))
+}
+
+impl Drop for JsbsimPlant {
+    fn drop(&mut self) {
+        let _ = self.input.write_all(b"Q");
+        let _ = self.input.flush();
+        let _ = self.child.wait();
+    }
+}
+
+/// The project's Dryden level as JSBSim's: σ_w, and the high-altitude
+/// severity index (3: light, 10⁻², up to the light σ_w; 4: moderate, 10⁻³;
+/// 6: severe, 10⁻⁵).
+fn turbulence_of(d: &Dryden, seed: u64) -> Turbulence {
+    let sigma_w = d.sigma[2];
+    let severity = if sigma_w <= Dryden::LIGHT.sigma[2] {
+        3.0
+    } else if sigma_w <= Dryden::MODERATE.sigma[2] {
+        4.0
+    } else {
+        6.0
+    };
+    Turbulence {
+        sigma_w,
+        severity,
+        seed,
+    }
+}
+
+impl Plant for JsbsimPlant {
+    /// It stands for the full plant (throttle, air, a ground); of the
+    /// perturbation only the mass, through a point mass.
+    fn profile(&self) -> Profile {
+        Profile {
+            kind: PlantKind::Full,
+            propulsion: Propulsion::Throttle,
+            air: true,
+            perturbable: Perturbable {
+                aero: false,
+                mass: self.info.point_mass,
+                inertia: false,
+            },
+        }
+    }
+
+    fn start(&mut self, start: &Start, wind_ned: [f64; 3]) -> Result<(), StartError> {
+        let mut f = [0.0; START_LEN];
+        match *start {
+            Start::Trim {
+                airspeed,
+                position,
+                heading,
+            } => {
+                f[0] = 1.0;
+                f[1] = airspeed;
+                f[2..5].copy_from_slice(&position);
+                f[5] = heading;
+            }
+            Start::State(x) => {
+                f[2..5].copy_from_slice(&x[..3]);
+                f[14..].copy_from_slice(&x);
+            }
+        }
+        f[6..9].copy_from_slice(&wind_ned);
+        f[9] = self.mass_change;
+        if let Some(t) = self.turbulence.take() {
+            f[10] = t.sigma_w;
+            f[11] = t.severity;
+            f[12] = (t.seed % 2_147_483_647) as f64;
+        }
+        f[13] = DT;
+        self.x = [0.0; STATE_LEN];
+        self.turns = 0.0;
+        self.gust_body = [0.0; 3];
+        self.mass_change = 0.0;
+        let reply = self.request(b'I', &f, 4).map_err(StartError::Refused)?;
+        self.take(&reply);
+        self.trimmed.copy_from_slice(&reply[STATE_LEN..]);
+        self.failure = None;
+        Ok(())
+    }
+
+    fn state(&self) -> [f64; 12] {
+        let mut x = [0.0; 12];
+        x.copy_from_slice(&self.x[..12]);
+        x
+    }
+
+    fn truth(&self) -> State {
+        State::from_array(self.state(), self.x[12], self.x[13], self.x[14])
+    }
+
+    fn ned_velocity(&self) -> [f64; 3] {
+        [self.x[15], self.x[16], self.x[17]]
+    }
+
+    fn set_gust(&mut self, gust_body: [f64; 3]) {
+        self.gust_body = gust_body;
+    }
+
+    /// The extra NED force cannot be applied (JSBSim's external forces are
+    /// declared in the aircraft's files): the CLI refuses a disturbance.
+    fn step(&mut self, position: &Command, _force_ned: [f64; 3], dt: f64) {
+        if self.failure.is_some() {
+            return;
+        }
+        let x = &self.x;
+        let g = rotation(x[6], x[7], x[8]) * Vector3::from(self.gust_body);
+        let steps = (dt / DT).round().max(1.0);
+        let f = [
+            position.delta_e,
+            position.delta_a,
+            position.delta_r,
+            position.delta_t,
+            g.x,
+            g.y,
+            g.z,
+            steps,
+        ];
+        match self.request(b'S', &f, 0) {
+            Ok(reply) => self.take(&reply),
+            Err(e) => {
+                self.failure = Some(e);
+                self.x = [f64::NAN; STATE_LEN];
+            }
+        }
+    }
+
+    fn divergence(&self, reference: &Reference) -> Option<DivergeReason> {
+        if !self.x.iter().all(|v| v.is_finite()) {
+            return Some(DivergeReason::NonFiniteState);
+        }
+        kinematic_divergence(&self.state(), self.position(), reference).or_else(|| {
+            self.x[9..12]
+                .iter()
+                .any(|w| w.abs() > MAX_BODY_RATE)
+                .then_some(DivergeReason::BodyRate)
+        })
+    }
+
+    fn own_turbulence(&mut self, dryden: &Dryden, _airspeed: f64, seed: u64) -> bool {
+        self.turbulence = Some(turbulence_of(dryden, seed));
+        true
+    }
+
+    /// The mass factor through the first point mass (its weight changes by
+    /// `(f − 1) m`); aerodynamics and inertia are not changed.
+    fn perturb(&mut self, factors: &PlantFactors) {
+        if self.info.point_mass {
+            self.mass_change = (factors.mass - 1.0) * self.info.mass;
+        }
+    }
+}
