@@ -125,7 +125,7 @@ pub fn run_json(run: &Run, first: Option<&Run>) -> Value {
         "spec": run.spec.display().to_string(),
         "controller": run.model.name,
         "scenario": f.scenario,
-        "plant": plant_name(f.plant),
+        "plant": run.external_plant.as_deref().unwrap_or(plant_name(f.plant)),
         "duration_s": f.duration,
         "flown_s": m.flown,
         "samples": m.samples,
@@ -176,7 +176,7 @@ pub fn table<R: std::borrow::Borrow<Run>>(runs: &[R]) -> String {
         out,
         "scenario {} on the {} plant, {:.1} s at {:.0} Hz{}",
         f.scenario,
-        plant_name(f.plant),
+        first.external_plant.as_deref().unwrap_or(plant_name(f.plant)),
         f.duration,
         1.0 / f.dt,
         if runs.iter().any(|r| r.flight.samples.len() > 1) {

@@ -21,12 +21,51 @@ use fsmc_sim::{
 use crate::report;
 
 /// Which plant to fly on.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub enum PlantArg {
     /// The 12-state 6-DoF plant (docs/model.md §1).
     Full,
     /// The decoupled design model with d = 0 (docs/model.md §2; the thesis's "pure scenario").
     Design,
+    /// A JSBSim aircraft of the installed `jsbsim` package, by its
+    /// directory name (`jsbsim:J3Cub`, docs/jsbsim.md).
+    Jsbsim(String),
+}
+
+impl PlantArg {
+    /// `full`, `design` or `jsbsim:AIRCRAFT` (the `--plant` parser).
+    pub fn parse(text: &str) -> Result<PlantArg, String> {
+        match text {
+            "full" => Ok(PlantArg::Full),
+            "design" => Ok(PlantArg::Design),
+            _ => match text.strip_prefix("jsbsim:") {
+                Some(name) if !name.is_empty() && !name.contains(['/', '\\']) => {
+                    Ok(PlantArg::Jsbsim(name.to_string()))
+                }
+                Some(_) => Err("jsbsim:AIRCRAFT needs an aircraft name, e.g. jsbsim:J3Cub".into()),
+                None => Err(format!(
+                    "unknown plant '{text}' (full, design, or jsbsim:AIRCRAFT such as jsbsim:J3Cub)"
+                )),
+            },
+        }
+    }
+
+    /// The built-in plant a scenario is built for (a JSBSim aircraft
+    /// stands for the full plant).
+    pub fn kind(&self) -> PlantKind {
+        match self {
+            PlantArg::Design => PlantKind::Design,
+            PlantArg::Full | PlantArg::Jsbsim(_) => PlantKind::Full,
+        }
+    }
+
+    /// The JSBSim aircraft's name, if it is one.
+    pub fn jsbsim(&self) -> Option<&str> {
+        match self {
+            PlantArg::Jsbsim(name) => Some(name),
+            _ => None,
+        }
+    }
 }
 
 /// The built-in scenarios of docs/scenarios.md.
@@ -72,9 +111,16 @@ pub struct FlightOptions {
     /// Built-in scenario (docs/scenarios.md).
     #[arg(long, value_enum, default_value_t = ScenarioArg::Tnl, conflicts_with = "trajectory")]
     pub scenario: ScenarioArg,
-    /// Plant (default: the scenario's own — design for helix, full otherwise).
-    #[arg(long, value_enum)]
+    /// Plant: full, design, or jsbsim:AIRCRAFT (a JSBSim aircraft, e.g.
+    /// jsbsim:J3Cub; docs/jsbsim.md). Default: the scenario's own — design
+    /// for helix, full otherwise.
+    #[arg(long, value_name = "PLANT", value_parser = PlantArg::parse)]
     pub plant: Option<PlantArg>,
+    /// Fly the scenario at this airspeed [m/s] instead of its 20 m/s, scaled
+    /// (docs/scenarios.md "At another airspeed": time × V/20, positions ×
+    /// (V/20)², so bank and flight-path angles stay).
+    #[arg(long, value_name = "V")]
+    pub airspeed: Option<f64>,
     /// Add the seeded random acceleration of docs/scenarios.md (10 ≤ t < 20 s).
     #[arg(long)]
     pub disturbance: bool,
@@ -133,6 +179,7 @@ impl FlightOptions {
         FlightOptions {
             scenario,
             plant: Some(plant),
+            airspeed: None,
             disturbance: false,
             seed: 7,
             trajectory: None,
@@ -177,6 +224,8 @@ pub struct Run {
     pub max_rms: f64,
     /// Wind and disturbance, in words (plot titles).
     pub environment: String,
+    /// The plant flown, when it is not a built-in one (`jsbsim:J3Cub`).
+    pub external_plant: Option<String>,
 }
 
 impl Run {
@@ -297,10 +346,7 @@ fn scenario_and_knots(
     aircraft: Aircraft,
 ) -> Result<(Scenario, Vec<Knot>), Failure> {
     let mut knots = Vec::new();
-    let plant = o.plant.map(|p| match p {
-        PlantArg::Full => PlantKind::Full,
-        PlantArg::Design => PlantKind::Design,
-    });
+    let plant = o.plant.as_ref().map(PlantArg::kind);
     let mut scenario = if let Some(path) = &o.trajectory {
         if plant == Some(PlantKind::Design) {
             return Err(Failure::Usage(
@@ -322,6 +368,20 @@ fn scenario_and_knots(
         Scenario::by_name(o.scenario.name(), plant, aircraft)
             .map_err(|e| Failure::Usage(e.to_string()))?
     };
+    if let Some(v) = o.airspeed {
+        scenario = scenario
+            .at_airspeed(v)
+            .map_err(|e| Failure::Usage(format!("--airspeed: {e}")))?;
+    }
+    if let Some(name) = o.plant.as_ref().and_then(PlantArg::jsbsim) {
+        if o.disturbance {
+            return Err(Failure::Usage(format!(
+                "--disturbance: the JSBSim aircraft {name} takes no external force \
+                 (docs/jsbsim.md); fly it in an --env instead"
+            )));
+        }
+        scenario = scenario.airborne();
+    }
     if o.disturbance {
         scenario = scenario.with_disturbance(o.seed);
     }
@@ -477,7 +537,9 @@ pub fn fly_spec(spec: &Path, o: &FlightOptions) -> Result<Run, Failure> {
             );
         }
     };
-    let (flight, metrics) = if o.env.is_some() || o.truth.is_some() || o.draw.is_some() {
+    let jsbsim = o.plant.as_ref().and_then(PlantArg::jsbsim).is_some();
+    let (flight, metrics) = if o.env.is_some() || o.truth.is_some() || o.draw.is_some() || jsbsim
+    {
         fly_in_environment(&mut controller, &scenario, &model, o)?
     } else {
         let flight = fly_with_progress(&mut controller, &scenario, &limits, Some(&mut progress));
@@ -496,6 +558,11 @@ pub fn fly_spec(spec: &Path, o: &FlightOptions) -> Result<Run, Failure> {
         held_steps,
         max_rms: o.max_rms,
         environment: environment_of(&scenario),
+        external_plant: o
+            .plant
+            .as_ref()
+            .and_then(PlantArg::jsbsim)
+            .map(|n| format!("jsbsim:{n}")),
     })
 }
 
@@ -525,6 +592,16 @@ fn fly_in_environment(
         }
         None => None,
     };
+    let mut jsbsim = match o.plant.as_ref().and_then(PlantArg::jsbsim) {
+        Some(_) if o.truth.is_some() => {
+            return Err(Failure::Usage(
+                "--truth flies a plant file on the full plant; a JSBSim aircraft is its own truth"
+                    .into(),
+            ))
+        }
+        Some(name) => Some(open_jsbsim(name)?),
+        None => None,
+    };
     let truth = match &o.truth {
         Some(path) => Some(aircraft_of(
             &fsmc_dsl::load_plant_file(path)
@@ -549,15 +626,28 @@ fn fly_in_environment(
     let limits = model.limits;
     let mut samples = Vec::with_capacity(scenario.steps() + 1);
     let mut observe = |s: &fsmc_sim::env::EnvSample| samples.push(s.sample());
-    let summary = fly_in(
-        controller,
-        scenario,
-        &limits,
-        &env,
-        &draw,
-        Some(&mut observe),
-    )
-    .map_err(|e| Failure::Usage(format!("--env: {e}")))?;
+    let summary = match jsbsim.as_mut() {
+        Some(plant) => {
+            let setup = fsmc_sim::env::Setup {
+                scenario,
+                limits: &limits,
+                env: &env,
+                draw: &draw,
+            };
+            let flown = fsmc_sim::env::fly_plant(controller, plant, setup, Some(&mut observe));
+            note_not_applied(&env, plant);
+            flown.map_err(|e| jsbsim_failure(plant, e))?
+        }
+        None => fly_in(
+            controller,
+            scenario,
+            &limits,
+            &env,
+            &draw,
+            Some(&mut observe),
+        )
+        .map_err(|e| Failure::Usage(format!("--env: {e}")))?,
+    };
     let diverged = Divergence::of(&summary.outcome);
     if let Some(t) = summary.touchdown.filter(|t| t.contact) {
         if let (Some(along), Some(cross)) = (t.along, t.cross) {
@@ -579,6 +669,61 @@ fn fly_in_environment(
         diverged,
     };
     Ok((flight, summary.metrics.metrics.clone()))
+}
+
+/// Starts the bridge on a JSBSim aircraft (docs/jsbsim.md); without JSBSim,
+/// one line says how to install it (exit 2).
+pub fn open_jsbsim(name: &str) -> Result<fsmc_sim::jsbsim::JsbsimPlant, Failure> {
+    fsmc_sim::jsbsim::JsbsimPlant::open(name)
+        .map_err(|e| Failure::Usage(format!("--plant jsbsim:{name}: {e}")))
+}
+
+/// A JSBSim flight that could not be flown: its trim failure (JSBSim's own
+/// words) is bad data for that aircraft (exit 1); the rest is the environment's.
+pub fn jsbsim_failure(
+    plant: &fsmc_sim::jsbsim::JsbsimPlant,
+    e: fsmc_sim::env::EnvError,
+) -> Failure {
+    match e {
+        fsmc_sim::env::EnvError::Trim(why) => {
+            Failure::Data(format!("jsbsim:{}: {why}", plant.info().aircraft))
+        }
+        e => Failure::Usage(format!("--env: {e}")),
+    }
+}
+
+/// Says which part of the environment's plant perturbation a JSBSim
+/// aircraft cannot take (docs/jsbsim.md): all but its mass, through a point
+/// mass when it has one.
+pub fn note_not_applied(env: &fsmc_sim::Environment, plant: &fsmc_sim::jsbsim::JsbsimPlant) {
+    use fsmc_sim::flight_plant::Plant;
+    let fsmc_sim::env::Truth::Perturbed(p) = env.truth else {
+        return;
+    };
+    let can = plant.profile().perturbable;
+    let mut skipped = Vec::new();
+    if p.aero > 0.0 || p.aero_zero > 0.0 {
+        skipped.push("aerodynamic coefficients");
+    }
+    if p.mass > 0.0 && !can.mass {
+        skipped.push("mass (the aircraft has no point mass)");
+    }
+    if p.inertia > 0.0 {
+        skipped.push("inertia");
+    }
+    if !skipped.is_empty() {
+        eprintln!(
+            "note: the environment's plant perturbation of {} is not applied to JSBSim's {} \
+             (docs/jsbsim.md){}",
+            skipped.join(", "),
+            plant.info().aircraft,
+            if can.mass && p.mass > 0.0 {
+                "; its mass is"
+            } else {
+                ""
+            }
+        );
+    }
 }
 
 /// Sub-folder names of `compare --out`: each run's label, made distinct
