@@ -19,7 +19,8 @@ use fsmc_codegen::Interpreted;
 use fsmc_dsl::model::Model;
 use fsmc_runtime::{Actuator, Limits};
 use fsmc_sim::{
-    env::{check_flyable, fly_in, Draw, EnvError, EnvSample, Truth},
+    env::{check_flyable, fly_in, fly_plant, Draw, EnvError, EnvSample, Setup, Truth},
+    jsbsim::JsbsimPlant,
     scenario::Scenario,
 };
 
@@ -80,6 +81,14 @@ pub struct RunArgs {
     /// JSON and the plots here.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Fly on this plant: full (default) or jsbsim:AIRCRAFT (docs/jsbsim.md;
+    /// one JSBSim process per worker thread).
+    #[arg(long, value_name = "PLANT", value_parser = crate::sim::PlantArg::parse)]
+    pub plant: Option<crate::sim::PlantArg>,
+    /// Fly the scenarios at this airspeed [m/s] (docs/scenarios.md "At
+    /// another airspeed").
+    #[arg(long, value_name = "V")]
+    pub airspeed: Option<f64>,
 }
 
 impl RunArgs {
@@ -96,7 +105,14 @@ impl RunArgs {
             duration: None,
             json: false,
             out: None,
+            plant: None,
+            airspeed: None,
         }
+    }
+
+    /// The JSBSim aircraft flown, if `--plant jsbsim:AIRCRAFT`.
+    fn jsbsim(&self) -> Option<&str> {
+        self.plant.as_ref().and_then(crate::sim::PlantArg::jsbsim)
     }
 }
 
@@ -134,6 +150,44 @@ pub struct Prepared {
     pub threads: usize,
     env_path: PathBuf,
     flyers: Vec<Flyer>,
+    /// The JSBSim aircraft flown instead of the built-in plant, if any.
+    jsbsim: Option<JsbsimPool>,
+}
+
+/// Idle JSBSim bridges of one aircraft: a flight takes one (or opens a new
+/// one) and gives it back, so each worker thread keeps its own process.
+struct JsbsimPool {
+    aircraft: String,
+    idle: Mutex<Vec<JsbsimPlant>>,
+}
+
+impl JsbsimPool {
+    /// The pool with one bridge opened (so a missing JSBSim or an unknown
+    /// aircraft fails before the campaign).
+    fn open(aircraft: &str) -> Result<JsbsimPool, Failure> {
+        let first = crate::sim::open_jsbsim(aircraft)?;
+        Ok(JsbsimPool {
+            aircraft: aircraft.to_string(),
+            idle: Mutex::new(vec![first]),
+        })
+    }
+
+    /// Flies `fly` on an idle bridge (a new one when none is idle).
+    fn with<T>(&self, fly: impl FnOnce(&mut JsbsimPlant) -> T) -> Result<T, String> {
+        let idle = self.idle.lock().unwrap_or_else(|p| p.into_inner()).pop();
+        let mut plant = match idle {
+            Some(p) => p,
+            None => JsbsimPlant::open(&self.aircraft).map_err(|e| e.to_string())?,
+        };
+        let out = fly(&mut plant);
+        if plant.failure().is_none() {
+            self.idle
+                .lock()
+                .unwrap_or_else(|p| p.into_inner())
+                .push(plant);
+        }
+        Ok(out)
+    }
 }
 
 fn usage(msg: impl Into<String>) -> Failure {
@@ -195,6 +249,20 @@ fn check_run_args(args: &RunArgs) -> Result<(Shard, Vec<String>), Failure> {
     }
     if args.threads == Some(0) {
         return Err(usage("--threads must be at least 1"));
+    }
+    match &args.plant {
+        Some(crate::sim::PlantArg::Design) => {
+            return Err(usage(
+                "--plant design: a campaign flies in air (full or jsbsim:AIRCRAFT)",
+            ))
+        }
+        Some(crate::sim::PlantArg::Jsbsim(_)) if args.shard.is_some() => {
+            return Err(usage(
+                "--shard: a campaign on JSBSim runs whole (its merge would fly the worst \
+                 flight again on the built-in plant)",
+            ))
+        }
+        _ => {}
     }
     let shard = match &args.shard {
         Some(s) => Shard::parse(s).map_err(|e| usage(e.to_string()))?,
@@ -281,12 +349,17 @@ pub fn prepare_checked(
             Vec::new()
         },
     };
+    let jsbsim = args.jsbsim().map(JsbsimPool::open).transpose()?;
+    if let (Some(pool), Some(f)) = (&jsbsim, flyers.first()) {
+        let _ = pool.with(|plant| crate::sim::note_not_applied(&f.env, plant));
+    }
     Ok(Prepared {
         header,
         shard,
         threads,
         env_path: env_path.to_path_buf(),
         flyers,
+        jsbsim,
     })
 }
 
@@ -309,6 +382,16 @@ fn flyer(
         .map(|n| Scenario::by_name(n, None, aircraft))
         .collect::<Result<Vec<_>, _>>()
         .map_err(|e| Failure::Data(format!("{}: {e}", path.display())))?;
+    if let Some(v) = args.airspeed {
+        scenarios = scenarios
+            .into_iter()
+            .map(|s| s.at_airspeed(v))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| usage(format!("--airspeed: {e}")))?;
+    }
+    if args.jsbsim().is_some() {
+        scenarios = scenarios.into_iter().map(Scenario::airborne).collect();
+    }
     if let Some(d) = args.duration {
         for s in &mut scenarios {
             s.duration = s.duration.min(d);
@@ -370,14 +453,26 @@ impl Prepared {
             }
         };
         let key = (job.spec as u32, job.scenario as u32, job.draw);
-        let flown = fly_in(
-            &mut controller,
-            scenario,
-            &f.limits,
-            &f.env,
-            &draw,
-            Some(&mut observer),
-        );
+        let flown = match &self.jsbsim {
+            Some(pool) => {
+                let setup = Setup {
+                    scenario,
+                    limits: &f.limits,
+                    env: &f.env,
+                    draw: &draw,
+                };
+                pool.with(|plant| fly_plant(&mut controller, plant, setup, Some(&mut observer)))
+                    .unwrap_or_else(|e| Err(EnvError::Trim(e)))
+            }
+            None => fly_in(
+                &mut controller,
+                scenario,
+                &f.limits,
+                &f.env,
+                &draw,
+                Some(&mut observer),
+            ),
+        };
         match flown {
             Ok(summary) => record_of(key, &summary, held, &self.header.factor_names),
             // Only the draw can fail here: `prepare` checked the environment
@@ -957,8 +1052,18 @@ pub fn run_cli(args: CampaignArgs) -> ExitCode {
         },
         None => {
             let progress = std::io::stderr().is_terminal();
+            let started = Instant::now();
             match run_campaign(&args.run, progress) {
-                Ok((_, report)) => {
+                Ok((result, report)) => {
+                    if let Some(name) = args.run.jsbsim() {
+                        let n = result.records.len().max(1) as f64;
+                        let t = started.elapsed().as_secs_f64();
+                        eprintln!(
+                            "jsbsim:{name}: {} flights in {t:.1} s, {:.2} s per flight",
+                            result.records.len(),
+                            t / n
+                        );
+                    }
                     print(&report, args.run.json);
                     ExitCode::SUCCESS
                 }

@@ -38,6 +38,14 @@ SURFACES = {
     "aileron": ["fcs/left-aileron-pos-rad", "fcs/right-aileron-pos-rad"],
     "rudder": ["fcs/rudder-pos-rad"],
 }
+# The state's reads, in the reply's order after the position.
+READS = [
+    "velocities/u-fps", "velocities/v-fps", "velocities/w-fps",
+    "attitude/phi-rad", "attitude/theta-rad", "attitude/psi-rad",
+    "velocities/p-rad_sec", "velocities/q-rad_sec", "velocities/r-rad_sec",
+    "velocities/vt-fps", "aero/alpha-rad", "aero/beta-rad",
+    "velocities/v-north-fps", "velocities/v-east-fps", "velocities/v-down-fps",
+]
 TRIMS = ["fcs/pitch-trim-cmd-norm", "fcs/roll-trim-cmd-norm", "fcs/yaw-trim-cmd-norm"]
 
 
@@ -112,11 +120,10 @@ class Bridge:
         return max(-1.0, min(1.0, n))
 
     def command(self, de, da, dr, dt):
-        self.set("fcs/elevator-cmd-norm", self.norm("elevator", de))
-        self.set("fcs/aileron-cmd-norm", self.norm("aileron", da))
-        self.set("fcs/rudder-cmd-norm", self.norm("rudder", dr))
-        for i in range(self.engines):
-            self.set(f"fcs/throttle-cmd-norm[{i}]", max(0.0, min(1.0, dt)))
+        for node, axis, rad in zip(self.writes, SURFACES, (de, da, dr)):
+            node.set_double_value(self.norm(axis, rad))
+        for node in self.throttles:
+            node.set_double_value(max(0.0, min(1.0, dt)))
 
     def start(self, f):
         trim, va, n, e, d, psi = f[0:6]
@@ -157,6 +164,7 @@ class Bridge:
             for k, v in zip(["p", "q", "r"], x[9:12]):
                 self.set(f"ic/{k}-rad_sec", v)
         fdm.run_ic()
+        self.bind()
         self.set("propulsion/set-running", -1)
         for i in range(self.engines):
             self.set(f"fcs/mixture-cmd-norm[{i}]", 1.0)
@@ -186,42 +194,45 @@ class Bridge:
     def step(self, f):
         de, da, dr, dt, gn, ge, gd, n = f
         self.command(de, da, dr, dt)
-        self.set("atmosphere/gust-north-fps", gn / FT)
-        self.set("atmosphere/gust-east-fps", ge / FT)
-        self.set("atmosphere/gust-down-fps", gd / FT)
+        for node, g in zip(self.gusts, (gn, ge, gd)):
+            node.set_double_value(g / FT)
+        run = self.fdm.run
         for _ in range(int(n)):
-            self.fdm.run()
+            run()
         return self.state()
 
+    def bind(self):
+        """Property nodes of the step's reads and writes (several times
+        faster than access by name)."""
+        pm = self.fdm.get_property_manager()
+        node = pm.get_node
+        self.reads = [node(n) for n in READS]
+        self.surfaces = [[node(n) for n in SURFACES[a]] for a in SURFACES]
+        self.writes = [node(f"fcs/{a}-cmd-norm") for a in SURFACES]
+        self.throttles = [node(f"fcs/throttle-cmd-norm[{i}]") for i in range(self.engines)]
+        self.gusts = [node(f"atmosphere/gust-{d}-fps") for d in ("north", "east", "down")]
+        self.lat = node("position/lat-geod-rad")
+        self.lon = node("position/long-gc-rad")
+        self.h = node("position/h-sl-meters")
+        self.thr = node("fcs/throttle-pos-norm")
+
     def state(self):
-        g = self.fdm.get_property_value
-        lat = g("position/lat-geod-rad")
-        lon = g("position/long-gc-rad")
-        h = g("position/h-sl-meters")
+        r = [n.get_double_value() for n in self.reads]
+        lat = self.lat.get_double_value()
+        lon = self.lon.get_double_value()
         x = [
             self.n0 + (lat - self.lat0) * (self.rm + self.h0),
             self.e0 + (lon - self.lon0) * (self.rn + self.h0) * math.cos(self.lat0),
-            -h,
-            g("velocities/u-fps") * FT,
-            g("velocities/v-fps") * FT,
-            g("velocities/w-fps") * FT,
-            g("attitude/phi-rad"),
-            g("attitude/theta-rad"),
-            g("attitude/psi-rad"),
-            g("velocities/p-rad_sec"),
-            g("velocities/q-rad_sec"),
-            g("velocities/r-rad_sec"),
-            g("velocities/vt-fps") * FT,
-            g("aero/alpha-rad"),
-            g("aero/beta-rad"),
-            g("velocities/v-north-fps") * FT,
-            g("velocities/v-east-fps") * FT,
-            g("velocities/v-down-fps") * FT,
-            self.surface("elevator"),
-            self.surface("aileron"),
-            self.surface("rudder"),
-            g("fcs/throttle-pos-norm"),
+            -self.h.get_double_value(),
         ]
+        x += [v * FT for v in r[0:3]] + r[3:9] + [r[9] * FT] + r[10:12]
+        x += [v * FT for v in r[12:15]]
+        for nodes in self.surfaces:
+            if len(nodes) == 2:
+                x.append(0.5 * (nodes[0].get_double_value() - nodes[1].get_double_value()))
+            else:
+                x.append(nodes[0].get_double_value())
+        x.append(self.thr.get_double_value())
         return x
 
 
