@@ -118,7 +118,8 @@ pub struct FlightOptions {
     pub plant: Option<PlantArg>,
     /// Fly the scenario at this airspeed [m/s] instead of its 20 m/s, scaled
     /// (docs/scenarios.md "At another airspeed": time × V/20, positions ×
-    /// (V/20)², so bank and flight-path angles stay).
+    /// (V/20)², so bank and flight-path angles stay). With --trajectory:
+    /// the airspeed of its trimmed start (the path keeps its own speed).
     #[arg(long, value_name = "V")]
     pub airspeed: Option<f64>,
     /// Add the seeded random acceleration of docs/scenarios.md (10 ≤ t < 20 s).
@@ -368,10 +369,14 @@ fn scenario_and_knots(
         Scenario::by_name(o.scenario.name(), plant, aircraft)
             .map_err(|e| Failure::Usage(e.to_string()))?
     };
-    if let Some(v) = o.airspeed {
-        scenario = scenario
-            .at_airspeed(v)
-            .map_err(|e| Failure::Usage(format!("--airspeed: {e}")))?;
+    match o.airspeed {
+        Some(v) if o.trajectory.is_some() => scenario = trim_at(scenario, v)?,
+        Some(v) => {
+            scenario = scenario
+                .at_airspeed(v)
+                .map_err(|e| Failure::Usage(format!("--airspeed: {e}")))?;
+        }
+        None => {}
     }
     if let Some(name) = o.plant.as_ref().and_then(PlantArg::jsbsim) {
         if o.disturbance {
@@ -393,6 +398,22 @@ fn scenario_and_knots(
         scenario = scenario.with_wind(wind);
     }
     Ok((scenario, knots))
+}
+
+/// A user trajectory flies at its own speed: `--airspeed V` only sets the
+/// airspeed of its trimmed start.
+fn trim_at(mut scenario: Scenario, v: f64) -> Result<Scenario, Failure> {
+    if !(v.is_finite() && v > 0.0) {
+        return Err(Failure::Usage(format!(
+            "--airspeed {} must be a positive number of m/s",
+            num(v)
+        )));
+    }
+    if let fsmc_sim::Start::Trim { airspeed, .. } = &mut scenario.start {
+        *airspeed = v;
+    }
+    scenario.airspeed = v;
+    Ok(scenario)
 }
 
 /// The feasibility check of a user trajectory (docs/scenarios.md): the first

@@ -3,6 +3,7 @@
 mod campaign;
 mod check;
 mod common;
+mod jsbsim;
 mod newcomer;
 mod sim;
 mod snapshot;

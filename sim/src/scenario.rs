@@ -739,6 +739,57 @@ mod tests {
         }
     }
 
+    /// At its own 20 m/s a scenario is unchanged, bit for bit; at 30 m/s
+    /// time × 1.5, positions × 2.25, velocities × 1.5, accelerations kept.
+    #[test]
+    fn at_airspeed_scales_and_keeps_its_own_speed() {
+        let a = Aircraft::aerosonde();
+        for name in ["helix-wide", "tnl", "step"] {
+            let base = Scenario::by_name(name, None, a).unwrap();
+            let same = base.clone().at_airspeed(AIRSPEED).unwrap();
+            assert_eq!(format!("{same:?}"), format!("{base:?}"));
+            for t in [0.0, 1.234, 17.0, base.duration] {
+                let (r, q) = (base.trajectory.reference(t), same.trajectory.reference(t));
+                assert_eq!(format!("{r:?}"), format!("{q:?}"));
+            }
+            let k = 1.5;
+            let fast = base.clone().at_airspeed(30.0).unwrap();
+            assert_eq!(fast.airspeed, 30.0);
+            assert!((fast.duration - k * base.duration).abs() < 1e-9);
+            for t in [0.0, 3.0, 12.5, base.duration] {
+                let r = base.trajectory.reference(t);
+                let q = fast.trajectory.reference(k * t);
+                for i in 0..3 {
+                    assert!((q.position[i] - k * k * r.position[i]).abs() < 1e-9);
+                    assert!((q.velocity[i] - k * r.velocity[i]).abs() < 1e-9);
+                    assert!((q.acceleration[i] - r.acceleration[i]).abs() < 1e-12);
+                }
+            }
+            match (base.start, fast.start) {
+                (Start::Trim { position: p, .. }, Start::Trim { airspeed, position: q, .. }) => {
+                    assert_eq!(airspeed, 30.0);
+                    assert_eq!(q, p.map(|v| k * k * v));
+                }
+                (Start::State(x), Start::State(y)) => assert_eq!(y[3], k * x[3]),
+                other => panic!("{other:?}"),
+            }
+        }
+        let step = Scenario::step(a, PlantKind::Full).unwrap().at_airspeed(30.0).unwrap();
+        let change = step.step.unwrap();
+        assert_eq!((change.time, change.delta), (7.5, [0.0, 22.5, -22.5]));
+        assert!(Scenario::helix_wide(a).unwrap().at_airspeed(-1.0).is_err());
+        // A take-off starts airborne, in the trim over its release point.
+        let tnl = Scenario::tnl(a, PlantKind::Full).airborne();
+        assert_eq!(
+            tnl.start,
+            Start::Trim {
+                airspeed: AIRSPEED,
+                position: [0.0, 0.0, -1.45],
+                heading: 0.0
+            }
+        );
+    }
+
     #[test]
     fn scenarios_by_name_and_initial_states() {
         let a = Aircraft::aerosonde();

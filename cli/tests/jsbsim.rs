@@ -1,0 +1,212 @@
+//! `--plant jsbsim:AIRCRAFT` and `--airspeed` end to end (docs/jsbsim.md):
+//! run when the `jsbsim` Python module is importable; under CI (`CI=true`)
+//! its absence fails instead of skipping. Each flight is a few seconds.
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+use crate::common::{self, fsmc};
+
+/// True when JSBSim can be flown here (false, with a note, when it cannot;
+/// a failure under CI).
+fn jsbsim_here() -> bool {
+    let python = std::env::var("FSMC_PYTHON").unwrap_or_else(|_| "python3".into());
+    let ok = Command::new(&python)
+        .args(["-c", "import jsbsim"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !ok {
+        assert!(
+            std::env::var("CI").map_or(true, |v| v != "true"),
+            "CI must have JSBSim (pip install jsbsim)"
+        );
+        eprintln!("skipped: no jsbsim for {python}");
+    }
+    ok
+}
+
+fn text(o: &Output) -> (String, String) {
+    (
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+/// A 4 s straight and level path north at 30 m/s, 300 m up.
+fn level_path() -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("fsmc-jsbsim-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("level30.csv");
+    let rows: String = (0..=4)
+        .map(|t| format!("{t},{},0,300\n", 30 * t))
+        .collect();
+    std::fs::write(&path, format!("t,north,east,h\n{rows}")).unwrap();
+    path
+}
+
+/// The shipped FSMC holds a straight line on JSBSim's Cub from its trim.
+#[test]
+fn sim_flies_a_jsbsim_aircraft() {
+    if !jsbsim_here() {
+        return;
+    }
+    let path = level_path();
+    let out = fsmc(&[
+        "sim",
+        "specs/aerosonde_fsmc.fsmc",
+        "--trajectory",
+        path.to_str().unwrap(),
+        "--plant",
+        "jsbsim:J3Cub",
+        "--airspeed",
+        "30",
+        "--json",
+    ]);
+    let (stdout, stderr) = text(&out);
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap_or_else(|e| panic!("{e}: {stdout}\n{stderr}"));
+    assert_eq!(v["plant"], "jsbsim:J3Cub", "{v}");
+    assert_eq!(v["completed"], true, "{v}\n{stderr}");
+    assert_eq!(v["limit_violations"], 0, "{v}");
+    // Not tracked to 2 m: the Aerosonde's propeller law under-commands the
+    // Cub's throttle (δt ≈ 0.46 where JSBSim's trim needs 0.57), so it
+    // slows to 26 m/s and sinks 8 m in 4 s (6.1 m RMS measured,
+    // docs/jsbsim.md); the flight must still follow the line north.
+    let rms = v["rms_m"].as_f64().unwrap();
+    assert!(rms < 10.0, "RMS e_tr {rms} m on a 4 s line from the trim\n{stderr}");
+}
+
+/// Bad input: an unknown aircraft lists the installed ones that match
+/// (exit 2); an airspeed it cannot trim at is JSBSim's trim failure in one
+/// line (exit 1); a disturbance force is refused.
+#[test]
+fn jsbsim_bad_input() {
+    if !jsbsim_here() {
+        return;
+    }
+    let helix = |plant: &str, v: &str| {
+        fsmc(&[
+            "sim",
+            "specs/aerosonde_fsmc.fsmc",
+            "--scenario",
+            "helix-wide",
+            "--plant",
+            plant,
+            "--airspeed",
+            v,
+        ])
+    };
+    let out = helix("jsbsim:c17", "30");
+    let (_, err) = text(&out);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("c172p") && err.contains("c17"), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+
+    let out = helix("jsbsim:J3Cub", "90");
+    let (_, err) = text(&out);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("trim") && err.contains("J3Cub"), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+
+    let out = fsmc(&[
+        "sim",
+        "specs/aerosonde_fsmc.fsmc",
+        "--scenario",
+        "step",
+        "--plant",
+        "jsbsim:J3Cub",
+        "--disturbance",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out).1.contains("external force"));
+}
+
+/// Without jsbsim for the Python it runs (here one without its site
+/// packages, through FSMC_PYTHON): one line saying `pip install jsbsim`,
+/// exit 2.
+#[test]
+fn without_jsbsim_one_line_says_pip_install() {
+    if !jsbsim_here() {
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("fsmc-nojsbsim-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let wrapper = dir.join("python-bare");
+    std::fs::write(&wrapper, "#!/bin/sh\nexec python3 -S \"$@\"\n").unwrap();
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(&wrapper, std::fs::Permissions::from_mode(0o755)).unwrap();
+    }
+    let out = Command::new(env!("CARGO_BIN_EXE_fsmc"))
+        .args([
+            "sim",
+            "specs/aerosonde_fsmc.fsmc",
+            "--scenario",
+            "helix-wide",
+            "--plant",
+            "jsbsim:J3Cub",
+        ])
+        .env("FSMC_PYTHON", &wrapper)
+        .current_dir(common::root())
+        .output()
+        .unwrap();
+    let (_, err) = text(&out);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("pip install jsbsim"), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+}
+
+/// A short campaign on JSBSim in the realistic world: every flight has a
+/// verdict, the cost per flight is printed, the perturbation that cannot
+/// be applied is named.
+#[test]
+fn campaign_on_jsbsim() {
+    if !jsbsim_here() {
+        return;
+    }
+    let out = fsmc(&[
+        "campaign",
+        "specs/aerosonde_fsmc.fsmc",
+        "--env",
+        "specs/env/realistic.fsmc",
+        "--flights",
+        "2",
+        "--scenario",
+        "helix-wide",
+        "--plant",
+        "jsbsim:J3Cub",
+        "--airspeed",
+        "30",
+        "--duration",
+        "2",
+        "--json",
+    ]);
+    let (stdout, err) = text(&out);
+    assert!(out.status.success(), "{err}");
+    assert!(err.contains("s per flight"), "{err}");
+    assert!(err.contains("not applied"), "{err}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap_or_else(|e| panic!("{e}: {stdout}"));
+    assert!(v.to_string().contains("helix-wide"), "{v}");
+}
+
+/// `--airspeed 20` flies the built-in scenarios unchanged, bit for bit.
+#[test]
+fn airspeed_20_changes_nothing() {
+    let step = |extra: &[&str]| {
+        let mut args = vec![
+            "sim",
+            "specs/aerosonde_fsmc.fsmc",
+            "--scenario",
+            "step",
+            "--plant",
+            "full",
+            "--json",
+        ];
+        args.extend_from_slice(extra);
+        fsmc(&args)
+    };
+    let (a, b) = (step(&[]), step(&["--airspeed", "20"]));
+    assert_eq!(a.status.code(), b.status.code());
+    assert_eq!(text(&a).0, text(&b).0);
+    let c = step(&["--airspeed", "25"]);
+    assert_ne!(text(&a).0, text(&c).0);
+}
