@@ -176,7 +176,10 @@ pub fn table<R: std::borrow::Borrow<Run>>(runs: &[R]) -> String {
         out,
         "scenario {} on the {} plant, {:.1} s at {:.0} Hz{}",
         f.scenario,
-        first.external_plant.as_deref().unwrap_or(plant_name(f.plant)),
+        first
+            .external_plant
+            .as_deref()
+            .unwrap_or(plant_name(f.plant)),
         f.duration,
         1.0 / f.dt,
         if runs.iter().any(|r| r.flight.samples.len() > 1) {

@@ -559,8 +559,7 @@ pub fn fly_spec(spec: &Path, o: &FlightOptions) -> Result<Run, Failure> {
         }
     };
     let jsbsim = o.plant.as_ref().and_then(PlantArg::jsbsim).is_some();
-    let (flight, metrics) = if o.env.is_some() || o.truth.is_some() || o.draw.is_some() || jsbsim
-    {
+    let (flight, metrics) = if o.env.is_some() || o.truth.is_some() || o.draw.is_some() || jsbsim {
         fly_in_environment(&mut controller, &scenario, &model, o)?
     } else {
         let flight = fly_with_progress(&mut controller, &scenario, &limits, Some(&mut progress));
@@ -613,16 +612,15 @@ fn fly_in_environment(
         }
         None => None,
     };
-    let mut jsbsim = match o.plant.as_ref().and_then(PlantArg::jsbsim) {
-        Some(_) if o.truth.is_some() => {
-            return Err(Failure::Usage(
+    let mut jsbsim =
+        match o.plant.as_ref().and_then(PlantArg::jsbsim) {
+            Some(_) if o.truth.is_some() => return Err(Failure::Usage(
                 "--truth flies a plant file on the full plant; a JSBSim aircraft is its own truth"
                     .into(),
-            ))
-        }
-        Some(name) => Some(open_jsbsim(name)?),
-        None => None,
-    };
+            )),
+            Some(name) => Some(open_jsbsim(name)?),
+            None => None,
+        };
     let truth = match &o.truth {
         Some(path) => Some(aircraft_of(
             &fsmc_dsl::load_plant_file(path)

@@ -36,9 +36,7 @@ fn level_path() -> PathBuf {
     let dir = std::env::temp_dir().join(format!("fsmc-jsbsim-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("level30.csv");
-    let rows: String = (0..=4)
-        .map(|t| format!("{t},{},0,300\n", 30 * t))
-        .collect();
+    let rows: String = (0..=4).map(|t| format!("{t},{},0,300\n", 30 * t)).collect();
     std::fs::write(&path, format!("t,north,east,h\n{rows}")).unwrap();
     path
 }
@@ -62,7 +60,8 @@ fn sim_flies_a_jsbsim_aircraft() {
         "--json",
     ]);
     let (stdout, stderr) = text(&out);
-    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap_or_else(|e| panic!("{e}: {stdout}\n{stderr}"));
+    let v: serde_json::Value =
+        serde_json::from_str(&stdout).unwrap_or_else(|e| panic!("{e}: {stdout}\n{stderr}"));
     assert_eq!(v["plant"], "jsbsim:J3Cub", "{v}");
     assert_eq!(v["completed"], true, "{v}\n{stderr}");
     assert_eq!(v["limit_violations"], 0, "{v}");
@@ -71,7 +70,10 @@ fn sim_flies_a_jsbsim_aircraft() {
     // slows to 26 m/s and sinks 8 m in 4 s (6.1 m RMS measured,
     // docs/jsbsim.md); the flight must still follow the line north.
     let rms = v["rms_m"].as_f64().unwrap();
-    assert!(rms < 10.0, "RMS e_tr {rms} m on a 4 s line from the trim\n{stderr}");
+    assert!(
+        rms < 10.0,
+        "RMS e_tr {rms} m on a 4 s line from the trim\n{stderr}"
+    );
 }
 
 /// Bad input: an unknown aircraft lists the installed ones that match
@@ -184,7 +186,8 @@ fn campaign_on_jsbsim() {
     assert!(out.status.success(), "{err}");
     assert!(err.contains("s per flight"), "{err}");
     assert!(err.contains("not applied"), "{err}");
-    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap_or_else(|e| panic!("{e}: {stdout}"));
+    let v: serde_json::Value =
+        serde_json::from_str(&stdout).unwrap_or_else(|e| panic!("{e}: {stdout}"));
     assert!(v.to_string().contains("helix-wide"), "{v}");
 }
 

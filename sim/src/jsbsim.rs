@@ -22,10 +22,9 @@ use std::process::{Child, ChildStdin, ChildStdout, Command as Process, Stdio};
 use fsmc_runtime::{Command, Reference, State};
 use nalgebra::Vector3;
 
-use crate::env::{Dryden, DivergeReason, PlantFactors};
+use crate::env::{DivergeReason, Dryden, PlantFactors};
 use crate::flight_plant::{
-    kinematic_divergence, Perturbable, Plant, Profile, Propulsion, Start, StartError,
-    MAX_BODY_RATE,
+    kinematic_divergence, Perturbable, Plant, Profile, Propulsion, Start, StartError, MAX_BODY_RATE,
 };
 use crate::plant::rotation;
 use crate::scenario::{PlantKind, DT};

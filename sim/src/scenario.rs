@@ -766,7 +766,14 @@ mod tests {
                 }
             }
             match (base.start, fast.start) {
-                (Start::Trim { position: p, .. }, Start::Trim { airspeed, position: q, .. }) => {
+                (
+                    Start::Trim { position: p, .. },
+                    Start::Trim {
+                        airspeed,
+                        position: q,
+                        ..
+                    },
+                ) => {
                     assert_eq!(airspeed, 30.0);
                     assert_eq!(q, p.map(|v| k * k * v));
                 }
@@ -774,7 +781,10 @@ mod tests {
                 other => panic!("{other:?}"),
             }
         }
-        let step = Scenario::step(a, PlantKind::Full).unwrap().at_airspeed(30.0).unwrap();
+        let step = Scenario::step(a, PlantKind::Full)
+            .unwrap()
+            .at_airspeed(30.0)
+            .unwrap();
         let change = step.step.unwrap();
         assert_eq!((change.time, change.delta), (7.5, [0.0, 22.5, -22.5]));
         assert!(Scenario::helix_wide(a).unwrap().at_airspeed(-1.0).is_err());

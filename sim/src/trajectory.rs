@@ -582,6 +582,32 @@ impl Trajectory for CsvTrajectory {
     }
 }
 
+/// A trajectory flown `k` times as fast (docs/scenarios.md "At another
+/// airspeed"): time × k and every position (from the NED origin, the
+/// ground point below the start) × k², so velocities × k while
+/// accelerations — hence bank angles `tan φ = V²/(g R)` and flight-path
+/// angles `sin γ = ḣ/V` — stay those of the definition.
+pub struct AtSpeed {
+    pub inner: std::sync::Arc<dyn Trajectory>,
+    pub k: f64,
+}
+
+impl Trajectory for AtSpeed {
+    fn reference(&self, t: f64) -> Reference {
+        let (k, k2) = (self.k, self.k * self.k);
+        let r = self.inner.reference(t / k);
+        Reference {
+            position: r.position.map(|p| k2 * p),
+            velocity: r.velocity.map(|v| k * v),
+            acceleration: r.acceleration,
+            roll: r.roll,
+        }
+    }
+    fn duration(&self) -> f64 {
+        self.inner.duration() * self.k
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -807,31 +833,5 @@ mod tests {
             CsvTrajectory::parse("t,north,east,h,an,ae,ah\n0,0,0,0,1,1,1\n1,0,0,0,1,1,1\n")
                 .is_err()
         );
-    }
-}
-
-/// A trajectory flown `k` times as fast (docs/scenarios.md "At another
-/// airspeed"): time × k and every position (from the NED origin, the
-/// ground point below the start) × k², so velocities × k while
-/// accelerations — hence bank angles `tan φ = V²/(g R)` and flight-path
-/// angles `sin γ = ḣ/V` — stay those of the definition.
-pub struct AtSpeed {
-    pub inner: std::sync::Arc<dyn Trajectory>,
-    pub k: f64,
-}
-
-impl Trajectory for AtSpeed {
-    fn reference(&self, t: f64) -> Reference {
-        let (k, k2) = (self.k, self.k * self.k);
-        let r = self.inner.reference(t / k);
-        Reference {
-            position: r.position.map(|p| k2 * p),
-            velocity: r.velocity.map(|v| k * v),
-            acceleration: r.acceleration,
-            roll: r.roll,
-        }
-    }
-    fn duration(&self) -> f64 {
-        self.inner.duration() * self.k
     }
 }

@@ -85,7 +85,10 @@ fn trim_held_flies_level() {
     // 3 s at 30 m/s along 30° from (10, −5).
     let run = 90.0;
     let (n, e) = (10.0 + run * heading.cos(), -5.0 + run * heading.sin());
-    assert!((last[0] - n).abs() < 1.0 && (last[1] - e).abs() < 1.0, "{last:?}");
+    assert!(
+        (last[0] - n).abs() < 1.0 && (last[1] - e).abs() < 1.0,
+        "{last:?}"
+    );
     assert!((last[2] + 300.0).abs() < 1.0, "{last:?}");
     assert!((cub.truth().va - 30.0).abs() < 0.2, "{}", cub.truth().va);
     assert!((last[8] - heading).abs() < 0.02, "{last:?}");

@@ -241,9 +241,10 @@ fn fly_stages(
     if let Some(factors) = &draw.factors {
         plant.perturb(factors);
     }
-    let own_turbulence = env.turbulence.as_ref().is_some_and(|d| {
-        plant.own_turbulence(d, scenario.airspeed, draw.turbulence_seed)
-    });
+    let own_turbulence = env
+        .turbulence
+        .as_ref()
+        .is_some_and(|d| plant.own_turbulence(d, scenario.airspeed, draw.turbulence_seed));
     plant
         .start(&scenario.start, wind)
         .map_err(|e| EnvError::Trim(e.to_string()))?;
