@@ -23,6 +23,21 @@ pub enum PlantCommand {
         #[arg(long, value_name = "FILE.fsmc")]
         plant_file: Option<PathBuf>,
     },
+    /// Fit a plant file in the project's linear form to a JSBSim aircraft,
+    /// probed around JSBSim's trim (docs/jsbsim.md "Plant import").
+    Import {
+        /// The aircraft, `jsbsim:AIRCRAFT` (e.g. jsbsim:J3Cub).
+        source: String,
+        /// Airspeed of the trim the coefficients are fitted around [m/s].
+        #[arg(long)]
+        airspeed: f64,
+        /// Altitude above sea level [m] (the air density).
+        #[arg(long, default_value_t = 300.0)]
+        altitude: f64,
+        /// The plant file to write.
+        #[arg(short = 'o', long = "out", value_name = "PLANT.fsmc")]
+        out: PathBuf,
+    },
     /// Replay recorded inputs open loop through the full plant (Table 3.2).
     Replay {
         /// Initial state `pn,pe,pd,u,v,w,phi,theta,psi,p,q,r`.
@@ -49,6 +64,12 @@ pub fn run(cmd: PlantCommand) -> ExitCode {
             airspeed,
             plant_file,
         } => trim(airspeed, plant_file.as_deref()),
+        PlantCommand::Import {
+            source,
+            airspeed,
+            altitude,
+            out,
+        } => crate::plant_import::run(&source, airspeed, altitude, &out),
         PlantCommand::Replay {
             initial,
             inputs,

@@ -236,6 +236,215 @@ class Bridge:
         return x
 
 
+# --- plant import (`fsmc plant import`, docs/jsbsim.md "Plant import") ---
+
+DEG = math.pi / 180.0
+SLUG_FT2 = 14.5939029 * FT * FT
+LBF = 4.44822162
+SLUG_FT3 = 515.378818
+
+
+def trim_frame(va, altitude):
+    """The start request of a trim at `va` [m/s], `altitude` [m], north."""
+    return [1.0, va, 0.0, 0.0, -altitude, 0.0] + [0.0] * 7 + [0.001] + [0.0] * 12
+
+
+def fit(xs, ys):
+    """Least-squares line y = a + b x: (a, b, RMS residual)."""
+    n = len(xs)
+    mx, my = sum(xs) / n, sum(ys) / n
+    sxx = sum((x - mx) ** 2 for x in xs)
+    b = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx
+    a = my - b * mx
+    res = math.sqrt(sum((y - a - b * x) ** 2 for x, y in zip(xs, ys)) / n)
+    return a, b, res
+
+
+class Probe:
+    """JSBSim's aerodynamic forces and moments at chosen states (run_ic:
+    no time passes, so α̇ = 0 and the q terms come without the α̇ terms)."""
+
+    def __init__(self, bridge, va, altitude):
+        self.b = bridge
+        self.va, self.h = va, altitude
+        bridge.start(trim_frame(va, altitude))
+        fdm = bridge.fdm
+        self.trim = {
+            "alpha": fdm["aero/alpha-rad"],
+            "elevator": bridge.trimmed[0],
+            "aileron": bridge.trimmed[1],
+            "rudder": bridge.trimmed[2],
+            "throttle": bridge.trimmed[3],
+            "thrust": self.thrust(),
+        }
+        self.s = fdm["metrics/Sw-sqft"] * FT * FT
+        self.span = fdm["metrics/bw-ft"] * FT
+        self.chord = fdm["metrics/cbarw-ft"] * FT
+        self.rho = fdm["atmosphere/rho-slugs_ft3"] * SLUG_FT3
+        self.g = fdm["accelerations/gravity-ft_sec2"] * FT
+
+    def thrust(self):
+        return sum(self.b.fdm[f"propulsion/engine[{i}]/thrust-lbs"] for i in range(self.b.engines)) * LBF
+
+    def at(self, alpha=None, beta=0.0, p=0.0, q=0.0, r=0.0, de=None, da=None, dr=None):
+        """Coefficients C_L, C_D, C_m, C_Y, C_l, C_n at the state (surfaces in rad)."""
+        b, t = self.b, self.trim
+        alpha = t["alpha"] if alpha is None else alpha
+        fdm = b.fdm
+        b.set("ic/vt-fps", self.va / FT)
+        b.set("ic/alpha-rad", alpha)
+        b.set("ic/beta-rad", beta)
+        b.set("ic/theta-rad", alpha)
+        b.set("ic/phi-rad", 0.0)
+        for k, v in (("p", p), ("q", q), ("r", r)):
+            b.set(f"ic/{k}-rad_sec", v)
+        b.set("ic/h-sl-ft", self.h / FT)
+        for tr in TRIMS:
+            b.set(tr, 0.0)
+        for axis, v in (("elevator", de), ("aileron", da), ("rudder", dr)):
+            v = t[axis] if v is None else v
+            b.set(f"fcs/{axis}-cmd-norm", b.norm(axis, v))
+        fdm.run_ic()
+        qs = fdm["aero/qbar-psf"] * LBF / (FT * FT) * self.s
+        fx = fdm["forces/fbx-aero-lbs"] * LBF
+        fy = fdm["forces/fby-aero-lbs"] * LBF
+        fz = fdm["forces/fbz-aero-lbs"] * LBF
+        a = fdm["aero/alpha-rad"]
+        ca, sa = math.cos(a), math.sin(a)
+        lift = (fx * sa - fz * ca) / qs
+        drag = -(fx * ca + fz * sa) / qs
+        mom = [fdm[f"moments/{k}-aero-lbsft"] * LBF * FT for k in ("l", "m", "n")]
+        surf = [b.surface(x) for x in SURFACES]
+        return {
+            "C_L": lift, "C_D": drag, "C_Y": fy / qs,
+            "C_l": mom[0] / (qs * self.span), "C_m": mom[1] / (qs * self.chord),
+            "C_n": mom[2] / (qs * self.span),
+            "alpha": a, "beta": fdm["aero/beta-rad"], "surfaces": surf,
+        }
+
+
+def sweep(probe, var, values, coefs, scale, key):
+    """Fits each coefficient in `coefs` against `var` over `values`
+    (normalised by `scale`): name → (value, residual, lo, hi, unit)."""
+    rows = [probe.at(**{var: v}) for v in values]
+    xs = [key(r, v) * scale for r, v in zip(rows, values)]
+    out = {}
+    for c in coefs:
+        a, b, res = fit(xs, [r[c] for r in rows])
+        out[c] = (a, b, res, min(xs), max(xs))
+    return out
+
+
+def propeller(bridge, va, trim):
+    """The project's law T = A δt² − B Va² (docs/model.md §1) from thrust at
+    throttle and airspeed pairs, the engine settled (3 s each): B from the
+    slope of T over Va² at each throttle, A so that the law gives JSBSim's
+    trim thrust at its trim throttle."""
+    pts = []
+    for dt in (0.5, 0.75, 1.0):
+        group = []
+        for v in (0.8 * va, va, 1.2 * va):
+            bridge.start(trim_frame(va, bridge.h0))
+            fdm = bridge.fdm
+            bridge.set("ic/vt-fps", v / FT)
+            fdm.run_ic()
+            bridge.command(*bridge.trimmed[:3], dt)
+            for _ in range(3000):
+                fdm.run()
+            thrust = sum(fdm[f"propulsion/engine[{i}]/thrust-lbs"] for i in range(bridge.engines)) * LBF
+            group.append((dt, fdm["velocities/vt-fps"] * FT, thrust))
+        pts += group
+    slopes = [fit([w * w for _, w, _ in g], [t for _, _, t in g])[1] for g in (pts[0:3], pts[3:6], pts[6:9])]
+    b = -sum(slopes) / len(slopes)
+    a = (trim["thrust"] + b * va * va) / trim["throttle"] ** 2
+    res = math.sqrt(sum((t - a * d * d + b * w * w) ** 2 for d, w, t in pts) / len(pts))
+    return a, b, res, pts
+
+
+def envelope(bridge, va, altitude):
+    """The airspeeds JSBSim trims at, on a grid from 0.5 V to 2 V, and the α
+    of the slowest."""
+    ok = []
+    for k in range(10, 41):
+        v = va * k / 20.0
+        try:
+            bridge.start(trim_frame(v, altitude))
+            ok.append((v, bridge.fdm["aero/alpha-rad"]))
+        except Exception:
+            if ok:
+                break
+    return ok
+
+
+def import_plant(bridge, va, altitude):
+    """Everything `fsmc plant import` writes, as one JSON object: each
+    coefficient with its fit residual and the range it was fitted over. The
+    slopes are least-squares lines through JSBSim's coefficients over ±3° of
+    α and β, ±0.3 rad/s of p, q, r and half of each surface's travel; the
+    constant terms put the line through JSBSim's value at its trim, so the
+    fitted plant trims where JSBSim does."""
+    pr = Probe(bridge, va, altitude)
+    t = pr.trim
+    c2v, b2v = pr.chord / (2 * va), pr.span / (2 * va)
+    d3 = 3 * DEG
+    tr = bridge.travel
+    rates = [0.1 * k for k in range(-3, 4)]
+    lon, lat = ["C_L", "C_D", "C_m"], ["C_Y", "C_l", "C_n"]
+    at_trim = pr.at()
+    sweeps = [
+        ("alpha", "alpha", [t["alpha"] + d3 * k / 3 for k in range(-3, 4)], lon, 1.0,
+         lambda r, v: r["alpha"], "rad"),
+        ("q", "q", rates, lon, c2v, lambda r, v: v, "q c/2Va"),
+        ("delta_e", "de", [t["elevator"] + 0.5 * tr["elevator"][1] * k / 3 for k in range(-3, 4)],
+         lon, 1.0, lambda r, v: r["surfaces"][0], "rad"),
+        ("beta", "beta", [d3 * k / 3 for k in range(-3, 4)], lat, 1.0, lambda r, v: r["beta"], "rad"),
+        ("p", "p", rates, lat, b2v, lambda r, v: v, "p b/2Va"),
+        ("r", "r", rates, lat, b2v, lambda r, v: v, "r b/2Va"),
+        ("delta_a", "da", [0.5 * tr["aileron"][1] * k / 3 for k in range(-3, 4)],
+         lat, 1.0, lambda r, v: r["surfaces"][1], "rad"),
+        ("delta_r", "dr", [0.5 * tr["rudder"][1] * k / 3 for k in range(-3, 4)],
+         lat, 1.0, lambda r, v: r["surfaces"][2], "rad"),
+    ]
+    coefs = []
+    slope = {}
+    for name, var, values, cs, scale, key, unit in sweeps:
+        for c, (a, b, res, lo, hi) in sweep(pr, var, values, cs, scale, key).items():
+            slope[(c, name)] = b
+            coefs.append([f"{c}_{name}", b, res, lo, hi, unit])
+    # Constant terms through the trim point (α_t, β = 0, rates 0, trim surfaces).
+    s_at = at_trim["surfaces"]
+    for c in lon:
+        c0 = at_trim[c] - slope[(c, "alpha")] * at_trim["alpha"] - slope[(c, "delta_e")] * s_at[0]
+        coefs.append([f"{c}_0", c0, 0.0, at_trim["alpha"], at_trim["alpha"], "rad"])
+    # The project's trim is symmetric (no propeller torque, δa = δr = 0): the
+    # lateral constants are 0, and what JSBSim has there is reported.
+    for c in lat:
+        c0 = at_trim[c] - slope[(c, "delta_a")] * s_at[1] - slope[(c, "delta_r")] * s_at[2]
+        coefs.append([f"{c}_0", 0.0, abs(c0), 0.0, 0.0, "symmetric"])
+    fdm = bridge.fdm
+    info = {
+        "aircraft": bridge.name,
+        "airspeed": va,
+        "altitude": altitude,
+        "mass": fdm["inertia/mass-slugs"] * 14.5939029,
+        "gravity": pr.g,
+        # JSBSim's ixz is −∫xz dm (its inertia matrix holds +ixz off the
+        # diagonal); the project's Jxz is ∫xz dm (docs/model.md §1).
+        "inertia": [fdm["inertia/ixx-slugs_ft2"] * SLUG_FT2, fdm["inertia/iyy-slugs_ft2"] * SLUG_FT2,
+                    fdm["inertia/izz-slugs_ft2"] * SLUG_FT2, -fdm["inertia/ixz-slugs_ft2"] * SLUG_FT2],
+        "geometry": [pr.s, pr.span, pr.chord],
+        "rho": pr.rho,
+        "trim": t,
+        "travel": tr,
+        "coefficients": coefs,
+    }
+    a, b, res, pts = propeller(bridge, va, t)
+    info["propeller"] = {"a": a, "b": b, "residual": res,
+                         "max_thrust": max(p[2] for p in pts), "points": pts}
+    info["envelope"] = envelope(bridge, va, altitude)
+    return info
+
+
 def main():
     proto = quiet()
     name = sys.argv[1] if len(sys.argv) > 1 else ""
@@ -262,6 +471,14 @@ def main():
         bridge = Bridge(jsbsim, name)
     except Exception as err:
         line("error load " + str(err).replace("\n", " "))
+        return
+    if len(sys.argv) == 5 and sys.argv[2] == "--import":
+        try:
+            out = import_plant(bridge, float(sys.argv[3]), float(sys.argv[4]))
+        except Exception as err:
+            line("error import " + str(err).replace("\n", " "))
+            return
+        line("import " + json.dumps(out))
         return
     line("ready " + json.dumps(bridge.info()))
     inp = sys.stdin.buffer

@@ -127,35 +127,8 @@ impl JsbsimPlant {
     /// Starts the bridge on `aircraft` (a directory name of the package's
     /// `aircraft/`, e.g. `J3Cub`) with [`crate::python::interpreter`].
     pub fn open(aircraft: &str) -> Result<JsbsimPlant, JsbsimError> {
-        let python = crate::python::interpreter();
-        let shown = python.to_string_lossy().into_owned();
-        let script = crate::python::script("fsmc-jsbsim-bridge", BRIDGE)
-            .map_err(|e| JsbsimError::Bridge(format!("cannot write the bridge script: {e}")))?;
-        let mut child = Process::new(&python)
-            .arg(&script)
-            .arg(aircraft)
-            .stdin(Stdio::piped())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::null())
-            .spawn()
-            .map_err(|e| JsbsimError::Python {
-                python: shown.clone(),
-                error: e.to_string(),
-            })?;
-        let (Some(stdin), Some(stdout)) = (child.stdin.take(), child.stdout.take()) else {
-            return Err(JsbsimError::Bridge("no pipes to the bridge".into()));
-        };
-        let mut output = BufReader::new(stdout);
-        let mut line = String::new();
-        let read = output.read_line(&mut line);
-        let hello = match read {
-            Ok(n) if n > 0 => hello(line.trim_end(), aircraft, &shown),
-            _ => Err(JsbsimError::Python {
-                python: shown,
-                error: "it exited before the bridge answered".into(),
-            }),
-        };
-        let info = match hello {
+        let (mut child, stdin, output, line) = spawn(aircraft, &[])?;
+        let info = match hello(&line, aircraft) {
             Ok(info) => info,
             Err(e) => {
                 let _ = child.kill();
@@ -228,6 +201,113 @@ impl JsbsimPlant {
     }
 }
 
+/// Starts the bridge on `aircraft` with `args` after it; its pipes and its
+/// first line (without the newline).
+fn spawn(
+    aircraft: &str,
+    args: &[String],
+) -> Result<(Child, ChildStdin, BufReader<ChildStdout>, String), JsbsimError> {
+    let python = crate::python::interpreter();
+    let shown = python.to_string_lossy().into_owned();
+    let script = crate::python::script("fsmc-jsbsim-bridge", BRIDGE)
+        .map_err(|e| JsbsimError::Bridge(format!("cannot write the bridge script: {e}")))?;
+    let mut child = Process::new(&python)
+        .arg(&script)
+        .arg(aircraft)
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .map_err(|e| JsbsimError::Python {
+            python: shown.clone(),
+            error: e.to_string(),
+        })?;
+    let (Some(stdin), Some(stdout)) = (child.stdin.take(), child.stdout.take()) else {
+        return Err(JsbsimError::Bridge("no pipes to the bridge".into()));
+    };
+    let mut output = BufReader::new(stdout);
+    let mut line = String::new();
+    match output.read_line(&mut line) {
+        Ok(n) if n > 0 => {}
+        _ => {
+            let _ = child.kill();
+            let _ = child.wait();
+            return Err(JsbsimError::Python {
+                python: shown,
+                error: "it exited before the bridge answered".into(),
+            });
+        }
+    }
+    if line.trim_end() == "error nojsbsim" {
+        let _ = child.wait();
+        return Err(JsbsimError::NotInstalled { python: shown });
+    }
+    Ok((child, stdin, output, line.trim_end().to_string()))
+}
+
+/// What the bridge measures of an aircraft for `fsmc plant import`
+/// (docs/jsbsim.md "Plant import"), SI units.
+#[derive(Clone, Debug, PartialEq, serde::Deserialize)]
+pub struct Imported {
+    pub aircraft: String,
+    pub airspeed: f64,
+    pub altitude: f64,
+    pub mass: f64,
+    pub gravity: f64,
+    /// Jx, Jy, Jz, Jxz [kg m²] (Jxz = ∫xz dm, docs/model.md §1).
+    pub inertia: [f64; 4],
+    /// S [m²], b, c [m].
+    pub geometry: [f64; 3],
+    pub rho: f64,
+    pub trim: ImportedTrim,
+    pub travel: Travel,
+    /// Name (`C_L_alpha`), value, fit residual, range fitted over (lo, hi)
+    /// and its unit.
+    pub coefficients: Vec<(String, f64, f64, f64, f64, String)>,
+    pub propeller: ImportedPropeller,
+    /// The airspeeds JSBSim trims at (grid 0.5 V .. 2 V) and their α [rad].
+    pub envelope: Vec<(f64, f64)>,
+}
+
+/// JSBSim's trim at the import's airspeed (surfaces [rad], thrust [N]).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize)]
+pub struct ImportedTrim {
+    pub alpha: f64,
+    pub elevator: f64,
+    pub aileron: f64,
+    pub rudder: f64,
+    pub throttle: f64,
+    pub thrust: f64,
+}
+
+/// The propeller law `T = a δt² − b Va²` fitted to JSBSim's thrust, its
+/// RMS residual and the largest thrust measured [N].
+#[derive(Clone, Debug, PartialEq, serde::Deserialize)]
+pub struct ImportedPropeller {
+    pub a: f64,
+    pub b: f64,
+    pub residual: f64,
+    pub max_thrust: f64,
+    /// (δt, Va [m/s], T [N]) measured.
+    pub points: Vec<(f64, f64, f64)>,
+}
+
+/// Probes `aircraft` around JSBSim's trim at `airspeed` [m/s], `altitude`
+/// [m] (the bridge's `--import` mode).
+pub fn import(aircraft: &str, airspeed: f64, altitude: f64) -> Result<Imported, JsbsimError> {
+    let args = ["--import".to_string(), airspeed.to_string(), altitude.to_string()];
+    let (mut child, _stdin, _output, line) = spawn(aircraft, &args)?;
+    let _ = child.wait();
+    match line.strip_prefix("import ") {
+        Some(json) => serde_json::from_str(json)
+            .map_err(|e| JsbsimError::Bridge(format!("bad import answer: {e}"))),
+        None => Err(hello(&line, aircraft).err().unwrap_or_else(|| {
+            JsbsimError::Bridge("the bridge did not import".into())
+        })),
+    }
+}
+
 /// Reads `n` little-endian f64.
 fn read_f64s(r: &mut impl Read, n: usize) -> std::io::Result<Vec<f64>> {
     let mut buf = vec![0u8; 8 * n];
@@ -239,17 +319,12 @@ fn read_f64s(r: &mut impl Read, n: usize) -> std::io::Result<Vec<f64>> {
 }
 
 /// The bridge's first line: `ready <json>` or `error <what>`.
-fn hello(line: &str, aircraft: &str, python: &str) -> Result<JsbsimInfo, JsbsimError> {
+fn hello(line: &str, aircraft: &str) -> Result<JsbsimInfo, JsbsimError> {
     if let Some(json) = line.strip_prefix("ready ") {
         return serde_json::from_str(json)
             .map_err(|e| JsbsimError::Bridge(format!("bad greeting {json}: {e}")));
     }
     let what = line.strip_prefix("error ").unwrap_or(line);
-    if what == "nojsbsim" {
-        return Err(JsbsimError::NotInstalled {
-            python: python.into(),
-        });
-    }
     if let Some(json) = what.strip_prefix("unknown ") {
         #[derive(serde::Deserialize)]
         struct Matches {
@@ -262,9 +337,11 @@ fn hello(line: &str, aircraft: &str, python: &str) -> Result<JsbsimInfo, JsbsimE
             matches: m.matches,
         });
     }
-    Err(JsbsimError::Bridge(
-        what.strip_prefix("load ").unwrap_or(what).to_string(),
-    ))
+    let what = ["load ", "import "]
+        .iter()
+        .find_map(|p| what.strip_prefix(p))
+        .unwrap_or(what);
+    Err(JsbsimError::Bridge(what.to_string()))
 }
 
 impl Drop for JsbsimPlant {
