@@ -22,13 +22,39 @@ pub const MAX_THRUST_RESIDUAL: f64 = 0.5;
 
 /// The coefficients of the plant file, in its order, by block.
 const LONGITUDINAL: [&str; 13] = [
-    "C_L_0", "C_L_alpha", "C_L_q", "C_L_delta_e", "C_D_0", "C_D_alpha", "C_D_q",
-    "C_D_delta_e", "C_D_p", "C_m_0", "C_m_alpha", "C_m_q", "C_m_delta_e",
+    "C_L_0",
+    "C_L_alpha",
+    "C_L_q",
+    "C_L_delta_e",
+    "C_D_0",
+    "C_D_alpha",
+    "C_D_q",
+    "C_D_delta_e",
+    "C_D_p",
+    "C_m_0",
+    "C_m_alpha",
+    "C_m_q",
+    "C_m_delta_e",
 ];
 const LATERAL: [&str; 18] = [
-    "C_Y_0", "C_Y_beta", "C_Y_p", "C_Y_r", "C_Y_delta_a", "C_Y_delta_r", "C_l_0", "C_l_beta",
-    "C_l_p", "C_l_r", "C_l_delta_a", "C_l_delta_r", "C_n_0", "C_n_beta", "C_n_p", "C_n_r",
-    "C_n_delta_a", "C_n_delta_r",
+    "C_Y_0",
+    "C_Y_beta",
+    "C_Y_p",
+    "C_Y_r",
+    "C_Y_delta_a",
+    "C_Y_delta_r",
+    "C_l_0",
+    "C_l_beta",
+    "C_l_p",
+    "C_l_r",
+    "C_l_delta_a",
+    "C_l_delta_r",
+    "C_n_0",
+    "C_n_beta",
+    "C_n_p",
+    "C_n_r",
+    "C_n_delta_a",
+    "C_n_delta_r",
 ];
 
 pub fn run(source: &str, airspeed: f64, altitude: f64, out: &Path) -> ExitCode {
@@ -42,7 +68,7 @@ pub fn run(source: &str, airspeed: f64, altitude: f64, out: &Path) -> ExitCode {
             format!("'{source}': the source is jsbsim:AIRCRAFT, e.g. jsbsim:J3Cub"),
         );
     };
-    if !(airspeed.is_finite() && airspeed > 0.0) || !(altitude.is_finite() && altitude >= 0.0) {
+    if !(airspeed.is_finite() && airspeed > 0.0 && altitude.is_finite() && altitude >= 0.0) {
         return fail(
             2,
             "--airspeed must be positive and --altitude at least 0".into(),
@@ -102,7 +128,7 @@ pub fn plant_file(i: &Imported) -> Result<String, String> {
             ));
         }
     }
-    if find("C_L_alpha").is_none_or(|c| c.1 <= 0.0) {
+    if !find("C_L_alpha").is_some_and(|c| c.1 > 0.0) {
         return Err("the fitted lift slope C_L_alpha is not positive".into());
     }
     let p = &i.propeller;
@@ -173,7 +199,12 @@ fn format_file(i: &Imported, v_min: f64, v_max: f64, alpha_slow: f64) -> String 
         fix(b, 4),
         fix(c, 4)
     );
-    let _ = writeln!(f, "    air {{ rho {} kg/m3 }}  // at {} m", fix(i.rho, 5), num(i.altitude));
+    let _ = writeln!(
+        f,
+        "    air {{ rho {} kg/m3 }}  // at {} m",
+        fix(i.rho, 5),
+        num(i.altitude)
+    );
     let _ = writeln!(
         f,
         "    // T = a δt² − b Va², a = {} N, b = {} N s²/m²: b from JSBSim's thrust over Va² at\n\
@@ -190,7 +221,10 @@ fn format_file(i: &Imported, v_min: f64, v_max: f64, alpha_slow: f64) -> String 
         fix(s_prop, 5),
         fix(k_motor, 3)
     );
-    for (block, names) in [("longitudinal", &LONGITUDINAL[..]), ("lateral", &LATERAL[..])] {
+    for (block, names) in [
+        ("longitudinal", &LONGITUDINAL[..]),
+        ("lateral", &LATERAL[..]),
+    ] {
         let _ = writeln!(f, "    {block} {{");
         for name in names {
             let line = match i.coefficients.iter().find(|c| c.0 == *name) {
@@ -198,17 +232,19 @@ fn format_file(i: &Imported, v_min: f64, v_max: f64, alpha_slow: f64) -> String 
                     "        {name} 0  // symmetric (JSBSim at its trim, surfaces removed: {})",
                     fix(*res, 6)
                 ),
-                Some((_, v, res, lo, hi, unit)) if lo == hi => format!(
-                    "        {name} {}  // through the trim (residual {})",
-                    fix(*v, 6),
-                    fix(*res, 6)
-                )
-                .replace(&format!(" (residual {})", fix(0.0, 6)), "")
-                    + &if unit == "rad" && *lo != 0.0 {
-                        format!(" at α {} deg", fix(lo.to_degrees(), 3))
-                    } else {
-                        String::new()
-                    },
+                Some((_, v, res, lo, hi, unit)) if lo == hi => {
+                    format!(
+                        "        {name} {}  // through the trim (residual {})",
+                        fix(*v, 6),
+                        fix(*res, 6)
+                    )
+                    .replace(&format!(" (residual {})", fix(0.0, 6)), "")
+                        + &if unit == "rad" && *lo != 0.0 {
+                            format!(" at α {} deg", fix(lo.to_degrees(), 3))
+                        } else {
+                            String::new()
+                        }
+                }
                 Some((_, v, res, lo, hi, unit)) => format!(
                     "        {name} {}  // residual {}, over {} .. {} {unit}",
                     fix(*v, 6),
@@ -216,7 +252,9 @@ fn format_file(i: &Imported, v_min: f64, v_max: f64, alpha_slow: f64) -> String 
                     fix(*lo, 4),
                     fix(*hi, 4)
                 ),
-                None => format!("        {name} 0  // unused by the linear model (docs/model.md §1)"),
+                None => {
+                    format!("        {name} 0  // unused by the linear model (docs/model.md §1)")
+                }
             };
             let _ = writeln!(f, "{line}");
         }

@@ -213,3 +213,65 @@ fn airspeed_20_changes_nothing() {
     let c = step(&["--airspeed", "25"]);
     assert_ne!(text(&a).0, text(&c).0);
 }
+
+/// `fsmc plant import`: the fitted plant file checks, and the project's
+/// trim of it agrees with JSBSim's own trim (α within 0.5°, δe within
+/// 0.005 rad, δt within 0.01); a fit over its residual bound is an error.
+#[test]
+fn imported_plant_trims_where_jsbsim_does() {
+    if !jsbsim_here() {
+        return;
+    }
+    let imported = fsmc_sim::jsbsim::import("J3Cub", 30.0, 300.0).unwrap();
+    let text = fsmc::plant_import::plant_file(&imported).unwrap();
+    let dir = std::env::temp_dir().join(format!("fsmc-import-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("j3cub_plant.fsmc");
+    std::fs::write(&path, &text).unwrap();
+    let plant = fsmc_dsl::load_plant_file(&path)
+        .unwrap_or_else(|r| panic!("{}\n{text}", r.render(false)))
+        .plant;
+    let trim = fsmc_sim::FullPlant::new(fsmc::sim::aircraft_of(&plant))
+        .trim(30.0)
+        .unwrap();
+    let j = imported.trim;
+    let da = (trim.alpha - j.alpha).to_degrees();
+    assert!(da.abs() < 0.5, "α {} vs JSBSim {}", trim.alpha, j.alpha);
+    assert!(
+        (trim.delta_e - j.elevator).abs() < 0.005,
+        "δe {} vs {}",
+        trim.delta_e,
+        j.elevator
+    );
+    assert!(
+        (trim.delta_t - j.throttle).abs() < 0.01,
+        "δt {} vs {}",
+        trim.delta_t,
+        j.throttle
+    );
+    // Every coefficient is commented with its residual (or why it is what it is).
+    for line in text.lines().filter(|l| l.trim_start().starts_with("C_")) {
+        assert!(line.contains("//"), "{line}");
+    }
+    // A residual over the bound is an error naming the coefficient.
+    let mut bad = imported.clone();
+    bad.coefficients[0].2 = 2.0 * fsmc::plant_import::MAX_AERO_RESIDUAL;
+    let e = fsmc::plant_import::plant_file(&bad).unwrap_err();
+    assert!(e.contains(&bad.coefficients[0].0), "{e}");
+    // The command: an unknown aircraft lists the matches, exit 2.
+    let out = fsmc(&[
+        "plant",
+        "import",
+        "jsbsim:c17",
+        "--airspeed",
+        "30",
+        "-o",
+        path.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text_of(&out).contains("c172p"));
+}
+
+fn text_of(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}

@@ -296,15 +296,19 @@ pub struct ImportedPropeller {
 /// Probes `aircraft` around JSBSim's trim at `airspeed` [m/s], `altitude`
 /// [m] (the bridge's `--import` mode).
 pub fn import(aircraft: &str, airspeed: f64, altitude: f64) -> Result<Imported, JsbsimError> {
-    let args = ["--import".to_string(), airspeed.to_string(), altitude.to_string()];
+    let args = [
+        "--import".to_string(),
+        airspeed.to_string(),
+        altitude.to_string(),
+    ];
     let (mut child, _stdin, _output, line) = spawn(aircraft, &args)?;
     let _ = child.wait();
     match line.strip_prefix("import ") {
         Some(json) => serde_json::from_str(json)
             .map_err(|e| JsbsimError::Bridge(format!("bad import answer: {e}"))),
-        None => Err(hello(&line, aircraft).err().unwrap_or_else(|| {
-            JsbsimError::Bridge("the bridge did not import".into())
-        })),
+        None => Err(hello(&line, aircraft)
+            .err()
+            .unwrap_or_else(|| JsbsimError::Bridge("the bridge did not import".into()))),
     }
 }
 
