@@ -6,6 +6,7 @@ pub mod check;
 pub mod environment;
 pub mod gen;
 pub mod plant;
+pub mod plant_compare;
 pub mod plant_import;
 pub mod plot;
 pub mod report;

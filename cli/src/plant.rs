@@ -38,6 +38,21 @@ pub enum PlantCommand {
         #[arg(short = 'o', long = "out", value_name = "PLANT.fsmc")]
         out: PathBuf,
     },
+    /// Replay the same surface doublets open loop on a JSBSim aircraft and
+    /// on a plant file's plant, each from its trim, and report how fast they
+    /// part after 1, 5 and 10 s (docs/jsbsim.md "Plant import").
+    Compare {
+        /// The aircraft, `jsbsim:AIRCRAFT`.
+        source: String,
+        /// The plant file (e.g. from `fsmc plant import`).
+        plant_file: PathBuf,
+        /// Airspeed of both trims [m/s].
+        #[arg(long)]
+        airspeed: f64,
+        /// Altitude above sea level [m].
+        #[arg(long, default_value_t = 300.0)]
+        altitude: f64,
+    },
     /// Replay recorded inputs open loop through the full plant (Table 3.2).
     Replay {
         /// Initial state `pn,pe,pd,u,v,w,phi,theta,psi,p,q,r`.
@@ -70,6 +85,12 @@ pub fn run(cmd: PlantCommand) -> ExitCode {
             altitude,
             out,
         } => crate::plant_import::run(&source, airspeed, altitude, &out),
+        PlantCommand::Compare {
+            source,
+            plant_file,
+            airspeed,
+            altitude,
+        } => crate::plant_compare::run(&source, &plant_file, airspeed, altitude),
         PlantCommand::Replay {
             initial,
             inputs,

@@ -258,6 +258,21 @@ fn imported_plant_trims_where_jsbsim_does() {
     bad.coefficients[0].2 = 2.0 * fsmc::plant_import::MAX_AERO_RESIDUAL;
     let e = fsmc::plant_import::plant_file(&bad).unwrap_err();
     assert!(e.contains(&bad.coefficients[0].0), "{e}");
+    // The same doublets on both part slowly: both start in the same trim,
+    // and the linear model follows JSBSim's Cub to metres in 10 s
+    // (measured 0.01 / 0.7 / 3.0 m after 1 / 5 / 10 s).
+    let mut cub = fsmc_sim::jsbsim::JsbsimPlant::open("J3Cub").unwrap();
+    let aircraft = fsmc::sim::aircraft_of(&plant);
+    let rows = fsmc::plant_compare::compare(&mut cub, &aircraft, 30.0, 300.0).unwrap();
+    assert_eq!(
+        rows.iter().map(|r| r.t).collect::<Vec<_>>(),
+        [1.0, 5.0, 10.0]
+    );
+    assert!(rows[0].position < 0.1, "{rows:?}");
+    assert!(
+        rows[2].position < 10.0 && rows[2].attitude < 2f64.to_radians(),
+        "{rows:?}"
+    );
     // The command: an unknown aircraft lists the matches, exit 2.
     let out = fsmc(&[
         "plant",
