@@ -249,6 +249,22 @@ fn imported_plant_trims_where_jsbsim_does() {
         trim.delta_t,
         j.throttle
     );
+    // The shipped import (specs/j3cub_plant.fsmc) trims there too, and the
+    // hand-scaled example spec on it checks.
+    let shipped = fsmc_dsl::load_plant_file(&common::root().join("specs/j3cub_plant.fsmc"))
+        .unwrap_or_else(|r| panic!("{}", r.render(false)))
+        .plant;
+    let t = fsmc_sim::FullPlant::new(fsmc::sim::aircraft_of(&shipped))
+        .trim(30.0)
+        .unwrap();
+    assert!(
+        (t.alpha - j.alpha).to_degrees().abs() < 0.5,
+        "{} vs {}",
+        t.alpha,
+        j.alpha
+    );
+    let example = common::root().join("examples/jsbsim/j3cub_scaled_fsmc.fsmc");
+    fsmc_dsl::load_file(&example).unwrap_or_else(|r| panic!("{}", r.render(false)));
     // Every coefficient is commented with its residual (or why it is what it is).
     for line in text.lines().filter(|l| l.trim_start().starts_with("C_")) {
         assert!(line.contains("//"), "{line}");
