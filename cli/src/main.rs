@@ -27,7 +27,8 @@ enum Command {
     Fmt(check::FmtArgs),
     /// Generate the Rust controller of a spec.
     Gen(gen::GenArgs),
-    /// The reference plant on its own: trim, open-loop replay.
+    /// The reference plant on its own: trim, open-loop replay; a plant file
+    /// imported from a JSBSim aircraft, and compared with it.
     #[command(subcommand)]
     Plant(plant::PlantCommand),
     /// Fly one spec on a scenario and print its metrics.
