@@ -137,7 +137,7 @@ pub trait Plant {
     fn step(&mut self, position: &Command, force_ned: [f64; 3], dt: f64);
     /// Takes the environment's turbulence into the plant's own model
     /// (seeded `seed`) for the coming flight; true when it did, and the loop
-    /// then adds no Dryden gust of its own (docs/environment.md). The
+    /// then adds no Dryden gust of its own (docs/jsbsim.md). The
     /// default, false: the plant only sees [`Plant::set_gust`].
     fn own_turbulence(&mut self, _dryden: &Dryden, _airspeed: f64, _seed: u64) -> bool {
         false
