@@ -65,10 +65,11 @@ class Bridge:
         self.fdm = None
         self.new_fdm()
         self.engines = self.fdm.get_propulsion().get_num_engines()
-        self.base_weight = self.fdm["inertia/weight-lbs"]
         self.points = self.fdm.get_property_manager().hasNode("inertia/pointmass-weight-lbs")
         self.point0 = self.fdm["inertia/pointmass-weight-lbs"] if self.points else 0.0
         self.travel = self.probe_travel()
+        # After the probe's run_ic: with its tanks' fuel, as it flies.
+        self.base_weight = self.fdm["inertia/weight-lbs"]
 
     def new_fdm(self):
         fdm = self.jsbsim.FGFDMExec(None)
