@@ -46,15 +46,36 @@ pub fn script(stem: &str, text: &str) -> io::Result<PathBuf> {
         return Ok(path);
     }
     std::fs::create_dir_all(&dir)?;
-    let partial = dir.join(format!(".{stem}.{}.partial", std::process::id()));
-    std::fs::write(&partial, text)?;
-    std::fs::rename(&partial, &path)?;
-    Ok(path)
+    // One partial file per writer (processes and threads may race to write
+    // the same script); the last rename wins, with the same content.
+    static WRITERS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let n = WRITERS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let partial = dir.join(format!(".{stem}.{}.{n}.partial", std::process::id()));
+    let written = std::fs::write(&partial, text).and_then(|()| std::fs::rename(&partial, &path));
+    if written.is_err() {
+        let _ = std::fs::remove_file(&partial);
+    }
+    written.map(|()| path)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Threads writing the same new script at once all get it.
+    #[test]
+    fn racing_writers_all_get_the_script() {
+        let text = format!("# {}\n", std::process::id());
+        let paths: Vec<PathBuf> = std::thread::scope(|s| {
+            let handles: Vec<_> = (0..8)
+                .map(|_| s.spawn(|| script("fsmc-test-race", &text).unwrap()))
+                .collect();
+            handles.into_iter().map(|h| h.join().unwrap()).collect()
+        });
+        for p in &paths {
+            assert_eq!(std::fs::read_to_string(p).unwrap(), text);
+        }
+    }
 
     #[test]
     fn script_is_cached_by_content() {
