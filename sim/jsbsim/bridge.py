@@ -15,7 +15,12 @@ aircraft), then speaks a binary protocol of little-endian f64 frames:
   'Q' (quit, 0 f64)
   reply    = status f64 (0 ok, 1 non-finite state, 2 error: a text line
       follows) + 22 f64: pn pe pd u v w φ θ ψ p q r Va α β vn ve vd and the
-      surfaces δe δa δr [rad] and the throttle as JSBSim holds them.
+      surfaces δe δa δr [rad] and the throttle as JSBSim holds them; a
+      start's reply adds 4 more, its trim's δe δa δr [rad] and δt.
+
+`python3 bridge.py AIRCRAFT --import V H` instead answers one line,
+`import <json>`: the aircraft probed around JSBSim's trim at V [m/s], H [m]
+for `fsmc plant import` (docs/jsbsim.md "Plant import").
 
 Units and frames are the project's (docs/model.md §1): SI, NED position from
 the start point on a flat tangent plane, body velocities over the ground,

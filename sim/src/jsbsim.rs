@@ -78,7 +78,7 @@ impl std::error::Error for JsbsimError {}
 #[derive(Clone, Debug, PartialEq, serde::Deserialize)]
 pub struct JsbsimInfo {
     pub aircraft: String,
-    /// Its mass as loaded [kg].
+    /// Its mass with its fuel, as it flies [kg].
     pub mass: f64,
     pub engines: u32,
     /// Surface travel [rad] at `cmd-norm` −1 and +1 (magnitudes).
