@@ -64,7 +64,7 @@ pub struct PilArgs {
     #[arg(long, value_enum, default_value_t = ScenarioArg::Tnl)]
     pub scenario: ScenarioArg,
     /// Plant (default: the scenario's own).
-    #[arg(long, value_enum)]
+    #[arg(long, value_name = "PLANT", value_parser = PlantArg::parse)]
     pub plant: Option<PlantArg>,
     /// Float type of the generated controller (docs/precision.md).
     #[arg(long, value_parser = crate::parse_precision, default_value = "f64", value_name = "f32|f64")]
@@ -291,7 +291,7 @@ fn fly(
     pil: &mut Pil,
 ) -> Result<(Flight, Metrics), Failure> {
     let mut o = FlightOptions::new(args.scenario.name(), PlantArg::Full);
-    o.plant = args.plant;
+    o.plant = args.plant.clone();
     o.env = args.env.clone();
     o.draw = args.draw;
     o.seed = args.seed;
@@ -393,15 +393,19 @@ fn write(path: &Path, content: &str) -> Result<(), Failure> {
 /// the runner's Python and its packages, rustc with the target, cargo.
 fn missing_tools(runner: &Path) -> Vec<String> {
     let mut missing = Vec::new();
-    match crate::python::command().arg(runner).arg("--probe").output() {
-        Err(e) => missing.push(crate::python::not_found(&e)),
+    match fsmc_sim::python::command()
+        .arg(runner)
+        .arg("--probe")
+        .output()
+    {
+        Err(e) => missing.push(fsmc_sim::python::not_found(&e)),
         Ok(out) if !out.status.success() => {
             let stderr = String::from_utf8_lossy(&out.stderr);
             missing.push(match stderr.lines().last() {
                 Some(line) if out.status.code() == Some(2) => line.to_string(),
                 _ => format!(
                     "the PIL runner does not start under {} ({}): {INSTALL_EMULATOR}",
-                    crate::python::program().to_string_lossy(),
+                    fsmc_sim::python::interpreter().to_string_lossy(),
                     stderr.trim()
                 ),
             });
@@ -536,7 +540,7 @@ struct Emulator {
 impl Emulator {
     /// Starts the runner on `elf`; the emulator and the image's `.text` size.
     fn start(runner: &Path, elf: &Path, precision: Precision) -> Result<(Emulator, u64), Failure> {
-        let mut child = crate::python::command()
+        let mut child = fsmc_sim::python::command()
             .arg(runner)
             .arg(elf)
             .arg(format!("--precision={}", precision.name()))
@@ -544,7 +548,7 @@ impl Emulator {
             .stdout(Stdio::piped())
             .stderr(Stdio::inherit())
             .spawn()
-            .map_err(|e| Failure::Usage(crate::python::not_found(&e)))?;
+            .map_err(|e| Failure::Usage(fsmc_sim::python::not_found(&e)))?;
         let input = child.stdin.take().expect("piped stdin");
         let mut output = BufReader::new(child.stdout.take().expect("piped stdout"));
         let mut line = String::new();

@@ -256,6 +256,75 @@ impl Scenario {
         self
     }
 
+    /// The scenario flown at airspeed `v` [m/s] instead of its
+    /// [`Scenario::airspeed`] (docs/scenarios.md "At another airspeed"):
+    /// with `k = v / airspeed`, time × k, positions (the start's too) and the
+    /// step's size × k², the start's velocity × k; the disturbance keeps its
+    /// times. At its own airspeed it is returned unchanged, bit for bit.
+    pub fn at_airspeed(mut self, v: f64) -> Result<Scenario, ScenarioError> {
+        if v == self.airspeed {
+            return Ok(self);
+        }
+        if !(v.is_finite() && v > 0.0) {
+            return Err(ScenarioError::BadTrajectory(format!(
+                "airspeed {} m/s must be a positive number",
+                crate::fmt::num(v)
+            )));
+        }
+        let k = v / self.airspeed;
+        let k2 = k * k;
+        let trajectory = crate::trajectory::AtSpeed {
+            inner: self.trajectory.clone(),
+            k,
+        };
+        if self.duration * k > MAX_DURATION {
+            return Err(ScenarioError::BadTrajectory(format!(
+                "at {} m/s '{}' lasts {} s, longer than the {MAX_DURATION} s a flight may last",
+                crate::fmt::num(v),
+                self.name,
+                crate::fmt::num(self.duration * k)
+            )));
+        }
+        self.duration = trajectory.duration();
+        self.trajectory = Arc::new(trajectory);
+        self.airspeed = v;
+        self.start = match self.start {
+            Start::Trim {
+                position, heading, ..
+            } => Start::Trim {
+                airspeed: v,
+                position: position.map(|p| k2 * p),
+                heading,
+            },
+            Start::State(mut x) => {
+                for (i, s) in x.iter_mut().enumerate().take(6) {
+                    *s *= if i < 3 { k2 } else { k };
+                }
+                Start::State(x)
+            }
+        };
+        if let Some(step) = self.step.as_mut() {
+            step.time *= k;
+            step.delta = step.delta.map(|d| k2 * d);
+        }
+        Ok(self)
+    }
+
+    /// The scenario started in the trim at its airspeed, at its start's
+    /// position and heading, whatever its start was (a take-off's catapult
+    /// release becomes a trimmed pass over the same point): for a plant
+    /// that is flown from the air only (JSBSim, docs/jsbsim.md).
+    pub fn airborne(mut self) -> Scenario {
+        if let Start::State(x) = self.start {
+            self.start = Start::Trim {
+                airspeed: self.airspeed,
+                position: [x[0], x[1], x[2]],
+                heading: x[8],
+            };
+        }
+        self
+    }
+
     /// Sets the steady NED wind. A trimmed start keeps its airspeed (its
     /// ground velocity gains the wind, see [`Start::Trim`]).
     pub fn with_wind(mut self, wind_ned: [f64; 3]) -> Scenario {
@@ -674,6 +743,67 @@ mod tests {
             assert!((last.x[3 + i] - a * 0.5).abs() < 1e-9);
             assert!((last.x[i] - a * 0.125).abs() < 1e-9);
         }
+    }
+
+    /// At its own 20 m/s a scenario is unchanged, bit for bit; at 30 m/s
+    /// time × 1.5, positions × 2.25, velocities × 1.5, accelerations kept.
+    #[test]
+    fn at_airspeed_scales_and_keeps_its_own_speed() {
+        let a = Aircraft::aerosonde();
+        for name in ["helix-wide", "tnl", "step"] {
+            let base = Scenario::by_name(name, None, a).unwrap();
+            let same = base.clone().at_airspeed(AIRSPEED).unwrap();
+            assert_eq!(format!("{same:?}"), format!("{base:?}"));
+            for t in [0.0, 1.234, 17.0, base.duration] {
+                let (r, q) = (base.trajectory.reference(t), same.trajectory.reference(t));
+                assert_eq!(format!("{r:?}"), format!("{q:?}"));
+            }
+            let k = 1.5;
+            let fast = base.clone().at_airspeed(30.0).unwrap();
+            assert_eq!(fast.airspeed, 30.0);
+            assert!((fast.duration - k * base.duration).abs() < 1e-9);
+            for t in [0.0, 3.0, 12.5, base.duration] {
+                let r = base.trajectory.reference(t);
+                let q = fast.trajectory.reference(k * t);
+                for i in 0..3 {
+                    assert!((q.position[i] - k * k * r.position[i]).abs() < 1e-9);
+                    assert!((q.velocity[i] - k * r.velocity[i]).abs() < 1e-9);
+                    assert!((q.acceleration[i] - r.acceleration[i]).abs() < 1e-12);
+                }
+            }
+            match (base.start, fast.start) {
+                (
+                    Start::Trim { position: p, .. },
+                    Start::Trim {
+                        airspeed,
+                        position: q,
+                        ..
+                    },
+                ) => {
+                    assert_eq!(airspeed, 30.0);
+                    assert_eq!(q, p.map(|v| k * k * v));
+                }
+                (Start::State(x), Start::State(y)) => assert_eq!(y[3], k * x[3]),
+                other => panic!("{other:?}"),
+            }
+        }
+        let step = Scenario::step(a, PlantKind::Full)
+            .unwrap()
+            .at_airspeed(30.0)
+            .unwrap();
+        let change = step.step.unwrap();
+        assert_eq!((change.time, change.delta), (7.5, [0.0, 22.5, -22.5]));
+        assert!(Scenario::helix_wide(a).unwrap().at_airspeed(-1.0).is_err());
+        // A take-off starts airborne, in the trim over its release point.
+        let tnl = Scenario::tnl(a, PlantKind::Full).airborne();
+        assert_eq!(
+            tnl.start,
+            Start::Trim {
+                airspeed: AIRSPEED,
+                position: [0.0, 0.0, -1.45],
+                heading: 0.0
+            }
+        );
     }
 
     #[test]

@@ -249,12 +249,22 @@ fn fly_stages(
     if let Some(test) = &env.feasibility {
         summary.wing_alone = feasible::check(scenario, &draw.truth, wind, limits, test).err();
     }
+    if let Some(factors) = &draw.factors {
+        plant.perturb(factors);
+    }
+    let own_turbulence = env
+        .turbulence
+        .as_ref()
+        .is_some_and(|d| plant.own_turbulence(d, scenario.airspeed, draw.turbulence_seed));
     start(plant, &scenario.start, draw, wind, &mut summary)?;
     let stall = draw.truth.stall;
     let stalls = plant.profile().air && !stall.is_none();
     let mut beyond_since: Option<f64> = None;
     controller.reset();
     let mut air = Air::new(env, scenario, draw);
+    if own_turbulence {
+        air.turbulence = None;
+    }
     let mut timing = ControllerTiming::new(env, draw, hold, dt, plant.profile().propulsion);
     let mut actuators = ActuatorState::new(&env.actuators, dt);
     let mut stream = MetricsStream::new(dt, scenario.step, limits);
