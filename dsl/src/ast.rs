@@ -160,16 +160,39 @@ pub struct UniverseAst {
     pub span: Span,
 }
 
-/// `NB -> NB`.
+/// One entry of a `rules { … }` block.
 #[derive(Clone, Debug, PartialEq)]
-pub struct RuleAst {
-    pub input: Ident,
-    pub output: Ident,
-    pub span: Span,
+pub enum RuleAst {
+    /// `NB -> NB`: the one input's term, then the output's.
+    Arrow {
+        input: Ident,
+        output: Ident,
+        span: Span,
+    },
+    /// `if s is PS and ds is NM then u is ZE`: `(variable, term)` conditions,
+    /// then the output's `(variable, term)`.
+    If {
+        conditions: Vec<(Ident, Ident)>,
+        output: (Ident, Ident),
+        span: Span,
+    },
+    /// A cell of `rules table { … }`: an output term.
+    Cell(Ident),
+}
+
+impl RuleAst {
+    pub fn span(&self) -> Span {
+        match self {
+            RuleAst::Arrow { span, .. } | RuleAst::If { span, .. } => *span,
+            RuleAst::Cell(term) => term.span,
+        }
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct RulesAst {
+    /// `Some(span of "table")` for `rules table { … }`.
+    pub table: Option<Span>,
     pub rules: Vec<RuleAst>,
     pub span: Span,
 }

@@ -15,6 +15,7 @@ use crate::units::{describe_dim, parse_unit, Kind};
 
 pub(crate) mod environment;
 mod names;
+mod rule_base;
 
 /// The parameters of a plant block are the airframe's one table
 /// (`fsmc_world::COEFFICIENTS`: name, group, unit, whether required); group
@@ -79,9 +80,11 @@ const SURFACE_SETTINGS: &[&str] = &[
 /// The settings every surface must have.
 const SURFACE_REQUIRED: &[&str] = &["slope", "gain", "switch"];
 const SWITCH_LAWS: &[&str] = &["sign", "sat", "tanh", "fuzzy"];
-const RULEBASE_SETTINGS: &[&str] = &["defuzzify", "allow"];
+const RULEBASE_SETTINGS: &[&str] = &["defuzzify", "and", "allow"];
+/// `and min|product`: the AND of a two-input rule's conditions.
+const CONJUNCTIONS: &[&str] = &["min", "product"];
 /// Lints a rule base may acknowledge with `allow W…` (like Rust's `#[allow]`).
-const RULEBASE_LINTS: &[&str] = &["W002"];
+const RULEBASE_LINTS: &[&str] = &["W002", "W010", "W011"];
 /// Lints a plant block may acknowledge with `allow W…`.
 const PLANT_LINTS: &[&str] = &["W005"];
 const DEFUZZIFIERS: &[&str] = &["center_of_average", "centroid"];
@@ -146,8 +149,8 @@ pub(crate) struct Input<'a> {
 
 pub(crate) struct Checker<'r> {
     r: &'r mut Report,
-    /// Rule bases that acknowledge W002 (`allow W002`).
-    allow_w002: Vec<String>,
+    /// `(rule base, lint)` pairs a rule base acknowledges (`allow W002`).
+    allowed_lints: Vec<(String, &'static str)>,
 }
 
 /// Values of one settings block, first occurrence of each key.
@@ -157,7 +160,7 @@ impl<'r> Checker<'r> {
     pub(crate) fn new(r: &'r mut Report) -> Self {
         Checker {
             r,
-            allow_w002: Vec::new(),
+            allowed_lints: Vec::new(),
         }
     }
 
@@ -1008,31 +1011,28 @@ impl<'r> Checker<'r> {
     }
 
     fn rule_base(&mut self, rb: &RuleBaseAst) -> Option<model::RuleBase> {
-        let mut input: Option<&UniverseAst> = None;
+        let mut inputs: Vec<&UniverseAst> = Vec::new();
+        let mut inputs_ok = true;
         let mut output: Option<&UniverseAst> = None;
         let mut rules: Option<&RulesAst> = None;
         let mut settings: Vec<&Setting> = Vec::new();
         for item in &rb.items {
             match item {
-                RuleBaseItem::Universe(u) => {
-                    let slot = if u.is_input { &mut input } else { &mut output };
-                    match slot {
-                        Some(first) => {
-                            let kw = if u.is_input { "input" } else { "output" };
-                            let first_span = first.keyword;
-                            self.emit(
-                                Diag::error(
-                                    "E011",
-                                    format!("duplicate `{kw}` in rule base `{}`", rb.name.name),
-                                )
-                                .at(u.keyword, "defined again here")
-                                .also(first_span, "first defined here")
-                                .help("a rule base has one input and one output"),
-                            );
-                        }
-                        None => *slot = Some(u),
-                    }
+                RuleBaseItem::Universe(u) if u.is_input => {
+                    inputs_ok &= self.rule_base_input(rb, &mut inputs, u)
                 }
+                RuleBaseItem::Universe(u) => match output {
+                    Some(first) => self.emit(
+                        Diag::error(
+                            "E011",
+                            format!("duplicate `output` in rule base `{}`", rb.name.name),
+                        )
+                        .at(u.keyword, "defined again here")
+                        .also(first.keyword, "first defined here")
+                        .help("a rule base has one output"),
+                    ),
+                    None => output = Some(u),
+                },
                 RuleBaseItem::Rules(r) => match rules {
                     Some(first) => self.emit(
                         Diag::error(
@@ -1065,13 +1065,20 @@ impl<'r> Checker<'r> {
             }),
             None => Some(model::Defuzzifier::CenterOfAverage),
         };
+        let and = match seen.get("and") {
+            Some(s) => self.check_keyword(s, CONJUNCTIONS).map(|d| match d {
+                "product" => model::Conjunction::Product,
+                _ => model::Conjunction::Min,
+            }),
+            None => Some(model::Conjunction::Min),
+        };
         if let Some(s) = seen.get("allow") {
-            if self.check_keyword(s, RULEBASE_LINTS) == Some("W002") {
-                self.allow_w002.push(rb.name.name.clone());
+            if let Some(code) = self.check_keyword(s, RULEBASE_LINTS) {
+                self.allowed_lints.push((rb.name.name.clone(), code));
             }
         }
         for (slot, what) in [
-            (input.is_none(), "input"),
+            (inputs.is_empty(), "input"),
             (output.is_none(), "output"),
             (rules.is_none(), "rules"),
         ] {
@@ -1091,25 +1098,82 @@ impl<'r> Checker<'r> {
                 );
             }
         }
-        let input_u = input.and_then(|u| self.universe(u));
+        let checked: Vec<Option<model::Universe>> =
+            inputs.iter().map(|u| self.universe(u)).collect();
         let output_u = output.and_then(|u| self.universe(u));
-        let (input_u, output_u, rules_ast, defuzzifier) =
-            (input_u?, output_u?, rules?, defuzzifier?);
-        let rule_idx = self.check_rules(rb, input?, &input_u, output?, &output_u, rules_ast)?;
-        let model_rb = model::RuleBase {
-            name: rb.name.name.clone(),
-            input: input_u,
-            output: output_u,
-            rules: rule_idx,
-            defuzzifier,
-        };
-        if !self.check_gaps(&model_rb, input?) {
+        let checked: Vec<model::Universe> = checked.into_iter().collect::<Option<_>>()?;
+        let (output_ast, output_u, rules_ast) = (output?, output_u?, rules?);
+        if !inputs_ok {
             return None;
         }
-        if !self.check_sector(&model_rb, rb) {
+        let (and, defuzzifier) = (and?, defuzzifier?);
+        let pairs: Vec<(&UniverseAst, &model::Universe)> =
+            inputs.iter().copied().zip(&checked).collect();
+        let cells = self.check_rules(rb, &pairs, (output_ast, &output_u), rules_ast)?;
+        let mut checked = checked.into_iter();
+        let model_rb = model::RuleBase {
+            name: rb.name.name.clone(),
+            input: checked.next()?,
+            rate: checked.next(),
+            output: output_u,
+            rules: cells.cells.clone(),
+            and,
+            defuzzifier,
+        };
+        if !self.check_gaps(&model_rb, &inputs) {
+            return None;
+        }
+        if model_rb.rate.is_some() {
+            if !self.check_monotone(&model_rb, &cells) {
+                return None;
+            }
+            self.lint_two_input(&model_rb, rb, &cells);
+        }
+        if !self.check_sector(&model_rb, rb, &cells) {
             return None;
         }
         Some(model_rb)
+    }
+
+    /// E011: a rule base has one input, or two of different names (the
+    /// surface and its rate, docs/fuzzy.md).
+    fn rule_base_input<'a>(
+        &mut self,
+        rb: &RuleBaseAst,
+        inputs: &mut Vec<&'a UniverseAst>,
+        u: &'a UniverseAst,
+    ) -> bool {
+        if let Some(first) = inputs.iter().find(|f| f.name.name == u.name.name) {
+            let first = first.name.span;
+            self.emit(
+                Diag::error(
+                    "E011",
+                    format!(
+                        "duplicate input `{}` in rule base `{}`",
+                        u.name.name, rb.name.name
+                    ),
+                )
+                .at(u.name.span, "defined again here")
+                .also(first, "first defined here")
+                .help("give the two inputs different names, e.g. `s` and `ds`"),
+            );
+            false
+        } else if inputs.len() == 2 {
+            let first = inputs[0].keyword;
+            self.emit(
+                Diag::error(
+                    "E011",
+                    format!("a third `input` in rule base `{}`", rb.name.name),
+                )
+                .at(u.keyword, "one input too many")
+                .also(first, "the first input")
+                .help("a rule base has one input (s) or two (s and its rate ṡ)"),
+            );
+            false
+        } else {
+            inputs.push(u);
+            true
+        }
     }
 
     fn universe(&mut self, u: &UniverseAst) -> Option<model::Universe> {
@@ -1294,213 +1358,6 @@ impl<'r> Checker<'r> {
             }
         }
         true
-    }
-
-    /// E013 (unknown term), E038 (duplicate rule), E037 (missing rule): one
-    /// rule per input term, naming known terms. Returns `rules[i]`.
-    fn check_rules(
-        &mut self,
-        rb: &RuleBaseAst,
-        input_ast: &UniverseAst,
-        input: &model::Universe,
-        output_ast: &UniverseAst,
-        output: &model::Universe,
-        rules: &RulesAst,
-    ) -> Option<Vec<usize>> {
-        let mut map: Vec<Option<(usize, Span)>> = vec![None; input.terms.len()];
-        let mut ok = true;
-        let in_names: Vec<&str> = input.terms.iter().map(|t| t.name.as_str()).collect();
-        let out_names: Vec<&str> = output.terms.iter().map(|t| t.name.as_str()).collect();
-        for r in &rules.rules {
-            let i = self.check_rule_term(&r.input, &in_names, input_ast);
-            let o = self.check_rule_term(&r.output, &out_names, output_ast);
-            let (Some(i), Some(o)) = (i, o) else {
-                ok = false;
-                continue;
-            };
-            match map[i] {
-                Some((_, first)) => {
-                    ok = false;
-                    self.emit(
-                        Diag::error(
-                            "E038",
-                            format!("two rules for input term `{}`", r.input.name),
-                        )
-                        .at(r.span, "second rule")
-                        .also(first, "first rule")
-                        .help("each input term has exactly one rule"),
-                    );
-                }
-                None => map[i] = Some((o, r.span)),
-            }
-        }
-        let missing: Vec<&str> = map
-            .iter()
-            .zip(&in_names)
-            .filter(|(m, _)| m.is_none())
-            .map(|(_, n)| *n)
-            .collect();
-        if ok && !missing.is_empty() {
-            ok = false;
-            self.emit(
-                Diag::error(
-                    "E037",
-                    format!(
-                        "rule base `{}` has no rule for {}",
-                        rb.name.name,
-                        list(&missing)
-                    ),
-                )
-                .at(
-                    rules.span,
-                    format!("{} input term(s) without a rule", missing.len()),
-                )
-                .help(format!("add `{} -> …`", missing[0])),
-            );
-        }
-        if !ok {
-            return None;
-        }
-        Some(
-            map.into_iter()
-                .map(|m| m.map(|x| x.0).unwrap_or(0))
-                .collect(),
-        )
-    }
-
-    /// E013: a rule names a term of its universe.
-    fn check_rule_term(&mut self, name: &Ident, names: &[&str], u: &UniverseAst) -> Option<usize> {
-        if let Some(i) = names.iter().position(|n| *n == name.name) {
-            return Some(i);
-        }
-        let kind = if u.is_input { "input" } else { "output" };
-        self.emit(
-            Diag::error("E013", format!("unknown {kind} term `{}`", name.name))
-                .at(name.span, format!("not a term of `{}`", u.name.name))
-                .also(
-                    u.name.span,
-                    format!("{kind} `{}` declared here", u.name.name),
-                )
-                .help(help_known(&name.name, names, "its terms")),
-        );
-        None
-    }
-
-    /// E032: every point of the input universe has Σμ > 0 (else centre of
-    /// average divides by zero). Σμ changes shape only at term corners, so
-    /// the corners and the midpoints between them decide it exactly.
-    fn check_gaps(&mut self, rb: &model::RuleBase, u: &UniverseAst) -> bool {
-        let pts = fuzzy::breakpoints(rb);
-        let mut candidates = pts.clone();
-        candidates.extend(pts.windows(2).map(|w| 0.5 * (w[0] + w[1])));
-        candidates.sort_by(f64::total_cmp);
-        if let Some(x) = candidates
-            .into_iter()
-            .find(|&x| fuzzy::total_membership(&rb.input.terms, x) <= 0.0)
-        {
-            self.emit(
-                Diag::error(
-                    "E032",
-                    format!("gap in universe `{}`: no term covers {x}", u.name.name),
-                )
-                .at(u.name.span, format!("every membership is 0 at {x}"))
-                .help("make neighbouring triangles overlap: each foot at or beyond the next peak"),
-            );
-            return false;
-        }
-        true
-    }
-
-    /// E039: the sector condition x·F(x) > 0 for x ≠ 0 (docs/model.md §3.7), on a
-    /// fine grid plus every breakpoint and points next to 0.
-    fn check_sector(&mut self, rb: &model::RuleBase, ast: &RuleBaseAst) -> bool {
-        let (lo, hi) = (rb.input.range.min, rb.input.range.max);
-        if !(lo < 0.0 && hi > 0.0) {
-            self.emit(
-                Diag::error("E039", format!("rule base `{}` is not sector-bounded: its input universe {lo} .. {hi} does not contain 0 inside", rb.name))
-                    .at(ast.name.span, "F cannot change sign with s")
-                    .help("use a universe symmetric about 0, e.g. `-1 .. 1`"),
-            );
-            return false;
-        }
-        const N: usize = 2000;
-        let mut xs: Vec<f64> = (0..=N)
-            .map(|i| lo + (hi - lo) * i as f64 / N as f64)
-            .collect();
-        for b in fuzzy::breakpoints(rb) {
-            let eps = (hi - lo) * 1e-9;
-            xs.extend([b, b - eps, b + eps]);
-        }
-        for k in 1..=9 {
-            let d = (hi - lo) * 10f64.powi(-k);
-            xs.extend([d, -d]);
-        }
-        xs.retain(|x| *x != 0.0 && *x >= lo && *x <= hi);
-        xs.sort_by(f64::total_cmp);
-        if let Some(&x) = xs.iter().find(|&&x| x * fuzzy::eval(rb, x) <= 0.0) {
-            let f = fuzzy::eval(rb, x);
-            let mut d = Diag::error(
-                "E039",
-                format!(
-                    "rule base `{}` is not sector-bounded: F({x}) = {f}",
-                    rb.name
-                ),
-            );
-            d = match offending_rule(rb, ast, x) {
-                Some((rule, peak)) => d
-                    .at(
-                        rule.span,
-                        format!(
-                            "fires at s = {x} with output peak {peak}, not of the sign of s: x·F(x) must be > 0 for x ≠ 0"
-                        ),
-                    )
-                    .also(ast.name.span, "in this rule base"),
-                None => d.at(ast.name.span, "x·F(x) must be > 0 for x ≠ 0"),
-            };
-            self.emit(d.help("negative inputs must map to negative outputs and positive to positive (e.g. NB -> NB … PB -> PB); otherwise the fuzzy term breaks the Lyapunov argument"));
-            return false;
-        }
-        true
-    }
-
-    /// W002: centre of average with F(x) = x on a symmetric universe [-L, L]
-    /// is exactly the boundary layer `sat`. For centre of average F is a
-    /// ratio of linear functions between breakpoints, so agreement at both
-    /// ends and the midpoint of every piece proves it everywhere.
-    /// `allow W002` in the rule base acknowledges it (the warning is then not
-    /// reported).
-    fn lint_equivalent_sat(&mut self, rb: &model::RuleBase, name_span: Span) {
-        let (lo, hi) = (rb.input.range.min, rb.input.range.max);
-        if self.allow_w002.contains(&rb.name) {
-            return;
-        }
-        if rb.defuzzifier != model::Defuzzifier::CenterOfAverage || lo != -hi {
-            return;
-        }
-        let pts = fuzzy::breakpoints(rb);
-        let mut xs = pts.clone();
-        xs.extend(pts.windows(2).map(|w| 0.5 * (w[0] + w[1])));
-        let tol = 1e-12 * hi;
-        if !xs.iter().all(|&x| (fuzzy::eval(rb, x) - x).abs() <= tol) {
-            return;
-        }
-        let (what, suggestion) = if hi == 1.0 {
-            (
-                "exactly the boundary layer `sat(s/scale)`".to_string(),
-                "write `switch sat(S)` where the surfaces say `fuzzy(…, scale S)`; keep the fuzzy rule base only if you change its terms, rules or defuzzifier, or write `allow W002` in it to keep it knowingly".to_string(),
-            )
-        } else {
-            (
-                format!("exactly {hi}·sat(s/({hi}·scale))"),
-                format!("write `switch sat({hi}·S)` with the gain multiplied by {hi}, where the surfaces say `fuzzy(…, scale S)`, or write `allow W002` in the rule base to keep it knowingly"),
-            )
-        };
-        self.emit(
-            Diag::warning("W002", format!("rule base `{}` is {what}", rb.name))
-                .at(name_span, "evenly spaced complementary triangles, identity rules, centre of average")
-                .note("F(x) = x on the universe (docs/model.md §3.7), so the fuzzy term adds nothing over `sat`")
-                .help(suggestion),
-        );
     }
 
     // ------------------------------------------------------------- surfaces
@@ -1844,12 +1701,16 @@ impl<'r> Checker<'r> {
                 })
             }
             _ => {
-                let [rb_arg, scale_arg] = args else {
-                    self.bad_args(
-                        c,
-                        "`fuzzy` takes a rule base and a scale: `fuzzy(seven, scale 1)`",
-                    );
-                    return None;
+                let (rb_arg, scale_arg, rate_arg) = match args {
+                    [rb, scale] => (rb, scale, None),
+                    [rb, scale, rate] => (rb, scale, Some(rate)),
+                    _ => {
+                        self.bad_args(
+                            c,
+                            "`fuzzy` takes a rule base and a scale: `fuzzy(seven, scale 1)`",
+                        );
+                        return None;
+                    }
                 };
                 let (Some(rb_name), None) = (&rb_arg.key, &rb_arg.value) else {
                     self.bad_args(c, "the first argument of `fuzzy` is a rule base name");
@@ -1861,10 +1722,61 @@ impl<'r> Checker<'r> {
                 if !self.check_law_parameter("scale", v, q?.span) {
                     return None;
                 }
+                let rb = rb??;
+                self.check_rate_scale(c, &rb, rate_arg, rate_kind)?;
                 Some(model::SwitchingLaw::Fuzzy {
-                    rule_base: rb??,
+                    rule_base: rb,
                     scale: v,
                 })
+            }
+        }
+    }
+
+    /// E019 / E053 / E084: a two-input rule base takes `rate_scale`, in the
+    /// units of ṡ (m/s² or rad/s²), and a one-input one none. E084: two-input
+    /// rule bases are checked and evaluated (`fsmc eval`) but cannot drive a
+    /// surface yet: their compiled form is not written (docs/fuzzy.md).
+    fn check_rate_scale(
+        &mut self,
+        c: &Call,
+        rb: &model::RuleBase,
+        rate_arg: Option<&Arg>,
+        rate_kind: Kind,
+    ) -> Option<()> {
+        match (&rb.rate, rate_arg) {
+            (None, None) => Some(()),
+            (None, Some(_)) => {
+                self.bad_args(
+                    c,
+                    &format!(
+                        "rule base `{}` has one input: `rate_scale` is for two-input rule bases",
+                        rb.name
+                    ),
+                );
+                None
+            }
+            (Some(rate), None) => {
+                self.bad_args(c, &format!("rule base `{}` has two inputs: add `rate_scale …`, the ṡ that maps to the edge of `{}`'s universe", rb.name, rate.name));
+                None
+            }
+            (Some(_), Some(arg)) => {
+                let q = self.law_arg(c, arg, "rate_scale")?;
+                let kind = if rate_kind == Kind::Speed {
+                    Kind::Acceleration
+                } else {
+                    Kind::AngularAcceleration
+                };
+                let v = self.quantity(q, kind, "`rate_scale`")?;
+                if !self.check_law_parameter("rate_scale", v, q.span) {
+                    return None;
+                }
+                self.emit(
+                    Diag::error("E084", format!("two-input rule base `{}` cannot drive a surface yet", rb.name))
+                        .at(c.span, "checked, but not compiled")
+                        .note("two-input rule bases are checked and evaluated (`fsmc eval`); their compiled closed form is not written yet (docs/fuzzy.md)")
+                        .help("use a one-input rule base here for now"),
+                );
+                None
             }
         }
     }
@@ -2355,30 +2267,6 @@ fn fixed2(v: f64) -> String {
 /// The rule to blame for `x·F(x) ≤ 0` at `x`: of the rules firing there, the
 /// strongest whose output term peaks on the wrong side of 0 (or at 0), with
 /// that peak. `None` when no single rule is to blame.
-fn offending_rule<'a>(
-    rb: &model::RuleBase,
-    ast: &'a RuleBaseAst,
-    x: f64,
-) -> Option<(&'a RuleAst, f64)> {
-    let (i, _, peak) = rb
-        .input
-        .terms
-        .iter()
-        .enumerate()
-        .filter_map(|(i, t)| {
-            let mu = fuzzy::membership(t, x);
-            let peak = rb.output.terms.get(*rb.rules.get(i)?)?.b;
-            (mu > 0.0 && peak * x <= 0.0).then_some((i, mu, peak))
-        })
-        .max_by(|a, b| a.1.total_cmp(&b.1))?;
-    let name = &rb.input.terms[i].name;
-    let rule = ast.items.iter().find_map(|item| match item {
-        RuleBaseItem::Rules(r) => r.rules.iter().find(|r| &r.input.name == name),
-        _ => None,
-    })?;
-    Some((rule, peak))
-}
-
 #[cfg(test)]
 mod number_format_tests {
     use super::*;

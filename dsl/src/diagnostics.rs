@@ -109,6 +109,15 @@ impl Report {
         self.files.get(file).map(|f| f.0.as_str()).unwrap_or("")
     }
 
+    /// The 1-based line `span` starts on.
+    pub fn line_of(&self, span: Span) -> usize {
+        let text = self.files.get(span.file).map_or("", |f| f.1.as_str());
+        1 + text.as_bytes()[..span.start.min(text.len())]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count()
+    }
+
     pub fn push(&mut self, diag: Diag) {
         if self.diags.len() < MAX_DIAGNOSTICS {
             self.diags.push(diag);

@@ -114,6 +114,49 @@ impl Fmt<'_> {
             .any(|c| c.span.start > span.start && c.span.start < span.end)
     }
 
+    /// A `rules { … }` block; a `rules table { … }` keeps one row per line,
+    /// its cells in aligned columns.
+    fn rules(&mut self, r: &RulesAst) {
+        if r.table.is_none() {
+            let rules = r.rules.iter().map(|x| (x.span(), rule_text(x))).collect();
+            self.block(r.span, "rules", rules);
+            return;
+        }
+        let mut rows: Vec<Vec<&Ident>> = Vec::new();
+        for x in &r.rules {
+            let RuleAst::Cell(cell) = x else { continue };
+            match rows.last_mut() {
+                Some(row) if self.same_line(row[0].span.start, cell.span.start) => row.push(cell),
+                _ => rows.push(vec![cell]),
+            }
+        }
+        let width = rows
+            .iter()
+            .flatten()
+            .map(|c| c.name.chars().count())
+            .max()
+            .unwrap_or(0);
+        let start = rows.first().map_or(r.span.end, |row| row[0].span.start);
+        self.line(
+            r.span.start,
+            start.min(r.span.start + 13),
+            "rules table {".to_string(),
+        );
+        self.indent += 1;
+        for row in &rows {
+            let text: Vec<String> = row.iter().map(|c| format!("{:width$}", c.name)).collect();
+            let end = row.last().map_or(row[0].span.end, |c| c.span.end);
+            self.line(
+                row[0].span.start,
+                end,
+                text.join(" ").trim_end().to_string(),
+            );
+        }
+        self.flush_before(r.span.end.saturating_sub(1));
+        self.indent -= 1;
+        self.line(r.span.end.saturating_sub(1), r.span.end, "}".to_string());
+    }
+
     /// `head { items }` on one line when short and comment-free, else one item per line.
     fn block(&mut self, span: Span, head: &str, items: Vec<(Span, String)>) {
         self.block_sep(span, head, items, "  ")
@@ -294,20 +337,35 @@ impl Fmt<'_> {
                     };
                     self.block_sep(u.span, &head, terms, sep);
                 }
-                RuleBaseItem::Rules(r) => {
-                    let rules = r
-                        .rules
-                        .iter()
-                        .map(|x| (x.span, format!("{} -> {}", x.input.name, x.output.name)))
-                        .collect();
-                    self.block(r.span, "rules", rules);
-                }
+                RuleBaseItem::Rules(r) => self.rules(r),
                 RuleBaseItem::Setting(s) => self.line(s.span.start, s.span.end, setting(s)),
             }
         }
         self.flush_before(rb.span.end.saturating_sub(1));
         self.indent -= 1;
         self.line(rb.span.end.saturating_sub(1), rb.span.end, "}".to_string());
+    }
+}
+
+/// `NB -> NB` or `if s is NB and ds is PS then u is ZE`.
+fn rule_text(r: &RuleAst) -> String {
+    match r {
+        RuleAst::Arrow { input, output, .. } => format!("{} -> {}", input.name, output.name),
+        RuleAst::If {
+            conditions, output, ..
+        } => {
+            let conds: Vec<String> = conditions
+                .iter()
+                .map(|(v, t)| format!("{} is {}", v.name, t.name))
+                .collect();
+            format!(
+                "if {} then {} is {}",
+                conds.join(" and "),
+                output.0.name,
+                output.1.name
+            )
+        }
+        RuleAst::Cell(t) => t.name.clone(),
     }
 }
 

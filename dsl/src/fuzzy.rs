@@ -6,7 +6,7 @@
 
 use fsmc_runtime::fuzzy as kernel;
 
-use crate::model::{Defuzzifier, RuleBase, Term};
+use crate::model::{Conjunction, Defuzzifier, RuleBase, Term, Universe};
 
 /// `[a, b, c]` of a term, the kernels' layout.
 fn corners(t: &Term) -> [f64; 3] {
@@ -42,12 +42,109 @@ pub fn eval(rb: &RuleBase, x: f64) -> f64 {
     }
 }
 
+/// F(x, y) of a rule base, each input clamped to its universe: a two-input
+/// rule base's rule (i, j) fires with `and(μ_i(x), ν_j(y))`, then the
+/// defuzzifier of one input runs over all fired rules (docs/fuzzy.md). With
+/// one input, `y` is ignored and this is [`eval`].
+pub fn eval2(rb: &RuleBase, x: f64, y: f64) -> f64 {
+    let Some(rate) = &rb.rate else {
+        return eval(rb, x);
+    };
+    let x = x.clamp(rb.input.range.min, rb.input.range.max);
+    let y = y.clamp(rate.range.min, rate.range.max);
+    let mut strengths = Vec::with_capacity(rb.rules.len());
+    for s in &rb.input.terms {
+        let mu = membership(s, x);
+        for r in &rate.terms {
+            let nu = membership(r, y);
+            strengths.push(match rb.and {
+                Conjunction::Min => mu.min(nu),
+                Conjunction::Product => mu * nu,
+            });
+        }
+    }
+    let consequent = |&o: &usize| &rb.output.terms[o];
+    match rb.defuzzifier {
+        Defuzzifier::CenterOfAverage => {
+            let peaks: Vec<f64> = rb.rules.iter().map(|o| consequent(o).b).collect();
+            kernel::center_of_average_of_strengths(&strengths, &peaks)
+        }
+        Defuzzifier::Centroid => {
+            let cons: Vec<[f64; 3]> = rb.rules.iter().map(|o| corners(consequent(o))).collect();
+            let (lo, hi) = (rb.output.range.min, rb.output.range.max);
+            kernel::centroid_of_strengths(&strengths, &cons, lo, hi)
+        }
+    }
+}
+
+/// True when the terms of `u` form a complementary partition of its range:
+/// each peak is its neighbours' feet and the end peaks sit on the range's
+/// ends, so Σμ = 1 everywhere and at most two neighbours fire.
+pub fn complementary(u: &Universe) -> bool {
+    let t = &u.terms;
+    !t.is_empty()
+        && t[0].b == u.range.min
+        && t[t.len() - 1].b == u.range.max
+        && t.windows(2).all(|w| w[0].c == w[1].b && w[1].a == w[0].b)
+}
+
+/// `Some(λ)` when a two-input rule base is exactly `g(s + λ·ṡ)`: with
+/// product AND, centre of average and complementary partitions, F is the
+/// bilinear interpolation of the output peaks over the grid of input peaks
+/// (Σμ = Σν = 1), and a bilinear patch is a function of `s + λ·ṡ` exactly
+/// when its twist is 0 and its gradient is parallel to `(1, λ)`; one λ for
+/// every cell makes F constant along every line `s + λ·ṡ = const` of the
+/// (convex) domain. `None` otherwise, also for min AND or centroid (not
+/// decided) and for a constant table.
+pub fn reduces_to_sum(rb: &RuleBase) -> Option<f64> {
+    let rate = rb.rate.as_ref()?;
+    if rb.and != Conjunction::Product
+        || rb.defuzzifier != Defuzzifier::CenterOfAverage
+        || !complementary(&rb.input)
+        || !complementary(rate)
+    {
+        return None;
+    }
+    let xs: Vec<f64> = rb.input.terms.iter().map(|t| t.b).collect();
+    let ys: Vec<f64> = rate.terms.iter().map(|t| t.b).collect();
+    let v = |i: usize, j: usize| rb.output.terms[rb.rule(i, j)].b;
+    let span = rb.output.range.max - rb.output.range.min;
+    let tol = 1e-12 * span;
+    let mut lambda: Option<f64> = None;
+    let mut gradients = Vec::new();
+    for i in 0..xs.len() - 1 {
+        for j in 0..ys.len() - 1 {
+            let twist = v(i, j) - v(i + 1, j) - v(i, j + 1) + v(i + 1, j + 1);
+            if twist.abs() > tol {
+                return None;
+            }
+            let bx = (v(i + 1, j) - v(i, j)) / (xs[i + 1] - xs[i]);
+            let cy = (v(i, j + 1) - v(i, j)) / (ys[j + 1] - ys[j]);
+            if lambda.is_none() && bx.abs() > tol {
+                lambda = Some(cy / bx);
+            }
+            gradients.push((bx, cy));
+        }
+    }
+    let lambda = lambda?;
+    let scale = span / (xs[xs.len() - 1] - xs[0]).min(ys[ys.len() - 1] - ys[0]);
+    gradients
+        .iter()
+        .all(|&(bx, cy)| (cy - lambda * bx).abs() <= 1e-12 * scale.max(1.0) * (1.0 + lambda.abs()))
+        .then_some(lambda)
+}
+
 /// Points where F and Σμ change shape: every input breakpoint inside the
 /// universe, the universe ends, and 0.
 pub fn breakpoints(rb: &RuleBase) -> Vec<f64> {
-    let (lo, hi) = (rb.input.range.min, rb.input.range.max);
+    breakpoints_of(&rb.input)
+}
+
+/// [`breakpoints`] of one universe.
+pub fn breakpoints_of(u: &Universe) -> Vec<f64> {
+    let (lo, hi) = (u.range.min, u.range.max);
     let mut pts = vec![lo, hi, 0.0];
-    for t in &rb.input.terms {
+    for t in &u.terms {
         pts.extend([t.a, t.b, t.c]);
     }
     pts.retain(|x| *x >= lo && *x <= hi);
@@ -85,8 +182,10 @@ mod tests {
         RuleBase {
             name: "seven".into(),
             input: u("s"),
+            rate: None,
             output: u("u"),
             rules: (0..7).collect(),
+            and: Conjunction::Min,
             defuzzifier,
         }
     }

@@ -137,16 +137,46 @@ pub enum SwitchingLaw {
     Fuzzy { rule_base: RuleBase, scale: f64 },
 }
 
-/// A single-input single-output fuzzy rule base (thesis Table 4.1).
+/// A fuzzy rule base with one input (thesis Table 4.1) or two (the surface
+/// and its rate, docs/fuzzy.md), and one output.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RuleBase {
     pub name: String,
     pub input: Universe,
+    /// The second input of a two-input rule base (the rate ṡ of the
+    /// surface); `None` with one input.
+    pub rate: Option<Universe>,
     pub output: Universe,
-    /// `rules[i]` = index into `output.terms` of the consequent of input term i.
-    /// Complete: exactly one rule per input term.
+    /// Consequents, row-major over the inputs' terms: `rules[i * m + j]` is
+    /// the index into `output.terms` of the rule for input term i and rate
+    /// term j (`m` = [`RuleBase::columns`], 1 with one input). Complete:
+    /// exactly one rule per cell.
     pub rules: Vec<usize>,
+    /// How a two-input rule's two conditions combine (unused with one input).
+    pub and: Conjunction,
     pub defuzzifier: Defuzzifier,
+}
+
+impl RuleBase {
+    /// Rate terms per row of [`RuleBase::rules`]: 1 with one input.
+    pub fn columns(&self) -> usize {
+        self.rate.as_ref().map_or(1, |u| u.terms.len())
+    }
+
+    /// The consequent (index into `output.terms`) of input term `i` and rate term `j`.
+    pub fn rule(&self, i: usize, j: usize) -> usize {
+        self.rules[i * self.columns() + j]
+    }
+}
+
+/// The fuzzy AND of a two-input rule's conditions (`and min|product`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Conjunction {
+    /// `min(μ, ν)`: MATLAB's and fuzzylite's default.
+    #[default]
+    Min,
+    /// `μ · ν`.
+    Product,
 }
 
 /// A linguistic variable: its universe and its triangular terms, in order.

@@ -63,6 +63,10 @@ fn inner(p: Pair<'_, Rule>) -> impl Iterator<Item = Pair<'_, Rule>> {
                 | Rule::kw_rules
                 | Rule::kw_in
                 | Rule::kw_tri
+                | Rule::kw_if
+                | Rule::kw_and
+                | Rule::kw_then
+                | Rule::kw_is
         )
     })
 }
@@ -254,20 +258,45 @@ impl Builder {
 
     fn rules(&self, p: Pair<'_, Rule>) -> RulesAst {
         let span = self.span(&p);
-        let rules = inner(p)
-            .map(|r| {
-                let span = self.span(&r);
-                let mut it = inner(r);
-                let input = self.ident(it.next().expect("grammar: rule input"));
-                let output = self.ident(it.next().expect("grammar: rule output"));
-                RuleAst {
-                    input,
-                    output,
-                    span,
+        let mut table = None;
+        let mut rules = Vec::new();
+        for r in inner(p) {
+            let span = self.span(&r);
+            match r.as_rule() {
+                Rule::kw_table => table = Some(span),
+                Rule::rule => {
+                    let mut it = inner(r);
+                    let input = self.ident(it.next().expect("grammar: rule input"));
+                    let output = self.ident(it.next().expect("grammar: rule output"));
+                    rules.push(RuleAst::Arrow {
+                        input,
+                        output,
+                        span,
+                    });
                 }
-            })
-            .collect();
-        RulesAst { rules, span }
+                Rule::if_rule => {
+                    let mut conditions: Vec<(Ident, Ident)> = inner(r)
+                        .map(|c| {
+                            let mut it = inner(c);
+                            let var = self.ident(it.next().expect("grammar: condition variable"));
+                            let term = self.ident(it.next().expect("grammar: condition term"));
+                            (var, term)
+                        })
+                        .collect();
+                    let output = conditions.pop().expect("grammar: if rule output");
+                    rules.push(RuleAst::If {
+                        conditions,
+                        output,
+                        span,
+                    });
+                }
+                _ => {
+                    let cell = inner(r).next().expect("grammar: table cell");
+                    rules.push(RuleAst::Cell(self.ident(cell)));
+                }
+            }
+        }
+        RulesAst { table, rules, span }
     }
 
     fn setting(&self, p: Pair<'_, Rule>) -> Setting {
@@ -637,6 +666,11 @@ fn rule_name(r: Rule) -> &'static str {
         Rule::kw_rules | Rule::rules => "`rules`",
         Rule::kw_in => "`in`",
         Rule::kw_tri | Rule::tri => "`tri(a, b, c)`",
+        Rule::kw_table => "`table`",
+        Rule::kw_if | Rule::if_rule => "`if`",
+        Rule::kw_and => "`and`",
+        Rule::kw_then => "`then`",
+        Rule::kw_is => "`is`",
         Rule::universe | Rule::universe_kind => "`input`/`output`",
         Rule::lbrace => "`{`",
         Rule::rbrace => "`}`",
@@ -655,7 +689,9 @@ fn rule_name(r: Rule) -> &'static str {
         | Rule::group
         | Rule::setting
         | Rule::term
-        | Rule::rule => "a name",
+        | Rule::rule
+        | Rule::condition
+        | Rule::table_cell => "a name",
         Rule::call | Rule::arg => "a value",
         Rule::EOI => "end of file",
         // Comments may appear anywhere; listing them helps no one.

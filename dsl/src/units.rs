@@ -122,6 +122,8 @@ pub enum Kind {
     ForceRate,
     /// 1/s², the integral gain of a surface.
     FrequencySquared,
+    /// rad/s², also written 1/s²: the rate of an attitude surface.
+    AngularAcceleration,
 }
 
 impl Kind {
@@ -145,6 +147,7 @@ impl Kind {
             Kind::Samples => SAMPLE,
             Kind::ForceRate => Dim([1, 1, -3, 0, 0, 0]),
             Kind::FrequencySquared => Dim([0, 0, -2, 0, 0, 0]),
+            Kind::AngularAcceleration => Dim([0, 0, -2, 1, 0, 0]),
         }
     }
 
@@ -169,6 +172,7 @@ impl Kind {
             Kind::Samples => "a number of samples (sample)",
             Kind::ForceRate => "a force rate (N/s)",
             Kind::FrequencySquared => "a squared frequency (1/s2)",
+            Kind::AngularAcceleration => "an angular acceleration (rad/s2)",
         }
     }
 
@@ -176,7 +180,7 @@ impl Kind {
     pub fn accepts(self, d: Dim) -> bool {
         let want = self.dim();
         match self {
-            Kind::Frequency | Kind::AngularRate => {
+            Kind::Frequency | Kind::AngularRate | Kind::AngularAcceleration => {
                 d.0[..3] == want.0[..3] && (d.0[3] == 0 || d.0[3] == 1) && d.0[4..] == [0, 0]
             }
             _ => d == want,
@@ -204,6 +208,7 @@ pub fn describe_dim(d: Dim) -> String {
         Kind::Samples,
         Kind::ForceRate,
         Kind::FrequencySquared,
+        Kind::AngularAcceleration,
     ] {
         if k.dim() == d {
             return match k {

@@ -54,6 +54,26 @@ pub fn center_of_average_parts(x: f64, input: &[[f64; 3]], peaks: &[f64]) -> (f6
     (num, den)
 }
 
+/// [`center_of_average`] for rule strengths computed by the caller (a
+/// two-input rule base's `and` of its two memberships): `Σ c_k w_k / Σ w_k`
+/// over the rules with `w_k > 0`, in rule order; zero when none fires.
+#[inline]
+pub fn center_of_average_of_strengths(strengths: &[f64], peaks: &[f64]) -> f64 {
+    let mut num = 0.0;
+    let mut den = 0.0;
+    for (&w, c) in strengths.iter().zip(peaks) {
+        if w > 0.0 {
+            num += c * w;
+            den += w;
+        }
+    }
+    if den > 0.0 {
+        num / den
+    } else {
+        0.0
+    }
+}
+
 /// Centre of average of a *complementary* partition (term i spans
 /// `[b_(i-1), b_(i+1)]`, so at most two neighbours fire and `μ_i + μ_(i+1) = 1`):
 /// it is the piecewise-linear function through `(knots[i], values[i])`,
@@ -262,6 +282,53 @@ impl Fired for Lazy<'_> {
             let h = membership(self.x, ti);
             if h > 0.0 {
                 f(h, to);
+            }
+        }
+    }
+    fn move_to(&mut self, mid: f64, y: f64) {
+        self.at = (mid, y);
+    }
+    fn each_line(&self, mut f: impl FnMut(f64, f64)) {
+        let (mid, y) = self.at;
+        self.each_rule(|h, t| {
+            let (v, m) = piece_eval(piece_at(t, h, mid), t, h, y);
+            f(v, m);
+        });
+    }
+}
+
+/// Exact centroid over `[lo, hi]` of the max of the clipped consequents
+/// `min(strengths[k], consequents[k])`, for rule strengths computed by the
+/// caller (a two-input rule base's `and` of its two memberships); rules of
+/// strength ≤ 0 do not fire. The same sweep as [`centroid`], so for one
+/// input's memberships it gives [`centroid`]'s bits.
+pub fn centroid_of_strengths(strengths: &[f64], consequents: &[[f64; 3]], lo: f64, hi: f64) -> f64 {
+    let mut given = Given {
+        strengths,
+        consequents,
+        at: (0.0, 0.0),
+    };
+    let (area, moment) = sweep(&mut given, strengths.len().min(consequents.len()), lo, hi);
+    if area > 0.0 {
+        moment / area
+    } else {
+        0.0
+    }
+}
+
+/// Rules whose strengths the caller gives, recomputing each line where needed.
+struct Given<'a> {
+    strengths: &'a [f64],
+    consequents: &'a [[f64; 3]],
+    /// The current `(mid, y)`.
+    at: (f64, f64),
+}
+
+impl Fired for Given<'_> {
+    fn each_rule(&self, mut f: impl FnMut(f64, &[f64; 3])) {
+        for (&h, t) in self.strengths.iter().zip(self.consequents) {
+            if h > 0.0 {
+                f(h, t);
             }
         }
     }
