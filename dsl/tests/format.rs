@@ -35,6 +35,8 @@ fn valid_specs() -> Vec<(PathBuf, String)> {
         "ok_units_and_forms.fsmc",
         "W001_thrust_below_weight.fsmc",
         "W002_fuzzy_is_sat.fsmc",
+        "ok_two_input.fsmc",
+        "W011_sum_of_inputs.fsmc",
     ] {
         v.push((golden_dir(), name.to_string()));
     }

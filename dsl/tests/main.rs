@@ -6,3 +6,4 @@ mod environment;
 mod format;
 mod golden;
 mod specs;
+mod two_input;
