@@ -30,7 +30,7 @@ pub struct FmtArgs {
     pub check: bool,
 }
 
-fn color() -> bool {
+pub(crate) fn color() -> bool {
     std::io::stderr().is_terminal()
 }
 
@@ -43,6 +43,28 @@ pub fn run_check(args: CheckArgs) -> ExitCode {
                 Ok(loaded) => {
                     if !args.quiet {
                         crate::out!("{}", loaded.environment.summary());
+                    }
+                    if !loaded.warnings.is_empty() {
+                        eprint!("{}", loaded.warnings.render(color()));
+                    }
+                }
+                Err(report) => {
+                    eprint!("{}", report.render(color()));
+                    code = code.max(if report.is_io() { 2 } else { 1 });
+                }
+            }
+            continue;
+        }
+        // A rule-base file (as `fsmc import` writes) is checked on its own.
+        if std::fs::read_to_string(path).is_ok_and(|t| fsmc_dsl::is_rule_base_file(&t)) {
+            match fsmc_dsl::load_rule_base_file(path) {
+                Ok(loaded) => {
+                    if !args.quiet {
+                        let name = path.to_string_lossy();
+                        crate::out!(
+                            "{}",
+                            crate::fuzzy::rule_base_file_summary(&name, &loaded.rule_bases)
+                        );
                     }
                     if !loaded.warnings.is_empty() {
                         eprint!("{}", loaded.warnings.render(color()));

@@ -4,6 +4,7 @@
 pub mod campaign;
 pub mod check;
 pub mod environment;
+pub mod fuzzy;
 pub mod gen;
 pub mod plant;
 pub mod plot;

@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use fsmc::{campaign, check, gen, plant, sim, snapshot, tune};
+use fsmc::{campaign, check, fuzzy, gen, plant, sim, snapshot, tune};
 
 #[derive(Parser)]
 #[command(
@@ -27,6 +27,8 @@ enum Command {
     Fmt(check::FmtArgs),
     /// Generate the Rust controller of a spec.
     Gen(gen::GenArgs),
+    /// Print a rule base's output at given points (17 significant digits).
+    Eval(fuzzy::EvalArgs),
     /// The reference plant on its own: trim, open-loop replay.
     #[command(subcommand)]
     Plant(plant::PlantCommand),
@@ -49,6 +51,7 @@ fn main() -> ExitCode {
         Command::Check(a) => check::run_check(a),
         Command::Fmt(a) => check::run_fmt(a),
         Command::Gen(a) => gen::run(a),
+        Command::Eval(a) => fuzzy::run_eval(a),
         Command::Plant(c) => plant::run(c),
         Command::Sim(a) => sim::run_sim(a),
         Command::Compare(a) => sim::run_compare(a),

@@ -256,6 +256,8 @@ pub enum Item {
     Controller(Controller),
     Plant(PlantDef),
     Environment(EnvironmentAst),
+    /// A rule base on its own, in a rule-base file.
+    RuleBase(RuleBaseAst),
 }
 
 /// A comment as written, for the formatter.

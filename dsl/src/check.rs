@@ -199,6 +199,11 @@ impl<'r> Checker<'r> {
                         .at(e.name.span, "environments live in their own file")
                         .help("move it into its own file and pass it with `--env FILE`"),
                 ),
+                Item::RuleBase(rb) => self.emit(
+                    Diag::error("E003", "a rule base outside a controller")
+                        .at(rb.name.span, "top-level rule base in a controller spec")
+                        .help("move it into the controller; a file of rule bases alone is a rule-base file (docs/fuzzy.md)"),
+                ),
             }
         }
         if found.is_none() {
@@ -239,6 +244,11 @@ impl<'r> Checker<'r> {
                 Item::Environment(e) => self.emit(
                     Diag::error("E003", "a plant file cannot hold an environment")
                         .at(e.name.span, "environment in an included plant file")
+                        .also(include.span, "included here"),
+                ),
+                Item::RuleBase(rb) => self.emit(
+                    Diag::error("E003", "a plant file cannot hold a rule base")
+                        .at(rb.name.span, "rule base in an included plant file")
                         .also(include.span, "included here"),
                 ),
             }
@@ -984,9 +994,57 @@ impl<'r> Checker<'r> {
     // ----------------------------------------------------------- rule bases
 
     fn rule_bases(&mut self, c: &Controller) -> Vec<(String, Option<model::RuleBase>, Span)> {
+        self.rule_bases_of(c.sections.iter().filter_map(|s| match s {
+            Section::RuleBase(rb) => Some(rb),
+            _ => None,
+        }))
+    }
+
+    /// E003 and the rule bases of a rule-base file: rule bases only, at
+    /// least one (`None` when any fails its checks).
+    pub(crate) fn rule_base_file(
+        &mut self,
+        file: &File,
+        fid: usize,
+    ) -> Option<Vec<model::RuleBase>> {
+        let mut ok = true;
+        for item in &file.items {
+            let at = match item {
+                Item::Controller(c) => c.name.span,
+                Item::Plant(p) => p.name.span,
+                Item::Environment(e) => e.name.span,
+                Item::RuleBase(_) => continue,
+            };
+            ok = false;
+            self.emit(
+                Diag::error("E003", "a rule-base file holds rule bases and nothing else")
+                    .at(at, "not a rule base")
+                    .help("put controllers, plants and environments in files of their own"),
+            );
+        }
+        let rule_bases = self.rule_bases_of(file.items.iter().filter_map(|i| match i {
+            Item::RuleBase(rb) => Some(rb),
+            _ => None,
+        }));
+        if rule_bases.is_empty() {
+            self.emit(
+                Diag::error("E003", "no rule base in this file")
+                    .at(Span { file: fid, start: 0, end: 0 }, "expected `rulebase name { … }`")
+                    .help("a rule-base file is one or more `rulebase name { input … output … rules … }`"),
+            );
+            return None;
+        }
+        let checked: Option<Vec<model::RuleBase>> =
+            rule_bases.into_iter().map(|(_, rb, _)| rb).collect();
+        checked.filter(|_| ok)
+    }
+
+    fn rule_bases_of<'a>(
+        &mut self,
+        asts: impl Iterator<Item = &'a RuleBaseAst>,
+    ) -> Vec<(String, Option<model::RuleBase>, Span)> {
         let mut out: Vec<(String, Option<model::RuleBase>, Span)> = Vec::new();
-        for s in &c.sections {
-            let Section::RuleBase(rb) = s else { continue };
+        for rb in asts {
             if let Some((_, _, first)) = out.iter().find(|(n, _, _)| *n == rb.name.name) {
                 self.emit(
                     Diag::error("E011", format!("duplicate rule base `{}`", rb.name.name))

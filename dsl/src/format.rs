@@ -26,6 +26,7 @@ pub fn format(file: &File, src: &str) -> String {
             Item::Controller(c) => f.controller(c),
             Item::Plant(p) => f.plant(p),
             Item::Environment(e) => f.environment(e),
+            Item::RuleBase(rb) => f.rulebase(rb),
         }
     }
     f.flush_before(usize::MAX);

@@ -222,6 +222,43 @@ pub struct LoadedEnvironment {
     pub warnings: Report,
 }
 
+/// A checked rule-base file: rule bases alone (what `fsmc import` writes,
+/// what `fsmc eval` reads; docs/fuzzy.md).
+#[derive(Clone, Debug)]
+pub struct LoadedRuleBases {
+    pub rule_bases: Vec<model::RuleBase>,
+    pub warnings: Report,
+}
+
+/// True when `text` parses and holds rule bases and nothing else.
+pub fn is_rule_base_file(text: &str) -> bool {
+    text.len() <= MAX_FILE_BYTES
+        && parser::parse(0, text).is_ok_and(|f| {
+            !f.items.is_empty() && f.items.iter().all(|i| matches!(i, ast::Item::RuleBase(_)))
+        })
+}
+
+/// Loads and checks a rule-base file. An unreadable file is `E000` with
+/// [`Report::is_io`] set.
+pub fn load_rule_base_file(path: &Path) -> Result<LoadedRuleBases, Report> {
+    let name = path.to_string_lossy().into_owned();
+    let text = read_spec(path, &name)?;
+    load_rule_base_str(&name, &text)
+}
+
+/// [`load_rule_base_file`] for text in memory; `name` is used in diagnostics.
+pub fn load_rule_base_str(name: &str, text: &str) -> Result<LoadedRuleBases, Report> {
+    let (mut report, fid, file) = parse_file(name, text)?;
+    let rule_bases = check::Checker::new(&mut report).rule_base_file(&file, fid);
+    match rule_bases {
+        Some(rule_bases) if !report.has_errors() => Ok(LoadedRuleBases {
+            rule_bases,
+            warnings: report.warnings_only(),
+        }),
+        _ => Err(report),
+    }
+}
+
 /// True when `text` parses and declares an environment and no controller
 /// (so `fsmc check` reports a malformed environment file as one, E003).
 pub fn is_environment_file(text: &str) -> bool {
@@ -269,6 +306,7 @@ pub fn load_environment_str(name: &str, text: &str) -> Result<LoadedEnvironment,
                 .find_map(|i| match i {
                     ast::Item::Controller(c) => Some(c.name.span),
                     ast::Item::Plant(p) => Some(p.name.span),
+                    ast::Item::RuleBase(rb) => Some(rb.name.span),
                     ast::Item::Environment(_) => None,
                 })
                 .or_else(|| {

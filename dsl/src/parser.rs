@@ -36,6 +36,7 @@ pub fn parse(file: usize, text: &str) -> Result<File, Diag> {
             Rule::controller => items.push(Item::Controller(b.controller(p))),
             Rule::plant_def => items.push(Item::Plant(b.plant_def(p))),
             Rule::environment => items.push(Item::Environment(b.environment(p))),
+            Rule::rulebase => items.push(Item::RuleBase(b.rulebase(p))),
             _ => {}
         }
     }
