@@ -712,7 +712,7 @@ fn laws(seven: &RuleBase, position: bool) -> Vec<(&'static str, SwitchingLaw)> {
     let mut general = table.clone();
     general.input.terms[2].c += 0.1;
     let fuzzy = |rule_base: RuleBase| SwitchingLaw::Fuzzy {
-        rule_base,
+        rule_base: Box::new(rule_base),
         scale: k,
     };
     vec![

@@ -129,7 +129,7 @@ fn centroid_rule_base_lowers_to_its_closed_form() {
     m.options.roll_reference = RollReference::Trajectory;
     for s in &mut m.surfaces {
         s.law = SwitchingLaw::Fuzzy {
-            rule_base: rule_base.clone(),
+            rule_base: Box::new(rule_base.clone()),
             scale: 1.0,
         };
     }

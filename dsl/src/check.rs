@@ -1783,7 +1783,7 @@ impl<'r> Checker<'r> {
                 let rb = rb??;
                 self.check_rate_scale(c, &rb, rate_arg, rate_kind)?;
                 Some(model::SwitchingLaw::Fuzzy {
-                    rule_base: rb,
+                    rule_base: Box::new(rb),
                     scale: v,
                 })
             }

@@ -134,7 +134,10 @@ pub enum SwitchingLaw {
     /// σ = tanh(s / eps), eps > 0.
     Tanh { eps: f64 },
     /// σ = F(s / scale), F the fuzzy system of `rule_base` (§3.7).
-    Fuzzy { rule_base: RuleBase, scale: f64 },
+    Fuzzy {
+        rule_base: Box<RuleBase>,
+        scale: f64,
+    },
 }
 
 /// A fuzzy rule base with one input (thesis Table 4.1) or two (the surface
