@@ -59,6 +59,65 @@ pub fn run_eval(args: EvalArgs) -> ExitCode {
     ExitCode::SUCCESS
 }
 
+/// `fsmc import FILE.fis|FILE.fll [-o OUT.fsmc]`
+#[derive(clap::Args)]
+pub struct ImportArgs {
+    /// A MATLAB Fuzzy Logic Toolbox text FIS (`.fis`) or a fuzzylite FLL (`.fll`) file.
+    pub file: PathBuf,
+    /// Where to write the rule-base file (default: standard output).
+    #[arg(short, long)]
+    pub out: Option<PathBuf>,
+}
+
+/// Reads the file, writes the rule-base file, then checks it as fsmc
+/// checks any rule base: a faithful translation that fails fsmc's checks
+/// (a gap, no sector condition, …) is still written, and the checks'
+/// diagnostics say why it cannot drive a surface (exit 1).
+pub fn run_import(args: ImportArgs) -> ExitCode {
+    let name = args.file.to_string_lossy().into_owned();
+    let text = match std::fs::read_to_string(&args.file) {
+        Ok(t) => t,
+        Err(e) => {
+            eprintln!("error: cannot read `{name}`: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let (_, fsmc_text) = match fsmc_dsl::import::import(&name, &text) {
+        Ok(x) => x,
+        Err(report) => {
+            eprint!("{}", report.render(color()));
+            return ExitCode::from(1);
+        }
+    };
+    let out_name = args
+        .out
+        .as_ref()
+        .map_or("<stdout>".to_string(), |p| p.to_string_lossy().into_owned());
+    match &args.out {
+        Some(path) => {
+            let written = crate::write_whole(path, |partial| std::fs::write(partial, &fsmc_text));
+            if let Err(e) = written {
+                eprintln!("error: cannot write `{out_name}`: {e}");
+                return ExitCode::from(2);
+            }
+        }
+        None => crate::out!("{fsmc_text}"),
+    }
+    match fsmc_dsl::load_rule_base_str(&out_name, &fsmc_text) {
+        Ok(loaded) => {
+            if !loaded.warnings.is_empty() {
+                eprint!("{}", loaded.warnings.render(color()));
+            }
+            ExitCode::SUCCESS
+        }
+        Err(report) => {
+            eprint!("{}", report.render(color()));
+            eprintln!("error: `{name}` was imported as written, but it does not pass fsmc's rule-base checks (above)");
+            ExitCode::from(1)
+        }
+    }
+}
+
 /// The rule bases of a spec or a rule-base file; diagnostics on stderr and
 /// the exit code (1 invalid, 2 unreadable) on failure.
 pub fn load_rule_bases(path: &Path) -> Result<Vec<RuleBase>, ExitCode> {

@@ -29,6 +29,8 @@ enum Command {
     Gen(gen::GenArgs),
     /// Print a rule base's output at given points (17 significant digits).
     Eval(fuzzy::EvalArgs),
+    /// Write a MATLAB .fis or fuzzylite .fll rule base as an fsmc rule-base file.
+    Import(fuzzy::ImportArgs),
     /// The reference plant on its own: trim, open-loop replay.
     #[command(subcommand)]
     Plant(plant::PlantCommand),
@@ -52,6 +54,7 @@ fn main() -> ExitCode {
         Command::Fmt(a) => check::run_fmt(a),
         Command::Gen(a) => gen::run(a),
         Command::Eval(a) => fuzzy::run_eval(a),
+        Command::Import(a) => fuzzy::run_import(a),
         Command::Plant(c) => plant::run(c),
         Command::Sim(a) => sim::run_sim(a),
         Command::Compare(a) => sim::run_compare(a),

@@ -16,6 +16,7 @@ pub mod diagnostics;
 pub mod environment;
 pub mod format;
 pub mod fuzzy;
+pub mod import;
 pub mod model;
 pub mod parser;
 pub mod units;

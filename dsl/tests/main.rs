@@ -5,5 +5,6 @@ mod derived;
 mod environment;
 mod format;
 mod golden;
+mod import;
 mod specs;
 mod two_input;

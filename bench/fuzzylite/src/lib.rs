@@ -36,6 +36,57 @@ extern "C" {
     ) -> *mut core::ffi::c_void;
     fn fsmc_fl_eval(engine: *mut core::ffi::c_void, x: f64) -> f64;
     fn fsmc_fl_free(engine: *mut core::ffi::c_void);
+    fn fsmc_fl_from_fll(text: *const core::ffi::c_char, resolution: i32) -> *mut core::ffi::c_void;
+    fn fsmc_fl_eval_engine(engine: *mut core::ffi::c_void, x: *const f64, n: i32) -> f64;
+    fn fsmc_fl_free_engine(engine: *mut core::ffi::c_void);
+}
+
+/// An engine read from FLL text by fuzzylite's own importer (to check
+/// `fsmc import` against the tool it imports from).
+pub struct FllEngine {
+    #[cfg(has_fuzzylite)]
+    engine: *mut core::ffi::c_void,
+}
+
+impl FllEngine {
+    /// fuzzylite's engine for `fll`, its integral defuzzifiers at
+    /// `resolution` samples; `None` without fuzzylite or when it refuses
+    /// the text.
+    #[allow(unused_variables)]
+    pub fn new(fll: &str, resolution: i32) -> Option<FllEngine> {
+        #[cfg(has_fuzzylite)]
+        {
+            let text = std::ffi::CString::new(fll).ok()?;
+            // SAFETY: a NUL-terminated string that outlives the call.
+            let engine = unsafe { fsmc_fl_from_fll(text.as_ptr(), resolution) };
+            (!engine.is_null()).then_some(FllEngine { engine })
+        }
+        #[cfg(not(has_fuzzylite))]
+        None
+    }
+
+    /// The first output at `inputs`, in the file's input order.
+    #[allow(unused_variables)]
+    pub fn eval(&mut self, inputs: &[f64]) -> f64 {
+        #[cfg(has_fuzzylite)]
+        {
+            // SAFETY: a live engine from `fsmc_fl_from_fll`, `inputs.len()`
+            // values behind the pointer, one thread (`&mut self`).
+            unsafe { fsmc_fl_eval_engine(self.engine, inputs.as_ptr(), inputs.len() as i32) }
+        }
+        #[cfg(not(has_fuzzylite))]
+        0.0
+    }
+}
+
+impl Drop for FllEngine {
+    fn drop(&mut self) {
+        #[cfg(has_fuzzylite)]
+        // SAFETY: freed once, here.
+        unsafe {
+            fsmc_fl_free_engine(self.engine)
+        }
+    }
 }
 
 impl Fuzzylite {

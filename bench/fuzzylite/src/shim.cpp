@@ -67,6 +67,36 @@ double fsmc_fl_eval(void* p, double x) {
     return f->out->getValue();
 }
 
+// An engine read from FLL text by fuzzylite's own importer (the test of
+// `fsmc import`); `resolution` > 0 replaces every integral defuzzifier's.
+void* fsmc_fl_from_fll(const char* text, int resolution) {
+    try {
+        fl::Engine* e = fl::FllImporter().fromString(text);
+        if (resolution > 0) {
+            for (std::size_t i = 0; i < e->numberOfOutputVariables(); ++i) {
+                fl::IntegralDefuzzifier* d =
+                    dynamic_cast<fl::IntegralDefuzzifier*>(e->getOutputVariable(i)->getDefuzzifier());
+                if (d) d->setResolution(resolution);
+            }
+        }
+        return e;
+    } catch (...) {
+        return 0;
+    }
+}
+
+// The first output of an FLL engine at inputs `x` (in the file's order).
+double fsmc_fl_eval_engine(void* p, const double* x, int n) {
+    fl::Engine* e = static_cast<fl::Engine*>(p);
+    for (int i = 0; i < n && i < (int)e->numberOfInputVariables(); ++i) {
+        e->getInputVariable(i)->setValue(x[i]);
+    }
+    e->process();
+    return e->getOutputVariable(0)->getValue();
+}
+
+void fsmc_fl_free_engine(void* p) { delete static_cast<fl::Engine*>(p); }
+
 void fsmc_fl_free(void* p) {
     FsmcFl* f = static_cast<FsmcFl*>(p);
     delete f->engine;
