@@ -117,7 +117,7 @@ pub(super) fn read(text: &str) -> Result<Imported, Problem> {
     let mut notes = Vec::new();
     let mut inputs = Vec::new();
     for b in &ins {
-        if b.get("lock-range").is_none_or(|(v, _)| v != "true") {
+        if b.get("lock-range").map_or(true, |(v, _)| v != "true") {
             notes.push(format!("Input `{}`: fuzzylite (lock-range false) evaluates terms at values outside the range; fsmc evaluates them at the nearest end.", b.name));
         }
         inputs.push(variable(b, false)?.0);
