@@ -5,7 +5,8 @@
 //! Names say what they test: `E020_…` must report E020, `W002_…` W002,
 //! `ok_…` nothing at all. So removing a check fails its golden twice over.
 //! Files whose stem contains `_env_` or ends in `_env` are environment files, loaded with
-//! `load_environment_bytes`; the others are controller specs.
+//! `load_environment_bytes`; `.fis` / `.fll` files are `fsmc import`'s inputs;
+//! the others are controller specs.
 use std::path::{Path, PathBuf};
 
 use fsmc_dsl::SourceLoader;
@@ -26,7 +27,10 @@ fn cases() -> Vec<PathBuf> {
     let mut v: Vec<PathBuf> = std::fs::read_dir(golden_dir())
         .unwrap()
         .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "fsmc"))
+        .filter(|p| {
+            p.extension()
+                .is_some_and(|e| e == "fsmc" || e == "fis" || e == "fll")
+        })
         .collect();
     v.sort();
     v
@@ -37,6 +41,14 @@ fn run(path: &Path) -> (String, Vec<&'static str>, bool) {
     let name = path.file_name().unwrap().to_string_lossy().into_owned();
     let bytes = std::fs::read(path).unwrap();
     let stem = name.trim_end_matches(".fsmc");
+    // `fsmc import`'s inputs: the rendered import errors.
+    if fsmc_dsl::import::format_of(&name).is_some() {
+        let text = String::from_utf8(bytes).unwrap();
+        return match fsmc_dsl::import::import(&name, &text) {
+            Ok(_) => (String::new(), Vec::new(), false),
+            Err(r) => (r.render(false), r.codes(), true),
+        };
+    }
     if stem.contains("_env_") || stem.ends_with("_env") {
         return match fsmc_dsl::load_environment_bytes(&name, &bytes) {
             Ok(l) => (l.warnings.render(false), l.warnings.codes(), false),
