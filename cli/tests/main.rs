@@ -3,6 +3,7 @@
 mod campaign;
 mod check;
 mod common;
+mod fuzzy;
 mod newcomer;
 mod sim;
 mod snapshot;
