@@ -21,7 +21,6 @@ use std::process::{Command, Stdio};
 
 use fsmc_codegen::back::c;
 use fsmc_codegen::ir::Precision;
-use fsmc_codegen::Interpreted;
 use fsmc_runtime::{fuzzy, math, Controller, Reference, State};
 use fsmc_tests::repo_root;
 use rand::{rngs::StdRng, Rng, SeedableRng};

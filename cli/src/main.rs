@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use fsmc::{campaign, check, gen, pil, plant, sim, snapshot, tune};
+use fsmc::{campaign, check, fuzzy, gen, pil, plant, sim, snapshot, tune};
 
 #[derive(Parser)]
 #[command(
@@ -27,6 +27,10 @@ enum Command {
     Fmt(check::FmtArgs),
     /// Generate the controller of a spec: Rust, or C99 with `--lang c`.
     Gen(gen::GenArgs),
+    /// Print a rule base's output at given points (17 significant digits).
+    Eval(fuzzy::EvalArgs),
+    /// Write a MATLAB .fis or fuzzylite .fll rule base as an fsmc rule-base file.
+    Import(fuzzy::ImportArgs),
     /// The reference plant on its own: trim, open-loop replay; a plant file
     /// imported from a JSBSim aircraft, and compared with it.
     #[command(subcommand)]
@@ -53,6 +57,8 @@ fn main() -> ExitCode {
         Command::Check(a) => check::run_check(a),
         Command::Fmt(a) => check::run_fmt(a),
         Command::Gen(a) => gen::run(a),
+        Command::Eval(a) => fuzzy::run_eval(a),
+        Command::Import(a) => fuzzy::run_import(a),
         Command::Plant(c) => plant::run(c),
         Command::Sim(a) => sim::run_sim(a),
         Command::Compare(a) => sim::run_compare(a),

@@ -109,6 +109,15 @@ impl Report {
         self.files.get(file).map(|f| f.0.as_str()).unwrap_or("")
     }
 
+    /// The 1-based line `span` starts on.
+    pub fn line_of(&self, span: Span) -> usize {
+        let text = self.files.get(span.file).map_or("", |f| f.1.as_str());
+        1 + text.as_bytes()[..span.start.min(text.len())]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count()
+    }
+
     pub fn push(&mut self, diag: Diag) {
         if self.diags.len() < MAX_DIAGNOSTICS {
             self.diags.push(diag);
@@ -234,7 +243,7 @@ pub const CODES: &[(&str, &str)] = &[
     ("E000", "cannot read the spec file (I/O error; the CLI exits 2)"),
     ("E001", "syntax error: expected tokens; a block left without its `}` is reported at its own `{`"),
     ("E002", "included plant file not found or unreadable"),
-    ("E003", "file structure: a spec holds exactly one controller, a plant file exactly one plant, an environment file exactly one environment"),
+    ("E003", "file structure: a spec holds exactly one controller, a plant file exactly one plant, an environment file exactly one environment, a rule-base file rule bases only"),
     ("E004", "the controller name is not a type name in every backend's language: not an ASCII identifier, a Rust or C keyword, a Rust primitive type (`f64`), or a name C reserves (`__x`, `_X`)"),
     ("E006", "the spec is not valid UTF-8 (the first bad byte, as file:line:col)"),
     ("E007", "file too large (more than 1 MiB)"),
@@ -257,9 +266,9 @@ pub const CODES: &[(&str, &str)] = &[
     ("E034", "generated terms: an odd count ≥ 3 is required"),
     ("E035", "more than 21 terms in a universe"),
     ("E036", "more than 16 rule bases in a spec"),
-    ("E037", "input term without a rule"),
-    ("E038", "two rules for one input term"),
-    ("E039", "rule base not sector-bounded: x·F(x) ≤ 0 for some x ≠ 0 (at the rule to blame)"),
+    ("E037", "input term (or, with two inputs, pair of terms) without a rule"),
+    ("E038", "two rules for one input term (or one pair of terms)"),
+    ("E039", "rule base not sector-bounded: x·F(x) ≤ 0 for some x ≠ 0, with two inputs x·F(x, 0) (at the rule to blame)"),
     ("E040", "empty range: min ≥ max (limits, envelope, universe)"),
     ("E041", "surface slope ≤ 0 (not Hurwitz)"),
     ("E042", "reachability: g·k ≤ 0, the switching gain is zero or has the wrong sign"),
@@ -286,10 +295,18 @@ pub const CODES: &[(&str, &str)] = &[
     ("E070", "environment: a wind direction out of range (headwind half-width in (0°, 180°], azimuth in [0°, 360°))"),
     ("E071", "environment: a plant perturbation range not symmetric about 0 (the flight loop draws factors from `±x` ranges)"),
     ("E072", "environment: a model the simulator's flight loop does not fly: additive coefficient ranges, a thrust rate limit, drift of anything but the position"),
+    ("E080", "a rule of the wrong form: `->` rules with two inputs, a table with one, a bare term, an `if` rule naming an unknown variable, an input twice or not every input"),
+    ("E081", "a rule table of the wrong shape: not one row per term of the first input, or a row without one cell per term of the second"),
+    ("E083", "a two-input table not monotone: the consequent falls along a row or a column (names the cells)"),
+    ("E084", "a two-input rule base driving a surface: checked and evaluated (`fsmc eval`), not compiled yet"),
+    ("E090", "`fsmc import`: a construct fsmc cannot represent exactly (Gaussian terms, three inputs, OR rules, weights, hedges, product implication with centroid, …), at its line"),
+    ("E091", "`fsmc import`: not a well-formed `.fis` / `.fll` file"),
     ("W001", "warning: maximum thrust below the weight m·g"),
     ("W002", "lint: a fuzzy rule base that is exactly `sat` (evenly spaced, identity rules, centre of average); `allow W002` in the rule base acknowledges it"),
     ("W003", "warning: a bare angle beyond ±90° (read as radians; did you mean deg?)"),
     ("W004", "warning: position compensation with `allocation lift`, which ignores it"),
     ("W005", "warning: the envelope's lowest airspeed is below the slowest level flight on the wing alone (reports V_min); `allow W005` in the plant block acknowledges it"),
     ("W006", "warning: a stall onset inside the α envelope (the controller would fly into the stall)"),
+    ("W010", "lint: a two-input rule base with symmetric terms whose table is not odd (mirrored cells without mirrored outputs); `allow W010` acknowledges it"),
+    ("W011", "lint: a two-input rule base that is exactly a function of s + λ·ṡ (product AND, centre of average, complementary terms, a table linear along its anti-diagonals); `allow W011` acknowledges it"),
 ];

@@ -63,6 +63,26 @@ pub fn center_of_average_parts<F: Real>(x: F, input: &[[F; 3]], peaks: &[F]) -> 
     (num, den)
 }
 
+/// [`center_of_average`] for rule strengths computed by the caller (a
+/// two-input rule base's `and` of its two memberships): `Σ c_k w_k / Σ w_k`
+/// over the rules with `w_k > 0`, in rule order; zero when none fires.
+#[inline]
+pub fn center_of_average_of_strengths<F: Real>(strengths: &[F], peaks: &[F]) -> F {
+    let mut num = F::ZERO;
+    let mut den = F::ZERO;
+    for (&w, &c) in strengths.iter().zip(peaks) {
+        if w > F::ZERO {
+            num += c * w;
+            den += w;
+        }
+    }
+    if den > F::ZERO {
+        num / den
+    } else {
+        F::ZERO
+    }
+}
+
 /// Centre of average of a *complementary* partition (term i spans
 /// `[b_(i-1), b_(i+1)]`, so at most two neighbours fire and `μ_i + μ_(i+1) = 1`):
 /// it is the piecewise-linear function through `(knots[i], values[i])`,
@@ -271,6 +291,53 @@ impl<F: Real> Fired<F> for Lazy<'_, F> {
             let h = membership(self.x, ti);
             if h > F::ZERO {
                 f(h, to);
+            }
+        }
+    }
+    fn move_to(&mut self, mid: F, y: F) {
+        self.at = (mid, y);
+    }
+    fn each_line(&self, mut f: impl FnMut(F, F)) {
+        let (mid, y) = self.at;
+        self.each_rule(|h, t| {
+            let (v, m) = piece_eval(piece_at(t, h, mid), t, h, y);
+            f(v, m);
+        });
+    }
+}
+
+/// Exact centroid over `[lo, hi]` of the max of the clipped consequents
+/// `min(strengths[k], consequents[k])`, for rule strengths computed by the
+/// caller (a two-input rule base's `and` of its two memberships); rules of
+/// strength ≤ 0 do not fire. The same sweep as [`centroid`], so for one
+/// input's memberships it gives [`centroid`]'s bits.
+pub fn centroid_of_strengths<F: Real>(strengths: &[F], consequents: &[[F; 3]], lo: F, hi: F) -> F {
+    let mut given = Given {
+        strengths,
+        consequents,
+        at: (F::ZERO, F::ZERO),
+    };
+    let (area, moment) = sweep(&mut given, strengths.len().min(consequents.len()), lo, hi);
+    if area > F::ZERO {
+        moment / area
+    } else {
+        F::ZERO
+    }
+}
+
+/// Rules whose strengths the caller gives, recomputing each line where needed.
+struct Given<'a, F> {
+    strengths: &'a [F],
+    consequents: &'a [[F; 3]],
+    /// The current `(mid, y)`.
+    at: (F, F),
+}
+
+impl<F: Real> Fired<F> for Given<'_, F> {
+    fn each_rule(&self, mut f: impl FnMut(F, &[F; 3])) {
+        for (&h, t) in self.strengths.iter().zip(self.consequents) {
+            if h > F::ZERO {
+                f(h, t);
             }
         }
     }
