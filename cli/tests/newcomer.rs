@@ -318,17 +318,13 @@ fn gen_lang_c_writes_the_controller_and_the_runtime_into_a_directory() {
     for f in ["fsmc_runtime.h", "fsmc_runtime.c"] {
         assert!(dir.join(f).exists(), "{f}");
     }
-    // Several files need a directory; f32 needs the C backend.
+    // Several files need a directory; f32 Rust is the f32 route.
     let no_dir = fsmc(&["gen", "specs/aerosonde_fsmc.fsmc", "--lang", "c"]);
     assert_eq!(no_dir.status.code(), Some(2));
     assert!(stderr(&no_dir).contains("-o DIR"), "{}", stderr(&no_dir));
     let rust_f32 = fsmc(&["gen", "specs/aerosonde_fsmc.fsmc", "--precision", "f32"]);
-    assert_eq!(rust_f32.status.code(), Some(2));
-    assert!(
-        stderr(&rust_f32).contains("--lang c"),
-        "{}",
-        stderr(&rust_f32)
-    );
+    assert_eq!(rust_f32.status.code(), Some(0), "{}", stderr(&rust_f32));
+    assert!(String::from_utf8_lossy(&rust_f32.stdout).contains("math32::"));
     let bad = write(&dir, "bad.fsmc", "controller X {");
     let invalid = fsmc(&["gen", &bad, "--lang", "c", "-o", dir.to_str().unwrap()]);
     assert_eq!(invalid.status.code(), Some(1), "{}", stderr(&invalid));

@@ -76,6 +76,9 @@ impl Bounded {
 }
 
 fn float(v: f64, e: f64) -> Bounded {
+    // An unbounded operand times 0 (∞·0) or ∞ − ∞ gives NaN: that is no
+    // bound at all, ∞, and must stay so (`max` would drop a NaN).
+    let e = if e.is_nan() { f64::INFINITY } else { e };
     Bounded::Float { v, e }
 }
 
@@ -592,5 +595,22 @@ fn bin(op: BinOp, a: Bounded, b: Bounded) -> Bounded {
             undecided: false,
         },
         BinOp::And | BinOp::Or => unreachable!("handled above"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An unbounded operand stays unbounded through `∞·0` and `∞ − ∞`
+    /// (NaN), and through the `max` of a clamp, which would drop a NaN.
+    #[test]
+    fn no_bound_stays_no_bound() {
+        let unbounded = float(0.0, f64::INFINITY);
+        let product = bin(BinOp::Mul, unbounded, float(0.0, 0.0));
+        let (_, e) = product.float();
+        assert_eq!(e, f64::INFINITY);
+        let diff = bin(BinOp::Sub, product, float(1.0, f64::INFINITY));
+        assert_eq!(diff.float().1, f64::INFINITY);
     }
 }
