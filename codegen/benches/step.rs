@@ -14,6 +14,9 @@ use fsmc_codegen::Interpreted;
 use fsmc_runtime::{Controller, Reference, State};
 
 mod baseline;
+mod clock;
+
+use clock::{median, thread_cpu_ns};
 
 mod lift {
     include!("current/aerosonde_fsmc.rs");
@@ -77,11 +80,6 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-fn median(samples: &mut [f64]) -> f64 {
-    samples.sort_by(|a, b| a.total_cmp(b));
-    samples[samples.len() / 2]
-}
-
 /// The side-by-side figures: baseline, generated and interpreted timed in
 /// alternating rounds of the same run (thread CPU time), so machine load hits all alike;
 /// prints the medians and their ratios.
@@ -116,18 +114,6 @@ fn ratio_summary() {
             m[2] / m[1]
         );
     }
-}
-
-/// CPU time of this thread [ns]: on a shared, oversubscribed machine the
-/// wall clock also counts the time other processes ran.
-fn thread_cpu_ns() -> f64 {
-    let mut t = libc::timespec {
-        tv_sec: 0,
-        tv_nsec: 0,
-    };
-    // SAFETY: clock_gettime writes one timespec, which `t` is.
-    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) };
-    t.tv_sec as f64 * 1e9 + t.tv_nsec as f64
 }
 
 criterion_group!(benches, bench);
