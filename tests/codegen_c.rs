@@ -36,7 +36,8 @@ const WARNINGS: [&str; 6] = [
     "-ffp-contract=off",
 ];
 
-/// Every spec the equivalence test covers, and the test-only `survive`.
+/// Every spec the equivalence test covers, the test-only `survive` and
+/// the feature specs.
 fn spec_paths() -> Vec<String> {
     let mut v: Vec<String> = crate::codegen_equivalence::specs()
         .into_iter()
@@ -49,6 +50,18 @@ fn spec_paths() -> Vec<String> {
         })
         .collect();
     v.push("tests/ui/specs/survive.fsmc".into());
+    // One small spec per feature (codegen/tests/features/).
+    let features = fsmc_tests::repo_root().join("codegen/tests/features");
+    let mut more: Vec<String> = std::fs::read_dir(&features)
+        .unwrap()
+        .filter_map(|e| {
+            let name = e.ok()?.file_name().to_string_lossy().into_owned();
+            name.ends_with(".fsmc")
+                .then(|| format!("codegen/tests/features/{name}"))
+        })
+        .collect();
+    more.sort();
+    v.extend(more);
     v
 }
 
