@@ -37,86 +37,60 @@ pub(crate) fn color() -> bool {
 pub fn run_check(args: CheckArgs) -> ExitCode {
     let mut code = 0u8;
     for path in &args.specs {
-        // An environment file (`--env FILE`) is checked on its own.
-        if std::fs::read_to_string(path).is_ok_and(|t| fsmc_dsl::is_environment_file(&t)) {
-            match fsmc_dsl::load_environment_file(path) {
-                Ok(loaded) => {
-                    if !args.quiet {
-                        crate::out!("{}", loaded.environment.summary());
-                    }
-                    if !loaded.warnings.is_empty() {
-                        eprint!("{}", loaded.warnings.render(color()));
-                    }
-                }
-                Err(report) => {
-                    eprint!("{}", report.render(color()));
-                    code = code.max(if report.is_io() { 2 } else { 1 });
-                }
-            }
-            continue;
-        }
-        // A rule-base file (as `fsmc import` writes) is checked on its own.
-        if std::fs::read_to_string(path).is_ok_and(|t| fsmc_dsl::is_rule_base_file(&t)) {
-            match fsmc_dsl::load_rule_base_file(path) {
-                Ok(loaded) => {
-                    if !args.quiet {
-                        let name = path.to_string_lossy();
-                        crate::out!(
-                            "{}",
-                            crate::fuzzy::rule_base_file_summary(&name, &loaded.rule_bases)
-                        );
-                    }
-                    if !loaded.warnings.is_empty() {
-                        eprint!("{}", loaded.warnings.render(color()));
-                    }
-                }
-                Err(report) => {
-                    eprint!("{}", report.render(color()));
-                    code = code.max(if report.is_io() { 2 } else { 1 });
-                }
-            }
-            continue;
-        }
-        // A plant file (as included by specs) is checked on its own.
-        if std::fs::read_to_string(path).is_ok_and(|t| fsmc_dsl::is_plant_file(&t)) {
-            match fsmc_dsl::load_plant_file(path) {
-                Ok(loaded) => {
-                    if !args.quiet {
-                        crate::out!("{}", plant_summary(&path.to_string_lossy(), &loaded.plant));
-                    }
-                    if !loaded.warnings.is_empty() {
-                        eprint!("{}", loaded.warnings.render(color()));
-                    }
-                }
-                Err(report) => {
-                    eprint!("{}", report.render(color()));
-                    code = code.max(if report.is_io() { 2 } else { 1 });
-                }
-            }
-            continue;
-        }
-        match fsmc_dsl::load_file(path) {
-            Ok(loaded) => {
-                if !args.quiet {
-                    crate::out!("{}", summary(&loaded.model));
-                }
-                if !loaded.warnings.is_empty() {
-                    eprint!("{}", loaded.warnings.render(color()));
-                }
+        // Environment, rule-base and plant files are checked on their own;
+        // the file is read once here to tell which it is.
+        let text = std::fs::read_to_string(path).ok();
+        let is = |kind: fn(&str) -> bool| text.as_deref().is_some_and(kind);
+        let name = path.to_string_lossy();
+        let mut lowering = None;
+        let checked = if is(fsmc_dsl::is_environment_file) {
+            fsmc_dsl::load_environment_file(path).map(|l| (l.environment.summary(), l.warnings))
+        } else if is(fsmc_dsl::is_rule_base_file) {
+            fsmc_dsl::load_rule_base_file(path).map(|l| {
+                let summary = crate::fuzzy::rule_base_file_summary(&name, &l.rule_bases);
+                (summary, l.warnings)
+            })
+        } else if is(fsmc_dsl::is_plant_file) {
+            fsmc_dsl::load_plant_file(path).map(|l| (plant_summary(&name, &l.plant), l.warnings))
+        } else {
+            fsmc_dsl::load_file(path).map(|loaded| {
                 // Valid means it compiles too: a spec whose numbers overflow
                 // when folded is refused here rather than by `gen` or `sim`.
-                if let Err(e) = fsmc_codegen::lower(&loaded.model) {
-                    eprintln!("error: {}: {e}", path.display());
-                    code = code.max(1);
-                }
-            }
-            Err(report) => {
-                eprint!("{}", report.render(color()));
-                code = code.max(if report.is_io() { 2 } else { 1 });
-            }
+                lowering = fsmc_codegen::lower(&loaded.model).err();
+                (summary(&loaded.model), loaded.warnings)
+            })
+        };
+        code = code.max(report(checked, args.quiet));
+        if let Some(e) = lowering {
+            eprintln!("error: {}: {e}", path.display());
+            code = code.max(1);
         }
     }
     ExitCode::from(code)
+}
+
+/// Prints a checked file's summary (unless `quiet`) and its warnings, or
+/// its diagnostics; returns the exit code they ask for (1 invalid, 2 I/O).
+fn report(checked: Result<(String, fsmc_dsl::Report), fsmc_dsl::Report>, quiet: bool) -> u8 {
+    match checked {
+        Ok((summary, warnings)) => {
+            if !quiet {
+                crate::out!("{summary}");
+            }
+            if !warnings.is_empty() {
+                eprint!("{}", warnings.render(color()));
+            }
+            0
+        }
+        Err(report) => {
+            eprint!("{}", report.render(color()));
+            if report.is_io() {
+                2
+            } else {
+                1
+            }
+        }
+    }
 }
 
 pub fn run_fmt(args: FmtArgs) -> ExitCode {
