@@ -192,12 +192,11 @@ pub fn centroid_parts<F: Real>(
         sweep(&mut Held::new(x, input, consequents), n, lo, hi)
     } else {
         sweep(
-            &mut Lazy {
+            &mut Recomputed::new(Lazy {
                 x,
                 input,
                 consequents,
-                at: (F::ZERO, F::ZERO),
-            },
+            }),
             n,
             lo,
             hi,
@@ -206,8 +205,8 @@ pub fn centroid_parts<F: Real>(
 }
 
 /// The rules that fire, as the sweep of [`centroid_parts`] reads them: two
-/// ways to hold the same values (on the stack, or recomputed), so the same
-/// sweep gives the same result bit for bit.
+/// ways to hold the same values (on the stack, [`Held`], or recomputed,
+/// [`Recomputed`]), so the same sweep gives the same result bit for bit.
 trait Fired<F> {
     /// `(strength, consequent)` of every rule that fires, in rule order.
     fn each_rule(&self, f: impl FnMut(F, &[F; 3]));
@@ -276,16 +275,15 @@ impl<F: Real> Fired<F> for Held<'_, F> {
     }
 }
 
-/// The fired rules recomputed at every visit (no buffer, any number of rules).
+/// The fired rules recomputed at every visit (no buffer, any number of
+/// rules), from the input's memberships.
 struct Lazy<'a, F> {
     x: F,
     input: &'a [[F; 3]],
     consequents: &'a [[F; 3]],
-    /// The current `(mid, y)`.
-    at: (F, F),
 }
 
-impl<F: Real> Fired<F> for Lazy<'_, F> {
+impl<F: Real> Rules<F> for Lazy<'_, F> {
     fn each_rule(&self, mut f: impl FnMut(F, &[F; 3])) {
         for (ti, to) in self.input.iter().zip(self.consequents) {
             let h = membership(self.x, ti);
@@ -294,12 +292,40 @@ impl<F: Real> Fired<F> for Lazy<'_, F> {
             }
         }
     }
+}
+
+/// Rules that can be listed again at any time: [`Lazy`] and [`Given`].
+trait Rules<F> {
+    /// `(strength, consequent)` of every rule that fires, in rule order.
+    fn each_rule(&self, f: impl FnMut(F, &[F; 3]));
+}
+
+/// A [`Fired`] over [`Rules`] that recomputes each line where it is read
+/// (no buffer): the current point `(mid, y)` is all it keeps.
+struct Recomputed<R, F> {
+    rules: R,
+    at: (F, F),
+}
+
+impl<R: Rules<F>, F: Real> Recomputed<R, F> {
+    fn new(rules: R) -> Self {
+        Recomputed {
+            rules,
+            at: (F::ZERO, F::ZERO),
+        }
+    }
+}
+
+impl<R: Rules<F>, F: Real> Fired<F> for Recomputed<R, F> {
+    fn each_rule(&self, f: impl FnMut(F, &[F; 3])) {
+        self.rules.each_rule(f)
+    }
     fn move_to(&mut self, mid: F, y: F) {
         self.at = (mid, y);
     }
     fn each_line(&self, mut f: impl FnMut(F, F)) {
         let (mid, y) = self.at;
-        self.each_rule(|h, t| {
+        self.rules.each_rule(|h, t| {
             let (v, m) = piece_eval(piece_at(t, h, mid), t, h, y);
             f(v, m);
         });
@@ -312,11 +338,10 @@ impl<F: Real> Fired<F> for Lazy<'_, F> {
 /// strength ≤ 0 do not fire. The same sweep as [`centroid`], so for one
 /// input's memberships it gives [`centroid`]'s bits.
 pub fn centroid_of_strengths<F: Real>(strengths: &[F], consequents: &[[F; 3]], lo: F, hi: F) -> F {
-    let mut given = Given {
+    let mut given = Recomputed::new(Given {
         strengths,
         consequents,
-        at: (F::ZERO, F::ZERO),
-    };
+    });
     let (area, moment) = sweep(&mut given, strengths.len().min(consequents.len()), lo, hi);
     if area > F::ZERO {
         moment / area
@@ -325,31 +350,19 @@ pub fn centroid_of_strengths<F: Real>(strengths: &[F], consequents: &[[F; 3]], l
     }
 }
 
-/// Rules whose strengths the caller gives, recomputing each line where needed.
+/// Rules whose strengths the caller gives.
 struct Given<'a, F> {
     strengths: &'a [F],
     consequents: &'a [[F; 3]],
-    /// The current `(mid, y)`.
-    at: (F, F),
 }
 
-impl<F: Real> Fired<F> for Given<'_, F> {
+impl<F: Real> Rules<F> for Given<'_, F> {
     fn each_rule(&self, mut f: impl FnMut(F, &[F; 3])) {
         for (&h, t) in self.strengths.iter().zip(self.consequents) {
             if h > F::ZERO {
                 f(h, t);
             }
         }
-    }
-    fn move_to(&mut self, mid: F, y: F) {
-        self.at = (mid, y);
-    }
-    fn each_line(&self, mut f: impl FnMut(F, F)) {
-        let (mid, y) = self.at;
-        self.each_rule(|h, t| {
-            let (v, m) = piece_eval(piece_at(t, h, mid), t, h, y);
-            f(v, m);
-        });
     }
 }
 
