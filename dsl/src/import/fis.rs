@@ -2,7 +2,9 @@
 //! `[Input1]`, `[Input2]`, `[Output1]` and `[Rules]` sections of
 //! `Key=Value` lines (docs/fuzzy.md).
 
-use super::{constants_as_triangles, name_or_error, Imported, ImportedRule, Problem, Variable};
+use super::{
+    constants_as_triangles, name_or_error, refusal, Imported, ImportedRule, Problem, Variable,
+};
 use crate::model::{Conjunction, Defuzzifier};
 
 /// One `[Section]`: its name, line and `(key, value, line)` entries.
@@ -119,7 +121,7 @@ pub(super) fn read(text: &str) -> Result<Imported, Problem> {
             in_line,
             "NumInputs",
             format!("{n_in} inputs"),
-            "fsmc rule bases have one input (s) or two (s and ṡ)",
+            refusal::INPUTS,
         ));
     }
     if n_out != 1 {
@@ -127,7 +129,7 @@ pub(super) fn read(text: &str) -> Result<Imported, Problem> {
             out_line,
             "NumOutputs",
             format!("{n_out} outputs"),
-            "fsmc rule bases have one output: split the system, one output each",
+            refusal::OUTPUTS,
         ));
     }
     let method = |key: &str, default: &str| -> (String, usize) {
@@ -308,23 +310,21 @@ fn rule(
             line,
             "(",
             format!("rule weight {weight}"),
-            "fsmc rules have weight 1",
+            refusal::WEIGHT,
         ));
     }
     let connection = connection.trim();
-    if connection == "2" && inputs.len() > 1 && or_max {
+    if connection == "2" && inputs.len() > 1 {
+        let what = if or_max {
+            "an OR rule"
+        } else {
+            "an OR rule with an OrMethod other than max"
+        };
         return Err(Problem::unsupported(
             line,
             connection,
-            "an OR rule".into(),
-            "fsmc rules AND their conditions: write the OR as one rule per cell",
-        ));
-    } else if connection == "2" && inputs.len() > 1 {
-        return Err(Problem::unsupported(
-            line,
-            connection,
-            "an OR rule with an OrMethod other than max".into(),
-            "fsmc rules AND their conditions",
+            what.into(),
+            refusal::OR,
         ));
     }
     let index = |t: &str, n: usize, what: &str| -> Result<usize, Problem> {
@@ -334,7 +334,7 @@ fn rule(
                 line,
                 t,
                 format!("a rule that does not name {what} (0)"),
-                "fsmc rules name a term of every input: write one rule per term",
+                refusal::EVERY_INPUT,
             )),
             i if i < 0 => Err(Problem::unsupported(
                 line,

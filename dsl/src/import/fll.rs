@@ -2,7 +2,9 @@
 //! `OutputVariable:` and `RuleBlock:` blocks of `key: value` lines
 //! (docs/fuzzy.md).
 
-use super::{constants_as_triangles, name_or_error, Imported, ImportedRule, Problem, Variable};
+use super::{
+    constants_as_triangles, name_or_error, refusal, Imported, ImportedRule, Problem, Variable,
+};
 use crate::model::{Conjunction, Defuzzifier};
 
 /// One block: its kind, name, line and `(key, value, line)` entries.
@@ -93,7 +95,7 @@ pub(super) fn read(text: &str) -> Result<Imported, Problem> {
             line,
             "InputVariable",
             format!("{} input variables", ins.len()),
-            "fsmc rule bases have one input (s) or two (s and ṡ)",
+            refusal::INPUTS,
         ));
     }
     let [out] = outs.as_slice() else {
@@ -102,7 +104,7 @@ pub(super) fn read(text: &str) -> Result<Imported, Problem> {
             line,
             "OutputVariable",
             format!("{} output variables", outs.len()),
-            "fsmc rule bases have one output",
+            refusal::OUTPUTS,
         ));
     };
     let [rules_block] = rule_blocks.as_slice() else {
@@ -312,7 +314,7 @@ fn rule(
                 line,
                 "with",
                 "a rule weight other than 1".into(),
-                "fsmc rules have weight 1",
+                refusal::WEIGHT,
             ));
         }
     }
@@ -323,7 +325,7 @@ fn rule(
                 line,
                 "or",
                 "an `or` rule".into(),
-                "fsmc rules AND their conditions: write one rule per cell",
+                refusal::OR,
             ));
         }
         let [var, "is", term] = cond else {
@@ -365,7 +367,7 @@ fn rule(
             line,
             "then",
             format!("a rule that says nothing of `{}`", inputs[k].name),
-            "fsmc rules name a term of every input: write one rule per term",
+            refusal::EVERY_INPUT,
         ));
     }
     let consequent: Vec<&str> = words[then + 1..]

@@ -98,6 +98,15 @@ pub fn import(name: &str, text: &str) -> Result<(Imported, String), Report> {
     }
 }
 
+/// Why fsmc refuses what both formats can say: one wording for either.
+pub(crate) mod refusal {
+    pub const INPUTS: &str = "fsmc rule bases have one input (s) or two (s and ṡ)";
+    pub const OUTPUTS: &str = "fsmc rule bases have one output: split the system, one output each";
+    pub const WEIGHT: &str = "fsmc rules have weight 1";
+    pub const OR: &str = "fsmc rules AND their conditions: write one rule per cell";
+    pub const EVERY_INPUT: &str = "fsmc rules name a term of every input: write one rule per term";
+}
+
 /// An import error: what, and the 1-based line (and the text on it to
 /// underline, when known).
 #[derive(Clone, Debug, PartialEq)]
