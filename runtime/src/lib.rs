@@ -339,6 +339,18 @@ impl<F, C: Controller<F> + ?Sized> Controller<F> for &mut C {
     }
 }
 
+/// A controller that holds one command: open-loop flights (a trim held,
+/// the baseline of a doublet) and the cost of a flight loop by itself.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct HoldCommand<F = f64>(pub Command<F>);
+
+impl<F: Copy> Controller<F> for HoldCommand<F> {
+    fn step(&mut self, _: &State<F>, _: &Reference<F>, _: F) -> Command<F> {
+        self.0
+    }
+    fn reset(&mut self) {}
+}
+
 /// Each field of `F` as a `G`: rounded to nearest when narrowing (f64 →
 /// f32), exact when widening.
 #[inline]

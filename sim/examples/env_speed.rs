@@ -105,20 +105,8 @@ fn main() {
         }
     }
     // The loop's own cost: a controller that holds the trim (and costs nothing).
-    struct Hold(fsmc_runtime::Command);
-    impl fsmc_runtime::Controller for Hold {
-        fn step(
-            &mut self,
-            _s: &fsmc_runtime::State,
-            _r: &fsmc_runtime::Reference,
-            _dt: f64,
-        ) -> fsmc_runtime::Command {
-            self.0
-        }
-        fn reset(&mut self) {}
-    }
     let trim = fsmc_sim::FullPlant::new(a).trim(20.0).expect("trims");
-    let mut hold = Hold(fsmc_runtime::Command {
+    let mut hold = fsmc_runtime::HoldCommand(fsmc_runtime::Command {
         thrust: trim.thrust,
         delta_e: trim.delta_e,
         delta_t: trim.delta_t,

@@ -11,39 +11,9 @@ use crate::rk4::rk4_step;
 /// Nominal airspeed of the design plant's attitude gains [m/s] (docs/model.md §2).
 pub const NOMINAL_AIRSPEED: f64 = 20.0;
 
-/// The attitude gains g(Va) of docs/model.md §2 [4.1–4.17].
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct DesignGains {
-    pub g_phi1: f64,
-    pub g_phi2: f64,
-    pub g_theta1: f64,
-    pub g_theta2: f64,
-    pub g_theta3: f64,
-    pub g_psi1: f64,
-    pub g_psi2: f64,
-}
-
-impl DesignGains {
-    /// Gains at airspeed `va`, with the combined lateral coefficients
-    /// `C_p• = Γ3 C_ℓ• + Γ4 C_n•`, `C_r• = Γ4 C_ℓ• + Γ8 C_n•`.
-    pub fn at(a: &Aircraft, va: f64) -> DesignGains {
-        let gm = a.gammas();
-        let c_pp = gm.g3 * a.aero.c_ell_p + gm.g4 * a.aero.c_n_p;
-        let c_p_da = gm.g3 * a.aero.c_ell_delta_a + gm.g4 * a.aero.c_n_delta_a;
-        let c_rr = gm.g4 * a.aero.c_ell_r + gm.g8 * a.aero.c_n_r;
-        let c_r_dr = gm.g4 * a.aero.c_ell_delta_r + gm.g8 * a.aero.c_n_delta_r;
-        let (rho, s, b, c) = (a.rho, a.wing_area, a.span, a.chord);
-        DesignGains {
-            g_phi1: 0.25 * rho * va * s * b * b * c_pp,
-            g_phi2: 0.5 * rho * va * va * s * b * c_p_da,
-            g_theta1: rho * va * c * c * s * a.aero.c_m_q / (4.0 * a.jy),
-            g_theta2: rho * va * va * c * s * a.aero.c_m_alpha / (2.0 * a.jy),
-            g_theta3: rho * va * va * c * s * a.aero.c_m_delta_e / (2.0 * a.jy),
-            g_psi1: 0.25 * rho * va * s * b * b * c_rr,
-            g_psi2: 0.5 * rho * va * va * s * b * c_r_dr,
-        }
-    }
-}
+/// The attitude gains g(Va) of docs/model.md §2 [4.1–4.17], the airframe's
+/// ([`Aircraft::design_gains`]).
+pub use fsmc_world::DesignGains;
 
 /// Design-plant inputs: thrust U1 [N] and the three surfaces [rad].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -68,7 +38,7 @@ impl DesignPlant {
         DesignPlant {
             mass: a.mass,
             g: a.gravity,
-            gains: DesignGains::at(a, NOMINAL_AIRSPEED),
+            gains: a.design_gains(NOMINAL_AIRSPEED),
         }
     }
 
@@ -155,7 +125,7 @@ mod tests {
 
     #[test]
     fn gains_match_constants() {
-        let g = DesignGains::at(&Aircraft::aerosonde(), 20.0);
+        let g = Aircraft::aerosonde().design_gains(20.0);
         let want = [
             (g.g_phi1, -9.26133485662021),
             (g.g_phi2, 41.62706757288164),
@@ -168,7 +138,7 @@ mod tests {
         for (got, w) in want {
             assert!((got - w).abs() < 1e-12, "{got} vs {w}");
         }
-        let g15 = DesignGains::at(&Aircraft::aerosonde(), 15.0);
+        let g15 = Aircraft::aerosonde().design_gains(15.0);
         assert!((g15.g_psi2 - -2.174451821184349).abs() < 1e-12);
     }
 

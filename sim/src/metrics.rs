@@ -285,15 +285,7 @@ mod flight_tests {
     use crate::scenario::{fly, PlantKind, Scenario};
     use crate::{Aircraft, FullPlant};
     use fsmc_runtime::Limits;
-    use fsmc_runtime::{Command, Controller, Reference, State};
-
-    struct Hold(Command);
-    impl Controller for Hold {
-        fn step(&mut self, _s: &State, _r: &Reference, _dt: f64) -> Command {
-            self.0
-        }
-        fn reset(&mut self) {}
-    }
+    use fsmc_runtime::{Command, HoldCommand};
 
     /// Holding the trim through the full step scenario: exact tracking for
     /// 5 s, then the 10 m east / 10 m up offset is never removed.
@@ -308,7 +300,7 @@ mod flight_tests {
             ..Default::default()
         };
         let sc = Scenario::step(a, PlantKind::Full).unwrap();
-        let f = fly(&mut Hold(cmd), &sc, &Limits::thesis());
+        let f = fly(&mut HoldCommand(cmd), &sc, &Limits::thesis());
         let m = Metrics::of(&f);
         let off = 200f64.sqrt();
         assert_eq!(m.samples, 30_001);

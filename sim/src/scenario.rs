@@ -706,7 +706,7 @@ mod tests {
         let theta = std::f64::consts::FRAC_PI_2;
         sc.start = Start::State([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, theta, 0.0, 0.0, 0.0, 0.0]);
         sc.duration = 3.0;
-        let g = crate::design::DesignGains::at(&a, 20.0);
+        let g = a.design_gains(20.0);
         let cmd = Command {
             thrust: a.mass * a.gravity,
             delta_e: -g.g_theta2 * theta / g.g_theta3,
@@ -729,7 +729,7 @@ mod tests {
         sc.duration = 10.5;
         let theta = std::f64::consts::FRAC_PI_2;
         sc.start = Start::State([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, theta, 0.0, 0.0, 0.0, 0.0]);
-        let g = crate::design::DesignGains::at(&a, 20.0);
+        let g = a.design_gains(20.0);
         let cmd = Command {
             thrust: a.mass * a.gravity,
             delta_e: -g.g_theta2 * theta / g.g_theta3,

@@ -7,6 +7,7 @@
 //! * [`coefficients`] — the one table of those parameters: the name a spec
 //!   writes, its unit and meaning, the campaign's column name, and where it
 //!   lives in an [`Airframe`].
+//! * [`design`] — the design model's gains g(Va) (docs/model.md §2).
 //! * [`trimmed`] — the trimmed lift curve (docs/model.md §3.4), the one
 //!   formula the checker, the code generator and the simulator all use.
 //! * [`environment`] — the plant rate, the tracking threshold, the Dryden
@@ -17,9 +18,11 @@
 //! simulator's, the control law the generator's.
 pub mod airframe;
 pub mod coefficients;
+pub mod design;
 pub mod environment;
 pub mod trimmed;
 
 pub use airframe::{Aero, Airframe, Envelope, Gammas, Stall};
 pub use coefficients::{Coefficient, Slot, Unit, UnknownCoefficient, COEFFICIENTS};
+pub use design::{DesignGains, Lateral};
 pub use trimmed::{Trimmed, TrimmedCurve};
