@@ -12,6 +12,11 @@ aircraft), then speaks a binary protocol of little-endian f64 frames:
       (pn pe pd u v w φ θ ψ p q r) used when the trim flag is 0
   'S' (step, 8 f64): δe, δa, δr [rad], δt [0, 1], gust n, e, d [m/s],
       number of JSBSim steps
+  'M' (several steps, 2 + 4 m f64): m, the number of JSBSim steps of each,
+      then m times δe, δa, δr [rad], δt [0, 1] (no gust): the plant steps
+      up to the controller's next run, whose commands the flight loop knows
+      ahead; answered by m replies, one per step, as if by m 'S' requests
+      (an error stops them: the replies before it, then its own)
   'Q' (quit, 0 f64)
   reply    = status f64 (0 ok, 1 non-finite state, 2 error: a text line
       follows) + 22 f64: pn pe pd u v w φ θ ψ p q r Va α β vn ve vd and the
@@ -52,6 +57,20 @@ READS = [
     "velocities/v-north-fps", "velocities/v-east-fps", "velocities/v-down-fps",
 ]
 TRIMS = ["fcs/pitch-trim-cmd-norm", "fcs/roll-trim-cmd-norm", "fcs/yaw-trim-cmd-norm"]
+# A step's reply: its status and its state.
+REPLY = struct.Struct(f"<{STATE + 1}d")
+
+
+def status_of(x):
+    """0 for a finite state, 1 otherwise (a sum is NaN or infinite when a
+    value is; the Rust side checks every value itself)."""
+    total = sum(x)
+    return 0.0 if total - total == 0.0 else 1.0
+
+
+def error(out, err):
+    """An error reply: status 2 and the message on one line."""
+    out.append(struct.pack("<d", 2.0) + (str(err).replace("\n", " ") + "\n").encode())
 
 
 def quiet():
@@ -130,6 +149,37 @@ class Bridge:
             node.set_double_value(self.norm(axis, rad))
         for node in self.throttles:
             node.set_double_value(max(0.0, min(1.0, dt)))
+
+    def steps(self, f, out):
+        """The 'M' request: m plant steps of n JSBSim steps each, their
+        replies appended to `out`; the gust is zero over all of them. The
+        work of `step` and `command`, same operations, with the lookups
+        hoisted out of the loop: this is the bridge's hot loop."""
+        m, n = int(f[0]), int(f[1])
+        for node in self.gusts:
+            node.set_double_value(0.0)
+        run = self.fdm.run
+        ends = [self.travel[a] for a in SURFACES]
+        writes = list(zip(self.writes, ends))
+        throttles = self.throttles
+        state = self.state
+        pack = REPLY.pack
+        for j in range(m):
+            c = f[2 + 4 * j: 6 + 4 * j]
+            try:
+                for (node, (lo, hi)), rad in zip(writes, c):
+                    v = rad / hi if rad >= 0.0 else rad / lo if lo > 0.0 else 0.0
+                    node.set_double_value(max(-1.0, min(1.0, v)))
+                dt = max(0.0, min(1.0, c[3]))
+                for node in throttles:
+                    node.set_double_value(dt)
+                for _ in range(n):
+                    run()
+                x = state()
+            except Exception as err:
+                error(out, err)
+                return
+            out.append(pack(status_of(x), *x))
 
     def start(self, f):
         trim, va, n, e, d, psi = f[0:6]
@@ -212,7 +262,8 @@ class Bridge:
         faster than access by name)."""
         pm = self.fdm.get_property_manager()
         node = pm.get_node
-        self.reads = [node(n) for n in READS]
+        # Each read with its factor to SI (ft to m, or 1: exact).
+        self.reads = [(node(n), FT if n.endswith("fps") else 1.0) for n in READS]
         self.surfaces = [[node(n) for n in SURFACES[a]] for a in SURFACES]
         self.writes = [node(f"fcs/{a}-cmd-norm") for a in SURFACES]
         self.throttles = [node(f"fcs/throttle-cmd-norm[{i}]") for i in range(self.engines)]
@@ -223,7 +274,6 @@ class Bridge:
         self.thr = node("fcs/throttle-pos-norm")
 
     def state(self):
-        r = [n.get_double_value() for n in self.reads]
         lat = self.lat.get_double_value()
         lon = self.lon.get_double_value()
         x = [
@@ -231,8 +281,7 @@ class Bridge:
             self.e0 + (lon - self.lon0) * (self.rn + self.h0) * math.cos(self.lat0),
             -self.h.get_double_value(),
         ]
-        x += [v * FT for v in r[0:3]] + r[3:9] + [r[9] * FT] + r[10:12]
-        x += [v * FT for v in r[12:15]]
+        x += [n.get_double_value() * k for n, k in self.reads]
         for nodes in self.surfaces:
             if len(nodes) == 2:
                 x.append(0.5 * (nodes[0].get_double_value() - nodes[1].get_double_value()))
@@ -458,6 +507,9 @@ def main():
     def line(text):
         proto.write((text + "\n").encode())
 
+    # The jsbsim module imports numpy, whose OpenBLAS would start a thread per
+    # core that spins beside the campaign's workers; JSBSim does not use it.
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     try:
         import jsbsim
     except ImportError:
@@ -493,10 +545,22 @@ def main():
         op = inp.read(1)
         if not op or op == b"Q":
             return
+        out = []
+        if op == b"M":
+            head = inp.read(16)
+            if len(head) < 16:
+                return
+            m = int(struct.unpack("<2d", head)[0])
+            raw = inp.read(32 * m)
+            if len(raw) < 32 * m:
+                return
+            bridge.steps(struct.unpack("<2d", head) + struct.unpack(f"<{4 * m}d", raw), out)
+            proto.write(b"".join(out))
+            continue
         n = sizes.get(op)
         if n is None:
-            line_err = f"unknown request {op!r}"
-            proto.write(struct.pack("<d", 2.0) + (line_err + "\n").encode())
+            error(out, f"unknown request {op!r}")
+            proto.write(out[0])
             return
         raw = inp.read(8 * n)
         if len(raw) < 8 * n:
@@ -505,14 +569,13 @@ def main():
         try:
             x = bridge.start(f) if op == b"I" else bridge.step(f)
         except Exception as err:
-            msg = str(err).replace("\n", " ")
-            proto.write(struct.pack("<d", 2.0) + (msg + "\n").encode())
+            error(out, err)
+            proto.write(out[0])
             continue
-        status = 0.0 if all(math.isfinite(v) for v in x) else 1.0
+        status = status_of(x)
         if op == b"I":
             x = x + bridge.trimmed
         proto.write(struct.pack(f"<{len(x) + 1}d", status, *x))
-
 
 if __name__ == "__main__":
     main()

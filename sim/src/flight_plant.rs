@@ -135,6 +135,18 @@ pub trait Plant {
     /// One plant step of `dt` [s] with the actuator `position`s and the
     /// extra NED force [N] held over it.
     fn step(&mut self, position: &Command, force_ned: [f64; 3], dt: f64);
+    /// True when it takes the coming steps' inputs ahead ([`Plant::ahead`]).
+    fn looks_ahead(&self) -> bool {
+        false
+    }
+    /// The inputs of the coming steps, from the one about to be stepped to
+    /// the last before the controller's next run: each step's actuator
+    /// positions and body gust. The flight loop knows them when the
+    /// controller has just run (its command is held until the next run; the
+    /// actuators and the air depend on nothing else) and then steps with
+    /// exactly these. A plant whose every step is a round trip (JSBSim's
+    /// bridge) can take them at once; the default ignores them.
+    fn ahead(&mut self, _inputs: &[(Command, [f64; 3])]) {}
     /// Takes the environment's turbulence into the plant's own model
     /// (seeded `seed`) for the coming flight; true when it did, and the loop
     /// then adds no Dryden gust of its own (docs/jsbsim.md). The

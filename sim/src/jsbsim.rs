@@ -2,7 +2,7 @@
 //! `sim/jsbsim/bridge.py`, shipped inside the binary and written to a cache
 //! file ([`crate::python::script`]), runs one aircraft of the installed
 //! `jsbsim` package in a Python process; this side drives it over its
-//! stdin/stdout in lockstep, one binary round trip per plant step.
+//! stdin/stdout in lockstep.
 //!
 //! - Commands in radians are mapped through the model's own surface travel
 //!   (`fcs/*-cmd-norm` ∈ [−1, 1] to `fcs/*-pos-rad`, probed at load, each
@@ -14,8 +14,14 @@
 //!   from the start point on the tangent plane, body velocity over the
 //!   ground, Euler angles and body rates relative to the (round, rotating)
 //!   Earth; ψ is unwrapped here to stay continuous like the built-in plants'.
+//! - When the controller runs slower than the plant, the flight loop
+//!   announces the steps up to its next run ([`Plant::ahead`]) and they go
+//!   to the bridge in one request, answered by every step's state: the same
+//!   JSBSim steps with the same inputs, a round trip per controller period
+//!   instead of per plant step (docs/jsbsim.md "Measured").
 //! - Every step's state is checked: a non-finite one (JSBSim diverges into
 //!   NaN silently) or a dead bridge is a [`DivergeReason::NonFiniteState`].
+use std::collections::VecDeque;
 use std::io::{BufRead, BufReader, BufWriter, Read, Write};
 use std::process::{Child, ChildStdin, ChildStdout, Command as Process, Stdio};
 
@@ -121,6 +127,12 @@ pub struct JsbsimPlant {
     mass_change: f64,
     /// Why the bridge stopped answering, if it did.
     failure: Option<String>,
+    /// Commands (δe δa δr δt) announced by [`Plant::ahead`], not yet
+    /// stepped, oldest first.
+    planned: VecDeque<[f64; 4]>,
+    /// Replies of the planned steps, taken ahead in one request by the first
+    /// of them, oldest first; an error ends them.
+    replies: VecDeque<Result<[f64; STATE_LEN], String>>,
 }
 
 impl JsbsimPlant {
@@ -148,6 +160,8 @@ impl JsbsimPlant {
             turbulence: None,
             mass_change: 0.0,
             failure: None,
+            planned: VecDeque::new(),
+            replies: VecDeque::new(),
         })
     }
 
@@ -174,16 +188,55 @@ impl JsbsimPlant {
         for v in values {
             frame.extend_from_slice(&v.to_le_bytes());
         }
-        let io = |e: std::io::Error| format!("the bridge stopped answering ({e})");
-        self.input.write_all(&frame).map_err(io)?;
-        self.input.flush().map_err(io)?;
-        let status = read_f64s(&mut self.output, 1).map_err(io)?[0];
-        if status == 2.0 {
-            let mut line = String::new();
-            self.output.read_line(&mut line).map_err(io)?;
-            return Err(line.trim_end().to_string());
+        self.input.write_all(&frame).map_err(stopped)?;
+        self.input.flush().map_err(stopped)?;
+        read_reply(&mut self.output, extra)
+    }
+
+    /// Steps the planned commands in one `M` request, `steps` JSBSim steps
+    /// each: their replies, up to and with the first error.
+    fn request_planned(&mut self, steps: f64) -> VecDeque<Result<[f64; STATE_LEN], String>> {
+        let mut frame = Vec::with_capacity(17 + 32 * self.planned.len());
+        frame.push(b'M');
+        let head = [self.planned.len() as f64, steps];
+        for v in head.iter().chain(self.planned.iter().flatten()) {
+            frame.extend_from_slice(&v.to_le_bytes());
         }
-        read_f64s(&mut self.output, STATE_LEN + extra).map_err(io)
+        let sent = self
+            .input
+            .write_all(&frame)
+            .and_then(|()| self.input.flush());
+        if let Err(e) = sent {
+            return VecDeque::from([Err(stopped(e))]);
+        }
+        let mut replies = VecDeque::with_capacity(self.planned.len());
+        for _ in 0..self.planned.len() {
+            let reply = read_reply(&mut self.output, 0).map(|r| {
+                let mut x = [0.0; STATE_LEN];
+                x.copy_from_slice(&r);
+                x
+            });
+            let failed = reply.is_err();
+            replies.push_back(reply);
+            if failed {
+                break;
+            }
+        }
+        replies
+    }
+
+    /// The planned step with command `c` and its reply; an error when the
+    /// flight steps other inputs than it announced.
+    fn take_planned(&mut self, c: [f64; 4], steps: f64) -> Result<[f64; STATE_LEN], String> {
+        if self.replies.is_empty() {
+            self.replies = self.request_planned(steps);
+        }
+        let planned = self.planned.pop_front();
+        let reply = self.replies.pop_front();
+        if planned != Some(c) || self.gust_body != [0.0; 3] {
+            return Err("the flight stepped other inputs than it announced".into());
+        }
+        reply.unwrap_or_else(|| Err("the bridge answered fewer steps than planned".into()))
     }
 
     /// Takes a state reply; ψ continued from the last one.
@@ -312,6 +365,23 @@ pub fn import(aircraft: &str, airspeed: f64, altitude: f64) -> Result<Imported, 
     }
 }
 
+/// The error of a broken pipe to the bridge.
+fn stopped(e: std::io::Error) -> String {
+    format!("the bridge stopped answering ({e})")
+}
+
+/// Reads a reply: its status and the state (and `extra` values after it),
+/// or the bridge's error line.
+fn read_reply(output: &mut impl BufRead, extra: usize) -> Result<Vec<f64>, String> {
+    let status = read_f64s(output, 1).map_err(stopped)?[0];
+    if status == 2.0 {
+        let mut line = String::new();
+        output.read_line(&mut line).map_err(stopped)?;
+        return Err(line.trim_end().to_string());
+    }
+    read_f64s(output, STATE_LEN + extra).map_err(stopped)
+}
+
 /// Reads `n` little-endian f64.
 fn read_f64s(r: &mut impl Read, n: usize) -> std::io::Result<Vec<f64>> {
     let mut buf = vec![0u8; 8 * n];
@@ -421,6 +491,8 @@ impl Plant for JsbsimPlant {
         self.turns = 0.0;
         self.gust_body = [0.0; 3];
         self.mass_change = 0.0;
+        self.planned.clear();
+        self.replies.clear();
         let reply = self.request(b'I', &f, 4).map_err(StartError::Refused)?;
         self.take(&reply);
         self.trimmed.copy_from_slice(&reply[STATE_LEN..]);
@@ -452,26 +524,47 @@ impl Plant for JsbsimPlant {
         if self.failure.is_some() {
             return;
         }
-        let x = &self.x;
-        let g = rotation(x[6], x[7], x[8]) * Vector3::from(self.gust_body);
-        let steps = (dt / DT).round().max(1.0);
-        let f = [
+        let c = [
             position.delta_e,
             position.delta_a,
             position.delta_r,
             position.delta_t,
-            g.x,
-            g.y,
-            g.z,
-            steps,
         ];
-        match self.request(b'S', &f, 0) {
+        let steps = (dt / DT).round().max(1.0);
+        let reply = if self.planned.is_empty() {
+            let x = &self.x;
+            let g = rotation(x[6], x[7], x[8]) * Vector3::from(self.gust_body);
+            let f = [c[0], c[1], c[2], c[3], g.x, g.y, g.z, steps];
+            self.request(b'S', &f, 0)
+        } else {
+            self.take_planned(c, steps).map(Vec::from)
+        };
+        match reply {
             Ok(reply) => self.take(&reply),
             Err(e) => {
                 self.failure = Some(e);
                 self.x = [f64::NAN; STATE_LEN];
             }
         }
+    }
+
+    fn looks_ahead(&self) -> bool {
+        true
+    }
+
+    /// Plans the steps when there are several and no gust (a gust is turned
+    /// to NED with each step's attitude, which only the bridge knows ahead:
+    /// those steps go one by one, as before).
+    fn ahead(&mut self, inputs: &[(Command, [f64; 3])]) {
+        let calm = inputs.iter().all(|(_, g)| *g == [0.0; 3]);
+        if self.failure.is_some() || inputs.len() < 2 || !calm || !self.planned.is_empty() {
+            return;
+        }
+        self.planned.extend(
+            inputs
+                .iter()
+                .map(|(p, _)| [p.delta_e, p.delta_a, p.delta_r, p.delta_t]),
+        );
     }
 
     fn divergence(&self, reference: &Reference) -> Option<DivergeReason> {

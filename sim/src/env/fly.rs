@@ -271,6 +271,7 @@ fn fly_stages(
     let ground = GroundStage::new(env, scenario, plant);
     let disturbance = Disturbing::new(scenario, draw);
     let mut defects = Defects::default();
+    let looks_ahead = plant.looks_ahead();
     let n = scenario.steps();
     let mut last_t = 0.0;
     for k in 0..=n {
@@ -285,6 +286,17 @@ fn fly_stages(
         let ran = timing.tick(k, controller, &truth, &reference);
         let applied = timing.applied;
         let position = *actuators.step(&applied);
+        if ran && looks_ahead && k < n {
+            let end = n.min(k + hold);
+            plant.ahead(&inputs_ahead(
+                &actuators,
+                &air,
+                (position, gust),
+                &applied,
+                k..end,
+                dt,
+            ));
+        }
         let x = plant.state();
         let p = [x[0], x[1], x[2]];
         let e_tr = crate::metrics::e_tr(&p, &reference.position);
@@ -371,6 +383,29 @@ fn fly_stages(
     Ok(summary)
 }
 
+/// The plant inputs (actuator positions, body gust) of the plant steps
+/// `steps`, the first of which has `first`, for [`Plant::ahead`]: the held
+/// command `applied` through copies of the actuators and the air, so the
+/// flight's own go on untouched.
+fn inputs_ahead(
+    actuators: &ActuatorState,
+    air: &Air<'_>,
+    first: (Command, [f64; 3]),
+    applied: &Command,
+    steps: std::ops::Range<usize>,
+    dt: f64,
+) -> Vec<(Command, [f64; 3])> {
+    let mut actuators = actuators.clone();
+    let mut air = air.clone();
+    let mut inputs = Vec::with_capacity(steps.len());
+    inputs.push(first);
+    for j in steps.skip(1) {
+        let gust = air.at(j as f64 * dt);
+        inputs.push((*actuators.step(applied), gust));
+    }
+    inputs
+}
+
 /// Starts `plant` at `start`. A trimmed start the true aircraft cannot
 /// trim at is labelled ([`Unflyable::NoTrim`]) and released wings-level at
 /// the start's airspeed instead (docs/model.md §1.1): every draw is flown.
@@ -409,6 +444,7 @@ fn start(
 
 /// The air stage: Dryden turbulence plus the discrete gusts, as the body
 /// gust of each plant step (zero when the environment has no air).
+#[derive(Clone)]
 struct Air<'a> {
     on: bool,
     turbulence: Option<DrydenState>,
