@@ -2,7 +2,8 @@
 //! importable; under CI (`CI=true`) its absence fails instead of skipping.
 use fsmc_runtime::{Command, Controller, Limits, Reference, State};
 use fsmc_sim::env::{fly_plant, Draw, Environment, Outcome, Setup};
-use fsmc_sim::flight_plant::{Plant, Start, StartError};
+use fsmc_sim::env::{DivergeReason, Dryden, EnvSample, PlantFactors};
+use fsmc_sim::flight_plant::{Plant, Profile, Start, StartError};
 use fsmc_sim::jsbsim::{JsbsimError, JsbsimPlant};
 use fsmc_sim::scenario::Scenario;
 use fsmc_sim::Aircraft;
@@ -92,6 +93,125 @@ fn trim_held_flies_level() {
     assert!((last[2] + 300.0).abs() < 1.0, "{last:?}");
     assert!((cub.truth().va - 30.0).abs() < 0.2, "{}", cub.truth().va);
     assert!((last[8] - heading).abs() < 0.02, "{last:?}");
+}
+
+/// The Cub stepped one plant step per round trip: the same plant without
+/// [`Plant::ahead`] (the trait's default ignores what is announced).
+struct OneByOne<'a>(&'a mut JsbsimPlant);
+impl Plant for OneByOne<'_> {
+    fn profile(&self) -> Profile {
+        self.0.profile()
+    }
+    fn start(&mut self, start: &Start, wind: [f64; 3]) -> Result<(), StartError> {
+        self.0.start(start, wind)
+    }
+    fn state(&self) -> [f64; 12] {
+        self.0.state()
+    }
+    fn truth(&self) -> State {
+        self.0.truth()
+    }
+    fn ned_velocity(&self) -> [f64; 3] {
+        self.0.ned_velocity()
+    }
+    fn set_gust(&mut self, gust: [f64; 3]) {
+        self.0.set_gust(gust)
+    }
+    fn step(&mut self, position: &Command, force: [f64; 3], dt: f64) {
+        self.0.step(position, force, dt)
+    }
+    fn own_turbulence(&mut self, d: &Dryden, airspeed: f64, seed: u64) -> bool {
+        self.0.own_turbulence(d, airspeed, seed)
+    }
+    fn perturb(&mut self, factors: &PlantFactors) {
+        self.0.perturb(factors)
+    }
+    fn divergence(&self, r: &Reference) -> Option<DivergeReason> {
+        self.0.divergence(r)
+    }
+}
+
+/// Wiggles the surfaces about JSBSim's trim, a new command every call.
+struct Wiggle(Command, f64);
+impl Controller for Wiggle {
+    fn step(&mut self, _s: &State, _r: &Reference, dt: f64) -> Command {
+        self.1 += dt;
+        let w = (7.0 * self.1).sin();
+        Command {
+            delta_e: self.0.delta_e + 0.03 * w,
+            delta_a: self.0.delta_a - 0.05 * w,
+            delta_r: self.0.delta_r + 0.04 * w,
+            delta_t: self.0.delta_t + 0.1 * w,
+            ..self.0
+        }
+    }
+    fn reset(&mut self) {
+        self.1 = 0.0;
+    }
+}
+
+/// In a world like `realistic` (a 200 Hz controller, lagging rate-limited
+/// servos, JSBSim's own turbulence) with a discrete gust in the middle, the
+/// steps taken ahead, a round trip per controller period, fly the same
+/// flight as one round trip per plant step: every step's state and air
+/// data bit for bit.
+#[test]
+fn steps_ahead_fly_the_same_flight() {
+    let Some(mut cub) = cub() else { return };
+    let mut env = Environment::ideal();
+    env.timing.rate_hz = 200;
+    env.actuators = fsmc_sim::env::Actuators::uniform(0.02, 5.0, 0.1);
+    env.turbulence = Some(Dryden::LIGHT);
+    env.gusts.push(fsmc_sim::env::Gust {
+        start: 1.0,
+        duration: 0.5,
+        amplitude: [0.0, 2.0, 1.0],
+    });
+    let mut sc = Scenario::helix_wide(Aircraft::aerosonde())
+        .unwrap()
+        .at_airspeed(30.0)
+        .unwrap();
+    sc.duration = 2.5;
+    cub.start(&sc.start, [0.0; 3]).unwrap();
+    let [de, da, dr, dt] = cub.trimmed();
+    let trim = Command {
+        delta_e: de,
+        delta_a: da,
+        delta_r: dr,
+        delta_t: dt,
+        ..Default::default()
+    };
+    let mut draw = Draw::nominal(&sc.aircraft);
+    draw.turbulence_seed = 11;
+    let setup = Setup {
+        scenario: &sc,
+        limits: &Limits::thesis(),
+        env: &env,
+        draw: &draw,
+    };
+    let fly = |plant: &mut dyn Plant| {
+        let mut steps = Vec::new();
+        let mut obs = |s: &EnvSample| steps.push((s.x, s.truth, s.position));
+        let summary = fly_plant(&mut Wiggle(trim, 0.0), plant, setup, Some(&mut obs)).unwrap();
+        assert_eq!(summary.outcome, Outcome::Completed);
+        steps
+    };
+    let ahead = fly(&mut cub);
+    let one_by_one = fly(&mut OneByOne(&mut cub));
+    assert_eq!(ahead.len(), 2501);
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    for (k, (a, b)) in ahead.iter().zip(&one_by_one).enumerate() {
+        let air = |s: &State| [s.va, s.alpha, s.beta];
+        let (ta, tb) = (air(&a.1), air(&b.1));
+        assert_eq!(bits(&a.0), bits(&b.0), "state at step {k}");
+        assert_eq!(bits(&ta), bits(&tb), "air data at step {k}");
+        assert_eq!(a.2, b.2, "actuator positions at step {k}");
+    }
+    // The servos moved within the controller's periods: the planned
+    // positions were not the command repeated.
+    assert!(ahead
+        .windows(2)
+        .any(|w| w[0].2 != w[1].2 && w[0].2.delta_e != w[1].2.delta_e));
 }
 
 /// An airspeed the Cub cannot trim at: JSBSim's trim failure, one line.
