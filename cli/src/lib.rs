@@ -6,6 +6,7 @@ pub mod check;
 pub mod environment;
 pub mod fuzzy;
 pub mod gen;
+pub mod init;
 pub mod pil;
 pub mod plant;
 pub mod plant_compare;

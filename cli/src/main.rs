@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use fsmc::{campaign, check, fuzzy, gen, pil, plant, sim, snapshot, tune};
+use fsmc::{campaign, check, fuzzy, gen, init, pil, plant, sim, snapshot, tune};
 
 #[derive(Parser)]
 #[command(
@@ -47,6 +47,9 @@ enum Command {
     Pil(pil::PilArgs),
     /// Snapshot of a spec for review: generated code (version, hash redacted) and behaviour.
     Snapshot(snapshot::SnapshotArgs),
+    /// Write a complete FSMC spec for a plant file, every number from the
+    /// plant by documented rules (docs/init.md).
+    Init(init::InitArgs),
     /// Search a spec's slopes, gains and widths for the best objective (CMA-ES).
     Tune(tune::TuneArgs),
 }
@@ -65,6 +68,7 @@ fn main() -> ExitCode {
         Command::Campaign(a) => campaign::run_cli(a),
         Command::Pil(a) => pil::run(a),
         Command::Snapshot(a) => snapshot::run(a),
+        Command::Init(a) => init::run(a),
         Command::Tune(a) => tune::run(a),
     }
 }
