@@ -211,9 +211,6 @@ pub const SEPARATION: f64 = 3.0;
 pub const POSITION_AUTHORITY: f64 = 0.3;
 /// Share of a surface's travel its switching term can use.
 pub const SURFACE_AUTHORITY: f64 = 0.5;
-/// How many times the airframe's static pitch stiffness |gθ2| the pitch
-/// loop's `c λ` must be (docs/init.md "Pitch stiffness").
-pub const PITCH_STIFFNESS: f64 = 4.0;
 
 impl Design {
     /// The numbers for `plant`, or why none can be derived.
@@ -248,8 +245,7 @@ impl Design {
         let la = SEPARATION * wref;
         let ladder = [wp, lp, wref, la];
         let mut surfaces = position_surfaces(m, g, ladder);
-        let g_theta2 = plant.design_gains(va).g_theta2;
-        surfaces.extend(attitude_surfaces(&powers, g_theta2, inputs.travel, ladder));
+        surfaces.extend(attitude_surfaces(&powers, inputs.travel, ladder));
         let r = |v: f64, why: &str| rule(v, why);
         Ok(Design {
             va,
@@ -325,33 +321,24 @@ fn position_surfaces(m: f64, g: f64, [wp, lp, ..]: [f64; 4]) -> Vec<SurfaceDesig
 }
 
 /// roll, pitch, yaw: slope ω_ref, surface rate λ_att, gain a share of the travel.
-/// Pitch is stiffened where the airframe's static stability `gθ2` would
-/// otherwise out-pull the loop (docs/init.md "Pitch stiffness").
 fn attitude_surfaces(
     powers: &[f64; 3],
-    g_theta2: f64,
     travel: [f64; 3],
-    [_, _, wref, _]: [f64; 4],
+    [_, _, wref, la]: [f64; 4],
 ) -> Vec<SurfaceDesign> {
-    let w_pitch = (PITCH_STIFFNESS * g_theta2.abs() / SEPARATION).sqrt();
     ["roll", "pitch", "yaw"]
         .into_iter()
         .zip(powers.iter().zip(travel))
         .map(|(name, (&g, travel))| {
-            let (w, why) = if name == "pitch" && w_pitch > wref {
-                (w_pitch, "√(4|gθ2|/3): the loop's c λ is 4× the airframe's static pitch stiffness |gθ2|")
-            } else {
-                (wref, "ω_ref: the loop follows its reference")
-            };
-            let la = SEPARATION * w;
+            let w = wref;
             let k = g.signum() * SURFACE_AUTHORITY * travel;
             let scale = g * k / la;
             SurfaceDesign {
                 name,
-                slope: rule(w, why),
+                slope: rule(w, "ω_ref: the loop follows its reference"),
                 gain: rule(k, "half the travel, sign of the control power (g·k > 0)"),
-                scale: rule(scale, "g k/λ: the surface decays at λ = 3× the slope"),
-                input_filter: rule(SEPARATION * la, "3 λ: above the surface's rate"),
+                scale: rule(scale, "g k/λ_att: the surface decays at λ_att = 3 ω_ref"),
+                input_filter: rule(SEPARATION * la, "3 λ_att: above the surface's rate"),
                 integral: (name == "pitch").then(|| {
                     (
                         rule(w * w / 4.0, "c²/4: critically damped"),
@@ -424,7 +411,10 @@ impl Design {
         let [rr, rp, ry] = &self.reference;
         let _ = writeln!(
             s,
-            "    options {{\n        allocation lift\n        compensate none\n        \
+            "    options {{\n        allocation lift\n        \
+             // the design model's gθ2 θ stands for gθ2 α: wrong by gθ2 (α − θ) in a\n        \
+             // climb; the model's d̂ puts the measured α back (docs/init.md)\n        \
+             compensate model\n        \
              // {}\n        \
              reference_derivatives filter(omega {} rad/s, pitch {} rad/s, yaw {} rad/s)\n        \
              allocation_filter {} rad/s  // {}\n        \

@@ -60,6 +60,10 @@ pub struct TuneArgs {
     /// Fly only the first seconds of each scenario (quick tuning).
     #[arg(long, value_name = "SECONDS")]
     pub max_duration: Option<f64>,
+    /// Fly the scenarios at this airspeed [m/s] instead of their 20 m/s
+    /// (docs/scenarios.md "At another airspeed"), e.g. a spec from `fsmc init --airspeed V`.
+    #[arg(long, value_name = "V")]
+    pub airspeed: Option<f64>,
     /// Worker threads (default: the number of cores).
     #[arg(long)]
     pub threads: Option<usize>,
@@ -249,6 +253,11 @@ fn check_args(args: &TuneArgs) -> Result<Duration, Failed> {
             ));
         }
     }
+    if let Some(v) = args.airspeed {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(usage("--airspeed must be a positive number of m/s".into()));
+        }
+    }
     for s in &args.scenario {
         if !["tnl", "helix-wide", "step"].contains(&s.as_str()) {
             return Err(usage(format!(
@@ -311,6 +320,7 @@ fn objective_of(args: &TuneArgs, threads: usize) -> Result<Objective, Failed> {
         scenarios: args.scenario.clone(),
         threshold: args.max_rms,
         max_duration: args.max_duration,
+        airspeed: args.airspeed,
         campaign,
     })
 }

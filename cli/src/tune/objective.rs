@@ -49,6 +49,8 @@ pub struct Objective {
     pub threshold: f64,
     /// Fly only the first seconds of each scenario (`None`: all of it).
     pub max_duration: Option<f64>,
+    /// Fly the scenarios at this airspeed [m/s] (`None`: their own).
+    pub airspeed: Option<f64>,
     /// The campaign every candidate also flies, if any.
     pub campaign: Option<CampaignObjective>,
 }
@@ -195,6 +197,7 @@ impl Objective {
         args.seed = seed;
         args.threads = Some(c.threads.max(1));
         args.duration = self.max_duration;
+        args.airspeed = self.airspeed;
         let spec = CheckedSpec {
             path: self.spec.clone(),
             model: model.clone(),
@@ -231,7 +234,8 @@ impl Objective {
     }
 
     fn scenario(&self, model: &Model, name: &str) -> Result<Scenario, String> {
-        let options = FlightOptions::new(name, PlantArg::Full);
+        let mut options = FlightOptions::new(name, PlantArg::Full);
+        options.airspeed = self.airspeed;
         let mut s = scenario_of(&options, aircraft_of(&model.plant))
             .map_err(crate::sim::Failure::message)?;
         if let Some(d) = self.max_duration {
