@@ -59,7 +59,7 @@ pub fn run(args: InitArgs) -> ExitCode {
         }
         Err(report) => {
             eprint!("{}", report.render(std::io::stderr().is_terminal()));
-            return ExitCode::from(1);
+            return ExitCode::from(if report.is_io() { 2 } else { 1 });
         }
     };
     let inputs = Inputs {
@@ -414,7 +414,7 @@ impl Design {
             "    options {{\n        allocation lift\n        \
              // the design model's gθ2 θ stands for gθ2 α: wrong by gθ2 (α − θ) in a\n        \
              // climb; the model's d̂ puts the measured α back (docs/init.md)\n        \
-             compensate model\n        \
+             compensate model(attitude)\n        \
              // {}\n        \
              reference_derivatives filter(omega {} rad/s, pitch {} rad/s, yaw {} rad/s)\n        \
              allocation_filter {} rad/s  // {}\n        \

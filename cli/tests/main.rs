@@ -4,6 +4,7 @@ mod campaign;
 mod check;
 mod common;
 mod fuzzy;
+mod init;
 mod jsbsim;
 mod newcomer;
 mod pil;

@@ -157,6 +157,17 @@ pub(crate) struct Checker<'r> {
     allowed_lints: Vec<(String, &'static str)>,
 }
 
+/// W001: a maximum thrust below the weight m·g cannot hold the
+/// thrust-vectoring allocation's hover or a vertical climb.
+fn thrust_below_weight(p: &model::Plant, thrust: Interval, span: Span) -> Option<Diag> {
+    let weight = p.mass * p.gravity;
+    (thrust.max < weight).then(|| {
+        Diag::warning("W001", format!("maximum thrust {} N is below the weight m·g = {} N", plain(thrust.max), fixed2(weight)))
+            .at(span, "below the weight")
+            .help("allocation `thesis` carries the weight with thrust; raise the limit or use `allocation lift`")
+    })
+}
+
 /// Values of one settings block, first occurrence of each key.
 type Seen<'a> = HashMap<&'a str, &'a Setting>;
 
@@ -978,7 +989,14 @@ impl<'r> Checker<'r> {
         blocks.first().copied()
     }
 
-    fn limits(&mut self, c: &Controller, plant: Option<&model::Plant>) -> Option<model::Limits> {
+    /// The limits block; a thrust below the weight goes to `below_weight`
+    /// (W001, emitted only where thrust must carry the weight).
+    fn limits(
+        &mut self,
+        c: &Controller,
+        plant: Option<&model::Plant>,
+        below_weight: &mut Option<Diag>,
+    ) -> Option<model::Limits> {
         let Some(b) = self.single_block(c, "limits") else {
             self.emit(
                 Diag::error("E017", "missing `limits` block")
@@ -1017,7 +1035,7 @@ impl<'r> Checker<'r> {
             );
         }
         if let (Some(p), Some(t), Some(s)) = (plant, got.get("thrust"), seen.get("thrust")) {
-            self.check_thrust_weight(p, *t, s.value.span());
+            *below_weight = thrust_below_weight(p, *t, s.value.span());
         }
         Some(model::Limits {
             thrust: *got.get("thrust")?,
@@ -1069,19 +1087,6 @@ impl<'r> Checker<'r> {
             elevator: got[2],
             rudder: got[3],
         })
-    }
-
-    /// W001: a maximum thrust below the weight m·g cannot hold a vertical climb
-    /// or the thrust-vectoring allocation's hover.
-    fn check_thrust_weight(&mut self, p: &model::Plant, thrust: Interval, span: Span) {
-        let weight = p.mass * p.gravity;
-        if thrust.max < weight {
-            self.emit(
-                Diag::warning("W001", format!("maximum thrust {} N is below the weight m·g = {} N", plain(thrust.max), fixed2(weight)))
-                    .at(span, "below the weight")
-                    .help("allocation `thesis` carries the weight with thrust; raise the limit or use `allocation lift`"),
-            );
-        }
     }
 
     // ----------------------------------------------------------- rule bases
@@ -2389,11 +2394,20 @@ impl<'r> Checker<'r> {
         self.check_controller_name(&c.name);
         self.check_sections(c);
         let plant = input.plant.and_then(|p| self.plant(p));
-        let limits = self.limits(c, plant.as_ref());
+        let mut below_weight = None;
+        let limits = self.limits(c, plant.as_ref(), &mut below_weight);
         let rule_bases = self.rule_bases(c);
         let surfaces = self.surfaces(c, &rule_bases, plant.as_ref());
         let options = self.options(c);
         let rate_limits = self.rate_limits(c);
+        // With `allocation lift` the wing carries the weight: every
+        // airplane's thrust is below it (the J3Cub's a quarter).
+        let thrust_carries_weight = options
+            .as_ref()
+            .map_or(true, |o| o.allocation == model::Allocation::Thesis);
+        if let (Some(d), true) = (below_weight, thrust_carries_weight) {
+            self.emit(d);
+        }
         if let Some(surfaces) = &surfaces {
             for (name, rb, span) in &rule_bases {
                 let used = surfaces.iter().any(|s| {

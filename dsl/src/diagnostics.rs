@@ -301,7 +301,7 @@ pub const CODES: &[(&str, &str)] = &[
     ("E084", "a two-input rule base driving a surface: checked and evaluated (`fsmc eval`), not compiled yet"),
     ("E090", "`fsmc import`: a construct fsmc cannot represent exactly (Gaussian terms, three inputs, OR rules, weights, hedges, product implication with centroid, …), at its line"),
     ("E091", "`fsmc import`: not a well-formed `.fis` / `.fll` file"),
-    ("W001", "warning: maximum thrust below the weight m·g"),
+    ("W001", "warning: maximum thrust below the weight m·g with `allocation thesis` (with `lift` the wing carries the weight)"),
     ("W002", "lint: a fuzzy rule base that is exactly `sat` (evenly spaced, identity rules, centre of average); `allow W002` in the rule base acknowledges it"),
     ("W003", "warning: a bare angle beyond ±90° (read as radians; did you mean deg?)"),
     ("W004", "warning: position compensation with `allocation lift`, which ignores it"),

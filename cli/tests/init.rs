@@ -1,0 +1,163 @@
+//! `fsmc init` (docs/init.md): an untuned spec for any plant file flies the
+//! ideal helix-wide (RMS ≤ 2 m, verdict ok) — the Aerosonde, the Ultra
+//! Stick, the imported J3Cub, and a perturbed plant standing for an
+//! airframe the rules were never looked at with; bad plants are clear errors.
+use std::path::{Path, PathBuf};
+
+use crate::common::{fsmc, root};
+
+fn stderr(out: &std::process::Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("fsmc-init-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// `fsmc init` of `plant` into `dir`, then the ideal helix-wide at the same
+/// airspeed; returns the spec's text and the flight's JSON.
+fn init_and_fly(dir: &Path, plant: &str, extra: &[&str], airspeed: &str) -> (String, serde_json::Value) {
+    let spec = dir.join("my_uav.fsmc");
+    let spec_s = spec.to_string_lossy().into_owned();
+    let mut args = vec!["init", "--plant", plant, "-o", &spec_s, "--airspeed", airspeed];
+    args.extend_from_slice(extra);
+    let init = fsmc(&args);
+    assert_eq!(init.status.code(), Some(0), "{}", stderr(&init));
+    let check = fsmc(&["check", &spec_s]);
+    assert_eq!(check.status.code(), Some(0), "{}", stderr(&check));
+    assert!(!stderr(&check).contains("warning"), "{}", stderr(&check));
+    let sim = fsmc(&[
+        "sim",
+        &spec_s,
+        "--scenario",
+        "helix-wide",
+        "--airspeed",
+        airspeed,
+        "--json",
+    ]);
+    let v: serde_json::Value = serde_json::from_slice(&sim.stdout)
+        .unwrap_or_else(|e| panic!("{plant}: {e}: {}", stderr(&sim)));
+    (std::fs::read_to_string(&spec).unwrap(), v)
+}
+
+fn assert_flies(plant: &str, v: &serde_json::Value) {
+    let rms = v["rms_m"].as_f64().unwrap();
+    assert_eq!(v["ok"], true, "{plant}: {}", v["verdict"]);
+    assert!(rms <= 2.0, "{plant}: RMS {rms} m");
+    assert_eq!(v["limit_violations"], 0, "{plant}");
+}
+
+#[test]
+fn untuned_specs_fly_the_ideal_helix_for_the_shipped_plants() {
+    let cases: [(&str, &[&str], &str); 3] = [
+        ("specs/aerosonde_plant.fsmc", &[], "20"),
+        ("specs/ultrastick25e_plant.fsmc", &["--travel", "0.436,0.436,0.436"], "20"),
+        ("specs/j3cub_plant.fsmc", &["--travel", "0.31,0.14,0.52"], "30"),
+    ];
+    for (plant, extra, v) in cases {
+        let dir = temp_dir(Path::new(plant).file_stem().unwrap().to_str().unwrap());
+        let (text, flight) = init_and_fly(&dir, plant, extra, v);
+        assert_flies(plant, &flight);
+        // The file says what made it, and every surface number has its rule.
+        assert!(text.contains(&format!("fsmc {}", env!("CARGO_PKG_VERSION"))), "{text}");
+        assert!(text.contains(plant), "{text}");
+        for key in ["slope ", "gain ", "scale ", "input_filter "] {
+            for line in text.lines().filter(|l| l.trim_start().starts_with(key)) {
+                assert!(line.contains("//"), "{plant}: no rule on `{line}`");
+            }
+        }
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}
+
+/// The Ultra Stick made 1.5× heavier, with twice the inertia and surfaces
+/// of 60 % the control power: an airframe no rule was chosen with.
+#[test]
+fn an_untuned_spec_flies_the_ideal_helix_for_a_perturbed_airframe() {
+    let mut text = std::fs::read_to_string(root().join("specs/ultrastick25e_plant.fsmc")).unwrap();
+    let scale = |text: &mut String, key: &str, factor: f64| {
+        let at = text.find(&format!("{key} ")).unwrap_or_else(|| panic!("{key}")) + key.len() + 1;
+        let end = at + text[at..].find([' ', '\n']).unwrap();
+        let v: f64 = text[at..end].parse().unwrap();
+        text.replace_range(at..end, &format!("{}", v * factor));
+    };
+    scale(&mut text, "mass", 1.5);
+    for j in ["Jx", "Jy", "Jz", "Jxz"] {
+        scale(&mut text, j, 2.0);
+    }
+    for c in [
+        "C_L_delta_e",
+        "C_D_delta_e",
+        "C_m_delta_e",
+        "C_Y_delta_a",
+        "C_Y_delta_r",
+        "C_l_delta_a",
+        "C_l_delta_r",
+        "C_n_delta_a",
+        "C_n_delta_r",
+    ] {
+        scale(&mut text, c, 0.6);
+    }
+    // 1.5× the weight needs √1.5 the airspeed at α_max: level from 14 m/s.
+    let text = text
+        .replace("plant ultrastick25e", "plant heavy_stick")
+        .replace("airspeed 12 .. 26 m/s", "airspeed 14 .. 26 m/s");
+    let dir = temp_dir("perturbed");
+    let plant = dir.join("heavy_stick_plant.fsmc");
+    std::fs::write(&plant, text).unwrap();
+    let plant = plant.to_string_lossy().into_owned();
+    let (_, flight) = init_and_fly(&dir, &plant, &["--travel", "0.436,0.436,0.436"], "20");
+    assert_flies(&plant, &flight);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn bad_plants_are_clear_errors() {
+    let dir = temp_dir("bad");
+    let out = dir.join("x.fsmc").to_string_lossy().into_owned();
+    // Missing plant file: the checker's I/O diagnostic, exit 2, no file.
+    let missing = fsmc(&["init", "--plant", "no/such_plant.fsmc", "-o", &out]);
+    assert_eq!(missing.status.code(), Some(2), "{}", stderr(&missing));
+    assert!(stderr(&missing).contains("no/such_plant.fsmc"), "{}", stderr(&missing));
+    assert!(!Path::new(&out).exists());
+    // An invalid plant: the checker's diagnostics with line and column.
+    let aerosonde = std::fs::read_to_string(root().join("specs/aerosonde_plant.fsmc")).unwrap();
+    let broken = dir.join("broken_plant.fsmc");
+    std::fs::write(&broken, aerosonde.replace("C_m_q -3.6\n", "")).unwrap();
+    let invalid = fsmc(&["init", "--plant", broken.to_str().unwrap(), "-o", &out]);
+    assert_eq!(invalid.status.code(), Some(1), "{}", stderr(&invalid));
+    assert!(stderr(&invalid).contains("E015"), "{}", stderr(&invalid));
+    assert!(stderr(&invalid).contains("broken_plant.fsmc:"), "{}", stderr(&invalid));
+    // Control power of the wrong sign, and zero.
+    let cases: [(&[(&str, &str)], &str); 2] = [
+        (&[("C_m_delta_e -0.5", "C_m_delta_e 0.5")], "pitch control power"),
+        (
+            &[("C_l_delta_a 0.08", "C_l_delta_a 0"), ("C_n_delta_a 0.06", "C_n_delta_a 0")],
+            "roll control power",
+        ),
+    ];
+    for (edits, channel) in cases {
+        let text = edits.iter().fold(aerosonde.clone(), |t, (a, b)| t.replace(a, b));
+        let bad = dir.join("bad_plant.fsmc");
+        std::fs::write(&bad, text).unwrap();
+        let o = fsmc(&["init", "--plant", bad.to_str().unwrap(), "-o", &out]);
+        assert_eq!(o.status.code(), Some(1), "{channel}: {}", stderr(&o));
+        assert!(stderr(&o).contains(channel), "{channel}: {}", stderr(&o));
+        assert!(!Path::new(&out).exists(), "{channel}");
+    }
+    // An airspeed outside the envelope is a usage error.
+    let fast = fsmc(&[
+        "init",
+        "--plant",
+        "specs/aerosonde_plant.fsmc",
+        "-o",
+        &out,
+        "--airspeed",
+        "40",
+    ]);
+    assert_eq!(fast.status.code(), Some(2), "{}", stderr(&fast));
+    assert!(stderr(&fast).contains("envelope"), "{}", stderr(&fast));
+    std::fs::remove_dir_all(&dir).ok();
+}
