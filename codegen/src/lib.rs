@@ -18,6 +18,7 @@ use std::path::{Path, PathBuf};
 pub mod back;
 pub mod builder;
 pub mod closed_form;
+pub mod closed_form2;
 #[cfg(test)]
 mod fixture;
 pub mod interp;

@@ -253,6 +253,27 @@ impl<'a, F: Real> Held<'a, F> {
     }
 }
 
+impl<'a, F: Real> Held<'a, F> {
+    /// The rules of given strengths (all > 0, at most [`STACK_RULES`]),
+    /// rule k's consequent `consequents[k]`.
+    #[inline(always)]
+    fn given(strengths: &[F], consequents: &'a [[F; 3]]) -> Self {
+        let mut held = Held {
+            consequents,
+            strength: [F::ZERO; STACK_RULES],
+            rule: [0; STACK_RULES],
+            lines: [(F::ZERO, F::ZERO); STACK_RULES],
+            fired: 0,
+        };
+        for (k, &h) in strengths.iter().enumerate().take(STACK_RULES) {
+            held.strength[k] = h;
+            held.rule[k] = k as u8;
+            held.fired += 1;
+        }
+        held
+    }
+}
+
 impl<F: Real> Fired<F> for Held<'_, F> {
     #[inline(always)]
     fn each_rule(&self, mut f: impl FnMut(F, &[F; 3])) {
@@ -523,6 +544,227 @@ pub fn closed_form_piece<F: Real>(c: &[F], t: F, deg_p: usize, deg_q: usize) -> 
         let p = c[0] + t * (c[1] + t * (c[2] + t * c[3]));
         let q = c[4] + t * (c[5] + t * c[6]);
         p / q
+    }
+}
+
+// ---- Two-input rule bases (docs/fuzzy.md) -------------------------------
+
+/// Header length of a [`bilinear`] table.
+pub const BILINEAR_HEADER: usize = 2;
+
+/// A two-input rule base with product AND and centre of average over two
+/// complementary partitions (Σμ = Σν = 1, at most two neighbours firing in
+/// each input): `F(s, ṡ)` is the bilinear interpolation of the consequent
+/// peaks over the grid of input peaks (docs/fuzzy.md, "What a rule base
+/// computes"), equal to the reference sweep up to rounding.
+///
+/// `table` layout (one flat slice, a `const` in generated code): `[n, m]`,
+/// the `n` peaks `x_i` of s, the `m` peaks `y_j` of ṡ, the `n − 1` inverse
+/// widths `1/(x_(i+1) − x_i)`, the `m − 1` `1/(y_(j+1) − y_j)`, then per cell
+/// `(i, j)`, row-major over the `(n − 1)(m − 1)` cells, the coefficients
+/// `[v00, v10 − v00, v01 − v00, v11 − v10 − v01 + v00]` of
+/// `v00 + p·(v10 − v00) + q·((v01 − v00) + p·twist)`, `v_kl` the consequent
+/// peak of the rule at corner `(i + k, j + l)` and `p, q ∈ [0, 1]` the
+/// position in the cell.
+///
+/// The cell is found by a branch-free binary search in each input. Beyond
+/// the end peaks (an end term reaching past its universe) `p` or `q` is
+/// clamped to the cell's edge: only the end term fires there. A malformed
+/// table returns 0; it never panics.
+#[inline(always)]
+pub fn bilinear<F: Real>(x: F, y: F, table: &[F]) -> F {
+    if table.len() < BILINEAR_HEADER {
+        return F::ZERO;
+    }
+    let (n, m) = (table[0].to_index(), table[1].to_index());
+    if n < 2 || m < 2 || n > table.len() || m > table.len() {
+        return F::ZERO;
+    }
+    let xs_at = BILINEAR_HEADER;
+    let ys_at = xs_at + n;
+    let ix_at = ys_at + m;
+    let iy_at = ix_at + n - 1;
+    let cells_at = iy_at + m - 1;
+    if table.len() != cells_at + 4 * (n - 1) * (m - 1) {
+        return F::ZERO;
+    }
+    let i = cell_of(x, &table[xs_at..xs_at + n - 1]);
+    let j = cell_of(y, &table[ys_at..ys_at + m - 1]);
+    let p = F::clamp((x - table[xs_at + i]) * table[ix_at + i], F::ZERO, F::ONE);
+    let q = F::clamp((y - table[ys_at + j]) * table[iy_at + j], F::ZERO, F::ONE);
+    let c = &table[cells_at + 4 * (i * (m - 1) + j)..][..4];
+    c[0] + p * c[1] + q * (c[2] + p * c[3])
+}
+
+/// The largest `k` with `knots[k] ≤ x` (0 below `knots[0]` and for NaN), by
+/// a branch-free binary search: ⌈log₂ len⌉ compare-and-selects.
+#[inline(always)]
+fn cell_of<F: Real>(x: F, knots: &[F]) -> usize {
+    let (mut k, mut len) = (0, knots.len());
+    while len > 1 {
+        let half = len / 2;
+        k = if x >= knots[k + half] { k + half } else { k };
+        len -= half;
+    }
+    k
+}
+
+/// Header length of a [`rule_cells`] table.
+pub const RULE_CELLS_HEADER: usize = 11;
+/// Numbers per term slot of a [`rule_cells`] interval: the term's index,
+/// then its `[a, b, c]`.
+pub const RULE_CELLS_SLOT: usize = 4;
+/// Most rules that may fire at once in one cell of a [`rule_cells`] table
+/// (4 with complementary partitions). The builder refuses rule bases with
+/// more, so the fired rules fit on the stack.
+pub const RULE_CELLS_MAX_FIRED: usize = 16;
+
+/// Any two-input rule base (`and` min or product, centre of average or
+/// centroid, any triangular partitions) evaluated exactly from a table of
+/// cells instead of from all its rules. The knots of each input (its
+/// universe's ends and every foot and peak inside) cut it into intervals,
+/// and on each interval only the terms listed for it can fire. So in the
+/// cell of (s, ṡ) only the listed pairs are evaluated (≤ 4 with
+/// complementary partitions): their strengths `and(μ_i(s), ν_j(ṡ))`, in
+/// row-major rule order, then the centre of average or the exact centroid
+/// sweep over those rules alone. The rules skipped have strength 0 there,
+/// and the reference sweeps ([`center_of_average_of_strengths`],
+/// [`centroid_of_strengths`]) skip them too: the result is theirs, bit for
+/// bit.
+///
+/// `table` layout: the header `[and, defuzz, n, m, ks, kr, terms_s,
+/// terms_r, outputs, lo, hi]` (`and` 0 = min, 1 = product; `defuzz` 0 =
+/// centre of average, 1 = centroid; `n`, `m` the knots of s and ṡ; `ks`,
+/// `kr` the slots per interval of s and ṡ; `[lo, hi]` the output universe),
+/// the `n` knots of s, the `m` knots of ṡ, the `n − 1` intervals of s, each
+/// `1 + ks·`[`RULE_CELLS_SLOT`] numbers (how many terms can fire there, then
+/// their slots in term order, unused slots 0), the `m − 1` intervals of ṡ
+/// alike, the `terms_s · terms_r` consequents (the output term of rule
+/// (i, j) at `i·terms_r + j`), and the `outputs` output terms' `[a, b, c]`.
+///
+/// Inputs are clamped to their universes by the caller, as for the other
+/// kernels. A malformed table returns 0; it never panics.
+#[inline(always)]
+pub fn rule_cells<F: Real>(x: F, y: F, table: &[F]) -> F {
+    let Some(t) = RuleCells::read(table) else {
+        return F::ZERO;
+    };
+    let s = t.slots(t.cells_s, t.ks, cell_of(x, &t.xs[..t.xs.len() - 1]));
+    let r = t.slots(t.cells_r, t.kr, cell_of(y, &t.ys[..t.ys.len() - 1]));
+    let mut strength = [F::ZERO; RULE_CELLS_MAX_FIRED];
+    let mut consequent = [[F::ZERO; 3]; RULE_CELLS_MAX_FIRED];
+    let mut fired = 0;
+    for a in s.chunks_exact(RULE_CELLS_SLOT) {
+        let mu = membership(x, &[a[1], a[2], a[3]]);
+        for b in r.chunks_exact(RULE_CELLS_SLOT) {
+            let nu = membership(y, &[b[1], b[2], b[3]]);
+            // min of two memberships, never NaN: `fmin` and `<` agree.
+            let w = if t.product {
+                mu * nu
+            } else if nu < mu {
+                nu
+            } else {
+                mu
+            };
+            if w > F::ZERO && fired < RULE_CELLS_MAX_FIRED {
+                let rule = a[0].to_index() * t.terms_r + b[0].to_index();
+                let o = t.consequents.get(rule).map_or(usize::MAX, |o| o.to_index());
+                if let Some(c) = t
+                    .outputs
+                    .get(o.saturating_mul(3)..)
+                    .and_then(|c| c.get(..3))
+                {
+                    strength[fired] = w;
+                    consequent[fired] = [c[0], c[1], c[2]];
+                    fired += 1;
+                }
+            }
+        }
+    }
+    if t.centroid {
+        let (area, moment) = sweep(
+            &mut Held::given(&strength[..fired], &consequent[..fired]),
+            t.rules,
+            t.lo,
+            t.hi,
+        );
+        if area > F::ZERO {
+            moment / area
+        } else {
+            F::ZERO
+        }
+    } else {
+        let mut peaks = [F::ZERO; RULE_CELLS_MAX_FIRED];
+        for (p, c) in peaks.iter_mut().zip(&consequent[..fired]) {
+            *p = c[1];
+        }
+        center_of_average_of_strengths(&strength[..fired], &peaks[..fired])
+    }
+}
+
+/// A [`rule_cells`] table, its header read and its parts sliced.
+struct RuleCells<'a, F> {
+    product: bool,
+    centroid: bool,
+    xs: &'a [F],
+    ys: &'a [F],
+    cells_s: &'a [F],
+    cells_r: &'a [F],
+    ks: usize,
+    kr: usize,
+    terms_r: usize,
+    /// All the rule base's rules: the bound the reference sweep runs with.
+    rules: usize,
+    consequents: &'a [F],
+    outputs: &'a [F],
+    lo: F,
+    hi: F,
+}
+
+impl<'a, F: Real> RuleCells<'a, F> {
+    #[inline(always)]
+    fn read(table: &'a [F]) -> Option<Self> {
+        let h = table.get(..RULE_CELLS_HEADER)?;
+        let count = |v: F| Some(v.to_index()).filter(|&k| k <= table.len());
+        let (n, m) = (count(h[2])?, count(h[3])?);
+        let (ks, kr) = (count(h[4])?, count(h[5])?);
+        let (terms_s, terms_r, outputs) = (count(h[6])?, count(h[7])?, count(h[8])?);
+        if n < 2 || m < 2 {
+            return None;
+        }
+        let (row_s, row_r) = (1 + ks * RULE_CELLS_SLOT, 1 + kr * RULE_CELLS_SLOT);
+        let rules = terms_s * terms_r;
+        let mut at = RULE_CELLS_HEADER;
+        let mut take = |len: usize| {
+            let part = table.get(at..at + len);
+            at += len;
+            part
+        };
+        let t = RuleCells {
+            product: h[0] == F::ONE,
+            centroid: h[1] == F::ONE,
+            xs: take(n)?,
+            ys: take(m)?,
+            cells_s: take((n - 1) * row_s)?,
+            cells_r: take((m - 1) * row_r)?,
+            ks,
+            kr,
+            terms_r,
+            rules,
+            consequents: take(rules)?,
+            outputs: take(3 * outputs)?,
+            lo: h[9],
+            hi: h[10],
+        };
+        (at == table.len()).then_some(t)
+    }
+
+    /// The slots of the terms that can fire on interval `k` of `cells`.
+    #[inline(always)]
+    fn slots(&self, cells: &'a [F], k_slots: usize, k: usize) -> &'a [F] {
+        let row = &cells[k * (1 + k_slots * RULE_CELLS_SLOT)..][..1 + k_slots * RULE_CELLS_SLOT];
+        let used = row[0].to_index().min(k_slots);
+        &row[1..1 + used * RULE_CELLS_SLOT]
     }
 }
 

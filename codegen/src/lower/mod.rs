@@ -85,7 +85,7 @@ mod outer;
 mod saturation;
 mod schedule;
 mod surface;
-mod switching;
+pub(crate) mod switching;
 
 pub use switching::complementary;
 
