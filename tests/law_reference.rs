@@ -82,6 +82,7 @@ fn sigma(law: &SwitchingLaw, s: f64) -> f64 {
         SwitchingLaw::Fuzzy {
             rule_base: rb,
             scale,
+            ..
         } => {
             // The rule base goes straight to the runtime's kernels (through
             // the checked model's evaluation), not through the lowering's
@@ -594,7 +595,9 @@ impl<'m> Law<'m> {
                 SwitchingLaw::Sign => None,
                 SwitchingLaw::Sat { width } => Some((-width, *width)),
                 SwitchingLaw::Tanh { eps } => Some((-eps, *eps)),
-                SwitchingLaw::Fuzzy { rule_base, scale } => Some((
+                SwitchingLaw::Fuzzy {
+                    rule_base, scale, ..
+                } => Some((
                     rule_base.input.range.min * scale,
                     rule_base.input.range.max * scale,
                 )),
@@ -728,6 +731,7 @@ fn laws(seven: &RuleBase, position: bool) -> Vec<(&'static str, SwitchingLaw)> {
     let fuzzy = |rule_base: RuleBase| SwitchingLaw::Fuzzy {
         rule_base: Box::new(rule_base),
         scale: k,
+        rate: None,
     };
     vec![
         ("sign", SwitchingLaw::Sign),

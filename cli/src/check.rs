@@ -148,8 +148,23 @@ fn law(l: &SwitchingLaw, ch: Channel) -> String {
         SwitchingLaw::Sign => "sign".to_string(),
         SwitchingLaw::Sat { width } => format!("sat(width {width} {rate})"),
         SwitchingLaw::Tanh { eps } => format!("tanh(eps {eps} {rate})"),
-        SwitchingLaw::Fuzzy { rule_base, scale } => {
+        SwitchingLaw::Fuzzy {
+            rule_base,
+            scale,
+            rate: None,
+        } => {
             format!("fuzzy({}, scale {scale} {rate})", rule_base.name)
+        }
+        SwitchingLaw::Fuzzy {
+            rule_base,
+            scale,
+            rate: Some(r),
+        } => {
+            let accel = if ch.is_position() { "m/s2" } else { "rad/s2" };
+            format!(
+                "fuzzy({}, scale {scale} {rate}, rate_scale {} {accel}, rate_filter {} rad/s)",
+                rule_base.name, r.scale, r.filter
+            )
         }
     }
 }

@@ -886,6 +886,16 @@ double fsmc_wrap_pi(double x)
  * values, n + 1 pieces of 8 coefficients (fsmc_runtime::fuzzy::closed_form). */
 enum { CLOSED_FORM_HEADER = 3, CLOSED_FORM_COEFFS = 8 };
 
+/* Layouts of the two-input tables (fsmc_runtime::fuzzy::{bilinear,
+ * rule_cells}): header lengths, numbers per term slot, most rules fired
+ * at once in a cell. */
+enum {
+    BILINEAR_HEADER = 2,
+    RULE_CELLS_HEADER = 11,
+    RULE_CELLS_SLOT = 4,
+    RULE_CELLS_MAX_FIRED = 16
+};
+
 /* The fuzzy kernels are written once, for a float type T, the suffix S
  * of their names and T's −∞; instantiated for double and for float below.
  * Each performs the same IEEE operations in either type (+ − × ÷ and
@@ -1126,6 +1136,195 @@ T fsmc_centroid##S(T x, const T (*input)[3], size_t n_input,                    
         pos = next;                                                                   \
     }                                                                                 \
     return area > (T)0.0 ? moment / area : (T)0.0;                                    \
+}                                                                                     \
+                                                                                      \
+/* The largest k < len with knots[k] <= x (0 below knots[0] and for NaN):             \
+ * the branch-free binary search of fsmc_runtime::fuzzy::cell_of. */                  \
+static size_t cell_of##S(T x, const T *knots, size_t len)                             \
+{                                                                                     \
+    size_t k = 0;                                                                     \
+    while (len > 1) {                                                                 \
+        size_t half = len / 2;                                                        \
+        k = x >= knots[k + half] ? k + half : k;                                      \
+        len -= half;                                                                  \
+    }                                                                                 \
+    return k;                                                                         \
+}                                                                                     \
+                                                                                      \
+/* fsmc_runtime::fuzzy::bilinear: product AND and centre of average over              \
+ * complementary partitions, bilinear in the cell of (x, y). Layout: [n, m],          \
+ * n peaks of s, m of ds, n - 1 and m - 1 inverse widths, 4 coefficients per          \
+ * cell. */                                                                           \
+T fsmc_bilinear##S(T x, T y, const T *table, size_t n_table)                          \
+{                                                                                     \
+    if (n_table < BILINEAR_HEADER) {                                                  \
+        return (T)0.0;                                                                \
+    }                                                                                 \
+    size_t n = table_count##S(table[0]), m = table_count##S(table[1]);                \
+    if (n < 2 || m < 2 || n > n_table || m > n_table) {                               \
+        return (T)0.0;                                                                \
+    }                                                                                 \
+    size_t xs_at = BILINEAR_HEADER, ys_at = xs_at + n;                                \
+    size_t ix_at = ys_at + m, iy_at = ix_at + n - 1, cells_at = iy_at + m - 1;        \
+    if (n_table != cells_at + 4 * (n - 1) * (m - 1)) {                                \
+        return (T)0.0;                                                                \
+    }                                                                                 \
+    size_t i = cell_of##S(x, table + xs_at, n - 1);                                   \
+    size_t j = cell_of##S(y, table + ys_at, m - 1);                                   \
+    T p = fsmc_clamp##S((x - table[xs_at + i]) * table[ix_at + i], (T)0.0, (T)1.0);   \
+    T q = fsmc_clamp##S((y - table[ys_at + j]) * table[iy_at + j], (T)0.0, (T)1.0);   \
+    const T *c = table + cells_at + 4 * (i * (m - 1) + j);                            \
+    return c[0] + p * c[1] + q * (c[2] + p * c[3]);                                   \
+}                                                                                     \
+                                                                                      \
+/* The exact centroid sweep of fsmc_runtime::fuzzy::sweep over `fired`                \
+ * rules of strengths h[k] > 0 and consequents t[k], n the bound of the               \
+ * rule base's rules (as the Rust kernel passes it): the same operations in           \
+ * the same order as fsmc_centroid, the strengths given. */                           \
+static T centroid_of_fired##S(const T *h, const T (*t)[3], size_t fired, size_t n,    \
+                              T lo, T hi)                                             \
+{                                                                                     \
+    const T minus_infinity = MINUS_INFINITY;                                          \
+    T area = (T)0.0, moment = (T)0.0, pos = lo;                                       \
+    size_t max_outer = 4 * n + 2, outer = 0;                                          \
+    while (pos < hi && outer < max_outer) {                                           \
+        outer++;                                                                      \
+        T next = hi;                                                                  \
+        for (size_t i = 0; i < fired; i++) {                                          \
+            T k[4];                                                                   \
+            clip_knots##S(t[i], h[i], k);                                             \
+            for (int j = 0; j < 4; j++) {                                             \
+                if (k[j] > pos && k[j] < next) {                                      \
+                    next = k[j];                                                      \
+                }                                                                     \
+            }                                                                         \
+        }                                                                             \
+        T mid = (T)0.5 * (pos + next);                                                \
+        T y = pos;                                                                    \
+        size_t inner = 0;                                                             \
+        while (y < next) {                                                            \
+            inner++;                                                                  \
+            T v0 = minus_infinity, m0 = minus_infinity;                               \
+            for (size_t i = 0; i < fired; i++) {                                      \
+                T v, m;                                                               \
+                clipped_line##S(t[i], h[i], mid, y, &v, &m);                          \
+                if (v > v0 || (v == v0 && m > m0)) {                                  \
+                    v0 = v;                                                           \
+                    m0 = m;                                                           \
+                }                                                                     \
+            }                                                                         \
+            if (v0 == minus_infinity) {                                               \
+                v0 = (T)0.0;                                                          \
+                m0 = (T)0.0;                                                          \
+            }                                                                         \
+            for (size_t round = 0; round < n; round++) {                              \
+                bool switched = false;                                                \
+                for (size_t i = 0; i < fired; i++) {                                  \
+                    T v, m;                                                           \
+                    clipped_line##S(t[i], h[i], mid, y, &v, &m);                      \
+                    if (m > m0 && !(y + (v0 - v) / (m - m0) > y)) {                   \
+                        v0 = v;                                                       \
+                        m0 = m;                                                       \
+                        switched = true;                                              \
+                    }                                                                 \
+                }                                                                     \
+                if (!switched) {                                                      \
+                    break;                                                            \
+                }                                                                     \
+            }                                                                         \
+            T z = next;                                                               \
+            if (inner <= max_outer) {                                                 \
+                for (size_t i = 0; i < fired; i++) {                                  \
+                    T v, m;                                                           \
+                    clipped_line##S(t[i], h[i], mid, y, &v, &m);                      \
+                    if (m > m0) {                                                     \
+                        T cross = y + (v0 - v) / (m - m0);                            \
+                        if (cross > y && cross < z) {                                 \
+                            z = cross;                                                \
+                        }                                                             \
+                    }                                                                 \
+                }                                                                     \
+            }                                                                         \
+            T v1 = v0 + m0 * (z - y);                                                 \
+            T w = z - y;                                                              \
+            area += (T)0.5 * w * (v0 + v1);                                           \
+            moment += w / (T)6.0 * (y * ((T)2.0 * v0 + v1) + z * (v0 + (T)2.0 * v1)); \
+            y = z;                                                                    \
+        }                                                                             \
+        pos = next;                                                                   \
+    }                                                                                 \
+    return area > (T)0.0 ? moment / area : (T)0.0;                                    \
+}                                                                                     \
+                                                                                      \
+/* fsmc_runtime::fuzzy::rule_cells: any two-input rule base, only the rules           \
+ * the cell of (x, y) can fire, in row-major rule order (layout in the Rust           \
+ * kernel's docs). */                                                                 \
+T fsmc_rule_cells##S(T x, T y, const T *table, size_t n_table)                        \
+{                                                                                     \
+    if (n_table < RULE_CELLS_HEADER) {                                                \
+        return (T)0.0;                                                                \
+    }                                                                                 \
+    size_t cnt[7];                                                                    \
+    for (int k = 0; k < 7; k++) {                                                     \
+        cnt[k] = table_count##S(table[2 + k]);                                        \
+        if (cnt[k] > n_table) {                                                       \
+            return (T)0.0;                                                            \
+        }                                                                             \
+    }                                                                                 \
+    size_t n = cnt[0], m = cnt[1], ks = cnt[2], kr = cnt[3];                          \
+    size_t terms_s = cnt[4], terms_r = cnt[5], outputs = cnt[6];                      \
+    if (n < 2 || m < 2) {                                                             \
+        return (T)0.0;                                                                \
+    }                                                                                 \
+    size_t row_s = 1 + ks * RULE_CELLS_SLOT, row_r = 1 + kr * RULE_CELLS_SLOT;        \
+    size_t rules = terms_s * terms_r;                                                 \
+    size_t xs_at = RULE_CELLS_HEADER, ys_at = xs_at + n, cs_at = ys_at + m;           \
+    size_t cr_at = cs_at + (n - 1) * row_s, cons_at = cr_at + (m - 1) * row_r;        \
+    size_t out_at = cons_at + rules;                                                  \
+    if (n_table != out_at + 3 * outputs) {                                            \
+        return (T)0.0;                                                                \
+    }                                                                                 \
+    const T *rs = table + cs_at + cell_of##S(x, table + xs_at, n - 1) * row_s;        \
+    const T *rr = table + cr_at + cell_of##S(y, table + ys_at, m - 1) * row_r;        \
+    size_t used_s = table_count##S(rs[0]), used_r = table_count##S(rr[0]);            \
+    used_s = used_s < ks ? used_s : ks;                                               \
+    used_r = used_r < kr ? used_r : kr;                                               \
+    T strength[RULE_CELLS_MAX_FIRED];                                                 \
+    T consequent[RULE_CELLS_MAX_FIRED][3];                                            \
+    size_t fired = 0;                                                                 \
+    for (size_t a = 0; a < used_s; a++) {                                             \
+        const T *sa = rs + 1 + a * RULE_CELLS_SLOT;                                   \
+        T mu = membership##S(x, sa + 1);                                              \
+        for (size_t b = 0; b < used_r; b++) {                                         \
+            const T *sb = rr + 1 + b * RULE_CELLS_SLOT;                               \
+            T nu = membership##S(y, sb + 1);                                          \
+            T w = table[0] == (T)1.0 ? mu * nu : (nu < mu ? nu : mu);                 \
+            if (w > (T)0.0 && fired < RULE_CELLS_MAX_FIRED) {                         \
+                size_t rule = table_count##S(sa[0]) * terms_r + table_count##S(sb[0]);\
+                if (rule < rules) {                                                   \
+                    size_t o = table_count##S(table[cons_at + rule]);                 \
+                    if (o < outputs) {                                                \
+                        const T *c = table + out_at + 3 * o;                          \
+                        strength[fired] = w;                                          \
+                        consequent[fired][0] = c[0];                                  \
+                        consequent[fired][1] = c[1];                                  \
+                        consequent[fired][2] = c[2];                                  \
+                        fired++;                                                      \
+                    }                                                                 \
+                }                                                                     \
+            }                                                                         \
+        }                                                                             \
+    }                                                                                 \
+    if (table[1] == (T)1.0) {                                                         \
+        return centroid_of_fired##S(strength, (const T (*)[3])consequent, fired, rules,\
+                                    table[9], table[10]);                             \
+    }                                                                                 \
+    T num = (T)0.0, den = (T)0.0;                                                     \
+    for (size_t k = 0; k < fired; k++) {                                              \
+        num += consequent[k][1] * strength[k];                                        \
+        den += strength[k];                                                           \
+    }                                                                                 \
+    return den > (T)0.0 ? num / den : (T)0.0;                                         \
 }                                                                                     \
                                                                                       
 

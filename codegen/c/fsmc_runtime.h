@@ -79,6 +79,8 @@ double fsmc_closed_form(double x, const double *table, size_t n_table);
 double fsmc_centroid(double x, const double (*input)[3], size_t n_input,
                      const double (*consequents)[3], size_t n_consequents,
                      double lo, double hi);
+double fsmc_bilinear(double x, double y, const double *table, size_t n_table);
+double fsmc_rule_cells(double x, double y, const double *table, size_t n_table);
 
 /* ---- f32 kernels: bit for bit fsmc_runtime::math32 and the f32
  * instances of fsmc_runtime::fuzzy; float only, no double anywhere. ---- */
@@ -108,6 +110,8 @@ float fsmc_closed_form_f32(float x, const float *table, size_t n_table);
 float fsmc_centroid_f32(float x, const float (*input)[3], size_t n_input,
                         const float (*consequents)[3], size_t n_consequents,
                         float lo, float hi);
+float fsmc_bilinear_f32(float x, float y, const float *table, size_t n_table);
+float fsmc_rule_cells_f32(float x, float y, const float *table, size_t n_table);
 
 #ifdef __cplusplus
 }

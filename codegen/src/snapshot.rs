@@ -241,7 +241,9 @@ pub fn regions(law: &SwitchingLaw) -> (f64, Vec<Region>) {
         SwitchingLaw::Sign => (1.0, vec![(0.0, "0".into())]),
         SwitchingLaw::Sat { width } => (*width, signed_unit_points()),
         SwitchingLaw::Tanh { eps } => (*eps, signed_unit_points()),
-        SwitchingLaw::Fuzzy { rule_base, scale } => {
+        SwitchingLaw::Fuzzy {
+            rule_base, scale, ..
+        } => {
             let (lo, hi) = (rule_base.input.range.min, rule_base.input.range.max);
             let mut pts: Vec<(f64, String)> = Vec::new();
             let mut terms: Vec<(f64, &str)> = rule_base

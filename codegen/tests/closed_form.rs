@@ -131,6 +131,7 @@ fn centroid_rule_base_lowers_to_its_closed_form() {
         s.law = SwitchingLaw::Fuzzy {
             rule_base: Box::new(rule_base.clone()),
             scale: 1.0,
+            rate: None,
         };
     }
     let p = fsmc_codegen::lower(&m).expect("lowers");

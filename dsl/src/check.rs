@@ -1916,9 +1916,8 @@ impl<'r> Checker<'r> {
                 })
             }
             _ => {
-                let (rb_arg, scale_arg, rate_arg) = match args {
-                    [rb, scale] => (rb, scale, None),
-                    [rb, scale, rate] => (rb, scale, Some(rate)),
+                let (rb_arg, scale_arg, rate_args) = match args {
+                    [rb, scale, rate @ ..] if rate.len() <= 2 => (rb, scale, rate),
                     _ => {
                         self.bad_args(
                             c,
@@ -1938,29 +1937,29 @@ impl<'r> Checker<'r> {
                     return None;
                 }
                 let rb = rb??;
-                self.check_rate_scale(c, &rb, rate_arg, rate_kind)?;
+                let rate = self.check_rate_scale(c, &rb, rate_args, rate_kind)?;
                 Some(model::SwitchingLaw::Fuzzy {
                     rule_base: Box::new(rb),
                     scale: v,
+                    rate,
                 })
             }
         }
     }
 
-    /// E019 / E053 / E084: a two-input rule base takes `rate_scale`, in the
-    /// units of ṡ (m/s² or rad/s²), and a one-input one none. E084: two-input
-    /// rule bases are checked and evaluated (`fsmc eval`) but cannot drive a
-    /// surface yet: their compiled form is not written (docs/fuzzy.md).
+    /// E019 / E053: a two-input rule base takes `rate_scale`, in the units
+    /// of ṡ (m/s² or rad/s²), and optionally `rate_filter`, the corner of
+    /// the ṡ estimate's low-pass (rad/s); a one-input one takes neither.
     fn check_rate_scale(
         &mut self,
         c: &Call,
         rb: &model::RuleBase,
-        rate_arg: Option<&Arg>,
+        rate_args: &[Arg],
         rate_kind: Kind,
-    ) -> Option<()> {
-        match (&rb.rate, rate_arg) {
-            (None, None) => Some(()),
-            (None, Some(_)) => {
+    ) -> Option<Option<model::FuzzyRate>> {
+        match (&rb.rate, rate_args) {
+            (None, []) => Some(None),
+            (None, _) => {
                 self.bad_args(
                     c,
                     &format!(
@@ -1970,11 +1969,11 @@ impl<'r> Checker<'r> {
                 );
                 None
             }
-            (Some(rate), None) => {
+            (Some(rate), []) => {
                 self.bad_args(c, &format!("rule base `{}` has two inputs: add `rate_scale …`, the ṡ that maps to the edge of `{}`'s universe", rb.name, rate.name));
                 None
             }
-            (Some(_), Some(arg)) => {
+            (Some(_), [arg, filter @ ..]) => {
                 let q = self.law_arg(c, arg, "rate_scale")?;
                 let kind = if rate_kind == Kind::Speed {
                     Kind::Acceleration
@@ -1985,13 +1984,19 @@ impl<'r> Checker<'r> {
                 if !self.check_law_parameter("rate_scale", v, q.span) {
                     return None;
                 }
-                self.emit(
-                    Diag::error("E084", format!("two-input rule base `{}` cannot drive a surface yet", rb.name))
-                        .at(c.span, "checked, but not compiled")
-                        .note("two-input rule bases are checked and evaluated (`fsmc eval`); their compiled closed form is not written yet (docs/fuzzy.md)")
-                        .help("use a one-input rule base here for now"),
-                );
-                None
+                let mut rate = model::FuzzyRate {
+                    scale: v,
+                    filter: model::FuzzyRate::DEFAULT_FILTER,
+                };
+                if let [f] = filter {
+                    let q = self.law_arg(c, f, "rate_filter")?;
+                    let w = self.quantity(q, Kind::Frequency, "`rate_filter`")?;
+                    if !self.check_law_parameter("rate_filter", w, q.span) {
+                        return None;
+                    }
+                    rate.filter = w;
+                }
+                Some(Some(rate))
             }
         }
     }

@@ -298,7 +298,6 @@ pub const CODES: &[(&str, &str)] = &[
     ("E080", "a rule of the wrong form: `->` rules with two inputs, a table with one, a bare term, an `if` rule naming an unknown variable, an input twice or not every input"),
     ("E081", "a rule table of the wrong shape: not one row per term of the first input, or a row without one cell per term of the second"),
     ("E083", "a two-input table not monotone: the consequent falls along a row or a column (names the cells)"),
-    ("E084", "a two-input rule base driving a surface: checked and evaluated (`fsmc eval`), not compiled yet"),
     ("E090", "`fsmc import`: a construct fsmc cannot represent exactly (Gaussian terms, three inputs, OR rules, weights, hedges, product implication with centroid, …), at its line"),
     ("E091", "`fsmc import`: not a well-formed `.fis` / `.fll` file"),
     ("W001", "warning: maximum thrust below the weight m·g"),

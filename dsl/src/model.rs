@@ -133,11 +133,31 @@ pub enum SwitchingLaw {
     Sat { width: f64 },
     /// σ = tanh(s / eps), eps > 0.
     Tanh { eps: f64 },
-    /// σ = F(s / scale), F the fuzzy system of `rule_base` (§3.7).
+    /// σ = F(s / scale), F the fuzzy system of `rule_base` (§3.7); with a
+    /// two-input rule base σ = F(s / scale, ṡ_f / rate.scale).
     Fuzzy {
         rule_base: Box<RuleBase>,
         scale: f64,
+        /// The ṡ input of a two-input rule base; `None` with one input.
+        rate: Option<FuzzyRate>,
     },
+}
+
+/// How a two-input rule base reads ṡ (docs/fuzzy.md, docs/model.md §3.7):
+/// `ṡ_f`, a first-order low-pass of the difference of s over each step,
+/// scaled so that `scale` maps to 1.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FuzzyRate {
+    /// The ṡ that maps to 1 (m/s² or rad/s², `rate_scale`).
+    pub scale: f64,
+    /// Corner ω of the low-pass [rad/s] (`rate_filter`, default
+    /// [`FuzzyRate::DEFAULT_FILTER`]).
+    pub filter: f64,
+}
+
+impl FuzzyRate {
+    /// The default `rate_filter` [rad/s] (docs/fuzzy.md, "Driving a surface").
+    pub const DEFAULT_FILTER: f64 = 40.0;
 }
 
 /// A fuzzy rule base with one input (thesis Table 4.1) or two (the surface

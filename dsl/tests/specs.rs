@@ -122,7 +122,9 @@ fn fsmc_spec_means_what_it_says() {
     assert_eq!((roll.slope, roll.gain), (14.36, 0.3173));
     assert_eq!((roll.integral, roll.input_filter), (None, Some(8.499)));
     match &roll.law {
-        SwitchingLaw::Fuzzy { rule_base, scale } => {
+        SwitchingLaw::Fuzzy {
+            rule_base, scale, ..
+        } => {
             assert_eq!(*scale, 2.085);
             assert_eq!(rule_base.input.terms.len(), 7);
             assert_eq!(rule_base.rules, (0..7).collect::<Vec<_>>());

@@ -667,7 +667,9 @@ pub fn rule_cells<F: Real>(x: F, y: F, table: &[F]) -> F {
                 mu
             };
             if w > F::ZERO && fired < RULE_CELLS_MAX_FIRED {
-                let rule = a[0].to_index() * t.terms_r + b[0].to_index();
+                let rule = (a[0].to_index())
+                    .saturating_mul(t.terms_r)
+                    .saturating_add(b[0].to_index());
                 let o = t.consequents.get(rule).map_or(usize::MAX, |o| o.to_index());
                 if let Some(c) = t
                     .outputs

@@ -383,6 +383,9 @@ impl<'p> Emitter<'p> {
                     } => tables.extend([input.0, consequents.0]),
                 }
             }
+            if let Op::Fuzzy2(f, _, _) = inst.op {
+                tables.insert(f.table().0);
+            }
         }
         let fl = self.sp.float;
         let mut out = String::new();
@@ -651,6 +654,19 @@ impl<'p> Emitter<'p> {
                 (format!("{keep} ? {prev} : {e}"), Prec::Select)
             }
             Op::Fuzzy(f, a) => (self.fuzzy(f, a, exprs), Prec::Atom),
+            Op::Fuzzy2(f, x, y) => {
+                let (x, y) = (self.operand(x, exprs).0, self.operand(y, exprs).0);
+                let t = self.prog.table(f.table());
+                let n = match &t.data {
+                    TableData::Numbers(v) => v.len(),
+                    TableData::Triangles(v) => v.len(),
+                };
+                let (kernel, rt) = (f.kernel_name(), self.sp.runtime);
+                (
+                    format!("fsmc_{kernel}{rt}({x}, {y}, {}, {n})", t.name),
+                    Prec::Atom,
+                )
+            }
             Op::HoldUnless(_) | Op::Store(..) | Op::Output(..) | Op::SinCos(_) | Op::CosOf(_) => {
                 (String::new(), Prec::Atom)
             }

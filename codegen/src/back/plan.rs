@@ -76,7 +76,10 @@ impl<'p> Plan<'p> {
             statements: Vec::new(),
             trailing_comment: None,
             outputs: Vec::new(),
-            calls_fuzzy: prog.insts.iter().any(|i| matches!(i.op, Op::Fuzzy(..))),
+            calls_fuzzy: prog
+                .insts
+                .iter()
+                .any(|i| matches!(i.op, Op::Fuzzy(..) | Op::Fuzzy2(..))),
         };
         plan.lay_out();
         plan

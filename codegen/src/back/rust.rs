@@ -785,6 +785,11 @@ impl<'p> Emitter<'p> {
                 };
                 (t, Prec::Atom)
             }
+            Op::Fuzzy2(f, x, y) => {
+                let (x, y, t) = (self.arg(x), self.arg(y), self.table(f.table()));
+                let kernel = format_ident!("{}", f.kernel_name());
+                (quote!(fuzzy::#kernel(#x, #y, #t)), Prec::Atom)
+            }
             Op::HoldUnless(_) | Op::Store(..) | Op::Output(..) | Op::SinCos(_) | Op::CosOf(_) => {
                 (TokenStream::new(), Prec::Atom)
             }

@@ -44,7 +44,7 @@
 use fsmc_dsl::model::Model;
 use fsmc_runtime::{Command, Controller, Real, Reference, State, Widened};
 
-use crate::ir::eval::{Float, Kernel};
+use crate::ir::eval::{Float, Kernel, Kernel2};
 use crate::ir::*;
 use crate::lower::{lower, lower_in, LowerError};
 
@@ -160,6 +160,9 @@ enum Kind {
     /// `d = kernel(a)`, the kernel by index into [`Interpreted::kernels`]
     /// (the code's third slot, not a value).
     Fuzzy,
+    /// `d = kernel(x, y)`, a two-input kernel by index into
+    /// [`Interpreted::kernels2`] (the code's fourth slot, not a value).
+    Fuzzy2,
     /// `d = ` every `|x| <= bound`, every `x` finite and every `e != 0`:
     /// slots `[d, start, n_abs, n_finite, n_bool]` name the lists in
     /// [`Interpreted::lists`] (`(x, bound)` pairs, then the `x`s, then the
@@ -227,7 +230,8 @@ impl Kind {
             | K::Ge
             | K::Eq
             | K::And
-            | K::Or => (1, 2),
+            | K::Or
+            | K::Fuzzy2 => (1, 2),
             K::Mul2add
             | K::Mul2sub
             | K::MulClamp
@@ -512,6 +516,7 @@ pub struct Interpreted<F = f64> {
     /// The lists of the [`Kind::All`] codes.
     lists: Vec<V>,
     kernels: Vec<Kernel<F>>,
+    kernels2: Vec<Kernel2<F>>,
     /// `(memory value, value)`: stores, run after the body, in program order.
     stores: Vec<(V, V)>,
     /// The value of each command field, in [`output_index`] order.
@@ -699,6 +704,7 @@ struct Compiled {
     /// The body's codes (`None` once a rewrite has absorbed one).
     code: Vec<Option<Code>>,
     kernels: Vec<Kernel>,
+    kernels2: Vec<Kernel2>,
     /// `(memory value, value)`, in program order.
     stores: Vec<(V, V)>,
     outputs: [V; OUTPUTS],
@@ -748,6 +754,7 @@ fn compile(program: &Program, file: &ValueFile) -> Compiled {
     let mut c = Compiled {
         code: Vec::with_capacity(program.insts.len()),
         kernels: Vec::new(),
+        kernels2: Vec::new(),
         stores: Vec::new(),
         outputs: [file.lit(0.0); OUTPUTS],
     };
@@ -778,6 +785,11 @@ fn compile(program: &Program, file: &ValueFile) -> Compiled {
             Op::Fuzzy(f, a) => {
                 c.kernels.push(Kernel::of(program, f));
                 (Kind::Fuzzy, vec![d, val(a), (c.kernels.len() - 1) as V])
+            }
+            Op::Fuzzy2(f, x, y) => {
+                c.kernels2.push(Kernel2::of(program, f));
+                let k = (c.kernels2.len() - 1) as V;
+                (Kind::Fuzzy2, vec![d, val(x), val(y), k])
             }
         };
         c.code.push(Some(Code::new(kind, &ops)));
@@ -881,6 +893,7 @@ impl<F: Float> Interpreted<F> {
             code: body,
             lists: flat,
             kernels: c.kernels.iter().map(Kernel::cast).collect(),
+            kernels2: c.kernels2.iter().map(Kernel2::cast).collect(),
             stores: c.stores,
             outputs: c.outputs,
             held,
@@ -900,6 +913,7 @@ impl<F: Float> Interpreted<F> {
         assert!(all_in(&self.lists));
         assert!(body.iter().all(|c| match c.kind {
             Kind::Fuzzy => (c.v[2] as usize) < self.kernels.len(),
+            Kind::Fuzzy2 => (c.v[3] as usize) < self.kernels2.len(),
             Kind::All => {
                 let [_, s, a, f, b, ..] = c.v.map(|x| x as usize);
                 s + 2 * a + f + b <= self.lists.len()

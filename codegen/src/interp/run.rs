@@ -146,6 +146,11 @@
                 let f = self.kernels[k as usize].eval(x);
                 w!(d, f);
             }
+            Kind::Fuzzy2 => {
+                let [d, a, b, k, ..] = c.v;
+                let f = self.kernels2[k as usize].eval(r!(a), r!(b));
+                w!(d, f);
+            }
             Kind::All => {
                 let [d, start, n_abs, n_fin, n_bool, ..] = c.v.map(|x| x as usize);
                 let end = start + 2 * n_abs + n_fin + n_bool;

@@ -25,7 +25,10 @@
 //! * a fuzzy kernel: its Lipschitz constant L times `e_x`, plus twice the
 //!   largest f32-vs-f64 difference of the kernel itself; both measured when
 //!   the bound is built, on 4097 points of the input universe and at every
-//!   knot (the one measured, not derived, ingredient).
+//!   knot (the one measured, not derived, ingredient). A two-input kernel
+//!   takes `L_x e_x + L_y e_y` plus twice its deviation, both Lipschitz
+//!   constants and the deviation measured on a grid of its two universes
+//!   through every knot.
 //!
 //! A bound is valid to first order in the perturbations, and every
 //! linearisation above takes the worst derivative over the interval, so
@@ -34,7 +37,7 @@
 
 use fsmc_runtime::{Command, Reference, State};
 
-use super::eval::Kernel;
+use super::eval::{Kernel, Kernel2};
 use super::*;
 
 /// Unit roundoff of f32 (half an ulp of 1).
@@ -141,6 +144,73 @@ impl BoundedKernel {
     }
 }
 
+/// A two-input kernel with the measured constants of its bound.
+#[derive(Clone, Debug)]
+struct BoundedKernel2 {
+    kernel: Kernel2,
+    /// Largest |Δf/Δx| and |Δf/Δy| over the two universes.
+    lipschitz: (f64, f64),
+    /// Largest |f32 kernel − f64 kernel| at f32 inputs of the grid.
+    deviation: f64,
+}
+
+impl BoundedKernel2 {
+    fn new(p64: &Program, p32: &Program, call: Fuzzy2) -> Self {
+        let kernel = Kernel2::of(p64, call);
+        let k32 = Kernel2::of(p32, call).cast::<f32>();
+        let (xk, yk) = knots2(&kernel);
+        let grid = |knots: &[f64]| {
+            let (lo, hi) = (knots[0], knots[knots.len() - 1]);
+            let n = 256;
+            let mut g: Vec<f64> = (0..=n)
+                .map(|k| lo + (hi - lo) * k as f64 / n as f64)
+                .collect();
+            g.extend(knots);
+            g.sort_by(f64::total_cmp);
+            g.dedup();
+            g
+        };
+        let (xs, ys) = (grid(&xk), grid(&yk));
+        let f = |x: f64, y: f64| kernel.eval_f64(x, y);
+        let (mut lx, mut ly, mut deviation) = (0.0f64, 0.0f64, 0.0f64);
+        for (i, &x) in xs.iter().enumerate() {
+            for (j, &y) in ys.iter().enumerate() {
+                let v = f(x, y);
+                if i > 0 && x > xs[i - 1] {
+                    lx = lx.max((v - f(xs[i - 1], y)).abs() / (x - xs[i - 1]));
+                }
+                if j > 0 && y > ys[j - 1] {
+                    ly = ly.max((v - f(x, ys[j - 1])).abs() / (y - ys[j - 1]));
+                }
+                let (x32, y32) = (x as f32, y as f32);
+                let d = (k32.eval(x32, y32) as f64 - f(x32 as f64, y32 as f64)).abs();
+                deviation = deviation.max(d);
+            }
+        }
+        BoundedKernel2 {
+            kernel,
+            lipschitz: (lx, ly),
+            deviation,
+        }
+    }
+}
+
+/// The knots of both inputs of a two-input kernel (from its table header;
+/// empty tables give `[0]`).
+fn knots2(k: &Kernel2) -> (Vec<f64>, Vec<f64>) {
+    let t = k.table();
+    let at = |i: usize| t.get(i).map_or(0, |&v| v as usize);
+    let (h, n, m) = match k {
+        Kernel2::Bilinear(_) => (fsmc_runtime::fuzzy::BILINEAR_HEADER, at(0), at(1)),
+        Kernel2::RuleCells(_) => (fsmc_runtime::fuzzy::RULE_CELLS_HEADER, at(2), at(3)),
+    };
+    let part = |from: usize, len: usize| match t.get(from..from + len) {
+        Some(v) if len > 0 => v.to_vec(),
+        _ => vec![0.0],
+    };
+    (part(h, n), part(h + n, m))
+}
+
 /// The input universe `[lo, hi]` of a kernel and its knots.
 fn universe(k: &Kernel) -> (f64, f64, Vec<f64>) {
     let span = |xs: &[f64]| {
@@ -180,6 +250,7 @@ pub struct ErrorBound {
     /// The f32 program's constants, literals' roundings and initial values.
     p32: Program,
     kernels: Vec<(Fuzzy, BoundedKernel)>,
+    kernels2: Vec<(Fuzzy2, BoundedKernel2)>,
     memory: Vec<Bounded>,
 }
 
@@ -195,10 +266,16 @@ impl ErrorBound {
         );
         assert_eq!(p64.insts, p32.insts, "ir::error: one law in two precisions");
         let mut kernels: Vec<(Fuzzy, BoundedKernel)> = Vec::new();
+        let mut kernels2: Vec<(Fuzzy2, BoundedKernel2)> = Vec::new();
         for inst in &p64.insts {
             if let Op::Fuzzy(call, _) = inst.op {
                 if !kernels.iter().any(|(c, _)| *c == call) {
                     kernels.push((call, BoundedKernel::new(&p64, &p32, call)));
+                }
+            }
+            if let Op::Fuzzy2(call, _, _) = inst.op {
+                if !kernels2.iter().any(|(c, _)| *c == call) {
+                    kernels2.push((call, BoundedKernel2::new(&p64, &p32, call)));
                 }
             }
         }
@@ -206,6 +283,7 @@ impl ErrorBound {
             p64,
             p32,
             kernels,
+            kernels2,
             memory: Vec::new(),
         };
         b.reset();
@@ -315,6 +393,18 @@ impl ErrorBound {
                         .1;
                     let y = k.kernel.eval_f64(xv);
                     float(y, k.lipschitz * ex + 2.0 * k.deviation + U64 * y.abs())
+                }
+                Op::Fuzzy2(call, a, b) => {
+                    let ((xv, ex), (yv, ey)) = (o(a).float(), o(b).float());
+                    let k = &self
+                        .kernels2
+                        .iter()
+                        .find(|(c, _)| *c == call)
+                        .expect("every call measured")
+                        .1;
+                    let v = k.kernel.eval_f64(xv, yv);
+                    let (lx, ly) = k.lipschitz;
+                    float(v, lx * ex + ly * ey + 2.0 * k.deviation + U64 * v.abs())
                 }
                 Op::SinCos(a) => {
                     let (x, e) = o(a).float();

@@ -126,6 +126,58 @@ impl Kernel {
     }
 }
 
+/// A two-input fuzzy kernel call with its table read (rounded to the
+/// program's precision, held as f64).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Kernel2<T = f64> {
+    Bilinear(Vec<T>),
+    RuleCells(Vec<T>),
+}
+
+impl Kernel2 {
+    /// The kernel of `call` in `prog`, as [`Kernel::of`].
+    pub fn of(prog: &Program, call: Fuzzy2) -> Kernel2 {
+        let table = prog.numbers(call.table());
+        match call {
+            Fuzzy2::Bilinear { .. } => Kernel2::Bilinear(table),
+            Fuzzy2::RuleCells { .. } => Kernel2::RuleCells(table),
+        }
+    }
+
+    /// The kernel with its table in `T`, as [`Kernel::cast`].
+    pub fn cast<T: Real>(&self) -> Kernel2<T> {
+        let v = |t: &[f64]| t.iter().map(|&x| T::from_f64(x)).collect::<Vec<T>>();
+        match self {
+            Kernel2::Bilinear(t) => Kernel2::Bilinear(v(t)),
+            Kernel2::RuleCells(t) => Kernel2::RuleCells(v(t)),
+        }
+    }
+
+    /// The f64 kernel on the table as it is.
+    #[inline]
+    pub fn eval_f64(&self, x: f64, y: f64) -> f64 {
+        self.eval(x, y)
+    }
+}
+
+impl<T: Real> Kernel2<T> {
+    /// The kernel (`fsmc_runtime::fuzzy`) in precision `T`.
+    #[inline]
+    pub fn eval(&self, x: T, y: T) -> T {
+        match self {
+            Kernel2::Bilinear(t) => fuzzy::bilinear(x, y, t),
+            Kernel2::RuleCells(t) => fuzzy::rule_cells(x, y, t),
+        }
+    }
+
+    /// The table.
+    pub fn table(&self) -> &[T] {
+        match self {
+            Kernel2::Bilinear(t) | Kernel2::RuleCells(t) => t,
+        }
+    }
+}
+
 impl<T: Real> Kernel<T> {
     /// The kernel (`fsmc_runtime::fuzzy`) in precision `T`.
     #[inline]
@@ -331,6 +383,10 @@ impl<T: Float> Evaluator<T> {
                 Op::Fuzzy(call, a) => {
                     let kernel = Kernel::of(&self.program, call);
                     Val::Float(kernel.cast::<T>().eval(o(a).float()))
+                }
+                Op::Fuzzy2(call, x, y) => {
+                    let kernel = Kernel2::of(&self.program, call);
+                    Val::Float(kernel.cast::<T>().eval(o(x).float(), o(y).float()))
                 }
                 Op::SinCos(a) => {
                     let (s, c) = T::sin_cos(o(a).float());

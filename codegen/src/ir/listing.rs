@@ -127,6 +127,15 @@ impl Program {
                     self.constant(hi).name
                 ),
             },
+            Op::Fuzzy2(call, x, y) => {
+                format!(
+                    "{} {}, {}, {}",
+                    call.kernel_name(),
+                    o(x),
+                    o(y),
+                    t(call.table())
+                )
+            }
             Op::SinCos(a) => format!("sin_cos {}", o(a)),
             Op::CosOf(r) => format!("cos_of %{}", r.0),
             Op::HoldUnless(a) => format!("hold_unless {}", o(a)),

@@ -374,6 +374,35 @@ pub enum Fuzzy {
     },
 }
 
+/// A two-input fuzzy-kernel call (`fsmc_runtime::fuzzy`) on (s, ṡ), both
+/// already clamped to their universes: a table built when the spec is
+/// lowered ([`crate::closed_form2`]), exact against the sweeps over every rule.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Fuzzy2 {
+    /// `bilinear(x, y, table)`: product AND and centre of average over
+    /// complementary partitions.
+    Bilinear { table: TableId },
+    /// `rule_cells(x, y, table)`: any other two-input rule base.
+    RuleCells { table: TableId },
+}
+
+impl Fuzzy2 {
+    /// The kernel's table.
+    pub fn table(self) -> TableId {
+        match self {
+            Fuzzy2::Bilinear { table } | Fuzzy2::RuleCells { table } => table,
+        }
+    }
+
+    /// The runtime kernel's name (`fsmc_runtime::fuzzy::…`, `fsmc_…` in C).
+    pub fn kernel_name(self) -> &'static str {
+        match self {
+            Fuzzy2::Bilinear { .. } => "bilinear",
+            Fuzzy2::RuleCells { .. } => "rule_cells",
+        }
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Op {
     Input(Input),
@@ -389,6 +418,8 @@ pub enum Op {
     /// step while dt is unchanged. Operands `(keep, prev, arg)`.
     CachedExp(Operand, Operand, Operand),
     Fuzzy(Fuzzy, Operand),
+    /// A two-input rule base at `(s, ṡ)`, operands `(x, y)`.
+    Fuzzy2(Fuzzy2, Operand, Operand),
     /// `sin_cos(x)`: defines sin(x); its cos is read by [`Op::CosOf`].
     SinCos(Operand),
     /// The cos half of the [`Op::SinCos`] in the given register.
@@ -416,7 +447,7 @@ impl Op {
             | Op::HoldUnless(a)
             | Op::Store(_, a)
             | Op::Output(_, a) => [Some(a), None, None],
-            Op::Bin(_, a, b) => [Some(a), Some(b), None],
+            Op::Bin(_, a, b) | Op::Fuzzy2(_, a, b) => [Some(a), Some(b), None],
             Op::Clamp(a, b, c) | Op::Select(a, b, c) | Op::CachedExp(a, b, c) => {
                 [Some(a), Some(b), Some(c)]
             }
@@ -474,6 +505,10 @@ impl Op {
                     other => other,
                 };
                 Op::Fuzzy(call, f(a))
+            }
+            Op::Fuzzy2(call, x, y) => {
+                let x = f(x);
+                Op::Fuzzy2(call, x, f(y))
             }
             Op::SinCos(a) => Op::SinCos(f(a)),
             Op::CosOf(r) => Op::CosOf(reg(r, &mut f)),

@@ -77,7 +77,8 @@ pub fn lower(
             None => ueq,
         };
         let ueq = lw.name(ueq, &format!("u_{n}_eq"));
-        let sw = surf.switching(lw, c, s[i])?;
+        let started = lw.prev(mem.started);
+        let sw = surf.switching(lw, c, s[i], kin.dt, started)?;
         let k = lw.gain(c);
         let ks = lw.mul(k, sw);
         let ui = lw.sub(ueq, ks);

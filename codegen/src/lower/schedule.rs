@@ -148,7 +148,7 @@ fn is_call(op: &Op) -> bool {
             UnOp::Sin | UnOp::Cos | UnOp::Asin | UnOp::Tanh | UnOp::Exp
         ),
         Op::Bin(b, ..) => matches!(b, BinOp::Atan2),
-        Op::SinCos(_) | Op::CachedExp(..) | Op::Fuzzy(..) => true,
+        Op::SinCos(_) | Op::CachedExp(..) | Op::Fuzzy(..) | Op::Fuzzy2(..) => true,
         _ => false,
     }
 }

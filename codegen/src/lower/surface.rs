@@ -28,11 +28,17 @@ pub struct SurfaceState {
     inside: [Option<V>; 6],
     /// exp(−ω dt) per distinct ω, computed once per step.
     decay: Vec<(u64, V)>,
+    /// s of the last good step and the low-passed ṡ of the surfaces whose
+    /// rule base reads ṡ (docs/model.md §3.7).
+    rate: [Option<[SlotId; 2]>; 6],
+    /// exp(−ω dt) per distinct ṡ-filter ω.
+    rate_decay: Vec<(u64, V)>,
 }
 
 pub fn declare(lw: &mut Lw) -> SurfaceState {
     let mut integral = [None; 6];
     let mut filtered = [None; 6];
+    let mut rate = [None; 6];
     for c in Channel::ALL {
         let n = c.name();
         let surf = lw.m.surface(c);
@@ -63,6 +69,26 @@ pub fn declare(lw: &mut Lw) -> SurfaceState {
             );
             filtered[c as usize] = Some([e, ed]);
         }
+        if let SwitchingLaw::Fuzzy { rate: Some(_), .. } = surf.law {
+            let (su, au) = if c.is_position() {
+                ("m/s", "m/s²")
+            } else {
+                ("rad/s", "rad/s²")
+            };
+            let last = lw.declare(
+                &format!("s_{n}_last"),
+                0.0,
+                &format!(
+                    "The {n} surface of the last good step [{su}], for ṡ (docs/model.md §3.7)."
+                ),
+            );
+            let sdot = lw.declare(
+                &format!("s_{n}_rate"),
+                0.0,
+                &format!("ṡ_f of the {n} surface [{au}]: the low-passed difference of s (docs/model.md §3.7)."),
+            );
+            rate[c as usize] = Some([last, sdot]);
+        }
     }
     SurfaceState {
         integral,
@@ -70,6 +96,8 @@ pub fn declare(lw: &mut Lw) -> SurfaceState {
         error: [ZERO; 6],
         inside: [None; 6],
         decay: Vec::new(),
+        rate,
+        rate_decay: Vec::new(),
     }
 }
 
@@ -143,14 +171,64 @@ impl SurfaceState {
     }
 
     /// σ of the surface value; also notes whether it lies inside the
-    /// boundary layer, where the integral may run.
-    pub fn switching(&mut self, lw: &mut Lw, c: Channel, s: V) -> Result<V, LowerError> {
+    /// boundary layer, where the integral may run. A two-input rule base
+    /// also reads ṡ_f ([`SurfaceState::rate`]).
+    pub fn switching(
+        &mut self,
+        lw: &mut Lw,
+        c: Channel,
+        s: V,
+        dt: V,
+        started: V,
+    ) -> Result<V, LowerError> {
         let surf = lw.m.surface(c);
         if surf.integral.is_some() {
             self.inside[c as usize] = inside_boundary_layer(lw, c, s);
         }
+        let sdot = self.rate(lw, c, s, dt, started);
         let m = lw.m;
-        lw.switching(m.surface(c), s)
+        lw.switching(m.surface(c), s, sdot)
+    }
+
+    /// The ṡ estimate of docs/model.md §3.7: the difference of s over the
+    /// step, `(s − s_last)/dt` (0 before the first good step), low-passed,
+    /// `ṡ_f1 = d + (ṡ_f0 − d)·exp(−ω dt)` (the exact step of `ṡ_f' = ω (d −
+    /// ṡ_f)` with d held). Both slots are stored only on good steps, as all
+    /// memory. `None` when the surface's rule base has one input.
+    fn rate(&mut self, lw: &mut Lw, c: Channel, s: V, dt: V, started: V) -> Option<V> {
+        let [last, slot] = self.rate[c as usize]?;
+        let SwitchingLaw::Fuzzy { rate: Some(r), .. } = lw.m.surface(c).law else {
+            return None;
+        };
+        let n = c.name();
+        lw.block(&format!(
+            "ṡ of the {n} surface for its two-input rule base: d = (s − s_last)/dt, ṡ_f1 = d + (ṡ_f0 − d) exp(−ω dt), docs/model.md §3.7"
+        ));
+        let prev = lw.prev(last);
+        let ds = lw.sub(s, prev);
+        let d = lw.div(ds, dt);
+        let d = lw.select(started, d, ZERO);
+        let d = lw.name(d, &format!("s_{n}_difference"));
+        let decay = match self
+            .rate_decay
+            .iter()
+            .find(|(w, _)| *w == r.filter.to_bits())
+        {
+            Some(&(_, e)) => e,
+            None => {
+                let e = lw.decay(
+                    &format!("NEG_RATE_FILTER_OMEGA_{}", n.to_uppercase()),
+                    r.filter,
+                    "−ω of the ṡ estimate's low-pass [rad/s] (`rate_filter`).",
+                    dt,
+                    &format!("rate_filter_decay_{n}"),
+                );
+                self.rate_decay.push((r.filter.to_bits(), e));
+                e
+            }
+        };
+        lw.remember(last, s);
+        Some(lw.low_pass(slot, d, decay, started, false, &format!("s_{n}_dot")))
     }
 
     fn decay(&mut self, lw: &mut Lw, c: Channel, omega: f64, dt: V) -> V {
@@ -251,9 +329,9 @@ fn inside_boundary_layer(lw: &mut Lw, c: Channel, s: V) -> Option<V> {
         SwitchingLaw::Sign => return None,
         SwitchingLaw::Sat { width } => (*width, -1.0, 1.0),
         SwitchingLaw::Tanh { eps } => (*eps, -1.0, 1.0),
-        SwitchingLaw::Fuzzy { rule_base, scale } => {
-            (*scale, rule_base.input.range.min, rule_base.input.range.max)
-        }
+        SwitchingLaw::Fuzzy {
+            rule_base, scale, ..
+        } => (*scale, rule_base.input.range.min, rule_base.input.range.max),
     };
     let lo = lw.k(
         &format!("BOUNDARY_LAYER_MIN_{up}"),

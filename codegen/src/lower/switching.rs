@@ -1,18 +1,20 @@
 //! The switching function σ of a surface (docs/model.md §3.1) and the fuzzy
 //! switching term (§3.7): sign, sat, tanh, or a rule base lowered to the
 //! cheapest exact kernel (identity, piecewise-linear table, centre of
-//! average, centroid).
-use fsmc_dsl::model::{Defuzzifier, RuleBase, Surface, SwitchingLaw};
+//! average, centroid; for two inputs, the tables of [`crate::closed_form2`]).
+use fsmc_dsl::model::{Defuzzifier, RuleBase, Surface, SwitchingLaw, Universe};
 use fsmc_runtime::Channel;
 
 use super::builder::{Lw, ONE, V};
 use super::LowerError;
 use crate::closed_form::{self, Defuzz};
+use crate::closed_form2::{self, Table2};
 use crate::ir::*;
 
 impl Lw<'_> {
-    /// σ(s) of a surface's switching law (docs/model.md §3.1, §3.7).
-    pub fn switching(&mut self, surf: &Surface, s: V) -> Result<V, LowerError> {
+    /// σ(s) of a surface's switching law (docs/model.md §3.1, §3.7); `sdot`
+    /// the ṡ estimate when its rule base has two inputs.
+    pub fn switching(&mut self, surf: &Surface, s: V, sdot: Option<V>) -> Result<V, LowerError> {
         let n = surf.channel.name();
         let up = n.to_uppercase();
         Ok(match &surf.law {
@@ -40,7 +42,11 @@ impl Lw<'_> {
                 let x = self.un(UnOp::Tanh, x);
                 self.name(x, &format!("sigma_{n}"))
             }
-            SwitchingLaw::Fuzzy { rule_base, scale } => {
+            SwitchingLaw::Fuzzy {
+                rule_base,
+                scale,
+                rate,
+            } => {
                 let sc = self.k(
                     &format!("INV_FUZZY_SCALE_{up}"),
                     1.0 / *scale,
@@ -61,6 +67,18 @@ impl Lw<'_> {
                 let x = self.mul(s, sc);
                 let x = self.clamp(x, lo, hi);
                 let x = self.name(x, &format!("x_{n}"));
+                if let (Some(r), Some(u), Some(sdot)) = (rate, &rb.rate, sdot) {
+                    let y = self.fuzzy_rate(rb, u, r.scale, sdot, &up)?;
+                    let y = self.name(y, &format!("y_{n}"));
+                    let f = self.fuzzy2(rb, x, y)?;
+                    return Ok(self.name(f, &format!("sigma_{n}")));
+                }
+                if rb.rate.is_some() {
+                    return Err(LowerError(format!(
+                        "rule base {} has two inputs but the {n} surface has no ṡ",
+                        rb.name
+                    )));
+                }
                 if is_identity(rb) {
                     // F(x) = x exactly on the universe (docs/model.md §3.7; lint W002):
                     // the clamped input is the defuzzified output, no table needed.
@@ -75,6 +93,58 @@ impl Lw<'_> {
                 self.name(f, &format!("sigma_{n}"))
             }
         })
+    }
+
+    /// `y = clamp(ṡ_f / rate_scale)` to the rate universe.
+    fn fuzzy_rate(
+        &mut self,
+        rb: &RuleBase,
+        u: &Universe,
+        rate_scale: f64,
+        sdot: V,
+        up: &str,
+    ) -> Result<V, LowerError> {
+        let rbn = rb.name.to_uppercase();
+        let sc = self.k(
+            &format!("INV_FUZZY_RATE_SCALE_{up}"),
+            1.0 / rate_scale,
+            "1/ṡ_max, the fuzzy rate scale (y = ṡ_f/ṡ_max).",
+        );
+        let lo = self.k(
+            &format!("{rbn}_RATE_MIN"),
+            u.range.min,
+            "Fuzzy rate universe, lower end.",
+        );
+        let hi = self.k(
+            &format!("{rbn}_RATE_MAX"),
+            u.range.max,
+            "Fuzzy rate universe, upper end.",
+        );
+        let y = self.mul(sdot, sc);
+        Ok(self.clamp(y, lo, hi))
+    }
+
+    /// F(x, y) of a two-input rule base from its exact table
+    /// ([`crate::closed_form2`]); one table per rule base.
+    fn fuzzy2(&mut self, rb: &RuleBase, x: V, y: V) -> Result<V, LowerError> {
+        let rbn = rb.name.to_uppercase();
+        let built = closed_form2::build(rb).map_err(LowerError)?;
+        let (call, data) = match built {
+            Table2::Bilinear(t) => ("bilinear", t),
+            Table2::RuleCells(t) => ("rule_cells", t),
+        };
+        let name = format!("{rbn}_{}", call.to_uppercase());
+        let doc = format!(
+            "Rule base `{}` (two inputs) for fsmc_runtime::fuzzy::{call} (layout in its docs), built and verified against the rules at lowering.",
+            rb.name
+        );
+        let table = self.table(&name, &doc, TableData::Numbers(data));
+        let op = if call == "bilinear" {
+            Fuzzy2::Bilinear { table }
+        } else {
+            Fuzzy2::RuleCells { table }
+        };
+        Ok(self.push(Op::Fuzzy2(op, x, y), Ty::Float))
     }
 
     fn fuzzy_call(&mut self, rb: &RuleBase) -> Result<Fuzzy, LowerError> {
@@ -232,9 +302,9 @@ pub(super) fn axis_word(c: Channel) -> &'static str {
 }
 
 pub(super) fn validate_rule_base(rb: &RuleBase) -> Result<(), LowerError> {
-    if rb.input.terms.is_empty() || rb.rules.len() != rb.input.terms.len() {
+    if rb.input.terms.is_empty() || rb.rules.len() != rb.input.terms.len() * rb.columns() {
         return Err(LowerError(format!(
-            "rule base {}: one rule per input term needed",
+            "rule base {}: one rule per input term (per pair of terms with two inputs) needed",
             rb.name
         )));
     }

@@ -314,7 +314,7 @@ fn law(
     }
     let ueq = lw.mul(num, gains.inv_input[i]);
     let ueq = lw.name(ueq, &format!("{}_eq", ACTUATOR_NAMES[i]));
-    let sw = surf.switching(lw, c, s)?;
+    let sw = surf.switching(lw, c, s, cx.kin.dt, cx.started)?;
     let k = lw.gain(c);
     let ks = lw.mul(k, sw);
     let u = lw.sub(ueq, ks);
