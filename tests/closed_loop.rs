@@ -101,6 +101,17 @@ fn helix_wide_full_plant() {
     assert_fsmc_beats_sign(fsmc, smc);
 }
 
+/// A two-input rule base on (s, ṡ) flies: `tests/ui/specs/fuzzy2.fsmc`, the
+/// shipped FSMC with the 7 × 7 PD table (min AND, exact centroid, ṡ from the
+/// filtered difference of s) on roll and pitch.
+#[test]
+fn two_input_rule_base_flies_helix_wide() {
+    let path = repo_root().join("tests/ui/specs/fuzzy2.fsmc");
+    let run = fly_with(&path, &FlightOptions::new("helix-wide", PlantArg::Full));
+    assert_clean(&run);
+    assert_rms_at_most(&run, 0.28); // measured 0.218
+}
+
 /// The 14 m step of the line. The shipped specs trade step response for
 /// noise rejection (a z slope of 0.21: the altitude error decays with a 5 s
 /// time constant), so the step no longer settles to 2 % within the 30 s

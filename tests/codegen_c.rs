@@ -61,6 +61,8 @@ fn spec_paths() -> Vec<String> {
         })
         .collect();
     more.sort();
+    // Feature specs the equivalence test covers already are listed once.
+    more.retain(|m| !v.contains(m));
     v.extend(more);
     v
 }

@@ -51,6 +51,11 @@ generated! {
     compensated "ui/specs/compensated.fsmc" "tests/ui/specs/compensated.fsmc" CompensatedVariant;
     // Test-only: integral surfaces, input filters and rate limits on the thesis allocation.
     features "ui/specs/features.fsmc" "tests/ui/specs/features.fsmc" FeaturesVariant;
+    // Test-only: two-input rule bases on (s, ṡ): min/centroid (rule_cells),
+    // product/centre of average (bilinear), overlapping terms (rule_cells).
+    fuzzy2 "ui/specs/fuzzy2.fsmc" "tests/ui/specs/fuzzy2.fsmc" AerosondeFsmcPdTest;
+    fuzzy2_coa "../codegen/tests/features/law_fuzzy2_center_of_average.fsmc" "codegen/tests/features/law_fuzzy2_center_of_average.fsmc" LawFuzzy2CenterOfAverage;
+    fuzzy2_overlap "../codegen/tests/features/law_fuzzy2_overlap.fsmc" "codegen/tests/features/law_fuzzy2_overlap.fsmc" LawFuzzy2Overlap;
 }
 
 pub(crate) type Make = fn() -> Box<dyn Controller>;
