@@ -46,6 +46,7 @@ generated! {
     smc_tanh "../specs/aerosonde_smc_tanh.fsmc" "aerosonde_smc_tanh" AerosondeSmcTanh;
     smc_tanh_thesis "../specs/aerosonde_smc_tanh_thesis.fsmc" "aerosonde_smc_tanh_thesis" AerosondeSmcTanhThesis;
     smc_thesis "../specs/aerosonde_smc_thesis.fsmc" "aerosonde_smc_thesis" AerosondeSmcThesis;
+    j3cub "../specs/j3cub_fsmc.fsmc" "j3cub_fsmc" J3cubFsmc;
     ultrastick "../specs/ultrastick_fsmc.fsmc" "ultrastick_fsmc" UltrastickFsmc;
     // Test-only: model compensation, trajectory roll, raw references, centroid, sat.
     compensated "ui/specs/compensated.fsmc" "tests/ui/specs/compensated.fsmc" CompensatedVariant;

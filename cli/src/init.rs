@@ -54,7 +54,10 @@ pub fn run(args: InitArgs) -> ExitCode {
     }
     let plant = match fsmc_dsl::load_plant_file(&args.plant) {
         Ok(loaded) => {
-            eprint!("{}", loaded.warnings.render(std::io::stderr().is_terminal()));
+            eprint!(
+                "{}",
+                loaded.warnings.render(std::io::stderr().is_terminal())
+            );
             loaded.plant
         }
         Err(report) => {
@@ -81,7 +84,13 @@ pub fn run(args: InitArgs) -> ExitCode {
     // The file must pass the checker: anything else is a bug of these rules.
     if let Err(report) = fsmc_dsl::load_file(&args.out) {
         eprint!("{}", report.render(std::io::stderr().is_terminal()));
-        return fail(1, format!("{} does not pass `fsmc check` (a bug of `fsmc init`)", args.out.display()));
+        return fail(
+            1,
+            format!(
+                "{} does not pass `fsmc check` (a bug of `fsmc init`)",
+                args.out.display()
+            ),
+        );
     }
     eprintln!(
         "{} written for {} at {} m/s: fly it with --airspeed {}",
@@ -98,7 +107,9 @@ fn parse_travel(s: &str) -> Result<[f64; 3], String> {
         .split(',')
         .map(|x| x.trim().parse::<f64>())
         .collect::<Result<_, _>>()
-        .map_err(|_| format!("--travel '{s}': expected three numbers `aileron,elevator,rudder` [rad]"))?;
+        .map_err(|_| {
+            format!("--travel '{s}': expected three numbers `aileron,elevator,rudder` [rad]")
+        })?;
     match v.as_slice() {
         [a, e, r] if v.iter().all(|x| x.is_finite() && *x > 0.0 && *x < 1.6) => Ok([*a, *e, *r]),
         _ => Err(format!(
@@ -250,8 +261,14 @@ impl Design {
         Ok(Design {
             va,
             thrust: (
-                r(t_min, "propeller drag at zero throttle and V (docs/model.md §3.6)"),
-                r(t_max, "propeller law at full throttle and V (docs/model.md §1)"),
+                r(
+                    t_min,
+                    "propeller drag at zero throttle and V (docs/model.md §3.6)",
+                ),
+                r(
+                    t_max,
+                    "propeller law at full throttle and V (docs/model.md §1)",
+                ),
             ),
             travel: inputs.travel,
             servo_rate: inputs.servo_rate,
@@ -275,9 +292,27 @@ impl Design {
 fn control_powers(plant: &Plant, va: f64) -> Result<[f64; 3], InitError> {
     let d = plant.design_gains(va);
     let checks = [
-        (d.g_phi2, 1.0, "roll", "g_phi2 = ½ρVa²Sb·C_p_delta_a", "C_l_delta_a (δa > 0 rolls right)"),
-        (d.g_theta3, -1.0, "pitch", "g_theta3 = ρVa²cS·C_m_delta_e/(2Jy)", "C_m_delta_e (δe > 0 pitches nose down)"),
-        (d.g_psi2, -1.0, "yaw", "g_psi2 = ½ρVa²Sb·C_r_delta_r", "C_n_delta_r (δr > 0 yaws nose left)"),
+        (
+            d.g_phi2,
+            1.0,
+            "roll",
+            "g_phi2 = ½ρVa²Sb·C_p_delta_a",
+            "C_l_delta_a (δa > 0 rolls right)",
+        ),
+        (
+            d.g_theta3,
+            -1.0,
+            "pitch",
+            "g_theta3 = ρVa²cS·C_m_delta_e/(2Jy)",
+            "C_m_delta_e (δe > 0 pitches nose down)",
+        ),
+        (
+            d.g_psi2,
+            -1.0,
+            "yaw",
+            "g_psi2 = ½ρVa²Sb·C_r_delta_r",
+            "C_n_delta_r (δr > 0 yaws nose left)",
+        ),
     ];
     for (value, sign, channel, formula, coef) in checks {
         if !(value.is_finite() && value * sign > 0.0) {
@@ -377,7 +412,11 @@ impl Design {
             n(wref),
             n(la)
         );
-        let _ = writeln!(s, "controller {} {{\n    plant \"{plant_ref}\"\n", controller_name(&plant.name));
+        let _ = writeln!(
+            s,
+            "controller {} {{\n    plant \"{plant_ref}\"\n",
+            controller_name(&plant.name)
+        );
         let (t0, t1) = &self.thrust;
         let [a, e, r] = self.travel;
         let _ = writeln!(
@@ -445,8 +484,19 @@ fn write_surface(s: &mut String, sd: &SurfaceDesign) {
         ("rad", "rad/s")
     };
     let _ = writeln!(s, "    surface {} {{", sd.name);
-    let _ = writeln!(s, "        slope {}  // {}", n(sd.slope.value), sd.slope.why);
-    let _ = writeln!(s, "        gain {} {}  // {}", n(sd.gain.value), unit.0, sd.gain.why);
+    let _ = writeln!(
+        s,
+        "        slope {}  // {}",
+        n(sd.slope.value),
+        sd.slope.why
+    );
+    let _ = writeln!(
+        s,
+        "        gain {} {}  // {}",
+        n(sd.gain.value),
+        unit.0,
+        sd.gain.why
+    );
     let _ = writeln!(
         s,
         "        switch fuzzy(seven, scale {} {})  // {}",
@@ -462,7 +512,13 @@ fn write_surface(s: &mut String, sd: &SurfaceDesign) {
     );
     if let Some((ci, b)) = &sd.integral {
         let _ = writeln!(s, "        integral {}  // {}", n(ci.value), ci.why);
-        let _ = writeln!(s, "        integral_limit {} {}  // {}", n(b.value), unit.1, b.why);
+        let _ = writeln!(
+            s,
+            "        integral_limit {} {}  // {}",
+            n(b.value),
+            unit.1,
+            b.why
+        );
     }
     let _ = writeln!(s, "    }}");
 }

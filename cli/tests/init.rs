@@ -18,10 +18,23 @@ fn temp_dir(name: &str) -> PathBuf {
 
 /// `fsmc init` of `plant` into `dir`, then the ideal helix-wide at the same
 /// airspeed; returns the spec's text and the flight's JSON.
-fn init_and_fly(dir: &Path, plant: &str, extra: &[&str], airspeed: &str) -> (String, serde_json::Value) {
+fn init_and_fly(
+    dir: &Path,
+    plant: &str,
+    extra: &[&str],
+    airspeed: &str,
+) -> (String, serde_json::Value) {
     let spec = dir.join("my_uav.fsmc");
     let spec_s = spec.to_string_lossy().into_owned();
-    let mut args = vec!["init", "--plant", plant, "-o", &spec_s, "--airspeed", airspeed];
+    let mut args = vec![
+        "init",
+        "--plant",
+        plant,
+        "-o",
+        &spec_s,
+        "--airspeed",
+        airspeed,
+    ];
     args.extend_from_slice(extra);
     let init = fsmc(&args);
     assert_eq!(init.status.code(), Some(0), "{}", stderr(&init));
@@ -53,15 +66,26 @@ fn assert_flies(plant: &str, v: &serde_json::Value) {
 fn untuned_specs_fly_the_ideal_helix_for_the_shipped_plants() {
     let cases: [(&str, &[&str], &str); 3] = [
         ("specs/aerosonde_plant.fsmc", &[], "20"),
-        ("specs/ultrastick25e_plant.fsmc", &["--travel", "0.436,0.436,0.436"], "20"),
-        ("specs/j3cub_plant.fsmc", &["--travel", "0.31,0.14,0.52"], "30"),
+        (
+            "specs/ultrastick25e_plant.fsmc",
+            &["--travel", "0.436,0.436,0.436"],
+            "20",
+        ),
+        (
+            "specs/j3cub_plant.fsmc",
+            &["--travel", "0.31,0.14,0.52"],
+            "30",
+        ),
     ];
     for (plant, extra, v) in cases {
         let dir = temp_dir(Path::new(plant).file_stem().unwrap().to_str().unwrap());
         let (text, flight) = init_and_fly(&dir, plant, extra, v);
         assert_flies(plant, &flight);
         // The file says what made it, and every surface number has its rule.
-        assert!(text.contains(&format!("fsmc {}", env!("CARGO_PKG_VERSION"))), "{text}");
+        assert!(
+            text.contains(&format!("fsmc {}", env!("CARGO_PKG_VERSION"))),
+            "{text}"
+        );
         assert!(text.contains(plant), "{text}");
         for key in ["slope ", "gain ", "scale ", "input_filter "] {
             for line in text.lines().filter(|l| l.trim_start().starts_with(key)) {
@@ -77,11 +101,26 @@ fn untuned_specs_fly_the_ideal_helix_for_the_shipped_plants() {
 #[test]
 fn an_untuned_spec_flies_the_ideal_helix_for_a_perturbed_airframe() {
     let mut text = std::fs::read_to_string(root().join("specs/ultrastick25e_plant.fsmc")).unwrap();
+    // Scale the number after the token `key` outside comments.
     let scale = |text: &mut String, key: &str, factor: f64| {
-        let at = text.find(&format!("{key} ")).unwrap_or_else(|| panic!("{key}")) + key.len() + 1;
-        let end = at + text[at..].find([' ', '\n']).unwrap();
-        let v: f64 = text[at..end].parse().unwrap();
-        text.replace_range(at..end, &format!("{}", v * factor));
+        let mut out = String::new();
+        let mut found = false;
+        for line in text.lines() {
+            let (code, comment) = line.split_at(line.find("//").unwrap_or(line.len()));
+            let mut tokens: Vec<String> = code.split(' ').map(str::to_string).collect();
+            if let Some(i) = tokens.iter().position(|t| t == key) {
+                let v: f64 = tokens[i + 1]
+                    .parse()
+                    .unwrap_or_else(|e| panic!("{key}: {e}"));
+                tokens[i + 1] = format!("{}", v * factor);
+                found = true;
+            }
+            out.push_str(&tokens.join(" "));
+            out.push_str(comment);
+            out.push('\n');
+        }
+        assert!(found, "{key} not in the plant file");
+        *text = out;
     };
     scale(&mut text, "mass", 1.5);
     for j in ["Jx", "Jy", "Jz", "Jxz"] {
@@ -120,7 +159,11 @@ fn bad_plants_are_clear_errors() {
     // Missing plant file: the checker's I/O diagnostic, exit 2, no file.
     let missing = fsmc(&["init", "--plant", "no/such_plant.fsmc", "-o", &out]);
     assert_eq!(missing.status.code(), Some(2), "{}", stderr(&missing));
-    assert!(stderr(&missing).contains("no/such_plant.fsmc"), "{}", stderr(&missing));
+    assert!(
+        stderr(&missing).contains("no/such_plant.fsmc"),
+        "{}",
+        stderr(&missing)
+    );
     assert!(!Path::new(&out).exists());
     // An invalid plant: the checker's diagnostics with line and column.
     let aerosonde = std::fs::read_to_string(root().join("specs/aerosonde_plant.fsmc")).unwrap();
@@ -129,17 +172,29 @@ fn bad_plants_are_clear_errors() {
     let invalid = fsmc(&["init", "--plant", broken.to_str().unwrap(), "-o", &out]);
     assert_eq!(invalid.status.code(), Some(1), "{}", stderr(&invalid));
     assert!(stderr(&invalid).contains("E015"), "{}", stderr(&invalid));
-    assert!(stderr(&invalid).contains("broken_plant.fsmc:"), "{}", stderr(&invalid));
+    assert!(
+        stderr(&invalid).contains("broken_plant.fsmc:"),
+        "{}",
+        stderr(&invalid)
+    );
     // Control power of the wrong sign, and zero.
     let cases: [(&[(&str, &str)], &str); 2] = [
-        (&[("C_m_delta_e -0.5", "C_m_delta_e 0.5")], "pitch control power"),
         (
-            &[("C_l_delta_a 0.08", "C_l_delta_a 0"), ("C_n_delta_a 0.06", "C_n_delta_a 0")],
+            &[("C_m_delta_e -0.5", "C_m_delta_e 0.5")],
+            "pitch control power",
+        ),
+        (
+            &[
+                ("C_l_delta_a 0.08", "C_l_delta_a 0"),
+                ("C_n_delta_a 0.06", "C_n_delta_a 0"),
+            ],
             "roll control power",
         ),
     ];
     for (edits, channel) in cases {
-        let text = edits.iter().fold(aerosonde.clone(), |t, (a, b)| t.replace(a, b));
+        let text = edits
+            .iter()
+            .fold(aerosonde.clone(), |t, (a, b)| t.replace(a, b));
         let bad = dir.join("bad_plant.fsmc");
         std::fs::write(&bad, text).unwrap();
         let o = fsmc(&["init", "--plant", bad.to_str().unwrap(), "-o", &out]);
