@@ -242,7 +242,7 @@ impl Design {
         let powers = control_powers(plant, va)?;
         let (m, g) = (plant.mass, plant.gravity);
         let t_max = plant.thrust(1.0, va);
-        if !(t_max > 0.0) {
+        if t_max.is_nan() || t_max <= 0.0 {
             return Err(InitError::Plant(format!(
                 "full throttle gives no thrust at {} m/s (T = {} N: check S_prop, C_prop, k_motor)",
                 num(va),
@@ -325,7 +325,7 @@ fn control_powers(plant: &Plant, va: f64) -> Result<[f64; 3], InitError> {
         }
     }
     let slope = plant.trimmed_lift(0.01) - plant.trimmed_lift(0.0);
-    if !(slope > 0.0) {
+    if slope.is_nan() || slope <= 0.0 {
         return Err(InitError::Plant(
             "the trimmed lift curve does not rise with α (docs/model.md §3.4): check C_L_alpha, C_m_alpha, C_L_delta_e, C_m_delta_e".into(),
         ));
