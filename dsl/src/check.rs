@@ -1975,7 +1975,7 @@ impl<'r> Checker<'r> {
                 None
             }
             (Some(rate), []) => {
-                self.bad_args(c, &format!("rule base `{}` has two inputs: add `rate_scale …`, the ṡ that maps to the edge of `{}`'s universe", rb.name, rate.name));
+                self.wrong_args(c, "missing `rate_scale`", &format!("rule base `{}` has two inputs: add `rate_scale …`, the ṡ that maps to the edge of `{}`'s universe", rb.name, rate.name));
                 None
             }
             (Some(_), [arg, filter @ ..]) => {
@@ -2031,9 +2031,14 @@ impl<'r> Checker<'r> {
 
     /// E019 for a switching law called with the wrong arguments.
     fn bad_args(&mut self, c: &Call, help: &str) {
+        self.wrong_args(c, "unexpected arguments", help);
+    }
+
+    /// E019 with the label saying what is wrong (e.g. an argument missing).
+    fn wrong_args(&mut self, c: &Call, label: &str, help: &str) {
         self.emit(
             Diag::error("E019", format!("wrong arguments for `{}`", c.name.name))
-                .at(c.span, "unexpected arguments")
+                .at(c.span, label)
                 .help(help.to_string()),
         );
     }
