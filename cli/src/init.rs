@@ -33,7 +33,30 @@ pub struct InitArgs {
     /// hobby-grade servos of specs/env/realistic.fsmc).
     #[arg(long, value_name = "RAD/S", default_value_t = 5.0)]
     pub servo_rate: f64,
+    /// Switching law of the six surfaces: `fuzzy` (the FSMC), `tanh` (ε =
+    /// the fuzzy scale) or `sign` (the classical SMC); every other number is
+    /// the same (docs/init.md).
+    #[arg(long = "switch", value_enum, default_value_t = Switch::Fuzzy)]
+    pub switch: Switch,
 }
+
+/// The switching law `fsmc init` writes (docs/init.md "Boundary layer").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Switch {
+    Fuzzy,
+    Tanh,
+    Sign,
+}
+
+/// How the spec's first line starts (`fsmc tune` looks for it).
+pub const INIT_MARK: &str = "// Written by `fsmc init`";
+/// The header's words for an untuned spec; `fsmc tune` replaces them by
+/// [`TUNED`] (docs/init.md "Tuning").
+pub const UNTUNED: &str = "untuned: every number from the plant by the rules of\n\
+// docs/init.md, commented with its rule.";
+/// What a tuned spec's header says instead of [`UNTUNED`].
+pub const TUNED: &str = "then tuned by `fsmc tune` (line 1): a number it changed\n\
+// says `tuned from` its init value and rule (docs/init.md \"Tuning\").";
 
 /// The scenarios' definition speed (docs/scenarios.md "At another airspeed").
 const SCENARIO_AIRSPEED: f64 = 20.0;
@@ -76,7 +99,12 @@ pub fn run(args: InitArgs) -> ExitCode {
         Err(InitError::Plant(e)) => return fail(1, format!("{}: {e}", args.plant.display())),
     };
     let plant_ref = relative_path(&args.plant, &args.out);
-    let text = design.spec(&plant, &plant_ref, &args.plant.display().to_string());
+    let text = design.spec_with(
+        &plant,
+        &plant_ref,
+        &args.plant.display().to_string(),
+        args.switch,
+    );
     let written = crate::write_whole(&args.out, |p| std::fs::write(p, &text));
     if let Err(e) = written {
         return fail(2, format!("cannot write {}: {e}", args.out.display()));
@@ -391,15 +419,25 @@ fn n(v: f64) -> String {
 }
 
 impl Design {
-    /// The spec's text.
+    /// The spec's text, with the fuzzy switching law.
     pub fn spec(&self, plant: &Plant, plant_ref: &str, plant_path: &str) -> String {
+        self.spec_with(plant, plant_ref, plant_path, Switch::Fuzzy)
+    }
+
+    /// The spec's text with the switching law `switch`.
+    pub fn spec_with(
+        &self,
+        plant: &Plant,
+        plant_ref: &str,
+        plant_path: &str,
+        switch: Switch,
+    ) -> String {
         let mut s = String::new();
         let [wp, lp, wref, la] = self.ladder;
         let _ = writeln!(
             s,
-            "// Written by `fsmc init` (fsmc {}) for the plant {plant_path} (`{}`)\n\
-             // at V = {} m/s, untuned: every number from the plant by the rules of\n\
-             // docs/init.md, commented with its rule. Fly it with `--airspeed {}`.\n\
+            "{INIT_MARK} (fsmc {}) for the plant {plant_path} (`{}`)\n\
+             // at V = {} m/s, {UNTUNED} Fly it with `--airspeed {}`.\n\
              // Loop ladder (docs/init.md \"Ladder\"): position ω_p = 2 g/V = {} 1/s,\n\
              // its surface λ_p = {} 1/s, attitude reference ω_ref = {} rad/s,\n\
              // attitude surface λ_att = {} 1/s, each 3× the one it serves.",
@@ -412,10 +450,18 @@ impl Design {
             n(wref),
             n(la)
         );
+        let law = match switch {
+            Switch::Fuzzy => "",
+            Switch::Tanh => "Switching law tanh(s/ε), ε the fuzzy scale's rule (--switch tanh).\n// ",
+            Switch::Sign => "Switching law sign(s), the classical SMC (--switch sign): no\n// boundary layer, so no scale; the integrals never run (docs/init.md).\n// ",
+        };
+        if !law.is_empty() {
+            let _ = writeln!(s, "// {}", law.trim_end_matches("\n// "));
+        }
         let _ = writeln!(
             s,
             "controller {} {{\n    plant \"{plant_ref}\"\n",
-            controller_name(&plant.name)
+            controller_name(&plant.name, switch)
         );
         let (t0, t1) = &self.thrust;
         let [a, e, r] = self.travel;
@@ -437,9 +483,11 @@ impl Design {
             "    // What the servos can do: the controller never commands faster.\n    \
              rate_limits {{ aileron {rate} rad/s  elevator {rate} rad/s  rudder {rate} rad/s }}\n"
         );
-        s.push_str(RULE_BASE);
+        if switch == Switch::Fuzzy {
+            s.push_str(RULE_BASE);
+        }
         for sd in &self.surfaces {
-            write_surface(&mut s, sd);
+            write_surface(&mut s, sd, switch);
         }
         self.write_options(&mut s);
         s.push_str("}\n");
@@ -454,17 +502,16 @@ impl Design {
              // the design model's gθ2 θ stands for gθ2 α: wrong by gθ2 (α − θ) in a\n        \
              // climb; the model's d̂ puts the measured α back (docs/init.md)\n        \
              compensate model(attitude)\n        \
-             // {}\n        \
-             reference_derivatives filter(omega {} rad/s, pitch {} rad/s, yaw {} rad/s)\n        \
+             reference_derivatives filter(omega {} rad/s, pitch {} rad/s, yaw {} rad/s)  // {}\n        \
              allocation_filter {} rad/s  // {}\n        \
              airspeed_filter {} rad/s  // {}\n        \
              flight_path air\n        \
              alpha_protection {}  // {}\n        \
              alpha_protection_lead {} s  // {}\n    }}",
-            rr.why,
             n(rr.value),
             n(rp.value),
             n(ry.value),
+            rr.why,
             n(self.allocation_filter.value),
             self.allocation_filter.why,
             n(self.airspeed_filter.value),
@@ -477,7 +524,7 @@ impl Design {
     }
 }
 
-fn write_surface(s: &mut String, sd: &SurfaceDesign) {
+fn write_surface(s: &mut String, sd: &SurfaceDesign, switch: Switch) {
     let unit = if matches!(sd.name, "x" | "y" | "z") {
         ("N", "m/s")
     } else {
@@ -497,13 +544,23 @@ fn write_surface(s: &mut String, sd: &SurfaceDesign) {
         unit.0,
         sd.gain.why
     );
-    let _ = writeln!(
-        s,
-        "        switch fuzzy(seven, scale {} {})  // {}",
-        n(sd.scale.value),
-        unit.1,
-        sd.scale.why
-    );
+    let _ = match switch {
+        Switch::Fuzzy => writeln!(
+            s,
+            "        switch fuzzy(seven, scale {} {})  // {}",
+            n(sd.scale.value),
+            unit.1,
+            sd.scale.why
+        ),
+        Switch::Tanh => writeln!(
+            s,
+            "        switch tanh(eps {} {})  // {}",
+            n(sd.scale.value),
+            unit.1,
+            sd.scale.why
+        ),
+        Switch::Sign => writeln!(s, "        switch sign"),
+    };
     let _ = writeln!(
         s,
         "        input_filter {} rad/s  // {}",
@@ -523,8 +580,8 @@ fn write_surface(s: &mut String, sd: &SurfaceDesign) {
     let _ = writeln!(s, "    }}");
 }
 
-/// `j3cub` → `J3cubFsmc`.
-fn controller_name(plant: &str) -> String {
+/// `j3cub` → `J3cubFsmc` (`J3cubSmc`, `J3cubSmcTanh` for the other laws).
+fn controller_name(plant: &str, switch: Switch) -> String {
     let mut out = String::new();
     for part in plant.split('_').filter(|p| !p.is_empty()) {
         let mut c = part.chars();
@@ -533,7 +590,11 @@ fn controller_name(plant: &str) -> String {
             out.push_str(c.as_str());
         }
     }
-    out.push_str("Fsmc");
+    out.push_str(match switch {
+        Switch::Fuzzy => "Fsmc",
+        Switch::Tanh => "SmcTanh",
+        Switch::Sign => "Smc",
+    });
     out
 }
 

@@ -216,3 +216,145 @@ fn bad_plants_are_clear_errors() {
     assert!(stderr(&fast).contains("envelope"), "{}", stderr(&fast));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `fsmc tune` of an init spec: every number it changed says so and keeps
+/// its init value and rule; the header no longer says "untuned".
+#[test]
+fn tuning_an_init_spec_rewrites_the_rules_it_broke() {
+    let dir = temp_dir("tuned");
+    let spec = dir.join("my_uav.fsmc");
+    let tuned = dir.join("my_uav_tuned.fsmc");
+    let (spec_s, tuned_s) = (spec.to_str().unwrap(), tuned.to_str().unwrap());
+    let init = fsmc(&[
+        "init",
+        "--plant",
+        "specs/aerosonde_plant.fsmc",
+        "-o",
+        spec_s,
+    ]);
+    assert_eq!(init.status.code(), Some(0), "{}", stderr(&init));
+    let tune = fsmc(&[
+        "tune",
+        spec_s,
+        "--scenario",
+        "step",
+        "--max-duration",
+        "8",
+        "--generations",
+        "2",
+        "--threads",
+        "2",
+        "--out",
+        tuned_s,
+    ]);
+    assert_eq!(tune.status.code(), Some(0), "{}", stderr(&tune));
+    let before = std::fs::read_to_string(&spec).unwrap();
+    let after = std::fs::read_to_string(&tuned).unwrap();
+    assert!(before.contains("untuned"), "{before}");
+    assert!(!after.contains("untuned"), "{after}");
+    assert!(after.contains("then tuned by `fsmc tune`"), "{after}");
+    // Line by line (the tuner adds its header line): a line whose numbers
+    // changed carries `tuned from <its old numbers>; init rule: <its rule>`.
+    let mut changed = 0;
+    for (b, a) in before.lines().zip(after.lines().skip(1)) {
+        let Some((code_b, rule)) = b.split_once("  // ") else {
+            continue;
+        };
+        let code_a = a.split_once("  // ").map_or(a, |(c, _)| c);
+        if code_a == code_b {
+            assert_eq!(a, b, "an unchanged line keeps its comment");
+        } else {
+            changed += 1;
+            let old: Vec<&str> = code_b
+                .split(|c: char| c == ' ' || c == '(' || c == ',')
+                .filter(|t| t.parse::<f64>().is_ok())
+                .collect();
+            let comment = a.split_once("  // ").map(|(_, c)| c).unwrap_or("");
+            assert!(
+                comment.starts_with("tuned from ")
+                    && comment.ends_with(&format!("; init rule: {rule}")),
+                "`{a}` (was `{b}`)"
+            );
+            assert!(old.iter().any(|o| comment.contains(o)), "`{a}` (was `{b}`)");
+        }
+    }
+    assert!(changed > 5, "only {changed} lines tuned:\n{after}");
+    let check = fsmc(&["check", tuned_s]);
+    assert_eq!(check.status.code(), Some(0), "{}", stderr(&check));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `--switch sign` and `--switch tanh`: the same numbers, another law.
+#[test]
+fn the_switching_law_can_be_sign_or_tanh() {
+    let dir = temp_dir("switch");
+    let mut texts = Vec::new();
+    for law in ["fuzzy", "tanh", "sign"] {
+        let out = dir.join(format!("{law}.fsmc"));
+        let o = fsmc(&[
+            "init",
+            "--plant",
+            "specs/ultrastick25e_plant.fsmc",
+            "--travel",
+            "0.436,0.436,0.436",
+            "--switch",
+            law,
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{law}: {}", stderr(&o));
+        let check = fsmc(&["check", out.to_str().unwrap()]);
+        assert_eq!(check.status.code(), Some(0), "{law}: {}", stderr(&check));
+        assert!(
+            !stderr(&check).contains("warning"),
+            "{law}: {}",
+            stderr(&check)
+        );
+        texts.push(std::fs::read_to_string(&out).unwrap());
+    }
+    let numbers = |t: &str, key: &str| -> Vec<String> {
+        t.lines()
+            .filter(|l| l.trim_start().starts_with(key))
+            .map(|l| {
+                l.split_once("  //")
+                    .map_or(l, |(c, _)| c)
+                    .trim()
+                    .to_string()
+            })
+            .collect()
+    };
+    for key in ["slope ", "gain ", "input_filter ", "integral", "limits "] {
+        assert_eq!(numbers(&texts[0], key), numbers(&texts[2], key), "{key}");
+        assert_eq!(numbers(&texts[0], key), numbers(&texts[1], key), "{key}");
+    }
+    let laws = |t: &str, law: &str| {
+        t.lines()
+            .filter(|l| l.trim_start().starts_with(law))
+            .count()
+    };
+    assert_eq!(laws(&texts[2], "switch sign"), 6, "{}", texts[2]);
+    assert!(!texts[2].contains("rulebase"), "{}", texts[2]);
+    assert!(
+        texts[2].contains("controller Ultrastick25eSmc"),
+        "{}",
+        texts[2]
+    );
+    assert_eq!(laws(&texts[1], "switch tanh(eps "), 6, "{}", texts[1]);
+    // tanh's ε is the fuzzy scale.
+    let scales: Vec<&str> = texts[0]
+        .lines()
+        .filter_map(|l| {
+            l.split_once("scale ")
+                .map(|(_, r)| r.split(')').next().unwrap())
+        })
+        .collect();
+    let eps: Vec<&str> = texts[1]
+        .lines()
+        .filter_map(|l| {
+            l.split_once("eps ")
+                .map(|(_, r)| r.split(')').next().unwrap())
+        })
+        .collect();
+    assert_eq!(scales, eps);
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -443,8 +443,23 @@ fn candidate_text(text: &str, params: &[Param], z: &[f64]) -> String {
 }
 
 fn header(args: &TuneArgs, start: &Evaluation, best: &Evaluation, generations: usize) -> String {
+    let at = args
+        .airspeed
+        .map(|v| format!(" at {} m/s", params::format_number(v)))
+        .unwrap_or_default();
+    let env = args
+        .env
+        .as_ref()
+        .map(|e| {
+            format!(
+                " and {} ({} flights per scenario)",
+                e.display(),
+                args.flights
+            )
+        })
+        .unwrap_or_default();
     format!(
-        "{HEADER} objective {:.5} (start {:.5}) on {}, seed {}, budget {}, {} generations \
+        "{HEADER} objective {:.5} (start {:.5}) on {}{at}{env} (the project's plant), seed {}, budget {}, {} generations \
          of {} (README, \"Tuning\")",
         best.cost,
         start.cost,
@@ -467,6 +482,11 @@ fn write_spec(
     head: &str,
 ) -> Result<String, String> {
     let mut body = params::rewrite(text, params, values);
+    let init = is_init_spec(text);
+    body = params::annotate(text, &body, params, values, init);
+    if init {
+        body = body.replacen(crate::init::UNTUNED, crate::init::TUNED, 1);
+    }
     let from_dir = spec.parent().unwrap_or(Path::new(""));
     let to_dir = out.parent().unwrap_or(Path::new(""));
     body = repoint_include(&body, from_dir, to_dir);
@@ -483,6 +503,14 @@ fn write_spec(
     crate::write_whole(out, |partial| std::fs::write(partial, &full))
         .map_err(|e: std::io::Error| format!("cannot write {}: {e}", out.display()))?;
     Ok(full)
+}
+
+/// True when `text` was written by `fsmc init` (its first line after any
+/// tuner header says so): its comments are init's rules.
+fn is_init_spec(text: &str) -> bool {
+    text.lines()
+        .find(|l| !l.starts_with(HEADER))
+        .is_some_and(|l| l.starts_with(crate::init::INIT_MARK))
 }
 
 /// `plant "…"` rewritten so it names the same file from `to_dir`.

@@ -199,6 +199,71 @@ pub fn rewrite(text: &str, params: &[Param], values: &[f64]) -> String {
     out
 }
 
+/// The comment that opens a tuned number's rewritten comment.
+pub const TUNED_MARK: &str = "tuned from";
+
+/// `tuned` (the output of [`rewrite`] for `original`) with the comment of
+/// every line whose numbers changed rewritten, so that it no longer claims a
+/// rule the numbers stopped following (docs/init.md "Tuning"): a trailing
+/// `// RULE` becomes `// tuned from OLD; init rule: RULE` (`init` true: the
+/// spec was written by `fsmc init`, its comments are rules) or `// tuned
+/// from OLD; was: COMMENT`; several changed numbers on a line list
+/// `key OLD` each. A comment that already starts with [`TUNED_MARK`] keeps
+/// the first tuning's record of the init value. Lines without a trailing
+/// comment, and numbers whose text did not change, are left alone.
+pub fn annotate(
+    original: &str,
+    tuned: &str,
+    params: &[Param],
+    values: &[f64],
+    init: bool,
+) -> String {
+    let mut line_starts = vec![0];
+    line_starts.extend(original.match_indices('\n').map(|(i, _)| i + 1));
+    let line_of = |at: usize| line_starts.partition_point(|&s| s <= at) - 1;
+    // Changed numbers per line of the original: (key, old text).
+    let mut changed: Vec<Vec<(String, String)>> = vec![Vec::new(); line_starts.len()];
+    for (p, v) in params.iter().zip(values) {
+        let old = &original[p.start..p.end];
+        if format_number(*v) != old && old.parse::<f64>().ok() != Some(*v) {
+            changed[line_of(p.start)].push((p.key.clone(), old.to_string()));
+        }
+    }
+    let mut out = String::with_capacity(tuned.len() + 256);
+    for (i, line) in tuned.split_inclusive('\n').enumerate() {
+        let olds = changed.get(i).map(Vec::as_slice).unwrap_or(&[]);
+        let comment_at = line.find("//");
+        match comment_at {
+            Some(at) if !olds.is_empty() && !line[..at].trim().is_empty() => {
+                let (code, comment) = line.split_at(at);
+                let (body, eol) = match comment.strip_suffix('\n') {
+                    Some(b) => (b, "\n"),
+                    None => (comment, ""),
+                };
+                let body = body.trim_start_matches('/').trim();
+                if body.starts_with(TUNED_MARK) {
+                    out.push_str(line);
+                    continue;
+                }
+                let from = if olds.len() == 1 {
+                    olds[0].1.clone()
+                } else {
+                    olds.iter()
+                        .map(|(k, v)| format!("{k} {v}"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                };
+                let what = if init { "init rule" } else { "was" };
+                out.push_str(&format!(
+                    "{code}// {TUNED_MARK} {from}; {what}: {body}{eol}"
+                ));
+            }
+            _ => out.push_str(line),
+        }
+    }
+    out
+}
+
 /// The value of `p` for search coordinate `z` (magnitude scaled by eᶻ, sign kept).
 pub fn value_at(p: &Param, z: f64) -> f64 {
     // Rounded as it will be written, so the spec flown is the spec written.
@@ -293,6 +358,68 @@ mod tests {
         assert_eq!(format_number(0.012345), "0.01235");
         assert_eq!(format_number(1.5e-7), "1.500e-7");
         assert_eq!(format_number(-0.0), "0");
+    }
+
+    #[test]
+    fn a_changed_number_says_it_was_tuned_and_keeps_its_rule() {
+        let spec = "controller C {
+    plant \"p.fsmc\"
+    surface x {
+        slope 0.6542  // ω_p = 2 g/V
+        gain 1292 N  // 0.3 m g
+        switch fuzzy(seven, scale 1.5 m/s)
+    }
+    options { reference_derivatives filter(omega 5.888 rad/s, pitch 5.888 rad/s)  // ω_ref = 3 λ_p
+    }
+}
+";
+        let p = tunable("t.fsmc", spec).unwrap();
+        let names: Vec<&str> = p.iter().map(|p| p.name.as_str()).collect();
+        assert_eq!(
+            names,
+            [
+                "x.slope",
+                "x.gain",
+                "x.scale",
+                "reference_derivatives.omega",
+                "reference_derivatives.pitch"
+            ]
+        );
+        // slope and both filter ω change; the gain is written unchanged.
+        let v = [1.234, 1292.0, 0.411, 10.72, 28.52];
+        let tuned = rewrite(spec, &p, &v);
+        let out = annotate(spec, &tuned, &p, &v, true);
+        assert!(
+            out.contains("slope 1.234  // tuned from 0.6542; init rule: ω_p = 2 g/V\n"),
+            "{out}"
+        );
+        assert!(out.contains("gain 1292 N  // 0.3 m g\n"), "{out}");
+        // A line without a comment has nothing to correct.
+        assert!(
+            out.contains("switch fuzzy(seven, scale 0.411 m/s)\n"),
+            "{out}"
+        );
+        assert!(
+            out.contains(
+                "pitch 28.52 rad/s)  // tuned from omega 5.888, pitch 5.888; init rule: ω_ref = 3 λ_p\n"
+            ),
+            "{out}"
+        );
+        // Tuning again keeps the first record of the init value.
+        let p2 = tunable("t.fsmc", &out).unwrap();
+        let v2 = [2.0, 1292.0, 0.411, 10.72, 28.52];
+        let again = annotate(&out, &rewrite(&out, &p2, &v2), &p2, &v2, true);
+        assert!(
+            again.contains("slope 2  // tuned from 0.6542; init rule: ω_p = 2 g/V\n"),
+            "{again}"
+        );
+        // A spec not written by `fsmc init`: its comment is kept as what it was.
+        let hand = annotate(spec, &tuned, &p, &v, false);
+        assert!(
+            hand.contains("slope 1.234  // tuned from 0.6542; was: ω_p = 2 g/V\n"),
+            "{hand}"
+        );
+        assert_eq!(out.lines().count(), spec.lines().count());
     }
 
     #[test]
