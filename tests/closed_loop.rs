@@ -135,11 +135,13 @@ fn step_full_plant_with_and_without_disturbance() {
 
 // ---- the second airframe ----------------------------------------------------
 
-/// The Ultra Stick 25e spec (tuned by `fsmc tune` from the Aerosonde's gains):
-/// issue target ≤ 1 m on both full-plant scenarios, no limit violated.
+/// The Ultra Stick 25e spec (`fsmc init`, then `fsmc tune --env realistic`):
+/// issue target ≤ 1 m on both full-plant scenarios, no limit violated. Tuned
+/// for the real world, it flies the ideal one at 4 cm, not the 6–7 mm of the
+/// ideal-world spec it replaced (README "Tuning").
 #[test]
 fn ultrastick_full_plant() {
-    for (scenario, measured) in [("tnl", 0.0063), ("helix-wide", 0.0072)] {
+    for (scenario, measured) in [("tnl", 0.0412), ("helix-wide", 0.0381)] {
         let run = fly("ultrastick_fsmc", scenario, PlantArg::Full, false);
         assert_clean(run);
         assert_rms_at_most(run, 1.0);

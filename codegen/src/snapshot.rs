@@ -399,6 +399,53 @@ const NEWTON_STEPS: usize = 6;
 
 /// The canonical cases of `model` at `op` (see the module docs). The region
 /// cases are solved on `controller`, which must be `model`'s controller.
+/// The knob value `k` with `surface(k) = goal`: Newton steps with the
+/// kinematic gain, which converge in a few steps where `s` is linear in the
+/// knob; where a step overshoots across a kink (a saturation inside the law's
+/// inputs makes `s` steeper beyond it) without halving the miss, bisection of
+/// the bracket the overshoot found, which cannot oscillate.
+fn solve_knob(goal: f64, gain: f64, scale: f64, mut surface: impl FnMut(f64) -> f64) -> f64 {
+    let done = |miss: f64| !miss.is_finite() || miss.abs() <= 1e-12 * scale.abs().max(goal.abs());
+    let (mut k, mut last): (f64, Option<(f64, f64)>) = (0.0, None);
+    for _ in 0..NEWTON_STEPS {
+        let miss = goal - surface(k);
+        if done(miss) {
+            return k;
+        }
+        if let Some((k0, m0)) = last {
+            if miss.signum() != m0.signum() && miss.abs() > 0.5 * m0.abs() {
+                return bisect(k0, m0, k, |k| goal - surface(k), done);
+            }
+        }
+        last = Some((k, miss));
+        k += miss / gain;
+    }
+    k
+}
+
+/// Bisection of `[a, b]` (misses of opposite signs) to `done` or 60 halvings.
+fn bisect(
+    mut a: f64,
+    miss_a: f64,
+    mut b: f64,
+    mut miss: impl FnMut(f64) -> f64,
+    done: impl Fn(f64) -> bool,
+) -> f64 {
+    for _ in 0..60 {
+        let m = 0.5 * (a + b);
+        let mm = miss(m);
+        if done(mm) {
+            return m;
+        }
+        if mm.signum() == miss_a.signum() {
+            a = m;
+        } else {
+            b = m;
+        }
+    }
+    0.5 * (a + b)
+}
+
 pub fn canonical_cases(
     model: &Model,
     op: &OperatingPoint,
@@ -429,16 +476,10 @@ pub fn canonical_cases(
         }
         for (label, region) in aims {
             let goal = region.target * scale;
-            let mut k = 0.0;
-            for _ in 0..NEWTON_STEPS {
+            let k = solve_knob(goal, gain, scale, |k| {
                 let (x, r) = apply_knob(c, op, k);
-                let s = simple("", "", op, x, r).run(controller).surfaces[c as usize];
-                let miss = goal - s;
-                if !miss.is_finite() || miss.abs() <= 1e-12 * scale.abs().max(goal.abs()) {
-                    break;
-                }
-                k += miss / gain;
-            }
+                simple("", "", op, x, r).run(controller).surfaces[c as usize]
+            });
             let (x, r) = apply_knob(c, op, k);
             let mut case = simple(
                 &format!("{}.{label}", c.name()),
