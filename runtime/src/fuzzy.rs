@@ -122,7 +122,7 @@ pub fn piecewise_linear<F: Real>(x: F, knots: &[F], values: &[F], slopes: &[F]) 
 
 /// Which linear piece of a clipped triangle `min(h, tri(a, b, c))` holds on an
 /// open interval free of its knots.
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, PartialEq)]
 enum Piece {
     Zero,
     Rise,
@@ -248,27 +248,6 @@ impl<'a, F: Real> Held<'a, F> {
                 held.rule[held.fired] = i as u8;
                 held.fired += 1;
             }
-        }
-        held
-    }
-}
-
-impl<'a, F: Real> Held<'a, F> {
-    /// The rules of given strengths (all > 0, at most [`STACK_RULES`]),
-    /// rule k's consequent `consequents[k]`.
-    #[inline(always)]
-    fn given(strengths: &[F], consequents: &'a [[F; 3]]) -> Self {
-        let mut held = Held {
-            consequents,
-            strength: [F::ZERO; STACK_RULES],
-            rule: [0; STACK_RULES],
-            lines: [(F::ZERO, F::ZERO); STACK_RULES],
-            fired: 0,
-        };
-        for (k, &h) in strengths.iter().enumerate().take(STACK_RULES) {
-            held.strength[k] = h;
-            held.rule[k] = k as u8;
-            held.fired += 1;
         }
         held
     }
@@ -651,13 +630,19 @@ pub fn rule_cells<F: Real>(x: F, y: F, table: &[F]) -> F {
     };
     let s = t.slots(t.cells_s, t.ks, cell_of(x, &t.xs[..t.xs.len() - 1]));
     let r = t.slots(t.cells_r, t.kr, cell_of(y, &t.ys[..t.ys.len() - 1]));
-    let mut strength = [F::ZERO; RULE_CELLS_MAX_FIRED];
-    let mut consequent = [[F::ZERO; 3]; RULE_CELLS_MAX_FIRED];
+    // ṡ's memberships once (the same values the rule loop would compute
+    // for each term of s).
+    let mut nus = [F::ZERO; RULE_CELLS_MAX_FIRED];
+    for (nu, b) in nus.iter_mut().zip(r.chunks_exact(RULE_CELLS_SLOT)) {
+        *nu = membership(y, &[b[1], b[2], b[3]]);
+    }
+    let mut clips = [Clip::<F>::EMPTY; RULE_CELLS_MAX_FIRED];
+    let mut peaks = [F::ZERO; RULE_CELLS_MAX_FIRED];
+    let mut strengths = [F::ZERO; RULE_CELLS_MAX_FIRED];
     let mut fired = 0;
     for a in s.chunks_exact(RULE_CELLS_SLOT) {
         let mu = membership(x, &[a[1], a[2], a[3]]);
-        for b in r.chunks_exact(RULE_CELLS_SLOT) {
-            let nu = membership(y, &[b[1], b[2], b[3]]);
+        for (b, &nu) in r.chunks_exact(RULE_CELLS_SLOT).zip(&nus) {
             // min of two memberships, never NaN: `fmin` and `<` agree.
             let w = if t.product {
                 mu * nu
@@ -676,32 +661,217 @@ pub fn rule_cells<F: Real>(x: F, y: F, table: &[F]) -> F {
                     .get(o.saturating_mul(3)..)
                     .and_then(|c| c.get(..3))
                 {
-                    strength[fired] = w;
-                    consequent[fired] = [c[0], c[1], c[2]];
+                    let c = [c[0], c[1], c[2]];
+                    if t.centroid {
+                        clips[fired] = Clip::new(&c, w);
+                    } else {
+                        peaks[fired] = c[1];
+                        strengths[fired] = w;
+                    }
                     fired += 1;
                 }
             }
         }
     }
     if t.centroid {
-        let (area, moment) = sweep(
-            &mut Held::given(&strength[..fired], &consequent[..fired]),
-            t.rules,
-            t.lo,
-            t.hi,
-        );
+        let (area, moment) = sweep_clips(&clips[..fired], t.rules, t.lo, t.hi);
         if area > F::ZERO {
             moment / area
         } else {
             F::ZERO
         }
     } else {
-        let mut peaks = [F::ZERO; RULE_CELLS_MAX_FIRED];
-        for (p, c) in peaks.iter_mut().zip(&consequent[..fired]) {
-            *p = c[1];
-        }
-        center_of_average_of_strengths(&strength[..fired], &peaks[..fired])
+        center_of_average_of_strengths(&strengths[..fired], &peaks[..fired])
     }
+}
+
+/// One fired rule of [`sweep_clips`]: its consequent `[a, b, c]` clipped at
+/// strength `h`, with the numbers [`sweep`] recomputes at every visit
+/// (the clip's knots, the slopes of its rising and falling sides)
+/// computed once, by the same operations, so they have the same bits.
+#[derive(Clone, Copy)]
+struct Clip<F> {
+    t: [F; 3],
+    h: F,
+    knots: [F; 4],
+    rise: F,
+    fall: F,
+}
+
+impl<F: Real> Clip<F> {
+    const EMPTY: Clip<F> = Clip {
+        t: [F::ZERO; 3],
+        h: F::ZERO,
+        knots: [F::ZERO; 4],
+        rise: F::ZERO,
+        fall: F::ZERO,
+    };
+
+    #[inline(always)]
+    fn new(t: &[F; 3], h: F) -> Self {
+        let [a, b, c] = *t;
+        Clip {
+            t: *t,
+            h,
+            knots: clip_knots(t, h),
+            rise: F::ONE / (b - a),
+            fall: -F::ONE / (c - b),
+        }
+    }
+
+    /// [`piece_at`] from the stored knots.
+    #[inline(always)]
+    fn piece_at(&self, mid: F) -> Piece {
+        let k = &self.knots;
+        if mid <= k[0] || mid >= k[3] {
+            Piece::Zero
+        } else if mid < k[1] {
+            Piece::Rise
+        } else if mid > k[2] {
+            Piece::Fall
+        } else {
+            Piece::Flat
+        }
+    }
+
+    /// [`piece_eval`] with the stored slopes.
+    #[inline(always)]
+    fn line(&self, p: Piece, y: F) -> (F, F) {
+        let [a, b, c] = self.t;
+        match p {
+            Piece::Zero => (F::ZERO, F::ZERO),
+            Piece::Flat => (self.h, F::ZERO),
+            Piece::Rise => ((y - a) / (b - a), self.rise),
+            Piece::Fall => ((c - y) / (c - b), self.fall),
+        }
+    }
+}
+
+/// [`sweep`] over fired rules held as [`Clip`]s (all of strength > 0, in
+/// rule order; `n` the bound [`sweep`] is given), the same operations on
+/// the same values in the same order, so the same bits, with the work
+/// [`sweep`] repeats done once:
+///
+/// * the knots are sorted once, so each outer interval's end is the next
+///   of them, not a scan of every clip;
+/// * which piece of each clip holds is decided once per outer interval,
+///   each line's value and slope once per point `y`;
+/// * the last round of the takeover test, the one in which no line takes
+///   over, divides exactly as the crossing search after it does, for the
+///   same lines: it finds the next crossing itself;
+/// * an outer interval on which every clip is 0 adds exactly 0 (an area
+///   `½·w·0` and a moment `w/6·(±0)` for a finite width w, and neither sum
+///   is ever −0: both start at +0, and a round-to-nearest sum is −0 only
+///   when both terms are), so it is skipped.
+fn sweep_clips<F: Real>(clips: &[Clip<F>], n: usize, lo: F, hi: F) -> (F, F) {
+    const KNOTS: usize = 4 * RULE_CELLS_MAX_FIRED;
+    let clips = &clips[..clips.len().min(RULE_CELLS_MAX_FIRED)];
+    // The knots strictly inside (lo, hi), ascending (NaN never is inside).
+    let mut knots = [F::ZERO; KNOTS];
+    let mut len = 0;
+    for c in clips {
+        for &k in &c.knots {
+            if k > lo && k < hi {
+                let mut at = len;
+                while at > 0 && knots[at - 1] > k {
+                    knots[at] = knots[at - 1];
+                    at -= 1;
+                }
+                knots[at] = k;
+                len += 1;
+            }
+        }
+    }
+    let knots = &knots[..len];
+    let mut area = F::ZERO;
+    let mut moment = F::ZERO;
+    let mut pos = lo;
+    let max_outer = 4 * n + 2;
+    let (mut outer, mut next_knot) = (0, 0);
+    let mut pieces = [Piece::Zero; RULE_CELLS_MAX_FIRED];
+    let mut lines = [(F::ZERO, F::ZERO); RULE_CELLS_MAX_FIRED];
+    while pos < hi && outer < max_outer {
+        outer += 1;
+        // [`sweep`]'s next knot after `pos`: the least knot > pos, or hi.
+        while next_knot < knots.len() && !(knots[next_knot] > pos) {
+            next_knot += 1;
+        }
+        let next = knots.get(next_knot).copied().unwrap_or(hi);
+        let mid = F::HALF * (pos + next);
+        let mut any = false;
+        for (p, c) in pieces.iter_mut().zip(clips) {
+            *p = c.piece_at(mid);
+            any |= !matches!(*p, Piece::Zero);
+        }
+        if !any && (next - pos).is_finite() {
+            pos = next;
+            continue;
+        }
+        let (pieces, lines) = (&pieces[..clips.len()], &mut lines[..clips.len()]);
+        let mut y = pos;
+        let mut inner = 0;
+        while y < next {
+            inner += 1;
+            let mut best = (F::NEG_INFINITY, F::NEG_INFINITY);
+            for ((l, c), &p) in lines.iter_mut().zip(clips).zip(pieces) {
+                *l = c.line(p, y);
+                let (v, m) = *l;
+                if v > best.0 || (v == best.0 && m > best.1) {
+                    best = (v, m);
+                }
+            }
+            if best.0 == F::NEG_INFINITY {
+                best = (F::ZERO, F::ZERO);
+            }
+            let (mut v0, mut m0) = best;
+            // The takeover rounds; the first without a takeover gives the
+            // next crossing (None: the rounds ran out first).
+            let mut crossing = None;
+            for _ in 0..n {
+                let mut switched = false;
+                let mut z = next;
+                for &(v, m) in lines.iter() {
+                    if m > m0 {
+                        let cross = y + (v0 - v) / (m - m0);
+                        // `!(cross > y)`: also takes over when cross is NaN.
+                        if cross.partial_cmp(&y) != Some(core::cmp::Ordering::Greater) {
+                            (v0, m0) = (v, m);
+                            switched = true;
+                        } else if cross < z {
+                            z = cross;
+                        }
+                    }
+                }
+                if !switched {
+                    crossing = Some(z);
+                    break;
+                }
+            }
+            let z = if inner > max_outer {
+                next
+            } else if let Some(z) = crossing {
+                z
+            } else {
+                let mut z = next;
+                for &(v, m) in lines.iter() {
+                    if m > m0 {
+                        let cross = y + (v0 - v) / (m - m0);
+                        if cross > y && cross < z {
+                            z = cross;
+                        }
+                    }
+                }
+                z
+            };
+            let v1 = v0 + m0 * (z - y);
+            let w = z - y;
+            area += F::HALF * w * (v0 + v1);
+            moment += w / F::SIX * (y * (F::TWO * v0 + v1) + z * (v0 + F::TWO * v1));
+            y = z;
+        }
+        pos = next;
+    }
+    (area, moment)
 }
 
 /// A [`rule_cells`] table, its header read and its parts sliced.

@@ -2,10 +2,13 @@
 //! the shapes the compilation fuses (single-use chains, `&&` trees, sums of
 //! `x - x`, stores of loaded values), run by the interpreter and by the
 //! plain evaluator [`crate::ir::eval`] over stateful step sequences with
-//! resets and bad inputs (the hold path): both must agree bit for bit.
+//! resets and bad inputs (the hold path): both must agree bit for bit, in
+//! f64 and in f32.
 use super::*;
 use crate::closed_form::{self, Defuzz};
+use crate::closed_form2::{self, Table2};
 use crate::ir::eval::{Evaluator, Val};
+use fsmc_dsl::model::{Conjunction, Defuzzifier, Interval, RuleBase, Term, Universe};
 
 /// xorshift64*: deterministic, no dependency.
 struct Rng(u64);
@@ -65,6 +68,7 @@ struct Gen<'r> {
     loads: Vec<u32>,
     tables: Vec<Table>,
     calls: Vec<Fuzzy>,
+    calls2: Vec<Fuzzy2>,
 }
 
 fn reg(r: u32) -> Operand {
@@ -162,7 +166,8 @@ impl Gen<'_> {
 
     /// Every other operation: the transcendental ones, the boolean ones,
     /// `sin_cos` with and without its cos, the cached `exp` and each fuzzy
-    /// kernel (on an input clamped to its universe, as lowering does).
+    /// kernel of one and two inputs (on inputs clamped to their universes,
+    /// as lowering does).
     fn every_op(&mut self, n: usize) {
         for _ in 0..n {
             let (a, b) = (self.pick(), self.pick());
@@ -213,6 +218,13 @@ impl Gen<'_> {
                     let (lo, hi) = (Operand::Const(ConstId(6)), Operand::Const(ConstId(7)));
                     let x = self.float(Op::Clamp(a, lo, hi));
                     self.float(Op::Fuzzy(self.calls[k], reg(x)));
+                }
+                8 => {
+                    let k = self.rng.below(self.calls2.len());
+                    let (lo, hi) = (Operand::Const(ConstId(6)), Operand::Const(ConstId(7)));
+                    let x = self.float(Op::Clamp(a, lo, hi));
+                    let y = self.float(Op::Clamp(b, lo, hi));
+                    self.float(Op::Fuzzy2(self.calls2[k], reg(x), reg(y)));
                 }
                 _ => self.arithmetic(1),
             }
@@ -400,6 +412,18 @@ impl Gen<'_> {
         let peaks = table(TableData::Numbers(peaks));
         let consequents = table(TableData::Triangles(consequents));
         let closed = table(TableData::Numbers(closed));
+        let calls2: Vec<Fuzzy2> = two_input_tables()
+            .into_iter()
+            .map(|t| match t {
+                Table2::Bilinear(t) => Fuzzy2::Bilinear {
+                    table: table(TableData::Numbers(t)),
+                },
+                Table2::RuleCells(t) => Fuzzy2::RuleCells {
+                    table: table(TableData::Numbers(t)),
+                },
+            })
+            .collect();
+        self.calls2 = calls2;
         self.calls = vec![
             Fuzzy::Table {
                 knots,
@@ -421,6 +445,61 @@ impl Gen<'_> {
     }
 }
 
+/// The tables of two-input rule bases on [-1, 1]² (`crate::closed_form2`):
+/// product and centre of average over complementary partitions (bilinear),
+/// min and centroid, and product and centroid over overlapping skewed
+/// terms (rule cells).
+fn two_input_tables() -> Vec<Table2> {
+    let universe = |name: &str, terms: &[[f64; 3]]| Universe {
+        name: name.into(),
+        range: Interval {
+            min: -1.0,
+            max: 1.0,
+        },
+        terms: terms
+            .iter()
+            .enumerate()
+            .map(|(i, &[a, b, c])| Term {
+                name: format!("T{i}"),
+                a,
+                b,
+                c,
+            })
+            .collect(),
+    };
+    let even = [[-1.5, -1.0, 0.0], [-1.0, 0.0, 1.0], [0.0, 1.0, 1.5]];
+    let skewed = [[-1.5, -1.0, 0.25], [-0.5, 0.1, 0.75], [-0.25, 1.0, 1.5]];
+    let outputs = [
+        [-1.5, -1.0, -0.2],
+        [-0.6, -0.3, 0.1],
+        [-0.3, 0.0, 0.4],
+        [0.1, 0.5, 0.8],
+        [0.2, 1.0, 1.5],
+    ];
+    // Rows: s, columns: ṡ, monotone in each.
+    let rules = vec![0, 0, 2, 1, 2, 3, 2, 4, 4];
+    let rule_base = |s: &[[f64; 3]], and, defuzzifier| RuleBase {
+        name: "pd".into(),
+        input: universe("s", s),
+        rate: Some(universe("ds", s)),
+        output: universe("u", &outputs),
+        rules: rules.clone(),
+        and,
+        defuzzifier,
+    };
+    let tables: Vec<Table2> = [
+        rule_base(&even, Conjunction::Product, Defuzzifier::CenterOfAverage),
+        rule_base(&even, Conjunction::Min, Defuzzifier::Centroid),
+        rule_base(&skewed, Conjunction::Product, Defuzzifier::Centroid),
+    ]
+    .iter()
+    .map(|rb| closed_form2::build(rb).expect("a compiled form"))
+    .collect();
+    assert!(matches!(tables[0], Table2::Bilinear(_)));
+    assert!(matches!(tables[1], Table2::RuleCells(_)));
+    tables
+}
+
 /// A random program over `base`'s name and source.
 fn random_program(rng: &mut Rng, base: &Program) -> Program {
     let mut g = Gen {
@@ -431,6 +510,7 @@ fn random_program(rng: &mut Rng, base: &Program) -> Program {
         loads: Vec::new(),
         tables: Vec::new(),
         calls: Vec::new(),
+        calls2: Vec::new(),
     };
     g.kernels();
     g.inputs_and_loads();
@@ -559,6 +639,7 @@ fn random_programs_use_every_op() {
                 Op::Un(u, _) => format!("{u:?}"),
                 Op::Bin(b, ..) => format!("{b:?}"),
                 Op::Fuzzy(f, _) => format!("{f:?}").split(' ').next().unwrap_or("").into(),
+                Op::Fuzzy2(f, ..) => format!("{f:?}").split(' ').next().unwrap_or("").into(),
                 other => format!("{other:?}").split('(').next().unwrap_or("").into(),
             };
             if !seen.contains(&kind) {
@@ -566,30 +647,73 @@ fn random_programs_use_every_op() {
             }
         }
     }
-    // 12 unary, 13 binary, 4 kernels, 10 other kinds of op.
-    assert_eq!(seen.len(), 12 + 13 + 4 + 10, "{seen:?}");
+    // 12 unary, 13 binary, 4 one-input and 2 two-input kernels, 10 other
+    // kinds of op.
+    assert_eq!(seen.len(), 12 + 13 + 4 + 2 + 10, "{seen:?}");
+    for kernel in ["Bilinear", "RuleCells"] {
+        assert!(seen.iter().any(|k| k == kernel), "{kernel}: {seen:?}");
+    }
 }
 
-/// The same random programs evaluate in f32 too: every operation has an
-/// f32 meaning, and every number an f32 step returns is an f32.
+/// The same random programs in f32: the f32 interpreter (fed through
+/// `Widened`, as the simulator flies it) against the f32 evaluator, bit for
+/// bit, command and memory; and every number an f32 step returns is an f32.
 #[test]
 fn random_programs_evaluate_in_f32() {
     let base = lower(&crate::fixture::aerosonde_fsmc()).expect("lowers");
     let mut rng = Rng(0x5eed);
-    for _ in 0..100 {
+    let specials = [f64::NAN, f64::INFINITY, -0.0, 1e-40, 2e300];
+    for _ in 0..200 {
         let mut p = random_program(&mut rng, &base);
         p.precision = Precision::F32;
-        let mut eval = Evaluator::<f32>::new(p);
-        for _ in 0..5 {
+        let mut interp = fsmc_runtime::Widened(Interpreted::<f32>::compile(p.clone()));
+        let mut eval = Evaluator::<f32>::new(p.clone());
+        for step in 0..10 {
+            if rng.chance(5) {
+                interp.reset();
+                Controller::reset(&mut eval);
+            }
+            let mut value = || {
+                if rng.chance(10) {
+                    specials[rng.below(specials.len())]
+                } else {
+                    (rng.below(2001) as f64 - 1000.0) / 250.0
+                }
+            };
             let x = State {
-                pn: (rng.below(2001) as f64 - 1000.0) / 250.0,
-                u: (rng.below(2001) as f64 - 1000.0) / 250.0,
+                pn: value(),
+                pe: value(),
+                pd: value(),
+                u: value(),
+                v: value(),
+                w: value(),
                 ..State::default()
             };
-            let c = eval.step(&x, &Reference::default(), 0.01);
-            for v in fields(&c) {
+            let r = Reference {
+                roll: value(),
+                ..Reference::default()
+            };
+            let dt = value();
+            let want = fields(&eval.step(&x, &r, dt));
+            let got = fields(&interp.step(&x, &r, dt));
+            for v in want {
                 assert!(v.is_nan() || v as f32 as f64 == v, "{v} is not an f32");
             }
+            let memory: Vec<f64> = eval
+                .memory()
+                .iter()
+                .map(|v| match *v {
+                    Val::Float(x) => f64::from(x),
+                    Val::Bool(b) => f64::from(u8::from(b)),
+                    Val::Unit => panic!("a slot holds a value"),
+                })
+                .collect();
+            let agree = want.iter().zip(&got).all(|(&w, &g)| same(w, g))
+                && memory
+                    .iter()
+                    .zip(interp.0.memory())
+                    .all(|(&w, &g)| same(w, f64::from(g)));
+            assert!(agree, "f32 step {step}: {want:?} != {got:?}\n{p}");
         }
     }
 }
