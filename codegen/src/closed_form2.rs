@@ -218,7 +218,8 @@ fn verify(rb: &RuleBase, rate: &Universe, table: &Table2) -> Result<(), String> 
     for &x in &grid(&rb.input) {
         for &y in &grid(rate) {
             let (got, want) = (table.eval(rb, x, y), eval2(rb, x, y));
-            if !((got - want).abs() <= tol) {
+            let err = (got - want).abs();
+            if err.is_nan() || err > tol {
                 return Err(format!(
                     "rule base `{}`: the compiled form gives {got} at ({x}, {y}), the rules {want}",
                     rb.name

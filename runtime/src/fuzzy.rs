@@ -122,7 +122,7 @@ pub fn piecewise_linear<F: Real>(x: F, knots: &[F], values: &[F], slopes: &[F]) 
 
 /// Which linear piece of a clipped triangle `min(h, tri(a, b, c))` holds on an
 /// open interval free of its knots.
-#[derive(Clone, Copy, PartialEq)]
+#[derive(Clone, Copy)]
 enum Piece {
     Zero,
     Rise,
@@ -792,8 +792,9 @@ fn sweep_clips<F: Real>(clips: &[Clip<F>], n: usize, lo: F, hi: F) -> (F, F) {
     let mut lines = [(F::ZERO, F::ZERO); RULE_CELLS_MAX_FIRED];
     while pos < hi && outer < max_outer {
         outer += 1;
-        // [`sweep`]'s next knot after `pos`: the least knot > pos, or hi.
-        while next_knot < knots.len() && !(knots[next_knot] > pos) {
+        // [`sweep`]'s next knot after `pos`: the least knot > pos, or hi
+        // (neither is NaN here: the knots are inside (lo, hi), and pos < hi).
+        while next_knot < knots.len() && knots[next_knot] <= pos {
             next_knot += 1;
         }
         let next = knots.get(next_knot).copied().unwrap_or(hi);
