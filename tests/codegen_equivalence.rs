@@ -41,10 +41,13 @@ macro_rules! generated {
 
 generated! {
     fsmc "../specs/aerosonde_fsmc.fsmc" "aerosonde_fsmc" AerosondeFsmc;
+    fsmc_pd "../specs/aerosonde_fsmc_pd.fsmc" "aerosonde_fsmc_pd" AerosondeFsmcPd;
+    fsmc_pd_tuned "../specs/aerosonde_fsmc_pd_tuned.fsmc" "aerosonde_fsmc_pd_tuned" AerosondeFsmcPdTuned;
     fsmc_thesis "../specs/aerosonde_fsmc_thesis.fsmc" "aerosonde_fsmc_thesis" AerosondeFsmcThesis;
     smc "../specs/aerosonde_smc.fsmc" "aerosonde_smc" AerosondeSmc;
     smc_tanh "../specs/aerosonde_smc_tanh.fsmc" "aerosonde_smc_tanh" AerosondeSmcTanh;
     smc_tanh_thesis "../specs/aerosonde_smc_tanh_thesis.fsmc" "aerosonde_smc_tanh_thesis" AerosondeSmcTanhThesis;
+    smc_tanh_tuned "../specs/aerosonde_smc_tanh_tuned.fsmc" "aerosonde_smc_tanh_tuned" AerosondeSmcTanhTuned;
     smc_thesis "../specs/aerosonde_smc_thesis.fsmc" "aerosonde_smc_thesis" AerosondeSmcThesis;
     j3cub "../specs/j3cub_fsmc.fsmc" "j3cub_fsmc" J3cubFsmc;
     ultrastick "../specs/ultrastick_fsmc.fsmc" "ultrastick_fsmc" UltrastickFsmc;
