@@ -18,7 +18,10 @@
 //! standard deviation of ṡ_f with and without sensor noise, the RMS of their
 //! difference (the same controller steps), and that RMS over the surface's
 //! `rate_scale` (the fraction of the ṡ universe's half-width the noise
-//! spans). Medians over the draws; only flights that complete count.
+//! spans); and, over the whole noisy flight, the share of controller steps
+//! with |ṡ_f| beyond a third of `rate_scale` (one term of seven: where the
+//! second input moves the output off the ṡ = 0 column by a term or more).
+//! Medians over the draws; only flights that complete count.
 use fsmc::sim::{fly_spec, FlightOptions, PlantArg};
 use fsmc_dsl::model::{FuzzyRate, SwitchingLaw};
 use std::path::{Path, PathBuf};
@@ -103,6 +106,7 @@ fn main() {
     let mut noisy_std = vec![Vec::new(); 6];
     let mut clean_std = vec![Vec::new(); 6];
     let mut diff_rms = vec![Vec::new(); 6];
+    let mut beyond = vec![Vec::new(); 6];
     for draw in 0..draws {
         let fly = |e: &Path| {
             let o = FlightOptions {
@@ -137,6 +141,10 @@ fn main() {
                 .collect();
             let len = n.len().min(k.len());
             let d2 = (0..len).map(|i| (n[i] - k[i]).powi(2)).sum::<f64>() / len as f64;
+            if let Some(r) = rate[c] {
+                let far = fn_.iter().filter(|f| f[c].abs() >= r.scale / 3.0).count();
+                beyond[c].push(far as f64 / fn_.len() as f64);
+            }
             noisy_std[c].push(std(&n));
             clean_std[c].push(std(&k));
             diff_rms[c].push(d2.sqrt());
@@ -149,11 +157,15 @@ fn main() {
         env.display(),
         diff_rms[0].len()
     );
-    println!("surface  rate_filter  std ṡ_f noisy  std ṡ_f noise-free  RMS(noisy − noise-free)  / rate_scale");
+    println!("surface  rate_filter  std ṡ_f noisy  std ṡ_f noise-free  RMS(noisy − noise-free)  / rate_scale  |ṡ_f| ≥ rate_scale/3");
     for c in 0..6 {
         let unit = if c < 3 { "m/s²" } else { "rad/s²" };
         let ratio = rate[c].map_or("—".to_string(), |r| {
-            format!("{:.3}", median(diff_rms[c].clone()) / r.scale)
+            format!(
+                "{:.3}        {:.1} %",
+                median(diff_rms[c].clone()) / r.scale,
+                100.0 * median(beyond[c].clone())
+            )
         });
         println!(
             "{:<8} {:>6.1} rad/s  {:>10.4} {unit}  {:>10.4} {unit}  {:>12.4} {unit}  {ratio}",
