@@ -34,8 +34,9 @@ fn controller_steps(samples: &[fsmc_sim::scenario::Sample]) -> Vec<(f64, [f64; 6
     let mut out: Vec<(f64, [f64; 6])> = Vec::new();
     for s in samples {
         let v = s.command.surfaces;
-        if out.last().is_none_or(|(_, last)| *last != v) {
-            out.push((s.t, v));
+        match out.last() {
+            Some((_, last)) if *last == v => {}
+            _ => out.push((s.t, v)),
         }
     }
     out
