@@ -410,16 +410,13 @@ fn flyer(
     let aircraft = aircraft_of(&model.plant);
     let mut scenarios = names
         .iter()
-        .map(|n| Scenario::by_name(n, None, aircraft))
+        .map(|n| Scenario::by_name_at(n, None, aircraft, args.airspeed))
         .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| Failure::Data(format!("{}: {e}", path.display())))?;
-    if let Some(v) = args.airspeed {
-        scenarios = scenarios
-            .into_iter()
-            .map(|s| s.at_airspeed(v))
-            .collect::<Result<Vec<_>, _>>()
-            .map_err(|e| usage(format!("--airspeed: {e}")))?;
-    }
+        .map_err(|e| match e {
+            // Only the airspeed scaling says this (a bad or too slow V).
+            fsmc_sim::scenario::ScenarioError::BadTrajectory(_) => usage(format!("--airspeed: {e}")),
+            e => Failure::Data(format!("{}: {e}", path.display())),
+        })?;
     if args.jsbsim().is_some() {
         scenarios = scenarios.into_iter().map(Scenario::airborne).collect();
     }

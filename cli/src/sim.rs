@@ -372,17 +372,16 @@ fn scenario_and_knots(
         Scenario::from_trajectory(&name, aircraft, trajectory)
             .map_err(|e| Failure::Data(format!("{}: {e}", path.display())))?
     } else {
-        Scenario::by_name(o.scenario.name(), plant, aircraft)
-            .map_err(|e| Failure::Usage(e.to_string()))?
+        Scenario::by_name_at(o.scenario.name(), plant, aircraft, o.airspeed).map_err(|e| {
+            match e {
+                // Only the airspeed scaling says this (a bad or too slow V).
+                fsmc_sim::scenario::ScenarioError::BadTrajectory(_) => Failure::Usage(format!("--airspeed: {e}")),
+                e => Failure::Usage(e.to_string()),
+            }
+        })?
     };
-    match o.airspeed {
-        Some(v) if o.trajectory.is_some() => scenario = trim_at(scenario, v)?,
-        Some(v) => {
-            scenario = scenario
-                .at_airspeed(v)
-                .map_err(|e| Failure::Usage(format!("--airspeed: {e}")))?;
-        }
-        None => {}
+    if let (Some(v), true) = (o.airspeed, o.trajectory.is_some()) {
+        scenario = trim_at(scenario, v)?;
     }
     if let Some(name) = o.plant.as_ref().and_then(PlantArg::jsbsim) {
         if o.disturbance {

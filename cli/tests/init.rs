@@ -1,6 +1,6 @@
 //! `fsmc init` (docs/init.md): an untuned spec for any plant file flies the
 //! ideal helix-wide (RMS ≤ 2 m, verdict ok) — the Aerosonde, the Ultra
-//! Stick, the imported J3Cub, and a perturbed plant standing for an
+//! Stick, the imported J3Cub and c172p, and a perturbed plant standing for an
 //! airframe the rules were never looked at with; bad plants are clear errors.
 use std::path::{Path, PathBuf};
 
@@ -64,8 +64,15 @@ fn assert_flies(plant: &str, v: &serde_json::Value) {
 
 #[test]
 fn untuned_specs_fly_the_ideal_helix_for_the_shipped_plants() {
-    let cases: [(&str, &[&str], &str); 3] = [
+    let cases: [(&str, &[&str], &str); 4] = [
         ("specs/aerosonde_plant.fsmc", &[], "20"),
+        // Imported from JSBSim's c172p: its envelope (24.75 .. 67.5 m/s)
+        // excludes the scenarios' own 20 m/s, so the flight is built at 45.
+        (
+            "specs/c172p_plant.fsmc",
+            &["--travel", "0.262,0.401,0.279"],
+            "45",
+        ),
         (
             "specs/ultrastick25e_plant.fsmc",
             &["--travel", "0.436,0.436,0.436"],

@@ -158,21 +158,61 @@ impl Scenario {
         plant: Option<PlantKind>,
         aircraft: Aircraft,
     ) -> Result<Scenario, ScenarioError> {
+        let s = Scenario::by_name_unchecked(name, plant, aircraft)?;
+        s.check_trim()?;
+        Ok(s)
+    }
+
+    /// [`Scenario::by_name`] flown at airspeed `v` ([`Scenario::at_airspeed`]);
+    /// the trimmed start is checked at `v` only, so an aircraft whose
+    /// envelope excludes the definition's 20 m/s flies it at its own speed.
+    pub fn by_name_at(
+        name: &str,
+        plant: Option<PlantKind>,
+        aircraft: Aircraft,
+        v: Option<f64>,
+    ) -> Result<Scenario, ScenarioError> {
+        let Some(v) = v else {
+            return Scenario::by_name(name, plant, aircraft);
+        };
+        let s = Scenario::by_name_unchecked(name, plant, aircraft)?.at_airspeed(v)?;
+        s.check_trim()?;
+        Ok(s)
+    }
+
+    fn by_name_unchecked(
+        name: &str,
+        plant: Option<PlantKind>,
+        aircraft: Aircraft,
+    ) -> Result<Scenario, ScenarioError> {
         match (name, plant) {
             ("helix", None | Some(PlantKind::Design)) => Ok(Scenario::helix(aircraft)),
             ("helix", Some(p)) => Err(ScenarioError::WrongPlant {
                 name: "helix",
                 plant: p,
             }),
-            ("helix-wide", None | Some(PlantKind::Full)) => Scenario::helix_wide(aircraft),
+            ("helix-wide", None | Some(PlantKind::Full)) => {
+                Ok(Scenario::helix_wide_unchecked(aircraft))
+            }
             ("helix-wide", Some(p)) => Err(ScenarioError::WrongPlant {
                 name: "helix-wide",
                 plant: p,
             }),
             ("tnl", p) => Ok(Scenario::tnl(aircraft, p.unwrap_or(PlantKind::Full))),
-            ("step", p) => Scenario::step(aircraft, p.unwrap_or(PlantKind::Full)),
+            ("step", p) => Ok(Scenario::step_unchecked(
+                aircraft,
+                p.unwrap_or(PlantKind::Full),
+            )),
             _ => Err(ScenarioError::UnknownName(name.to_string())),
         }
+    }
+
+    /// A trimmed start must trim on the full plant at the scenario's airspeed.
+    fn check_trim(&self) -> Result<(), ScenarioError> {
+        if let Start::Trim { airspeed, .. } = self.start {
+            FullPlant::new(self.aircraft).trim(airspeed)?;
+        }
+        Ok(())
     }
 
     /// Thesis 5.2.1 on the design plant, from rest at the origin, level, ψ = 0.
@@ -183,9 +223,15 @@ impl Scenario {
     /// The flyable helix on the full plant, from the 20 m/s trim at
     /// (0, 0, h = 100) heading north.
     pub fn helix_wide(aircraft: Aircraft) -> Result<Scenario, ScenarioError> {
-        let mut s = Scenario::base("helix-wide", PlantKind::Full, aircraft, Arc::new(HelixWide));
-        s.start = s.trim_start([0.0, 0.0, -100.0], 0.0)?;
+        let s = Scenario::helix_wide_unchecked(aircraft);
+        s.check_trim()?;
         Ok(s)
+    }
+
+    fn helix_wide_unchecked(aircraft: Aircraft) -> Scenario {
+        let mut s = Scenario::base("helix-wide", PlantKind::Full, aircraft, Arc::new(HelixWide));
+        s.start = s.trim_start_unchecked([0.0, 0.0, -100.0], 0.0);
+        s
     }
 
     /// Take-off, navigation, landing from the catapult release: (0, 0, −1.45),
@@ -203,6 +249,12 @@ impl Scenario {
     /// origin to (5, 5, h = 5); full plant from the 20 m/s trim at h = 100 with
     /// a 10 m east / 10 m up shift of the line at t = 5 s.
     pub fn step(aircraft: Aircraft, plant: PlantKind) -> Result<Scenario, ScenarioError> {
+        let s = Scenario::step_unchecked(aircraft, plant);
+        s.check_trim()?;
+        Ok(s)
+    }
+
+    fn step_unchecked(aircraft: Aircraft, plant: PlantKind) -> Scenario {
         let traj = match plant {
             PlantKind::Full => Step::Full,
             PlantKind::Design => Step::Design,
@@ -211,9 +263,9 @@ impl Scenario {
         let mut s = Scenario::base("step", plant, aircraft, Arc::new(traj));
         s.step = Some(StepChange { time, delta });
         if plant == PlantKind::Full {
-            s.start = s.trim_start([0.0, 0.0, -100.0], 0.0)?;
+            s.start = s.trim_start_unchecked([0.0, 0.0, -100.0], 0.0);
         }
-        Ok(s)
+        s
     }
 
     /// A user trajectory on the full plant, starting in the wings-level trim
@@ -336,11 +388,16 @@ impl Scenario {
     /// once checked: the scenario's own aircraft trims there.
     fn trim_start(&self, position: [f64; 3], psi: f64) -> Result<Start, ScenarioError> {
         FullPlant::new(self.aircraft).trim(self.airspeed)?;
-        Ok(Start::Trim {
+        Ok(self.trim_start_unchecked(position, psi))
+    }
+
+    /// The trimmed start, its trim not yet checked ([`Scenario::check_trim`]).
+    fn trim_start_unchecked(&self, position: [f64; 3], psi: f64) -> Start {
+        Start::Trim {
             airspeed: self.airspeed,
             position,
             heading: psi,
-        })
+        }
     }
 
     /// The state its own aircraft starts in on its plant, in its wind
