@@ -306,3 +306,54 @@ fn imported_plant_trims_where_jsbsim_does() {
 fn text_of(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
+
+/// The shipped J3Cub spec (`fsmc init` → `fsmc tune` on the project's
+/// plant, never on JSBSim) tracks helix-wide on JSBSim's Cub at 30 m/s
+/// within the 2 m verdict, no limit violated (docs/jsbsim.md "`fsmc init`
+/// and `fsmc tune` on JSBSim" has the RMS and why it is above 1 m).
+#[test]
+fn the_shipped_j3cub_spec_tracks_helix_wide_on_jsbsim() {
+    if !jsbsim_here() {
+        return;
+    }
+    let o = fsmc(&[
+        "sim",
+        "specs/j3cub_fsmc.fsmc",
+        "--scenario",
+        "helix-wide",
+        "--plant",
+        "jsbsim:J3Cub",
+        "--airspeed",
+        "30",
+        "--json",
+    ]);
+    let (out, err) = text(&o);
+    let v: serde_json::Value =
+        serde_json::from_str(&out).unwrap_or_else(|e| panic!("{e}: {out}\n{err}"));
+    assert_eq!(v["ok"], true, "{}", v["verdict"]);
+    assert_eq!(v["limit_violations"], 0);
+    assert!(v["rms_m"].as_f64().unwrap() <= 2.0, "{}", v["rms_m"]);
+}
+
+/// The shipped c172p plant file (imported at 45 m/s, 300 m) trims where
+/// JSBSim's c172p does, as the J3Cub's does.
+#[test]
+fn the_shipped_c172p_plant_trims_where_jsbsim_does() {
+    if !jsbsim_here() {
+        return;
+    }
+    let shipped = fsmc_dsl::load_plant_file(&common::root().join("specs/c172p_plant.fsmc"))
+        .unwrap_or_else(|r| panic!("{}", r.render(false)))
+        .plant;
+    let t = fsmc_sim::FullPlant::new(fsmc::sim::aircraft_of(&shipped))
+        .trim(45.0)
+        .unwrap();
+    let j = fsmc_sim::jsbsim::import("c172p", 45.0, 300.0).unwrap().trim;
+    assert!(
+        (t.alpha - j.alpha).to_degrees().abs() < 0.5,
+        "α {} vs JSBSim {}",
+        t.alpha,
+        j.alpha
+    );
+    assert!((t.delta_t - j.throttle).abs() < 0.01, "δt {} vs {}", t.delta_t, j.throttle);
+}
