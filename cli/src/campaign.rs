@@ -410,11 +410,20 @@ fn flyer(
     let aircraft = aircraft_of(&model.plant);
     let mut scenarios = names
         .iter()
-        .map(|n| Scenario::by_name_at(n, None, aircraft, args.airspeed))
+        .map(|n| {
+            // A JSBSim aircraft starts in its own trim (docs/jsbsim.md).
+            if args.jsbsim().is_some() {
+                Scenario::by_name_at_untrimmed(n, None, aircraft, args.airspeed)
+            } else {
+                Scenario::by_name_at(n, None, aircraft, args.airspeed)
+            }
+        })
         .collect::<Result<Vec<_>, _>>()
         .map_err(|e| match e {
             // Only the airspeed scaling says this (a bad or too slow V).
-            fsmc_sim::scenario::ScenarioError::BadTrajectory(_) => usage(format!("--airspeed: {e}")),
+            fsmc_sim::scenario::ScenarioError::BadTrajectory(_) => {
+                usage(format!("--airspeed: {e}"))
+            }
             e => Failure::Data(format!("{}: {e}", path.display())),
         })?;
     if args.jsbsim().is_some() {

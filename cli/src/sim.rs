@@ -372,10 +372,19 @@ fn scenario_and_knots(
         Scenario::from_trajectory(&name, aircraft, trajectory)
             .map_err(|e| Failure::Data(format!("{}: {e}", path.display())))?
     } else {
-        Scenario::by_name_at(o.scenario.name(), plant, aircraft, o.airspeed).map_err(|e| {
+        // A JSBSim aircraft starts in its own trim: the spec's plant need
+        // not trim at V (docs/jsbsim.md).
+        let build = if o.plant.as_ref().and_then(PlantArg::jsbsim).is_some() {
+            Scenario::by_name_at_untrimmed
+        } else {
+            Scenario::by_name_at
+        };
+        build(o.scenario.name(), plant, aircraft, o.airspeed).map_err(|e| {
             match e {
                 // Only the airspeed scaling says this (a bad or too slow V).
-                fsmc_sim::scenario::ScenarioError::BadTrajectory(_) => Failure::Usage(format!("--airspeed: {e}")),
+                fsmc_sim::scenario::ScenarioError::BadTrajectory(_) => {
+                    Failure::Usage(format!("--airspeed: {e}"))
+                }
                 e => Failure::Usage(e.to_string()),
             }
         })?

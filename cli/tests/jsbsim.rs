@@ -355,5 +355,10 @@ fn the_shipped_c172p_plant_trims_where_jsbsim_does() {
         t.alpha,
         j.alpha
     );
-    assert!((t.delta_t - j.throttle).abs() < 0.01, "δt {} vs {}", t.delta_t, j.throttle);
+    assert!(
+        (t.delta_t - j.throttle).abs() < 0.01,
+        "δt {} vs {}",
+        t.delta_t,
+        j.throttle
+    );
 }

@@ -180,6 +180,22 @@ impl Scenario {
         Ok(s)
     }
 
+    /// [`Scenario::by_name_at`] without the trim check, for a plant that
+    /// trims itself (JSBSim's aircraft, docs/jsbsim.md): the spec's own plant
+    /// need not trim where the flown aircraft does.
+    pub fn by_name_at_untrimmed(
+        name: &str,
+        plant: Option<PlantKind>,
+        aircraft: Aircraft,
+        v: Option<f64>,
+    ) -> Result<Scenario, ScenarioError> {
+        let s = Scenario::by_name_unchecked(name, plant, aircraft)?;
+        match v {
+            Some(v) => s.at_airspeed(v),
+            None => Ok(s),
+        }
+    }
+
     fn by_name_unchecked(
         name: &str,
         plant: Option<PlantKind>,
