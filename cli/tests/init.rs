@@ -273,7 +273,7 @@ fn tuning_an_init_spec_rewrites_the_rules_it_broke() {
         } else {
             changed += 1;
             let old: Vec<&str> = code_b
-                .split(|c: char| c == ' ' || c == '(' || c == ',')
+                .split([' ', '(', ','])
                 .filter(|t| t.parse::<f64>().is_ok())
                 .collect();
             let comment = a.split_once("  // ").map(|(_, c)| c).unwrap_or("");
