@@ -1256,6 +1256,100 @@ static T centroid_of_fired##S(const T *h, const T (*t)[3], size_t fired, size_t 
     return area > (T)0.0 ? moment / area : (T)0.0;                                    \
 }                                                                                     \
                                                                                       \
+/* fsmc_runtime::fuzzy::partition_between: adds to (area, 6 moment) the               \
+ * interval [p, q] between adjacent peaks of a complementary output                   \
+ * partition, the left term clipped at a, the right one at b. */                      \
+static void partition_between##S(T *area, T *moment6, T p, T q, T a, T b)             \
+{                                                                                     \
+    T three = (T)3.0;                                                                 \
+    T w = q - p;                                                                      \
+    T m = b < a ? b : a;                                                              \
+    if (m > (T)0.5) {                                                                 \
+        m = (T)0.5;                                                                   \
+    }                                                                                 \
+    T a2 = a * a, b2 = b * b, mm = m * ((T)1.0 - m);                                  \
+    T i0 = (a - (T)0.5 * a2) + (b - (T)0.5 * b2) - mm;                                \
+    T i1 = three * (a - a2) + a2 * a + (three * b - b2 * b) - three * mm;             \
+    *area += w * i0;                                                                  \
+    *moment6 += w * ((T)6.0 * p * i0 + w * i1);                                       \
+}                                                                                     \
+                                                                                      \
+/* fsmc_runtime::fuzzy::partition_ramp: adds to (area, 6 moment) the ramp             \
+ * from foot (membership 0) to peak (1) clipped at h, cut at cut. */                  \
+static void partition_ramp##S(T *area, T *moment6, T h, T foot, T peak, T cut)        \
+{                                                                                     \
+    T three = (T)3.0;                                                                 \
+    T d = peak - foot;                                                                \
+    T tc = (cut - foot) / d;                                                          \
+    if (!(tc > (T)0.0)) {                                                             \
+        tc = (T)0.0;                                                                  \
+    }                                                                                 \
+    T c = tc < h ? tc : h;                                                            \
+    T j0 = (h - (T)0.5 * (h * h)) - ((T)0.5 * (c * c) + h * (tc - c));                \
+    T j1 = (three * h - h * h * h) - ((T)2.0 * (c * c * c) + three * h * (tc * tc - c * c));\
+    T width = d < (T)0.0 ? -d : d;                                                    \
+    *area += width * j0;                                                              \
+    *moment6 += width * ((T)6.0 * foot * j0 + d * j1);                                \
+}                                                                                     \
+                                                                                      \
+/* fsmc_runtime::fuzzy::partition_centroid: the centroid of the clipped               \
+ * output terms when they are a complementary triangular partition, in                \
+ * closed form (the derivation is in the Rust kernel's docs); out[r] the              \
+ * consequent of fired rule r, w[r] its strength. */                                  \
+static T partition_centroid##S(const size_t *out, const T *w, size_t fired,           \
+                               const T *terms, size_t n, T lo, T hi)                  \
+{                                                                                     \
+    size_t ks[RULE_CELLS_MAX_FIRED];                                                  \
+    T hs[RULE_CELLS_MAX_FIRED];                                                       \
+    size_t len = 0;                                                                   \
+    for (size_t r = 0; r < fired; r++) {                                              \
+        size_t o = out[r];                                                            \
+        if (o >= n) {                                                                 \
+            continue;                                                                 \
+        }                                                                             \
+        size_t at = 0;                                                                \
+        while (at < len && ks[at] < o) {                                              \
+            at++;                                                                     \
+        }                                                                             \
+        if (at < len && ks[at] == o) {                                                \
+            if (w[r] > hs[at]) {                                                      \
+                hs[at] = w[r];                                                        \
+            }                                                                         \
+        } else if (len < RULE_CELLS_MAX_FIRED) {                                      \
+            for (size_t j = len; j > at; j--) {                                       \
+                ks[j] = ks[j - 1];                                                    \
+                hs[j] = hs[j - 1];                                                    \
+            }                                                                         \
+            ks[at] = o;                                                               \
+            hs[at] = w[r];                                                            \
+            len++;                                                                    \
+        }                                                                             \
+    }                                                                                 \
+    T area = (T)0.0, moment6 = (T)0.0;                                                \
+    if (len > 0 && ks[0] == 0 && lo < terms[1] && terms[0] < terms[1]) {              \
+        partition_ramp##S(&area, &moment6, hs[0], terms[0], terms[1], lo);            \
+    }                                                                                 \
+    for (size_t i = 0; i < len; i++) {                                                \
+        size_t k = ks[i];                                                             \
+        T h = hs[i];                                                                  \
+        if (k > 0 && !(i > 0 && ks[i - 1] + 1 == k)) {                                \
+            partition_between##S(&area, &moment6, terms[3 * k - 2], terms[3 * k + 1], \
+                                 (T)0.0, h);                                          \
+        }                                                                             \
+        if (k + 1 < n) {                                                              \
+            T next = i + 1 < len && ks[i + 1] == k + 1 ? hs[i + 1] : (T)0.0;          \
+            partition_between##S(&area, &moment6, terms[3 * k + 1], terms[3 * k + 4], \
+                                 h, next);                                            \
+        }                                                                             \
+    }                                                                                 \
+    if (len > 0 && ks[len - 1] + 1 == n) {                                            \
+        T b = terms[3 * n - 2], c = terms[3 * n - 1];                                 \
+        if (hi > b && c > b) {                                                        \
+            partition_ramp##S(&area, &moment6, hs[len - 1], c, b, hi);                \
+        }                                                                             \
+    }                                                                                 \
+    return area > (T)0.0 ? moment6 / ((T)6.0 * area) : (T)0.0;                        \
+}                                                                                     \
 /* fsmc_runtime::fuzzy::rule_cells: any two-input rule base, only the rules           \
  * the cell of (x, y) can fire, in row-major rule order (layout in the Rust           \
  * kernel's docs). */                                                                 \
@@ -1290,6 +1384,7 @@ T fsmc_rule_cells##S(T x, T y, const T *table, size_t n_table)                  
     used_s = used_s < ks ? used_s : ks;                                               \
     used_r = used_r < kr ? used_r : kr;                                               \
     T strength[RULE_CELLS_MAX_FIRED];                                                 \
+    size_t out[RULE_CELLS_MAX_FIRED];                                                 \
     T consequent[RULE_CELLS_MAX_FIRED][3];                                            \
     size_t fired = 0;                                                                 \
     for (size_t a = 0; a < used_s; a++) {                                             \
@@ -1306,6 +1401,7 @@ T fsmc_rule_cells##S(T x, T y, const T *table, size_t n_table)                  
                     if (o < outputs) {                                                \
                         const T *c = table + out_at + 3 * o;                          \
                         strength[fired] = w;                                          \
+                        out[fired] = o;                                               \
                         consequent[fired][0] = c[0];                                  \
                         consequent[fired][1] = c[1];                                  \
                         consequent[fired][2] = c[2];                                  \
@@ -1314,6 +1410,10 @@ T fsmc_rule_cells##S(T x, T y, const T *table, size_t n_table)                  
                 }                                                                     \
             }                                                                         \
         }                                                                             \
+    }                                                                                 \
+    if (table[1] == (T)2.0) {                                                         \
+        return partition_centroid##S(out, strength, fired, table + out_at, outputs,   \
+                                     table[9], table[10]);                            \
     }                                                                                 \
     if (table[1] == (T)1.0) {                                                         \
         return centroid_of_fired##S(strength, (const T (*)[3])consequent, fired, rules,\

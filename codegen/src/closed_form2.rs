@@ -10,6 +10,10 @@
 //!   the cells between consecutive knots of all the terms of each input,
 //!   each with the terms that can fire there, so the kernel evaluates only
 //!   the rules that fire and gives the reference's bits.
+//! * Centroid over output terms that are a complementary triangular
+//!   partition (peaks inside the output universe): the same cells, flagged
+//!   so that the kernel integrates the clipped partition in closed form
+//!   (`fuzzy::rule_cells`, defuzz 2): exact to rounding, not bit for bit.
 //!
 //! The reference is [`fsmc_dsl::fuzzy::eval2`], the evaluation `fsmc eval`
 //! and the checks use (the runtime's exact sweeps over all rules). Every
@@ -50,9 +54,35 @@ fn clamp_inputs(rb: &RuleBase, x: f64, y: f64) -> (f64, f64) {
     (x, y)
 }
 
-/// The bilinear form agrees with the reference within this fraction of the
-/// output magnitude (rounding only); the cells form agrees bit for bit.
+/// The bilinear form and the closed-form centroid agree with the reference
+/// within this fraction of the output magnitude (rounding only); the cells
+/// form with the sweep agrees bit for bit.
 pub const TOLERANCE: f64 = 1e-12;
+
+/// The largest |table − reference| [`build`] accepts, in output units:
+/// [`TOLERANCE`] of the output scale where the table computes the same
+/// exact value by other operations than the reference sweep (the bilinear
+/// form; the closed-form centroid of a complementary output partition, a
+/// different order of rounding of the same integrals), 0 where it replays
+/// the sweep's operations.
+pub fn tolerance(rb: &RuleBase, table: &Table2) -> f64 {
+    if table.is_exact_to_rounding() {
+        TOLERANCE * output_scale(rb)
+    } else {
+        0.0
+    }
+}
+
+impl Table2 {
+    /// True for the forms that agree with the reference to rounding, not
+    /// bit for bit: [`Table2::Bilinear`] and the closed-form centroid.
+    pub fn is_exact_to_rounding(&self) -> bool {
+        match self {
+            Table2::Bilinear(_) => true,
+            Table2::RuleCells(t) => t.get(1) == Some(&fuzzy::RULE_CELLS_PARTITION_CENTROID),
+        }
+    }
+}
 
 /// Builds the exact table of a checked two-input rule base; an error says
 /// why it cannot (one input, more than [`RULE_CELLS_MAX_FIRED`] rules firing
@@ -195,12 +225,24 @@ fn rule_cells_table(rb: &RuleBase, rate: &Universe) -> Result<Vec<f64>, String> 
     }
     t.extend(rb.rules.iter().map(|&o| o as f64));
     t.extend(rb.output.terms.iter().flat_map(corners));
+    if rb.defuzzifier == Defuzzifier::Centroid && output_is_partition(&rb.output) {
+        t[1] = fuzzy::RULE_CELLS_PARTITION_CENTROID;
+    }
     Ok(t)
 }
 
+/// True when the closed-form centroid applies: the output terms are a
+/// complementary triangular partition and every peak lies in the universe
+/// (the universe may cut the outer halves of the end terms).
+fn output_is_partition(u: &Universe) -> bool {
+    let (lo, hi) = (u.range.min, u.range.max);
+    partition_is_complementary(u) && u.terms.iter().all(|t| t.b >= lo && t.b <= hi)
+}
+
 /// Checks the table against [`eval2`] on a grid through every knot and
-/// between them: bit for bit for [`Table2::RuleCells`], within
-/// [`TOLERANCE`] of the output scale for [`Table2::Bilinear`].
+/// between them, within [`tolerance`]: bit for bit for the cells replaying
+/// the sweep, within [`TOLERANCE`] of the output scale for the bilinear
+/// form and the closed-form centroid.
 fn verify(rb: &RuleBase, rate: &Universe, table: &Table2) -> Result<(), String> {
     let grid = |u: &Universe| {
         let (knots, _) = intervals(u);
@@ -211,10 +253,7 @@ fn verify(rb: &RuleBase, rate: &Universe, table: &Table2) -> Result<(), String> 
         g.push(u.range.max);
         g
     };
-    let tol = match table {
-        Table2::Bilinear(_) => TOLERANCE * output_scale(rb),
-        Table2::RuleCells(_) => 0.0,
-    };
+    let tol = tolerance(rb, table);
     for &x in &grid(&rb.input) {
         for &y in &grid(rate) {
             let (got, want) = (table.eval(rb, x, y), eval2(rb, x, y));

@@ -1,8 +1,11 @@
 //! The compiled two-input rule bases against the reference
 //! (`fsmc_dsl::fuzzy::eval2`, the exact sweeps over every rule): random
 //! valid rule bases, both conjunctions and both defuzzifiers, terms
-//! complementary or overlapping; the cell tables agree bit for bit, the
-//! bilinear one within 1e-12 of the output magnitude.
+//! complementary or overlapping, the end peaks at the universe's ends or
+//! inside it (the outer halves cut); the cell tables that replay the sweep
+//! agree bit for bit, the bilinear one and the closed-form centroid (output
+//! terms a complementary partition) within 1e-12 of the output magnitude:
+//! they compute the same exact value with other roundings than the sweep.
 use fsmc_codegen::closed_form2::{build, output_scale, Table2};
 use fsmc_dsl::fuzzy::eval2;
 use fsmc_dsl::model::{Conjunction, Defuzzifier, Interval, RuleBase, Term, Universe};
@@ -33,12 +36,16 @@ fn partition(lo: f64, hi: f64) -> impl Strategy<Value = Vec<[f64; 3]>> {
         (
             prop::collection::vec((0.0..1.0f64, 0.0..0.6f64, 0.0..0.6f64), n),
             any::<bool>(),
+            prop_oneof![Just((0.0, 0.0)), (0.0..0.4f64, 0.0..0.4f64)],
         )
-            .prop_map(move |(raw, complementary)| {
+            .prop_map(move |(raw, complementary, (cut_lo, cut_hi))| {
                 let mut peaks: Vec<f64> = raw.iter().map(|r| lo + (hi - lo) * r.0).collect();
                 peaks.sort_by(f64::total_cmp);
-                peaks[0] = lo;
-                peaks[n - 1] = hi;
+                // The end peaks at the universe's ends, or inside it with
+                // the universe cutting the outer halves (feet 0.5 out).
+                peaks[0] = lo + cut_lo;
+                peaks[n - 1] = hi - cut_hi;
+                peaks.retain(|&p| p >= lo + cut_lo && p <= hi - cut_hi);
                 peaks.dedup();
                 if peaks.len() < 2 {
                     peaks = vec![lo, hi];
@@ -113,9 +120,19 @@ proptest! {
         // kernel holds are refused, not compiled wrong.
         prop_assume!(!matches!(&table, Err(e) if e.contains("at once")));
         let table = table.map_err(TestCaseError::fail)?;
-        let tol = match table {
+        // The closed-form centroid: output terms a complementary partition
+        // (feet at the neighbours' peaks; the generator's peaks are inside
+        // the universe). Exact to rounding like the bilinear form, by other
+        // operations than the sweep's; every other table replays the sweep.
+        let out = &rb.output.terms;
+        let partition = rb.defuzzifier == Defuzzifier::Centroid
+            && (1..out.len()).all(|i| out[i].a == out[i - 1].b && out[i - 1].c == out[i].b);
+        let tol = match &table {
             Table2::Bilinear(_) => 1e-12 * output_scale(&rb),
-            Table2::RuleCells(_) => 0.0,
+            Table2::RuleCells(t) => {
+                prop_assert_eq!(t[1] == 2.0, partition, "closed-form centroid flag");
+                if partition { 1e-12 * output_scale(&rb) } else { 0.0 }
+            }
         };
         for (x, y) in at {
             let (got, want) = (table.eval(&rb, x, y), eval2(&rb, x, y));

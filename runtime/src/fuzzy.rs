@@ -597,6 +597,12 @@ pub const RULE_CELLS_SLOT: usize = 4;
 /// (4 with complementary partitions). The builder refuses rule bases with
 /// more, so the fired rules fit on the stack.
 pub const RULE_CELLS_MAX_FIRED: usize = 16;
+/// The `defuzz` header entry of a [`rule_cells`] table whose centroid is
+/// taken in closed form ([`partition_centroid`]): the output terms are a
+/// complementary triangular partition with every peak inside the output
+/// universe. (0 is centre of average, 1 the centroid by the reference
+/// sweep's operations.)
+pub const RULE_CELLS_PARTITION_CENTROID: f64 = 2.0;
 
 /// Any two-input rule base (`and` min or product, centre of average or
 /// centroid, any triangular partitions) evaluated exactly from a table of
@@ -621,6 +627,12 @@ pub const RULE_CELLS_MAX_FIRED: usize = 16;
 /// alike, the `terms_s · terms_r` consequents (the output term of rule
 /// (i, j) at `i·terms_r + j`), and the `outputs` output terms' `[a, b, c]`.
 ///
+/// With `defuzz` 2 ([`RULE_CELLS_PARTITION_CENTROID`], the builder's
+/// choice when the output terms are a complementary triangular partition)
+/// the fired rules' strengths give each output term's clip height and
+/// [`partition_centroid`] integrates the clipped partition in closed form:
+/// the same centroid exact to rounding, not the sweep's bits.
+///
 /// Inputs are clamped to their universes by the caller, as for the other
 /// kernels. A malformed table returns 0; it never panics.
 #[inline(always)]
@@ -639,6 +651,7 @@ pub fn rule_cells<F: Real>(x: F, y: F, table: &[F]) -> F {
     let mut clips = [Clip::<F>::EMPTY; RULE_CELLS_MAX_FIRED];
     let mut peaks = [F::ZERO; RULE_CELLS_MAX_FIRED];
     let mut strengths = [F::ZERO; RULE_CELLS_MAX_FIRED];
+    let mut outs = [0usize; RULE_CELLS_MAX_FIRED];
     let mut fired = 0;
     for a in s.chunks_exact(RULE_CELLS_SLOT) {
         let mu = membership(x, &[a[1], a[2], a[3]]);
@@ -662,7 +675,10 @@ pub fn rule_cells<F: Real>(x: F, y: F, table: &[F]) -> F {
                     .and_then(|c| c.get(..3))
                 {
                     let c = [c[0], c[1], c[2]];
-                    if t.centroid {
+                    if t.partition {
+                        outs[fired] = o;
+                        strengths[fired] = w;
+                    } else if t.centroid {
                         clips[fired] = Clip::new(&c, w);
                     } else {
                         peaks[fired] = c[1];
@@ -673,7 +689,9 @@ pub fn rule_cells<F: Real>(x: F, y: F, table: &[F]) -> F {
             }
         }
     }
-    if t.centroid {
+    if t.partition {
+        partition_centroid(&outs[..fired], &strengths[..fired], t.outputs, t.lo, t.hi)
+    } else if t.centroid {
         let (area, moment) = sweep_clips(&clips[..fired], t.rules, t.lo, t.hi);
         if area > F::ZERO {
             moment / area
@@ -683,6 +701,133 @@ pub fn rule_cells<F: Real>(x: F, y: F, table: &[F]) -> F {
     } else {
         center_of_average_of_strengths(&strengths[..fired], &peaks[..fired])
     }
+}
+
+/// The centroid over `[lo, hi]` of the union (max) of the output terms
+/// clipped at the strengths of the fired rules (`outs[r]` the consequent of
+/// fired rule `r`, `strengths[r]` its strength > 0), when `terms` (the
+/// output terms' `[a, b, c]`) are a complementary triangular partition
+/// (peaks ascending, each foot the neighbour's peak) whose peaks lie in
+/// `[lo, hi]`: the exact integrals, no sweep, no sampling.
+///
+/// Each term k gets the clip height `h_k`, the largest strength of its
+/// rules (0 if none fired). Between peaks `p_k < p_(k+1)`, with
+/// `t = (u − p_k)/(p_(k+1) − p_k)`, only terms k and k + 1 are nonzero and
+/// the aggregate is `f(t) = max(min(h_k, 1 − t), min(h_(k+1), t))`; with
+/// `m = min(h_k, h_(k+1), ½)` (the height where the two clipped sides
+/// cross), max = sum − min gives
+///
+/// * `∫₀¹ f = (A − A²/2) + (B − B²/2) − m(1 − m)`,
+/// * `6 ∫₀¹ t f = 3(A − A²) + A³ + (3B − B³) − 3m(1 − m)`,
+///
+/// `A = h_k`, `B = h_(k+1)`. The outer halves of the first and last terms
+/// (from the universe's end, or the foot, to the peak) are one clipped ramp
+/// `min(h, t)`, t from `t_c` (where the universe cuts it, ≥ 0) to 1:
+/// `∫ = (h − h²/2) − (c²/2 + h(t_c − c))`, `6 ∫ t = (3h − h³) − (2c³ +
+/// 3h(t_c² − c²))`, `c = min(h, t_c)`. Only the pieces touching a nonzero
+/// height are added, in ascending order of u; the first moment is carried
+/// times 6, so the one division is the final `6M / (6A)`.
+///
+/// The C runtime (`fsmc_runtime.c`) performs the same operations in the
+/// same order.
+#[inline(always)]
+fn partition_centroid<F: Real>(outs: &[usize], strengths: &[F], terms: &[F], lo: F, hi: F) -> F {
+    let n = terms.len() / 3;
+    // The clip height of each fired output term, ascending term index.
+    let mut ks = [0usize; RULE_CELLS_MAX_FIRED];
+    let mut hs = [F::ZERO; RULE_CELLS_MAX_FIRED];
+    let mut len = 0;
+    for (&o, &w) in outs.iter().zip(strengths) {
+        if o >= n {
+            continue;
+        }
+        let mut at = 0;
+        while at < len && ks[at] < o {
+            at += 1;
+        }
+        if at < len && ks[at] == o {
+            if w > hs[at] {
+                hs[at] = w;
+            }
+        } else if len < RULE_CELLS_MAX_FIRED {
+            let mut j = len;
+            while j > at {
+                ks[j] = ks[j - 1];
+                hs[j] = hs[j - 1];
+                j -= 1;
+            }
+            ks[at] = o;
+            hs[at] = w;
+            len += 1;
+        }
+    }
+    let (ks, hs) = (&ks[..len], &hs[..len]);
+    let mut sums = (F::ZERO, F::ZERO);
+    if len > 0 && ks[0] == 0 && lo < terms[1] && terms[0] < terms[1] {
+        partition_ramp(&mut sums, hs[0], terms[0], terms[1], lo);
+    }
+    for (i, (&k, &h)) in ks.iter().zip(hs).enumerate() {
+        if k > 0 && !(i > 0 && ks[i - 1] + 1 == k) {
+            partition_between(&mut sums, terms[3 * k - 2], terms[3 * k + 1], F::ZERO, h);
+        }
+        if k + 1 < n {
+            let next = if i + 1 < len && ks[i + 1] == k + 1 {
+                hs[i + 1]
+            } else {
+                F::ZERO
+            };
+            partition_between(&mut sums, terms[3 * k + 1], terms[3 * k + 4], h, next);
+        }
+    }
+    if len > 0 && ks[len - 1] + 1 == n {
+        let (b, c) = (terms[3 * n - 2], terms[3 * n - 1]);
+        if hi > b && c > b {
+            partition_ramp(&mut sums, hs[len - 1], c, b, hi);
+        }
+    }
+    let (area, moment6) = sums;
+    if area > F::ZERO {
+        moment6 / (F::SIX * area)
+    } else {
+        F::ZERO
+    }
+}
+
+/// Adds to `(area, 6·moment)` the interval `[p, q]` between two adjacent
+/// peaks of a complementary partition, the left term clipped at `a`, the
+/// right one at `b` ([`partition_centroid`]).
+#[inline(always)]
+fn partition_between<F: Real>(sums: &mut (F, F), p: F, q: F, a: F, b: F) {
+    let three = F::from_f64(3.0);
+    let w = q - p;
+    let mut m = if b < a { b } else { a };
+    if m > F::HALF {
+        m = F::HALF;
+    }
+    let (a2, b2, mm) = (a * a, b * b, m * (F::ONE - m));
+    let i0 = (a - F::HALF * a2) + (b - F::HALF * b2) - mm;
+    let i1 = three * (a - a2) + a2 * a + (three * b - b2 * b) - three * mm;
+    sums.0 += w * i0;
+    sums.1 += w * (F::SIX * p * i0 + w * i1);
+}
+
+/// Adds to `(area, 6·moment)` an outer half of a term, the ramp from its
+/// `foot` (membership 0) to its `peak` (1) clipped at `h`, cut at `cut` (the
+/// universe's end) where that lies between them ([`partition_centroid`]).
+#[inline(always)]
+fn partition_ramp<F: Real>(sums: &mut (F, F), h: F, foot: F, peak: F, cut: F) {
+    let three = F::from_f64(3.0);
+    let d = peak - foot;
+    let mut tc = (cut - foot) / d;
+    if !(tc > F::ZERO) {
+        tc = F::ZERO;
+    }
+    let c = if tc < h { tc } else { h };
+    let j0 = (h - F::HALF * (h * h)) - (F::HALF * (c * c) + h * (tc - c));
+    let j1 = (three * h - h * h * h) - (F::TWO * (c * c * c) + three * h * (tc * tc - c * c));
+    let width = if d < F::ZERO { -d } else { d };
+    sums.0 += width * j0;
+    sums.1 += width * (F::SIX * foot * j0 + d * j1);
 }
 
 /// One fired rule of [`sweep_clips`]: its consequent `[a, b, c]` clipped at
@@ -879,6 +1024,8 @@ fn sweep_clips<F: Real>(clips: &[Clip<F>], n: usize, lo: F, hi: F) -> (F, F) {
 struct RuleCells<'a, F> {
     product: bool,
     centroid: bool,
+    /// Centroid in closed form over a complementary output partition.
+    partition: bool,
     xs: &'a [F],
     ys: &'a [F],
     cells_s: &'a [F],
@@ -916,6 +1063,7 @@ impl<'a, F: Real> RuleCells<'a, F> {
         let t = RuleCells {
             product: h[0] == F::ONE,
             centroid: h[1] == F::ONE,
+            partition: h[1] == F::TWO,
             xs: take(n)?,
             ys: take(m)?,
             cells_s: take((n - 1) * row_s)?,
