@@ -52,7 +52,8 @@ generated! {
     compensated "ui/specs/compensated.fsmc" "tests/ui/specs/compensated.fsmc" CompensatedVariant;
     // Test-only: integral surfaces, input filters and rate limits on the thesis allocation.
     features "ui/specs/features.fsmc" "tests/ui/specs/features.fsmc" FeaturesVariant;
-    // Test-only: two-input rule bases on (s, ṡ): min/centroid (rule_cells),
+    // Test-only: two-input rule bases on (s, ṡ): min/centroid (rule_cells,
+    // the closed-form centroid over its complementary output partition),
     // product/centre of average (bilinear), overlapping terms (rule_cells).
     fuzzy2 "ui/specs/fuzzy2.fsmc" "tests/ui/specs/fuzzy2.fsmc" AerosondeFsmcPdTest;
     fuzzy2_coa "../codegen/tests/features/law_fuzzy2_center_of_average.fsmc" "codegen/tests/features/law_fuzzy2_center_of_average.fsmc" LawFuzzy2CenterOfAverage;

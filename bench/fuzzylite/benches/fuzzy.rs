@@ -8,9 +8,12 @@
 //!   (a runtime slice), its exact sweeps, fuzzylite.
 //! * Two inputs (issue 22): the 7 × 7 PD table on (s, ṡ) (`pd`, src/lib.rs):
 //!   product AND and centre of average (`fuzzy::bilinear`), min AND and the
-//!   exact centroid (`fuzzy::rule_cells`), each as generated code and from
-//!   a slice, the sweeps over all 49 rules they reproduce (`fsmc eval`'s
-//!   evaluation), fuzzylite on the same rule base.
+//!   exact centroid (`fuzzy::rule_cells`: the closed form over the
+//!   complementary output partition), each as generated code and from a
+//!   slice; the same cells replaying the sweep's operations (the kernel
+//!   before the closed form, bit for bit the sweep: "sweep-exact"); the
+//!   sweeps over all 49 rules they compute (`fsmc eval`'s evaluation),
+//!   fuzzylite on the same rule base.
 //!
 //! `CARGO_TARGET_DIR=… cargo bench -p fsmc-fuzzylite-bench --bench fuzzy -- --warm-up-time 1 --measurement-time 3`
 use std::hint::black_box;
@@ -23,6 +26,15 @@ use fsmc_runtime::fuzzy;
 mod tables;
 use tables::{PD_BILINEAR, PD_RULE_CELLS, SEVEN_CENTRE_OF_AVERAGE, SEVEN_CENTROID};
 
+/// [`PD_RULE_CELLS`] with the sweep's centroid (defuzz 1) instead of the
+/// closed form (defuzz 2): the cells replaying the reference sweep's
+/// operations, bit for bit, as generated code ran them before.
+const PD_RULE_CELLS_SWEEP: [f64; PD_RULE_CELLS.len()] = {
+    let mut t = PD_RULE_CELLS;
+    t[1] = 1.0;
+    t
+};
+
 const GEN_COA: &str = "fsmc generated code, centre of average";
 const GEN_CENTROID: &str = "fsmc generated code, centroid (exact)";
 const SLICE_COA: &str = "fsmc closed form (slice), centre of average";
@@ -33,7 +45,8 @@ const FL_WA: &str = "fuzzylite, weighted average (TSK)";
 const FL_CENTROID: &str = "fuzzylite, Mamdani centroid (1000 samples)";
 
 const GEN2_COA: &str = "fsmc generated code, product / centre of average (bilinear)";
-const GEN2_CENTROID: &str = "fsmc generated code, min / centroid (exact, rule cells)";
+const GEN2_CENTROID: &str = "fsmc generated code, min / centroid (exact, closed form)";
+const GEN2_CENTROID_SWEEP: &str = "fsmc generated code, min / centroid (sweep-exact cells)";
 const SLICE2_COA: &str = "fsmc table (slice), product / centre of average";
 const SLICE2_CENTROID: &str = "fsmc table (slice), min / centroid (exact)";
 const SWEEP2_COA: &str = "fsmc sweep of 49 rules, product / centre of average";
@@ -150,6 +163,9 @@ fn cases2() -> Vec<Case> {
         }),
         case(GEN2_CENTROID, SWEEP2_CENTROID, |x, y| {
             fuzzy::rule_cells(x, y, &PD_RULE_CELLS)
+        }),
+        case(GEN2_CENTROID_SWEEP, SWEEP2_CENTROID, |x, y| {
+            fuzzy::rule_cells(x, y, &PD_RULE_CELLS_SWEEP)
         }),
         case(SLICE2_COA, SWEEP2_COA, move |x, y| {
             fuzzy::bilinear(x, y, &coa)
@@ -285,6 +301,12 @@ fn bench2(c: &mut Criterion) {
             fuzzy::rule_cells(x, y, &PD_RULE_CELLS)
         })
     });
+    g.bench_function(GEN2_CENTROID_SWEEP, |b| {
+        b.iter(|| {
+            let (x, y) = at();
+            fuzzy::rule_cells(x, y, &PD_RULE_CELLS_SWEEP)
+        })
+    });
     g.bench_function(SLICE2_COA, |b| {
         b.iter(|| {
             let (x, y) = at();
@@ -416,6 +438,7 @@ fn ratio_summary() {
         &[
             (GEN2_COA, SLICE2_COA),
             (GEN2_CENTROID, SLICE2_CENTROID),
+            (GEN2_CENTROID, GEN2_CENTROID_SWEEP),
             (GEN2_COA, SWEEP2_COA),
             (GEN2_CENTROID, SWEEP2_CENTROID),
             (GEN2_COA, FL2_WA),

@@ -1,6 +1,7 @@
 //! fsmc's two-input rule bases against fuzzylite on the same rule base (the
 //! 7 × 7 PD table, `pd`): min AND and the exact centroid (the compiled
-//! `fuzzy::rule_cells` table and the sweep over all 49 rules) against
+//! `fuzzy::rule_cells` table, its closed form within rounding of the sweep
+//! over all 49 rules and its cells replaying the sweep bit for bit) against
 //! fuzzylite's Mamdani min/max centroid sampled at 20 000 points, within
 //! that sampling error; product AND and centre of average (the compiled
 //! `fuzzy::bilinear` table) against fuzzylite's Takagi–Sugeno weighted
@@ -57,6 +58,13 @@ fn centroid_agrees_with_fuzzylite_within_its_sampling_error() {
     }
     let rb = pd(Conjunction::Min, Defuzzifier::Centroid);
     let (_, cells) = pd_tables();
+    assert_eq!(cells[1], fuzzy::RULE_CELLS_PARTITION_CENTROID, "the closed form");
+    // The same cells with the sweep's centroid (defuzz 1): its bits.
+    let mut sweep_cells = cells.clone();
+    sweep_cells[1] = 1.0;
+    // The closed form is exact to rounding, by other operations than the
+    // sweep's (closed_form2::TOLERANCE of the output scale, 1 here).
+    let tol = fsmc_codegen::closed_form2::TOLERANCE;
     let mut fl = Fuzzylite::from_rule_base(
         Kind::Centroid {
             resolution: RESOLUTION,
@@ -68,10 +76,15 @@ fn centroid_agrees_with_fuzzylite_within_its_sampling_error() {
     for (x, y) in grid() {
         let ours = fuzzy::rule_cells(x, y, &cells);
         let sweep = fsmc_dsl::fuzzy::eval2(&rb, x, y);
+        let replayed = fuzzy::rule_cells(x, y, &sweep_cells);
         assert_eq!(
-            ours.to_bits(),
+            replayed.to_bits(),
             sweep.to_bits(),
-            "({x}, {y}): {ours} != {sweep}"
+            "({x}, {y}): {replayed} != {sweep}"
+        );
+        assert!(
+            (ours - sweep).abs() <= tol,
+            "({x}, {y}): closed form {ours}, sweep {sweep}"
         );
         let theirs = fl.eval2(x, y);
         worst = worst.max((ours - theirs).abs());

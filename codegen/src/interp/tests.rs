@@ -491,12 +491,22 @@ fn two_input_tables() -> Vec<Table2> {
         rule_base(&even, Conjunction::Product, Defuzzifier::CenterOfAverage),
         rule_base(&even, Conjunction::Min, Defuzzifier::Centroid),
         rule_base(&skewed, Conjunction::Product, Defuzzifier::Centroid),
+        // Output terms a complementary partition: the closed-form centroid.
+        RuleBase {
+            output: universe("u", &even),
+            rules: vec![0, 0, 1, 0, 1, 2, 1, 2, 2],
+            ..rule_base(&skewed, Conjunction::Min, Defuzzifier::Centroid)
+        },
     ]
     .iter()
     .map(|rb| closed_form2::build(rb).expect("a compiled form"))
     .collect();
     assert!(matches!(tables[0], Table2::Bilinear(_)));
-    assert!(matches!(tables[1], Table2::RuleCells(_)));
+    assert!(matches!(&tables[1], Table2::RuleCells(t) if t[1] == 1.0));
+    assert!(matches!(
+        &tables[3],
+        Table2::RuleCells(t) if t[1] == fsmc_runtime::fuzzy::RULE_CELLS_PARTITION_CENTROID
+    ));
     tables
 }
 
