@@ -395,7 +395,7 @@ pub const PD_BILINEAR: [f64; 172] = [
 /// Rule base `pd`, min and centroid (exact): the table of `fuzzy::rule_cells`.
 pub const PD_RULE_CELLS: [f64; 203] = [
     0.0,
-    1.0,
+    2.0,
     7.0,
     7.0,
     2.0,
