@@ -893,7 +893,8 @@ enum {
     BILINEAR_HEADER = 2,
     RULE_CELLS_HEADER = 11,
     RULE_CELLS_SLOT = 4,
-    RULE_CELLS_MAX_FIRED = 16
+    RULE_CELLS_MAX_FIRED = 16,
+    RULE_CELLS_PARTITION_TERMS = 16
 };
 
 /* The fuzzy kernels are written once, for a float type T, the suffix S
@@ -1292,60 +1293,39 @@ static void partition_ramp##S(T *area, T *moment6, T h, T foot, T peak, T cut)  
     *moment6 += width * ((T)6.0 * foot * j0 + d * j1);                                \
 }                                                                                     \
                                                                                       \
-/* fsmc_runtime::fuzzy::partition_centroid: the centroid of the clipped               \
+/* fsmc_runtime::fuzzy::rule_cells_partition: the centroid of the clipped             \
  * output terms when they are a complementary triangular partition, in                \
  * closed form (the derivation is in the Rust kernel's docs); out[r] the              \
  * consequent of fired rule r, w[r] its strength. */                                  \
 static T partition_centroid##S(const size_t *out, const T *w, size_t fired,           \
                                const T *terms, size_t n, T lo, T hi)                  \
 {                                                                                     \
-    size_t ks[RULE_CELLS_MAX_FIRED];                                                  \
-    T hs[RULE_CELLS_MAX_FIRED];                                                       \
-    size_t len = 0;                                                                   \
+    if (n > RULE_CELLS_PARTITION_TERMS || fired == 0) {                               \
+        return (T)0.0;                                                                \
+    }                                                                                 \
+    T hs[RULE_CELLS_PARTITION_TERMS] = { (T)0.0 };                                    \
+    size_t first = n, last = 0;                                                       \
     for (size_t r = 0; r < fired; r++) {                                              \
         size_t o = out[r];                                                            \
-        if (o >= n) {                                                                 \
-            continue;                                                                 \
+        if (w[r] > hs[o]) {                                                           \
+            hs[o] = w[r];                                                             \
         }                                                                             \
-        size_t at = 0;                                                                \
-        while (at < len && ks[at] < o) {                                              \
-            at++;                                                                     \
-        }                                                                             \
-        if (at < len && ks[at] == o) {                                                \
-            if (w[r] > hs[at]) {                                                      \
-                hs[at] = w[r];                                                        \
-            }                                                                         \
-        } else if (len < RULE_CELLS_MAX_FIRED) {                                      \
-            for (size_t j = len; j > at; j--) {                                       \
-                ks[j] = ks[j - 1];                                                    \
-                hs[j] = hs[j - 1];                                                    \
-            }                                                                         \
-            ks[at] = o;                                                               \
-            hs[at] = w[r];                                                            \
-            len++;                                                                    \
-        }                                                                             \
+        first = o < first ? o : first;                                                \
+        last = o > last ? o : last;                                                   \
     }                                                                                 \
     T area = (T)0.0, moment6 = (T)0.0;                                                \
-    if (len > 0 && ks[0] == 0 && lo < terms[1] && terms[0] < terms[1]) {              \
+    if (first == 0 && lo < terms[1] && terms[0] < terms[1]) {                         \
         partition_ramp##S(&area, &moment6, hs[0], terms[0], terms[1], lo);            \
     }                                                                                 \
-    for (size_t i = 0; i < len; i++) {                                                \
-        size_t k = ks[i];                                                             \
-        T h = hs[i];                                                                  \
-        if (k > 0 && !(i > 0 && ks[i - 1] + 1 == k)) {                                \
-            partition_between##S(&area, &moment6, terms[3 * k - 2], terms[3 * k + 1], \
-                                 (T)0.0, h);                                          \
-        }                                                                             \
-        if (k + 1 < n) {                                                              \
-            T next = i + 1 < len && ks[i + 1] == k + 1 ? hs[i + 1] : (T)0.0;          \
-            partition_between##S(&area, &moment6, terms[3 * k + 1], terms[3 * k + 4], \
-                                 h, next);                                            \
-        }                                                                             \
+    size_t end = last + 1 < n - 1 ? last + 1 : n - 1;                                 \
+    for (size_t k = first > 0 ? first - 1 : 0; k < end; k++) {                        \
+        partition_between##S(&area, &moment6, terms[3 * k + 1], terms[3 * k + 4], hs[k],\
+                             hs[k + 1]);                                              \
     }                                                                                 \
-    if (len > 0 && ks[len - 1] + 1 == n) {                                            \
+    if (last + 1 == n) {                                                              \
         T b = terms[3 * n - 2], c = terms[3 * n - 1];                                 \
         if (hi > b && c > b) {                                                        \
-            partition_ramp##S(&area, &moment6, hs[len - 1], c, b, hi);                \
+            partition_ramp##S(&area, &moment6, hs[n - 1], c, b, hi);                  \
         }                                                                             \
     }                                                                                 \
     return area > (T)0.0 ? moment6 / ((T)6.0 * area) : (T)0.0;                        \

@@ -232,11 +232,14 @@ fn rule_cells_table(rb: &RuleBase, rate: &Universe) -> Result<Vec<f64>, String> 
 }
 
 /// True when the closed-form centroid applies: the output terms are a
-/// complementary triangular partition and every peak lies in the universe
-/// (the universe may cut the outer halves of the end terms).
+/// complementary triangular partition of at most
+/// [`fuzzy::RULE_CELLS_PARTITION_TERMS`] terms and every peak lies in the
+/// universe (the universe may cut the outer halves of the end terms).
 fn output_is_partition(u: &Universe) -> bool {
     let (lo, hi) = (u.range.min, u.range.max);
-    partition_is_complementary(u) && u.terms.iter().all(|t| t.b >= lo && t.b <= hi)
+    u.terms.len() <= fuzzy::RULE_CELLS_PARTITION_TERMS
+        && partition_is_complementary(u)
+        && u.terms.iter().all(|t| t.b >= lo && t.b <= hi)
 }
 
 /// Checks the table against [`eval2`] on a grid through every knot and

@@ -603,6 +603,9 @@ pub const RULE_CELLS_MAX_FIRED: usize = 16;
 /// universe. (0 is centre of average, 1 the centroid by the reference
 /// sweep's operations.)
 pub const RULE_CELLS_PARTITION_CENTROID: f64 = 2.0;
+/// Most output terms of a closed-form centroid table (their clip heights
+/// are held on the stack); the builder keeps the sweep for more.
+pub const RULE_CELLS_PARTITION_TERMS: usize = 16;
 
 /// Any two-input rule base (`and` min or product, centre of average or
 /// centroid, any triangular partitions) evaluated exactly from a table of
@@ -650,8 +653,10 @@ pub fn rule_cells<F: Real>(x: F, y: F, table: &[F]) -> F {
     }
     let mut clips = [Clip::<F>::EMPTY; RULE_CELLS_MAX_FIRED];
     let mut peaks = [F::ZERO; RULE_CELLS_MAX_FIRED];
+    if t.partition {
+        return rule_cells_partition(x, &t, s, r, &nus);
+    }
     let mut strengths = [F::ZERO; RULE_CELLS_MAX_FIRED];
-    let mut outs = [0usize; RULE_CELLS_MAX_FIRED];
     let mut fired = 0;
     for a in s.chunks_exact(RULE_CELLS_SLOT) {
         let mu = membership(x, &[a[1], a[2], a[3]]);
@@ -675,10 +680,7 @@ pub fn rule_cells<F: Real>(x: F, y: F, table: &[F]) -> F {
                     .and_then(|c| c.get(..3))
                 {
                     let c = [c[0], c[1], c[2]];
-                    if t.partition {
-                        outs[fired] = o;
-                        strengths[fired] = w;
-                    } else if t.centroid {
+                    if t.centroid {
                         clips[fired] = Clip::new(&c, w);
                     } else {
                         peaks[fired] = c[1];
@@ -689,9 +691,7 @@ pub fn rule_cells<F: Real>(x: F, y: F, table: &[F]) -> F {
             }
         }
     }
-    if t.partition {
-        partition_centroid(&outs[..fired], &strengths[..fired], t.outputs, t.lo, t.hi)
-    } else if t.centroid {
+    if t.centroid {
         let (area, moment) = sweep_clips(&clips[..fired], t.rules, t.lo, t.hi);
         if area > F::ZERO {
             moment / area
@@ -703,10 +703,11 @@ pub fn rule_cells<F: Real>(x: F, y: F, table: &[F]) -> F {
     }
 }
 
-/// The centroid over `[lo, hi]` of the union (max) of the output terms
-/// clipped at the strengths of the fired rules (`outs[r]` the consequent of
-/// fired rule `r`, `strengths[r]` its strength > 0), when `terms` (the
-/// output terms' `[a, b, c]`) are a complementary triangular partition
+/// [`rule_cells`] with `defuzz` 2: the centroid over `[lo, hi]` of the
+/// union (max) of the output terms clipped at the strengths of the rules
+/// that fire in the cell (`s`, `r` the slots of the cell's terms, `nus`
+/// the memberships of ṡ in `r`'s terms), when the output terms' `[a, b, c]`
+/// are a complementary triangular partition
 /// (peaks ascending, each foot the neighbour's peak) whose peaks lie in
 /// `[lo, hi]`: the exact integrals, no sweep, no sampling.
 ///
@@ -725,64 +726,73 @@ pub fn rule_cells<F: Real>(x: F, y: F, table: &[F]) -> F {
 /// `min(h, t)`, t from `t_c` (where the universe cuts it, ≥ 0) to 1:
 /// `∫ = (h − h²/2) − (c²/2 + h(t_c − c))`, `6 ∫ t = (3h − h³) − (2c³ +
 /// 3h(t_c² − c²))`, `c = min(h, t_c)`. Only the pieces touching a nonzero
-/// height are added, in ascending order of u; the first moment is carried
-/// times 6, so the one division is the final `6M / (6A)`.
+/// height are added (the intervals from the one left of the least fired
+/// term to the one right of the largest), in ascending order of u; the
+/// first moment is carried times 6, so the one division is the final
+/// `6M / (6A)`.
 ///
 /// The C runtime (`fsmc_runtime.c`) performs the same operations in the
 /// same order.
 #[inline(always)]
-fn partition_centroid<F: Real>(outs: &[usize], strengths: &[F], terms: &[F], lo: F, hi: F) -> F {
-    let n = terms.len() / 3;
-    // The clip height of each fired output term, ascending term index.
-    let mut ks = [0usize; RULE_CELLS_MAX_FIRED];
-    let mut hs = [F::ZERO; RULE_CELLS_MAX_FIRED];
-    let mut len = 0;
-    for (&o, &w) in outs.iter().zip(strengths) {
-        if o >= n {
-            continue;
-        }
-        let mut at = 0;
-        while at < len && ks[at] < o {
-            at += 1;
-        }
-        if at < len && ks[at] == o {
-            if w > hs[at] {
-                hs[at] = w;
+fn rule_cells_partition<F: Real>(
+    x: F,
+    t: &RuleCells<'_, F>,
+    s: &[F],
+    r: &[F],
+    nus: &[F; RULE_CELLS_MAX_FIRED],
+) -> F {
+    let n = t.outputs.len() / 3;
+    if n > RULE_CELLS_PARTITION_TERMS {
+        return F::ZERO;
+    }
+    // The clip height of each output term (0 if none of its rules fired),
+    // rules fired as in the general path (strength > 0, at most
+    // RULE_CELLS_MAX_FIRED), and the least and largest term fired.
+    let mut hs = [F::ZERO; RULE_CELLS_PARTITION_TERMS];
+    let (mut first, mut last, mut fired) = (n, 0, 0);
+    for a in s.chunks_exact(RULE_CELLS_SLOT) {
+        let mu = membership(x, &[a[1], a[2], a[3]]);
+        for (b, &nu) in r.chunks_exact(RULE_CELLS_SLOT).zip(nus) {
+            let w = if t.product {
+                mu * nu
+            } else if nu < mu {
+                nu
+            } else {
+                mu
+            };
+            if w > F::ZERO && fired < RULE_CELLS_MAX_FIRED {
+                let rule = (a[0].to_index())
+                    .saturating_mul(t.terms_r)
+                    .saturating_add(b[0].to_index());
+                let o = t.consequents.get(rule).map_or(usize::MAX, |o| o.to_index());
+                if o < n {
+                    fired += 1;
+                    if w > hs[o] {
+                        hs[o] = w;
+                    }
+                    first = first.min(o);
+                    last = last.max(o);
+                }
             }
-        } else if len < RULE_CELLS_MAX_FIRED {
-            let mut j = len;
-            while j > at {
-                ks[j] = ks[j - 1];
-                hs[j] = hs[j - 1];
-                j -= 1;
-            }
-            ks[at] = o;
-            hs[at] = w;
-            len += 1;
         }
     }
-    let (ks, hs) = (&ks[..len], &hs[..len]);
+    if fired == 0 {
+        return F::ZERO;
+    }
+    let (terms, lo, hi) = (t.outputs, t.lo, t.hi);
     let mut sums = (F::ZERO, F::ZERO);
-    if len > 0 && ks[0] == 0 && lo < terms[1] && terms[0] < terms[1] {
+    if first == 0 && lo < terms[1] && terms[0] < terms[1] {
         partition_ramp(&mut sums, hs[0], terms[0], terms[1], lo);
     }
-    for (i, (&k, &h)) in ks.iter().zip(hs).enumerate() {
-        if k > 0 && !(i > 0 && ks[i - 1] + 1 == k) {
-            partition_between(&mut sums, terms[3 * k - 2], terms[3 * k + 1], F::ZERO, h);
-        }
-        if k + 1 < n {
-            let next = if i + 1 < len && ks[i + 1] == k + 1 {
-                hs[i + 1]
-            } else {
-                F::ZERO
-            };
-            partition_between(&mut sums, terms[3 * k + 1], terms[3 * k + 4], h, next);
-        }
+    // The intervals between peaks touching a fired term; one between two
+    // terms of height 0 (a gap in the fired range) adds exactly +0.
+    for k in first.saturating_sub(1)..(last + 1).min(n - 1) {
+        partition_between(&mut sums, terms[3 * k + 1], terms[3 * k + 4], hs[k], hs[k + 1]);
     }
-    if len > 0 && ks[len - 1] + 1 == n {
+    if last + 1 == n {
         let (b, c) = (terms[3 * n - 2], terms[3 * n - 1]);
         if hi > b && c > b {
-            partition_ramp(&mut sums, hs[len - 1], c, b, hi);
+            partition_ramp(&mut sums, hs[n - 1], c, b, hi);
         }
     }
     let (area, moment6) = sums;
@@ -795,7 +805,7 @@ fn partition_centroid<F: Real>(outs: &[usize], strengths: &[F], terms: &[F], lo:
 
 /// Adds to `(area, 6·moment)` the interval `[p, q]` between two adjacent
 /// peaks of a complementary partition, the left term clipped at `a`, the
-/// right one at `b` ([`partition_centroid`]).
+/// right one at `b` ([`rule_cells_partition`] derives it).
 #[inline(always)]
 fn partition_between<F: Real>(sums: &mut (F, F), p: F, q: F, a: F, b: F) {
     let three = F::from_f64(3.0);
@@ -813,7 +823,8 @@ fn partition_between<F: Real>(sums: &mut (F, F), p: F, q: F, a: F, b: F) {
 
 /// Adds to `(area, 6·moment)` an outer half of a term, the ramp from its
 /// `foot` (membership 0) to its `peak` (1) clipped at `h`, cut at `cut` (the
-/// universe's end) where that lies between them ([`partition_centroid`]).
+/// universe's end) where that lies between them ([`rule_cells_partition`]
+/// derives it).
 #[inline(always)]
 fn partition_ramp<F: Real>(sums: &mut (F, F), h: F, foot: F, peak: F, cut: F) {
     let three = F::from_f64(3.0);
