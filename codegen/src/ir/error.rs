@@ -144,7 +144,13 @@ impl BoundedKernel {
     }
 }
 
-/// A two-input kernel with the measured constants of its bound.
+/// A two-input kernel with the measured constants of its bound. Every form
+/// of [`Kernel2`] is measured alike (the bilinear patch, the rule cells
+/// replaying the sweep, the rule cells' closed-form centroid, `defuzz` 2):
+/// the bound assumes nothing of a kernel but that its f32 instance runs the
+/// same table through the same generic code as the f64 one, so the grid
+/// measures the closed form's own roundings (polynomials in the clip
+/// heights and one final division), not the sweep's.
 #[derive(Clone, Debug)]
 struct BoundedKernel2 {
     kernel: Kernel2,
