@@ -787,7 +787,13 @@ fn rule_cells_partition<F: Real>(
     // The intervals between peaks touching a fired term; one between two
     // terms of height 0 (a gap in the fired range) adds exactly +0.
     for k in first.saturating_sub(1)..(last + 1).min(n - 1) {
-        partition_between(&mut sums, terms[3 * k + 1], terms[3 * k + 4], hs[k], hs[k + 1]);
+        partition_between(
+            &mut sums,
+            terms[3 * k + 1],
+            terms[3 * k + 4],
+            hs[k],
+            hs[k + 1],
+        );
     }
     if last + 1 == n {
         let (b, c) = (terms[3 * n - 2], terms[3 * n - 1]);

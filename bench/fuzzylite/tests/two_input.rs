@@ -58,7 +58,11 @@ fn centroid_agrees_with_fuzzylite_within_its_sampling_error() {
     }
     let rb = pd(Conjunction::Min, Defuzzifier::Centroid);
     let (_, cells) = pd_tables();
-    assert_eq!(cells[1], fuzzy::RULE_CELLS_PARTITION_CENTROID, "the closed form");
+    assert_eq!(
+        cells[1],
+        fuzzy::RULE_CELLS_PARTITION_CENTROID,
+        "the closed form"
+    );
     // The same cells with the sweep's centroid (defuzz 1): its bits.
     let mut sweep_cells = cells.clone();
     sweep_cells[1] = 1.0;
