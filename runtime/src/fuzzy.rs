@@ -836,7 +836,8 @@ fn partition_ramp<F: Real>(sums: &mut (F, F), h: F, foot: F, peak: F, cut: F) {
     let three = F::from_f64(3.0);
     let d = peak - foot;
     let mut tc = (cut - foot) / d;
-    if !(tc > F::ZERO) {
+    // `!(tc > 0)`: also 0 for a NaN quotient.
+    if tc.partial_cmp(&F::ZERO) != Some(core::cmp::Ordering::Greater) {
         tc = F::ZERO;
     }
     let c = if tc < h { tc } else { h };
