@@ -893,7 +893,8 @@ enum {
     BILINEAR_HEADER = 2,
     RULE_CELLS_HEADER = 11,
     RULE_CELLS_SLOT = 4,
-    RULE_CELLS_MAX_FIRED = 16
+    RULE_CELLS_MAX_FIRED = 16,
+    RULE_CELLS_PARTITION_TERMS = 16
 };
 
 /* The fuzzy kernels are written once, for a float type T, the suffix S
@@ -1256,6 +1257,79 @@ static T centroid_of_fired##S(const T *h, const T (*t)[3], size_t fired, size_t 
     return area > (T)0.0 ? moment / area : (T)0.0;                                    \
 }                                                                                     \
                                                                                       \
+/* fsmc_runtime::fuzzy::partition_between: adds to (area, 6 moment) the               \
+ * interval [p, q] between adjacent peaks of a complementary output                   \
+ * partition, the left term clipped at a, the right one at b. */                      \
+static void partition_between##S(T *area, T *moment6, T p, T q, T a, T b)             \
+{                                                                                     \
+    T three = (T)3.0;                                                                 \
+    T w = q - p;                                                                      \
+    T m = b < a ? b : a;                                                              \
+    if (m > (T)0.5) {                                                                 \
+        m = (T)0.5;                                                                   \
+    }                                                                                 \
+    T a2 = a * a, b2 = b * b, mm = m * ((T)1.0 - m);                                  \
+    T i0 = (a - (T)0.5 * a2) + (b - (T)0.5 * b2) - mm;                                \
+    T i1 = three * (a - a2) + a2 * a + (three * b - b2 * b) - three * mm;             \
+    *area += w * i0;                                                                  \
+    *moment6 += w * ((T)6.0 * p * i0 + w * i1);                                       \
+}                                                                                     \
+                                                                                      \
+/* fsmc_runtime::fuzzy::partition_ramp: adds to (area, 6 moment) the ramp             \
+ * from foot (membership 0) to peak (1) clipped at h, cut at cut. */                  \
+static void partition_ramp##S(T *area, T *moment6, T h, T foot, T peak, T cut)        \
+{                                                                                     \
+    T three = (T)3.0;                                                                 \
+    T d = peak - foot;                                                                \
+    T tc = (cut - foot) / d;                                                          \
+    if (!(tc > (T)0.0)) {                                                             \
+        tc = (T)0.0;                                                                  \
+    }                                                                                 \
+    T c = tc < h ? tc : h;                                                            \
+    T j0 = (h - (T)0.5 * (h * h)) - ((T)0.5 * (c * c) + h * (tc - c));                \
+    T j1 = (three * h - h * h * h) - ((T)2.0 * (c * c * c) + three * h * (tc * tc - c * c));\
+    T width = d < (T)0.0 ? -d : d;                                                    \
+    *area += width * j0;                                                              \
+    *moment6 += width * ((T)6.0 * foot * j0 + d * j1);                                \
+}                                                                                     \
+                                                                                      \
+/* fsmc_runtime::fuzzy::rule_cells_partition: the centroid of the clipped             \
+ * output terms when they are a complementary triangular partition, in                \
+ * closed form (the derivation is in the Rust kernel's docs); out[r] the              \
+ * consequent of fired rule r, w[r] its strength. */                                  \
+static T partition_centroid##S(const size_t *out, const T *w, size_t fired,           \
+                               const T *terms, size_t n, T lo, T hi)                  \
+{                                                                                     \
+    if (n > RULE_CELLS_PARTITION_TERMS || fired == 0) {                               \
+        return (T)0.0;                                                                \
+    }                                                                                 \
+    T hs[RULE_CELLS_PARTITION_TERMS] = { (T)0.0 };                                    \
+    size_t first = n, last = 0;                                                       \
+    for (size_t r = 0; r < fired; r++) {                                              \
+        size_t o = out[r];                                                            \
+        if (w[r] > hs[o]) {                                                           \
+            hs[o] = w[r];                                                             \
+        }                                                                             \
+        first = o < first ? o : first;                                                \
+        last = o > last ? o : last;                                                   \
+    }                                                                                 \
+    T area = (T)0.0, moment6 = (T)0.0;                                                \
+    if (first == 0 && lo < terms[1] && terms[0] < terms[1]) {                         \
+        partition_ramp##S(&area, &moment6, hs[0], terms[0], terms[1], lo);            \
+    }                                                                                 \
+    size_t end = last + 1 < n - 1 ? last + 1 : n - 1;                                 \
+    for (size_t k = first > 0 ? first - 1 : 0; k < end; k++) {                        \
+        partition_between##S(&area, &moment6, terms[3 * k + 1], terms[3 * k + 4], hs[k],\
+                             hs[k + 1]);                                              \
+    }                                                                                 \
+    if (last + 1 == n) {                                                              \
+        T b = terms[3 * n - 2], c = terms[3 * n - 1];                                 \
+        if (hi > b && c > b) {                                                        \
+            partition_ramp##S(&area, &moment6, hs[n - 1], c, b, hi);                  \
+        }                                                                             \
+    }                                                                                 \
+    return area > (T)0.0 ? moment6 / ((T)6.0 * area) : (T)0.0;                        \
+}                                                                                     \
 /* fsmc_runtime::fuzzy::rule_cells: any two-input rule base, only the rules           \
  * the cell of (x, y) can fire, in row-major rule order (layout in the Rust           \
  * kernel's docs). */                                                                 \
@@ -1290,6 +1364,7 @@ T fsmc_rule_cells##S(T x, T y, const T *table, size_t n_table)                  
     used_s = used_s < ks ? used_s : ks;                                               \
     used_r = used_r < kr ? used_r : kr;                                               \
     T strength[RULE_CELLS_MAX_FIRED];                                                 \
+    size_t out[RULE_CELLS_MAX_FIRED];                                                 \
     T consequent[RULE_CELLS_MAX_FIRED][3];                                            \
     size_t fired = 0;                                                                 \
     for (size_t a = 0; a < used_s; a++) {                                             \
@@ -1306,6 +1381,7 @@ T fsmc_rule_cells##S(T x, T y, const T *table, size_t n_table)                  
                     if (o < outputs) {                                                \
                         const T *c = table + out_at + 3 * o;                          \
                         strength[fired] = w;                                          \
+                        out[fired] = o;                                               \
                         consequent[fired][0] = c[0];                                  \
                         consequent[fired][1] = c[1];                                  \
                         consequent[fired][2] = c[2];                                  \
@@ -1314,6 +1390,10 @@ T fsmc_rule_cells##S(T x, T y, const T *table, size_t n_table)                  
                 }                                                                     \
             }                                                                         \
         }                                                                             \
+    }                                                                                 \
+    if (table[1] == (T)2.0) {                                                         \
+        return partition_centroid##S(out, strength, fired, table + out_at, outputs,   \
+                                     table[9], table[10]);                            \
     }                                                                                 \
     if (table[1] == (T)1.0) {                                                         \
         return centroid_of_fired##S(strength, (const T (*)[3])consequent, fired, rules,\

@@ -597,6 +597,15 @@ pub const RULE_CELLS_SLOT: usize = 4;
 /// (4 with complementary partitions). The builder refuses rule bases with
 /// more, so the fired rules fit on the stack.
 pub const RULE_CELLS_MAX_FIRED: usize = 16;
+/// The `defuzz` header entry of a [`rule_cells`] table whose centroid is
+/// taken in closed form ([`partition_centroid`]): the output terms are a
+/// complementary triangular partition with every peak inside the output
+/// universe. (0 is centre of average, 1 the centroid by the reference
+/// sweep's operations.)
+pub const RULE_CELLS_PARTITION_CENTROID: f64 = 2.0;
+/// Most output terms of a closed-form centroid table (their clip heights
+/// are held on the stack); the builder keeps the sweep for more.
+pub const RULE_CELLS_PARTITION_TERMS: usize = 16;
 
 /// Any two-input rule base (`and` min or product, centre of average or
 /// centroid, any triangular partitions) evaluated exactly from a table of
@@ -621,6 +630,12 @@ pub const RULE_CELLS_MAX_FIRED: usize = 16;
 /// alike, the `terms_s · terms_r` consequents (the output term of rule
 /// (i, j) at `i·terms_r + j`), and the `outputs` output terms' `[a, b, c]`.
 ///
+/// With `defuzz` 2 ([`RULE_CELLS_PARTITION_CENTROID`], the builder's
+/// choice when the output terms are a complementary triangular partition)
+/// the fired rules' strengths give each output term's clip height and
+/// [`partition_centroid`] integrates the clipped partition in closed form:
+/// the same centroid exact to rounding, not the sweep's bits.
+///
 /// Inputs are clamped to their universes by the caller, as for the other
 /// kernels. A malformed table returns 0; it never panics.
 #[inline(always)]
@@ -638,6 +653,9 @@ pub fn rule_cells<F: Real>(x: F, y: F, table: &[F]) -> F {
     }
     let mut clips = [Clip::<F>::EMPTY; RULE_CELLS_MAX_FIRED];
     let mut peaks = [F::ZERO; RULE_CELLS_MAX_FIRED];
+    if t.partition {
+        return rule_cells_partition(x, &t, s, r, &nus);
+    }
     let mut strengths = [F::ZERO; RULE_CELLS_MAX_FIRED];
     let mut fired = 0;
     for a in s.chunks_exact(RULE_CELLS_SLOT) {
@@ -683,6 +701,151 @@ pub fn rule_cells<F: Real>(x: F, y: F, table: &[F]) -> F {
     } else {
         center_of_average_of_strengths(&strengths[..fired], &peaks[..fired])
     }
+}
+
+/// [`rule_cells`] with `defuzz` 2: the centroid over `[lo, hi]` of the
+/// union (max) of the output terms clipped at the strengths of the rules
+/// that fire in the cell (`s`, `r` the slots of the cell's terms, `nus`
+/// the memberships of ṡ in `r`'s terms), when the output terms' `[a, b, c]`
+/// are a complementary triangular partition
+/// (peaks ascending, each foot the neighbour's peak) whose peaks lie in
+/// `[lo, hi]`: the exact integrals, no sweep, no sampling.
+///
+/// Each term k gets the clip height `h_k`, the largest strength of its
+/// rules (0 if none fired). Between peaks `p_k < p_(k+1)`, with
+/// `t = (u − p_k)/(p_(k+1) − p_k)`, only terms k and k + 1 are nonzero and
+/// the aggregate is `f(t) = max(min(h_k, 1 − t), min(h_(k+1), t))`; with
+/// `m = min(h_k, h_(k+1), ½)` (the height where the two clipped sides
+/// cross), max = sum − min gives
+///
+/// * `∫₀¹ f = (A − A²/2) + (B − B²/2) − m(1 − m)`,
+/// * `6 ∫₀¹ t f = 3(A − A²) + A³ + (3B − B³) − 3m(1 − m)`,
+///
+/// `A = h_k`, `B = h_(k+1)`. The outer halves of the first and last terms
+/// (from the universe's end, or the foot, to the peak) are one clipped ramp
+/// `min(h, t)`, t from `t_c` (where the universe cuts it, ≥ 0) to 1:
+/// `∫ = (h − h²/2) − (c²/2 + h(t_c − c))`, `6 ∫ t = (3h − h³) − (2c³ +
+/// 3h(t_c² − c²))`, `c = min(h, t_c)`. Only the pieces touching a nonzero
+/// height are added (the intervals from the one left of the least fired
+/// term to the one right of the largest), in ascending order of u; the
+/// first moment is carried times 6, so the one division is the final
+/// `6M / (6A)`.
+///
+/// The C runtime (`fsmc_runtime.c`) performs the same operations in the
+/// same order.
+#[inline(always)]
+fn rule_cells_partition<F: Real>(
+    x: F,
+    t: &RuleCells<'_, F>,
+    s: &[F],
+    r: &[F],
+    nus: &[F; RULE_CELLS_MAX_FIRED],
+) -> F {
+    let n = t.outputs.len() / 3;
+    if n > RULE_CELLS_PARTITION_TERMS {
+        return F::ZERO;
+    }
+    // The clip height of each output term (0 if none of its rules fired),
+    // rules fired as in the general path (strength > 0, at most
+    // RULE_CELLS_MAX_FIRED), and the least and largest term fired.
+    let mut hs = [F::ZERO; RULE_CELLS_PARTITION_TERMS];
+    let (mut first, mut last, mut fired) = (n, 0, 0);
+    for a in s.chunks_exact(RULE_CELLS_SLOT) {
+        let mu = membership(x, &[a[1], a[2], a[3]]);
+        for (b, &nu) in r.chunks_exact(RULE_CELLS_SLOT).zip(nus) {
+            let w = if t.product {
+                mu * nu
+            } else if nu < mu {
+                nu
+            } else {
+                mu
+            };
+            if w > F::ZERO && fired < RULE_CELLS_MAX_FIRED {
+                let rule = (a[0].to_index())
+                    .saturating_mul(t.terms_r)
+                    .saturating_add(b[0].to_index());
+                let o = t.consequents.get(rule).map_or(usize::MAX, |o| o.to_index());
+                if o < n {
+                    fired += 1;
+                    if w > hs[o] {
+                        hs[o] = w;
+                    }
+                    first = first.min(o);
+                    last = last.max(o);
+                }
+            }
+        }
+    }
+    if fired == 0 {
+        return F::ZERO;
+    }
+    let (terms, lo, hi) = (t.outputs, t.lo, t.hi);
+    let mut sums = (F::ZERO, F::ZERO);
+    if first == 0 && lo < terms[1] && terms[0] < terms[1] {
+        partition_ramp(&mut sums, hs[0], terms[0], terms[1], lo);
+    }
+    // The intervals between peaks touching a fired term; one between two
+    // terms of height 0 (a gap in the fired range) adds exactly +0.
+    for k in first.saturating_sub(1)..(last + 1).min(n - 1) {
+        partition_between(
+            &mut sums,
+            terms[3 * k + 1],
+            terms[3 * k + 4],
+            hs[k],
+            hs[k + 1],
+        );
+    }
+    if last + 1 == n {
+        let (b, c) = (terms[3 * n - 2], terms[3 * n - 1]);
+        if hi > b && c > b {
+            partition_ramp(&mut sums, hs[n - 1], c, b, hi);
+        }
+    }
+    let (area, moment6) = sums;
+    if area > F::ZERO {
+        moment6 / (F::SIX * area)
+    } else {
+        F::ZERO
+    }
+}
+
+/// Adds to `(area, 6·moment)` the interval `[p, q]` between two adjacent
+/// peaks of a complementary partition, the left term clipped at `a`, the
+/// right one at `b` ([`rule_cells_partition`] derives it).
+#[inline(always)]
+fn partition_between<F: Real>(sums: &mut (F, F), p: F, q: F, a: F, b: F) {
+    let three = F::from_f64(3.0);
+    let w = q - p;
+    let mut m = if b < a { b } else { a };
+    if m > F::HALF {
+        m = F::HALF;
+    }
+    let (a2, b2, mm) = (a * a, b * b, m * (F::ONE - m));
+    let i0 = (a - F::HALF * a2) + (b - F::HALF * b2) - mm;
+    let i1 = three * (a - a2) + a2 * a + (three * b - b2 * b) - three * mm;
+    sums.0 += w * i0;
+    sums.1 += w * (F::SIX * p * i0 + w * i1);
+}
+
+/// Adds to `(area, 6·moment)` an outer half of a term, the ramp from its
+/// `foot` (membership 0) to its `peak` (1) clipped at `h`, cut at `cut` (the
+/// universe's end) where that lies between them ([`rule_cells_partition`]
+/// derives it).
+#[inline(always)]
+fn partition_ramp<F: Real>(sums: &mut (F, F), h: F, foot: F, peak: F, cut: F) {
+    let three = F::from_f64(3.0);
+    let d = peak - foot;
+    let mut tc = (cut - foot) / d;
+    // `!(tc > 0)`: also 0 for a NaN quotient.
+    if tc.partial_cmp(&F::ZERO) != Some(core::cmp::Ordering::Greater) {
+        tc = F::ZERO;
+    }
+    let c = if tc < h { tc } else { h };
+    let j0 = (h - F::HALF * (h * h)) - (F::HALF * (c * c) + h * (tc - c));
+    let j1 = (three * h - h * h * h) - (F::TWO * (c * c * c) + three * h * (tc * tc - c * c));
+    let width = if d < F::ZERO { -d } else { d };
+    sums.0 += width * j0;
+    sums.1 += width * (F::SIX * foot * j0 + d * j1);
 }
 
 /// One fired rule of [`sweep_clips`]: its consequent `[a, b, c]` clipped at
@@ -879,6 +1042,8 @@ fn sweep_clips<F: Real>(clips: &[Clip<F>], n: usize, lo: F, hi: F) -> (F, F) {
 struct RuleCells<'a, F> {
     product: bool,
     centroid: bool,
+    /// Centroid in closed form over a complementary output partition.
+    partition: bool,
     xs: &'a [F],
     ys: &'a [F],
     cells_s: &'a [F],
@@ -916,6 +1081,7 @@ impl<'a, F: Real> RuleCells<'a, F> {
         let t = RuleCells {
             product: h[0] == F::ONE,
             centroid: h[1] == F::ONE,
+            partition: h[1] == F::TWO,
             xs: take(n)?,
             ys: take(m)?,
             cells_s: take((n - 1) * row_s)?,
