@@ -2,19 +2,9 @@
 //! ideal helix-wide (RMS ≤ 2 m, verdict ok) — the Aerosonde, the Ultra
 //! Stick, the imported J3Cub and c172p, and a perturbed plant standing for an
 //! airframe the rules were never looked at with; bad plants are clear errors.
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use crate::common::{fsmc, root};
-
-fn stderr(out: &std::process::Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("fsmc-init-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+use crate::common::{fsmc, root, stderr, temp_dir};
 
 /// `fsmc init` of `plant` into `dir`, then the ideal helix-wide at the same
 /// airspeed; returns the spec's text and the flight's JSON.
@@ -85,7 +75,10 @@ fn untuned_specs_fly_the_ideal_helix_for_the_shipped_plants() {
         ),
     ];
     for (plant, extra, v) in cases {
-        let dir = temp_dir(Path::new(plant).file_stem().unwrap().to_str().unwrap());
+        let dir = temp_dir(
+            "init",
+            Path::new(plant).file_stem().unwrap().to_str().unwrap(),
+        );
         let (text, flight) = init_and_fly(&dir, plant, extra, v);
         assert_flies(plant, &flight);
         // The file says what made it, and every surface number has its rule.
@@ -150,7 +143,7 @@ fn an_untuned_spec_flies_the_ideal_helix_for_a_perturbed_airframe() {
     let text = text
         .replace("plant ultrastick25e", "plant heavy_stick")
         .replace("airspeed 12 .. 26 m/s", "airspeed 14 .. 26 m/s");
-    let dir = temp_dir("perturbed");
+    let dir = temp_dir("init", "perturbed");
     let plant = dir.join("heavy_stick_plant.fsmc");
     std::fs::write(&plant, text).unwrap();
     let plant = plant.to_string_lossy().into_owned();
@@ -161,7 +154,7 @@ fn an_untuned_spec_flies_the_ideal_helix_for_a_perturbed_airframe() {
 
 #[test]
 fn bad_plants_are_clear_errors() {
-    let dir = temp_dir("bad");
+    let dir = temp_dir("init", "bad");
     let out = dir.join("x.fsmc").to_string_lossy().into_owned();
     // Missing plant file: the checker's I/O diagnostic, exit 2, no file.
     let missing = fsmc(&["init", "--plant", "no/such_plant.fsmc", "-o", &out]);
@@ -228,7 +221,7 @@ fn bad_plants_are_clear_errors() {
 /// its init value and rule; the header no longer says "untuned".
 #[test]
 fn tuning_an_init_spec_rewrites_the_rules_it_broke() {
-    let dir = temp_dir("tuned");
+    let dir = temp_dir("init", "tuned");
     let spec = dir.join("my_uav.fsmc");
     let tuned = dir.join("my_uav_tuned.fsmc");
     let (spec_s, tuned_s) = (spec.to_str().unwrap(), tuned.to_str().unwrap());
@@ -294,7 +287,7 @@ fn tuning_an_init_spec_rewrites_the_rules_it_broke() {
 /// `--switch sign` and `--switch tanh`: the same numbers, another law.
 #[test]
 fn the_switching_law_can_be_sign_or_tanh() {
-    let dir = temp_dir("switch");
+    let dir = temp_dir("init", "switch");
     let mut texts = Vec::new();
     for law in ["fuzzy", "tanh", "sign"] {
         let out = dir.join(format!("{law}.fsmc"));

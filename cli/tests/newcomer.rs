@@ -2,20 +2,9 @@
 //! a user trajectory, readable numbers, CSV dialects, option conflicts,
 //! `compare --out` folders and overlays, `gen --out`, `gen --lang c`, `plant trim`
 //! warnings.
-use std::path::PathBuf;
 
 use crate::common;
-use common::fsmc;
-
-fn stderr(out: &std::process::Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("fsmc-newcomer-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+use common::{fsmc, stderr, temp_dir};
 
 fn write(dir: &std::path::Path, name: &str, text: &str) -> String {
     let p = dir.join(name);
@@ -63,7 +52,7 @@ fn a_flight_over_the_threshold_is_not_tracked_and_exits_1() {
 
 #[test]
 fn infeasible_trajectories_are_named_before_flying() {
-    let dir = temp_dir("feasible");
+    let dir = temp_dir("newcomer", "feasible");
     // name, file, what the message must say.
     let cases = [
         (
@@ -147,7 +136,7 @@ fn infeasible_trajectories_are_named_before_flying() {
 
 #[test]
 fn values_beyond_any_physical_range_name_the_row_in_readable_numbers() {
-    let dir = temp_dir("range");
+    let dir = temp_dir("newcomer", "range");
     for big in ["1e308", "1e12", "1e10", "1e8", "-1e8"] {
         for (col, text) in [
             (
@@ -177,7 +166,7 @@ fn values_beyond_any_physical_range_name_the_row_in_readable_numbers() {
 
 #[test]
 fn semicolon_and_quoted_csv_files_fly_like_the_comma_file() {
-    let dir = temp_dir("csv");
+    let dir = temp_dir("newcomer", "csv");
     let text = std::fs::read_to_string(common::root().join("cli/tests/data/s_turn.csv")).unwrap();
     let semicolons: String = text
         .lines()
@@ -240,7 +229,7 @@ fn options_that_would_be_ignored_are_errors() {
 
 #[test]
 fn compare_out_keeps_every_spec_and_overlays_them() {
-    let dir = temp_dir("compare");
+    let dir = temp_dir("newcomer", "compare");
     let out = fsmc(&[
         "compare",
         "specs/aerosonde_fsmc.fsmc",
@@ -270,7 +259,7 @@ fn compare_out_keeps_every_spec_and_overlays_them() {
 
 #[test]
 fn gen_takes_out_like_the_others_and_prefixes_io_errors() {
-    let dir = temp_dir("gen");
+    let dir = temp_dir("newcomer", "gen");
     for flag in ["--out", "-o", "--output"] {
         let file = dir.join(format!("c{flag}.rs"));
         let out = fsmc(&[
@@ -298,7 +287,7 @@ fn gen_takes_out_like_the_others_and_prefixes_io_errors() {
 
 #[test]
 fn gen_lang_c_writes_the_controller_and_the_runtime_into_a_directory() {
-    let dir = temp_dir("gen-c");
+    let dir = temp_dir("newcomer", "gen-c");
     for (precision, stem) in [("f64", "aerosonde_fsmc"), ("f32", "aerosonde_fsmc_f32")] {
         let out = fsmc(&[
             "gen",

@@ -6,6 +6,7 @@
 use std::process::{Command, Output};
 
 use crate::common;
+use common::stderr;
 
 const SPEC: &str = "specs/aerosonde_fsmc.fsmc";
 
@@ -16,10 +17,6 @@ fn pil(args: &[&str], env: &[(&str, &str)]) -> Output {
         c.env(k, v);
     }
     c.output().unwrap()
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
 }
 
 /// True when the machine cannot run PIL and we are not in CI (the test then
