@@ -251,12 +251,7 @@ fn imported_plant_trims_where_jsbsim_does() {
     );
     // The shipped import (specs/j3cub_plant.fsmc) trims there too, and the
     // hand-scaled example spec on it checks.
-    let shipped = fsmc_dsl::load_plant_file(&common::root().join("specs/j3cub_plant.fsmc"))
-        .unwrap_or_else(|r| panic!("{}", r.render(false)))
-        .plant;
-    let t = fsmc_sim::FullPlant::new(fsmc::sim::aircraft_of(&shipped))
-        .trim(30.0)
-        .unwrap();
+    let t = shipped_plant_trim("specs/j3cub_plant.fsmc", 30.0);
     assert!(
         (t.alpha - j.alpha).to_degrees().abs() < 0.5,
         "{} vs {}",
@@ -300,11 +295,7 @@ fn imported_plant_trims_where_jsbsim_does() {
         path.to_str().unwrap(),
     ]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(text_of(&out).contains("c172p"));
-}
-
-fn text_of(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
+    assert!(common::stderr(&out).contains("c172p"));
 }
 
 /// The shipped J3Cub spec (`fsmc init` → `fsmc tune` on the project's
@@ -342,12 +333,7 @@ fn the_shipped_c172p_plant_trims_where_jsbsim_does() {
     if !jsbsim_here() {
         return;
     }
-    let shipped = fsmc_dsl::load_plant_file(&common::root().join("specs/c172p_plant.fsmc"))
-        .unwrap_or_else(|r| panic!("{}", r.render(false)))
-        .plant;
-    let t = fsmc_sim::FullPlant::new(fsmc::sim::aircraft_of(&shipped))
-        .trim(45.0)
-        .unwrap();
+    let t = shipped_plant_trim("specs/c172p_plant.fsmc", 45.0);
     let j = fsmc_sim::jsbsim::import("c172p", 45.0, 300.0).unwrap().trim;
     assert!(
         (t.alpha - j.alpha).to_degrees().abs() < 0.5,
@@ -361,4 +347,14 @@ fn the_shipped_c172p_plant_trims_where_jsbsim_does() {
         t.delta_t,
         j.throttle
     );
+}
+
+/// The project's full plant of a shipped plant file, trimmed at `va`.
+fn shipped_plant_trim(rel: &str, va: f64) -> fsmc_sim::Trim {
+    let shipped = fsmc_dsl::load_plant_file(&common::root().join(rel))
+        .unwrap_or_else(|r| panic!("{}", r.render(false)))
+        .plant;
+    fsmc_sim::FullPlant::new(fsmc::sim::aircraft_of(&shipped))
+        .trim(va)
+        .unwrap()
 }
